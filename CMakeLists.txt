@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.20)
+project(Candela VERSION 0.1.0 DESCRIPTION "Every method of solving the lighting problem, on one scene"
+        LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" CANDELA_TOP_LEVEL)
+option(CANDELA_BUILD_TESTS "Build the gtest suite" ${CANDELA_TOP_LEVEL})
+option(CANDELA_BUILD_BENCH "Build the benchmarks" ${CANDELA_TOP_LEVEL})
+option(CANDELA_BUILD_APP "Build the candela command line" ON)
+option(CANDELA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(CANDELA_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+include(cmake/CandelaDependencies.cmake)
+
+add_subdirectory(src/candela)
+
+if(CANDELA_BUILD_APP)
+  add_subdirectory(src/candela/app)
+endif()
+if(CANDELA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CANDELA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/CandelaInstall.cmake)

@@ -1,0 +1,26 @@
+# The candela library: one target, sources listed per module in each folder's sources.cmake.
+set(CANDELA_SOURCES)
+set(CANDELA_TEST_SOURCES)
+foreach(module core scene io shading raster film)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
+endforeach()
+set(CANDELA_TEST_SOURCES ${CANDELA_TEST_SOURCES} PARENT_SCOPE)
+
+add_library(candela STATIC ${CANDELA_SOURCES})
+add_library(Candela::candela ALIAS candela)
+target_compile_features(candela PUBLIC cxx_std_20)
+target_include_directories(candela PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(candela PRIVATE -Wall -Wextra)
+target_link_libraries(candela
+  PUBLIC Threads::Threads
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenEXR::OpenEXR
+          PkgConfig::STB)
+if(CANDELA_NATIVE)
+  target_compile_options(candela PRIVATE -march=native)
+endif()
+if(CANDELA_SANITIZE)
+  target_compile_options(candela PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(candela PUBLIC -fsanitize=address,undefined)
+endif()

@@ -1,0 +1,82 @@
+#include "candela/film/film.h"
+
+#include <cmath>
+
+#include "candela/core/error.h"
+
+namespace candela::film {
+
+ToneMap parse_tonemap(const std::string& name) {
+    if (name == "clamp") return ToneMap::kClamp;
+    if (name == "reinhard") return ToneMap::kReinhard;
+    if (name == "aces") return ToneMap::kAces;
+    if (name == "filmic") return ToneMap::kFilmic;
+    throw Error("unknown tone map \"" + name + "\" (expected clamp, reinhard, aces or filmic)");
+}
+
+float srgb_encode(float c) {
+    if (!(c > 0)) return 0;
+    if (c >= 1) return 1;
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
+}
+
+float srgb_decode(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+namespace {
+float tonemap(float x, ToneMap tm) {
+    switch (tm) {
+        case ToneMap::kClamp: return x;
+        case ToneMap::kReinhard: return x / (1 + x);
+        case ToneMap::kAces: {
+            // Narkowicz 2015 fit of the ACES RRT+ODT.
+            float a = 2.51f, b = 0.03f, c = 2.43f, d = 0.59f, e = 0.14f;
+            return (x * (a * x + b)) / (x * (c * x + d) + e);
+        }
+        case ToneMap::kFilmic: {
+            // Hable 2010 (Uncharted 2) curve, white point 11.2.
+            auto f = [](float v) {
+                float A = 0.15f, B = 0.50f, C = 0.10f, D = 0.20f, E = 0.02f, F = 0.30f;
+                return ((v * (A * v + C * B) + D * E) / (v * (A * v + B) + D * F)) - E / F;
+            };
+            return f(2 * x) / f(11.2f);
+        }
+    }
+    return x;
+}
+
+uint8_t quantize(float v) {
+    float s = std::clamp(v, 0.0f, 1.0f) * 255.0f;
+    return static_cast<uint8_t>(std::nearbyint(s));  // round half to even, as Mesa
+}
+}  // namespace
+
+std::vector<uint8_t> to_srgb8(const Film& film, float exposure, ToneMap tm) {
+    std::vector<uint8_t> out(film.rgb.size() * 3);
+    for (size_t i = 0; i < film.rgb.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = film.rgb[i][c] * exposure;
+            out[i * 3 + c] = quantize(srgb_encode(tonemap(std::max(v, 0.0f), tm)));
+        }
+    return out;
+}
+
+std::vector<uint8_t> to_linear8(const Film& film) {
+    std::vector<uint8_t> out(film.rgb.size() * 3);
+    for (size_t i = 0; i < film.rgb.size(); ++i)
+        for (int c = 0; c < 3; ++c) out[i * 3 + c] = quantize(film.rgb[i][c]);
+    return out;
+}
+
+double rmse(const Film& a, const Film& b) {
+    if (a.width != b.width || a.height != b.height) throw Error("rmse: films differ in size");
+    double s = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        Vec3f d = a.rgb[i] - b.rgb[i];
+        s += double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
+    }
+    return a.rgb.empty() ? 0.0 : std::sqrt(s / (3.0 * a.rgb.size()));
+}
+
+}  // namespace candela::film

@@ -1,0 +1,41 @@
+// The image a renderer produces: linear HDR RGB, float32, row 0 at the top. AOVs (depth, normal,
+// albedo) are optional and empty unless a renderer fills them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "candela/core/math.h"
+
+namespace candela::film {
+
+struct Film {
+    int width = 0, height = 0;
+    std::vector<Vec3f> rgb;       // width·height
+    std::vector<float> depth;     // eye-space distance along -z, +inf where nothing was hit
+    std::vector<Vec3f> normal;    // world-space shading normal
+    std::vector<Vec3f> albedo;
+
+    Film() = default;
+    Film(int w, int h, Vec3f fill = Vec3f{}) : width(w), height(h), rgb(size_t(w) * h, fill) {}
+    Vec3f& at(int x, int y) { return rgb[size_t(y) * width + x]; }
+    const Vec3f& at(int x, int y) const { return rgb[size_t(y) * width + x]; }
+};
+
+enum class ToneMap { kClamp, kReinhard, kAces, kFilmic };
+// Throws candela::Error naming the accepted values for an unknown name.
+ToneMap parse_tonemap(const std::string& name);
+
+// Exposure, tone mapping, then the sRGB transfer function, to 8 bits (round to nearest).
+std::vector<uint8_t> to_srgb8(const Film& film, float exposure = 1, ToneMap tm = ToneMap::kClamp);
+// No encoding at all: c·255 rounded, clamped (what OpenGL writes to an 8-bit framebuffer).
+std::vector<uint8_t> to_linear8(const Film& film);
+
+float srgb_encode(float linear);
+float srgb_decode(float encoded);
+
+// Image metrics between two films of one size.
+double rmse(const Film& a, const Film& b);
+
+}  // namespace candela::film

@@ -1,0 +1,30 @@
+// Image files: PNG (8-bit sRGB) and OpenEXR (linear float32 RGB), and texture reading (PNG/JPG/
+// HDR via stb_image, EXR via OpenEXR). Writers refuse nothing silently: a failure throws
+// candela::Error naming the path.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "candela/film/film.h"
+#include "candela/scene/scene.h"
+
+namespace candela::io {
+
+// 8-bit RGB, row 0 at the top.
+void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb8);
+void write_exr(const std::string& path, const film::Film& film);
+
+// Writes by extension (.png: sRGB after exposure/tone map; .exr: linear).
+void write_image(const std::string& path, const film::Film& film, float exposure = 1,
+                 film::ToneMap tm = film::ToneMap::kClamp);
+
+// Reads an image into linear RGBA. 8-bit formats are sRGB-decoded unless `linear` is set;
+// HDR and EXR are linear already.
+scene::Texture read_texture(const std::string& path, bool linear = false);
+
+// For tests: reads an 8-bit PNG back exactly (RGB).
+std::vector<uint8_t> read_png8(const std::string& path, int* width, int* height);
+
+}  // namespace candela::io

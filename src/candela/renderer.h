@@ -1,0 +1,39 @@
+// The renderers' common interface and the one name → factory registry behind `candela render -m`.
+// A renderer runs once per image (coarse-grained), so a virtual interface is fine here; per-hit
+// types (shapes, lights, materials) are plain structs dispatched with switch.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "candela/film/film.h"
+#include "candela/scene/scene.h"
+
+namespace candela {
+
+struct RenderOptions {
+    std::string method;          // the registry name this render was asked for
+    int width = 0, height = 0;   // 0 = the scene's settings
+    int spp = 0;                 // 0 = the scene's settings
+    bool progress = false;       // draw a progress bar on stderr
+};
+
+class Renderer {
+public:
+    virtual ~Renderer() = default;
+    // Renders the scene. Honours cancelled() (core/progress.h) between tiles, returning the part
+    // finished so far.
+    virtual film::Film render(const scene::Scene& scene, const RenderOptions& options) = 0;
+};
+
+struct RendererInfo {
+    std::string name;
+    std::string description;
+};
+
+// Throws candela::Error listing the known names when `name` is unknown.
+std::unique_ptr<Renderer> make_renderer(const std::string& name);
+std::vector<RendererInfo> renderers();
+
+}  // namespace candela

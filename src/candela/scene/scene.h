@@ -1,0 +1,154 @@
+// The scene: plain data with integer handles (index into the owning vector, -1 = none), built by
+// io/ loaders and read, never modified, by renderers. World space is right-handed, +y up.
+// Colours are linear Rec.709 RGB. Angles are stored in degrees exactly as the user wrote them
+// (converted where used), so `candela info` can echo them back.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "candela/core/math.h"
+
+namespace candela::scene {
+
+struct Camera {
+    enum class Projection { kPerspective, kOrthographic };
+    Projection projection = Projection::kPerspective;
+    Vec3f position{0, 0, 5};
+    Vec3f look_at{0, 0, 0};
+    Vec3f up{0, 1, 0};
+    float fov_y_deg = 45;     // perspective: full vertical field of view
+    float ortho_height = 2;   // orthographic: full vertical extent of the view volume, world units
+    float aspect = 0;         // width / height; 0 = from the image resolution
+    float z_near = 0.1f;
+    float z_far = 1000.0f;
+
+    Mat4 eye_from_world() const { return candela::look_at(position, look_at, up); }
+    Mat4 clip_from_eye(float image_aspect) const;
+};
+
+enum class LightType { kPoint, kDirectional, kSpot, kArea };
+
+// OpenGL light semantics (GL 2.1 §2.14.1). `diffuse` is the I of DESIGN.md's light units: a white
+// Lambertian surface facing the light gets diffuse·cosθ·attenuation.
+struct Light {
+    LightType type = LightType::kPoint;
+    Vec3f position{0, 0, 0};     // point, spot, area (centre of the quad)
+    Vec3f direction{0, 0, -1};   // directional: the way the light travels (GL position = -direction)
+    Vec3f ambient{0, 0, 0};
+    Vec3f diffuse{1, 1, 1};
+    Vec3f specular{1, 1, 1};
+    float kc = 1, kl = 0, kq = 0;  // attenuation 1/(kc + kl·d + kq·d²); positional lights only
+    Vec3f spot_direction{0, 0, -1};
+    float spot_cutoff_deg = 180;   // [0, 90] or 180 (= no spot)
+    float spot_exponent = 0;       // [0, 128]
+    // Area lights: an emissive quad with corners position ± u/2 ± v/2, radiance `emission`.
+    // The local methods light with a point light at its centre (diffuse = specular = emission·area
+    // /π would be physical; we keep the user's diffuse/specular colours). `shape` is the quad.
+    Vec3f u{1, 0, 0}, v{0, 0, 1};
+    Vec3f emission{0, 0, 0};
+    int shape = -1;
+};
+
+// Linear RGB(A) texture, row 0 at the top of the image; texcoord (0,0) is the bottom-left corner
+// as in OpenGL, so v is flipped on lookup.
+struct Texture {
+    std::string path;
+    int width = 0, height = 0;
+    std::vector<float> rgba;  // width·height·4, linear
+};
+
+// One struct, two faces (DESIGN.md); this issue uses the classic OpenGL/MTL face.
+struct Material {
+    std::string name;
+    Vec3f ka{0.2f, 0.2f, 0.2f};  // GL defaults
+    Vec3f kd{0.8f, 0.8f, 0.8f};
+    Vec3f ks{0, 0, 0};
+    Vec3f ke{0, 0, 0};
+    float shininess = 0;         // Phong exponent, [0, 128] as in OpenGL
+    float alpha = 1;             // opacity (MTL d)
+    Vec3f kr{0, 0, 0};           // mirror reflection
+    Vec3f kt{0, 0, 0};           // transmission
+    float ior = 1;
+    int illum = 2;               // MTL illumination model, kept for the ray tracers
+    bool two_sided = false;      // light the back face with `back` (or this material) and -n
+    int back = -1;               // material used for back faces under two-sided lighting
+    int diffuse_texture = -1;    // modulates kd (and ka, as GL_MODULATE does the lit colour)
+};
+
+// Indexed triangle mesh in object space. normals/uvs are empty or one per position.
+struct Mesh {
+    std::string name;
+    std::vector<Vec3f> positions;
+    std::vector<Vec3f> normals;
+    std::vector<Vec2f> uvs;
+    std::vector<uint32_t> indices;  // 3 per triangle, counter-clockwise front faces
+    size_t triangle_count() const { return indices.size() / 3; }
+};
+
+enum class ShapeType { kMesh, kSphere, kQuad, kBox };
+
+// An instance of a geometric primitive. Analytic shapes stay analytic (the ray tracers intersect
+// them exactly); the rasterizer tessellates them (scene/tessellate.h).
+struct Shape {
+    ShapeType type = ShapeType::kMesh;
+    Mat4 world_from_object;
+    int material = 0;
+    int mesh = -1;               // kMesh
+    Vec3f center{0, 0, 0};       // kSphere, kQuad: object space
+    float radius = 1;            // kSphere
+    Vec3f u{2, 0, 0}, v{0, 0, -2};  // kQuad: edge vectors; corners center ± u/2 ± v/2, normal u×v
+    Vec3f box_min{-1, -1, -1}, box_max{1, 1, 1};  // kBox
+};
+
+struct Fog {
+    enum class Mode { kNone, kLinear, kExp, kExp2 };
+    Mode mode = Mode::kNone;
+    Vec3f color{0, 0, 0};
+    float density = 1, start = 0, end = 1;
+};
+
+enum class Highlight { kBlinnPhong, kPhong };  // N·H (OpenGL) or R·V (Phong 1975)
+enum class FlatColorAt { kProvokingVertex, kCentroid };
+enum class NormalMode { kFromFile, kFace, kAverage, kAreaWeighted, kAngleWeighted };
+
+struct RenderSettings {
+    std::string method = "phong";
+    int width = 640, height = 480;
+    int spp = 1;                  // samples per pixel (supersampling for the rasterizer)
+    uint64_t seed = 0;
+    Highlight highlight = Highlight::kBlinnPhong;
+    bool local_viewer = false;
+    bool two_sided_lighting = false;
+    FlatColorAt flat_color_at = FlatColorAt::kProvokingVertex;
+    NormalMode normals = NormalMode::kFromFile;  // kFromFile falls back to kAngleWeighted
+    float crease_angle_deg = 180;  // adjacent faces meeting at more than this keep separate normals
+    bool fog_per_vertex = false;   // GL evaluates fog per fragment (Mesa); per vertex on request
+    bool cull_back_faces = false;
+    bool textures_mipmapped = true;
+    float exposure = 1;
+    std::string tonemap = "clamp";
+};
+
+struct Scene {
+    int version = 1;
+    std::string source_path;     // the file it came from, for messages
+    Camera camera;
+    std::vector<Light> lights;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Mesh> meshes;
+    std::vector<Shape> shapes;
+    Fog fog;
+    Vec3f global_ambient{0.2f, 0.2f, 0.2f};  // GL_LIGHT_MODEL_AMBIENT default
+    Vec3f background{0, 0, 0};
+    RenderSettings settings;
+
+    Bounds3f world_bounds() const;
+};
+
+// A camera that frames `bounds` from the +z side, slightly above, for scenes without one.
+Camera frame_bounds(const Bounds3f& bounds, float fov_y_deg = 45);
+
+}  // namespace candela::scene

@@ -1,0 +1,21 @@
+// Triangle meshes for analytic shapes, for the methods that need triangles (the rasterizer,
+// radiosity patches). Positions are mapped to world space by the shape's transform and normals by
+// its inverse transpose (normalized); uvs follow the usual parameterisations (sphere: u = azimuth
+// / 2π from +x towards −z... see tessellate.cpp; quad: (0,0) at center − u/2 − v/2; box: per face).
+#pragma once
+
+#include "candela/scene/scene.h"
+
+namespace candela::scene {
+
+struct TessellationOptions {
+    int sphere_slices = 64;  // around the y axis
+    int sphere_stacks = 32;  // pole to pole
+};
+
+// A world-space mesh for any shape (meshes too: transformed copy). Counter-clockwise front faces
+// seen from outside; per-vertex normals always present (for meshes: as the mesh has them, or
+// computed by the scene's normal mode — see mesh_ops.h).
+Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOptions& options = {});
+
+}  // namespace candela::scene

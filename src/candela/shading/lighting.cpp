@@ -1,0 +1,134 @@
+#include "candela/shading/lighting.h"
+
+#include <cmath>
+
+namespace candela::shading {
+
+Vec3f light_contribution(const LightModel& model, const GLLight& L, const GLMaterial& m, Vec3f p,
+                         Vec3f n) {
+    Vec3f vp;
+    float att = 1;
+    if (L.position.w != 0) {
+        Vec3f lp = L.position.xyz() / L.position.w;
+        Vec3f d = lp - p;
+        float dist = length(d);
+        vp = dist > 0 ? d / dist : Vec3f{};
+        float denom = L.kc + L.kl * dist + L.kq * dist * dist;
+        att = denom > 0 ? 1.0f / denom : 0.0f;
+    } else {
+        vp = normalize(L.position.xyz());
+    }
+
+    float spot = 1;
+    if (L.spot_cutoff_deg != 180) {
+        // GL 2.1 eq. 2.4: (-VP · ŝ)₊^e inside the cone, 0 outside.
+        float c = dot(-vp, normalize(L.spot_direction));
+        float cos_cutoff = std::cos(radians(L.spot_cutoff_deg));
+        if (c < cos_cutoff) {
+            spot = 0;
+        } else {
+            spot = L.spot_exponent == 0 ? 1.0f : std::pow(std::max(c, 0.0f), L.spot_exponent);
+        }
+    }
+    float k = att * spot;
+    if (k == 0) return Vec3f{};
+
+    Vec3f color = m.ambient * L.ambient;
+    float ndotl = dot(n, vp);
+    if (ndotl > 0) {
+        color += m.diffuse * L.diffuse * ndotl;
+        Vec3f v = model.local_viewer ? normalize(model.eye - p) : model.view_axis;
+        float s;
+        if (model.highlight == scene::Highlight::kBlinnPhong) {
+            s = dot(n, normalize(vp + v));
+        } else {
+            // Phong 1975: R = 2(n·l)n − l, the mirror of the light direction about n.
+            Vec3f r = n * (2 * ndotl) - vp;
+            s = dot(r, v);
+        }
+        // GL defines 0^0 = 1 (a shininess of 0 gives a constant highlight on the lit side).
+        float spec = m.shininess == 0 ? 1.0f : (s > 0 ? std::pow(s, m.shininess) : 0.0f);
+        color += m.specular * L.specular * spec;
+    }
+    return color * k;
+}
+
+Vec4f light_point(const LightModel& model, std::span<const GLLight> lights, const GLMaterial& m,
+                  Vec3f p, Vec3f n) {
+    Vec3f c = emission_and_ambient(model, m);
+    for (const GLLight& L : lights) c += light_contribution(model, L, m, p, n);
+    return {c, m.alpha};
+}
+
+GLMaterial apply_color_material(GLMaterial m, ColorMaterial mode, Vec4f color) {
+    Vec3f c = color.xyz();
+    switch (mode) {
+        case ColorMaterial::kNone: break;
+        case ColorMaterial::kAmbient: m.ambient = c; break;
+        case ColorMaterial::kDiffuse: m.diffuse = c; m.alpha = color.w; break;
+        case ColorMaterial::kSpecular: m.specular = c; break;
+        case ColorMaterial::kEmission: m.emission = c; break;
+        case ColorMaterial::kAmbientAndDiffuse:
+            m.ambient = c;
+            m.diffuse = c;
+            m.alpha = color.w;
+            break;
+    }
+    return m;
+}
+
+GLLight to_gl_light(const scene::Light& l, const Mat4& frame_from_world) {
+    GLLight g;
+    g.ambient = l.ambient;
+    g.diffuse = l.diffuse;
+    g.specular = l.specular;
+    g.kc = l.kc;
+    g.kl = l.kl;
+    g.kq = l.kq;
+    switch (l.type) {
+        case scene::LightType::kDirectional:
+            g.position = Vec4f(transform_vector(frame_from_world, -l.direction), 0.0f);
+            break;
+        case scene::LightType::kSpot:
+            g.position = Vec4f(transform_point(frame_from_world, l.position), 1.0f);
+            g.spot_direction = transform_vector(frame_from_world, l.spot_direction);
+            g.spot_cutoff_deg = l.spot_cutoff_deg;
+            g.spot_exponent = l.spot_exponent;
+            break;
+        case scene::LightType::kPoint:
+        case scene::LightType::kArea:
+            g.position = Vec4f(transform_point(frame_from_world, l.position), 1.0f);
+            break;
+    }
+    return g;
+}
+
+GLMaterial to_gl_material(const scene::Material& m) {
+    GLMaterial g;
+    g.ambient = m.ka;
+    g.diffuse = m.kd;
+    g.specular = m.ks;
+    g.emission = m.ke;
+    g.shininess = m.shininess;
+    g.alpha = m.alpha;
+    return g;
+}
+
+float fog_factor(const scene::Fog& fog, float z) {
+    float f = 1;
+    switch (fog.mode) {
+        case scene::Fog::Mode::kNone: return 1;
+        case scene::Fog::Mode::kLinear:
+            f = fog.end != fog.start ? (fog.end - z) / (fog.end - fog.start) : 1.0f;
+            break;
+        case scene::Fog::Mode::kExp: f = std::exp(-fog.density * z); break;
+        case scene::Fog::Mode::kExp2: {
+            float dz = fog.density * z;
+            f = std::exp(-dz * dz);
+            break;
+        }
+    }
+    return std::clamp(f, 0.0f, 1.0f);
+}
+
+}  // namespace candela::shading

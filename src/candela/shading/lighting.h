@@ -1,0 +1,80 @@
+// The local lighting equation of OpenGL 2.1 §2.14.1, the one implementation used by the rasterizer
+// (per vertex or per fragment) and, later, by the ray tracers' local term:
+//
+//   c = e_m + a_m·a_s + Σ_i att_i·spot_i·[a_m·a_i + (n·VP_i)₊·d_m·d_i + f_i·(n·ĥ_i)₊^s·s_m·s_i]
+//
+// All vectors are in one frame of the caller's choosing (eye space for GL). `n` is used exactly as
+// given: GL does not renormalize it unless GL_NORMALIZE is on, and its length scales the diffuse
+// and specular dot products. Directions point away from the surface (VP_i: to the light).
+// The result is not clamped; GL clamps per vertex (clamp_color) before interpolation.
+#pragma once
+
+#include <span>
+
+#include "candela/core/math.h"
+#include "candela/scene/scene.h"
+
+namespace candela::shading {
+
+// A light as GL stores it after glLightfv: position and spot direction already in the shading frame.
+struct GLLight {
+    Vec4f position{0, 0, 1, 0};      // w = 0: directional, xyz = direction towards the light
+    Vec3f ambient{0, 0, 0};
+    Vec3f diffuse{1, 1, 1};
+    Vec3f specular{1, 1, 1};
+    Vec3f spot_direction{0, 0, -1};  // need not be unit length; normalized when used
+    float spot_exponent = 0;
+    float spot_cutoff_deg = 180;
+    float kc = 1, kl = 0, kq = 0;
+};
+
+struct GLMaterial {
+    Vec3f ambient{0.2f, 0.2f, 0.2f};
+    Vec3f diffuse{0.8f, 0.8f, 0.8f};
+    Vec3f specular{0, 0, 0};
+    Vec3f emission{0, 0, 0};
+    float shininess = 0;
+    float alpha = 1;  // the diffuse alpha, which becomes the vertex alpha
+};
+
+struct LightModel {
+    Vec3f global_ambient{0.2f, 0.2f, 0.2f};
+    bool local_viewer = false;     // false: the viewer is at (0,0,+inf) of the frame, i.e. V = view_axis
+    Vec3f eye{0, 0, 0};            // the eye position when local_viewer is true
+    Vec3f view_axis{0, 0, 1};      // direction towards the infinite viewer (eye space: +z)
+    scene::Highlight highlight = scene::Highlight::kBlinnPhong;
+};
+
+// The colour leaving point `p` with normal `n` (RGB, unclamped) and the material's alpha.
+Vec4f light_point(const LightModel& model, std::span<const GLLight> lights, const GLMaterial& m,
+                  Vec3f p, Vec3f n);
+
+// The contribution of one light alone, without emission and global ambient (for tests, and for
+// the ray tracers which multiply each light by its shadow factor).
+Vec3f light_contribution(const LightModel& model, const GLLight& light, const GLMaterial& m, Vec3f p,
+                         Vec3f n);
+
+// Emission plus the global ambient term: e_m + a_m·a_s.
+inline Vec3f emission_and_ambient(const LightModel& model, const GLMaterial& m) {
+    return m.emission + m.ambient * model.global_ambient;
+}
+
+inline Vec4f clamp_color(Vec4f c) {
+    return {std::clamp(c.x, 0.0f, 1.0f), std::clamp(c.y, 0.0f, 1.0f), std::clamp(c.z, 0.0f, 1.0f),
+            std::clamp(c.w, 0.0f, 1.0f)};
+}
+
+// GL_COLOR_MATERIAL: which material property tracks the current colour.
+enum class ColorMaterial { kNone, kAmbient, kDiffuse, kSpecular, kEmission, kAmbientAndDiffuse };
+GLMaterial apply_color_material(GLMaterial m, ColorMaterial mode, Vec4f color);
+
+// From the scene's vocabulary to GL's. Lights are moved into the frame `frame_from_world` maps to
+// (the camera's eye_from_world for the rasterizer), exactly as glLightfv does with the model-view.
+// Area lights become point lights at their centre.
+GLLight to_gl_light(const scene::Light& light, const Mat4& frame_from_world);
+GLMaterial to_gl_material(const scene::Material& m);
+
+// Fog blend factor f in [0,1] (GL 2.1 §3.10): 1 = no fog. c = f·c_fragment + (1−f)·c_fog.
+float fog_factor(const scene::Fog& fog, float distance);
+
+}  // namespace candela::shading
