@@ -1,10 +1,26 @@
 # One gtest binary with every module's tests (they sit beside the code they test).
-add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp)
+add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp scenes_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
 target_compile_options(candela_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(candela_tests PRIVATE
   CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CANDELA_CLI_PATH="$<$<TARGET_EXISTS:candela_cli>:$<TARGET_FILE:candela_cli>>")
+if(TARGET candela_cli)
+  add_dependencies(candela_tests candela_cli)  # the CLI tests run the real binary
+endif()
 include(GoogleTest)
 gtest_discover_tests(candela_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
+# The OSMesa reference (tests/mesa): a test-only harness, shared with bench/, and the tests that
+# compare Candela's rasterizer with Mesa's fixed-function pipeline.
+target_sources(candela_tests PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesa/osmesa_render.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesa/osmesa_render_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mesa/mesa_compare_test.cpp)
+target_include_directories(candela_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Another CMake project consumes Candela through find_package(Candela CONFIG) and add_subdirectory.
+add_test(NAME CMakeConsumer.FindPackageAndAddSubdirectory
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(CMakeConsumer.FindPackageAndAddSubdirectory PROPERTIES TIMEOUT 900)

@@ -4,6 +4,7 @@ set(CANDELA_TEST_SOURCES)
 foreach(module core scene io shading raster film)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
 endforeach()
+list(APPEND CANDELA_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/renderer.cpp)
 set(CANDELA_TEST_SOURCES ${CANDELA_TEST_SOURCES} PARENT_SCOPE)
 
 add_library(candela STATIC ${CANDELA_SOURCES})

@@ -1,0 +1,1 @@
+# Benchmarks arrive in the next commit.

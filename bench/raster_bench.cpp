@@ -1,0 +1,195 @@
+// candela_raster_bench: Candela's software rasterizer against Mesa (OSMesa, llvmpipe by default)
+// on one lit mesh of 1,048,576 triangles at 1920×1080, same scene, same GL state.
+//
+//   candela/flat, candela/gouraud, candela/phong — raster::render_scene, one frame per iteration
+//                                                   (including everything render_scene does:
+//                                                   tessellation copy, vertex stage, film)
+//   mesa/flat, mesa/smooth                        — glClear + glDrawElements + glFinish; the
+//                                                   geometry sits in buffer objects and the arrays
+//                                                   and state are bound once, outside the loop
+//
+// Mesa has no per-pixel (Phong) shading, so candela/phong is compared with mesa/smooth.
+// Times are wall-clock (both sides are multi-threaded: TBB over all cores, llvmpipe with
+// LP_NUM_THREADS, default all cores). After the runs the program prints Candela/Mesa ratios of
+// the median times (of the means when run without --benchmark_repetitions). bench/raster_vs_mesa.sh
+// runs it with 5 repetitions of at least 2 s each.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "candela/raster/renderer.h"
+#include "candela/scene/tessellate.h"
+#include "mesa/osmesa_render.h"
+
+namespace {
+
+using namespace candela;
+
+constexpr int kWidth = 1920;
+constexpr int kHeight = 1080;
+// 1024·(2·513 − 2) = 1,048,576 triangles, 525,825 vertices.
+constexpr int kSlices = 1024;
+constexpr int kStacks = 513;
+
+// A unit sphere as an explicit mesh (so Candela and Mesa draw exactly the same triangles, not
+// each its own tessellation), a warm key light and a cool directional fill, a specular material.
+const scene::Scene& bench_scene() {
+    static const scene::Scene s = [] {
+        scene::Scene sc;
+        scene::Shape sphere;
+        sphere.type = scene::ShapeType::kSphere;
+        sc.meshes.push_back(scene::tessellate(sc, sphere, {kSlices, kStacks}));
+        sc.meshes[0].name = "sphere-1M";
+        scene::Shape shape;
+        shape.type = scene::ShapeType::kMesh;
+        shape.mesh = 0;
+        shape.material = 0;
+        sc.shapes.push_back(shape);
+
+        scene::Material m;
+        m.name = "copper-ish";
+        m.ka = {0.2f, 0.15f, 0.1f};
+        m.kd = {0.7f, 0.45f, 0.3f};
+        m.ks = {0.6f, 0.6f, 0.6f};
+        m.shininess = 40;
+        sc.materials.push_back(m);
+
+        scene::Light key;
+        key.type = scene::LightType::kPoint;
+        key.position = {2.5f, 3.0f, 3.0f};
+        key.diffuse = {1.0f, 0.95f, 0.85f};
+        key.specular = {1, 1, 1};
+        key.kl = 0.05f;
+        sc.lights.push_back(key);
+        scene::Light fill;
+        fill.type = scene::LightType::kDirectional;
+        fill.direction = normalize(Vec3f{1.0f, 0.3f, -0.5f});
+        fill.diffuse = {0.25f, 0.3f, 0.4f};
+        fill.specular = {0, 0, 0};
+        sc.lights.push_back(fill);
+
+        sc.camera.position = {0, 0.6f, 3.0f};
+        sc.camera.look_at = {0, 0, 0};
+        sc.camera.fov_y_deg = 45;
+        sc.camera.z_near = 0.5f;
+        sc.camera.z_far = 10;
+        sc.background = {0.05f, 0.05f, 0.08f};
+        sc.settings.width = kWidth;
+        sc.settings.height = kHeight;
+        return sc;
+    }();
+    return s;
+}
+
+void candela_frame(benchmark::State& state, raster::Shading shading) {
+    const scene::Scene& s = bench_scene();
+    RenderOptions options;
+    options.width = kWidth;
+    options.height = kHeight;
+    for (auto _ : state) {
+        film::Film film = raster::render_scene(s, shading, options);
+        benchmark::DoNotOptimize(film.rgb.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(s.meshes[0].triangle_count()));
+}
+
+// One OSMesa context for the whole run (creating one per benchmark would be fine too, but the
+// upload of 1M triangles is not what is being measured).
+struct MesaState {
+    mesa::Context context{kWidth, kHeight};
+    mesa::GLScene scene{bench_scene()};
+};
+MesaState& mesa_state() {
+    static MesaState m;
+    return m;
+}
+
+void mesa_frame(benchmark::State& state, mesa::ShadeModel shade) {
+    MesaState& m = mesa_state();
+    m.context.make_current();
+    m.scene.apply_state(shade, kWidth, kHeight);
+    m.scene.bind_single();
+    m.scene.draw_bound();  // a warm-up frame: Mesa compiles its shader variant on first use
+    mesa::finish();
+    for (auto _ : state) {
+        m.scene.draw_bound();
+        mesa::finish();
+    }
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(m.scene.triangle_count()));
+    state.SetLabel(m.context.renderer());
+}
+
+// Prints the console table as usual, remembers each benchmark's median (or mean) wall time, and
+// at the end prints the Candela/Mesa ratios.
+class RatioReporter : public benchmark::ConsoleReporter {
+public:
+    // Colour only on a terminal (a reporter passed in does not see --benchmark_color).
+    RatioReporter() : ConsoleReporter(isatty(STDOUT_FILENO) ? OO_ColorTabular : OO_Tabular) {}
+    void ReportRuns(const std::vector<Run>& runs) override {
+        ConsoleReporter::ReportRuns(runs);
+        for (const Run& r : runs) {
+            const std::string& name = r.run_name.function_name;
+            if (r.run_type == Run::RT_Aggregate) {
+                if (r.aggregate_name == "median") medians_[name] = r.GetAdjustedRealTime();
+            } else {
+                auto& [sum, n] = means_[name];
+                sum += r.GetAdjustedRealTime();
+                ++n;
+            }
+        }
+    }
+    void Finalize() override {
+        ConsoleReporter::Finalize();
+        const char* basis = medians_.empty() ? "mean" : "median";
+        auto time = [&](const std::string& name) -> double {
+            if (auto it = medians_.find(name); it != medians_.end()) return it->second;
+            if (auto it = means_.find(name); it != means_.end() && it->second.second > 0)
+                return it->second.first / it->second.second;
+            return 0;
+        };
+        std::printf("\nCandela / Mesa wall time (%s, ms; ratio > 1: Candela slower)\n", basis);
+        const std::pair<const char*, const char*> pairs[] = {{"candela/flat", "mesa/flat"},
+                                                             {"candela/gouraud", "mesa/smooth"},
+                                                             {"candela/phong", "mesa/smooth"}};
+        for (const auto& [c, m] : pairs) {
+            double tc = time(c), tm = time(m);
+            if (tc > 0 && tm > 0)
+                std::printf("  %-16s %9.1f  /  %-12s %9.1f  =  %6.2f\n", c, tc, m, tm, tc / tm);
+        }
+        std::fflush(stdout);
+    }
+
+private:
+    std::map<std::string, double> medians_;
+    std::map<std::string, std::pair<double, int>> means_;
+};
+
+void register_benchmarks() {
+    auto reg = [](const char* name, auto fn) {
+        benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond)->UseRealTime();
+    };
+    reg("candela/flat", [](benchmark::State& s) { candela_frame(s, raster::Shading::kFlat); });
+    reg("candela/gouraud", [](benchmark::State& s) { candela_frame(s, raster::Shading::kGouraud); });
+    reg("candela/phong", [](benchmark::State& s) { candela_frame(s, raster::Shading::kPhong); });
+    reg("mesa/flat", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kFlat); });
+    reg("mesa/smooth", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kSmooth); });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    register_benchmarks();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::AddCustomContext("mesh", "sphere, 1048576 triangles");
+    benchmark::AddCustomContext("resolution", "1920x1080");
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,66 @@
+// `candela`: render a scene with any method, or describe it.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "candela/app/commands.h"
+#include "candela/core/error.h"
+#include "candela/renderer.h"
+
+namespace {
+
+void print_warning(const std::string& message) {
+    std::fprintf(stderr, "candela: warning: %s\n", message.c_str());
+}
+
+std::string method_list() {
+    std::string s;
+    for (const candela::RendererInfo& r : candela::renderers())
+        s += "\n  " + r.name + std::string(10 - std::min<size_t>(9, r.name.size()), ' ') + r.description;
+    return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    candela::set_warning_sink(print_warning);
+    CLI::App cli{"Candela: every way of solving the lighting problem, on one scene description"};
+    cli.require_subcommand(1);
+    cli.set_version_flag("--version", "candela 0.1.0");
+
+    candela::app::RenderArgs r;
+    CLI::App* render = cli.add_subcommand("render", "Render a scene (.json or a bare .obj) to PNG or EXR");
+    render->add_option("scene", r.scene, "Scene file (.json) or mesh (.obj)")->required();
+    render->add_option("-m,--method", r.method, "Rendering method:" + method_list());
+    render->add_option("-o,--output", r.output, "Output image (.png sRGB, .exr linear)");
+    render->add_option("--res", r.resolution, "Resolution WxH, e.g. 1280x720");
+    render->add_option("--spp", r.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20));
+    render->add_option("--threads", r.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
+    render->add_option("--exposure", r.exposure, "Exposure multiplier before tone mapping")
+        ->check(CLI::PositiveNumber);
+    render->add_option("--tonemap", r.tonemap, "clamp (default, as OpenGL), reinhard, aces, filmic");
+
+    std::string info_scene;
+    CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
+    info->add_option("scene", info_scene, "Scene file (.json) or mesh (.obj)")->required();
+
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = cli.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    try {
+        if (render->parsed()) return candela::app::render_command(r);
+        if (info->parsed()) return candela::app::info_command(info_scene);
+    } catch (const candela::Error& e) {
+        std::fprintf(stderr, "candela: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "candela: error: %s\n", e.what());
+        return 2;
+    }
+    return 0;
+}

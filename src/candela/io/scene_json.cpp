@@ -1,0 +1,987 @@
+#include "candela/io/scene_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unordered_map>
+
+#include "candela/core/error.h"
+#include "candela/io/obj.h"
+#include "candela/scene/mesh_ops.h"
+
+namespace candela::io {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::vector<std::string>& scene_methods() {
+    static const std::vector<std::string> kMethods = {"flat", "gouraud",   "phong", "whitted",
+                                                      "path", "radiosity", "photon"};
+    return kMethods;
+}
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+        }
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+namespace {
+
+// Never throws (an unreadable or over-long path is simply not a file).
+bool is_file(const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec);
+}
+
+constexpr int kMaxResolution = 32768;
+constexpr int kMaxSpp = 1 << 20;
+constexpr size_t kNpos = std::string::npos;
+
+// Words users reach for from other formats, mapped to this format's key (for suggestions only).
+const std::map<std::string, std::string>& synonyms() {
+    static const std::map<std::string, std::string> kSynonyms = {
+        {"ambient", "ka"},         {"diffuse", "kd"},    {"specular", "ks"},
+        {"emission", "ke"},        {"emissive", "ke"},   {"reflection", "kr"},
+        {"transmission", "kt"},    {"opacity", "alpha"}, {"texture", "diffuse_texture"},
+        {"exponent", "shininess"}, {"fovy", "fov"},      {"target", "look_at"},
+        {"lookat", "look_at"},     {"eye", "position"},  {"from", "position"},
+        {"to", "look_at"},         {"samples", "spp"},   {"resolution", "width"}};
+    return kSynonyms;
+}
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& options) {
+    std::string best, via;
+    size_t best_d = kNpos;
+    for (const std::string& o : options) {
+        size_t d = edit_distance(word, o);
+        if (d < best_d) {
+            best_d = d;
+            best = o;
+            via.clear();
+        }
+    }
+    for (const auto& [alias, key] : synonyms()) {
+        if (std::find(options.begin(), options.end(), key) == options.end()) continue;
+        if (std::find(options.begin(), options.end(), alias) != options.end()) continue;
+        size_t d = edit_distance(word, alias);
+        if (d < best_d) {
+            best_d = d;
+            best = key;
+            via = alias;
+        }
+    }
+    size_t limit = std::max<size_t>(1, std::min<size_t>(3, word.size() / 2));
+    if (best_d > limit) return "";
+    if (!via.empty()) return " (did you mean \"" + via + "\"? that is \"" + best + "\" here)";
+    return " (did you mean \"" + best + "\"?)";
+}
+
+std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s;
+}
+
+// Line starts of a text, to turn a byte offset into a 1-based line and (UTF-8 character) column.
+class LineMap {
+public:
+    explicit LineMap(const std::string& text) : text_(text) {
+        starts_.push_back(0);
+        for (size_t i = 0; i < text.size(); ++i)
+            if (text[i] == '\n') starts_.push_back(i + 1);
+    }
+    void locate(size_t offset, int* line, int* col) const {
+        offset = std::min(offset, text_.size());
+        auto it = std::upper_bound(starts_.begin(), starts_.end(), offset);
+        size_t l = static_cast<size_t>(it - starts_.begin()) - 1;
+        int c = 1;
+        for (size_t i = starts_[l]; i < offset; ++i)
+            if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++c;
+        *line = static_cast<int>(l) + 1;
+        *col = c;
+    }
+
+private:
+    const std::string& text_;
+    std::vector<size_t> starts_;
+};
+
+// Byte offsets of every key and value in a (syntactically valid) JSON text, keyed by the path
+// used in messages: `camera.fov`, `shapes[2].transform[0].rotate.axis`. nlohmann::json keeps no
+// positions, so this small scanner walks the text once more after nlohmann has validated it.
+class PositionIndex {
+public:
+    struct Pos {
+        size_t key = kNpos;
+        size_t value = kNpos;
+    };
+
+    PositionIndex(const std::string& text, const std::string& file, const LineMap& lines)
+        : text_(text), file_(file), lines_(lines) {
+        skip_ws();
+        value("");
+    }
+    // The first number in the text that overflows a double (nlohmann refuses those unlocated).
+    bool overflow(std::string* path, size_t* offset) const {
+        if (overflow_offset_ == kNpos) return false;
+        *path = overflow_path_;
+        *offset = overflow_offset_;
+        return true;
+    }
+    Pos find(const std::string& path) const {
+        auto it = index_.find(path);
+        return it == index_.end() ? Pos{} : it->second;
+    }
+
+private:
+    void skip_ws() {
+        while (i_ < text_.size() &&
+               (text_[i_] == ' ' || text_[i_] == '\t' || text_[i_] == '\n' || text_[i_] == '\r'))
+            ++i_;
+    }
+    size_t skip_string() {  // at the opening quote; returns its offset
+        size_t start = i_++;
+        while (i_ < text_.size() && text_[i_] != '"') i_ += text_[i_] == '\\' ? 2 : 1;
+        ++i_;
+        return start;
+    }
+    void value(const std::string& path) {
+        index_[path].value = i_;
+        // Scenes nest a few levels; a limit keeps hostile input from exhausting the stack.
+        if (++depth_ > kMaxDepth) {
+            int line, col;
+            lines_.locate(i_, &line, &col);
+            throw Error(file_, line, col,
+                        "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        }
+        struct Leave {
+            int& d;
+            ~Leave() { --d; }
+        } leave{depth_};
+        if (i_ >= text_.size()) return;
+        char c = text_[i_];
+        if (c == '{') {
+            object(path);
+        } else if (c == '[') {
+            array(path);
+        } else if (c == '"') {
+            skip_string();
+        } else {
+            size_t start = i_;
+            while (i_ < text_.size() && !std::strchr(",]} \t\r\n", text_[i_])) ++i_;
+            if (overflow_offset_ == kNpos && (c == '-' || (c >= '0' && c <= '9'))) {
+                std::string num = text_.substr(start, i_ - start);
+                if (!std::isfinite(std::strtod(num.c_str(), nullptr))) {
+                    overflow_offset_ = start;
+                    overflow_path_ = path;
+                }
+            }
+        }
+    }
+    void object(const std::string& path) {
+        ++i_;
+        skip_ws();
+        if (i_ < text_.size() && text_[i_] == '}') {
+            ++i_;
+            return;
+        }
+        while (i_ < text_.size()) {
+            skip_ws();
+            size_t k = skip_string();
+            std::string key = json::parse(text_.substr(k, i_ - k)).get<std::string>();
+            std::string child = path.empty() ? key : path + "." + key;
+            auto [it, inserted] = index_.try_emplace(child);
+            if (!inserted && it->second.key != kNpos) {
+                int line, col;
+                lines_.locate(k, &line, &col);
+                throw Error(file_, line, col,
+                            "duplicate key \"" + key + "\"" +
+                                (path.empty() ? std::string(" at the top level") : " in " + path));
+            }
+            it->second.key = k;
+            skip_ws();
+            ++i_;  // ':'
+            skip_ws();
+            value(child);
+            skip_ws();
+            if (i_ < text_.size() && text_[i_++] == '}') return;
+        }
+    }
+    void array(const std::string& path) {
+        ++i_;
+        skip_ws();
+        if (i_ < text_.size() && text_[i_] == ']') {
+            ++i_;
+            return;
+        }
+        for (size_t n = 0; i_ < text_.size(); ++n) {
+            skip_ws();
+            value(path + "[" + std::to_string(n) + "]");
+            skip_ws();
+            if (i_ < text_.size() && text_[i_++] == ']') return;
+        }
+    }
+
+    const std::string& text_;
+    const std::string& file_;
+    const LineMap& lines_;
+    static constexpr int kMaxDepth = 256;
+    size_t i_ = 0;
+    int depth_ = 0;
+    std::unordered_map<std::string, Pos> index_;
+    size_t overflow_offset_ = kNpos;
+    std::string overflow_path_;
+};
+
+std::string member(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+}
+std::string element(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+}
+
+class SceneReader {
+public:
+    SceneReader(const std::string& text, const std::string& file,
+                const std::vector<std::string>& methods)
+        : text_(text), file_(file), methods_(methods), lines_(text_) {
+        base_dir_ = fs::path(file).parent_path();
+    }
+
+    scene::Scene read() {
+        try {
+            root_ = json::parse(text_);
+        } catch (const json::parse_error& e) {
+            // nlohmann reports the byte count read so far; the error is at the last byte read.
+            size_t offset = e.byte > 0 ? e.byte - 1 : 0;
+            int line, col;
+            lines_.locate(offset, &line, &col);
+            std::string msg = e.what();
+            size_t colon =
+                msg.find(": ");  // drop "[json.exception.parse_error.101] parse error at ...: "
+            if (colon != kNpos) msg = msg.substr(colon + 2);
+            throw Error(file_, line, col, "JSON syntax error: " + msg);
+        } catch (const json::exception& e) {
+            // Syntactically valid but not representable: a number that overflows a double.
+            index_ = std::make_unique<PositionIndex>(text_, file_, lines_);
+            std::string path;
+            size_t offset;
+            if (index_->overflow(&path, &offset)) {
+                std::string num =
+                    text_.substr(offset, text_.find_first_of(",]} \t\r\n", offset) - offset);
+                fail_at(offset, path + " must be a finite number, got " + num + " (it overflows)");
+            }
+            fail_at(kNpos, e.what());
+        }
+        index_ = std::make_unique<PositionIndex>(text_, file_, lines_);
+        scene_.source_path = file_;
+        read_root();
+        return std::move(scene_);
+    }
+
+private:
+    // ---- positions and errors ----
+    [[noreturn]] void fail_at(size_t offset, const std::string& msg) const {
+        int line = 0, col = 0;
+        if (offset != kNpos) lines_.locate(offset, &line, &col);
+        throw Error(file_, line, col, msg);
+    }
+    [[noreturn]] void fail(const std::string& path, const std::string& msg) const {
+        fail_at(index_->find(path).value, msg);
+    }
+    [[noreturn]] void fail_key(const std::string& path, const std::string& msg) const {
+        PositionIndex::Pos p = index_->find(path);
+        fail_at(p.key != kNpos ? p.key : p.value, msg);
+    }
+    std::string where(const std::string& path) const {
+        int line = 0, col = 0;
+        size_t off = index_->find(path).value;
+        if (off != kNpos) lines_.locate(off, &line, &col);
+        return Error::format(file_, line, col, "");
+    }
+    // The value as the user wrote it, for messages (so 1e999 reads as 1e999, not inf).
+    std::string source(const std::string& path, const json& j) const {
+        size_t off = index_->find(path).value;
+        std::string s;
+        if (off != kNpos && !j.is_structured()) {
+            size_t end = off;
+            if (j.is_string()) {
+                s = j.dump();
+            } else {
+                while (end < text_.size() && !std::strchr(",]} \t\r\n", text_[end])) ++end;
+                s = text_.substr(off, end - off);
+            }
+        } else {
+            s = j.dump();
+        }
+        if (s.size() > 40) s = s.substr(0, 37) + "...";
+        return s;
+    }
+    static std::string name_of(const std::string& path) {
+        return path.empty() ? "the scene" : path;
+    }
+
+    // ---- typed accessors ----
+    void check_keys(const json& j, const std::string& path,
+                    const std::vector<std::string>& allowed) {
+        if (!j.is_object()) fail(path, name_of(path) + " must be an object");
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
+            fail_key(member(path, it.key()),
+                     "unknown key \"" + it.key() + "\" in " +
+                         (path.empty() ? std::string("the top level") : path) +
+                         did_you_mean(it.key(), allowed));
+        }
+    }
+    const json* get(const json& obj, const std::string& key) const {
+        auto it = obj.find(key);
+        return it == obj.end() ? nullptr : &*it;
+    }
+    const json& require(const json& obj, const std::string& path, const std::string& key) const {
+        const json* v = get(obj, key);
+        if (!v) fail(path, name_of(path) + " is missing the required key \"" + key + "\"");
+        return *v;
+    }
+    double number(const json& j, const std::string& path) const {
+        if (!j.is_number()) fail(path, path + " must be a number, got " + source(path, j));
+        double v = j.get<double>();
+        if (!std::isfinite(v))
+            fail(path, path + " must be a finite number, got " + source(path, j) + " (overflows)");
+        return v;
+    }
+    // A number in a range; `range` is the text shown to the user, e.g. "(0, 180)".
+    float number_in(const json& j, const std::string& path, double lo, double hi, bool lo_open,
+                    bool hi_open, const std::string& range) const {
+        double v = number(j, path);
+        bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+        if (!ok) fail(path, path + " must be a number in " + range + ", got " + source(path, j));
+        return static_cast<float>(v);
+    }
+    float positive(const json& j, const std::string& path) const {
+        double v = number(j, path);
+        if (!(v > 0)) fail(path, path + " must be a number > 0, got " + source(path, j));
+        return static_cast<float>(v);
+    }
+    float non_negative(const json& j, const std::string& path) const {
+        double v = number(j, path);
+        if (!(v >= 0)) fail(path, path + " must be a number >= 0, got " + source(path, j));
+        return static_cast<float>(v);
+    }
+    int64_t integer_in(const json& j, const std::string& path, int64_t lo, int64_t hi) const {
+        std::string want = path + " must be an integer in [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "], got " + source(path, j);
+        if (!j.is_number_integer()) fail(path, want);
+        if (j.is_number_unsigned()) {
+            uint64_t u = j.get<uint64_t>();
+            if (u > static_cast<uint64_t>(hi) || (lo > 0 && u < static_cast<uint64_t>(lo)))
+                fail(path, want);
+            return static_cast<int64_t>(u);
+        }
+        int64_t v = j.get<int64_t>();
+        if (v < lo || v > hi) fail(path, want);
+        return v;
+    }
+    bool boolean(const json& j, const std::string& path) const {
+        if (!j.is_boolean()) fail(path, path + " must be true or false, got " + source(path, j));
+        return j.get<bool>();
+    }
+    std::string string(const json& j, const std::string& path) const {
+        if (!j.is_string()) fail(path, path + " must be a string, got " + source(path, j));
+        return j.get<std::string>();
+    }
+    std::string one_of(const json& j, const std::string& path,
+                       const std::vector<std::string>& options) const {
+        std::string s = string(j, path);
+        if (std::find(options.begin(), options.end(), s) == options.end()) {
+            fail(path, path + " must be one of " + join(options) + ", got \"" + s + "\"" +
+                           did_you_mean(s, options));
+        }
+        return s;
+    }
+    Vec3f vec3(const json& j, const std::string& path) const {
+        if (!j.is_array() || j.size() != 3)
+            fail(path, path + " must be an array of 3 numbers, got " + source(path, j));
+        Vec3f v;
+        for (int i = 0; i < 3; ++i) {
+            std::string p = element(path, i);
+            v[i] = static_cast<float>(number(j[i], p));
+        }
+        return v;
+    }
+    Vec3f direction(const json& j, const std::string& path) const {
+        Vec3f v = vec3(j, path);
+        if (!(length(v) > 0)) fail(path, path + " must be a non-zero vector");
+        return v;
+    }
+    Vec2f vec2(const json& j, const std::string& path) const {
+        if (!j.is_array() || j.size() != 2)
+            fail(path, path + " must be an array of 2 numbers, got " + source(path, j));
+        return {static_cast<float>(number(j[0], element(path, 0))),
+                static_cast<float>(number(j[1], element(path, 1)))};
+    }
+    Vec3f color(const json& j, const std::string& path) const {
+        const std::string want =
+            path + " must be a colour, [r, g, b] or one number, each >= 0, got " + source(path, j);
+        if (j.is_number()) {
+            double v = number(j, path);
+            if (!(v >= 0)) fail(path, want);
+            return Vec3f(static_cast<float>(v));
+        }
+        if (!j.is_array() || j.size() != 3) fail(path, want);
+        Vec3f c;
+        for (int i = 0; i < 3; ++i) {
+            std::string p = element(path, i);
+            double v = number(j[i], p);
+            if (!(v >= 0))
+                fail(p, p + " must be >= 0 (a colour coefficient), got " + source(p, j[i]));
+            c[i] = static_cast<float>(v);
+        }
+        return c;
+    }
+    const json& array(const json& j, const std::string& path) const {
+        if (!j.is_array()) fail(path, path + " must be an array, got " + source(path, j));
+        return j;
+    }
+    std::string resolve(const std::string& rel) const {
+        fs::path p(rel);
+        if (p.is_relative()) p = base_dir_ / p;
+        return p.lexically_normal().string();
+    }
+
+    // ---- the format ----
+    void read_root() {
+        const json& r = root_;
+        check_keys(r, "",
+                   {"version", "camera", "lights", "materials", "shapes", "fog", "render",
+                    "global_ambient", "background"});
+        const json& ver = require(r, "", "version");
+        if (!ver.is_number_integer() || ver.get<int64_t>() != 1) {
+            fail("version", "unsupported scene version " + source("version", ver) +
+                                " (this Candela reads version 1)");
+        }
+        if (const json* v = get(r, "render")) read_render(*v, "render");
+        if (const json* v = get(r, "global_ambient"))
+            scene_.global_ambient = color(*v, "global_ambient");
+        if (const json* v = get(r, "background")) scene_.background = color(*v, "background");
+        if (const json* v = get(r, "materials")) read_materials(*v, "materials");
+        if (const json* v = get(r, "shapes")) {
+            const json& a = array(*v, "shapes");
+            for (size_t i = 0; i < a.size(); ++i) read_shape(a[i], element("shapes", i));
+        }
+        if (const json* v = get(r, "lights")) {
+            const json& a = array(*v, "lights");
+            for (size_t i = 0; i < a.size(); ++i) read_light(a[i], element("lights", i), i);
+        }
+        if (const json* v = get(r, "fog")) read_fog(*v, "fog");
+        if (const json* v = get(r, "camera")) {
+            read_camera(*v, "camera");
+        } else {
+            scene_.camera = scene::frame_bounds(scene_.world_bounds());
+        }
+    }
+
+    void read_render(const json& j, const std::string& path) {
+        check_keys(j, path,
+                   {"method", "width", "height", "spp", "seed", "highlight", "local_viewer",
+                    "two_sided_lighting", "flat_color_at", "normals", "crease_angle",
+                    "fog_per_vertex", "cull_back_faces", "mipmaps", "exposure", "tonemap"});
+        scene::RenderSettings& s = scene_.settings;
+        if (const json* v = get(j, "method"))
+            s.method = one_of(*v, member(path, "method"), methods_);
+        if (const json* v = get(j, "width"))
+            s.width = static_cast<int>(integer_in(*v, member(path, "width"), 1, kMaxResolution));
+        if (const json* v = get(j, "height"))
+            s.height = static_cast<int>(integer_in(*v, member(path, "height"), 1, kMaxResolution));
+        if (const json* v = get(j, "spp"))
+            s.spp = static_cast<int>(integer_in(*v, member(path, "spp"), 1, kMaxSpp));
+        if (const json* v = get(j, "seed"))
+            s.seed = static_cast<uint64_t>(
+                integer_in(*v, member(path, "seed"), 0, std::numeric_limits<int64_t>::max()));
+        if (const json* v = get(j, "highlight"))
+            s.highlight = one_of(*v, member(path, "highlight"), {"blinn-phong", "phong"}) == "phong"
+                              ? scene::Highlight::kPhong
+                              : scene::Highlight::kBlinnPhong;
+        if (const json* v = get(j, "local_viewer"))
+            s.local_viewer = boolean(*v, member(path, "local_viewer"));
+        if (const json* v = get(j, "two_sided_lighting"))
+            s.two_sided_lighting = boolean(*v, member(path, "two_sided_lighting"));
+        if (const json* v = get(j, "flat_color_at"))
+            s.flat_color_at =
+                one_of(*v, member(path, "flat_color_at"), {"provoking", "centroid"}) == "centroid"
+                    ? scene::FlatColorAt::kCentroid
+                    : scene::FlatColorAt::kProvokingVertex;
+        if (const json* v = get(j, "normals")) {
+            std::string n =
+                one_of(*v, member(path, "normals"), {"file", "face", "average", "area", "angle"});
+            s.normals = n == "file"      ? scene::NormalMode::kFromFile
+                        : n == "face"    ? scene::NormalMode::kFace
+                        : n == "average" ? scene::NormalMode::kAverage
+                        : n == "area"    ? scene::NormalMode::kAreaWeighted
+                                         : scene::NormalMode::kAngleWeighted;
+        }
+        if (const json* v = get(j, "crease_angle"))
+            s.crease_angle_deg =
+                number_in(*v, member(path, "crease_angle"), 0, 180, false, false, "[0, 180]");
+        if (const json* v = get(j, "fog_per_vertex"))
+            s.fog_per_vertex = boolean(*v, member(path, "fog_per_vertex"));
+        if (const json* v = get(j, "cull_back_faces"))
+            s.cull_back_faces = boolean(*v, member(path, "cull_back_faces"));
+        if (const json* v = get(j, "mipmaps"))
+            s.textures_mipmapped = boolean(*v, member(path, "mipmaps"));
+        if (const json* v = get(j, "exposure")) s.exposure = positive(*v, member(path, "exposure"));
+        if (const json* v = get(j, "tonemap"))
+            s.tonemap =
+                one_of(*v, member(path, "tonemap"), {"clamp", "reinhard", "aces", "filmic"});
+    }
+
+    void read_materials(const json& j, const std::string& path) {
+        const json& a = array(j, path);
+        std::vector<std::pair<size_t, int>> backs;  // (array index, material), resolved at the end
+        for (size_t i = 0; i < a.size(); ++i) {
+            const std::string p = element(path, i);
+            const json& m = a[i];
+            check_keys(m, p,
+                       {"name", "ka", "kd", "ks", "ke", "shininess", "alpha", "kr", "kt", "ior",
+                        "illum", "two_sided", "back", "diffuse_texture"});
+            scene::Material mat;
+            mat.name = string(require(m, p, "name"), member(p, "name"));
+            if (material_by_name_.count(mat.name)) {
+                fail(member(p, "name"), member(p, "name") + ": a material named \"" + mat.name +
+                                            "\" is already defined");
+            }
+            if (const json* v = get(m, "ka")) mat.ka = color(*v, member(p, "ka"));
+            if (const json* v = get(m, "kd")) mat.kd = color(*v, member(p, "kd"));
+            if (const json* v = get(m, "ks")) mat.ks = color(*v, member(p, "ks"));
+            if (const json* v = get(m, "ke")) mat.ke = color(*v, member(p, "ke"));
+            if (const json* v = get(m, "kr")) mat.kr = color(*v, member(p, "kr"));
+            if (const json* v = get(m, "kt")) mat.kt = color(*v, member(p, "kt"));
+            if (const json* v = get(m, "shininess"))
+                mat.shininess =
+                    number_in(*v, member(p, "shininess"), 0, 128, false, false, "[0, 128]");
+            if (const json* v = get(m, "alpha"))
+                mat.alpha = number_in(*v, member(p, "alpha"), 0, 1, false, false, "[0, 1]");
+            if (const json* v = get(m, "ior")) mat.ior = positive(*v, member(p, "ior"));
+            if (const json* v = get(m, "illum"))
+                mat.illum = static_cast<int>(integer_in(*v, member(p, "illum"), 0, 10));
+            if (const json* v = get(m, "two_sided"))
+                mat.two_sided = boolean(*v, member(p, "two_sided"));
+            if (get(m, "back")) backs.emplace_back(i, static_cast<int>(scene_.materials.size()));
+            if (const json* v = get(m, "diffuse_texture")) {
+                std::string tp = member(p, "diffuse_texture");
+                std::string rel = string(*v, tp);
+                std::string full = resolve(rel);
+                if (!is_file(full)) fail(tp, tp + ": texture file \"" + full + "\" not found");
+                try {
+                    mat.diffuse_texture = add_texture(scene_, full);
+                } catch (const std::exception& e) {
+                    fail(tp, tp + ": cannot read texture \"" + full + "\": " + e.what());
+                }
+            }
+            material_by_name_[mat.name] = static_cast<int>(scene_.materials.size());
+            scene_.materials.push_back(std::move(mat));
+        }
+        for (auto [i, index] : backs) {
+            scene_.materials[index].back =
+                material_ref(a[i][std::string("back")], member(element(path, i), "back"));
+        }
+    }
+
+    int material_ref(const json& v, const std::string& path) {
+        std::string name = string(v, path);
+        auto it = material_by_name_.find(name);
+        if (it == material_by_name_.end()) {
+            std::vector<std::string> names;
+            for (const auto& [n, i] : material_by_name_) names.push_back(n);
+            fail(path, path + ": no material named \"" + name + "\"" +
+                           (names.empty() ? std::string(" (the scene defines no materials)")
+                                          : did_you_mean(name, names)));
+        }
+        return it->second;
+    }
+
+    // The material of shapes that name none: the user's "default" if there is one, else GL's.
+    int default_material() {
+        auto it = material_by_name_.find("default");
+        if (it != material_by_name_.end()) return it->second;
+        scene::Material m;
+        m.name = "default";
+        material_by_name_["default"] = static_cast<int>(scene_.materials.size());
+        scene_.materials.push_back(m);
+        return static_cast<int>(scene_.materials.size()) - 1;
+    }
+
+    Mat4 read_transform(const json& j, const std::string& path) {
+        const json& a = array(j, path);
+        Mat4 m = Mat4::identity();
+        for (size_t i = 0; i < a.size(); ++i) {
+            const std::string p = element(path, i);
+            const json& op = a[i];
+            check_keys(op, p, {"translate", "rotate", "scale", "matrix"});
+            if (op.size() != 1)
+                fail(p, p + " must hold exactly one of translate, rotate, scale, matrix");
+            const std::string key = op.begin().key();
+            const std::string vp = member(p, key);
+            const json& v = op.begin().value();
+            Mat4 t;
+            if (key == "translate") {
+                t = translate(vec3(v, vp));
+            } else if (key == "rotate") {
+                check_keys(v, vp, {"angle", "axis"});
+                float angle =
+                    static_cast<float>(number(require(v, vp, "angle"), member(vp, "angle")));
+                Vec3f axis = direction(require(v, vp, "axis"), member(vp, "axis"));
+                t = rotate(radians(angle), normalize(axis));
+            } else if (key == "scale") {
+                Vec3f s = v.is_number() ? Vec3f(static_cast<float>(number(v, vp))) : vec3(v, vp);
+                if (s.x == 0 || s.y == 0 || s.z == 0) fail(vp, vp + " must not be zero (singular)");
+                t = scale(s);
+            } else {
+                if (!v.is_array() || v.size() != 16)
+                    fail(vp, vp + " must be an array of 16 numbers (column-major), got " +
+                                 source(vp, v));
+                float f[16];
+                for (int k = 0; k < 16; ++k)
+                    f[k] = static_cast<float>(number(v[k], element(vp, k)));
+                t = Mat4::from_column_major(f);
+                Mat4 inv;
+                if (!invert(t, &inv)) fail(vp, vp + " is singular");
+            }
+            m = m * t;  // GL call order: the last op listed acts on the object first
+        }
+        Mat4 inv;
+        if (!invert(m, &inv)) fail(path, path + " is singular");
+        return m;
+    }
+
+    void read_shape(const json& j, const std::string& path) {
+        if (!j.is_object()) fail(path, path + " must be an object");
+        const std::string type = one_of(require(j, path, "type"), member(path, "type"),
+                                        {"mesh", "sphere", "quad", "plane", "box"});
+        std::vector<std::string> keys = {"type", "material", "transform"};
+        const std::map<std::string, std::vector<std::string>> extra = {
+            {"mesh", {"file", "positions", "indices", "normals", "uvs"}},
+            {"sphere", {"center", "radius"}},
+            {"quad", {"center", "u", "v"}},
+            {"plane", {"point", "normal", "size"}},
+            {"box", {"min", "max"}}};
+        for (const std::string& k : extra.at(type)) keys.push_back(k);
+        check_keys(j, path, keys);
+
+        scene::Shape s;
+        if (const json* v = get(j, "transform"))
+            s.world_from_object = read_transform(*v, member(path, "transform"));
+        int material = -1;
+        if (const json* v = get(j, "material"))
+            material = material_ref(*v, member(path, "material"));
+
+        if (type == "mesh") {
+            read_mesh_shape(j, path, s, material);
+            return;
+        }
+        s.material = material >= 0 ? material : default_material();
+        if (type == "sphere") {
+            s.type = scene::ShapeType::kSphere;
+            if (const json* v = get(j, "center")) s.center = vec3(*v, member(path, "center"));
+            if (const json* v = get(j, "radius")) s.radius = positive(*v, member(path, "radius"));
+        } else if (type == "quad") {
+            s.type = scene::ShapeType::kQuad;
+            if (const json* v = get(j, "center")) s.center = vec3(*v, member(path, "center"));
+            if (const json* v = get(j, "u")) s.u = direction(*v, member(path, "u"));
+            if (const json* v = get(j, "v")) s.v = direction(*v, member(path, "v"));
+            if (!(length(cross(s.u, s.v)) > 0)) fail(path, path + ": u and v must not be parallel");
+        } else if (type == "plane") {
+            s.type = scene::ShapeType::kQuad;
+            Vec3f point{0, 0, 0}, n{0, 1, 0};
+            float w = 1, h = 1;
+            if (const json* v = get(j, "point")) point = vec3(*v, member(path, "point"));
+            if (const json* v = get(j, "normal"))
+                n = normalize(direction(*v, member(path, "normal")));
+            if (const json* v = get(j, "size")) {
+                std::string sp = member(path, "size");
+                if (v->is_number()) {
+                    w = h = positive(*v, sp);
+                } else {
+                    if (!v->is_array() || v->size() != 2)
+                        fail(sp,
+                             sp + " must be a number or [width, height], got " + source(sp, *v));
+                    w = positive((*v)[0], element(sp, 0));
+                    h = positive((*v)[1], element(sp, 1));
+                }
+            }
+            // u ⊥ n with v = n × u, so u × v = n: the quad faces along the normal.
+            Vec3f u = std::abs(n.y) < 0.999f ? normalize(cross(Vec3f{0, 1, 0}, n))
+                                             : normalize(cross(n, Vec3f{0, 0, 1}));
+            Vec3f v = cross(n, u);
+            s.center = point;
+            s.u = u * w;
+            s.v = v * h;
+        } else {
+            s.type = scene::ShapeType::kBox;
+            if (const json* v = get(j, "min")) s.box_min = vec3(*v, member(path, "min"));
+            if (const json* v = get(j, "max")) s.box_max = vec3(*v, member(path, "max"));
+            for (int k = 0; k < 3; ++k)
+                if (!(s.box_min[k] < s.box_max[k]))
+                    fail(member(path, "max"),
+                         member(path, "max") + " must be greater than min in every coordinate");
+        }
+        scene_.shapes.push_back(s);
+    }
+
+    void read_mesh_shape(const json& j, const std::string& path, scene::Shape s, int material) {
+        const json* file = get(j, "file");
+        const json* positions = get(j, "positions");
+        if ((file != nullptr) == (positions != nullptr))
+            fail(path, path + ": a mesh needs either \"file\" or \"positions\" (and not both)");
+        if (file) {
+            for (const char* k : {"indices", "normals", "uvs"})
+                if (get(j, k))
+                    fail_key(member(path, k),
+                             member(path, k) + " is only for inline meshes (with \"positions\")");
+            std::string fp = member(path, "file");
+            std::string full = resolve(string(*file, fp));
+            if (!is_file(full)) fail(fp, fp + ": OBJ file \"" + full + "\" not found");
+            std::string ext = fs::path(full).extension().string();
+            std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+            if (ext != ".obj")
+                fail(fp, fp + ": only .obj meshes are supported, got \"" + full + "\"");
+            ObjModel model = read_obj(full);
+            add_obj(scene_, model, s.world_from_object, material);
+            return;
+        }
+        scene::Mesh mesh;
+        mesh.name = path;
+        const std::string pp = member(path, "positions");
+        const json& pa = array(*positions, pp);
+        for (size_t i = 0; i < pa.size(); ++i)
+            mesh.positions.push_back(vec3(pa[i], element(pp, i)));
+        const std::string ip = member(path, "indices");
+        const json& ia = array(require(j, path, "indices"), ip);
+        if (ia.size() % 3 != 0)
+            fail(ip, ip + " must hold 3 indices per triangle, got " + std::to_string(ia.size()));
+        const int64_t n = static_cast<int64_t>(mesh.positions.size());
+        for (size_t i = 0; i < ia.size(); ++i) {
+            std::string ep = element(ip, i);
+            if (n == 0) fail(ep, ep + " is out of range: the mesh has no positions");
+            mesh.indices.push_back(static_cast<uint32_t>(integer_in(ia[i], ep, 0, n - 1)));
+        }
+        if (const json* v = get(j, "normals")) {
+            std::string np = member(path, "normals");
+            const json& na = array(*v, np);
+            if (na.size() != mesh.positions.size())
+                fail(np, np + " must have one normal per position (" +
+                             std::to_string(mesh.positions.size()) + "), got " +
+                             std::to_string(na.size()));
+            for (size_t i = 0; i < na.size(); ++i)
+                mesh.normals.push_back(vec3(na[i], element(np, i)));
+        }
+        if (const json* v = get(j, "uvs")) {
+            std::string up = member(path, "uvs");
+            const json& ua = array(*v, up);
+            if (ua.size() != mesh.positions.size())
+                fail(up, up + " must have one uv per position (" +
+                             std::to_string(mesh.positions.size()) + "), got " +
+                             std::to_string(ua.size()));
+            for (size_t i = 0; i < ua.size(); ++i) mesh.uvs.push_back(vec2(ua[i], element(up, i)));
+        }
+        scene::RepairReport r = scene::repair_mesh(mesh);
+        if (r.degenerate_triangles > 0 || r.bad_normals > 0) {
+            warn(where(path) + path + ": removed " + std::to_string(r.degenerate_triangles) +
+                 " degenerate triangle(s), replaced " + std::to_string(r.bad_normals) +
+                 " bad normal(s)");
+        }
+        s.type = scene::ShapeType::kMesh;
+        s.mesh = static_cast<int>(scene_.meshes.size());
+        s.material = material >= 0 ? material : default_material();
+        scene_.meshes.push_back(std::move(mesh));
+        scene_.shapes.push_back(s);
+    }
+
+    void read_light(const json& j, const std::string& path, size_t index) {
+        if (!j.is_object()) fail(path, path + " must be an object");
+        const std::string type = one_of(require(j, path, "type"), member(path, "type"),
+                                        {"point", "directional", "spot", "area"});
+        std::vector<std::string> keys = {"type",     "ambient", "diffuse",
+                                         "specular", "color",   "intensity"};
+        const std::map<std::string, std::vector<std::string>> extra = {
+            {"point", {"position", "attenuation"}},
+            {"directional", {"direction"}},
+            {"spot", {"position", "attenuation", "direction", "cutoff", "exponent"}},
+            {"area", {"position", "u", "v", "emission", "attenuation"}}};
+        for (const std::string& k : extra.at(type)) keys.push_back(k);
+        check_keys(j, path, keys);
+
+        scene::Light l;
+        l.type = type == "point"         ? scene::LightType::kPoint
+                 : type == "directional" ? scene::LightType::kDirectional
+                 : type == "spot"        ? scene::LightType::kSpot
+                                         : scene::LightType::kArea;
+        if (const json* v = get(j, "ambient")) l.ambient = color(*v, member(path, "ambient"));
+        const json* c = get(j, "color");
+        const json* in = get(j, "intensity");
+        if (c || in) {
+            for (const char* k : {"diffuse", "specular"})
+                if (get(j, k))
+                    fail_key(member(path, k),
+                             member(path, k) + ": give either color/intensity or diffuse/specular");
+            Vec3f col = c ? color(*c, member(path, "color")) : Vec3f(1);
+            float inten = in ? non_negative(*in, member(path, "intensity")) : 1.0f;
+            l.diffuse = l.specular = col * inten;
+        }
+        if (const json* v = get(j, "diffuse")) l.diffuse = color(*v, member(path, "diffuse"));
+        if (const json* v = get(j, "specular")) l.specular = color(*v, member(path, "specular"));
+        if (const json* v = get(j, "position")) l.position = vec3(*v, member(path, "position"));
+        if (const json* v = get(j, "direction")) {
+            Vec3f d = normalize(direction(*v, member(path, "direction")));
+            if (l.type == scene::LightType::kSpot) {
+                l.spot_direction = d;
+            } else {
+                l.direction = d;
+            }
+        }
+        if (const json* v = get(j, "attenuation")) {
+            std::string ap = member(path, "attenuation");
+            check_keys(*v, ap, {"constant", "linear", "quadratic"});
+            if (const json* x = get(*v, "constant"))
+                l.kc = non_negative(*x, member(ap, "constant"));
+            if (const json* x = get(*v, "linear")) l.kl = non_negative(*x, member(ap, "linear"));
+            if (const json* x = get(*v, "quadratic"))
+                l.kq = non_negative(*x, member(ap, "quadratic"));
+            if (l.kc == 0 && l.kl == 0 && l.kq == 0) fail(ap, ap + " must not be all zero");
+        }
+        if (const json* v = get(j, "cutoff")) {
+            std::string cp = member(path, "cutoff");
+            double d = number(*v, cp);
+            if (!((d >= 0 && d <= 90) || d == 180))
+                fail(cp, cp + " must be a number in [0, 90] or exactly 180, got " + source(cp, *v));
+            l.spot_cutoff_deg = static_cast<float>(d);
+        }
+        if (const json* v = get(j, "exponent"))
+            l.spot_exponent =
+                number_in(*v, member(path, "exponent"), 0, 128, false, false, "[0, 128]");
+        if (l.type == scene::LightType::kArea) {
+            if (const json* v = get(j, "u")) l.u = direction(*v, member(path, "u"));
+            if (const json* v = get(j, "v")) l.v = direction(*v, member(path, "v"));
+            if (!(length(cross(l.u, l.v)) > 0)) fail(path, path + ": u and v must not be parallel");
+            l.emission = color(require(j, path, "emission"), member(path, "emission"));
+            scene::Material m;
+            m.name = "area_light_" + std::to_string(index);
+            m.ka = m.kd = m.ks = Vec3f(0);
+            m.ke = l.emission;
+            scene::Shape q;
+            q.type = scene::ShapeType::kQuad;
+            q.center = l.position;
+            q.u = l.u;
+            q.v = l.v;
+            q.material = static_cast<int>(scene_.materials.size());
+            scene_.materials.push_back(m);
+            l.shape = static_cast<int>(scene_.shapes.size());
+            scene_.shapes.push_back(q);
+        }
+        scene_.lights.push_back(l);
+    }
+
+    void read_fog(const json& j, const std::string& path) {
+        check_keys(j, path, {"mode", "color", "density", "start", "end"});
+        scene::Fog& f = scene_.fog;
+        std::string mode = one_of(require(j, path, "mode"), member(path, "mode"),
+                                  {"none", "linear", "exp", "exp2"});
+        f.mode = mode == "linear" ? scene::Fog::Mode::kLinear
+                 : mode == "exp"  ? scene::Fog::Mode::kExp
+                 : mode == "exp2" ? scene::Fog::Mode::kExp2
+                                  : scene::Fog::Mode::kNone;
+        if (const json* v = get(j, "color")) f.color = color(*v, member(path, "color"));
+        if (const json* v = get(j, "density"))
+            f.density = non_negative(*v, member(path, "density"));
+        if (const json* v = get(j, "start"))
+            f.start = static_cast<float>(number(*v, member(path, "start")));
+        if (const json* v = get(j, "end"))
+            f.end = static_cast<float>(number(*v, member(path, "end")));
+        if (f.mode == scene::Fog::Mode::kLinear && f.start == f.end)
+            fail(get(j, "end") ? member(path, "end") : path,
+                 member(path, "end") + " must differ from start for linear fog");
+    }
+
+    void read_camera(const json& j, const std::string& path) {
+        if (!j.is_object()) fail(path, path + " must be an object");
+        std::string type = "perspective";
+        if (const json* v = get(j, "type"))
+            type = one_of(*v, member(path, "type"), {"perspective", "orthographic"});
+        std::vector<std::string> keys = {"type",   "position", "look_at", "up",
+                                         "aspect", "near",     "far"};
+        keys.push_back(type == "perspective" ? "fov" : "height");
+        check_keys(j, path, keys);
+        scene::Camera& c = scene_.camera;
+        c.projection = type == "perspective" ? scene::Camera::Projection::kPerspective
+                                             : scene::Camera::Projection::kOrthographic;
+        if (const json* v = get(j, "position")) c.position = vec3(*v, member(path, "position"));
+        if (const json* v = get(j, "look_at")) c.look_at = vec3(*v, member(path, "look_at"));
+        if (const json* v = get(j, "up")) c.up = direction(*v, member(path, "up"));
+        if (const json* v = get(j, "fov"))
+            c.fov_y_deg = number_in(*v, member(path, "fov"), 0, 180, true, true, "(0, 180)");
+        if (const json* v = get(j, "height")) c.ortho_height = positive(*v, member(path, "height"));
+        if (const json* v = get(j, "aspect")) c.aspect = positive(*v, member(path, "aspect"));
+        if (const json* v = get(j, "near")) {
+            c.z_near = static_cast<float>(number(*v, member(path, "near")));
+            if (type == "perspective" && !(c.z_near > 0))
+                fail(member(path, "near"), member(path, "near") + " must be a number > 0, got " +
+                                               source(member(path, "near"), *v));
+        }
+        if (const json* v = get(j, "far"))
+            c.z_far = static_cast<float>(number(*v, member(path, "far")));
+        if (!(c.z_far > c.z_near))
+            fail(get(j, "far") ? member(path, "far") : path,
+                 member(path, "far") + " must be greater than near");
+        Vec3f view = c.look_at - c.position;
+        if (!(length(view) > 0))
+            fail(get(j, "look_at") ? member(path, "look_at") : path,
+                 member(path, "look_at") + " must differ from the camera position");
+        if (!(length(cross(normalize(view), normalize(c.up))) > 1e-6f))
+            fail(get(j, "up") ? member(path, "up") : path,
+                 member(path, "up") + " must not be parallel to the view direction");
+    }
+
+    std::string text_;
+    std::string file_;
+    std::vector<std::string> methods_;
+    LineMap lines_;
+    fs::path base_dir_;
+    json root_;
+    std::unique_ptr<PositionIndex> index_;
+    scene::Scene scene_;
+    std::map<std::string, int> material_by_name_;
+};
+
+}  // namespace
+
+scene::Scene parse_scene_json(const std::string& text, const std::string& path,
+                              const std::vector<std::string>& methods) {
+    SceneReader reader(text, path, methods);
+    return reader.read();
+}
+
+scene::Scene read_scene_json(const std::string& path, const std::vector<std::string>& methods) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, 0, 0, "cannot open scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_scene_json(ss.str(), path, methods);
+}
+
+}  // namespace candela::io

@@ -1,0 +1,32 @@
+// The Candela JSON scene format, version 1 (reference: docs/scene-format.md). Angles are degrees
+// in the file and stay degrees in scene::Scene; colours are linear RGB, [r, g, b] or one number
+// for grey. Relative paths (OBJ meshes, textures) are relative to the scene file.
+//
+// Every error throws candela::Error with the scene file, the line and column (1-based, columns
+// count UTF-8 characters) of the offending key or value, and the key path in the message, e.g.
+//   scene.json:12:7: camera.fov must be a number in (0, 180), got 200
+// Unknown keys are errors everywhere (with a did-you-mean suggestion), duplicate keys too.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "candela/scene/scene.h"
+
+namespace candela::io {
+
+// The rendering methods a scene may name in render.method. The CLI rejects the ones not built.
+const std::vector<std::string>& scene_methods();
+
+// Reads a JSON scene file. `methods` is the set render.method is checked against.
+scene::Scene read_scene_json(const std::string& path,
+                             const std::vector<std::string>& methods = scene_methods());
+
+// Parses JSON scene text; `path` names it in messages and anchors relative paths.
+scene::Scene parse_scene_json(const std::string& text, const std::string& path,
+                              const std::vector<std::string>& methods = scene_methods());
+
+// The Levenshtein edit distance, for did-you-mean suggestions.
+size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace candela::io

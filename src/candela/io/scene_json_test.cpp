@@ -1,0 +1,662 @@
+#include "candela/io/scene_json.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include "candela/core/error.h"
+#include "candela/io/image.h"
+#include "candela/io/load.h"
+
+namespace candela::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> g_warnings;
+void collect_warning(const std::string& m) { g_warnings.push_back(m); }
+
+class SceneJson : public ::testing::Test {
+protected:
+    void SetUp() override {
+        static std::atomic<int> counter{0};
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("candela_json_" + std::string(info->name()) + "_" + std::to_string(::getpid()) +
+                "_" + std::to_string(counter++));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        g_warnings.clear();
+        set_warning_sink(collect_warning);
+    }
+    void TearDown() override {
+        set_warning_sink(nullptr);
+        std::error_code ec;
+        fs::remove_all(dir_, ec);
+    }
+    std::string write(const std::string& name, const std::string& text) {
+        fs::path p = dir_ / name;
+        fs::create_directories(p.parent_path());
+        std::ofstream(p, std::ios::binary) << text;
+        return p.string();
+    }
+    // `marked` is a scene with one '@' where the error must point; the '@' is removed, the scene
+    // written to scene.json and loaded, and the Error checked for file:line:col and `needle`.
+    void expect_error(const std::string& marked, const std::string& needle,
+                      const std::vector<std::string>& methods = scene_methods()) {
+        size_t at = marked.find('@');
+        ASSERT_NE(at, std::string::npos);
+        int line = 1, col = 1;
+        for (size_t i = 0; i < at; ++i) {
+            if (marked[i] == '\n') {
+                ++line;
+                col = 1;
+            } else if ((static_cast<unsigned char>(marked[i]) & 0xC0) != 0x80) {
+                ++col;  // columns count UTF-8 characters
+            }
+        }
+        std::string text = marked.substr(0, at) + marked.substr(at + 1);
+        std::string path = write("scene.json", text);
+        try {
+            read_scene_json(path, methods);
+            ADD_FAILURE() << "no error for:\n" << text;
+        } catch (const Error& e) {
+            std::string want =
+                "scene.json:" + std::to_string(line) + ":" + std::to_string(col) + ": ";
+            std::string what = e.what();
+            EXPECT_NE(what.find(want), std::string::npos) << "want " << want << ", got " << what;
+            EXPECT_EQ(e.line(), line) << what;
+            EXPECT_EQ(e.column(), col) << what;
+            EXPECT_NE(what.find(needle), std::string::npos)
+                << "want \"" << needle << "\" in " << what;
+        }
+    }
+    fs::path dir_;
+};
+
+// ---- syntax and top level ----
+
+TEST_F(SceneJson, SyntaxErrorHasLineAndColumn) {
+    expect_error("{\"version\": 1,\n  \"camera\": {\"fov\": 45,@, }}", "JSON syntax error");
+}
+
+TEST_F(SceneJson, SyntaxErrorUnterminated) {
+    expect_error("{\"version\": 1,\n  \"camera\": {\"fov\": 4@x}}", "JSON syntax error");
+}
+
+TEST_F(SceneJson, MissingVersion) {
+    expect_error("\n  @{\"camera\": {}}", "missing the required key \"version\"");
+}
+
+TEST_F(SceneJson, UnsupportedVersion) {
+    expect_error("{\"version\": @2}", "unsupported scene version 2");
+}
+
+TEST_F(SceneJson, UnknownTopLevelKeySuggests) {
+    expect_error("{\"version\": 1,\n @\"shape\": []}",
+                 "unknown key \"shape\" in the top level (did you mean \"shapes\"?)");
+}
+
+TEST_F(SceneJson, DuplicateKey) {
+    expect_error("{\"version\": 1, \"camera\": {\"fov\": 30,\n    @\"fov\": 40}}",
+                 "duplicate key \"fov\" in camera");
+}
+
+TEST_F(SceneJson, MissingFile) {
+    try {
+        read_scene_json((dir_ / "nothere.json").string());
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("nothere.json"), std::string::npos);
+    }
+}
+
+// ---- camera ----
+
+TEST_F(SceneJson, FovWrongType) {
+    expect_error("{\"version\": 1,\n \"camera\": {\"fov\": @\"wide\"}}",
+                 "camera.fov must be a number, got \"wide\"");
+}
+
+TEST_F(SceneJson, FovOutOfRange) {
+    expect_error("{\"version\": 1,\n \"camera\": {\n   \"fov\": @200}}",
+                 "camera.fov must be a number in (0, 180), got 200");
+    expect_error("{\"version\": 1, \"camera\": {\"fov\": @0}}",
+                 "camera.fov must be a number in (0, 180)");
+}
+
+TEST_F(SceneJson, NumberOverflowingToInfinity) {
+    expect_error("{\"version\": 1,\n \"camera\": {\"position\": [0, @1e999, 0]}}",
+                 "camera.position[1] must be a finite number, got 1e999");
+}
+
+TEST_F(SceneJson, OrthographicKeysAreTypeSpecific) {
+    expect_error("{\"version\": 1, \"camera\": {\"type\": \"orthographic\", @\"fov\": 30}}",
+                 "unknown key \"fov\" in camera");
+    expect_error("{\"version\": 1, \"camera\": {@\"height\": 3}}",
+                 "unknown key \"height\" in camera");
+}
+
+TEST_F(SceneJson, CameraUpParallelToView) {
+    expect_error(
+        "{\"version\": 1, \"camera\": {\"position\": [0, 5, 0], \"look_at\": [0, 0, 0],\n"
+        "  \"up\": @[0, 1, 0]}}",
+        "camera.up must not be parallel");
+}
+
+TEST_F(SceneJson, CameraFarBeforeNear) {
+    expect_error("{\"version\": 1, \"camera\": {\"near\": 5, \"far\": @2}}",
+                 "camera.far must be greater");
+}
+
+// ---- render ----
+
+TEST_F(SceneJson, ResolutionMustBeInteger) {
+    expect_error("{\"version\": 1, \"render\": {\"width\": @640.5}}",
+                 "render.width must be an integer in [1, 32768], got 640.5");
+}
+
+TEST_F(SceneJson, ResolutionOutOfRange) {
+    expect_error("{\"version\": 1, \"render\": {\"height\": @40000}}",
+                 "render.height must be an integer in [1, 32768]");
+    expect_error("{\"version\": 1, \"render\": {\"width\": @0}}",
+                 "render.width must be an integer");
+    expect_error("{\"version\": 1, \"render\": {\"width\": @-3}}",
+                 "render.width must be an integer");
+}
+
+TEST_F(SceneJson, UnknownMethodSuggests) {
+    expect_error("{\"version\": 1, \"render\": {\"method\": @\"phomg\"}}",
+                 "render.method must be one of flat, gouraud, phong, whitted, path, radiosity, "
+                 "photon, got \"phomg\" (did you mean \"phong\"?)");
+}
+
+TEST_F(SceneJson, MethodListComesFromCaller) {
+    expect_error("{\"version\": 1, \"render\": {\"method\": @\"phong\"}}",
+                 "render.method must be one of flat, gouraud", {"flat", "gouraud"});
+}
+
+TEST_F(SceneJson, BadEnumValue) {
+    expect_error("{\"version\": 1, \"render\": {\"normals\": @\"smooth\"}}",
+                 "render.normals must be one of file, face, average, area, angle");
+}
+
+TEST_F(SceneJson, BadBoolean) {
+    expect_error("{\"version\": 1, \"render\": {\"mipmaps\": @1}}",
+                 "render.mipmaps must be true or false");
+}
+
+// ---- materials ----
+
+TEST_F(SceneJson, UnknownMaterialKeySuggests) {
+    expect_error("{\"version\": 1, \"materials\": [\n  {\"name\": \"a\", @\"kdd\": 0.5}]}",
+                 "unknown key \"kdd\" in materials[0] (did you mean \"kd\"?)");
+}
+
+TEST_F(SceneJson, UnknownKeySuggestsThroughSynonyms) {
+    expect_error(
+        "{\"version\": 1, \"materials\": [\n  {\"name\": \"a\", @\"difuse\": 0.5}]}",
+        "unknown key \"difuse\" in materials[0] (did you mean \"diffuse\"? that is \"kd\" here)");
+}
+
+TEST_F(SceneJson, NegativeColourCoefficient) {
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"kd\": [0.5, @-1, 0]}]}",
+                 "materials[0].kd[1] must be >= 0");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"ks\": @-0.5}]}",
+                 "materials[0].ks must be a colour");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"ka\": @[1, 2]}]}",
+                 "materials[0].ka must be a colour");
+}
+
+TEST_F(SceneJson, ShininessOutOfRange) {
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"shininess\": @200}]}",
+                 "materials[0].shininess must be a number in [0, 128], got 200");
+}
+
+TEST_F(SceneJson, MaterialNeedsName) {
+    expect_error("{\"version\": 1, \"materials\": [@{\"kd\": 1}]}",
+                 "materials[0] is missing the required key \"name\"");
+}
+
+TEST_F(SceneJson, DuplicateMaterialName) {
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\"}, {\"name\": @\"a\"}]}",
+                 "already defined");
+}
+
+TEST_F(SceneJson, MissingBackMaterialSuggests) {
+    expect_error(
+        "{\"version\": 1, \"materials\": [{\"name\": \"front\", \"back\": @\"bak\"},\n"
+        "  {\"name\": \"back\"}]}",
+        "materials[0].back: no material named \"bak\" (did you mean \"back\"?)");
+}
+
+TEST_F(SceneJson, MissingTextureNamesSceneLineAndTexture) {
+    expect_error(
+        "{\"version\": 1, \"materials\": [\n {\"name\": \"a\", \"diffuse_texture\": "
+        "@\"img/nope.png\"}]}",
+        "img/nope.png\" not found");
+}
+
+// ---- shapes ----
+
+TEST_F(SceneJson, MissingMaterialReferenceSuggests) {
+    expect_error(
+        "{\"version\": 1, \"materials\": [{\"name\": \"white\"}],\n"
+        " \"shapes\": [{\"type\": \"sphere\", \"material\": @\"whte\"}]}",
+        "shapes[0].material: no material named \"whte\" (did you mean \"white\"?)");
+}
+
+TEST_F(SceneJson, UnknownShapeTypeSuggests) {
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": @\"spher\"}]}",
+                 "shapes[0].type must be one of mesh, sphere, quad, plane, box, got \"spher\" "
+                 "(did you mean \"sphere\"?)");
+}
+
+TEST_F(SceneJson, ShapeKeysAreTypeSpecific) {
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"sphere\", @\"u\": [1, 0, 0]}]}",
+                 "unknown key \"u\" in shapes[0]");
+}
+
+TEST_F(SceneJson, InlineIndexOutOfRange) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"mesh\",\n"
+        "  \"positions\": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],\n"
+        "  \"indices\": [0, 1, @3]}]}",
+        "shapes[0].indices[2] must be an integer in [0, 2], got 3");
+}
+
+TEST_F(SceneJson, InlineNormalsCountMismatch) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"mesh\", \"positions\": [[0, 0, 0]],\n"
+        "  \"indices\": [], \"normals\": @[]}]}",
+        "shapes[0].normals must have one normal per position");
+}
+
+TEST_F(SceneJson, MeshNeedsFileOrPositions) {
+    expect_error("{\"version\": 1, \"shapes\": [@{\"type\": \"mesh\"}]}",
+                 "either \"file\" or \"positions\"");
+}
+
+TEST_F(SceneJson, MissingMeshFile) {
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"mesh\", \"file\": @\"gone.obj\"}]}",
+                 "gone.obj\" not found");
+}
+
+TEST_F(SceneJson, ObjErrorsNameTheObj) {
+    write("bad.obj", "v 0 0 0\nf 1 2 3\n");
+    try {
+        read_scene_json(
+            write("scene.json",
+                  "{\"version\": 1, \"shapes\": [{\"type\": \"mesh\", \"file\": \"bad.obj\"}]}"));
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.obj:2:5"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(SceneJson, BoxMinAboveMax) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"box\", \"min\": [0, 0, 0], \"max\": @[1, -1, "
+        "1]}]}",
+        "shapes[0].max must be greater than min");
+}
+
+TEST_F(SceneJson, SphereRadiusPositive) {
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"sphere\", \"radius\": @0}]}",
+                 "shapes[0].radius must be a number > 0");
+}
+
+TEST_F(SceneJson, SingularTransform) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"sphere\",\n"
+        "  \"transform\": [{\"translate\": [1, 2, 3]}, {\"scale\": @[1, 0, 1]}]}]}",
+        "shapes[0].transform[1].scale must not be zero");
+}
+
+TEST_F(SceneJson, UnknownTransformOpSuggests) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"sphere\",\n"
+        "  \"transform\": [{@\"rotat\": {\"angle\": 3, \"axis\": [0, 1, 0]}}]}]}",
+        "unknown key \"rotat\" in shapes[0].transform[0] (did you mean \"rotate\"?)");
+}
+
+TEST_F(SceneJson, RotateAxisZero) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"sphere\",\n"
+        "  \"transform\": [{\"rotate\": {\"angle\": 3, \"axis\": @[0, 0, 0]}}]}]}",
+        "shapes[0].transform[0].rotate.axis must be a non-zero vector");
+}
+
+TEST_F(SceneJson, MatrixNeeds16Numbers) {
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"sphere\",\n"
+        "  \"transform\": [{\"matrix\": @[1, 0, 0]}]}]}",
+        "shapes[0].transform[0].matrix must be an array of 16 numbers");
+}
+
+// ---- lights ----
+
+TEST_F(SceneJson, SpotCutoffOutOfRange) {
+    expect_error("{\"version\": 1, \"lights\": [{\"type\": \"spot\", \"cutoff\": @120}]}",
+                 "lights[0].cutoff must be a number in [0, 90] or exactly 180, got 120");
+}
+
+TEST_F(SceneJson, SpotExponentOutOfRange) {
+    expect_error("{\"version\": 1, \"lights\": [{\"type\": \"spot\", \"exponent\": @200}]}",
+                 "lights[0].exponent must be a number in [0, 128]");
+}
+
+TEST_F(SceneJson, LightKeysAreTypeSpecific) {
+    expect_error("{\"version\": 1, \"lights\": [{\"type\": \"point\", @\"cutof\": 30}]}",
+                 "unknown key \"cutof\" in lights[0]");
+    expect_error(
+        "{\"version\": 1, \"lights\": [{\"type\": \"directional\", @\"position\": [0, 1, 0]}]}",
+        "unknown key \"position\" in lights[0]");
+}
+
+TEST_F(SceneJson, ColorConflictsWithDiffuse) {
+    expect_error(
+        "{\"version\": 1, \"lights\": [{\"type\": \"point\", \"color\": 1, @\"diffuse\": 1}]}",
+        "lights[0].diffuse: give either color/intensity or diffuse/specular");
+}
+
+TEST_F(SceneJson, NegativeIntensity) {
+    expect_error("{\"version\": 1, \"lights\": [{\"type\": \"point\", \"intensity\": @-2}]}",
+                 "lights[0].intensity must be a number >= 0");
+}
+
+TEST_F(SceneJson, AttenuationAllZero) {
+    expect_error(
+        "{\"version\": 1, \"lights\": [{\"type\": \"point\",\n"
+        " \"attenuation\": @{\"constant\": 0}}]}",
+        "lights[0].attenuation must not be all zero");
+}
+
+TEST_F(SceneJson, AreaLightNeedsEmission) {
+    expect_error("{\"version\": 1, \"lights\": [@{\"type\": \"area\"}]}",
+                 "lights[0] is missing the required key \"emission\"");
+}
+
+TEST_F(SceneJson, LightNeedsType) {
+    expect_error("{\"version\": 1, \"lights\": [@{\"position\": [0, 1, 0]}]}",
+                 "lights[0] is missing the required key \"type\"");
+}
+
+// ---- fog ----
+
+TEST_F(SceneJson, FogModeUnknown) {
+    expect_error("{\"version\": 1, \"fog\": {\"mode\": @\"exp3\"}}",
+                 "fog.mode must be one of none, linear, exp, exp2");
+}
+
+TEST_F(SceneJson, FogNegativeDensity) {
+    expect_error("{\"version\": 1, \"fog\": {\"mode\": \"exp\", \"density\": @-1}}",
+                 "fog.density must be a number >= 0");
+}
+
+// ---- every feature, read back ----
+
+TEST_F(SceneJson, RoundTripOfEveryFeature) {
+    write_png((dir_ / "tex.png").string(), 2, 1, {255, 255, 255, 0, 0, 0});
+    write("m.mtl", "newmtl objmat\nKd 0.1 0.2 0.3\nmap_Kd tex.png\n");
+    write("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl objmat\nf 1 2 3\n");
+    std::string path = write("scene.json", R"({
+  "version": 1,
+  "camera": {"type": "perspective", "position": [0, 1, 5], "look_at": [0, 1, 0],
+             "up": [0, 1, 0], "fov": 40, "aspect": 1.5, "near": 0.5, "far": 50},
+  "global_ambient": 0.1,
+  "background": [0.1, 0.2, 0.3],
+  "materials": [
+    {"name": "white", "ka": 0.1, "kd": [0.8, 0.7, 0.6], "ks": [0.5, 0.5, 0.5], "ke": 0,
+     "shininess": 32, "alpha": 0.9, "kr": 0.2, "kt": [0.1, 0.2, 0.3], "ior": 1.5, "illum": 3,
+     "two_sided": true, "back": "red", "diffuse_texture": "tex.png"},
+    {"name": "red", "kd": [0.8, 0.1, 0.1], "diffuse_texture": "./tex.png"}
+  ],
+  "lights": [
+    {"type": "point", "position": [0, 4, 0], "ambient": 0.05, "diffuse": [1, 0.9, 0.8],
+     "specular": 0.5, "attenuation": {"constant": 1, "linear": 0.1, "quadratic": 0.01}},
+    {"type": "directional", "direction": [0, -2, 0], "color": [1, 0.5, 0.25], "intensity": 2},
+    {"type": "spot", "position": [1, 3, 1], "direction": [0, -1, 0], "cutoff": 30,
+     "exponent": 8, "color": 1},
+    {"type": "area", "position": [0, 3.9, 0], "u": [0.5, 0, 0], "v": [0, 0, 0.5],
+     "emission": [10, 10, 10], "intensity": 3}
+  ],
+  "shapes": [
+    {"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white",
+     "transform": [{"translate": [1, 0, 0]}, {"rotate": {"angle": 90, "axis": [0, 1, 0]}},
+                   {"scale": 2}]},
+    {"type": "quad", "center": [0, 0, 1], "u": [1, 0, 0], "v": [0, 0, -1], "material": "red"},
+    {"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "size": [4, 2]},
+    {"type": "box", "min": [-1, -1, -1], "max": [1, 2, 3],
+     "transform": [{"matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 6, 7, 1]}]},
+    {"type": "mesh", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "indices": [0, 1, 2],
+     "normals": [[0, 0, 1], [0, 0, 1], [0, 0, 1]], "uvs": [[0, 0], [1, 0], [0, 1]],
+     "material": "red"},
+    {"type": "mesh", "file": "m.obj", "transform": [{"scale": [1, 2, 3]}]},
+    {"type": "mesh", "file": "m.obj", "material": "white"}
+  ],
+  "fog": {"mode": "linear", "color": 0.5, "density": 0.3, "start": 1, "end": 10},
+  "render": {"method": "gouraud", "width": 320, "height": 200, "spp": 4, "seed": 7,
+             "highlight": "phong", "local_viewer": true, "two_sided_lighting": true,
+             "flat_color_at": "centroid", "normals": "area", "crease_angle": 60,
+             "fog_per_vertex": true, "cull_back_faces": true, "mipmaps": false,
+             "exposure": 2, "tonemap": "aces"}
+})");
+    scene::Scene s = read_scene_json(path);
+    EXPECT_TRUE(g_warnings.empty()) << g_warnings[0];
+    EXPECT_EQ(s.version, 1);
+    EXPECT_EQ(s.source_path, path);
+    // camera
+    EXPECT_EQ(s.camera.projection, scene::Camera::Projection::kPerspective);
+    EXPECT_EQ(s.camera.position, (Vec3f{0, 1, 5}));
+    EXPECT_EQ(s.camera.look_at, (Vec3f{0, 1, 0}));
+    EXPECT_EQ(s.camera.up, (Vec3f{0, 1, 0}));
+    EXPECT_EQ(s.camera.fov_y_deg, 40);
+    EXPECT_EQ(s.camera.aspect, 1.5f);
+    EXPECT_EQ(s.camera.z_near, 0.5f);
+    EXPECT_EQ(s.camera.z_far, 50);
+    EXPECT_EQ(s.global_ambient, Vec3f(0.1f));
+    EXPECT_EQ(s.background, (Vec3f{0.1f, 0.2f, 0.3f}));
+    // materials: white, red, default (plane, box), objmat (first m.obj), area_light_3
+    ASSERT_EQ(s.materials.size(), 5u);
+    const scene::Material& w = s.materials[0];
+    EXPECT_EQ(w.name, "white");
+    EXPECT_EQ(w.ka, Vec3f(0.1f));
+    EXPECT_EQ(w.kd, (Vec3f{0.8f, 0.7f, 0.6f}));
+    EXPECT_EQ(w.ks, Vec3f(0.5f));
+    EXPECT_EQ(w.ke, Vec3f(0));
+    EXPECT_EQ(w.shininess, 32);
+    EXPECT_EQ(w.alpha, 0.9f);
+    EXPECT_EQ(w.kr, Vec3f(0.2f));
+    EXPECT_EQ(w.kt, (Vec3f{0.1f, 0.2f, 0.3f}));
+    EXPECT_EQ(w.ior, 1.5f);
+    EXPECT_EQ(w.illum, 3);
+    EXPECT_TRUE(w.two_sided);
+    EXPECT_EQ(w.back, 1);
+    EXPECT_EQ(w.diffuse_texture, 0);
+    EXPECT_EQ(s.materials[1].name, "red");
+    EXPECT_EQ(s.materials[1].back, -1);
+    EXPECT_EQ(s.materials[1].diffuse_texture, 0);  // same file, one texture
+    EXPECT_EQ(s.materials[2].name, "default");
+    EXPECT_EQ(s.materials[3].name, "objmat");
+    EXPECT_EQ(s.materials[3].diffuse_texture, 0);  // the OBJ's texture is the same file too
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].width, 2);
+    EXPECT_EQ(s.textures[0].height, 1);
+    // lights
+    ASSERT_EQ(s.lights.size(), 4u);
+    const scene::Light& p = s.lights[0];
+    EXPECT_EQ(p.type, scene::LightType::kPoint);
+    EXPECT_EQ(p.position, (Vec3f{0, 4, 0}));
+    EXPECT_EQ(p.ambient, Vec3f(0.05f));
+    EXPECT_EQ(p.diffuse, (Vec3f{1, 0.9f, 0.8f}));
+    EXPECT_EQ(p.specular, Vec3f(0.5f));
+    EXPECT_EQ(p.kc, 1);
+    EXPECT_EQ(p.kl, 0.1f);
+    EXPECT_EQ(p.kq, 0.01f);
+    const scene::Light& d = s.lights[1];
+    EXPECT_EQ(d.type, scene::LightType::kDirectional);
+    EXPECT_EQ(d.direction, (Vec3f{0, -1, 0}));
+    EXPECT_EQ(d.diffuse, (Vec3f{2, 1, 0.5f}));
+    EXPECT_EQ(d.specular, (Vec3f{2, 1, 0.5f}));
+    const scene::Light& sp = s.lights[2];
+    EXPECT_EQ(sp.type, scene::LightType::kSpot);
+    EXPECT_EQ(sp.spot_direction, (Vec3f{0, -1, 0}));
+    EXPECT_EQ(sp.spot_cutoff_deg, 30);
+    EXPECT_EQ(sp.spot_exponent, 8);
+    EXPECT_EQ(sp.diffuse, Vec3f(1));
+    const scene::Light& a = s.lights[3];
+    EXPECT_EQ(a.type, scene::LightType::kArea);
+    EXPECT_EQ(a.position, (Vec3f{0, 3.9f, 0}));
+    EXPECT_EQ(a.u, (Vec3f{0.5f, 0, 0}));
+    EXPECT_EQ(a.v, (Vec3f{0, 0, 0.5f}));
+    EXPECT_EQ(a.emission, Vec3f(10));
+    EXPECT_EQ(a.diffuse, Vec3f(3));
+    // shapes
+    ASSERT_EQ(s.shapes.size(), 8u);
+    const scene::Shape& sph = s.shapes[0];
+    EXPECT_EQ(sph.type, scene::ShapeType::kSphere);
+    EXPECT_EQ(sph.center, (Vec3f{0, 1, 0}));
+    EXPECT_EQ(sph.radius, 0.5f);
+    EXPECT_EQ(sph.material, 0);
+    // GL call order: translate · rotate · scale, so (1,0,0) → (2,0,0) → (0,0,−2) → (1,0,−2).
+    Vec3f moved = transform_point(sph.world_from_object, Vec3f{1, 0, 0});
+    EXPECT_NEAR(moved.x, 1, 1e-5);
+    EXPECT_NEAR(moved.y, 0, 1e-5);
+    EXPECT_NEAR(moved.z, -2, 1e-5);
+    const scene::Shape& quad = s.shapes[1];
+    EXPECT_EQ(quad.type, scene::ShapeType::kQuad);
+    EXPECT_EQ(quad.center, (Vec3f{0, 0, 1}));
+    EXPECT_EQ(quad.u, (Vec3f{1, 0, 0}));
+    EXPECT_EQ(quad.v, (Vec3f{0, 0, -1}));
+    EXPECT_EQ(quad.material, 1);
+    const scene::Shape& plane = s.shapes[2];
+    EXPECT_EQ(plane.type, scene::ShapeType::kQuad);
+    EXPECT_EQ(plane.center, (Vec3f{0, -1, 0}));
+    EXPECT_NEAR(length(plane.u), 4, 1e-6);
+    EXPECT_NEAR(length(plane.v), 2, 1e-6);
+    EXPECT_NEAR(dot(normalize(cross(plane.u, plane.v)), Vec3f(0, 1, 0)), 1, 1e-6);
+    EXPECT_EQ(plane.material, 2);
+    const scene::Shape& box = s.shapes[3];
+    EXPECT_EQ(box.type, scene::ShapeType::kBox);
+    EXPECT_EQ(box.box_min, Vec3f(-1));
+    EXPECT_EQ(box.box_max, (Vec3f{1, 2, 3}));
+    EXPECT_EQ(transform_point(box.world_from_object, Vec3f(0)), (Vec3f{5, 6, 7}));
+    const scene::Shape& inl = s.shapes[4];
+    EXPECT_EQ(inl.type, scene::ShapeType::kMesh);
+    EXPECT_EQ(inl.material, 1);
+    ASSERT_EQ(s.meshes.size(), 3u);
+    const scene::Mesh& im = s.meshes[inl.mesh];
+    EXPECT_EQ(im.positions.size(), 3u);
+    EXPECT_EQ(im.indices, (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_EQ(im.normals.size(), 3u);
+    EXPECT_EQ(im.uvs[1].x, 1);
+    EXPECT_EQ(s.shapes[5].material, 3);
+    EXPECT_EQ(transform_point(s.shapes[5].world_from_object, Vec3f(1)), (Vec3f{1, 2, 3}));
+    EXPECT_EQ(s.shapes[6].material, 0);  // the shape's material overrides the OBJ's
+    const scene::Shape& aq = s.shapes[7];
+    EXPECT_EQ(aq.type, scene::ShapeType::kQuad);
+    EXPECT_EQ(a.shape, 7);
+    EXPECT_EQ(aq.center, a.position);
+    EXPECT_EQ(s.materials[aq.material].ke, Vec3f(10));
+    EXPECT_EQ(s.materials[aq.material].kd, Vec3f(0));
+    // fog
+    EXPECT_EQ(s.fog.mode, scene::Fog::Mode::kLinear);
+    EXPECT_EQ(s.fog.color, Vec3f(0.5f));
+    EXPECT_EQ(s.fog.density, 0.3f);
+    EXPECT_EQ(s.fog.start, 1);
+    EXPECT_EQ(s.fog.end, 10);
+    // render
+    const scene::RenderSettings& r = s.settings;
+    EXPECT_EQ(r.method, "gouraud");
+    EXPECT_EQ(r.width, 320);
+    EXPECT_EQ(r.height, 200);
+    EXPECT_EQ(r.spp, 4);
+    EXPECT_EQ(r.seed, 7u);
+    EXPECT_EQ(r.highlight, scene::Highlight::kPhong);
+    EXPECT_TRUE(r.local_viewer);
+    EXPECT_TRUE(r.two_sided_lighting);
+    EXPECT_EQ(r.flat_color_at, scene::FlatColorAt::kCentroid);
+    EXPECT_EQ(r.normals, scene::NormalMode::kAreaWeighted);
+    EXPECT_EQ(r.crease_angle_deg, 60);
+    EXPECT_TRUE(r.fog_per_vertex);
+    EXPECT_TRUE(r.cull_back_faces);
+    EXPECT_FALSE(r.textures_mipmapped);
+    EXPECT_EQ(r.exposure, 2);
+    EXPECT_EQ(r.tonemap, "aces");
+}
+
+TEST_F(SceneJson, OrthographicCameraAndDefaults) {
+    std::string path = write("o.json", R"({"version": 1,
+      "camera": {"type": "orthographic", "height": 3, "position": [0, 0, 2], "near": -1},
+      "shapes": [{"type": "sphere"}],
+      "fog": {"mode": "exp2", "density": 0.5}})");
+    scene::Scene s = read_scene_json(path);
+    EXPECT_EQ(s.camera.projection, scene::Camera::Projection::kOrthographic);
+    EXPECT_EQ(s.camera.ortho_height, 3);
+    EXPECT_EQ(s.camera.z_near, -1);
+    EXPECT_EQ(s.fog.mode, scene::Fog::Mode::kExp2);
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_EQ(s.materials[0].name, "default");
+    EXPECT_EQ(s.materials[0].kd, Vec3f(0.8f));
+    EXPECT_EQ(s.settings.method, "phong");
+    EXPECT_EQ(s.settings.normals, scene::NormalMode::kFromFile);
+}
+
+TEST_F(SceneJson, NoCameraFramesTheScene) {
+    std::string path =
+        write("f.json",
+              R"({"version": 1, "shapes": [{"type": "box", "min": [0, 0, 0], "max": [2, 2, 2]}]})");
+    scene::Scene s = load_scene(path);
+    EXPECT_EQ(s.camera.look_at, (Vec3f{1, 1, 1}));
+}
+
+TEST_F(SceneJson, SpotCutoff180AndDefaultMaterialByName) {
+    std::string path = write("s.json", R"({"version": 1,
+      "materials": [{"name": "x"}, {"name": "default", "kd": 0.5}],
+      "lights": [{"type": "spot", "cutoff": 180}],
+      "shapes": [{"type": "sphere"}]})");
+    scene::Scene s = read_scene_json(path);
+    EXPECT_EQ(s.lights[0].spot_cutoff_deg, 180);
+    EXPECT_EQ(s.shapes[0].material, 1);  // the user's "default"
+    EXPECT_EQ(s.materials.size(), 2u);
+}
+
+TEST_F(SceneJson, InlineMeshRepairWarnsOnce) {
+    std::string path = write("r.json", R"({"version": 1, "shapes": [
+      {"type": "mesh", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0]],
+       "indices": [0, 1, 2, 0, 0, 1, 0, 1, 3]}]})");
+    scene::Scene s = read_scene_json(path);
+    EXPECT_EQ(s.meshes[0].triangle_count(), 1u);
+    ASSERT_EQ(g_warnings.size(), 1u);
+    EXPECT_NE(g_warnings[0].find("r.json:2:7"), std::string::npos) << g_warnings[0];
+    EXPECT_NE(g_warnings[0].find("removed 2 degenerate"), std::string::npos) << g_warnings[0];
+}
+
+TEST_F(SceneJson, DeepNestingIsAnErrorNotACrash) {
+    std::string deep =
+        "{\"version\": 1, \"camera\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+    try {
+        read_scene_json(write("deep.json", deep));
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("deep.json:1:"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(SceneJson, EditDistance) {
+    EXPECT_EQ(edit_distance("difuse", "diffuse"), 1u);
+    EXPECT_EQ(edit_distance("", "abc"), 3u);
+    EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+}
+
+TEST_F(SceneJson, ColumnsCountCharactersNotBytes) {
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"\xc3\xa9\", @\"kdd\": 1}]}",
+                 "unknown key");
+}
+
+}  // namespace
+}  // namespace candela::io

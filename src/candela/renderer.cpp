@@ -1,0 +1,41 @@
+#include "candela/renderer.h"
+
+#include "candela/core/error.h"
+#include "candela/raster/renderer.h"
+
+namespace candela {
+
+namespace {
+
+struct Entry {
+    const char* name;
+    const char* description;
+    std::unique_ptr<Renderer> (*make)();
+};
+
+// The one registry: every method `candela render -m NAME` accepts. Later methods add a line here.
+const Entry kRenderers[] = {
+    {"flat", "rasterizer, one OpenGL lighting computation per polygon", raster::make_flat_renderer},
+    {"gouraud", "rasterizer, OpenGL lighting per vertex, colours interpolated",
+     raster::make_gouraud_renderer},
+    {"phong", "rasterizer, normals interpolated, OpenGL lighting per pixel",
+     raster::make_phong_renderer},
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> make_renderer(const std::string& name) {
+    for (const Entry& e : kRenderers)
+        if (name == e.name) return e.make();
+    std::string known;
+    for (const Entry& e : kRenderers) known += std::string(known.empty() ? "" : ", ") + e.name;
+    throw Error("unknown method \"" + name + "\" (available: " + known + ")");
+}
+
+std::vector<RendererInfo> renderers() {
+    std::vector<RendererInfo> out;
+    for (const Entry& e : kRenderers) out.push_back({e.name, e.description});
+    return out;
+}
+
+}  // namespace candela

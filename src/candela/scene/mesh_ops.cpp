@@ -1,0 +1,229 @@
+#include "candela/scene/mesh_ops.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <unordered_map>
+
+namespace candela::scene {
+
+namespace {
+
+// A triangle is degenerate when its doubled area is below this fraction of its longest squared
+// edge: float rounding leaves collinear points with |e1×e2| ≈ 1e-7·|e|², so exact zero is too
+// strict, while a genuine sliver this thin (aspect ratio above 10⁷) carries no visible area.
+constexpr float kDegenerateRelativeArea = 1e-7f;
+
+Vec3f face_cross(const Mesh& m, size_t t) {
+    Vec3f a = m.positions[m.indices[3 * t]];
+    Vec3f b = m.positions[m.indices[3 * t + 1]];
+    Vec3f c = m.positions[m.indices[3 * t + 2]];
+    return cross(b - a, c - a);
+}
+
+// Interior angle of triangle t at its corner k (radians).
+float corner_angle(const Mesh& m, size_t t, int k) {
+    Vec3f p = m.positions[m.indices[3 * t + k]];
+    Vec3f a = normalize(m.positions[m.indices[3 * t + (k + 1) % 3]] - p);
+    Vec3f b = normalize(m.positions[m.indices[3 * t + (k + 2) % 3]] - p);
+    float d = std::clamp(dot(a, b), -1.0f, 1.0f);
+    return std::acos(d);
+}
+
+struct Vec3fHash {
+    size_t operator()(const Vec3f& v) const {
+        uint32_t b[3];
+        // +0.0f normalises -0 so that equal positions hash equally.
+        float f[3] = {v.x + 0.0f, v.y + 0.0f, v.z + 0.0f};
+        std::memcpy(b, f, sizeof b);
+        uint64_t h = 1469598103934665603ull;
+        for (uint32_t x : b) h = (h ^ x) * 1099511628211ull;
+        return static_cast<size_t>(h);
+    }
+};
+
+bool is_unit_normal_ok(Vec3f n) { return is_finite(n) && dot(n, n) > 0; }
+
+}  // namespace
+
+RepairReport repair_mesh(Mesh& mesh) {
+    RepairReport report;
+    const size_t nv = mesh.positions.size();
+    std::vector<uint32_t> kept;
+    kept.reserve(mesh.indices.size());
+    const size_t nt = mesh.indices.size() / 3;
+    report.degenerate_triangles += (mesh.indices.size() % 3 != 0) ? 1 : 0;  // a dangling corner
+    for (size_t t = 0; t < nt; ++t) {
+        uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
+                 i2 = mesh.indices[3 * t + 2];
+        bool bad = i0 >= nv || i1 >= nv || i2 >= nv || i0 == i1 || i1 == i2 || i0 == i2;
+        if (!bad) {
+            Vec3f a = mesh.positions[i0], b = mesh.positions[i1], c = mesh.positions[i2];
+            if (!is_finite(a) || !is_finite(b) || !is_finite(c)) {
+                bad = true;
+            } else {
+                Vec3f e1 = b - a, e2 = c - a, e3 = c - b;
+                float longest = std::max(dot(e1, e1), std::max(dot(e2, e2), dot(e3, e3)));
+                float area2 = length(cross(e1, e2));
+                bad = !(area2 > kDegenerateRelativeArea * longest) || !std::isfinite(area2);
+            }
+        }
+        if (bad) {
+            ++report.degenerate_triangles;
+        } else {
+            kept.insert(kept.end(), {i0, i1, i2});
+        }
+    }
+    mesh.indices = std::move(kept);
+
+    if (!mesh.normals.empty()) {
+        if (mesh.normals.size() != nv) {
+            // A normal array that does not match the positions cannot be trusted at all.
+            report.bad_normals += nv;
+            mesh.normals.clear();
+            compute_vertex_normals(mesh, NormalMode::kAngleWeighted, 180);
+        } else {
+            std::vector<size_t> bad;
+            for (size_t i = 0; i < nv; ++i) {
+                Vec3f n = mesh.normals[i];
+                if (!is_unit_normal_ok(n)) {
+                    bad.push_back(i);
+                } else {
+                    mesh.normals[i] = normalize(n);
+                }
+            }
+            if (!bad.empty()) {
+                report.bad_normals += bad.size();
+                Mesh smooth;
+                smooth.positions = mesh.positions;
+                smooth.indices = mesh.indices;
+                compute_vertex_normals(smooth, NormalMode::kAngleWeighted, 180);
+                // Smoothing never splits at crease 180, so vertex i of `smooth` is vertex i here.
+                for (size_t i : bad) {
+                    Vec3f n = i < smooth.normals.size() ? smooth.normals[i] : Vec3f{};
+                    mesh.normals[i] = is_unit_normal_ok(n) ? n : Vec3f{0, 0, 1};
+                }
+            }
+        }
+    }
+    return report;
+}
+
+void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg) {
+    const size_t nt = mesh.indices.size() / 3;
+    const bool has_uvs = mesh.uvs.size() == mesh.positions.size() && !mesh.uvs.empty();
+    if (mode == NormalMode::kFromFile) {
+        if (!mesh.normals.empty() && mesh.normals.size() == mesh.positions.size()) return;
+        mode = NormalMode::kAngleWeighted;
+    }
+
+    if (mode == NormalMode::kFace) {
+        Mesh out;
+        out.name = mesh.name;
+        out.positions.reserve(nt * 3);
+        out.normals.reserve(nt * 3);
+        out.indices.reserve(nt * 3);
+        for (size_t t = 0; t < nt; ++t) {
+            Vec3f n = normalize(face_cross(mesh, t));
+            if (dot(n, n) == 0) n = Vec3f{0, 0, 1};
+            for (int k = 0; k < 3; ++k) {
+                uint32_t i = mesh.indices[3 * t + k];
+                out.indices.push_back(static_cast<uint32_t>(out.positions.size()));
+                out.positions.push_back(mesh.positions[i]);
+                out.normals.push_back(n);
+                if (has_uvs) out.uvs.push_back(mesh.uvs[i]);
+            }
+        }
+        mesh = std::move(out);
+        return;
+    }
+
+    // Group corners by position value, not by index, so that seams in uvs or file normals do not
+    // break the smoothing.
+    std::vector<Vec3f> face_n(nt);
+    std::vector<float> face_area2(nt);
+    for (size_t t = 0; t < nt; ++t) {
+        Vec3f c = face_cross(mesh, t);
+        face_area2[t] = length(c);
+        face_n[t] = normalize(c);
+    }
+    std::unordered_map<Vec3f, std::vector<uint32_t>, Vec3fHash> corners_at;  // corner = 3t + k
+    corners_at.reserve(mesh.positions.size());
+    for (size_t c = 0; c < nt * 3; ++c)
+        corners_at[mesh.positions[mesh.indices[c]]].push_back(static_cast<uint32_t>(c));
+
+    const float cos_crease =
+        crease_angle_deg >= 180 ? -2.0f : std::cos(radians(std::max(0.0f, crease_angle_deg)));
+    std::vector<Vec3f> corner_n(nt * 3);
+    for (const auto& [pos, corners] : corners_at) {
+        (void)pos;
+        for (uint32_t c : corners) {
+            const Vec3f nc = face_n[c / 3];
+            Vec3f sum{};
+            for (uint32_t o : corners) {
+                size_t f = o / 3;
+                if (dot(face_n[f], face_n[f]) == 0) continue;
+                // 1e-6 keeps coplanar faces together despite rounding in their normals.
+                if (cos_crease > -2.0f && dot(face_n[f], nc) < cos_crease - 1e-6f) continue;
+                float w = 1;
+                if (mode == NormalMode::kAreaWeighted) w = face_area2[f];
+                if (mode == NormalMode::kAngleWeighted) w = corner_angle(mesh, f, o % 3);
+                sum += face_n[f] * w;
+            }
+            Vec3f n = normalize(sum);
+            if (dot(n, n) == 0) n = dot(nc, nc) > 0 ? nc : Vec3f{0, 0, 1};
+            corner_n[c] = n;
+        }
+    }
+
+    // One output vertex per (input vertex, normal): vertices split only where creases demand.
+    struct Key {
+        uint32_t vertex;
+        Vec3f n;
+        bool operator==(const Key& o) const { return vertex == o.vertex && n == o.n; }
+    };
+    struct KeyHash {
+        size_t operator()(const Key& k) const {
+            return Vec3fHash{}(k.n) ^ (size_t(k.vertex) * 0x9e3779b97f4a7c15ull);
+        }
+    };
+    std::unordered_map<Key, uint32_t, KeyHash> remap;
+    std::vector<Vec3f> positions, normals;
+    std::vector<Vec2f> uvs;
+    std::vector<uint32_t> indices(nt * 3);
+    // Keep unreferenced vertices where they are so that indices stay stable when nothing splits.
+    positions = mesh.positions;
+    normals.assign(mesh.positions.size(), Vec3f{});
+    if (has_uvs) uvs = mesh.uvs;
+    std::vector<bool> claimed(mesh.positions.size(), false);
+    for (size_t c = 0; c < nt * 3; ++c) {
+        uint32_t v = mesh.indices[c];
+        Key key{v, corner_n[c]};
+        auto it = remap.find(key);
+        if (it != remap.end()) {
+            indices[c] = it->second;
+            continue;
+        }
+        uint32_t out;
+        if (!claimed[v]) {
+            claimed[v] = true;
+            out = v;
+            normals[v] = corner_n[c];
+        } else {
+            out = static_cast<uint32_t>(positions.size());
+            positions.push_back(mesh.positions[v]);
+            normals.push_back(corner_n[c]);
+            if (has_uvs) uvs.push_back(mesh.uvs[v]);
+        }
+        remap.emplace(key, out);
+        indices[c] = out;
+    }
+    for (size_t v = 0; v < claimed.size(); ++v)
+        if (!claimed[v]) normals[v] = Vec3f{0, 0, 1};  // unreferenced: any unit vector will do
+    mesh.positions = std::move(positions);
+    mesh.normals = std::move(normals);
+    if (has_uvs) mesh.uvs = std::move(uvs);
+    mesh.indices = std::move(indices);
+}
+
+}  // namespace candela::scene

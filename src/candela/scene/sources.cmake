@@ -1,0 +1,7 @@
+list(APPEND CANDELA_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/scene.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/tessellate.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_ops.cpp)
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/tessellate_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_ops_test.cpp)

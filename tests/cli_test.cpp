@@ -1,0 +1,159 @@
+// The `candela` command line end to end: exit codes, messages on bad input, outputs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "candela/io/image.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+    int status = -1;
+    std::string output;  // stdout and stderr together
+};
+
+CliResult run_cli(const std::string& args) {
+    std::string cmd = std::string(CANDELA_CLI_PATH) + " " + args + " 2>&1";
+    CliResult r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("candela-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string write(const std::string& name, const std::string& text) {
+        fs::path p = dir_ / name;
+        std::ofstream(p) << text;
+        return p.string();
+    }
+    fs::path dir_;
+};
+
+const char* kTinyScene = R"({
+  "version": 1,
+  "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40},
+  "background": [0, 0, 1],
+  "lights": [{"type": "directional", "direction": [0, 0, -1]}],
+  "materials": [{"name": "red", "ka": 0, "kd": [1, 0, 0]}],
+  "shapes": [{"type": "sphere", "radius": 0.5, "material": "red"}],
+  "render": {"width": 32, "height": 24}
+})";
+
+TEST_F(Cli, RendersAPngAndPrintsItsPath) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string out = (dir_ / "tiny.png").string();
+    CliResult r = run_cli("render " + scene + " -m gouraud -o " + out);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(out), std::string::npos);
+    int w = 0, h = 0;
+    std::vector<uint8_t> px = candela::io::read_png8(out, &w, &h);
+    ASSERT_EQ(w, 32);
+    ASSERT_EQ(h, 24);
+    // The corner sees the blue background, the centre the red sphere lit head-on (kd = 1).
+    EXPECT_EQ(px[0], 0);
+    EXPECT_EQ(px[2], 255);
+    size_t c = (12 * 32 + 16) * 3;
+    EXPECT_GE(px[c], 250);  // cos θ ≈ 1 at the pixel nearest the centre
+    EXPECT_EQ(px[c + 2], 0);
+}
+
+TEST_F(Cli, ResolutionAndMethodFromTheCommandLineWin) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string out = (dir_ / "big.png").string();
+    ASSERT_EQ(run_cli("render " + scene + " -m flat --res 50x40 --threads 1 -o " + out).status, 0);
+    int w = 0, h = 0;
+    candela::io::read_png8(out, &w, &h);
+    EXPECT_EQ(w, 50);
+    EXPECT_EQ(h, 40);
+}
+
+TEST_F(Cli, ExrOutputIsLinear) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string out = (dir_ / "tiny.exr").string();
+    ASSERT_EQ(run_cli("render " + scene + " -o " + out).status, 0);
+    candela::scene::Texture t = candela::io::read_texture(out);
+    ASSERT_EQ(t.width, 32);
+    EXPECT_FLOAT_EQ(t.rgba[2], 1.0f);  // background blue, exactly
+}
+
+TEST_F(Cli, SceneErrorNamesFileLineAndColumnAndExitsTwo) {
+    std::string scene = write("bad.json", "{\n  \"version\": 1,\n  \"camera\": {\"fov\": 200}\n}\n");
+    CliResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("candela: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bad.json:3:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fov"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(Cli, UnknownMethodListsTheKnownOnes) {
+    std::string scene = write("tiny.json", kTinyScene);
+    CliResult r = run_cli("render " + scene + " -m raytrace -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("unknown method \"raytrace\""), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("gouraud"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, MissingSceneFileIsAnError) {
+    CliResult r = run_cli("render " + (dir_ / "nope.json").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("nope.json"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadResolutionIsAnError) {
+    std::string scene = write("tiny.json", kTinyScene);
+    for (const char* res : {"0x10", "10x", "40000x10", "axb"}) {
+        CliResult r = run_cli("render " + scene + " --res " + res + " -o " + (dir_ / "x.png").string());
+        EXPECT_EQ(r.status, 2) << res;
+        EXPECT_NE(r.output.find("--res"), std::string::npos) << r.output;
+    }
+}
+
+TEST_F(Cli, RefusesToOverwriteTheSceneOrWriteAnUnknownFormat) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string before = kTinyScene;
+    CliResult r = run_cli("render " + scene + " -o " + (dir_ / "tiny.txt").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("unknown image format"), std::string::npos) << r.output;
+    // A scene file named like an image is not overwritten by its own render.
+    std::string png_scene = write("scene.png", kTinyScene);
+    r = run_cli("render " + png_scene + " -o " + png_scene);
+    EXPECT_EQ(r.status, 2);
+    std::ifstream in(png_scene);
+    std::string after((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(after, before);
+}
+
+TEST_F(Cli, InfoDescribesTheScene) {
+    std::string scene = write("tiny.json", kTinyScene);
+    CliResult r = run_cli("info " + scene);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("1 sphere"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("directional"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("red"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, NoSubcommandIsAUsageError) {
+    EXPECT_EQ(run_cli("").status, 2);
+    EXPECT_EQ(run_cli("--help").status, 0);
+}
+
+}  // namespace

@@ -1,0 +1,13 @@
+# A program outside Candela's tree that uses it the modern way, either
+#   -DCANDELA_VIA=subdirectory -DCANDELA_ROOT=<checkout>   (add_subdirectory)
+#   -DCANDELA_VIA=package -DCMAKE_PREFIX_PATH=<prefix>     (after cmake --install)
+cmake_minimum_required(VERSION 3.20)
+project(candela_consumer LANGUAGES CXX)
+if(CANDELA_VIA STREQUAL "subdirectory")
+  set(CANDELA_BUILD_APP OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${CANDELA_ROOT} candela)
+else()
+  find_package(Candela CONFIG REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE Candela::candela)
