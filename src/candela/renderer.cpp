@@ -2,6 +2,7 @@
 
 #include "candela/core/error.h"
 #include "candela/raster/renderer.h"
+#include "candela/trace/raycast.h"
 
 namespace candela {
 
@@ -20,6 +21,8 @@ const Entry kRenderers[] = {
      raster::make_gouraud_renderer},
     {"phong", "rasterizer, normals interpolated, OpenGL lighting per pixel",
      raster::make_phong_renderer},
+    {"raycast", "primary rays only (no recursion), OpenGL lighting at each hit",
+     trace::make_raycast_renderer},
 };
 
 }  // namespace

@@ -17,6 +17,10 @@ struct RenderOptions {
     int width = 0, height = 0;   // 0 = the scene's settings
     int spp = 0;                 // 0 = the scene's settings
     bool progress = false;       // draw a progress bar on stderr
+    // Ray-traced methods: the acceleration structure (`--accel`, empty = the renderer's default)
+    // and an AOV to show instead of the colour (`--aov`, empty = none). Others ignore them.
+    std::string accel;
+    std::string aov;
 };
 
 class Renderer {

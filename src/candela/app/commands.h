@@ -15,6 +15,8 @@ struct RenderArgs {
     int threads = 0;
     float exposure = -1;     // < 0: the scene's
     std::string tonemap;     // empty: the scene's
+    std::string accel;       // ray-traced methods: bvh, grid, octree, embree, brute
+    std::string aov;         // ray-traced methods: normal, depth, primitive, uv, cost
 };
 
 int render_command(const RenderArgs& args);

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
     render->add_option("--exposure", r.exposure, "Exposure multiplier before tone mapping")
         ->check(CLI::PositiveNumber);
     render->add_option("--tonemap", r.tonemap, "clamp (default, as OpenGL), reinhard, aces, filmic");
+    render->add_option("--accel", r.accel,
+                       "Ray-traced methods: bvh (default), grid, octree, embree, brute");
+    render->add_option("--aov", r.aov,
+                       "Ray-traced methods: show normal, depth, primitive, uv or cost instead");
 
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");

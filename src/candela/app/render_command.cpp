@@ -51,6 +51,8 @@ int render_command(const RenderArgs& args) {
     std::unique_ptr<Renderer> renderer = make_renderer(opt.method);  // unknown names fail here
     if (!args.resolution.empty()) parse_resolution(args.resolution, &opt.width, &opt.height);
     opt.spp = args.spp;
+    opt.accel = args.accel;
+    opt.aov = args.aov;
     opt.progress = Progress::stderr_is_terminal();
     float exposure = args.exposure > 0 ? args.exposure : scene.settings.exposure;
     film::ToneMap tm = film::parse_tonemap(args.tonemap.empty() ? scene.settings.tonemap : args.tonemap);

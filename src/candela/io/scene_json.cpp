@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string>& scene_methods() {
-    static const std::vector<std::string> kMethods = {"flat", "gouraud",   "phong", "whitted",
-                                                      "path", "radiosity", "photon"};
+    static const std::vector<std::string> kMethods = {
+        "flat", "gouraud", "phong", "raycast", "whitted", "path", "radiosity", "photon"};
     return kMethods;
 }
 

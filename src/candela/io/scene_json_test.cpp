@@ -170,8 +170,8 @@ TEST_F(SceneJson, ResolutionOutOfRange) {
 
 TEST_F(SceneJson, UnknownMethodSuggests) {
     expect_error("{\"version\": 1, \"render\": {\"method\": @\"phomg\"}}",
-                 "render.method must be one of flat, gouraud, phong, whitted, path, radiosity, "
-                 "photon, got \"phomg\" (did you mean \"phong\"?)");
+                 "render.method must be one of flat, gouraud, phong, raycast, whitted, path, "
+                 "radiosity, photon, got \"phomg\" (did you mean \"phong\"?)");
 }
 
 TEST_F(SceneJson, MethodListComesFromCaller) {

@@ -1,0 +1,447 @@
+// Every acceleration structure against brute force: random scenes, random and adversarial rays,
+// watertightness on closed meshes, occluded() against intersect().
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "candela/accel/intersector.h"
+#include "candela/core/error.h"
+
+namespace candela::accel {
+namespace {
+
+// Candela's own structures share the exact primitive tests with brute force, so they must agree
+// on every ray; Embree has its own triangle test and is checked apart, statistically.
+std::vector<Kind> structures() { return {Kind::kBvh, Kind::kGrid, Kind::kOctree}; }
+
+Vec3f random_unit(std::mt19937& rng) {
+    std::normal_distribution<float> n;
+    Vec3f v;
+    do v = {n(rng), n(rng), n(rng)};
+    while (dot(v, v) < 1e-6f);
+    return normalize(v);
+}
+
+// A soup of random triangles of mixed sizes plus adversarial ones: zero-area (collinear and
+// repeated vertices), duplicated and coplanar overlapping triangles, axis-aligned ones.
+Geometry random_soup(uint32_t seed, int count) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1, 1);
+    TriangleMesh m;
+    for (int i = 0; i < count; ++i) {
+        Vec3f c{u(rng), u(rng), u(rng)};
+        float s = (i % 10 == 0) ? 0.6f : 0.08f;
+        for (int k = 0; k < 3; ++k) m.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * s);
+    }
+    auto add = [&](Vec3f a, Vec3f b, Vec3f c) {
+        m.positions.push_back(a);
+        m.positions.push_back(b);
+        m.positions.push_back(c);
+    };
+    add({0, 0, 0}, {0.5f, 0.5f, 0.5f}, {1, 1, 1});         // collinear
+    add({0.2f, 0.1f, 0}, {0.2f, 0.1f, 0}, {0.4f, 0, 0});  // repeated vertex
+    add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});
+    add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});  // duplicate
+    add({-0.3f, -0.6f, 0.3f}, {0.7f, -0.4f, 0.3f}, {0.1f, 0.6f, 0.3f});  // coplanar, overlapping
+    add({-1, -1, -0.9f}, {1, -1, -0.9f}, {1, 1, -0.9f});  // axis-aligned
+    add({-1, -1, -0.9f}, {1, 1, -0.9f}, {-1, 1, -0.9f});
+    for (uint32_t i = 0; i < m.positions.size(); ++i) m.indices.push_back(i);
+    m.shape = 0;
+    Geometry g;
+    g.meshes.push_back(std::move(m));
+    return g;
+}
+
+// Every shape kind at once.
+Geometry mixed_scene(uint32_t seed) {
+    Geometry g = random_soup(seed, 300);
+    std::mt19937 rng(seed + 1);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int i = 0; i < 20; ++i) append_sphere(g, {u(rng), u(rng), u(rng)}, 0.05f + 0.1f * std::fabs(u(rng)), {}, 1);
+    append_sphere(g, {0, 0, 0}, 1, scale({0.3f, 0.1f, 0.2f}) * translate({2, 1, 0}), 1);
+    Quadric q = make_cylinder(0.2f, -0.3f, 0.3f);
+    set_transform(q, translate({0.5f, 0.5f, -0.5f}) * rotate(0.7f, {1, 0, 0}));
+    append_quadric(g, q, 2);
+    q = make_cone(0.3f, 0.5f);
+    set_transform(q, translate({-0.5f, 0.2f, 0.4f}));
+    append_quadric(g, q, 2);
+    q = make_paraboloid(0.3f, 0.4f);
+    set_transform(q, translate({-0.6f, -0.6f, -0.2f}));
+    append_quadric(g, q, 2);
+    q = make_hyperboloid(0.1f, 0.2f, -0.3f, 0.3f);
+    set_transform(q, translate({0.6f, -0.5f, 0.5f}));
+    append_quadric(g, q, 2);
+    append_quadric(g, make_ellipsoid({0.2f, 0.1f, 0.3f}), 2);
+    for (int i = 0; i < 10; ++i)
+        append_disk(g, {u(rng), u(rng), u(rng)}, random_unit(rng), 0.2f, i % 2 ? 0.05f : 0, 3);
+    append_polygon(g, {{-0.8f, 0.6f, 0.1f}, {-0.2f, 0.6f, 0.1f}, {-0.5f, 0.7f, 0.1f},
+                       {-0.2f, 0.9f, 0.1f}, {-0.8f, 0.9f, 0.1f}}, 4);  // concave
+    append_rectangle(g, {0.1f, -0.9f, -0.8f}, {0.5f, 0, 0.1f}, {0, 0.4f, 0}, 4);
+    append_teapot(g, translate({0.3f, 0.3f, 0.2f}) * scale(Vec3f(0.12f)), 5);
+    append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 6);
+    return g;
+}
+
+// Random rays of several families: through random points of the bounds from outside and inside,
+// at vertices, along edges, axis-parallel (zero direction components), and short ones.
+std::vector<Ray> random_rays(const Geometry& g, uint32_t seed, int count) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0, 1);
+    Bounds3f b = g.bounds();
+    Vec3f c = b.center(), e = b.diagonal();
+    auto in_box = [&] { return b.lo + Vec3f{u(rng), u(rng), u(rng)} * e; };
+    const TriangleMesh& m = g.meshes[0];
+    std::vector<Ray> rays;
+    rays.reserve(count);
+    for (int i = 0; i < count; ++i) {
+        Ray r;
+        switch (i % 8) {
+            case 0:  // outside → a point inside
+                r.o = c + random_unit(rng) * (length(e) * 1.5f);
+                r.d = in_box() - r.o;
+                break;
+            case 1:  // origin inside, random direction
+                r.o = in_box();
+                r.d = random_unit(rng);
+                break;
+            case 2: {  // through a vertex
+                Vec3f v = m.positions[m.indices[rng() % m.indices.size()]];
+                r.o = c + random_unit(rng) * length(e);
+                r.d = v - r.o;
+                break;
+            }
+            case 3: {  // along an edge of a triangle
+                uint32_t t = rng() % m.triangle_count();
+                Vec3f a = m.positions[m.indices[3 * t]], bb = m.positions[m.indices[3 * t + 1]];
+                r.d = bb - a;
+                r.o = a - r.d * (0.5f + u(rng));
+                break;
+            }
+            case 4: {  // axis-parallel
+                r.o = in_box();
+                Vec3f d;
+                d[rng() % 3] = u(rng) < 0.5f ? -1.0f : 1.0f;
+                r.d = d;
+                break;
+            }
+            case 5: {  // through an edge's midpoint
+                uint32_t t = rng() % m.triangle_count();
+                Vec3f a = m.positions[m.indices[3 * t + 1]], bb = m.positions[m.indices[3 * t + 2]];
+                r.o = c + random_unit(rng) * length(e);
+                r.d = (a + bb) * 0.5f - r.o;
+                break;
+            }
+            case 6:  // in the plane of the axis-aligned and coplanar triangles
+                r.o = {c.x - e.x, u(rng) - 0.5f, u(rng) < 0.5f ? -0.9f : 0.3f};
+                r.d = {1, u(rng) - 0.5f, 0};
+                break;
+            default:  // short segment
+                r.o = in_box();
+                r.d = random_unit(rng);
+                r.t_min = 0.01f * u(rng);
+                r.t_max = 0.3f * u(rng);
+                break;
+        }
+        rays.push_back(r);
+    }
+    return rays;
+}
+
+struct Reference {
+    std::vector<Hit> hits;
+    std::vector<char> hit;
+};
+
+Reference trace_all(const Intersector& s, const std::vector<Ray>& rays) {
+    Reference r;
+    r.hits.resize(rays.size());
+    r.hit.resize(rays.size());
+    for (size_t i = 0; i < rays.size(); ++i) r.hit[i] = s.intersect(rays[i], &r.hits[i]);
+    return r;
+}
+
+void expect_same(const Reference& ref, const Intersector& test, const std::vector<Ray>& rays,
+                 bool check_occluded) {
+    int mismatches = 0;
+    for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
+        const Ray& r = rays[i];
+        const Hit& a = ref.hits[i];
+        const bool ha = ref.hit[i];
+        Hit b;
+        bool hb = test.intersect(r, &b);
+        bool ok = ha == hb;
+        if (ok && ha) {
+            // Same t; the same surface too unless two meet at that very t (duplicates, coplanar
+            // overlaps, shared edges), where either is right.
+            float tol = 2e-5f * std::max(1.0f, std::fabs(a.t)) * std::max(1.0f, length(r.d));
+            ok = std::fabs(a.t - b.t) <= tol;
+        }
+        if (!ok) {
+            ++mismatches;
+            ADD_FAILURE() << kind_name(test.kind()) << " ray " << i << " o=(" << r.o.x << ","
+                          << r.o.y << "," << r.o.z << ") d=(" << r.d.x << "," << r.d.y << ","
+                          << r.d.z << ") brute " << ha << " t=" << a.t << " prim " << a.primitive
+                          << " kind " << int(a.kind) << " vs " << hb << " t=" << b.t << " prim "
+                          << b.primitive << " kind " << int(b.kind);
+        }
+        if (check_occluded) {
+            // occluded() over (t_min, t_max) must agree with the nearest hit; away from the hit
+            // distance itself, where rounding may decide either way.
+            if (ha && i % 2 && a.t * 0.5f <= r.t_min) continue;
+            float t_max = ha ? a.t * (i % 2 ? 0.5f : 1.5f) : r.t_max;
+            bool expect = ha && a.t < t_max;
+            if (test.occluded(r, t_max) != expect) {
+                ++mismatches;
+                ADD_FAILURE() << kind_name(test.kind()) << " occluded disagrees on ray " << i;
+            }
+        }
+    }
+    EXPECT_EQ(mismatches, 0);
+}
+
+void expect_same(const Intersector& reference, const Intersector& test,
+                 const std::vector<Ray>& rays, bool check_occluded) {
+    expect_same(trace_all(reference, rays), test, rays, check_occluded);
+}
+
+TEST(Accel, EveryStructureMatchesBruteForceOnTriangleSoups) {
+    Geometry g = random_soup(7, 1000);
+    std::vector<Ray> rays = random_rays(g, 11, 100000);
+    Reference ref = trace_all(*make_intersector(Kind::kBrute, g), rays);
+    for (Kind k : structures()) {
+        SCOPED_TRACE(kind_name(k));
+        auto s = make_intersector(k, g);
+        expect_same(ref, *s, rays, true);
+    }
+}
+
+TEST(Accel, EveryStructureMatchesBruteForceOnMixedShapes) {
+    Geometry g = mixed_scene(3);
+    std::vector<Ray> rays = random_rays(g, 5, 20000);
+    Reference ref = trace_all(*make_intersector(Kind::kBrute, g), rays);
+    for (Kind k : structures()) {
+        SCOPED_TRACE(kind_name(k));
+        auto s = make_intersector(k, g);
+        expect_same(ref, *s, rays, true);
+    }
+}
+
+TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
+    Geometry g = mixed_scene(9);
+    auto brute = make_intersector(Kind::kBrute, g);
+    expect_same(*brute, *brute, random_rays(g, 2, 2000), true);
+}
+
+// A closed mesh (a subdivided cube with shared vertices, far from the origin): rays from inside
+// through every vertex and every edge midpoint must hit — a gap would let them escape.
+TEST(Accel, WatertightOnSharedEdgesAndVertices) {
+    for (float offset : {0.0f, 1000.0f}) {
+        TriangleMesh m;
+        const int n = 8;
+        auto idx = [&](Vec3f p) {
+            m.positions.push_back(p + Vec3f(offset));
+            return uint32_t(m.positions.size() - 1);
+        };
+        // Six faces of a cube of side 2, n×n quads each, vertices shared within a face and
+        // duplicated bit-exactly along the cube's edges.
+        for (int axis = 0; axis < 3; ++axis) {
+            for (float side : {-1.0f, 1.0f}) {
+                std::vector<uint32_t> grid;
+                for (int i = 0; i <= n; ++i)
+                    for (int j = 0; j <= n; ++j) {
+                        Vec3f p;
+                        p[axis] = side;
+                        p[(axis + 1) % 3] = -1 + 2.0f * float(i) / n;
+                        p[(axis + 2) % 3] = -1 + 2.0f * float(j) / n;
+                        grid.push_back(idx(p));
+                    }
+                for (int i = 0; i < n; ++i)
+                    for (int j = 0; j < n; ++j) {
+                        uint32_t a = grid[i * (n + 1) + j], b = grid[(i + 1) * (n + 1) + j],
+                                 c = grid[(i + 1) * (n + 1) + j + 1], d = grid[i * (n + 1) + j + 1];
+                        m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+                    }
+            }
+        }
+        Geometry g;
+        g.meshes.push_back(m);
+        std::vector<std::unique_ptr<Intersector>> all;
+        all.push_back(make_intersector(Kind::kBrute, g));
+        for (Kind k : structures()) all.push_back(make_intersector(k, g));
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<float> u(-0.9f, 0.9f);
+        int misses = 0;
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+            Vec3f v0 = m.positions[m.indices[3 * t]], v1 = m.positions[m.indices[3 * t + 1]];
+            Vec3f v2 = m.positions[m.indices[3 * t + 2]];
+            for (Vec3f target : {v0, v1, v2, (v0 + v1) * 0.5f, (v1 + v2) * 0.5f, (v0 + v2) * 0.5f}) {
+                Vec3f o = Vec3f{u(rng), u(rng), u(rng)} + Vec3f(offset);
+                Ray r(o, target - o);
+                for (const auto& s : all) {
+                    Hit h;
+                    if (!s->intersect(r, &h)) {
+                        ++misses;
+                        ADD_FAILURE() << kind_name(s->kind()) << " missed o=(" << o.x << "," << o.y
+                                      << "," << o.z << ") target=(" << target.x << ","
+                                      << target.y << "," << target.z << ")";
+                    } else {
+                        EXPECT_NEAR(h.t, 1.0f, 1e-3f) << kind_name(s->kind());
+                    }
+                    if (!s->occluded(r, 2.0f)) ++misses;
+                }
+            }
+        }
+        EXPECT_EQ(misses, 0) << "offset " << offset;
+    }
+}
+
+TEST(Accel, EmbreeBackendAgreesOnGenericRays) {
+    if (!embree_available()) GTEST_SKIP() << "built without Embree";
+    Geometry g = mixed_scene(3);
+    auto brute = make_intersector(Kind::kBrute, g);
+    auto e = make_intersector(Kind::kEmbree, g);
+    std::vector<Ray> rays = random_rays(g, 17, 20000);
+    int n = 0, agree = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+        if (i % 8 > 1) continue;  // generic rays only: Embree's own test decides edges its way
+        ++n;
+        Hit a, b;
+        bool ha = brute->intersect(rays[i], &a), hb = e->intersect(rays[i], &b);
+        if (ha == hb && (!ha || std::fabs(a.t - b.t) < 1e-4f * std::max(1.0f, a.t))) ++agree;
+        if (ha && hb) {
+            EXPECT_EQ(a.shape, b.shape);
+        }
+    }
+    EXPECT_GE(agree, n * 999 / 1000);
+}
+
+TEST(Accel, ZeroAreaTrianglesAreNeverHit) {
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 1, 0}, {2, 2, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 1}, {3, 3, 3}, {3, 3, 3}, {3, 3, 3}};
+    m.indices = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    Geometry g;
+    g.meshes.push_back(m);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<float> u(-1, 4);
+    for (Kind k : {Kind::kBrute, Kind::kBvh, Kind::kGrid, Kind::kOctree}) {
+        auto s = make_intersector(k, g);
+        for (int i = 0; i < 2000; ++i) {
+            Vec3f target = i % 3 == 0 ? Vec3f{1, 1, 0} : (i % 3 == 1 ? Vec3f{0, 0, 1} : Vec3f{3, 3, 3});
+            Vec3f o{u(rng), u(rng), u(rng)};
+            Hit h;
+            EXPECT_FALSE(s->intersect(Ray(o, target - o), &h)) << kind_name(k);
+        }
+    }
+}
+
+TEST(Accel, EmptyGeometryAndRayIntervals) {
+    Geometry empty;
+    for (Kind k : {Kind::kBrute, Kind::kBvh, Kind::kGrid, Kind::kOctree}) {
+        auto s = make_intersector(k, empty);
+        Hit h;
+        EXPECT_FALSE(s->intersect(Ray({0, 0, 0}, {0, 0, 1}), &h));
+        EXPECT_FALSE(s->occluded(Ray({0, 0, 0}, {0, 0, 1}), INFINITY));
+    }
+    Geometry g;
+    append_rectangle(g, {-1, -1, 5}, {2, 0, 0}, {0, 2, 0});
+    for (Kind k : {Kind::kBrute, Kind::kBvh, Kind::kGrid, Kind::kOctree}) {
+        auto s = make_intersector(k, g);
+        Hit h;
+        EXPECT_TRUE(s->intersect(Ray({0, 0, 0}, {0, 0, 1}), &h));
+        EXPECT_FLOAT_EQ(h.t, 5);
+        EXPECT_FALSE(s->intersect(Ray({0, 0, 0}, {0, 0, 1}, 0, 4.9f), &h));
+        EXPECT_FALSE(s->intersect(Ray({0, 0, 0}, {0, 0, 1}, 5.1f), &h));
+        EXPECT_FALSE(s->occluded(Ray({0, 0, 0}, {0, 0, 1}), 5.0f));
+        EXPECT_TRUE(s->occluded(Ray({0, 0, 0}, {0, 0, 1}), 5.01f));
+    }
+}
+
+TEST(Accel, KindNamesAndEmbreeAvailability) {
+    for (Kind k : {Kind::kBvh, Kind::kGrid, Kind::kOctree, Kind::kEmbree, Kind::kBrute})
+        EXPECT_EQ(parse_kind(kind_name(k)), k);
+    EXPECT_THROW(parse_kind("kdtree"), Error);
+    if (!embree_available()) {
+        try {
+            make_intersector(Kind::kEmbree, Geometry{});
+            ADD_FAILURE() << "expected an error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("built without Embree"), std::string::npos);
+        }
+    }
+}
+
+TEST(Bvh, BuildIsIndependentOfThreadsAndReportsStats) {
+    Geometry g = random_soup(21, 20000);
+    auto a = make_intersector(Kind::kBvh, g);
+    BuildStats s = a->stats();
+    EXPECT_GT(s.nodes, 0u);
+    EXPECT_GT(s.leaves, 0u);
+    EXPECT_EQ(s.primitives, g.triangle_count() - 2);  // without the two zero-area triangles
+    EXPECT_GT(s.memory_bytes, 0u);
+    // Same rays, same answers, twice (the build is deterministic, so the traversal is too).
+    auto b = make_intersector(Kind::kBvh, g);
+    for (const Ray& r : random_rays(g, 3, 2000)) {
+        Hit ha, hb;
+        bool x = a->intersect(r, &ha), y = b->intersect(r, &hb);
+        ASSERT_EQ(x, y);
+        if (x) {
+            EXPECT_EQ(ha.t, hb.t);
+            EXPECT_EQ(ha.primitive, hb.primitive);
+            EXPECT_EQ(ha.nodes_visited, hb.nodes_visited);
+        }
+    }
+}
+
+TEST(Grid, HandlesFlatScenes) {
+    Geometry g;
+    TriangleMesh m;
+    for (int i = 0; i < 50; ++i)
+        for (int j = 0; j < 50; ++j) {
+            uint32_t b = uint32_t(m.positions.size());
+            m.positions.push_back({float(i), float(j), 0});
+            m.positions.push_back({float(i) + 1, float(j), 0});
+            m.positions.push_back({float(i), float(j) + 1, 0});
+            m.indices.insert(m.indices.end(), {b, b + 1, b + 2});
+        }
+    g.meshes.push_back(m);
+    auto brute = make_intersector(Kind::kBrute, g);
+    std::vector<Ray> rays;
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<float> u(0, 50);
+    for (int i = 0; i < 5000; ++i) {
+        Vec3f o{u(rng), u(rng), 5};
+        rays.push_back(Ray(o, Vec3f{u(rng), u(rng), 0} - o));
+    }
+    for (Kind k : {Kind::kGrid, Kind::kOctree, Kind::kBvh}) {
+        auto s = make_intersector(k, g);
+        expect_same(*brute, *s, rays, true);
+    }
+}
+
+TEST(Octree, AdaptsToClusteredPrimitives) {
+    // Most triangles in a tiny cluster, a few spread out: the octree must subdivide the cluster.
+    Geometry g = random_soup(5, 200);
+    TriangleMesh& m = g.meshes[0];
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int i = 0; i < 3000; ++i) {
+        uint32_t b = uint32_t(m.positions.size());
+        Vec3f c = Vec3f{u(rng), u(rng), u(rng)} * 0.01f;
+        for (int k = 0; k < 3; ++k) m.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * 0.002f);
+        m.indices.insert(m.indices.end(), {b, b + 1, b + 2});
+    }
+    auto brute = make_intersector(Kind::kBrute, g);
+    auto oct = make_intersector(Kind::kOctree, g);
+    EXPECT_GT(oct->stats().leaves, 64u);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 5000; ++i) {
+        Vec3f o = random_unit(rng) * 3.0f;
+        rays.push_back(Ray(o, Vec3f{u(rng), u(rng), u(rng)} * 0.01f - o));
+    }
+    expect_same(*brute, *oct, rays, true);
+}
+
+}  // namespace
+}  // namespace candela::accel

@@ -1,0 +1,246 @@
+#include "candela/accel/geometry.h"
+
+#include <cmath>
+
+#include "candela/accel/shapes.h"
+#include "candela/accel/teapot_data.h"
+#include "candela/scene/tessellate.h"
+
+namespace candela::accel {
+
+namespace {
+
+Mat4 inverse_or_identity(const Mat4& m) {
+    Mat4 inv;
+    if (!invert(m, &inv)) inv = Mat4::identity();
+    return inv;
+}
+
+}  // namespace
+
+size_t Geometry::triangle_count() const {
+    size_t n = 0;
+    for (const TriangleMesh& m : meshes) n += m.triangle_count();
+    return n;
+}
+
+Bounds3f Geometry::bounds() const {
+    Bounds3f b;
+    for (const TriangleMesh& m : meshes)
+        for (uint32_t i : m.indices) b.extend(m.positions[i]);
+    for (const Sphere& s : spheres) b.extend(bounds_of(s));
+    for (const Quadric& q : quadrics) b.extend(bounds_of(q));
+    for (const Disk& d : disks) b.extend(bounds_of(d));
+    for (const Polygon& p : polygons)
+        for (uint32_t i = 0; i < p.count; ++i) b.extend(polygon_vertices[p.first + i]);
+    for (const BezierPatch& p : patches)
+        for (const Vec3f& q : p.cp) b.extend(q);
+    return b;
+}
+
+void set_transform(Quadric& q, const Mat4& world_from_object) {
+    q.world_from_object = world_from_object;
+    q.object_from_world = inverse_or_identity(world_from_object);
+}
+
+void set_transform(Sphere& s, const Mat4& world_from_object) {
+    s.world_from_object = world_from_object;
+    s.object_from_world = inverse_or_identity(world_from_object);
+}
+
+Quadric make_ellipsoid(Vec3f r) {
+    Quadric q;
+    q.c[0] = 1 / (r.x * r.x);
+    q.c[1] = 1 / (r.y * r.y);
+    q.c[2] = 1 / (r.z * r.z);
+    q.c[9] = -1;
+    q.clip = {-r, r};
+    return q;
+}
+
+Quadric make_cylinder(float radius, float z_min, float z_max) {
+    Quadric q;
+    q.c[0] = 1;
+    q.c[1] = 1;
+    q.c[9] = -radius * radius;
+    q.clip = {{-radius, -radius, z_min}, {radius, radius, z_max}};
+    return q;
+}
+
+Quadric make_cone(float r, float h) {
+    // x² + y² − k²(h − z)² = 0 with k = r/h.
+    Quadric q;
+    float k2 = (r / h) * (r / h);
+    q.c[0] = 1;
+    q.c[1] = 1;
+    q.c[2] = -k2;
+    q.c[8] = 2 * k2 * h;
+    q.c[9] = -k2 * h * h;
+    q.clip = {{-r, -r, 0}, {r, r, h}};
+    return q;
+}
+
+Quadric make_paraboloid(float r, float z_max) {
+    // x² + y² − (r²/z_max)·z = 0.
+    Quadric q;
+    q.c[0] = 1;
+    q.c[1] = 1;
+    q.c[8] = -(r * r) / z_max;
+    q.clip = {{-r, -r, 0}, {r, r, z_max}};
+    return q;
+}
+
+Quadric make_hyperboloid(float a, float c, float z_min, float z_max) {
+    Quadric q;
+    q.c[0] = 1 / (a * a);
+    q.c[1] = 1 / (a * a);
+    q.c[2] = -1 / (c * c);
+    q.c[9] = -1;
+    float zm = std::max(std::fabs(z_min), std::fabs(z_max));
+    float rmax = a * std::sqrt(1 + zm * zm / (c * c));
+    q.clip = {{-rmax, -rmax, z_min}, {rmax, rmax, z_max}};
+    return q;
+}
+
+void append_quadric(Geometry& g, Quadric q, int shape) {
+    q.shape = shape;
+    q.object_from_world = inverse_or_identity(q.world_from_object);
+    g.quadrics.push_back(q);
+}
+
+void append_sphere(Geometry& g, Vec3f center, float radius, const Mat4& world_from_object,
+                   int shape) {
+    Sphere s;
+    s.center = center;
+    s.radius = radius;
+    s.shape = shape;
+    set_transform(s, world_from_object);
+    g.spheres.push_back(s);
+}
+
+void append_polygon(Geometry& g, const std::vector<Vec3f>& v, int shape) {
+    if (v.size() < 3) return;
+    // Newell's method for the plane normal of a possibly non-convex polygon.
+    Vec3f n;
+    for (size_t i = 0; i < v.size(); ++i) {
+        const Vec3f& a = v[i];
+        const Vec3f& b = v[(i + 1) % v.size()];
+        n.x += (a.y - b.y) * (a.z + b.z);
+        n.y += (a.z - b.z) * (a.x + b.x);
+        n.z += (a.x - b.x) * (a.y + b.y);
+    }
+    n = normalize(n);
+    if (dot(n, n) == 0) return;  // zero area
+    Polygon p;
+    p.first = uint32_t(g.polygon_vertices.size());
+    p.count = uint32_t(v.size());
+    p.normal = n;
+    p.shape = shape;
+    // uv over the bounding rectangle in the plane, aligned with the first edge.
+    Vec3f tu = v[1] - v[0];
+    tu = normalize(tu - n * dot(tu, n));
+    if (dot(tu, tu) == 0) tu = normalize(cross(n, std::fabs(n.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0}));
+    Vec3f tv = cross(n, tu);
+    float lu = INFINITY, hu = -INFINITY, lv = INFINITY, hv = -INFINITY;
+    for (const Vec3f& q : v) {
+        float a = dot(q - v[0], tu), b = dot(q - v[0], tv);
+        lu = std::min(lu, a); hu = std::max(hu, a);
+        lv = std::min(lv, b); hv = std::max(hv, b);
+    }
+    p.origin = v[0] + tu * lu + tv * lv;
+    p.u_edge = tu * (hu - lu);
+    p.v_edge = tv * (hv - lv);
+    g.polygon_vertices.insert(g.polygon_vertices.end(), v.begin(), v.end());
+    g.polygons.push_back(p);
+}
+
+void append_rectangle(Geometry& g, Vec3f corner, Vec3f u, Vec3f v, int shape) {
+    size_t before = g.polygons.size();
+    append_polygon(g, {corner, corner + u, corner + u + v, corner + v}, shape);
+    if (g.polygons.size() == before) return;
+    Polygon& p = g.polygons.back();
+    p.origin = corner;
+    p.u_edge = u;
+    p.v_edge = v;
+}
+
+void append_disk(Geometry& g, Vec3f center, Vec3f normal, float radius, float inner_radius,
+                 int shape) {
+    Disk d;
+    d.center = center;
+    d.normal = normalize(normal);
+    if (dot(d.normal, d.normal) == 0) return;
+    Vec3f a = std::fabs(d.normal.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+    d.tangent = normalize(a - d.normal * dot(a, d.normal));
+    d.radius = radius;
+    d.inner_radius = inner_radius;
+    d.shape = shape;
+    g.disks.push_back(d);
+}
+
+void append_plane(Geometry& g, Vec3f point, Vec3f normal, int shape) {
+    Plane p;
+    p.point = point;
+    p.normal = normalize(normal);
+    if (dot(p.normal, p.normal) == 0) return;
+    Vec3f a = std::fabs(p.normal.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+    p.u_axis = normalize(a - p.normal * dot(a, p.normal));
+    p.v_axis = cross(p.normal, p.u_axis);
+    p.shape = shape;
+    g.planes.push_back(p);
+}
+
+void append_bezier_patch(Geometry& g, const Vec3f cp[16], int shape) {
+    BezierPatch p;
+    for (int i = 0; i < 16; ++i) p.cp[i] = cp[i];
+    p.shape = shape;
+    g.patches.push_back(p);
+}
+
+void append_teapot(Geometry& g, const Mat4& world_from_object, int shape) {
+    for (int i = 0; i < teapot::kPatchCount; ++i) {
+        Vec3f cp[16];
+        for (int j = 0; j < 16; ++j) {
+            const float* v = teapot::kVertices[teapot::kPatches[i][j] - 1];
+            cp[j] = transform_point(world_from_object, {v[0], v[1], v[2]});
+        }
+        append_bezier_patch(g, cp, shape);
+    }
+}
+
+Geometry build_geometry(const scene::Scene& scene) {
+    Geometry g;
+    for (size_t i = 0; i < scene.shapes.size(); ++i) {
+        const scene::Shape& s = scene.shapes[i];
+        const int id = int(i);
+        switch (s.type) {
+            case scene::ShapeType::kMesh:
+            case scene::ShapeType::kBox: {
+                // Boxes as twelve triangles: exact (planar faces) and watertight along the edges.
+                scene::Mesh m = scene::tessellate(scene, s);
+                TriangleMesh t;
+                t.positions = std::move(m.positions);
+                t.normals = std::move(m.normals);
+                t.uvs = std::move(m.uvs);
+                t.indices = std::move(m.indices);
+                t.shape = id;
+                g.meshes.push_back(std::move(t));
+                break;
+            }
+            case scene::ShapeType::kSphere:
+                append_sphere(g, s.center, s.radius, s.world_from_object, id);
+                break;
+            case scene::ShapeType::kQuad: {
+                const Mat4& m = s.world_from_object;
+                Vec3f c0 = transform_point(m, s.center - s.u * 0.5f - s.v * 0.5f);
+                Vec3f cu = transform_point(m, s.center + s.u * 0.5f - s.v * 0.5f);
+                Vec3f cv = transform_point(m, s.center - s.u * 0.5f + s.v * 0.5f);
+                append_rectangle(g, c0, cu - c0, cv - c0, id);
+                break;
+            }
+        }
+    }
+    return g;
+}
+
+}  // namespace candela::accel

@@ -1,0 +1,53 @@
+// The one interface every acceleration structure implements: nearest hit and any hit (shadow
+// rays) against a Geometry. It is virtual per structure — a renderer picks the structure once
+// (`--accel bvh|grid|octree|embree|brute`) and calls it per ray; inside, traversal and
+// primitive tests are plain code with no virtual call and no allocation per ray or primitive.
+// Thread-safe: any number of threads may trace rays at once.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "candela/accel/geometry.h"
+#include "candela/accel/ray.h"
+
+namespace candela::accel {
+
+enum class Kind { kBvh, kGrid, kOctree, kEmbree, kBrute };
+
+// "bvh", "grid", "octree", "embree", "brute"; parse_kind throws candela::Error naming them.
+Kind parse_kind(const std::string& name);
+const char* kind_name(Kind kind);
+// Whether this build has the Embree backend (Embree 3 found at configure time).
+bool embree_available();
+
+struct BuildStats {
+    double build_ms = 0;        // wall time of the build, this structure only
+    size_t memory_bytes = 0;    // nodes, cells and the structure's own primitive copies
+    size_t nodes = 0;           // inner nodes / non-empty cells
+    size_t leaves = 0;
+    size_t primitives = 0;      // bounded primitives indexed (Bézier patches count per piece)
+};
+
+class Intersector {
+public:
+    virtual ~Intersector() = default;
+    // The nearest hit with t in (ray.t_min, ray.t_max); fills *hit (including its cost counters,
+    // also on a miss) and returns true, or returns false.
+    virtual bool intersect(const Ray& ray, Hit* hit) const = 0;
+    // Whether anything lies on the ray with t in (ray.t_min, t_max).
+    virtual bool occluded(const Ray& ray, float t_max) const = 0;
+    virtual Kind kind() const = 0;
+    virtual BuildStats stats() const = 0;
+    // The geometry this structure was built over (its own copy).
+    virtual const Geometry& geometry() const = 0;
+};
+
+// Builds the structure over a copy of `geometry` (built in parallel where the structure allows,
+// on the current thread arena). Throws candela::Error "built without Embree" for kEmbree when
+// Embree was not found at configure time.
+std::unique_ptr<Intersector> make_intersector(Kind kind, const Geometry& geometry);
+std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry);
+
+}  // namespace candela::accel

@@ -1,0 +1,487 @@
+#include "candela/accel/shapes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace candela::accel {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+// Orthonormal basis around unit n (Duff et al., "Building an Orthonormal Basis, Revisited",
+// JCGT 6(1), 2017).
+void orthonormal_basis(Vec3f n, Vec3f* b1, Vec3f* b2) {
+    float sign = std::copysign(1.0f, n.z);
+    float a = -1.0f / (sign + n.z);
+    float b = n.x * n.y * a;
+    *b1 = {1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x};
+    *b2 = {b, sign + n.y * n.y * a, -n.y};
+}
+
+Vec3f project_on_plane(Vec3f v, Vec3f n) {
+    float nn = dot(n, n);
+    return nn > 0 ? v - n * (dot(v, n) / nn) : v;
+}
+
+// Roots of a t² + b t + c in ascending order, without cancellation (Press et al., Numerical
+// Recipes §5.6). Returns the number of real roots.
+int solve_quadratic(double a, double b, double c, double* t0, double* t1) {
+    if (a == 0) {
+        if (b == 0) return 0;
+        *t0 = *t1 = -c / b;
+        return 1;
+    }
+    double disc = b * b - 4 * a * c;
+    if (disc < 0) return 0;
+    double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+    double r0 = q / a;
+    double r1 = q != 0 ? c / q : r0;
+    *t0 = std::min(r0, r1);
+    *t1 = std::max(r0, r1);
+    return 2;
+}
+
+bool inside(const Bounds3f& b, double x, double y, double z) {
+    return x >= b.lo.x && x <= b.hi.x && y >= b.lo.y && y <= b.hi.y && z >= b.lo.z && z <= b.hi.z;
+}
+
+void quadric_gradient(const float* c, double x, double y, double z, double* g) {
+    g[0] = 2 * c[0] * x + c[3] * y + c[4] * z + c[6];
+    g[1] = 2 * c[1] * y + c[3] * x + c[5] * z + c[7];
+    g[2] = 2 * c[2] * z + c[4] * x + c[5] * y + c[8];
+}
+
+Bounds3f transformed_bounds(const Mat4& m, const Bounds3f& b) {
+    Bounds3f out;
+    for (int i = 0; i < 8; ++i) {
+        Vec3f p{(i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z};
+        out.extend(transform_point(m, p));
+    }
+    return out;
+}
+
+}  // namespace
+
+bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max, float* t) {
+    Vec3f o = transform_point(s.object_from_world, ray.o);
+    Vec3f d = transform_vector(s.object_from_world, ray.d);
+    // Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems
+    // ch. 7: the discriminant from the distance of the line to the centre (no b² − ac
+    // cancellation), the near root from the stable quadratic formula.
+    Vec3f f = o - s.center;
+    float a = dot(d, d);
+    if (!(a > 0)) return false;
+    float b = -dot(f, d);
+    Vec3f l = f + d * (b / a);
+    float r2 = s.radius * s.radius;
+    float disc = r2 - dot(l, l);
+    if (disc < 0) return false;
+    float c = dot(f, f) - r2;
+    float q = b + std::copysign(std::sqrt(a * disc), b);
+    float t0, t1;
+    if (q == 0) {
+        t0 = t1 = 0;
+    } else {
+        t0 = c / q;
+        t1 = q / a;
+    }
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > t_min && t0 < t_max) {
+        *t = t0;
+        return true;
+    }
+    if (t1 > t_min && t1 < t_max) {
+        *t = t1;
+        return true;
+    }
+    return false;
+}
+
+void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit) {
+    Vec3f o = transform_point(s.object_from_world, ray.o);
+    Vec3f d = transform_vector(s.object_from_world, ray.d);
+    Vec3f q = o + d * t - s.center;
+    float len = length(q);
+    if (len > 0) q = q * (s.radius / len);  // back onto the surface (pbrt-v3 §3.9.4)
+    Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
+    float phi = std::atan2(-q.z, q.x);
+    if (phi < 0) phi += float(kTwoPi);
+    float theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
+    hit->p = transform_point(s.world_from_object, s.center + q);
+    hit->ng = normalize(transform_normal(s.object_from_world, n));
+    hit->ns = hit->ng;
+    hit->uv = {phi / float(kTwoPi), 1.0f - theta / kPi};
+    Vec3f dpdu{q.z * float(kTwoPi), 0, -q.x * float(kTwoPi)};
+    Vec3f dpdv = Vec3f{std::cos(theta) * std::cos(phi), -std::sin(theta),
+                       -std::cos(theta) * std::sin(phi)} * (-kPi * s.radius);
+    hit->dpdu = transform_vector(s.world_from_object, dpdu);
+    hit->dpdv = transform_vector(s.world_from_object, dpdv);
+}
+
+bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t) {
+    Vec3f of = transform_point(q.object_from_world, ray.o);
+    Vec3f df = transform_vector(q.object_from_world, ray.d);
+    const double ox = of.x, oy = of.y, oz = of.z, dx = df.x, dy = df.y, dz = df.z;
+    const float* c = q.c;
+    double a = c[0] * dx * dx + c[1] * dy * dy + c[2] * dz * dz + c[3] * dx * dy + c[4] * dx * dz +
+               c[5] * dy * dz;
+    double b = 2 * (c[0] * ox * dx + c[1] * oy * dy + c[2] * oz * dz) +
+               c[3] * (ox * dy + oy * dx) + c[4] * (ox * dz + oz * dx) +
+               c[5] * (oy * dz + oz * dy) + c[6] * dx + c[7] * dy + c[8] * dz;
+    double cc = c[0] * ox * ox + c[1] * oy * oy + c[2] * oz * oz + c[3] * ox * oy +
+                c[4] * ox * oz + c[5] * oy * oz + c[6] * ox + c[7] * oy + c[8] * oz + c[9];
+    double r[2];
+    int n = solve_quadratic(a, b, cc, &r[0], &r[1]);
+    for (int i = 0; i < n; ++i) {
+        if (!(r[i] > t_min && r[i] < t_max)) continue;
+        if (!inside(q.clip, ox + r[i] * dx, oy + r[i] * dy, oz + r[i] * dz)) continue;
+        *t = float(r[i]);
+        if (!(*t > t_min && *t < t_max)) continue;
+        return true;
+    }
+    return false;
+}
+
+void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit) {
+    Vec3f o = transform_point(q.object_from_world, ray.o);
+    Vec3f d = transform_vector(q.object_from_world, ray.d);
+    Vec3f p = o + d * t;
+    double g[3];
+    quadric_gradient(q.c, p.x, p.y, p.z, g);
+    Vec3f n = normalize(Vec3f{float(g[0]), float(g[1]), float(g[2])});
+    float phi = std::atan2(p.y, p.x);
+    if (phi < 0) phi += float(kTwoPi);
+    float ext = q.clip.hi.z - q.clip.lo.z;
+    float v = ext > 0 && std::isfinite(ext) ? (p.z - q.clip.lo.z) / ext : 0;
+    Vec3f around = Vec3f{-p.y, p.x, 0} * float(kTwoPi);
+    if (dot(around, around) == 0) orthonormal_basis(n, &around, &around);
+    Vec3f dpdu = project_on_plane(around, n);
+    Vec3f dpdv = project_on_plane(Vec3f{0, 0, ext > 0 && std::isfinite(ext) ? ext : 1}, n);
+    if (dot(dpdv, dpdv) == 0) dpdv = cross(n, dpdu);
+    hit->p = transform_point(q.world_from_object, p);
+    hit->ng = normalize(transform_normal(q.object_from_world, n));
+    hit->ns = hit->ng;
+    hit->uv = {phi / float(kTwoPi), v};
+    hit->dpdu = transform_vector(q.world_from_object, dpdu);
+    hit->dpdv = transform_vector(q.world_from_object, dpdv);
+}
+
+bool intersect_disk(const Disk& k, const Ray& ray, float t_min, float t_max, float* t) {
+    float denom = dot(ray.d, k.normal);
+    if (denom == 0) return false;
+    float tt = dot(k.center - ray.o, k.normal) / denom;
+    if (!(tt > t_min && tt < t_max)) return false;
+    Vec3f q = ray.at(tt) - k.center;
+    float r2 = dot(q, q) - dot(q, k.normal) * dot(q, k.normal);
+    if (r2 > k.radius * k.radius || r2 < k.inner_radius * k.inner_radius) return false;
+    *t = tt;
+    return true;
+}
+
+void surface_disk(const Disk& k, const Ray& ray, float t, Hit* hit) {
+    Vec3f q = ray.at(t) - k.center;
+    q = q - k.normal * dot(q, k.normal);
+    Vec3f bt = cross(k.normal, k.tangent);
+    float r = length(q);
+    float phi = std::atan2(dot(q, bt), dot(q, k.tangent));
+    if (phi < 0) phi += float(kTwoPi);
+    float dr = k.radius - k.inner_radius;
+    hit->p = k.center + q;
+    hit->ng = k.normal;
+    hit->ns = k.normal;
+    hit->uv = {phi / float(kTwoPi), dr > 0 ? (k.radius - r) / dr : 0};
+    hit->dpdu = cross(k.normal, q) * float(kTwoPi);
+    hit->dpdv = r > 0 ? q * (-dr / r) : k.tangent * -dr;
+}
+
+bool intersect_plane(const Plane& pl, const Ray& ray, float t_min, float t_max, float* t) {
+    float denom = dot(ray.d, pl.normal);
+    if (denom == 0) return false;
+    float tt = dot(pl.point - ray.o, pl.normal) / denom;
+    if (!(tt > t_min && tt < t_max)) return false;
+    *t = tt;
+    return true;
+}
+
+void surface_plane(const Plane& pl, const Ray& ray, float t, Hit* hit) {
+    Vec3f q = ray.at(t) - pl.point;
+    q = q - pl.normal * dot(q, pl.normal);
+    hit->p = pl.point + q;
+    hit->ng = pl.normal;
+    hit->ns = pl.normal;
+    hit->uv = {dot(q, pl.u_axis), dot(q, pl.v_axis)};
+    hit->dpdu = pl.u_axis;
+    hit->dpdv = pl.v_axis;
+}
+
+int polygon_drop_axis(Vec3f n) {
+    float ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+    return ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+}
+
+bool intersect_polygon(const Polygon& pg, const Vec2f* pv, int drop, const Ray& ray, float t_min,
+                       float t_max, float* t) {
+    float denom = dot(ray.d, pg.normal);
+    if (denom == 0) return false;
+    float tt = dot(pg.origin - ray.o, pg.normal) / denom;
+    if (!(tt > t_min && tt < t_max)) return false;
+    Vec3f p = ray.at(tt);
+    const int ax = drop == 0 ? 1 : 0, ay = drop == 2 ? 1 : 2;
+    const float px = p[ax], py = p[ay];
+    // Even–odd rule by counting edge crossings of a ray in +x (Franklin's PNPOLY; Haines,
+    // "Point in Polygon Strategies", Graphics Gems IV). Half-open edges make a point on an edge
+    // shared by two coplanar polygons fall in exactly one of them.
+    bool in = false;
+    for (uint32_t i = 0, j = pg.count - 1; i < pg.count; j = i++) {
+        const Vec2f a = pv[i], b = pv[j];
+        if ((a.y > py) != (b.y > py) && px < (b.x - a.x) * (py - a.y) / (b.y - a.y) + a.x)
+            in = !in;
+    }
+    if (!in) return false;
+    *t = tt;
+    return true;
+}
+
+void surface_polygon(const Polygon& pg, const Ray& ray, float t, Hit* hit) {
+    Vec3f q = ray.at(t) - pg.origin;
+    q = q - pg.normal * dot(q, pg.normal);
+    // Solve q = a·u_edge + b·v_edge by the 2×2 normal equations.
+    float uu = dot(pg.u_edge, pg.u_edge), uv = dot(pg.u_edge, pg.v_edge),
+          vv = dot(pg.v_edge, pg.v_edge);
+    float qu = dot(q, pg.u_edge), qv = dot(q, pg.v_edge);
+    float det = uu * vv - uv * uv;
+    hit->p = pg.origin + q;
+    hit->ng = pg.normal;
+    hit->ns = pg.normal;
+    hit->uv = det != 0 ? Vec2f{(qu * vv - qv * uv) / det, (qv * uu - qu * uv) / det} : Vec2f{};
+    hit->dpdu = pg.u_edge;
+    hit->dpdv = pg.v_edge;
+}
+
+void surface_triangle(const TriangleMesh& m, uint32_t tri, float b1, float b2, Hit* hit) {
+    const uint32_t i0 = m.indices[3 * tri], i1 = m.indices[3 * tri + 1], i2 = m.indices[3 * tri + 2];
+    const Vec3f p0 = m.positions[i0], p1 = m.positions[i1], p2 = m.positions[i2];
+    const float b0 = 1 - b1 - b2;
+    hit->p = p0 * b0 + p1 * b1 + p2 * b2;
+    Vec3f e1 = p1 - p0, e2 = p2 - p0;
+    Vec3f ng = normalize(cross(e1, e2));
+    hit->ng = ng;
+    if (m.normals.size() == m.positions.size()) {
+        Vec3f ns = normalize(m.normals[i0] * b0 + m.normals[i1] * b1 + m.normals[i2] * b2);
+        hit->ns = dot(ns, ns) > 0 ? ns : ng;
+    } else {
+        hit->ns = ng;
+    }
+    Vec2f t0{0, 0}, t1{1, 0}, t2{0, 1};
+    if (m.uvs.size() == m.positions.size()) {
+        t0 = m.uvs[i0];
+        t1 = m.uvs[i1];
+        t2 = m.uvs[i2];
+    }
+    hit->uv = t0 * b0 + t1 * b1 + t2 * b2;
+    // ∂p/∂u, ∂p/∂v from the uv parameterisation (pbrt-v3 §3.6.2); any tangent frame when the uvs
+    // are degenerate.
+    Vec2f d1 = t1 - t0, d2 = t2 - t0;
+    float det = d1.x * d2.y - d1.y * d2.x;
+    if (std::fabs(det) < 1e-12f) {
+        orthonormal_basis(dot(ng, ng) > 0 ? ng : Vec3f{0, 0, 1}, &hit->dpdu, &hit->dpdv);
+    } else {
+        float inv = 1 / det;
+        hit->dpdu = (e1 * d2.y - e2 * d1.y) * inv;
+        hit->dpdv = (e2 * d1.x - e1 * d2.x) * inv;
+    }
+}
+
+// --- Bézier patches -------------------------------------------------------------------------
+
+Vec3f bezier_eval(const Vec3f cp[16], float u, float v, Vec3f* dpdu, Vec3f* dpdv) {
+    auto bern = [](float t, float* b, float* db) {
+        float s = 1 - t;
+        b[0] = s * s * s;
+        b[1] = 3 * s * s * t;
+        b[2] = 3 * s * t * t;
+        b[3] = t * t * t;
+        db[0] = -3 * s * s;
+        db[1] = 3 * s * s - 6 * s * t;
+        db[2] = 6 * s * t - 3 * t * t;
+        db[3] = 3 * t * t;
+    };
+    float bu[4], dbu[4], bv[4], dbv[4];
+    bern(u, bu, dbu);
+    bern(v, bv, dbv);
+    Vec3f p, du, dv;
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            const Vec3f& q = cp[4 * r + c];
+            p += q * (bu[c] * bv[r]);
+            du += q * (dbu[c] * bv[r]);
+            dv += q * (bu[c] * dbv[r]);
+        }
+    }
+    if (dpdu) *dpdu = du;
+    if (dpdv) *dpdv = dv;
+    return p;
+}
+
+namespace {
+
+// De Casteljau split of the cubic a[0..3] (stride `stride`) at 1/2 into lo and hi.
+void split_cubic(const Vec3f* a, int stride, Vec3f* lo, Vec3f* hi) {
+    Vec3f p0 = a[0], p1 = a[stride], p2 = a[2 * stride], p3 = a[3 * stride];
+    Vec3f p01 = (p0 + p1) * 0.5f, p12 = (p1 + p2) * 0.5f, p23 = (p2 + p3) * 0.5f;
+    Vec3f p012 = (p01 + p12) * 0.5f, p123 = (p12 + p23) * 0.5f;
+    Vec3f m = (p012 + p123) * 0.5f;
+    lo[0] = p0; lo[stride] = p01; lo[2 * stride] = p012; lo[3 * stride] = m;
+    hi[0] = m; hi[stride] = p123; hi[2 * stride] = p23; hi[3 * stride] = p3;
+}
+
+struct PatchNode {
+    Vec3f cp[16];  // in the ray frame: x, y across the ray, z along it (unit-length units)
+    float s0, s1, t0, t1;  // sub-domain of the piece, [0,1]²
+    int depth;
+};
+
+}  // namespace
+
+bool intersect_bezier(const BezierPiece& piece, const Ray& ray, float t_min, float t_max, float* t,
+                      float* u_out, float* v_out) {
+    const float dlen = length(ray.d);
+    if (!(dlen > 0)) return false;
+    const Vec3f dz = ray.d / dlen;
+    Vec3f dx, dy;
+    orthonormal_basis(dz, &dx, &dy);
+    constexpr int kMaxDepth = 6;
+    constexpr int kStack = 3 * kMaxDepth + 2;
+    PatchNode stack[kStack];
+    int top = 0;
+    {
+        PatchNode& n0 = stack[top++];
+        for (int i = 0; i < 16; ++i) {
+            Vec3f q = piece.cp[i] - ray.o;
+            n0.cp[i] = {dot(q, dx), dot(q, dy), dot(q, dz)};
+        }
+        n0.s0 = 0; n0.s1 = 1; n0.t0 = 0; n0.t1 = 1; n0.depth = 0;
+    }
+    float extent0 = 0;
+    {
+        Bounds3f b;
+        for (const Vec3f& q : stack[0].cp) b.extend(q);
+        extent0 = max_component(b.diagonal());
+    }
+    const float z_min = t_min * dlen;
+    float z_best = t_max * dlen;
+    bool found = false;
+    const float tol = std::max(extent0, 1e-30f) * 1e-6f;
+    while (top > 0) {
+        PatchNode node = stack[--top];
+        Bounds3f b;
+        for (const Vec3f& q : node.cp) b.extend(q);
+        const float slack = tol;
+        if (b.lo.x > slack || b.hi.x < -slack || b.lo.y > slack || b.hi.y < -slack) continue;
+        if (b.hi.z < z_min || b.lo.z > z_best) continue;
+        const float ext = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+        if (node.depth >= kMaxDepth || ext < extent0 * (1.0f / 64.0f)) {
+            // Newton on F(s,t) = (x, y) = 0 over this node's own control points.
+            float s = 0.5f, tt = 0.5f;
+            bool converged = false;
+            Vec3f p;
+            for (int it = 0; it < 12; ++it) {
+                Vec3f ds, dt;
+                p = bezier_eval(node.cp, s, tt, &ds, &dt);
+                if (std::fabs(p.x) < tol && std::fabs(p.y) < tol) {
+                    converged = true;
+                    break;
+                }
+                float det = ds.x * dt.y - ds.y * dt.x;
+                if (det == 0) break;
+                s -= (p.x * dt.y - p.y * dt.x) / det;
+                tt -= (ds.x * p.y - ds.y * p.x) / det;
+                if (!(std::fabs(s - 0.5f) < 2) || !(std::fabs(tt - 0.5f) < 2)) break;
+            }
+            constexpr float kSlack = 1e-4f;
+            if (!converged || s < -kSlack || s > 1 + kSlack || tt < -kSlack || tt > 1 + kSlack)
+                continue;
+            if (!(p.z > z_min && p.z < z_best)) continue;
+            s = std::clamp(s, 0.0f, 1.0f);
+            tt = std::clamp(tt, 0.0f, 1.0f);
+            float ls = node.s0 + s * (node.s1 - node.s0), lt = node.t0 + tt * (node.t1 - node.t0);
+            *u_out = piece.u0 + ls * (piece.u1 - piece.u0);
+            *v_out = piece.v0 + lt * (piece.v1 - piece.v0);
+            z_best = p.z;
+            found = true;
+            continue;
+        }
+        // Four children: split every row in u, then every column of both halves in v.
+        Vec3f lo[16], hi[16];
+        for (int r = 0; r < 4; ++r) split_cubic(&node.cp[4 * r], 1, &lo[4 * r], &hi[4 * r]);
+        const float sm = 0.5f * (node.s0 + node.s1), tm = 0.5f * (node.t0 + node.t1);
+        PatchNode kids[4];
+        for (int c = 0; c < 4; ++c) {
+            split_cubic(&lo[c], 4, &kids[0].cp[c], &kids[1].cp[c]);
+            split_cubic(&hi[c], 4, &kids[2].cp[c], &kids[3].cp[c]);
+        }
+        kids[0].s0 = node.s0; kids[0].s1 = sm; kids[0].t0 = node.t0; kids[0].t1 = tm;
+        kids[1].s0 = node.s0; kids[1].s1 = sm; kids[1].t0 = tm; kids[1].t1 = node.t1;
+        kids[2].s0 = sm; kids[2].s1 = node.s1; kids[2].t0 = node.t0; kids[2].t1 = tm;
+        kids[3].s0 = sm; kids[3].s1 = node.s1; kids[3].t0 = tm; kids[3].t1 = node.t1;
+        for (PatchNode& k : kids) {
+            k.depth = node.depth + 1;
+            if (top < kStack) stack[top++] = k;
+        }
+    }
+    if (!found) return false;
+    *t = z_best / dlen;
+    return *t > t_min && *t < t_max;
+}
+
+void surface_bezier(const BezierPatch& patch, float u, float v, Hit* hit) {
+    Vec3f du, dv;
+    hit->p = bezier_eval(patch.cp, u, v, &du, &dv);
+    Vec3f n = cross(du, dv);
+    // Degenerate at collapsed edges (the teapot's lid and bottom centres): take the derivatives
+    // a little inside the domain, where the surface is regular.
+    if (dot(n, n) < 1e-20f * std::max(dot(du, du) + dot(dv, dv), 1e-30f) || dot(n, n) == 0) {
+        float uu = std::clamp(u, 1e-3f, 1 - 1e-3f), vv = std::clamp(v, 1e-3f, 1 - 1e-3f);
+        Vec3f du2, dv2;
+        bezier_eval(patch.cp, uu, vv, &du2, &dv2);
+        n = cross(du2, dv2);
+        if (dot(du, du) == 0) du = du2;
+        if (dot(dv, dv) == 0) dv = dv2;
+    }
+    hit->ng = normalize(n);
+    hit->ns = hit->ng;
+    hit->uv = {u, v};
+    hit->dpdu = du;
+    hit->dpdv = dv;
+}
+
+// --- bounds ---------------------------------------------------------------------------------
+
+Bounds3f bounds_of(const Sphere& s) {
+    Bounds3f b;
+    b.lo = s.center - Vec3f(s.radius);
+    b.hi = s.center + Vec3f(s.radius);
+    return transformed_bounds(s.world_from_object, b);
+}
+
+Bounds3f bounds_of(const Quadric& q) { return transformed_bounds(q.world_from_object, q.clip); }
+
+Bounds3f bounds_of(const Disk& k) {
+    // The disk's extent along each axis i is r·sqrt(1 − n_i²).
+    Bounds3f b;
+    for (int i = 0; i < 3; ++i) {
+        float e = k.radius * std::sqrt(std::max(0.0f, 1 - k.normal[i] * k.normal[i]));
+        b.lo[i] = k.center[i] - e;
+        b.hi[i] = k.center[i] + e;
+    }
+    return b;
+}
+
+Bounds3f bounds_of(const BezierPiece& p) {
+    Bounds3f b;
+    for (const Vec3f& q : p.cp) b.extend(q);
+    return b;
+}
+
+}  // namespace candela::accel

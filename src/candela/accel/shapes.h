@@ -1,0 +1,108 @@
+// Exact ray–surface intersection for every shape kind, one function per kind. Each tests the open
+// interval (t_min, t_max) and, on a hit, returns t and the few numbers (barycentrics, patch
+// parameters) from which surface_* rebuilds the full Hit once the nearest hit is known, so the
+// traversal carries only (t, primitive, u, v).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "candela/accel/geometry.h"
+#include "candela/accel/ray.h"
+
+namespace candela::accel {
+
+// The ray in the form the watertight triangle test wants (Woop, Benthin & Wald, "Watertight
+// Ray/Triangle Intersection", JCGT 2(1), 2013): the dominant axis kz of d, the other two in an
+// order that keeps the winding, and the shear that maps d to +z.
+struct WatertightRay {
+    Vec3f o;
+    int kx = 0, ky = 1, kz = 2;
+    float sx = 0, sy = 0, sz = 1;
+
+    explicit WatertightRay(const Ray& r) : o(r.o) {
+        float ax = std::fabs(r.d.x), ay = std::fabs(r.d.y), az = std::fabs(r.d.z);
+        kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+        kx = kz == 2 ? 0 : kz + 1;
+        ky = kx == 2 ? 0 : kx + 1;
+        if (r.d[kz] < 0) std::swap(kx, ky);
+        sx = r.d[kx] / r.d[kz];
+        sy = r.d[ky] / r.d[kz];
+        sz = 1.0f / r.d[kz];
+    }
+};
+
+// Watertight test, no back-face culling. On a hit writes t and the barycentrics of v1 (b1) and
+// v2 (b2). A ray through a shared edge or vertex hits at least one of the triangles sharing it.
+inline bool intersect_triangle(const WatertightRay& r, Vec3f v0, Vec3f v1, Vec3f v2, float t_min,
+                               float t_max, float* t_out, float* b1_out, float* b2_out) {
+    const Vec3f a = v0 - r.o, b = v1 - r.o, c = v2 - r.o;
+    const float ax = a[r.kx] - r.sx * a[r.kz], ay = a[r.ky] - r.sy * a[r.kz];
+    const float bx = b[r.kx] - r.sx * b[r.kz], by = b[r.ky] - r.sy * b[r.kz];
+    const float cx = c[r.kx] - r.sx * c[r.kz], cy = c[r.ky] - r.sy * c[r.kz];
+    float u = cx * by - cy * bx;
+    float v = ax * cy - ay * cx;
+    float w = bx * ay - by * ax;
+    // On an edge in single precision: decide it in double, as the paper does (section 3.3).
+    if (u == 0 || v == 0 || w == 0) {
+        u = float(double(cx) * double(by) - double(cy) * double(bx));
+        v = float(double(ax) * double(cy) - double(ay) * double(cx));
+        w = float(double(bx) * double(ay) - double(by) * double(ax));
+    }
+    if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) return false;
+    const float det = u + v + w;
+    if (det == 0) return false;
+    const float az = r.sz * a[r.kz], bz = r.sz * b[r.kz], cz = r.sz * c[r.kz];
+    const float tt = u * az + v * bz + w * cz;
+    // Compare t·det against the interval scaled by |det| to stay division-free until a hit.
+    const float sign = det < 0 ? -1.0f : 1.0f;
+    const float tt_s = tt * sign, det_a = det * sign;
+    if (!(tt_s > t_min * det_a) || !(tt_s < t_max * det_a)) return false;
+    const float inv = 1.0f / det;
+    *t_out = tt * inv;
+    *b1_out = v * inv;
+    *b2_out = w * inv;
+    return true;
+}
+
+// A piece of a Bézier patch, its control points re-derived for the sub-domain [u0,u1]×[v0,v1] of
+// patch `patch` (so its bounding box is tight). The BVH holds pieces, not whole patches.
+struct BezierPiece {
+    Vec3f cp[16];
+    uint32_t patch = 0;
+    float u0 = 0, u1 = 1, v0 = 0, v1 = 1;
+};
+
+// Each returns true on a hit with *t in (t_min, t_max). Where a shape needs its hit parameters
+// later they are written to *u, *v.
+bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max, float* t);
+bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t);
+bool intersect_disk(const Disk& d, const Ray& ray, float t_min, float t_max, float* t);
+bool intersect_plane(const Plane& p, const Ray& ray, float t_min, float t_max, float* t);
+bool intersect_polygon(const Polygon& p, const Vec2f* projected, int drop_axis, const Ray& ray,
+                       float t_min, float t_max, float* t);
+// Subdivision of the piece in a ray-aligned frame until it is small, then Newton iteration
+// (Martin et al., "Practical Ray Tracing of Trimmed NURBS Surfaces", JGT 2000; Benthin et al.
+// 2004). *u, *v are the patch's own parameters.
+bool intersect_bezier(const BezierPiece& piece, const Ray& ray, float t_min, float t_max, float* t,
+                      float* u, float* v);
+
+// Full hit records from the traversal's (t, u, v).
+void surface_triangle(const TriangleMesh& mesh, uint32_t tri, float b1, float b2, Hit* hit);
+void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit);
+void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit);
+void surface_disk(const Disk& d, const Ray& ray, float t, Hit* hit);
+void surface_plane(const Plane& p, const Ray& ray, float t, Hit* hit);
+void surface_polygon(const Polygon& p, const Ray& ray, float t, Hit* hit);
+void surface_bezier(const BezierPatch& patch, float u, float v, Hit* hit);
+
+// World-space bounds.
+Bounds3f bounds_of(const Sphere& s);
+Bounds3f bounds_of(const Quadric& q);
+Bounds3f bounds_of(const Disk& d);
+Bounds3f bounds_of(const BezierPiece& p);
+
+// The polygon in 2D with its dominant normal axis dropped, for the even–odd test.
+int polygon_drop_axis(Vec3f normal);
+
+}  // namespace candela::accel

@@ -1,0 +1,16 @@
+// The factories behind make_intersector, one per structure (internal to accel/).
+#pragma once
+
+#include <memory>
+
+#include "candela/accel/intersector.h"
+
+namespace candela::accel {
+
+std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry);
+std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry);
+std::unique_ptr<Intersector> make_grid_intersector(Geometry&& geometry);
+std::unique_ptr<Intersector> make_octree_intersector(Geometry&& geometry);
+std::unique_ptr<Intersector> make_embree_intersector(Geometry&& geometry);  // throws without Embree
+
+}  // namespace candela::accel

@@ -1,0 +1,33 @@
+// Ray casting, "the simplest form of ray tracing, no recursion" (Appel 1968): one primary ray
+// through each pixel centre, the nearest hit shaded with the local lighting equation of shading/
+// — the very code the rasterizer uses, in eye space — so that with no shadows a ray-cast image
+// matches the rasterizer's Phong shading of the same scene. Rays start on the near plane and end
+// on the far plane, as the rasterizer clips. Fills Film::depth (eye-space −z) and Film::normal
+// (world-space shading normal). An AOV replaces the colour with one quantity as an image:
+// normal (n·0.5 + 0.5), depth (eye-space depth / the largest depth seen), primitive (a colour per
+// shape and primitive id), uv (u, v, 0, fractional parts), cost (nodes + primitives visited by the
+// traversal, as a heat map over the image's maximum).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "candela/accel/intersector.h"
+#include "candela/renderer.h"
+
+namespace candela::trace {
+
+enum class Aov { kNone, kNormal, kDepth, kPrimitive, kUv, kCost };
+
+// "none", "normal", "depth", "primitive", "uv", "cost"; throws candela::Error naming them.
+Aov parse_aov(const std::string& name);
+
+struct RaycastOptions {
+    accel::Kind accel = accel::Kind::kBvh;
+    Aov aov = Aov::kNone;
+};
+
+std::unique_ptr<Renderer> make_raycast_renderer();
+std::unique_ptr<Renderer> make_raycast_renderer(const RaycastOptions& options);
+
+}  // namespace candela::trace
