@@ -1,1 +1,25 @@
-# Benchmarks arrive in the next commit.
+# Benchmarks (Google Benchmark). candela_raster_bench times Candela's rasterizer against Mesa's
+# (OSMesa) on a 1M-triangle mesh at 1920x1080; bench/raster_vs_mesa.sh runs it with repetitions.
+# The OSMesa harness is test-only code in tests/mesa/, compiled in here too so that the benchmark
+# builds without the tests.
+add_executable(candela_raster_bench
+  raster_bench.cpp
+  ${PROJECT_SOURCE_DIR}/tests/mesa/osmesa_render.cpp)
+target_include_directories(candela_raster_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(candela_raster_bench PRIVATE candela benchmark::benchmark PkgConfig::OSMESA)
+target_compile_options(candela_raster_bench PRIVATE -Wall -Wextra)
+if(CANDELA_NATIVE)
+  target_compile_options(candela_raster_bench PRIVATE -march=native)
+endif()
+
+# accel_bench: Candela's BVH, grid and octree against Embree 3 (the peer, when installed by
+# bench/setup-peers.sh). Prints the table; --json FILE writes one record per case.
+add_executable(accel_bench accel_bench.cpp)
+target_link_libraries(accel_bench PRIVATE candela TBB::tbb tinyobjloader::tinyobjloader)
+target_compile_options(accel_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(accel_bench PRIVATE CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND AND TARGET embree)
+  target_link_libraries(accel_bench PRIVATE embree)
+  target_compile_definitions(accel_bench PRIVATE CANDELA_BENCH_EMBREE=1)
+endif()

@@ -10,17 +10,21 @@
 //
 // Mesa has no per-pixel (Phong) shading, so candela/phong is compared with mesa/smooth.
 // Times are wall-clock (both sides are multi-threaded: TBB over all cores, llvmpipe with
-// LP_NUM_THREADS, default all cores). After the runs the program prints Candela/Mesa ratios of
-// the median times (of the means when run without --benchmark_repetitions). bench/raster_vs_mesa.sh
-// runs it with 5 repetitions of at least 2 s each.
+// LP_NUM_THREADS, default all cores; CANDELA_BENCH_THREADS=N sets both), plus the CPU time of all
+// threads (counter cpu_ms), which moves less on a shared machine. After the runs the program
+// prints Candela/Mesa ratios of both, of the medians (of the means without
+// --benchmark_repetitions). bench/raster_vs_mesa.sh runs it with 5 repetitions of at least 2 s.
 #include <benchmark/benchmark.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
 
+#include "candela/core/parallel.h"
 #include "candela/raster/renderer.h"
 #include "candela/scene/tessellate.h"
 #include "mesa/osmesa_render.h"
@@ -85,16 +89,30 @@ const scene::Scene& bench_scene() {
     return s;
 }
 
+// CPU time of every thread of the process: the work a frame costs, which (unlike wall time) hardly
+// changes when other programs share the cores.
+double process_cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+void set_cpu_counter(benchmark::State& state, double cpu_ms) {
+    state.counters["cpu_ms"] = benchmark::Counter(cpu_ms, benchmark::Counter::kAvgIterations);
+}
+
 void candela_frame(benchmark::State& state, raster::Shading shading) {
     const scene::Scene& s = bench_scene();
     RenderOptions options;
     options.width = kWidth;
     options.height = kHeight;
+    double cpu0 = process_cpu_ms();
     for (auto _ : state) {
         film::Film film = raster::render_scene(s, shading, options);
         benchmark::DoNotOptimize(film.rgb.data());
         benchmark::ClobberMemory();
     }
+    set_cpu_counter(state, process_cpu_ms() - cpu0);
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(s.meshes[0].triangle_count()));
 }
 
@@ -116,10 +134,12 @@ void mesa_frame(benchmark::State& state, mesa::ShadeModel shade) {
     m.scene.bind_single();
     m.scene.draw_bound();  // a warm-up frame: Mesa compiles its shader variant on first use
     mesa::finish();
+    double cpu0 = process_cpu_ms();
     for (auto _ : state) {
         m.scene.draw_bound();
         mesa::finish();
     }
+    set_cpu_counter(state, process_cpu_ms() - cpu0);
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(m.scene.triangle_count()));
     state.SetLabel(m.context.renderer());
 }
@@ -134,39 +154,51 @@ public:
         ConsoleReporter::ReportRuns(runs);
         for (const Run& r : runs) {
             const std::string& name = r.run_name.function_name;
+            auto cpu = r.counters.find("cpu_ms");
+            Times t{r.GetAdjustedRealTime(), cpu != r.counters.end() ? double(cpu->second) : 0.0};
             if (r.run_type == Run::RT_Aggregate) {
-                if (r.aggregate_name == "median") medians_[name] = r.GetAdjustedRealTime();
+                if (r.aggregate_name == "median") medians_[name] = t;
             } else {
-                auto& [sum, n] = means_[name];
-                sum += r.GetAdjustedRealTime();
-                ++n;
+                Times& sum = sums_[name];
+                sum.wall += t.wall;
+                sum.cpu += t.cpu;
+                ++counts_[name];
             }
         }
     }
     void Finalize() override {
         ConsoleReporter::Finalize();
-        const char* basis = medians_.empty() ? "mean" : "median";
-        auto time = [&](const std::string& name) -> double {
+        const char* basis = medians_.empty() ? "means" : "medians";
+        auto times = [&](const std::string& name) -> Times {
             if (auto it = medians_.find(name); it != medians_.end()) return it->second;
-            if (auto it = means_.find(name); it != means_.end() && it->second.second > 0)
-                return it->second.first / it->second.second;
-            return 0;
+            if (auto it = sums_.find(name); it != sums_.end())
+                return {it->second.wall / counts_[name], it->second.cpu / counts_[name]};
+            return {};
         };
-        std::printf("\nCandela / Mesa wall time (%s, ms; ratio > 1: Candela slower)\n", basis);
+        std::printf("\nCandela / Mesa, %s in ms (ratio > 1: Candela slower)\n", basis);
+        std::printf("  %-16s %-12s %8s %8s %7s   %8s %8s %7s\n", "candela", "mesa", "wall", "wall",
+                    "ratio", "cpu", "cpu", "ratio");
         const std::pair<const char*, const char*> pairs[] = {{"candela/flat", "mesa/flat"},
                                                              {"candela/gouraud", "mesa/smooth"},
                                                              {"candela/phong", "mesa/smooth"}};
         for (const auto& [c, m] : pairs) {
-            double tc = time(c), tm = time(m);
-            if (tc > 0 && tm > 0)
-                std::printf("  %-16s %9.1f  /  %-12s %9.1f  =  %6.2f\n", c, tc, m, tm, tc / tm);
+            Times tc = times(c), tm = times(m);
+            if (tc.wall > 0 && tm.wall > 0)
+                std::printf("  %-16s %-12s %8.1f %8.1f %7.2f   %8.1f %8.1f %7.2f\n", c, m, tc.wall,
+                            tm.wall, tc.wall / tm.wall, tc.cpu, tm.cpu,
+                            tm.cpu > 0 ? tc.cpu / tm.cpu : 0.0);
         }
+        std::printf("  (cpu: CPU time of all the process's threads per frame)\n");
         std::fflush(stdout);
     }
 
 private:
-    std::map<std::string, double> medians_;
-    std::map<std::string, std::pair<double, int>> means_;
+    struct Times {
+        double wall = 0, cpu = 0;
+    };
+    std::map<std::string, Times> medians_;
+    std::map<std::string, Times> sums_;
+    std::map<std::string, int> counts_;
 };
 
 void register_benchmarks() {
@@ -174,7 +206,8 @@ void register_benchmarks() {
         benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond)->UseRealTime();
     };
     reg("candela/flat", [](benchmark::State& s) { candela_frame(s, raster::Shading::kFlat); });
-    reg("candela/gouraud", [](benchmark::State& s) { candela_frame(s, raster::Shading::kGouraud); });
+    reg("candela/gouraud",
+        [](benchmark::State& s) { candela_frame(s, raster::Shading::kGouraud); });
     reg("candela/phong", [](benchmark::State& s) { candela_frame(s, raster::Shading::kPhong); });
     reg("mesa/flat", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kFlat); });
     reg("mesa/smooth", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kSmooth); });
@@ -183,11 +216,21 @@ void register_benchmarks() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // CANDELA_BENCH_THREADS=N runs both sides on N threads (Candela's task arena, llvmpipe's
+    // LP_NUM_THREADS unless that is set already); single-threaded figures are steadier on a shared
+    // machine. llvmpipe reads the variable when the first context is created, after this.
+    if (const char* t = std::getenv("CANDELA_BENCH_THREADS"); t && std::atoi(t) > 0) {
+        set_thread_count(std::atoi(t));
+        setenv("LP_NUM_THREADS", t, 0);
+    }
     register_benchmarks();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::AddCustomContext("mesh", "sphere, 1048576 triangles");
     benchmark::AddCustomContext("resolution", "1920x1080");
+    benchmark::AddCustomContext("candela_threads", std::to_string(thread_count()));
+    const char* lp = std::getenv("LP_NUM_THREADS");
+    benchmark::AddCustomContext("LP_NUM_THREADS", lp ? lp : "(all cores)");
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::Shutdown();

@@ -7,6 +7,7 @@
 # Defaults: the binary in build-bench/bench/ (or build/bench/), 5 repetitions. Environment:
 #   REPS=N            repetitions (default 5)
 #   MIN_TIME=S        minimum seconds per repetition (default 2; a Candela frame takes ~0.5 s)
+#   CANDELA_BENCH_THREADS=N  threads for both Candela and llvmpipe (default: all cores)
 #   GALLIUM_DRIVER    llvmpipe (default) or softpipe — Mesa's rasterizer
 #   LP_NUM_THREADS    llvmpipe's thread count (default: all cores)
 # Run it on an otherwise idle machine; the medians of noisy shared machines vary by ±10 %.
@@ -31,6 +32,6 @@ if [ -z "$bin" ]; then
   exit 2
 fi
 
-echo "raster_vs_mesa: $bin, ${REPS:-5} repetitions of >= ${MIN_TIME:-2} s, GALLIUM_DRIVER=${GALLIUM_DRIVER:-(default)}, LP_NUM_THREADS=${LP_NUM_THREADS:-(default)}" >&2
+echo "raster_vs_mesa: $bin, ${REPS:-5} repetitions of >= ${MIN_TIME:-2} s, GALLIUM_DRIVER=${GALLIUM_DRIVER:-(default)}, LP_NUM_THREADS=${LP_NUM_THREADS:-(default)}, CANDELA_BENCH_THREADS=${CANDELA_BENCH_THREADS:-(all cores)}" >&2
 exec "$bin" --benchmark_repetitions="${REPS:-5}" --benchmark_min_time="${MIN_TIME:-2}" \
   --benchmark_report_aggregates_only=true "$@"

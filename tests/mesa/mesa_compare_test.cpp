@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <ostream>
 #include <string>
 
 #include "candela/film/film.h"
@@ -24,8 +25,8 @@ namespace {
 
 constexpr int kWidth = 128;
 constexpr int kHeight = 96;
-constexpr int kTolerance = 2;             // per channel, in 1/255
-constexpr double kMinMatching = 0.995;    // fraction of pixels
+constexpr int kTolerance = 2;           // per channel, in 1/255
+constexpr double kMinMatching = 0.995;  // fraction of pixels
 
 // A unit sphere at the origin seen from +z, one white-ish diffuse + specular material, no lights.
 scene::Scene base_scene() {
@@ -62,6 +63,9 @@ struct Case {
     std::function<scene::Scene()> build;
     raster::Shading shading = raster::Shading::kGouraud;
 };
+
+// Names the case in gtest's messages instead of dumping its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 std::vector<Case> cases() {
     std::vector<Case> v;
@@ -187,32 +191,39 @@ TEST_P(MesaCompare, MatchesMesaPixelByPixel) {
     ASSERT_EQ(film.height, kHeight);
     std::vector<uint8_t> ours = film::to_linear8(film);
 
-    ShadeModel shade = c.shading == raster::Shading::kFlat ? ShadeModel::kFlat : ShadeModel::kSmooth;
+    ShadeModel shade =
+        c.shading == raster::Shading::kFlat ? ShadeModel::kFlat : ShadeModel::kSmooth;
     Image theirs = render(s, shade, kWidth, kHeight);
 
     // Guard against two blank images agreeing: the scene must cover a fair part of the frame.
     size_t n = size_t(kWidth) * kHeight, covered = 0;
     for (size_t i = 0; i < n; ++i)
         for (int ch = 0; ch < 3; ++ch)
-            if (std::abs(int(theirs.rgba[i * 4 + ch]) - int(std::nearbyint(s.background[ch] * 255))) > kTolerance) {
+            if (std::abs(int(theirs.rgba[i * 4 + ch]) -
+                         int(std::nearbyint(s.background[ch] * 255))) > kTolerance) {
                 ++covered;
                 break;
             }
     EXPECT_GT(covered, n / 20) << c.name << ": Mesa drew almost nothing";
 
-    size_t matching = 0;
+    size_t matching = 0, identical = 0;
     int worst = 0, worst_x = 0, worst_y = 0;
     std::vector<uint8_t> diff(n * 3);
     for (size_t i = 0; i < n; ++i) {
         int d = 0;
-        for (int ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(int(ours[i * 3 + ch]) - int(theirs.rgba[i * 4 + ch])));
+        for (int ch = 0; ch < 3; ++ch)
+            d = std::max(d, std::abs(int(ours[i * 3 + ch]) - int(theirs.rgba[i * 4 + ch])));
         if (d <= kTolerance) ++matching;
+        if (d == 0) ++identical;
         if (d > worst) worst = d, worst_x = int(i % kWidth), worst_y = int(i / kWidth);
         for (int ch = 0; ch < 3; ++ch) diff[i * 3 + ch] = uint8_t(std::min(255, d * 16));
     }
     double fraction = double(matching) / double(n);
-    std::printf("[ mesa     ] %-24s %7.3f %% of pixels within %d/255 (largest difference %d at (%d, %d))\n",
-                c.name.c_str(), 100 * fraction, kTolerance, worst, worst_x, worst_y);
+    std::printf(
+        "[ mesa     ] %-24s %7.3f %% within %d/255, %7.3f %% identical, largest difference %d at "
+        "(%d, %d)\n",
+        c.name.c_str(), 100 * fraction, kTolerance, 100 * double(identical) / double(n), worst,
+        worst_x, worst_y);
     RecordProperty("matching_percent", std::to_string(100 * fraction));
 
     if (const char* dir = std::getenv("CANDELA_MESA_DUMP")) {
@@ -227,13 +238,15 @@ TEST_P(MesaCompare, MatchesMesaPixelByPixel) {
     const uint8_t* m = theirs.at(worst_x, worst_y);
     const uint8_t* o = &ours[(size_t(worst_y) * kWidth + worst_x) * 3];
     EXPECT_GE(fraction, kMinMatching)
-        << c.name << ": worst pixel (" << worst_x << ", " << worst_y << ") Candela (" << int(o[0]) << ", "
-        << int(o[1]) << ", " << int(o[2]) << ") vs Mesa (" << int(m[0]) << ", " << int(m[1]) << ", "
-        << int(m[2]) << "); rerun with CANDELA_MESA_DUMP=<dir> for images";
+        << c.name << ": worst pixel (" << worst_x << ", " << worst_y << ") Candela (" << int(o[0])
+        << ", " << int(o[1]) << ", " << int(o[2]) << ") vs Mesa (" << int(m[0]) << ", " << int(m[1])
+        << ", " << int(m[2]) << "); rerun with CANDELA_MESA_DUMP=<dir> for images";
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, MesaCompare, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                             return info.param.name;
+                         });
 
 }  // namespace
 }  // namespace candela::mesa

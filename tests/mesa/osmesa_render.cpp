@@ -1,9 +1,9 @@
 #include "mesa/osmesa_render.h"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,7 +20,8 @@ struct Context::Impl {
     std::vector<uint8_t> buffer;  // OSMesa's colour buffer, row 0 at the bottom (OSMESA_Y_UP)
 };
 
-Context::Context(int width, int height) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
+Context::Context(int width, int height)
+    : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
     if (width <= 0 || height <= 0) throw Error("mesa::Context: size must be positive");
     impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!impl_->ctx) throw Error("mesa::Context: OSMesaCreateContextExt failed");
@@ -83,7 +84,8 @@ void set_material(GLenum face, const scene::Material& m) {
 
 const scene::Material& material_of(const scene::Scene& s, int index) {
     static const scene::Material kDefault;
-    return index >= 0 && index < static_cast<int>(s.materials.size()) ? s.materials[index] : kDefault;
+    return index >= 0 && index < static_cast<int>(s.materials.size()) ? s.materials[index]
+                                                                      : kDefault;
 }
 
 // The model-view must already be eye_from_world: GL transforms positions and spot directions by
@@ -94,14 +96,15 @@ void set_light(GLenum id, const scene::Light& l) {
     set4(id, GL_DIFFUSE, l.diffuse, 1, true);
     set4(id, GL_SPECULAR, l.specular, 1, true);
     Vec4f pos = l.type == scene::LightType::kDirectional ? Vec4f(-l.direction, 0.0f)
-                                                          : Vec4f(l.position, 1.0f);
+                                                         : Vec4f(l.position, 1.0f);
     const GLfloat p[4] = {pos.x, pos.y, pos.z, pos.w};
     glLightfv(id, GL_POSITION, p);
     const GLfloat down[3] = {0, 0, -1};
     if (l.type == scene::LightType::kSpot) {
         const GLfloat d[3] = {l.spot_direction.x, l.spot_direction.y, l.spot_direction.z};
         glLightfv(id, GL_SPOT_DIRECTION, d);
-        float cutoff = l.spot_cutoff_deg == 180 ? 180.0f : std::clamp(l.spot_cutoff_deg, 0.0f, 90.0f);
+        float cutoff =
+            l.spot_cutoff_deg == 180 ? 180.0f : std::clamp(l.spot_cutoff_deg, 0.0f, 90.0f);
         glLightf(id, GL_SPOT_CUTOFF, cutoff);
         glLightf(id, GL_SPOT_EXPONENT, std::clamp(l.spot_exponent, 0.0f, 128.0f));
     } else {
@@ -140,7 +143,8 @@ constexpr GLsizei kStride = 6 * sizeof(GLfloat);  // interleaved position, norma
 
 // ---- GLScene -----------------------------------------------------------------------------------
 
-GLScene::GLScene(const scene::Scene& s, const scene::TessellationOptions& tessellation) : scene_(s) {
+GLScene::GLScene(const scene::Scene& s, const scene::TessellationOptions& tessellation)
+    : scene_(s) {
     for (const scene::Shape& shape : s.shapes) {
         scene::Mesh mesh = scene::tessellate(s, shape, tessellation);
         if (mesh.indices.empty()) continue;
@@ -157,8 +161,8 @@ GLScene::GLScene(const scene::Scene& s, const scene::TessellationOptions& tessel
         b.material = shape.material;
         glGenBuffers(1, &b.vbo);
         glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(GLfloat)), vertices.data(),
-                     GL_STATIC_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(GLfloat)),
+                     vertices.data(), GL_STATIC_DRAW);
         glGenBuffers(1, &b.ibo);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
         glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
@@ -245,8 +249,9 @@ void GLScene::draw() const {
 }
 
 void GLScene::bind_single() const {
-    if (batches_.size() != 1) throw Error("mesa::GLScene::bind_single: the scene has " +
-                                          std::to_string(batches_.size()) + " batches, not 1");
+    if (batches_.size() != 1)
+        throw Error("mesa::GLScene::bind_single: the scene has " + std::to_string(batches_.size()) +
+                    " batches, not 1");
     bind_batch(batches_[0]);
 }
 

@@ -11,8 +11,9 @@
 //
 // What GL cannot express: per-fragment (Phong) shading — ShadeModel::kSmooth (Gouraud) is the
 // closest Mesa can do, and the benchmark's "Phong" row for Mesa is that; the R·V highlight
-// (Highlight::kPhong); the centroid colour for flat shading; fog per vertex; textures (not set
-// here). Those settings are ignored.
+// (Highlight::kPhong); the centroid colour for flat shading; fog per vertex. Not set here (yet):
+// textures, blending of materials with alpha < 1, supersampling (spp). Those settings are ignored,
+// so compare only scenes without them. Lights beyond GL_MAX_LIGHTS (8) are dropped.
 //
 // Mesa driver: OSMesa in Mesa 22.3 is a gallium front end; GALLIUM_DRIVER=llvmpipe (the default
 // when Mesa was built with LLVM, as on Debian 12) or GALLIUM_DRIVER=softpipe picks the rasterizer,
@@ -88,7 +89,7 @@ public:
 
 private:
     struct Batch {
-        unsigned vbo = 0, ibo = 0;   // GL buffer names
+        unsigned vbo = 0, ibo = 0;  // GL buffer names
         size_t vertex_count = 0, index_count = 0;
         int material = -1;
     };

@@ -44,30 +44,36 @@ scene::Scene quad_scene() {
     return s;
 }
 
-uint8_t to8(float v) { return static_cast<uint8_t>(std::nearbyint(std::clamp(v, 0.0f, 1.0f) * 255)); }
+uint8_t to8(float v) {
+    return static_cast<uint8_t>(std::nearbyint(std::clamp(v, 0.0f, 1.0f) * 255));
+}
 
 Vec3f expected_quad_colour(const scene::Scene& s) {
     shading::LightModel model;
     model.global_ambient = s.global_ambient;
     Mat4 eye_from_world = s.camera.eye_from_world();
     std::vector<shading::GLLight> lights;
-    for (const scene::Light& l : s.lights) lights.push_back(shading::to_gl_light(l, eye_from_world));
+    for (const scene::Light& l : s.lights)
+        lights.push_back(shading::to_gl_light(l, eye_from_world));
     Vec3f p = transform_point(eye_from_world, {0, 0, 0});
-    Vec4f c = shading::light_point(model, lights, shading::to_gl_material(s.materials[0]), p, {0, 0, 1});
+    Vec4f c =
+        shading::light_point(model, lights, shading::to_gl_material(s.materials[0]), p, {0, 0, 1});
     return clamp01(c.xyz());
 }
 
 void expect_pixel_near(const Image& img, int x, int y, Vec3f want, int tolerance) {
     const uint8_t* px = img.at(x, y);
     for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(int(px[c]), int(to8(want[c])), tolerance) << "pixel (" << x << ", " << y << ") channel " << c;
+        EXPECT_NEAR(int(px[c]), int(to8(want[c])), tolerance)
+            << "pixel (" << x << ", " << y << ") channel " << c;
 }
 
 TEST(OSMesaHarness, ReportsItsDriver) {
     Context ctx(8, 8);
     std::string r = ctx.renderer();
     EXPECT_FALSE(r.empty());
-    std::printf("[ OSMesa   ] GL_RENDERER = %s; GL_VERSION = %s\n", r.c_str(), ctx.version().c_str());
+    std::printf("[ OSMesa   ] GL_RENDERER = %s; GL_VERSION = %s\n", r.c_str(),
+                ctx.version().c_str());
 }
 
 TEST(OSMesaHarness, DirectionalLightOnQuadMatchesLightingEquation) {

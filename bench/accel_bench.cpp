@@ -1,0 +1,399 @@
+// Candela's acceleration structures against Embree 3 (when installed): the same meshes, the same
+// rays, one run. Cases: primary camera rays at 1024², incoherent rays (origins on the bounding
+// sphere towards random points inside), shadow rays (from the primary hits to a point light), at
+// 1 and 2 threads; build times; memory per triangle. Prints Mrays/s (median of --repeat runs),
+// the ratio to Embree, and a hit checksum (hit count, mean t) that shows both found the same hits.
+//
+//   accel_bench [--bunny PATH] [--big-side N] [--repeat N] [--structures bvh,grid,octree]
+//               [--json FILE]
+//
+// Candela is timed through Intersector::intersect (which also completes the hit record: normal,
+// uv, ∂p/∂u…), Embree through rtcIntersect1/rtcOccluded1 alone, so the ratio is conservative.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "candela/accel/intersector.h"
+
+#ifdef CANDELA_BENCH_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+using namespace candela;
+using namespace candela::accel;
+
+namespace {
+
+struct Options {
+    std::string bunny = CANDELA_SOURCE_DIR "/assets/stanford-bunny/stanford-bunny.obj";
+    int big_side = 710;  // 2·710² ≈ 1.0M triangles
+    int repeat = 3;
+    std::vector<std::string> structures = {"bvh", "grid", "octree"};
+    std::string json;
+    int primary_side = 1024;
+    int incoherent = 1 << 19;
+};
+
+TriangleMesh load_obj(const std::string& path) {
+    tinyobj::ObjReader reader;
+    tinyobj::ObjReaderConfig cfg;
+    cfg.triangulate = true;
+    TriangleMesh m;
+    if (!reader.ParseFromFile(path, cfg)) {
+        std::fprintf(stderr, "accel_bench: cannot read %s: %s\n", path.c_str(), reader.Error().c_str());
+        return m;
+    }
+    const auto& v = reader.GetAttrib().vertices;
+    for (size_t i = 0; i + 2 < v.size(); i += 3) m.positions.push_back({v[i], v[i + 1], v[i + 2]});
+    for (const auto& s : reader.GetShapes())
+        for (const auto& idx : s.mesh.indices) m.indices.push_back(uint32_t(idx.vertex_index));
+    return m;
+}
+
+// A rippled, folded height field: 2·n² triangles with varied sizes and orientations.
+TriangleMesh procedural_mesh(int n) {
+    TriangleMesh m;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+            float x = float(i) / n * 2 - 1, z = float(j) / n * 2 - 1;
+            float y = 0.15f * std::sin(9 * x) * std::cos(7 * z) + 0.05f * std::sin(40 * x * z) +
+                      0.3f * std::exp(-8 * (x * x + z * z));
+            m.positions.push_back({x, y, z});
+        }
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            uint32_t a = i * (n + 1) + j, b = a + 1, c = a + n + 2, d = a + n + 1;
+            m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+        }
+    return m;
+}
+
+struct Case {
+    std::string name;
+    std::vector<Ray> rays;
+    bool shadow = false;
+    std::vector<float> t_max;  // shadow rays
+};
+
+std::vector<Ray> primary_rays(const Bounds3f& b, int side) {
+    Vec3f c = b.center();
+    float r = 0.5f * length(b.diagonal());
+    Vec3f eye = c + normalize(Vec3f{0.3f, 0.4f, 1}) * (r * 2.5f);
+    Vec3f fwd = normalize(c - eye), right = normalize(cross(fwd, {0, 1, 0})), up = cross(right, fwd);
+    float half = std::tan(radians(25));
+    std::vector<Ray> rays;
+    rays.reserve(size_t(side) * side);
+    for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+            float u = (2 * (x + 0.5f) / side - 1) * half, v = (1 - 2 * (y + 0.5f) / side) * half;
+            rays.push_back(Ray(eye, fwd + right * u + up * v));
+        }
+    return rays;
+}
+
+std::vector<Ray> incoherent_rays(const Bounds3f& b, int count) {
+    std::mt19937 rng(42);
+    std::normal_distribution<float> n;
+    std::uniform_real_distribution<float> u(0, 1);
+    Vec3f c = b.center();
+    float r = 0.5f * length(b.diagonal());
+    std::vector<Ray> rays;
+    rays.reserve(count);
+    for (int i = 0; i < count; ++i) {
+        Vec3f s = normalize(Vec3f{n(rng), n(rng), n(rng)});
+        Vec3f o = c + s * r;
+        Vec3f t = b.lo + Vec3f{u(rng), u(rng), u(rng)} * b.diagonal();
+        rays.push_back(Ray(o, t - o));
+    }
+    return rays;
+}
+
+struct Result {
+    double seconds = 0;
+    uint64_t hits = 0;
+    double sum_t = 0;
+};
+
+template <typename Trace>
+Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
+    tbb::task_arena arena(threads);
+    const size_t n = rays.size();
+    std::vector<uint8_t> hit(n);
+    std::vector<float> ts(n);
+    auto start = std::chrono::steady_clock::now();
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t i = r.begin(); i != r.end(); ++i) {
+                                  float t;
+                                  hit[i] = trace(i, &t);
+                                  ts[i] = hit[i] ? t : 0;
+                              }
+                          });
+    });
+    Result res;
+    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (size_t i = 0; i < n; ++i)
+        if (hit[i]) {
+            ++res.hits;
+            res.sum_t += ts[i];
+        }
+    return res;
+}
+
+template <typename Trace>
+Result median_run(const std::vector<Ray>& rays, int threads, int repeat, Trace trace) {
+    std::vector<Result> rs;
+    for (int i = 0; i < repeat; ++i) rs.push_back(run(rays, threads, trace));
+    std::sort(rs.begin(), rs.end(), [](const Result& a, const Result& b) { return a.seconds < b.seconds; });
+    return rs[rs.size() / 2];
+}
+
+struct Record {
+    std::string mesh, structure, case_name;
+    int threads;
+    size_t rays;
+    double mrays, build_ms, mean_t, ratio;
+    uint64_t hits;
+    double bytes_per_tri;
+};
+
+#ifdef CANDELA_BENCH_EMBREE
+struct EmbreeScene {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    double build_ms = 0;
+    explicit EmbreeScene(const TriangleMesh& m) {
+        device = rtcNewDevice(nullptr);
+        auto start = std::chrono::steady_clock::now();
+        scene = rtcNewScene(device);
+        RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 12, m.positions.size()));
+        std::memcpy(v, m.positions.data(), m.positions.size() * 12);
+        auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0,
+                                                                  RTC_FORMAT_UINT3, 12, m.triangle_count()));
+        std::memcpy(ix, m.indices.data(), m.indices.size() * 4);
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(scene, g);
+        rtcReleaseGeometry(g);
+        rtcCommitScene(scene);
+        build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
+    ~EmbreeScene() {
+        rtcReleaseScene(scene);
+        rtcReleaseDevice(device);
+    }
+};
+#endif
+
+void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
+                std::vector<Record>* records) {
+    mesh.shape = 0;
+    Geometry g;
+    g.meshes.push_back(mesh);
+    const Bounds3f b = g.bounds();
+    std::printf("\n%s: %zu triangles\n", name.c_str(), mesh.triangle_count());
+
+    struct Built {
+        std::string name;
+        std::unique_ptr<Intersector> s;
+        double build_ms[2];
+    };
+    std::vector<Built> built;
+    for (const std::string& s : opt.structures) {
+        Built bt{s, nullptr, {0, 0}};
+        for (int threads : {1, 2}) {
+            tbb::task_arena arena(threads);
+            std::vector<double> ms;
+            for (int r = 0; r < opt.repeat; ++r) {
+                arena.execute([&] { bt.s = make_intersector(parse_kind(s), g); });
+                ms.push_back(bt.s->stats().build_ms);
+            }
+            std::sort(ms.begin(), ms.end());
+            bt.build_ms[threads - 1] = ms[ms.size() / 2];
+        }
+        built.push_back(std::move(bt));
+    }
+
+    std::vector<Case> cases(3);
+    cases[0].name = "primary";
+    cases[0].rays = primary_rays(b, opt.primary_side);
+    cases[1].name = "incoherent";
+    cases[1].rays = incoherent_rays(b, opt.incoherent);
+    cases[2].name = "shadow";
+    cases[2].shadow = true;
+    {
+        // From the primary hits (found by brute-force-checked BVH) towards a light above.
+        auto bvh = make_intersector(Kind::kBvh, g);
+        Vec3f light = b.center() + Vec3f{0.3f, 1.5f, 0.2f} * length(b.diagonal());
+        for (const Ray& r : cases[0].rays) {
+            Hit h;
+            if (!bvh->intersect(r, &h)) continue;
+            Ray s = spawn_ray_to(h.p, h.ng, light);
+            cases[2].rays.push_back(s);
+            cases[2].t_max.push_back(s.t_max);
+        }
+    }
+
+#ifdef CANDELA_BENCH_EMBREE
+    EmbreeScene es(mesh);
+    double embree_build[2] = {0, 0};
+    for (int threads : {1, 2}) {
+        tbb::task_arena arena(threads);
+        std::vector<double> ms;
+        for (int r = 0; r < opt.repeat; ++r)
+            arena.execute([&] {
+                EmbreeScene tmp(mesh);
+                ms.push_back(tmp.build_ms);
+            });
+        std::sort(ms.begin(), ms.end());
+        embree_build[threads - 1] = ms[ms.size() / 2];
+    }
+    std::printf("  build ms (1 / 2 threads): embree %.1f / %.1f\n", embree_build[0], embree_build[1]);
+#endif
+    for (const Built& bt : built)
+        std::printf("  build ms (1 / 2 threads): %-6s %.1f / %.1f   %.1f bytes/triangle\n",
+                    bt.name.c_str(), bt.build_ms[0], bt.build_ms[1],
+                    double(bt.s->stats().memory_bytes) / double(mesh.triangle_count()));
+
+    std::printf("  %-10s %-7s %3s %9s %10s %8s %10s %10s\n", "case", "struct", "thr", "rays",
+                "Mrays/s", "vs embree", "hits", "mean t");
+    for (const Case& c : cases) {
+        for (int threads : {1, 2}) {
+            double embree_mrays = 0;
+#ifdef CANDELA_BENCH_EMBREE
+            {
+                Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
+                    const Ray& ray = c.rays[i];
+                    RTCIntersectContext ctx;
+                    rtcInitIntersectContext(&ctx);
+                    if (c.shadow) {
+                        RTCRay er{ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
+                                  0, c.t_max[i], 0xFFFFFFFFu, 0, 0};
+                        rtcOccluded1(es.scene, &ctx, &er);
+                        *t = 1;
+                        return er.tfar == -INFINITY;
+                    }
+                    RTCRayHit rh;
+                    rh.ray = {ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
+                              0, ray.t_max, 0xFFFFFFFFu, 0, 0};
+                    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                    rtcIntersect1(es.scene, &ctx, &rh);
+                    *t = rh.ray.tfar;
+                    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                });
+                embree_mrays = double(c.rays.size()) / r.seconds * 1e-6;
+                double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
+                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10llu %10.5f\n", c.name.c_str(),
+                            "embree", threads, c.rays.size(), embree_mrays, "1.00",
+                            (unsigned long long)r.hits, mean_t);
+                records->push_back({name, "embree", c.name, threads, c.rays.size(), embree_mrays,
+                                    embree_build[threads - 1], mean_t, 1.0, r.hits, 0});
+            }
+#endif
+            for (const Built& bt : built) {
+                const Intersector& s = *bt.s;
+                Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
+                    if (c.shadow) {
+                        *t = 1;
+                        return s.occluded(c.rays[i], c.t_max[i]);
+                    }
+                    Hit h;
+                    bool ok = s.intersect(c.rays[i], &h);
+                    *t = h.t;
+                    return ok;
+                });
+                double mrays = double(c.rays.size()) / r.seconds * 1e-6;
+                double ratio = embree_mrays > 0 ? mrays / embree_mrays : 0;
+                double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
+                char ratio_s[16];
+                std::snprintf(ratio_s, sizeof ratio_s, embree_mrays > 0 ? "%.2f" : "-", ratio);
+                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10llu %10.5f\n", c.name.c_str(),
+                            bt.name.c_str(), threads, c.rays.size(), mrays, ratio_s,
+                            (unsigned long long)r.hits, mean_t);
+                records->push_back({name, bt.name, c.name, threads, c.rays.size(), mrays,
+                                    bt.build_ms[threads - 1], mean_t, ratio, r.hits,
+                                    double(s.stats().memory_bytes) / double(mesh.triangle_count())});
+            }
+        }
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options opt;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "accel_bench: %s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--bunny") opt.bunny = next();
+        else if (a == "--big-side") opt.big_side = std::stoi(next());
+        else if (a == "--repeat") opt.repeat = std::max(1, std::stoi(next()));
+        else if (a == "--json") opt.json = next();
+        else if (a == "--primary-side") opt.primary_side = std::stoi(next());
+        else if (a == "--incoherent") opt.incoherent = std::stoi(next());
+        else if (a == "--structures") {
+            opt.structures.clear();
+            std::string s = next();
+            size_t p = 0;
+            while (p <= s.size()) {
+                size_t q = s.find(',', p);
+                if (q == std::string::npos) q = s.size();
+                if (q > p) opt.structures.push_back(s.substr(p, q - p));
+                p = q + 1;
+            }
+        } else {
+            std::fprintf(stderr,
+                         "usage: accel_bench [--bunny PATH] [--big-side N] [--repeat N] "
+                         "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] "
+                         "[--json FILE]\n");
+            return 2;
+        }
+    }
+#ifdef CANDELA_BENCH_EMBREE
+    std::printf("accel_bench: Embree 3 peer enabled\n");
+#else
+    std::printf("accel_bench: built without Embree (run bench/setup-peers.sh and reconfigure)\n");
+#endif
+    std::vector<Record> records;
+    TriangleMesh bunny = load_obj(opt.bunny);
+    if (bunny.triangle_count() > 0) bench_mesh("bunny", bunny, opt, &records);
+    if (opt.big_side > 0) bench_mesh("procedural", procedural_mesh(opt.big_side), opt, &records);
+    if (!opt.json.empty()) {
+        std::ofstream f(opt.json);
+        f << "[\n";
+        for (size_t i = 0; i < records.size(); ++i) {
+            const Record& r = records[i];
+            char buf[512];
+            std::snprintf(buf, sizeof buf,
+                          "  {\"mesh\": \"%s\", \"structure\": \"%s\", \"case\": \"%s\", "
+                          "\"threads\": %d, \"rays\": %zu, \"mrays_per_s\": %.4f, "
+                          "\"ratio_to_embree\": %.4f, \"build_ms\": %.3f, \"hits\": %llu, "
+                          "\"mean_t\": %.6f, \"bytes_per_triangle\": %.2f}%s\n",
+                          r.mesh.c_str(), r.structure.c_str(), r.case_name.c_str(), r.threads,
+                          r.rays, r.mrays, r.ratio, r.build_ms, (unsigned long long)r.hits,
+                          r.mean_t, r.bytes_per_tri, i + 1 < records.size() ? "," : "");
+            f << buf;
+        }
+        f << "]\n";
+    }
+    return 0;
+}
