@@ -3,6 +3,7 @@
 #include "candela/core/error.h"
 #include "candela/raster/renderer.h"
 #include "candela/trace/raycast.h"
+#include "candela/trace/whitted.h"
 
 namespace candela {
 
@@ -23,6 +24,8 @@ const Entry kRenderers[] = {
      raster::make_phong_renderer},
     {"raycast", "primary rays only (no recursion), OpenGL lighting at each hit",
      trace::make_raycast_renderer},
+    {"whitted", "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
+     trace::make_whitted_renderer},
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "candela/accel/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "candela/accel/shapes.h"
@@ -238,6 +239,55 @@ Geometry build_geometry(const scene::Scene& scene) {
                 append_rectangle(g, c0, cu - c0, cv - c0, id);
                 break;
             }
+            case scene::ShapeType::kQuadric: {
+                Quadric q;
+                const float r = s.radius, h = s.height;
+                switch (s.quadric) {
+                    case scene::QuadricType::kCylinder: q = make_cylinder(r, 0, h); break;
+                    case scene::QuadricType::kCone: q = make_cone(r, h); break;
+                    case scene::QuadricType::kParaboloid: q = make_paraboloid(r, h); break;
+                    case scene::QuadricType::kHyperboloid: {
+                        const float a = s.waist;
+                        const float c =
+                            (h * 0.5f) / std::sqrt(std::max(r * r / (a * a) - 1, 1e-12f));
+                        q = make_hyperboloid(a, c, -h * 0.5f, h * 0.5f);
+                        break;
+                    }
+                    case scene::QuadricType::kEllipsoid:
+                        q = make_ellipsoid({s.radii.x, s.radii.z, s.radii.y});
+                        break;
+                }
+                set_transform(q, s.world_from_object * scene::quadric_frame(s));
+                append_quadric(g, q, id);
+                break;
+            }
+            case scene::ShapeType::kDisk: {
+                // Exact under rigid motions and uniform scales; a non-uniform scale gives the
+                // disk the radius of its mapped tangent (documented in docs/scene-format.md).
+                const Mat4& m = s.world_from_object;
+                Mat4 inv = inverse_or_identity(m);
+                Vec3f n = normalize(s.normal);
+                Vec3f a = std::fabs(n.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+                Vec3f t = normalize(a - n * dot(a, n));
+                float k = length(transform_vector(m, t));
+                append_disk(g, transform_point(m, s.center), transform_normal(inv, n),
+                            s.radius * k, s.inner_radius * k, id);
+                break;
+            }
+            case scene::ShapeType::kPolygon: {
+                std::vector<Vec3f> v;
+                for (Vec3f p : s.points) v.push_back(transform_point(s.world_from_object, p));
+                append_polygon(g, v, id);
+                break;
+            }
+            case scene::ShapeType::kBezier:
+                for (size_t k = 0; k + 16 <= s.points.size(); k += 16) {
+                    Vec3f cp[16];
+                    for (int j = 0; j < 16; ++j)
+                        cp[j] = transform_point(s.world_from_object, s.points[k + j]);
+                    append_bezier_patch(g, cp, id);
+                }
+                break;
         }
     }
     return g;

@@ -21,6 +21,10 @@ const char* shape_type_name(scene::ShapeType t) {
         case scene::ShapeType::kSphere: return "sphere";
         case scene::ShapeType::kQuad: return "quad";
         case scene::ShapeType::kBox: return "box";
+        case scene::ShapeType::kQuadric: return "quadric";
+        case scene::ShapeType::kDisk: return "disk";
+        case scene::ShapeType::kPolygon: return "polygon";
+        case scene::ShapeType::kBezier: return "bezier";
     }
     return "?";
 }
@@ -33,7 +37,7 @@ int info_command(const std::string& path) {
         triangles += m.triangle_count();
         vertices += m.positions.size();
     }
-    size_t counts[4] = {};
+    size_t counts[8] = {};
     for (const scene::Shape& sh : s.shapes) ++counts[int(sh.type)];
     Bounds3f b = s.world_bounds();
     std::printf("scene       %s (format version %d)\n", path.c_str(), s.version);
@@ -41,7 +45,7 @@ int info_command(const std::string& path) {
                 s.settings.height, s.settings.spp);
     std::printf("shapes      %zu (", s.shapes.size());
     const char* sep = "";
-    for (int t = 0; t < 4; ++t)
+    for (int t = 0; t < 8; ++t)
         if (counts[t]) {
             std::printf("%s%zu %s", sep, counts[t], shape_type_name(scene::ShapeType(t)));
             sep = ", ";

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "candela/accel/teapot_data.h"
 #include "candela/core/error.h"
 #include "candela/io/obj.h"
 #include "candela/scene/mesh_ops.h"
@@ -501,7 +502,10 @@ private:
         check_keys(j, path,
                    {"method", "width", "height", "spp", "seed", "highlight", "local_viewer",
                     "two_sided_lighting", "flat_color_at", "normals", "crease_angle",
-                    "fog_per_vertex", "cull_back_faces", "mipmaps", "exposure", "tonemap"});
+                    "fog_per_vertex", "cull_back_faces", "mipmaps", "exposure", "tonemap",
+                    "max_depth", "min_contribution", "shadows", "transmissive_shadows", "fresnel",
+                    "adaptive", "adaptive_threshold", "adaptive_depth", "area_light_samples",
+                    "glossy", "aperture", "focus_distance"});
         scene::RenderSettings& s = scene_.settings;
         if (const json* v = get(j, "method"))
             s.method = one_of(*v, member(path, "method"), methods_);
@@ -549,6 +553,36 @@ private:
         if (const json* v = get(j, "tonemap"))
             s.tonemap =
                 one_of(*v, member(path, "tonemap"), {"clamp", "reinhard", "aces", "filmic"});
+        scene::WhittedSettings& w = s.whitted;
+        if (const json* v = get(j, "max_depth"))
+            w.max_depth = static_cast<int>(integer_in(*v, member(path, "max_depth"), 0, 64));
+        if (const json* v = get(j, "min_contribution"))
+            w.min_contribution = number_in(*v, member(path, "min_contribution"), 0, 1, false,
+                                           false, "[0, 1]");
+        if (const json* v = get(j, "shadows")) w.shadows = boolean(*v, member(path, "shadows"));
+        if (const json* v = get(j, "transmissive_shadows"))
+            w.transmissive_shadows = boolean(*v, member(path, "transmissive_shadows"));
+        if (const json* v = get(j, "fresnel")) {
+            std::string f = one_of(*v, member(path, "fresnel"), {"off", "schlick", "exact"});
+            w.fresnel = f == "off"       ? scene::Fresnel::kOff
+                        : f == "schlick" ? scene::Fresnel::kSchlick
+                                         : scene::Fresnel::kExact;
+        }
+        if (const json* v = get(j, "adaptive")) w.adaptive = boolean(*v, member(path, "adaptive"));
+        if (const json* v = get(j, "adaptive_threshold"))
+            w.adaptive_threshold = number_in(*v, member(path, "adaptive_threshold"), 0, 1, true,
+                                             false, "(0, 1]");
+        if (const json* v = get(j, "adaptive_depth"))
+            w.adaptive_depth =
+                static_cast<int>(integer_in(*v, member(path, "adaptive_depth"), 1, 4));
+        if (const json* v = get(j, "area_light_samples"))
+            w.area_light_samples =
+                static_cast<int>(integer_in(*v, member(path, "area_light_samples"), 1, 32));
+        if (const json* v = get(j, "glossy")) w.glossy = boolean(*v, member(path, "glossy"));
+        if (const json* v = get(j, "aperture"))
+            w.aperture = non_negative(*v, member(path, "aperture"));
+        if (const json* v = get(j, "focus_distance"))
+            w.focus_distance = positive(*v, member(path, "focus_distance"));
     }
 
     void read_materials(const json& j, const std::string& path) {
@@ -559,7 +593,7 @@ private:
             const json& m = a[i];
             check_keys(m, p,
                        {"name", "ka", "kd", "ks", "ke", "shininess", "alpha", "kr", "kt", "ior",
-                        "illum", "two_sided", "back", "diffuse_texture"});
+                        "illum", "two_sided", "back", "diffuse_texture", "checker", "gloss"});
             scene::Material mat;
             mat.name = string(require(m, p, "name"), member(p, "name"));
             if (material_by_name_.count(mat.name)) {
@@ -594,6 +628,37 @@ private:
                     fail(tp, tp + ": cannot read texture \"" + full + "\": " + e.what());
                 }
             }
+            if (const json* v = get(m, "gloss"))
+                mat.gloss = number_in(*v, member(p, "gloss"), 0, 1e6, false, false, "[0, 1e6]");
+            if (const json* v = get(m, "checker")) {
+                std::string cp = member(p, "checker");
+                if (get(m, "diffuse_texture"))
+                    fail_key(cp, cp + ": give either checker or diffuse_texture, not both");
+                check_keys(*v, cp, {"colors", "scale"});
+                mat.has_checker = true;
+                if (const json* c = get(*v, "colors")) {
+                    std::string colp = member(cp, "colors");
+                    if (!c->is_array() || c->size() != 2)
+                        fail(colp, colp + " must be an array of 2 colours, got " + source(colp, *c));
+                    mat.checker.a = color((*c)[0], element(colp, 0));
+                    mat.checker.b = color((*c)[1], element(colp, 1));
+                }
+                if (const json* sc = get(*v, "scale")) {
+                    std::string sp = member(cp, "scale");
+                    if (sc->is_number()) {
+                        float f = positive(*sc, sp);
+                        mat.checker.scale = {f, f};
+                    } else {
+                        if (!sc->is_array() || sc->size() != 2)
+                            fail(sp, sp + " must be a number or [su, sv], got " + source(sp, *sc));
+                        mat.checker.scale = {positive((*sc)[0], element(sp, 0)),
+                                             positive((*sc)[1], element(sp, 1))};
+                    }
+                    if (mat.checker.scale.x > 1024 || mat.checker.scale.y > 1024)
+                        fail(sp, sp + " must be at most 1024 squares per texture unit");
+                }
+                mat.diffuse_texture = bake_checker(mat.checker);
+            }
             material_by_name_[mat.name] = static_cast<int>(scene_.materials.size());
             scene_.materials.push_back(std::move(mat));
         }
@@ -601,6 +666,30 @@ private:
             scene_.materials[index].back =
                 material_ref(a[i][std::string("back")], member(element(path, i), "back"));
         }
+    }
+
+    // The checkerboard as an image over uv [0,1]² for the rasterizer (16 texels per square, at
+    // most 4096 a side); the ray tracers evaluate scene::checker_color exactly instead.
+    int bake_checker(const scene::Checker& c) {
+        scene::Texture t;
+        t.path = "<checker>";
+        t.width = std::clamp(int(std::ceil(c.scale.x * 16)), 16, 4096);
+        t.height = std::clamp(int(std::ceil(c.scale.y * 16)), 16, 4096);
+        t.rgba.resize(size_t(t.width) * t.height * 4);
+        for (int y = 0; y < t.height; ++y) {
+            for (int x = 0; x < t.width; ++x) {
+                // Row 0 is the top of the image: v = 1 there.
+                Vec2f uv{(float(x) + 0.5f) / float(t.width), 1 - (float(y) + 0.5f) / float(t.height)};
+                Vec3f col = scene::checker_color(c, uv);
+                float* px = &t.rgba[(size_t(y) * t.width + x) * 4];
+                px[0] = col.x;
+                px[1] = col.y;
+                px[2] = col.z;
+                px[3] = 1;
+            }
+        }
+        scene_.textures.push_back(std::move(t));
+        return static_cast<int>(scene_.textures.size()) - 1;
     }
 
     int material_ref(const json& v, const std::string& path) {
@@ -673,14 +762,25 @@ private:
     void read_shape(const json& j, const std::string& path) {
         if (!j.is_object()) fail(path, path + " must be an object");
         const std::string type = one_of(require(j, path, "type"), member(path, "type"),
-                                        {"mesh", "sphere", "quad", "plane", "box"});
+                                        {"mesh", "sphere", "quad", "plane", "box", "cylinder",
+                                         "cone", "paraboloid", "hyperboloid", "ellipsoid", "disk",
+                                         "polygon", "bezier", "teapot"});
         std::vector<std::string> keys = {"type", "material", "transform"};
         const std::map<std::string, std::vector<std::string>> extra = {
             {"mesh", {"file", "positions", "indices", "normals", "uvs"}},
             {"sphere", {"center", "radius"}},
             {"quad", {"center", "u", "v"}},
             {"plane", {"point", "normal", "size"}},
-            {"box", {"min", "max"}}};
+            {"box", {"min", "max"}},
+            {"cylinder", {"radius", "height"}},
+            {"cone", {"radius", "height"}},
+            {"paraboloid", {"radius", "height"}},
+            {"hyperboloid", {"radius", "waist", "height"}},
+            {"ellipsoid", {"radii"}},
+            {"disk", {"center", "normal", "radius", "inner_radius"}},
+            {"polygon", {"vertices"}},
+            {"bezier", {"file", "patches"}},
+            {"teapot", {}}};
         for (const std::string& k : extra.at(type)) keys.push_back(k);
         check_keys(j, path, keys);
 
@@ -732,6 +832,93 @@ private:
             s.center = point;
             s.u = u * w;
             s.v = v * h;
+        } else if (type == "cylinder" || type == "cone" || type == "paraboloid" ||
+                   type == "hyperboloid") {
+            s.type = scene::ShapeType::kQuadric;
+            s.quadric = type == "cylinder"     ? scene::QuadricType::kCylinder
+                        : type == "cone"       ? scene::QuadricType::kCone
+                        : type == "paraboloid" ? scene::QuadricType::kParaboloid
+                                               : scene::QuadricType::kHyperboloid;
+            if (const json* v = get(j, "radius")) s.radius = positive(*v, member(path, "radius"));
+            if (const json* v = get(j, "height")) s.height = positive(*v, member(path, "height"));
+            if (s.quadric == scene::QuadricType::kHyperboloid) {
+                s.waist = s.radius * 0.5f;
+                if (const json* v = get(j, "waist")) {
+                    std::string wp = member(path, "waist");
+                    s.waist = positive(*v, wp);
+                    if (!(s.waist < s.radius))
+                        fail(wp, wp + " must be less than radius (" + std::to_string(s.radius) +
+                                     "), got " + source(wp, *v));
+                }
+            }
+        } else if (type == "ellipsoid") {
+            s.type = scene::ShapeType::kQuadric;
+            s.quadric = scene::QuadricType::kEllipsoid;
+            if (const json* v = get(j, "radii")) {
+                std::string rp = member(path, "radii");
+                if (v->is_number()) {
+                    s.radii = Vec3f(positive(*v, rp));
+                } else {
+                    s.radii = vec3(*v, rp);
+                    for (int k = 0; k < 3; ++k)
+                        if (!(s.radii[k] > 0))
+                            fail(element(rp, k), element(rp, k) + " must be a number > 0, got " +
+                                                     source(element(rp, k), (*v)[k]));
+                }
+            }
+        } else if (type == "disk") {
+            s.type = scene::ShapeType::kDisk;
+            if (const json* v = get(j, "center")) s.center = vec3(*v, member(path, "center"));
+            if (const json* v = get(j, "normal"))
+                s.normal = normalize(direction(*v, member(path, "normal")));
+            if (const json* v = get(j, "radius")) s.radius = positive(*v, member(path, "radius"));
+            if (const json* v = get(j, "inner_radius")) {
+                std::string ip = member(path, "inner_radius");
+                s.inner_radius = non_negative(*v, ip);
+                if (!(s.inner_radius < s.radius))
+                    fail(ip, ip + " must be less than radius, got " + source(ip, *v));
+            }
+        } else if (type == "polygon") {
+            s.type = scene::ShapeType::kPolygon;
+            const std::string vp = member(path, "vertices");
+            const json& va = array(require(j, path, "vertices"), vp);
+            if (va.size() < 3)
+                fail(vp, vp + " must hold at least 3 vertices, got " + std::to_string(va.size()));
+            for (size_t i = 0; i < va.size(); ++i) s.points.push_back(vec3(va[i], element(vp, i)));
+            check_polygon(s.points, vp);
+        } else if (type == "bezier") {
+            s.type = scene::ShapeType::kBezier;
+            const json* file = get(j, "file");
+            const json* patches = get(j, "patches");
+            if ((file != nullptr) == (patches != nullptr))
+                fail(path, path + ": a bezier shape needs either \"file\" or \"patches\" (and not "
+                                  "both)");
+            if (file) {
+                std::string fp = member(path, "file");
+                std::string full = resolve(string(*file, fp));
+                if (!is_file(full)) fail(fp, fp + ": patch file \"" + full + "\" not found");
+                s.points = read_newell_patches(full);
+            } else {
+                const std::string pp = member(path, "patches");
+                const json& pa = array(*patches, pp);
+                if (pa.empty()) fail(pp, pp + " must hold at least one patch");
+                for (size_t i = 0; i < pa.size(); ++i) {
+                    const std::string ep = element(pp, i);
+                    const json& cp = array(pa[i], ep);
+                    if (cp.size() != 16)
+                        fail(ep, ep + " must hold 16 control points (4 rows of 4), got " +
+                                     std::to_string(cp.size()));
+                    for (size_t k = 0; k < 16; ++k) s.points.push_back(vec3(cp[k], element(ep, k)));
+                }
+            }
+        } else if (type == "teapot") {
+            // Newell's teapot, z up, about 3 units across (accel/teapot_data.h).
+            s.type = scene::ShapeType::kBezier;
+            for (int i = 0; i < accel::teapot::kPatchCount; ++i)
+                for (int k = 0; k < 16; ++k) {
+                    const float* v = accel::teapot::kVertices[accel::teapot::kPatches[i][k] - 1];
+                    s.points.push_back({v[0], v[1], v[2]});
+                }
         } else {
             s.type = scene::ShapeType::kBox;
             if (const json* v = get(j, "min")) s.box_min = vec3(*v, member(path, "min"));
@@ -742,6 +929,102 @@ private:
                          member(path, "max") + " must be greater than min in every coordinate");
         }
         scene_.shapes.push_back(s);
+    }
+
+    // Planar within a small tolerance of the polygon's size, and not of zero area.
+    void check_polygon(const std::vector<Vec3f>& v, const std::string& path) const {
+        Vec3f n;
+        Bounds3f b;
+        for (size_t i = 0; i < v.size(); ++i) {
+            const Vec3f& a = v[i];
+            const Vec3f& c = v[(i + 1) % v.size()];
+            n.x += (a.y - c.y) * (a.z + c.z);
+            n.y += (a.z - c.z) * (a.x + c.x);
+            n.z += (a.x - c.x) * (a.y + c.y);
+            b.extend(a);
+        }
+        const float size = length(b.diagonal());
+        if (!(length(n) > 1e-12f * size * size)) fail(path, path + ": the polygon has zero area");
+        n = normalize(n);
+        Vec3f c;
+        for (const Vec3f& p : v) c += p / float(v.size());
+        size_t worst = 0;
+        float dev = 0;
+        for (size_t i = 0; i < v.size(); ++i) {
+            float e = std::fabs(dot(v[i] - c, n));
+            if (e > dev) {
+                dev = e;
+                worst = i;
+            }
+        }
+        if (dev > 1e-4f * size)
+            fail(element(path, worst),
+                 element(path, worst) + " is not in the plane of the polygon");
+    }
+
+    // Newell's patch format (the Utah teapot's): the patch count, then per patch 16 1-based
+    // control-point indices, then the vertex count, then x, y, z per vertex; numbers separated
+    // by commas and/or white space.
+    std::vector<Vec3f> read_newell_patches(const std::string& full) const {
+        std::ifstream in(full, std::ios::binary);
+        if (!in) throw Error(full, 0, 0, "cannot open patch file");
+        struct Token {
+            double v;
+            int line;
+        };
+        std::vector<Token> tok;
+        std::string line;
+        for (int ln = 1; std::getline(in, line); ++ln) {
+            for (char& c : line)
+                if (c == ',') c = ' ';
+            std::istringstream ls(line);
+            std::string w;
+            while (ls >> w) {
+                char* end = nullptr;
+                double d = std::strtod(w.c_str(), &end);
+                if (end == w.c_str() || *end != 0 || !std::isfinite(d))
+                    throw Error(full, ln, 0, "expected a number, got \"" + w + "\"");
+                tok.push_back({d, ln});
+            }
+        }
+        size_t i = 0;
+        auto next = [&](const char* what) -> const Token& {
+            if (i >= tok.size())
+                throw Error(full, tok.empty() ? 0 : tok.back().line, 0,
+                            std::string("unexpected end of file, expected ") + what);
+            return tok[i++];
+        };
+        auto count = [&](const char* what, double hi) {
+            const Token& t = next(what);
+            if (t.v != std::floor(t.v) || t.v < 1 || t.v > hi)
+                throw Error(full, t.line, 0, std::string(what) + " must be an integer in [1, " +
+                                                 std::to_string(int64_t(hi)) + "]");
+            return int64_t(t.v);
+        };
+        const int64_t np = count("a patch count", 1e6);
+        std::vector<std::pair<int64_t, int>> idx;
+        for (int64_t k = 0; k < np * 16; ++k) {
+            const Token& t = next("a control-point index");
+            if (t.v != std::floor(t.v) || t.v < 1)
+                throw Error(full, t.line, 0, "control-point indices must be integers >= 1");
+            idx.emplace_back(int64_t(t.v), t.line);
+        }
+        const int64_t nv = count("a vertex count", 1e7);
+        std::vector<Vec3f> verts;
+        for (int64_t k = 0; k < nv; ++k) {
+            Vec3f p;
+            for (int c = 0; c < 3; ++c) p[c] = float(next("a vertex coordinate").v);
+            verts.push_back(p);
+        }
+        std::vector<Vec3f> points;
+        for (auto [k, ln] : idx) {
+            if (k > nv)
+                throw Error(full, ln, 0, "control-point index " + std::to_string(k) +
+                                             " is out of range (" + std::to_string(nv) +
+                                             " vertices)");
+            points.push_back(verts[size_t(k - 1)]);
+        }
+        return points;
     }
 
     void read_mesh_shape(const json& j, const std::string& path, scene::Shape s, int material) {

@@ -251,7 +251,8 @@ TEST_F(SceneJson, MissingMaterialReferenceSuggests) {
 
 TEST_F(SceneJson, UnknownShapeTypeSuggests) {
     expect_error("{\"version\": 1, \"shapes\": [{\"type\": @\"spher\"}]}",
-                 "shapes[0].type must be one of mesh, sphere, quad, plane, box, got \"spher\" "
+                 "shapes[0].type must be one of mesh, sphere, quad, plane, box, cylinder, cone, "
+                 "paraboloid, hyperboloid, ellipsoid, disk, polygon, bezier, teapot, got \"spher\" "
                  "(did you mean \"sphere\"?)");
 }
 
@@ -656,6 +657,159 @@ TEST_F(SceneJson, EditDistance) {
 TEST_F(SceneJson, ColumnsCountCharactersNotBytes) {
     expect_error("{\"version\": 1, \"materials\": [{\"name\": \"\xc3\xa9\", @\"kdd\": 1}]}",
                  "unknown key");
+}
+
+// ---- Whitted settings, new shapes, checkerboards ----
+
+TEST_F(SceneJson, WhittedSettingsAreRead) {
+    std::string path = write("w.json", R"({"version": 1, "render": {"max_depth": 7,
+        "min_contribution": 0.01, "shadows": false, "transmissive_shadows": false,
+        "fresnel": "exact", "adaptive": true, "adaptive_threshold": 0.2, "adaptive_depth": 3,
+        "area_light_samples": 4, "glossy": false, "aperture": 0.1, "focus_distance": 5}})");
+    scene::Scene s = read_scene_json(path);
+    const scene::WhittedSettings& w = s.settings.whitted;
+    EXPECT_EQ(w.max_depth, 7);
+    EXPECT_FLOAT_EQ(w.min_contribution, 0.01f);
+    EXPECT_FALSE(w.shadows);
+    EXPECT_FALSE(w.transmissive_shadows);
+    EXPECT_EQ(w.fresnel, scene::Fresnel::kExact);
+    EXPECT_TRUE(w.adaptive);
+    EXPECT_FLOAT_EQ(w.adaptive_threshold, 0.2f);
+    EXPECT_EQ(w.adaptive_depth, 3);
+    EXPECT_EQ(w.area_light_samples, 4);
+    EXPECT_FALSE(w.glossy);
+    EXPECT_FLOAT_EQ(w.aperture, 0.1f);
+    EXPECT_FLOAT_EQ(w.focus_distance, 5.0f);
+}
+
+TEST_F(SceneJson, WhittedSettingsAreChecked) {
+    expect_error("{\"version\": 1, \"render\": {\"max_depth\": @65}}",
+                 "render.max_depth must be an integer in [0, 64]");
+    expect_error("{\"version\": 1, \"render\": {\"min_contribution\": @2}}",
+                 "render.min_contribution must be a number in [0, 1]");
+    expect_error("{\"version\": 1, \"render\": {\"fresnel\": @\"schlik\"}}",
+                 "did you mean \"schlick\"?");
+    expect_error("{\"version\": 1, \"render\": {\"shadows\": @1}}",
+                 "render.shadows must be true or false");
+    expect_error("{\"version\": 1, \"render\": {\"adaptive_depth\": @0}}", "[1, 4]");
+    expect_error("{\"version\": 1, \"render\": {\"area_light_samples\": @0}}", "[1, 32]");
+    expect_error("{\"version\": 1, \"render\": {\"aperture\": @-1}}", "must be a number >= 0");
+    expect_error("{\"version\": 1, \"render\": {\"focus_distance\": @0}}", "must be a number > 0");
+    expect_error("{\"version\": 1, \"render\": {@\"max_dpth\": 3}}",
+                 "unknown key \"max_dpth\" in render (did you mean \"max_depth\"?)");
+}
+
+TEST_F(SceneJson, QuadricsDisksPolygonsAndPatches) {
+    std::string path = write("q.json", R"({"version": 1, "shapes": [
+        {"type": "cylinder", "radius": 0.5, "height": 2},
+        {"type": "cone", "radius": 1, "height": 1.5},
+        {"type": "paraboloid", "radius": 1, "height": 1},
+        {"type": "hyperboloid", "radius": 1, "waist": 0.4, "height": 2},
+        {"type": "ellipsoid", "radii": [1, 2, 0.5]},
+        {"type": "disk", "center": [0, 1, 0], "normal": [0, 0, 1], "radius": 2, "inner_radius": 1},
+        {"type": "polygon", "vertices": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0.5, 0.4, 0], [0, 1, 0]]},
+        {"type": "bezier", "patches": [[[0,0,0],[1,0,0],[2,0,0],[3,0,0],[0,1,0],[1,1,1],[2,1,1],
+            [3,1,0],[0,2,0],[1,2,1],[2,2,1],[3,2,0],[0,3,0],[1,3,0],[2,3,0],[3,3,0]]]},
+        {"type": "teapot"}]})");
+    scene::Scene s = read_scene_json(path);
+    ASSERT_EQ(s.shapes.size(), 9u);
+    EXPECT_EQ(s.shapes[0].type, scene::ShapeType::kQuadric);
+    EXPECT_EQ(s.shapes[0].quadric, scene::QuadricType::kCylinder);
+    EXPECT_EQ(s.shapes[3].quadric, scene::QuadricType::kHyperboloid);
+    EXPECT_FLOAT_EQ(s.shapes[3].waist, 0.4f);
+    EXPECT_EQ(s.shapes[4].radii, Vec3f(1, 2, 0.5f));
+    EXPECT_EQ(s.shapes[5].type, scene::ShapeType::kDisk);
+    EXPECT_FLOAT_EQ(s.shapes[5].inner_radius, 1.0f);
+    EXPECT_EQ(s.shapes[6].points.size(), 5u);
+    EXPECT_EQ(s.shapes[7].points.size(), 16u);
+    EXPECT_EQ(s.shapes[8].points.size(), 32u * 16u);
+    // Bounds cover the quadric frames (axis +y, base at y = 0).
+    Bounds3f b = s.world_bounds();
+    EXPECT_LE(b.lo.y, -2.0f);  // the ellipsoid's ry
+    EXPECT_GE(b.hi.y, 2.0f);
+}
+
+TEST_F(SceneJson, NewellPatchFile) {
+    write("two.bpt", "1\n1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16\n16\n"
+                     "0,0,0\n1,0,0\n2,0,0\n3,0,0\n0,1,0\n1,1,1\n2,1,1\n3,1,0\n"
+                     "0,2,0\n1,2,1\n2,2,1\n3,2,0\n0,3,0\n1,3,0\n2,3,0\n3,3,0\n");
+    std::string path = write("b.json", R"({"version": 1, "shapes": [
+        {"type": "bezier", "file": "two.bpt"}]})");
+    scene::Scene s = read_scene_json(path);
+    ASSERT_EQ(s.shapes[0].points.size(), 16u);
+    EXPECT_EQ(s.shapes[0].points[5], Vec3f(1, 1, 1));
+    // The teapot file shipped in assets/ reads as Newell's 32 patches.
+    scene::Scene t = load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/teapot.json");
+    bool found = false;
+    for (const scene::Shape& sh : t.shapes)
+        found |= sh.type == scene::ShapeType::kBezier && sh.points.size() == 32u * 16u;
+    EXPECT_TRUE(found);
+    write("bad.bpt", "1\n1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,99\n16\n0,0,0\n");
+    std::string bad = write("bad.json", R"({"version": 1, "shapes": [
+        {"type": "bezier", "file": "bad.bpt"}]})");
+    try {
+        read_scene_json(bad);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.bpt:"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(SceneJson, NewShapesAreChecked) {
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"cylinder\", \"radius\": @0}]}",
+                 "shapes[0].radius must be a number > 0");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"hyperboloid\", \"radius\": 1, "
+                 "\"waist\": @2}]}",
+                 "shapes[0].waist must be less than radius");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"cone\", @\"radii\": 1}]}",
+                 "unknown key \"radii\" in shapes[0]");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"ellipsoid\", \"radii\": [1, @0, 1]}]}",
+                 "shapes[0].radii[1] must be a number > 0");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"disk\", \"radius\": 1, "
+                 "\"inner_radius\": @1}]}",
+                 "inner_radius must be less than radius");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"polygon\", \"vertices\": "
+                 "@[[0, 0, 0], [1, 0, 0]]}]}",
+                 "at least 3 vertices");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"polygon\", \"vertices\": "
+                 "[[0, 0, 0], [2, 0, 0], [2, 2, 0], @[1, 3, 0.5], [0, 2, 0]]}]}",
+                 "shapes[0].vertices[3] is not in the plane of the polygon");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"bezier\", \"patches\": "
+                 "[@[[0, 0, 0]]]}]}",
+                 "must hold 16 control points");
+    expect_error("{\"version\": 1, \"shapes\": [@{\"type\": \"bezier\"}]}",
+                 "needs either \"file\" or \"patches\"");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"bezier\", \"file\": @\"none.bpt\"}]}",
+                 "patch file");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": @\"cylindre\"}]}",
+                 "did you mean \"cylinder\"?");
+}
+
+TEST_F(SceneJson, CheckerMaterial) {
+    std::string path = write("c.json", R"({"version": 1, "materials": [
+        {"name": "floor", "gloss": 50,
+         "checker": {"colors": [[1, 0, 0], [0, 0, 1]], "scale": [4, 2]}}]})");
+    scene::Scene s = read_scene_json(path);
+    const scene::Material& m = s.materials[0];
+    EXPECT_TRUE(m.has_checker);
+    EXPECT_FLOAT_EQ(m.gloss, 50.0f);
+    EXPECT_EQ(m.checker.scale.x, 4.0f);
+    EXPECT_EQ(scene::checker_color(m.checker, {0.1f, 0.1f}), Vec3f(1, 0, 0));
+    EXPECT_EQ(scene::checker_color(m.checker, {0.3f, 0.1f}), Vec3f(0, 0, 1));
+    // Baked for the rasterizer: a texture whose bottom-left texel is colour a.
+    ASSERT_GE(m.diffuse_texture, 0);
+    const scene::Texture& t = s.textures[size_t(m.diffuse_texture)];
+    const float* bl = &t.rgba[(size_t(t.height - 1) * t.width) * 4];
+    EXPECT_EQ(bl[0], 1.0f);
+    EXPECT_EQ(bl[2], 0.0f);
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"checker\": "
+                 "{\"colors\": @[1, 2, 3]}}]}",
+                 "materials[0].checker.colors must be an array of 2 colours");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"checker\": "
+                 "{@\"size\": 2}}]}",
+                 "unknown key \"size\" in materials[0].checker");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"gloss\": @-1}]}",
+                 "materials[0].gloss must be a number in [0, 1e6]");
 }
 
 }  // namespace

@@ -13,6 +13,12 @@ Mat4 Camera::clip_from_eye(float image_aspect) const {
     return perspective(radians(fov_y_deg), a, z_near, z_far);
 }
 
+Mat4 quadric_frame(const Shape& shape) {
+    Mat4 r = rotate(radians(-90.0f), {1, 0, 0});  // +z → +y, +y → −z
+    if (shape.quadric == QuadricType::kHyperboloid) return translate({0, shape.height * 0.5f, 0}) * r;
+    return r;
+}
+
 namespace {
 Bounds3f shape_bounds(const Scene& s, const Shape& sh) {
     Bounds3f ob;
@@ -32,6 +38,24 @@ Bounds3f shape_bounds(const Scene& s, const Shape& sh) {
         case ShapeType::kBox:
             ob.extend(sh.box_min);
             ob.extend(sh.box_max);
+            break;
+        case ShapeType::kQuadric: {
+            if (sh.quadric == QuadricType::kEllipsoid) {
+                ob.extend(-sh.radii);
+                ob.extend(sh.radii);
+            } else {
+                ob.extend({-sh.radius, 0, -sh.radius});
+                ob.extend({sh.radius, sh.height, sh.radius});
+            }
+            break;
+        }
+        case ShapeType::kDisk:
+            ob.extend(sh.center - Vec3f(sh.radius));
+            ob.extend(sh.center + Vec3f(sh.radius));
+            break;
+        case ShapeType::kPolygon:
+        case ShapeType::kBezier:
+            for (Vec3f p : sh.points) ob.extend(p);
             break;
     }
     Bounds3f wb;

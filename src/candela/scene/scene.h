@@ -4,6 +4,7 @@
 // (converted where used), so `candela info` can echo them back.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -59,6 +60,18 @@ struct Texture {
     std::vector<float> rgba;  // width·height·4, linear
 };
 
+// A procedural checkerboard in texture space: `scale` squares per unit of u and of v, colour a on
+// the square containing uv (0, 0)'s upper-right neighbourhood, alternating with b.
+struct Checker {
+    Vec3f a{1, 1, 1}, b{0, 0, 0};
+    Vec2f scale{8, 8};
+};
+
+inline Vec3f checker_color(const Checker& c, Vec2f uv) {
+    const long i = long(std::floor(uv.x * c.scale.x)) + long(std::floor(uv.y * c.scale.y));
+    return (i & 1) ? c.b : c.a;
+}
+
 // One struct, two faces (DESIGN.md); this issue uses the classic OpenGL/MTL face.
 struct Material {
     std::string name;
@@ -75,6 +88,13 @@ struct Material {
     bool two_sided = false;      // light the back face with `back` (or this material) and -n
     int back = -1;               // material used for back faces under two-sided lighting
     int diffuse_texture = -1;    // modulates kd (and ka, as GL_MODULATE does the lit colour)
+    // A procedural checkerboard replacing the diffuse texture. The ray tracers evaluate it exactly;
+    // the loader also bakes it into `diffuse_texture` so the rasterizer shows it too.
+    bool has_checker = false;
+    Checker checker;
+    // Glossy reflection/refraction for distribution ray tracing (Cook 1984): the Phong exponent of
+    // the lobe about the mirror/refraction direction; 0 = a perfect mirror / clear glass.
+    float gloss = 0;
 };
 
 // Indexed triangle mesh in object space. normals/uvs are empty or one per position.
@@ -87,7 +107,17 @@ struct Mesh {
     size_t triangle_count() const { return indices.size() / 3; }
 };
 
-enum class ShapeType { kMesh, kSphere, kQuad, kBox };
+enum class ShapeType { kMesh, kSphere, kQuad, kBox, kQuadric, kDisk, kPolygon, kBezier };
+
+// The quadric family, in object space with the axis along +y and the base at y = 0 (the ray
+// tracers intersect them exactly; the rasterizer tessellates them):
+//   cylinder    x² + z² = r²,                         0 ≤ y ≤ height, open at both ends
+//   cone        x² + z² = (r·(1 − y/height))²,         apex at y = height, open base
+//   paraboloid  y = height·(x² + z²)/r²,              a bowl, rim radius r at y = height
+//   hyperboloid (x² + z²)/a² − (y − h/2)²/c² = 1,      one sheet, waist a at y = h/2, radius r
+//                                                     at both ends
+//   ellipsoid   x²/rx² + y²/ry² + z²/rz² = 1,          centred at the origin (no base)
+enum class QuadricType { kCylinder, kCone, kParaboloid, kHyperboloid, kEllipsoid };
 
 // An instance of a geometric primitive. Analytic shapes stay analytic (the ray tracers intersect
 // them exactly); the rasterizer tessellates them (scene/tessellate.h).
@@ -100,7 +130,21 @@ struct Shape {
     float radius = 1;            // kSphere
     Vec3f u{2, 0, 0}, v{0, 0, -2};  // kQuad: edge vectors; corners center ± u/2 ± v/2, normal u×v
     Vec3f box_min{-1, -1, -1}, box_max{1, 1, 1};  // kBox
+    QuadricType quadric = QuadricType::kCylinder;  // kQuadric
+    float height = 1;            // kQuadric (not ellipsoid)
+    float waist = 0.5f;          // kQuadric hyperboloid: the radius at mid-height, < radius
+    Vec3f radii{1, 1, 1};        // kQuadric ellipsoid
+    Vec3f normal{0, 1, 0};       // kDisk: object space, at `center`, of `radius`
+    float inner_radius = 0;      // kDisk: an annulus when > 0
+    // kPolygon: the vertices, object space, planar, counter-clockwise seen from the front;
+    // kBezier: 16 control points per bicubic patch, row by row (P(u,v) = Σ B_c(u) B_r(v) cp[4r+c]).
+    std::vector<Vec3f> points;
 };
+
+// The map from a quadric's own frame (axis +z, as accel/ intersects it) to the scene's object
+// frame of ShapeType::kQuadric (axis +y, base at y = 0): a rotation of −90° about x, then for a
+// hyperboloid (symmetric about its waist) a lift by height/2.
+Mat4 quadric_frame(const Shape& shape);
 
 struct Fog {
     enum class Mode { kNone, kLinear, kExp, kExp2 };
@@ -112,6 +156,24 @@ struct Fog {
 enum class Highlight { kBlinnPhong, kPhong };  // N·H (OpenGL) or R·V (Phong 1975)
 enum class FlatColorAt { kProvokingVertex, kCentroid };
 enum class NormalMode { kFromFile, kFace, kAverage, kAreaWeighted, kAngleWeighted };
+
+enum class Fresnel { kOff, kSchlick, kExact };
+
+// Whitted ray tracing (trace/whitted.h) and its distribution extensions (Cook et al. 1984).
+struct WhittedSettings {
+    int max_depth = 5;              // levels of the ray tree below the primary ray
+    float min_contribution = 1e-3f; // prune a branch whose weight falls below this (Hall 1983)
+    bool shadows = true;            // shadow feelers; off: every light is visible everywhere
+    bool transmissive_shadows = true;  // transparent occluders attenuate by kt instead of blocking
+    Fresnel fresnel = Fresnel::kOff;   // off: constant kr, kt as Whitted 1980
+    bool adaptive = false;          // Whitted's adaptive supersampling instead of stratified spp
+    float adaptive_threshold = 0.1f;   // subdivide where corner samples differ by more than this
+    int adaptive_depth = 2;         // at most 4^depth sub-squares per pixel
+    int area_light_samples = 1;     // n: n×n stratified samples per area light; 1 = its centre
+    bool glossy = true;             // distribute reflection/refraction over materials' gloss lobes
+    float aperture = 0;             // thin-lens diameter, world units; 0 = pinhole
+    float focus_distance = 0;       // along the view axis; 0 = the distance to camera.look_at
+};
 
 struct RenderSettings {
     std::string method = "phong";
@@ -129,6 +191,7 @@ struct RenderSettings {
     bool textures_mipmapped = true;
     float exposure = 1;
     std::string tonemap = "clamp";
+    WhittedSettings whitted;
 };
 
 struct Scene {

@@ -1,5 +1,6 @@
 #include "candela/scene/tessellate.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "candela/scene/mesh_ops.h"
@@ -61,6 +62,232 @@ Mesh box_mesh(Vec3f lo, Vec3f hi) {
     return m;
 }
 
+// A (u, v) grid over [0,1]², each vertex from `f`; every triangle wound so that it faces along the
+// vertex normals (so the same code serves surfaces whose parameterisation runs either way).
+template <class F>
+Mesh grid_mesh(int nu, int nv, F f) {
+    Mesh m;
+    for (int j = 0; j <= nv; ++j) {
+        for (int i = 0; i <= nu; ++i) {
+            Vec2f uv{float(i) / float(nu), float(j) / float(nv)};
+            Vec3f p, n;
+            f(uv, &p, &n);
+            m.positions.push_back(p);
+            m.normals.push_back(n);
+            m.uvs.push_back(uv);
+        }
+    }
+    auto idx = [&](int i, int j) { return uint32_t(j * (nu + 1) + i); };
+    auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+        Vec3f g = cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);
+        if (!(dot(g, g) > 0)) return;  // collapsed at a pole or apex
+        Vec3f n = m.normals[a] + m.normals[b] + m.normals[c];
+        if (dot(g, n) < 0) std::swap(b, c);
+        m.indices.insert(m.indices.end(), {a, b, c});
+    };
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            tri(idx(i, j), idx(i + 1, j), idx(i + 1, j + 1));
+            tri(idx(i, j), idx(i + 1, j + 1), idx(i, j + 1));
+        }
+    }
+    return m;
+}
+
+// Quadrics in their own frame (axis +z, accel/geometry.h's make_*), mapped by quadric_frame().
+// u = φ/2π with φ = atan2(y, x); v runs along z over the clipped extent, as accel/ reports uv.
+Mesh quadric_mesh(const Shape& s, const TessellationOptions& o) {
+    const float r = s.radius, h = s.height;
+    const int nu = std::max(o.quadric_slices, 3), nv = std::max(o.quadric_stacks, 1);
+    Mesh m;
+    switch (s.quadric) {
+        case QuadricType::kCylinder:
+            m = grid_mesh(nu, 1, [&](Vec2f uv, Vec3f* p, Vec3f* n) {
+                float phi = 2 * kPi * uv.x;
+                *n = {std::cos(phi), std::sin(phi), 0};
+                *p = {r * n->x, r * n->y, h * uv.y};
+            });
+            break;
+        case QuadricType::kCone:
+            m = grid_mesh(nu, nv, [&](Vec2f uv, Vec3f* p, Vec3f* n) {
+                float phi = 2 * kPi * uv.x, rho = r * (1 - uv.y);
+                *p = {rho * std::cos(phi), rho * std::sin(phi), h * uv.y};
+                *n = normalize(Vec3f{std::cos(phi), std::sin(phi), r / h});
+            });
+            break;
+        case QuadricType::kParaboloid:
+            m = grid_mesh(nu, nv, [&](Vec2f uv, Vec3f* p, Vec3f* n) {
+                float phi = 2 * kPi * uv.x, rho = r * std::sqrt(uv.y);
+                *p = {rho * std::cos(phi), rho * std::sin(phi), h * uv.y};
+                // The gradient of x² + y² − (r²/h)·z, as accel/ orients it.
+                Vec3f g{2 * p->x, 2 * p->y, -(r * r) / h};
+                *n = normalize(g);
+            });
+            break;
+        case QuadricType::kHyperboloid: {
+            const float a = s.waist;
+            const float c = (h * 0.5f) / std::sqrt(std::max(r * r / (a * a) - 1, 1e-12f));
+            m = grid_mesh(nu, nv, [&](Vec2f uv, Vec3f* p, Vec3f* n) {
+                float phi = 2 * kPi * uv.x, z = h * (uv.y - 0.5f);
+                float rho = a * std::sqrt(1 + z * z / (c * c));
+                *p = {rho * std::cos(phi), rho * std::sin(phi), z};
+                *n = normalize(Vec3f{p->x / (a * a), p->y / (a * a), -z / (c * c)});
+            });
+            break;
+        }
+        case QuadricType::kEllipsoid: {
+            const Vec3f rr = s.radii;
+            // Radii in the quadric frame: object x, −z, y.
+            const Vec3f q{rr.x, rr.z, rr.y};
+            m = grid_mesh(nu, 2 * nv, [&](Vec2f uv, Vec3f* p, Vec3f* n) {
+                float phi = 2 * kPi * uv.x, theta = kPi * (1 - uv.y);
+                Vec3f e{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                        std::cos(theta)};
+                *p = e * q;
+                *n = normalize(Vec3f{e.x / q.x, e.y / q.y, e.z / q.z});
+            });
+            break;
+        }
+    }
+    const Mat4 f = quadric_frame(s);
+    Mat4 inv;
+    if (!invert(f, &inv)) inv = Mat4::identity();
+    for (Vec3f& p : m.positions) p = transform_point(f, p);
+    for (Vec3f& n : m.normals) n = normalize(transform_normal(inv, n));
+    return m;
+}
+
+// An annulus (a fan of quads to the centre when inner_radius = 0), uv as accel's Disk.
+Mesh disk_mesh(const Shape& s, const TessellationOptions& o) {
+    const Vec3f n = normalize(s.normal);
+    const Vec3f a = std::fabs(n.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+    const Vec3f t = normalize(a - n * dot(a, n)), b = cross(n, t);
+    const float r0 = s.inner_radius, r1 = s.radius;
+    return grid_mesh(std::max(o.quadric_slices, 3), 1, [&](Vec2f uv, Vec3f* p, Vec3f* nn) {
+        float phi = 2 * kPi * uv.x, rho = r1 - (r1 - r0) * uv.y;
+        *p = s.center + (t * std::cos(phi) + b * std::sin(phi)) * rho;
+        *nn = n;
+    });
+}
+
+// Ear clipping (Meisters 1975) of a simple planar polygon, in the plane of its Newell normal.
+Mesh polygon_mesh(const Shape& s) {
+    Mesh m;
+    const std::vector<Vec3f>& v = s.points;
+    if (v.size() < 3) return m;
+    Vec3f n;
+    for (size_t i = 0; i < v.size(); ++i) {
+        const Vec3f& a = v[i];
+        const Vec3f& b = v[(i + 1) % v.size()];
+        n.x += (a.y - b.y) * (a.z + b.z);
+        n.y += (a.z - b.z) * (a.x + b.x);
+        n.z += (a.x - b.x) * (a.y + b.y);
+    }
+    if (!(dot(n, n) > 0)) return m;
+    n = normalize(n);
+    Vec3f tu = v[1] - v[0];
+    tu = tu - n * dot(tu, n);
+    if (!(dot(tu, tu) > 0)) tu = std::fabs(n.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+    tu = normalize(tu - n * dot(tu, n));
+    const Vec3f tv = cross(n, tu);
+    std::vector<Vec2f> q;
+    float lu = INFINITY, hu = -INFINITY, lv = INFINITY, hv = -INFINITY;
+    for (const Vec3f& p : v) {
+        q.push_back({dot(p - v[0], tu), dot(p - v[0], tv)});
+        lu = std::min(lu, q.back().x); hu = std::max(hu, q.back().x);
+        lv = std::min(lv, q.back().y); hv = std::max(hv, q.back().y);
+    }
+    for (size_t i = 0; i < v.size(); ++i) {
+        m.positions.push_back(v[i]);
+        m.normals.push_back(n);
+        m.uvs.push_back({(q[i].x - lu) / std::max(hu - lu, 1e-30f),
+                         (q[i].y - lv) / std::max(hv - lv, 1e-30f)});
+    }
+    auto cross2 = [](Vec2f a, Vec2f b, Vec2f c) {
+        return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    };
+    std::vector<uint32_t> ring(v.size());
+    for (size_t i = 0; i < ring.size(); ++i) ring[i] = uint32_t(i);
+    size_t guard = 0;
+    while (ring.size() > 3 && guard++ < 4 * v.size() * v.size()) {
+        bool clipped = false;
+        for (size_t i = 0; i < ring.size(); ++i) {
+            uint32_t a = ring[(i + ring.size() - 1) % ring.size()], b = ring[i],
+                     c = ring[(i + 1) % ring.size()];
+            if (cross2(q[a], q[b], q[c]) <= 0) continue;  // reflex (the ring is counter-clockwise)
+            bool empty = true;
+            for (uint32_t k : ring) {
+                if (k == a || k == b || k == c) continue;
+                if (cross2(q[a], q[b], q[k]) >= 0 && cross2(q[b], q[c], q[k]) >= 0 &&
+                    cross2(q[c], q[a], q[k]) >= 0) {
+                    empty = false;
+                    break;
+                }
+            }
+            if (!empty) continue;
+            m.indices.insert(m.indices.end(), {a, b, c});
+            ring.erase(ring.begin() + long(i));
+            clipped = true;
+            break;
+        }
+        if (!clipped) break;  // not simple: fan the rest
+    }
+    for (size_t i = 1; i + 1 < ring.size(); ++i)
+        m.indices.insert(m.indices.end(), {ring[0], ring[i], ring[i + 1]});
+    return m;
+}
+
+Vec3f bezier_point(const Vec3f* cp, float u, float v, Vec3f* dpdu, Vec3f* dpdv) {
+    auto basis = [](float t, float* b, float* d) {
+        float s = 1 - t;
+        b[0] = s * s * s; b[1] = 3 * t * s * s; b[2] = 3 * t * t * s; b[3] = t * t * t;
+        d[0] = -3 * s * s; d[1] = 3 * s * s - 6 * t * s; d[2] = 6 * t * s - 3 * t * t;
+        d[3] = 3 * t * t;
+    };
+    float bu[4], du[4], bv[4], dv[4];
+    basis(u, bu, du);
+    basis(v, bv, dv);
+    Vec3f p, pu, pv;
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            p += cp[4 * r + c] * (bu[c] * bv[r]);
+            pu += cp[4 * r + c] * (du[c] * bv[r]);
+            pv += cp[4 * r + c] * (bu[c] * dv[r]);
+        }
+    }
+    *dpdu = pu;
+    *dpdv = pv;
+    return p;
+}
+
+// Bicubic patches on a grid each, normal ∂P/∂u × ∂P/∂v; where that vanishes (the teapot's lid
+// and bottom centres collapse a whole row of control points), from a point a little inside.
+Mesh bezier_mesh(const Shape& s, const TessellationOptions& o) {
+    Mesh all;
+    const int g = std::max(o.patch_grid, 1);
+    for (size_t k = 0; k + 16 <= s.points.size(); k += 16) {
+        const Vec3f* cp = &s.points[k];
+        Mesh m = grid_mesh(g, g, [&](Vec2f uv, Vec3f* p, Vec3f* n) {
+            Vec3f du, dv;
+            *p = bezier_point(cp, uv.x, uv.y, &du, &dv);
+            Vec3f c = cross(du, dv);
+            for (float e = 1e-3f; !(dot(c, c) > 1e-12f) && e < 0.2f; e *= 4) {
+                Vec2f q{std::clamp(uv.x, e, 1 - e), std::clamp(uv.y, e, 1 - e)};
+                bezier_point(cp, q.x, q.y, &du, &dv);
+                c = cross(du, dv);
+            }
+            *n = normalize(c);
+        });
+        // grid_mesh winds along the normals, which for patches are the patch's own orientation.
+        uint32_t base = uint32_t(all.positions.size());
+        all.positions.insert(all.positions.end(), m.positions.begin(), m.positions.end());
+        all.normals.insert(all.normals.end(), m.normals.begin(), m.normals.end());
+        all.uvs.insert(all.uvs.end(), m.uvs.begin(), m.uvs.end());
+        for (uint32_t i : m.indices) all.indices.push_back(base + i);
+    }
+    return all;
+}
+
 }  // namespace
 
 Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOptions& options) {
@@ -80,6 +307,18 @@ Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOption
             break;
         case ShapeType::kBox:
             m = box_mesh(shape.box_min, shape.box_max);
+            break;
+        case ShapeType::kQuadric:
+            m = quadric_mesh(shape, options);
+            break;
+        case ShapeType::kDisk:
+            m = disk_mesh(shape, options);
+            break;
+        case ShapeType::kPolygon:
+            m = polygon_mesh(shape);
+            break;
+        case ShapeType::kBezier:
+            m = bezier_mesh(shape, options);
             break;
     }
     const Mat4& xf = shape.world_from_object;

@@ -6,7 +6,8 @@
 // (world-space shading normal). An AOV replaces the colour with one quantity as an image:
 // normal (n·0.5 + 0.5), depth (eye-space depth / the largest depth seen), primitive (a colour per
 // shape and primitive id), uv (u, v, 0, fractional parts), cost (nodes + primitives visited by the
-// traversal, as a heat map over the image's maximum).
+// traversal, as a heat map over the image's maximum); see trace/aov.h. Camera rays, the local
+// term and the AOV maps are shared with the Whitted renderer (trace/camera.h, local.h, aov.h).
 #pragma once
 
 #include <memory>
@@ -14,13 +15,9 @@
 
 #include "candela/accel/intersector.h"
 #include "candela/renderer.h"
+#include "candela/trace/aov.h"
 
 namespace candela::trace {
-
-enum class Aov { kNone, kNormal, kDepth, kPrimitive, kUv, kCost };
-
-// "none", "normal", "depth", "primitive", "uv", "cost"; throws candela::Error naming them.
-Aov parse_aov(const std::string& name);
 
 struct RaycastOptions {
     accel::Kind accel = accel::Kind::kBvh;

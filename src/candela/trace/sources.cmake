@@ -3,3 +3,11 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/raycast.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/raycast_test.cpp)
+# Whitted ray tracing and the helpers it shares with ray casting.
+list(APPEND CANDELA_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/aov.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/camera.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/local.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/whitted.cpp)
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/whitted_test.cpp)

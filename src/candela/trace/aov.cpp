@@ -1,0 +1,41 @@
+#include "candela/trace/aov.h"
+
+#include <algorithm>
+
+#include "candela/core/error.h"
+
+namespace candela::trace {
+
+Aov parse_aov(const std::string& name) {
+    if (name == "none" || name.empty()) return Aov::kNone;
+    if (name == "normal") return Aov::kNormal;
+    if (name == "depth") return Aov::kDepth;
+    if (name == "primitive") return Aov::kPrimitive;
+    if (name == "uv") return Aov::kUv;
+    if (name == "cost") return Aov::kCost;
+    if (name == "depth-tree") return Aov::kDepthTree;
+    throw Error("unknown AOV \"" + name +
+                "\" (available: normal, depth, primitive, uv, cost, depth-tree)");
+}
+
+Vec3f id_color(uint32_t a, uint32_t b) {
+    // Wang's integer hash.
+    uint32_t h = a * 0x9E3779B9u ^ (b + 0x7F4A7C15u);
+    h = (h ^ 61) ^ (h >> 16);
+    h *= 9;
+    h ^= h >> 4;
+    h *= 0x27d4eb2d;
+    h ^= h >> 15;
+    return {0.2f + 0.8f * float(h & 255) / 255.0f, 0.2f + 0.8f * float((h >> 8) & 255) / 255.0f,
+            0.2f + 0.8f * float((h >> 16) & 255) / 255.0f};
+}
+
+Vec3f heat(float x) {
+    x = std::clamp(x, 0.0f, 1.0f);
+    const Vec3f stops[] = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}, {1, 1, 1}};
+    float s = x * 5;
+    int i = std::min(int(s), 4);
+    return lerp(stops[i], stops[i + 1], s - float(i));
+}
+
+}  // namespace candela::trace

@@ -1,0 +1,28 @@
+// Arbitrary output values of the ray-traced renderers: one quantity shown as an image in place of
+// the colour (`--aov`), and the false-colour maps they use. normal: n·0.5 + 0.5 (world-space
+// shading normal); depth: eye-space depth / the largest depth seen; primitive: a colour per shape
+// and primitive id; uv: fractional parts of (u, v); cost: traversal nodes + primitives tested, as
+// a heat map over the image's maximum; depth-tree (Whitted only): the depth of each pixel's ray
+// tree, 0 (background) to the maximum depth, as a heat map.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "candela/core/math.h"
+
+namespace candela::trace {
+
+enum class Aov { kNone, kNormal, kDepth, kPrimitive, kUv, kCost, kDepthTree };
+
+// "none", "normal", "depth", "primitive", "uv", "cost", "depth-tree"; throws candela::Error
+// naming them.
+Aov parse_aov(const std::string& name);
+
+// A bright-ish colour per (a, b), stable across runs.
+Vec3f id_color(uint32_t a, uint32_t b);
+
+// Black → blue → green → yellow → red → white over x in [0, 1].
+Vec3f heat(float x);
+
+}  // namespace candela::trace

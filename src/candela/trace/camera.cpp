@@ -1,0 +1,53 @@
+#include "candela/trace/camera.h"
+
+#include <cmath>
+
+#include "candela/core/error.h"
+
+namespace candela::trace {
+
+CameraRays::CameraRays(const scene::Camera& cam, int width, int height)
+    : width_(width), height_(height), z_near_(cam.z_near), z_far_(cam.z_far),
+      perspective_(cam.projection == scene::Camera::Projection::kPerspective) {
+    const float aspect = cam.aspect > 0 ? cam.aspect : float(width) / float(height);
+    eye_from_world_ = cam.eye_from_world();
+    if (!invert(eye_from_world_, &world_from_eye_)) throw Error("camera: singular view matrix");
+    if (!invert(cam.clip_from_eye(aspect) * eye_from_world_, &world_from_clip_))
+        throw Error("camera: singular projection");
+}
+
+accel::Ray CameraRays::ray(float x, float y) const {
+    const float nx = 2 * x / float(width_) - 1;
+    const float ny = 1 - 2 * y / float(height_);
+    const Vec3f a = transform_point(world_from_clip_, {nx, ny, -1});
+    const Vec3f b = transform_point(world_from_clip_, {nx, ny, 1});
+    return accel::Ray(a, b - a, 0, 1);
+}
+
+accel::Ray CameraRays::lens_ray(float x, float y, Vec2f lens, float aperture, float focus) const {
+    accel::Ray r = ray(x, y);
+    if (!(aperture > 0) || !perspective_) return r;
+    // The pinhole ray runs from eye depth near (t = 0) to far (t = 1), linearly in depth.
+    const float t_focus = (focus - z_near_) / (z_far_ - z_near_);
+    const Vec3f focal = r.at(t_focus);
+    const Vec2f d = concentric_disk(lens) * (0.5f * aperture);
+    const Vec3f o = transform_point(world_from_eye_, {d.x, d.y, 0});
+    // Keep the near/far clipping of the pinhole ray: t in units of (focal − o), depth = t·focus.
+    return accel::Ray(o, focal - o, z_near_ / focus, z_far_ / focus);
+}
+
+Vec2f concentric_disk(Vec2f u) {
+    const float a = 2 * u.x - 1, b = 2 * u.y - 1;
+    if (a == 0 && b == 0) return {0, 0};
+    float r, phi;
+    if (std::fabs(a) > std::fabs(b)) {
+        r = a;
+        phi = (kPi / 4) * (b / a);
+    } else {
+        r = b;
+        phi = (kPi / 2) - (kPi / 4) * (a / b);
+    }
+    return {r * std::cos(phi), r * std::sin(phi)};
+}
+
+}  // namespace candela::trace

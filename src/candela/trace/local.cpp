@@ -1,0 +1,100 @@
+#include "candela/trace/local.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace candela::trace {
+
+LocalShading::LocalShading(const scene::Scene& s, const Mat4& efw)
+    : scene(&s), eye_from_world(efw) {
+    if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
+    model.global_ambient = s.global_ambient;
+    model.local_viewer = s.settings.local_viewer;
+    model.highlight = s.settings.highlight;
+    for (const scene::Light& l : s.lights) {
+        shading::GLLight g = shading::to_gl_light(l, eye_from_world);
+        lights.push_back(g);
+        shading::GLLight a = g;
+        a.diffuse = a.specular = Vec3f(0);
+        ambient.push_back(a);
+        g.ambient = Vec3f(0);
+        lit.push_back(g);
+    }
+    for (const scene::Material& m : s.materials) materials.push_back(shading::to_gl_material(m));
+}
+
+SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d) {
+    const scene::Scene& scene = *ls.scene;
+    SurfacePoint sp;
+    sp.p_eye = transform_point(ls.eye_from_world, hit.p);
+    sp.n_eye = normalize(transform_normal(ls.world_from_eye, hit.ns));
+    const int mi = hit.shape >= 0 && hit.shape < int(scene.shapes.size())
+                       ? scene.shapes[hit.shape].material
+                       : -1;
+    sp.material = mi >= 0 && mi < int(scene.materials.size()) ? &scene.materials[mi] : nullptr;
+    sp.gl = sp.material ? &ls.materials[mi] : &ls.default_material;
+    sp.back = dot(hit.ng, ray_d) > 0;
+    const scene::Material* m = sp.material;
+    const bool transmissive = m && max_component(m->kt) > 0;
+    if (sp.back && (scene.settings.two_sided_lighting || (m && m->two_sided) || transmissive)) {
+        sp.n_eye = -sp.n_eye;
+        if (m && m->back >= 0 && m->back < int(ls.materials.size())) {
+            sp.gl = &ls.materials[m->back];
+            sp.material = &scene.materials[m->back];
+        }
+    }
+    return sp;
+}
+
+Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp) {
+    return shading::light_point(ls.model, ls.lights, *sp.gl, sp.p_eye, sp.n_eye).xyz();
+}
+
+Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<const Vec3f> shadow) {
+    Vec3f c = shading::emission_and_ambient(ls.model, *sp.gl);
+    for (size_t i = 0; i < ls.lights.size(); ++i) {
+        if (!(ls.ambient[i].ambient == Vec3f(0)))
+            c += shading::light_contribution(ls.model, ls.ambient[i], *sp.gl, sp.p_eye, sp.n_eye);
+        if (shadow[i] == Vec3f(0)) continue;
+        c += shadow[i] *
+             shading::light_contribution(ls.model, ls.lit[i], *sp.gl, sp.p_eye, sp.n_eye);
+    }
+    return c;
+}
+
+Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {
+    if (!m) return Vec3f(1);
+    if (m->has_checker) return scene::checker_color(m->checker, uv);
+    if (m->diffuse_texture < 0 || m->diffuse_texture >= int(scene.textures.size())) return Vec3f(1);
+    const scene::Texture& t = scene.textures[m->diffuse_texture];
+    if (t.width <= 0 || t.height <= 0 || t.rgba.size() < size_t(t.width) * t.height * 4)
+        return Vec3f(1);
+    // GL_LINEAR with GL_REPEAT on level 0; texcoord (0,0) is the bottom-left (row 0 at the top).
+    const float x = uv.x * float(t.width) - 0.5f;
+    const float y = (1 - uv.y) * float(t.height) - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float ax = x - fx, ay = y - fy;
+    auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
+    auto texel = [&](long i, long j) {
+        const float* p = &t.rgba[(size_t(wrap(j, t.height)) * t.width + wrap(i, t.width)) * 4];
+        return Vec3f{p[0], p[1], p[2]};
+    };
+    const long i0 = long(fx), j0 = long(fy);
+    return lerp(lerp(texel(i0, j0), texel(i0 + 1, j0), ax),
+                lerp(texel(i0, j0 + 1), texel(i0 + 1, j0 + 1), ax), ay);
+}
+
+Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit) {
+    Vec3f c = clamp01(lit);
+    if (sp.material && (sp.material->has_checker || sp.material->diffuse_texture >= 0))
+        c = c * texture_color(scene, sp.material, uv);
+    return c;
+}
+
+Vec3f apply_fog(const scene::Fog& fog, Vec3f rgb, float eye_distance) {
+    if (fog.mode == scene::Fog::Mode::kNone) return rgb;
+    const float f = shading::fog_factor(fog, eye_distance);
+    return rgb * f + fog.color * (1 - f);
+}
+
+}  // namespace candela::trace

@@ -1,0 +1,63 @@
+// The local term of the ray-traced renderers: the OpenGL lighting equation of shading/ (the code
+// the rasterizer runs) evaluated at a ray hit, in eye space, with per-light shadow factors:
+//
+//   I_local = e_m + a_m·a_s + Σ_i [ a_m·a_i·att_i·spot_i  +  S_i ⊙ I_i(diffuse + specular) ]
+//
+// (Whitted 1980, eq. 2 with Phong's local model replaced by GL's). S_i is an RGB factor in [0, 1]:
+// 0 where light i is blocked, kt-tinted behind transparent occluders; a light's own ambient term
+// is not shadowed. The result is clamped per channel as GL clamps a lit colour, then modulated by
+// the surface's diffuse texture or checkerboard (GL_MODULATE), as the rasterizer does.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "candela/accel/ray.h"
+#include "candela/scene/scene.h"
+#include "candela/shading/lighting.h"
+
+namespace candela::trace {
+
+// Per render: the scene's lights and materials in GL form, lights in eye space.
+struct LocalShading {
+    const scene::Scene* scene = nullptr;
+    Mat4 eye_from_world, world_from_eye;
+    shading::LightModel model;
+    std::vector<shading::GLLight> lights;      // as glLightfv stores them (eye space)
+    std::vector<shading::GLLight> lit;         // the same without their ambient terms
+    std::vector<shading::GLLight> ambient;     // only their ambient terms
+    std::vector<shading::GLMaterial> materials;
+    shading::GLMaterial default_material;
+
+    LocalShading(const scene::Scene& scene, const Mat4& eye_from_world);
+};
+
+// What a hit needs for shading: its material in both vocabularies and the eye-space point and
+// normal. GL two-sided lighting (the scene's or the material's), and any transmissive material
+// (kt > 0, seen from inside), turn back faces round: the back material and the reversed normal.
+struct SurfacePoint {
+    const scene::Material* material = nullptr;  // null: the GL default material
+    const shading::GLMaterial* gl = nullptr;
+    Vec3f p_eye, n_eye;
+    bool back = false;  // the ray arrived at the back of the geometric normal
+};
+
+SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d);
+
+// The local term with no shadows at all (exactly shading::light_point).
+Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp);
+
+// The local term with shadow factors, one per light (shadow.size() == ls.lights.size()), and for
+// each light the GL light to use for its direct term (nullptr entries: ls.lit[i]) — area lights
+// pass one sample position at a time through this.
+Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<const Vec3f> shadow);
+
+// The diffuse texture or checkerboard colour at uv (1 where the material has none), and the local
+// colour clamped and modulated by it.
+Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
+Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit);
+
+// GL fog over the eye-space distance |z_eye|, as the rasterizer applies it per fragment.
+Vec3f apply_fog(const scene::Fog& fog, Vec3f rgb, float eye_distance);
+
+}  // namespace candela::trace

@@ -1,0 +1,412 @@
+#include "candela/trace/whitted.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "candela/core/error.h"
+#include "candela/core/parallel.h"
+#include "candela/core/progress.h"
+#include "candela/trace/camera.h"
+#include "candela/trace/local.h"
+#include "candela/trace/optics.h"
+#include "candela/trace/sampler.h"
+
+namespace candela::trace {
+
+namespace {
+
+constexpr int kTile = 16;
+constexpr int kMaxShadowCrossings = 16;  // transparent surfaces a shadow feeler may pass
+
+// What the random numbers at a ray-tree node are for (sampler.h's node_dimension).
+enum Purpose : uint64_t { kGlossReflect = 1, kGlossRefract = 2, kAreaLight = 16 };
+
+// A light where the shadow feelers go: world space.
+struct ShadowLight {
+    scene::LightType type = scene::LightType::kPoint;
+    Vec3f position, direction;  // direction: the way a directional light travels
+    Vec3f corner, u, v;         // area: the quad corner − u/2 − v/2 and its edges
+    int shape = -1;             // area: its own quad, which never shadows it
+};
+
+struct Counters {
+    int tree_depth = 0;  // levels of the ray tree: 1 = the primary ray hit something
+    uint32_t cost = 0;   // traversal nodes + primitives over every ray of the tree
+};
+
+class Tracer {
+public:
+    Tracer(const scene::Scene& scene, const accel::Intersector& accel, const LocalShading& ls,
+           const scene::WhittedSettings& ws)
+        : scene_(scene), accel_(accel), ls_(ls), ws_(ws) {
+        for (const scene::Light& l : scene.lights) {
+            ShadowLight s;
+            s.type = l.type;
+            s.position = l.position;
+            s.direction = normalize(l.direction);
+            s.u = l.u;
+            s.v = l.v;
+            s.corner = l.position - l.u * 0.5f - l.v * 0.5f;
+            s.shape = l.type == scene::LightType::kArea ? l.shape : -1;
+            lights_.push_back(s);
+        }
+        emitter_.assign(scene.shapes.size(), false);
+        for (const scene::Light& l : scene.lights)
+            if (l.shape >= 0 && l.shape < int(emitter_.size())) emitter_[size_t(l.shape)] = true;
+    }
+
+    // The colour seen along `ray` at tree level `level` (0 = primary), whose contribution to the
+    // pixel is at most `weight`; `node` names the ray-tree node for the sampler.
+    Vec3f trace(const accel::Ray& ray, int level, Vec3f weight, const MediumStack& media,
+                uint64_t node, const PixelSampler& rng, Counters* counters) const {
+        accel::Hit hit;
+        const bool found = accel_.intersect(ray, &hit);
+        counters->cost += hit.nodes_visited + hit.prims_tested;
+        if (!found) return scene_.background;
+        counters->tree_depth = std::max(counters->tree_depth, level + 1);
+
+        const Vec3f d = normalize(ray.d);
+        const SurfacePoint sp = surface_point(ls_, hit, d);
+        const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters));
+        const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
+                              emitter_[size_t(hit.shape)];
+        const scene::Material* m = sp.material;
+        if (on_light || !m || level >= ws_.max_depth) return local;
+        const bool mirror = max_component(m->kr) > 0, clear = max_component(m->kt) > 0;
+        if (!mirror && !clear) return local;
+
+        // Normals on the side the ray comes from; the shading normal bends R and T, the
+        // geometric one decides which side of the surface a new ray leaves from.
+        const Vec3f ngf = dot(hit.ng, d) < 0 ? hit.ng : -hit.ng;
+        const Vec3f nsf = dot(hit.ns, d) < 0 ? hit.ns : -hit.ns;
+        Vec3f r = reflect(d, nsf);
+        if (!(dot(r, ngf) > 0)) r = reflect(d, ngf);
+
+        Vec3f wr = m->kr, wt = m->kt;
+        Vec3f t;
+        MediumStack inner = media;
+        if (clear) {
+            // Entering or leaving: the geometric normal's own orientation (outward for closed
+            // shapes, counter-clockwise front faces for meshes) against the ray.
+            // A medium is named by its material, so that an object closed by several shapes (a
+            // cylinder and its cap disks) is one medium.
+            const bool entering = dot(hit.ng, d) < 0;
+            const int medium = scene_.shapes[size_t(hit.shape)].material;
+            float eta_i, eta_t;
+            if (entering) {
+                eta_i = media.current();
+                eta_t = m->ior;
+                inner.push(medium, m->ior);
+            } else {
+                eta_i = m->ior;
+                inner.remove(medium);
+                eta_t = inner.current();
+            }
+            bool ok = refract(d, nsf, eta_i / eta_t, &t);
+            if (ok && !(dot(t, ngf) < 0)) ok = refract(d, ngf, eta_i / eta_t, &t);
+            if (!ok) {
+                wr = wr + wt;  // total internal reflection
+                wt = Vec3f(0);
+            } else if (ws_.fresnel != scene::Fresnel::kOff) {
+                const float cos_i = -dot(nsf, d);
+                const float f = ws_.fresnel == scene::Fresnel::kExact
+                                    ? fresnel_exact(cos_i, eta_i, eta_t)
+                                    : fresnel_schlick(cos_i, eta_i, eta_t);
+                wr = wr + wt * f;
+                wt = wt * (1 - f);
+            }
+        }
+
+        Vec3f c = local;
+        const bool glossy = ws_.glossy && m->gloss > 0;
+        const Vec3f cw = weight * wr;
+        if (max_component(wr) > 0 && max_component(cw) >= ws_.min_contribution) {
+            Vec3f dir = glossy ? perturb(r, ngf, m->gloss, rng.uniform2(node_dimension(
+                                                               node, kGlossReflect)))
+                               : r;
+            const accel::Ray rr = accel::spawn_ray(hit.p, hit.ng, dir);
+            c += wr * trace(rr, level + 1, cw, media, 2 * node, rng, counters);
+        }
+        const Vec3f tw = weight * wt;
+        if (max_component(wt) > 0 && max_component(tw) >= ws_.min_contribution) {
+            Vec3f dir = glossy ? perturb(t, -ngf, m->gloss, rng.uniform2(node_dimension(
+                                                                node, kGlossRefract)))
+                               : t;
+            const accel::Ray tr = accel::spawn_ray(hit.p, hit.ng, dir);
+            c += wt * trace(tr, level + 1, tw, inner, 2 * node + 1, rng, counters);
+        }
+        return c;
+    }
+
+private:
+    // The local term: emission, ambient, and each light times its shadow factor; area lights
+    // with n > 1 as n×n stratified point lights over the quad (Cook 1984's soft shadows).
+    Vec3f direct(const accel::Hit& hit, const SurfacePoint& sp, uint64_t node,
+                 const PixelSampler& rng, Counters* counters) const {
+        if (!ws_.shadows) return local_unshadowed(ls_, sp);
+        Vec3f c = shading::emission_and_ambient(ls_.model, *sp.gl);
+        for (size_t i = 0; i < lights_.size(); ++i) {
+            if (!(ls_.ambient[i].ambient == Vec3f(0)))
+                c += shading::light_contribution(ls_.model, ls_.ambient[i], *sp.gl, sp.p_eye,
+                                                 sp.n_eye);
+            const ShadowLight& L = lights_[i];
+            const int n = L.type == scene::LightType::kArea ? ws_.area_light_samples : 1;
+            if (n <= 1) {
+                const Vec3f lc =
+                    shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p_eye, sp.n_eye);
+                if (max_component(lc) <= 0) continue;
+                c += lc * shadow(hit, L, L.position, counters);
+                continue;
+            }
+            Vec3f sum;
+            shading::GLLight g = ls_.lit[i];
+            for (int k = 0; k < n * n; ++k) {
+                const Vec2f j = rng.uniform2(node_dimension(node, kAreaLight + i * 4096 + k));
+                const float a = (float(k % n) + j.x) / float(n), b = (float(k / n) + j.y) / float(n);
+                const Vec3f q = L.corner + L.u * a + L.v * b;
+                g.position = Vec4f(transform_point(ls_.eye_from_world, q), 1.0f);
+                const Vec3f lc =
+                    shading::light_contribution(ls_.model, g, *sp.gl, sp.p_eye, sp.n_eye);
+                if (max_component(lc) <= 0) continue;
+                sum += lc * shadow(hit, L, q, counters);
+            }
+            c += sum / float(n * n);
+        }
+        return c;
+    }
+
+    // S_i: 1 where the light at `target` is visible from the hit, 0 where it is blocked, and the
+    // product of the kt of every transparent surface crossed in between (transmissive shadows).
+    Vec3f shadow(const accel::Hit& hit, const ShadowLight& L, Vec3f target,
+                 Counters* counters) const {
+        const bool directional = L.type == scene::LightType::kDirectional;
+        auto feeler = [&](Vec3f p, Vec3f ng) {
+            return directional ? accel::spawn_ray(p, ng, -L.direction)
+                               : accel::spawn_ray_to(p, ng, target);
+        };
+        accel::Ray ray = feeler(hit.p, hit.ng);
+        if (!ws_.transmissive_shadows) return accel_.occluded(ray, ray.t_max) ? Vec3f(0) : Vec3f(1);
+        Vec3f s(1);
+        for (int k = 0; k < kMaxShadowCrossings; ++k) {
+            accel::Hit h;
+            const bool blocked = accel_.intersect(ray, &h);
+            counters->cost += h.nodes_visited + h.prims_tested;
+            if (!blocked || (L.shape >= 0 && h.shape == L.shape)) return s;
+            const int mi = h.shape >= 0 && h.shape < int(scene_.shapes.size())
+                               ? scene_.shapes[size_t(h.shape)].material
+                               : -1;
+            if (mi < 0 || mi >= int(scene_.materials.size())) return Vec3f(0);
+            s = s * scene_.materials[size_t(mi)].kt;
+            if (!(max_component(s) > 0)) return Vec3f(0);
+            ray = feeler(h.p, h.ng);
+        }
+        return Vec3f(0);
+    }
+
+    // A direction about `axis` from the Phong lobe cos^e (Cook 1984's glossy reflection), kept
+    // on the side `side` points to (reflected back through the surface plane otherwise).
+    static Vec3f perturb(Vec3f axis, Vec3f side, float e, Vec2f u) {
+        const float cos_t = std::pow(u.x, 1.0f / (e + 1)), sin_t = std::sqrt(1 - cos_t * cos_t);
+        const float phi = 2 * kPi * u.y;
+        const Vec3f a = std::fabs(axis.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+        const Vec3f tx = normalize(cross(a, axis)), ty = cross(axis, tx);
+        Vec3f w = normalize(tx * (sin_t * std::cos(phi)) + ty * (sin_t * std::sin(phi)) +
+                            axis * cos_t);
+        if (!(dot(w, side) > 0)) w = w - side * (2 * dot(w, side));
+        return w;
+    }
+
+    const scene::Scene& scene_;
+    const accel::Intersector& accel_;
+    const LocalShading& ls_;
+    const scene::WhittedSettings& ws_;
+    std::vector<ShadowLight> lights_;
+    std::vector<bool> emitter_;
+};
+
+class WhittedRenderer final : public Renderer {
+public:
+    explicit WhittedRenderer(const WhittedOptions& o) : options_(o) {}
+
+    film::Film render(const scene::Scene& scene, const RenderOptions& ro) override {
+        const int w = ro.width > 0 ? ro.width : scene.settings.width;
+        const int h = ro.height > 0 ? ro.height : scene.settings.height;
+        film::Film film(std::max(w, 0), std::max(h, 0), scene.background);
+        if (w <= 0 || h <= 0) return film;
+        film.depth.assign(size_t(w) * h, INFINITY);
+        film.normal.assign(size_t(w) * h, Vec3f{});
+        std::vector<uint32_t> cost(size_t(w) * h, 0);
+        std::vector<int> tree(size_t(w) * h, 0);
+
+        const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
+        const Aov aov = ro.aov.empty() ? options_.aov : parse_aov(ro.aov);
+        const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
+        const scene::WhittedSettings& ws = scene.settings.whitted;
+        const uint64_t seed = scene.settings.seed;
+        auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
+
+        const CameraRays camera(scene.camera, w, h);
+        const LocalShading ls(scene, camera.eye_from_world());
+        const Tracer tracer(scene, *accel, ls, ws);
+        const float focus = ws.focus_distance > 0
+                                ? ws.focus_distance
+                                : length(scene.camera.look_at - scene.camera.position);
+
+        // One sample: the ray through film position (fx, fy), keyed by (pixel, sample) for the
+        // sampler; returns the colour with fog.
+        auto sample = [&](float fx, float fy, uint64_t pixel, uint64_t index, Vec2f lens,
+                          Counters* counters) {
+            const PixelSampler rng(seed, pixel, index);
+            const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
+            int depth_before = counters->tree_depth;
+            counters->tree_depth = 0;
+            Vec3f c = tracer.trace(ray, 0, Vec3f(1), MediumStack{}, 1, rng, counters);
+            if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
+                accel::Hit hit;
+                if (accel->intersect(ray, &hit)) {
+                    const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
+                    c = apply_fog(scene.fog, c, std::fabs(pe.z));
+                }
+            }
+            counters->tree_depth = std::max(depth_before, counters->tree_depth);
+            return c;
+        };
+
+        const int nx = std::max(1, int(std::sqrt(double(spp))));
+        const int ny = (spp + nx - 1) / nx;
+        const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
+        const uint64_t lattice_w = uint64_t(w) * grid + 1;
+
+        const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+        Progress progress("whitted", int64_t(tiles_x) * tiles_y, ro.progress);
+        parallel_for(int64_t(tiles_x) * tiles_y, [&](int64_t tile) {
+            if (cancelled()) return;
+            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+            const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+
+            // Adaptive supersampling: one ray per lattice point, keyed by its lattice position
+            // so that tiles sharing an edge trace the very same rays.
+            auto lattice = [&](int X, int Y, Counters* counters) {
+                const uint64_t key = uint64_t(Y) * lattice_w + uint64_t(X);
+                const PixelSampler lens_rng(seed, key, 0);
+                return sample(float(X) / float(grid), float(Y) / float(grid), key, 0,
+                              lens_rng.uniform2(kDimLens), counters);
+            };
+            // Whitted 1980, §4: the square with lattice corner (X, Y) and side s, corners c[4]
+            // (top-left, top-right, bottom-left, bottom-right), split in four while they differ.
+            auto square = [&](auto&& self, int X, int Y, int s, const Vec3f* c,
+                              Counters* counters) -> Vec3f {
+                const Vec3f mean = (c[0] + c[1] + c[2] + c[3]) * 0.25f;
+                float diff = 0;
+                for (int k = 0; k < 4; ++k) {
+                    const Vec3f e = clamp01(c[k]) - clamp01(mean);
+                    diff = std::max(diff, std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}));
+                }
+                if (s == 1 || diff <= ws.adaptive_threshold) return mean;
+                const int hs = s / 2;
+                const Vec3f top = lattice(X + hs, Y, counters), left = lattice(X, Y + hs, counters);
+                const Vec3f mid = lattice(X + hs, Y + hs, counters);
+                const Vec3f right = lattice(X + s, Y + hs, counters);
+                const Vec3f bottom = lattice(X + hs, Y + s, counters);
+                const Vec3f q0[4] = {c[0], top, left, mid}, q1[4] = {top, c[1], mid, right};
+                const Vec3f q2[4] = {left, mid, c[2], bottom}, q3[4] = {mid, right, bottom, c[3]};
+                return (self(self, X, Y, hs, q0, counters) + self(self, X + hs, Y, hs, q1, counters) +
+                        self(self, X, Y + hs, hs, q2, counters) +
+                        self(self, X + hs, Y + hs, hs, q3, counters)) *
+                       0.25f;
+            };
+            std::vector<Vec3f> corners;
+            const int cw = x1 - x0 + 1;
+            if (ws.adaptive) {
+                corners.resize(size_t(cw) * (y1 - y0 + 1));
+                Counters scratch;
+                for (int y = y0; y <= y1; ++y)
+                    for (int x = x0; x <= x1; ++x)
+                        corners[size_t(y - y0) * cw + (x - x0)] = lattice(x * grid, y * grid, &scratch);
+            }
+
+            for (int y = y0; y < y1; ++y) {
+                for (int x = x0; x < x1; ++x) {
+                    const size_t i = size_t(y) * w + x;
+                    Counters counters;
+                    Vec3f c;
+                    if (ws.adaptive) {
+                        const Vec3f* row0 = &corners[size_t(y - y0) * cw + (x - x0)];
+                        const Vec3f* row1 = row0 + cw;
+                        const Vec3f q[4] = {row0[0], row0[1], row1[0], row1[1]};
+                        c = square(square, x * grid, y * grid, grid, q, &counters);
+                    } else {
+                        for (int k = 0; k < spp; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k));
+                            Vec2f j{0.5f, 0.5f};
+                            if (spp > 1) {
+                                const Vec2f u = rng.uniform2(kDimPixel);
+                                j = {(float(k % nx) + u.x) / float(nx),
+                                     (float(k / nx) + u.y) / float(ny)};
+                            }
+                            c += sample(float(x) + j.x, float(y) + j.y, i, uint64_t(k),
+                                        rng.uniform2(kDimLens), &counters);
+                        }
+                        c = c / float(spp);
+                    }
+                    film.rgb[i] = c;
+                    tree[i] = counters.tree_depth;
+                    cost[i] = counters.cost;
+
+                    // The film's depth and normal and the geometric AOVs: the centre ray.
+                    const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
+                    accel::Hit hit;
+                    if (!accel->intersect(ray, &hit)) continue;
+                    film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
+                    film.normal[i] = hit.ns;
+                    switch (aov) {
+                        case Aov::kNormal: film.rgb[i] = hit.ns * 0.5f + Vec3f(0.5f); break;
+                        case Aov::kPrimitive:
+                            film.rgb[i] = id_color(uint32_t(hit.shape + 1), hit.primitive);
+                            break;
+                        case Aov::kUv:
+                            film.rgb[i] = {hit.uv.x - std::floor(hit.uv.x),
+                                           hit.uv.y - std::floor(hit.uv.y), 0};
+                            break;
+                        default: break;
+                    }
+                }
+            }
+            progress.advance();
+        });
+        progress.finish();
+
+        if (aov == Aov::kDepth) {
+            float dmax = 0;
+            for (float d : film.depth)
+                if (std::isfinite(d)) dmax = std::max(dmax, d);
+            for (size_t i = 0; i < film.rgb.size(); ++i)
+                film.rgb[i] = std::isfinite(film.depth[i]) && dmax > 0
+                                  ? Vec3f(film.depth[i] / dmax)
+                                  : Vec3f(0.0f);
+        } else if (aov == Aov::kCost) {
+            uint32_t cmax = 1;
+            for (uint32_t c : cost) cmax = std::max(cmax, c);
+            for (size_t i = 0; i < film.rgb.size(); ++i)
+                film.rgb[i] = heat(float(cost[i]) / float(cmax));
+        } else if (aov == Aov::kDepthTree) {
+            for (size_t i = 0; i < film.rgb.size(); ++i)
+                film.rgb[i] = heat(float(tree[i]) / float(ws.max_depth + 1));
+        }
+        return film;
+    }
+
+private:
+    WhittedOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> make_whitted_renderer() { return make_whitted_renderer(WhittedOptions{}); }
+
+std::unique_ptr<Renderer> make_whitted_renderer(const WhittedOptions& options) {
+    return std::make_unique<WhittedRenderer>(options);
+}
+
+}  // namespace candela::trace
