@@ -1,9 +1,12 @@
 // candela_raster_bench: Candela's software rasterizer against Mesa (OSMesa, llvmpipe by default)
 // on one lit mesh of 1,048,576 triangles at 1920×1080, same scene, same GL state.
 //
-//   candela/flat, candela/gouraud, candela/phong — raster::render_scene, one frame per iteration
-//                                                   (including everything render_scene does:
-//                                                   tessellation copy, vertex stage, film)
+//   candela/flat, candela/gouraud, candela/phong — raster::Rasterizer::render of a scene prepared
+//                                                   once (raster::PreparedScene), buffers kept
+//                                                   between frames: vertex stage, binning,
+//                                                   rasterization, the film
+//   candela/render_scene/gouraud                  — raster::render_scene, everything from the
+//                                                   scene: tessellation copy, new buffers, film
 //   mesa/flat, mesa/smooth                        — glClear + glDrawElements + glFinish; the
 //                                                   geometry sits in buffer objects and the arrays
 //                                                   and state are bound once, outside the loop
@@ -101,7 +104,32 @@ void set_cpu_counter(benchmark::State& state, double cpu_ms) {
     state.counters["cpu_ms"] = benchmark::Counter(cpu_ms, benchmark::Counter::kAvgIterations);
 }
 
+// A frame of a prepared scene, as Mesa draws from its buffer objects: the scene is tessellated,
+// its materials converted and its lights moved to eye space once (raster::PreparedScene); the
+// timed frame is the vertex stage, binning, rasterization and the film, into buffers the
+// Rasterizer and the Film keep from frame to frame. One untimed frame first warms them.
 void candela_frame(benchmark::State& state, raster::Shading shading) {
+    const scene::Scene& s = bench_scene();
+    RenderOptions options;
+    options.width = kWidth;
+    options.height = kHeight;
+    static const raster::PreparedScene prepared(s);
+    raster::Rasterizer rasterizer;
+    film::Film film;
+    rasterizer.render(prepared, shading, options, film);
+    double cpu0 = process_cpu_ms();
+    for (auto _ : state) {
+        rasterizer.render(prepared, shading, options, film);
+        benchmark::DoNotOptimize(film.rgb.data());
+        benchmark::ClobberMemory();
+    }
+    set_cpu_counter(state, process_cpu_ms() - cpu0);
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(s.meshes[0].triangle_count()));
+}
+
+// Everything raster::render_scene does for one frame from the scene alone: the tessellation copy
+// of the mesh, new buffers, the film.
+void candela_render_scene(benchmark::State& state, raster::Shading shading) {
     const scene::Scene& s = bench_scene();
     RenderOptions options;
     options.width = kWidth;
@@ -176,19 +204,23 @@ public:
             return {};
         };
         std::printf("\nCandela / Mesa, %s in ms (ratio > 1: Candela slower)\n", basis);
-        std::printf("  %-16s %-12s %8s %8s %7s   %8s %8s %7s\n", "candela", "mesa", "wall", "wall",
+        std::printf("  %-28s %-16s %8s %8s %7s   %8s %8s %7s\n", "candela", "mesa", "wall", "wall",
                     "ratio", "cpu", "cpu", "ratio");
-        const std::pair<const char*, const char*> pairs[] = {{"candela/flat", "mesa/flat"},
-                                                             {"candela/gouraud", "mesa/smooth"},
-                                                             {"candela/phong", "mesa/smooth"}};
+        const std::pair<const char*, const char*> pairs[] = {
+            {"candela/flat", "mesa/flat"},
+            {"candela/gouraud", "mesa/smooth"},
+            {"candela/phong", "mesa/smooth"},
+            {"candela/render_scene/gouraud", "mesa/smooth"},
+            {"candela/phong", "candela/gouraud"}};
         for (const auto& [c, m] : pairs) {
             Times tc = times(c), tm = times(m);
             if (tc.wall > 0 && tm.wall > 0)
-                std::printf("  %-16s %-12s %8.1f %8.1f %7.2f   %8.1f %8.1f %7.2f\n", c, m, tc.wall,
+                std::printf("  %-28s %-16s %8.1f %8.1f %7.2f   %8.1f %8.1f %7.2f\n", c, m, tc.wall,
                             tm.wall, tc.wall / tm.wall, tc.cpu, tm.cpu,
                             tm.cpu > 0 ? tc.cpu / tm.cpu : 0.0);
         }
-        std::printf("  (cpu: CPU time of all the process's threads per frame)\n");
+        std::printf("  (cpu: CPU time of all the process's threads per frame; the last row is "
+                    "Phong / Gouraud)\n");
         std::fflush(stdout);
     }
 
@@ -209,6 +241,8 @@ void register_benchmarks() {
     reg("candela/gouraud",
         [](benchmark::State& s) { candela_frame(s, raster::Shading::kGouraud); });
     reg("candela/phong", [](benchmark::State& s) { candela_frame(s, raster::Shading::kPhong); });
+    reg("candela/render_scene/gouraud",
+        [](benchmark::State& s) { candela_render_scene(s, raster::Shading::kGouraud); });
     reg("mesa/flat", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kFlat); });
     reg("mesa/smooth", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kSmooth); });
 }

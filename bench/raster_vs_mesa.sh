@@ -6,7 +6,7 @@
 #
 # Defaults: the binary in build-bench/bench/ (or build/bench/), 5 repetitions. Environment:
 #   REPS=N            repetitions (default 5)
-#   MIN_TIME=S        minimum seconds per repetition (default 2; a Candela frame takes ~0.5 s)
+#   MIN_TIME=S        minimum seconds per repetition (default 2; a warm Candela frame takes ~0.1–0.3 s)
 #   CANDELA_BENCH_THREADS=N  threads for both Candela and llvmpipe (default: all cores)
 #   GALLIUM_DRIVER    llvmpipe (default) or softpipe — Mesa's rasterizer
 #   LP_NUM_THREADS    llvmpipe's thread count (default: all cores)

@@ -41,7 +41,15 @@ void Framebuffer::clear(Vec4f c, float d) {
 }
 
 film::Film resolve(const Framebuffer& fb) {
-    film::Film film(fb.width, fb.height);
+    film::Film film;
+    resolve(fb, film);
+    return film;
+}
+
+void resolve(const Framebuffer& fb, film::Film& film) {
+    film.width = fb.width;
+    film.height = fb.height;
+    film.rgb.resize(size_t(fb.width) * fb.height);
     float inv = 1.0f / static_cast<float>(fb.spp);
     parallel_for(fb.height, [&](int64_t row) {
         int y = static_cast<int>(row);
@@ -52,7 +60,6 @@ film::Film resolve(const Framebuffer& fb) {
             film.at(x, fb.height - 1 - y) = fb.spp == 1 ? sum : sum * inv;
         }
     });
-    return film;
 }
 
 }  // namespace candela::raster

@@ -42,5 +42,7 @@ struct Framebuffer {
 // Box-filter resolve into a Film (row 0 at the top: flipped), parallel over rows. Colours are
 // written as they are.
 film::Film resolve(const Framebuffer& fb);
+// The same into an existing film, reusing its storage when the size matches (rgb only).
+void resolve(const Framebuffer& fb, film::Film& film);
 
 }  // namespace candela::raster

@@ -1,5 +1,7 @@
 #include "candela/raster/rasterizer.h"
 
+#include <emmintrin.h>  // SSE2 (baseline x86-64): cvtss2si rounds to nearest even, as lrint
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -26,13 +28,22 @@ struct ClippedTri {
     bool back;     // facing of the whole clipped polygon
 };
 
+// A triangle that survived binning: its entry and the range of tiles its pixels touch.
+struct Binned {
+    uint32_t entry;  // triangle index, or kClippedBit | index into ctris
+    int32_t tx0, ty0, tx1, ty1;
+};
+
 constexpr uint32_t kClippedBit = 1u << 31;
 constexpr int64_t kTriangleChunk = 16384;  // fixed, so binning never depends on the thread count
 constexpr int64_t kVertexChunk = 16384;
 
-// One chunk of submitted triangles after binning: per-tile lists (CSR) in submission order.
+// One chunk of submitted triangles after binning: per-tile lists (CSR) in submission order. The
+// vectors keep their capacity from draw to draw (DrawScratch).
 struct Chunk {
+    std::vector<Binned> binned;
     std::vector<uint32_t> offsets;  // tile_count + 1
+    std::vector<uint32_t> cursor;   // tile_count, for the fill
     std::vector<uint32_t> entries;  // triangle index, or kClippedBit | index into ctris
     std::vector<Vertex> cverts;
     std::vector<ScreenVertex> csv;
@@ -45,7 +56,7 @@ struct PixelRect {
 };
 
 struct Context {
-    Framebuffer* fb;
+    RenderTarget target;
     const RasterState* state;
     int spp;
     int32_t off_min_x, off_max_x, off_min_y, off_max_y;
@@ -54,14 +65,17 @@ struct Context {
     GuardBand guard;
 };
 
+inline int32_t round_to_int(float x) { return _mm_cvtss_si32(_mm_set_ss(x)); }
+
 inline ScreenVertex to_screen(Vec4f c, float width, float height) {
     ScreenVertex s;
     float iw = 1.0f / c.w;
     // GL 2.1 §2.11.1: x_w = (x_d + 1)·w/2 + o_x, z_w = z_d·(f−n)/2 + (n+f)/2 with [n,f] = [0,1].
     float xw = (c.x * iw + 1.0f) * (0.5f * width);
     float yw = (c.y * iw + 1.0f) * (0.5f * height);
-    s.x = static_cast<int32_t>(std::lrint(xw * kSubpixelOne));
-    s.y = static_cast<int32_t>(std::lrint(yw * kSubpixelOne));
+    // Inside the guard band |x_w|·256 < 2^23, so the rounding is exact lrint.
+    s.x = round_to_int(xw * kSubpixelOne);
+    s.y = round_to_int(yw * kSubpixelOne);
     s.z = (c.z * iw) * 0.5f + 0.5f;
     s.inv_w = iw;
     return s;
@@ -95,12 +109,70 @@ inline Vec4f mul(Vec4f a, Vec4f b) { return {a.x * b.x, a.y * b.y, a.z * b.z, a.
 
 inline Vec4f clamp01(Vec4f c) { return shading::clamp_color(c); }
 
-// Rasterizes one triangle inside `tile`. back_hint: −1 = decide from the winding here, else the
-// facing of the clipped polygon the triangle belongs to.
+// Where a flat-shaded triangle takes its colours from ([0] front, [1] back); read only once the
+// triangle has a visible sample.
+struct FlatSource {
+    const Vec4f* front;
+    const Vec4f* back;
+};
+
+// The interpolants of one triangle, set up when its first sample passes the depth test (most
+// triangles of a dense mesh cover no sample at all, and the setup is the dearer half).
 template <ShadeModel M>
+struct Interpolants {
+    Vec4f c0, dc1, dc2;
+    Vec3f p0, dp1, dp2, n0, dn1, dn2;
+    Vec2f uv0, duv1, duv2;
+    // Screen-space derivatives of the perspective-correct texcoord: with D = Σ q_k b_k and
+    // N = Σ q_k b_k u_k, u = N/D and ∂u/∂x = (∂N/∂x − u·∂D/∂x)/D (per pixel: b_k steps by ex·256).
+    float dDx = 0, dDy = 0, dUx = 0, dUy = 0, dVx = 0, dVy = 0;
+    float f0 = 0, df1 = 0, df2 = 0;
+
+    void init(const RasterState& st, const Vertex* v0, const Vertex* v1, const Vertex* v2,
+              int face, const FlatSource& flat, const float q[3], const int64_t step_x[3],
+              const int64_t step_y[3]) {
+        if constexpr (M == ShadeModel::kFlat) {
+            c0 = face == 1 ? *flat.back : *flat.front;
+        } else if constexpr (M == ShadeModel::kSmooth) {
+            c0 = v0->color[face];
+            dc1 = v1->color[face] - c0;
+            dc2 = v2->color[face] - c0;
+        } else {
+            p0 = v0->eye_pos;
+            dp1 = v1->eye_pos - p0;
+            dp2 = v2->eye_pos - p0;
+            n0 = v0->eye_normal;
+            dn1 = v1->eye_normal - n0;
+            dn2 = v2->eye_normal - n0;
+        }
+        if (st.texture != nullptr) {
+            uv0 = v0->uv;
+            duv1 = v1->uv - uv0;
+            duv2 = v2->uv - uv0;
+            const Vertex* vv[3] = {v0, v1, v2};
+            for (int k = 0; k < 3; ++k) {
+                float gx = static_cast<float>(step_x[k]), gy = static_cast<float>(step_y[k]);
+                dDx += gx * q[k];
+                dDy += gy * q[k];
+                dUx += gx * q[k] * vv[k]->uv.x;
+                dUy += gy * q[k] * vv[k]->uv.x;
+                dVx += gx * q[k] * vv[k]->uv.y;
+                dVy += gy * q[k] * vv[k]->uv.y;
+            }
+        }
+        f0 = v0->fog;
+        df1 = v1->fog - f0;
+        df2 = v2->fog - f0;
+    }
+};
+
+// Rasterizes one triangle inside `tile`. back_hint: −1 = decide from the winding here, else the
+// facing of the clipped polygon the triangle belongs to. kOne: one sample per pixel (its offset
+// folded into the edge functions).
+template <ShadeModel M, bool kOne>
 void raster_triangle(const Context& ctx, const PixelRect& tile, const Vertex* v0, const Vertex* v1,
                      const Vertex* v2, const ScreenVertex* s0, const ScreenVertex* s1,
-                     const ScreenVertex* s2, int back_hint, const Vec4f* flat_color) {
+                     const ScreenVertex* s2, int back_hint, const FlatSource& flat) {
     const RasterState& st = *ctx.state;
     int64_t area = signed_area2(*s0, *s1, *s2);
     if (area == 0) return;
@@ -132,111 +204,100 @@ void raster_triangle(const Context& ctx, const PixelRect& tile, const Vertex* v0
         bias[k] = top_left ? 0 : -1;
         e_row[k] = dx * (ref_y - a.y) - dy * (ref_x - a.x) + bias[k];
     }
-    const int spp = ctx.spp;
-    const SampleOffset* offs = ctx.fb->offsets.data();
-    int64_t so[3][kMaxSamples];
-    for (int k = 0; k < 3; ++k)
-        for (int s = 0; s < spp; ++s) so[k][s] = ex[k] * offs[s].x + ey[k] * offs[s].y;
+    const int spp = kOne ? 1 : ctx.spp;
+    const SampleOffset* offs = ctx.target.offsets;
+    int64_t so[3][kOne ? 1 : kMaxSamples];
+    if constexpr (kOne) {
+        for (int k = 0; k < 3; ++k) e_row[k] += ex[k] * offs[0].x + ey[k] * offs[0].y;
+    } else {
+        for (int k = 0; k < 3; ++k)
+            for (int s = 0; s < spp; ++s) so[k][s] = ex[k] * offs[s].x + ey[k] * offs[s].y;
+    }
     const int64_t step_x[3] = {ex[0] << kSubpixelBits, ex[1] << kSubpixelBits,
                                ex[2] << kSubpixelBits};
     const int64_t step_y[3] = {ey[0] << kSubpixelBits, ey[1] << kSubpixelBits,
                                ey[2] << kSubpixelBits};
 
     // Setup of interpolants: depth is affine in window space (GL 2.1 eq. 3.7); attributes are
-    // blended with perspective-correct weights l_k = (b_k/w_k) / Σ (b_j/w_j) (eq. 3.6).
-    const float inv_area = 1.0f / static_cast<float>(area);
-    const float z0 = s0->z;
-    const float dz1 = (s1->z - z0) * inv_area, dz2 = (s2->z - z0) * inv_area;
-    const float q0 = s0->inv_w, q1 = s1->inv_w, q2 = s2->inv_w;
+    // blended with perspective-correct weights l_k = (b_k/w_k) / Σ (b_j/w_j) (eq. 3.6). Both are
+    // set up lazily, depth at the first covered sample, the rest at the first visible one.
+    bool z_ready = false, attr_ready = false;
+    float z0 = 0, dz1 = 0, dz2 = 0;
+    const float q[3] = {s0->inv_w, s1->inv_w, s2->inv_w};
     const int face = (back && st.two_sided) ? 1 : 0;
+    Interpolants<M> in;
 
-    Vec4f c0, dc1, dc2;
-    Vec3f p0, dp1, dp2, n0, dn1, dn2;
-    if constexpr (M == ShadeModel::kFlat) {
-        c0 = flat_color[face];
-    } else if constexpr (M == ShadeModel::kSmooth) {
-        c0 = v0->color[face];
-        dc1 = v1->color[face] - c0;
-        dc2 = v2->color[face] - c0;
-    } else {
-        p0 = v0->eye_pos;
-        dp1 = v1->eye_pos - p0;
-        dp2 = v2->eye_pos - p0;
-        n0 = v0->eye_normal;
-        dn1 = v1->eye_normal - n0;
-        dn2 = v2->eye_normal - n0;
-    }
     const bool textured = st.texture != nullptr;
-    Vec2f uv0, duv1, duv2;
-    // Screen-space derivatives of the perspective-correct texcoord: with D = Σ q_k b_k and
-    // N = Σ q_k b_k u_k, u = N/D and ∂u/∂x = (∂N/∂x − u·∂D/∂x)/D (per pixel: b_k steps by ex·256).
-    float dDx = 0, dDy = 0, dUx = 0, dUy = 0, dVx = 0, dVy = 0;
-    if (textured) {
-        uv0 = v0->uv;
-        duv1 = v1->uv - uv0;
-        duv2 = v2->uv - uv0;
-        const Vertex* vv[3] = {v0, v1, v2};
-        const float q[3] = {q0, q1, q2};
-        for (int k = 0; k < 3; ++k) {
-            float gx = static_cast<float>(step_x[k]), gy = static_cast<float>(step_y[k]);
-            dDx += gx * q[k];
-            dDy += gy * q[k];
-            dUx += gx * q[k] * vv[k]->uv.x;
-            dUy += gy * q[k] * vv[k]->uv.x;
-            dVx += gx * q[k] * vv[k]->uv.y;
-            dVy += gy * q[k] * vv[k]->uv.y;
-        }
-    }
     const bool fogged = st.fog.fog.mode != scene::Fog::Mode::kNone;
-    const float f0 = v0->fog, df1 = v1->fog - f0, df2 = v2->fog - f0;
     const Vec3f fog_color = st.fog.fog.color;
     const PixelLighting* lit = st.lighting;
 
-    Framebuffer& fb = *ctx.fb;
-    float* depth = fb.depth.data();
-    Vec4f* color = fb.color.data();
+    const RenderTarget& tg = ctx.target;
+    float* depth = tg.depth;
+    Vec4f* rgba = tg.rgba;
+    Vec3f* rgb = tg.rgb_top_down;
     const bool depth_test = st.depth_test;
     const bool depth_write = st.depth_test && st.depth_write;
+    const Blend blend = st.blend;
 
     for (int py = r.y0; py <= r.y1; ++py) {
         int64_t e0 = e_row[0], e1 = e_row[1], e2 = e_row[2];
-        size_t pixel = fb.index(r.x0, py, 0);
+        size_t pixel = (size_t(py) * tg.width + r.x0) * spp;
+        Vec3f* rgb_row = rgb ? rgb + size_t(tg.height - 1 - py) * tg.width : nullptr;
         for (int px = r.x0; px <= r.x1;
              ++px, e0 += step_x[0], e1 += step_x[1], e2 += step_x[2], pixel += spp) {
             for (int s = 0; s < spp; ++s) {
-                int64_t E0 = e0 + so[0][s], E1 = e1 + so[1][s], E2 = e2 + so[2][s];
+                int64_t E0 = e0, E1 = e1, E2 = e2;
+                if constexpr (!kOne) {
+                    E0 += so[0][s];
+                    E1 += so[1][s];
+                    E2 += so[2][s];
+                }
                 if ((E0 | E1 | E2) < 0) continue;
                 size_t idx = pixel + s;
+                if (!z_ready) {
+                    const float inv_area = 1.0f / static_cast<float>(area);
+                    z0 = s0->z;
+                    dz1 = (s1->z - z0) * inv_area;
+                    dz2 = (s2->z - z0) * inv_area;
+                    z_ready = true;
+                }
                 float b0 = static_cast<float>(E0 - bias[0]);
                 float b1 = static_cast<float>(E1 - bias[1]);
                 float b2 = static_cast<float>(E2 - bias[2]);
                 float z = z0 + b1 * dz1 + b2 * dz2;
                 if (depth_test && !(z < depth[idx])) continue;  // early z: before any shading
-                float w0 = b0 * q0, w1 = b1 * q1, w2 = b2 * q2;
+                if (!attr_ready) {
+                    in.init(st, v0, v1, v2, face, flat, q, step_x, step_y);
+                    attr_ready = true;
+                }
+                float w0 = b0 * q[0], w1 = b1 * q[1], w2 = b2 * q[2];
                 float D = w0 + w1 + w2;
                 float invD = 1.0f / D;
                 float l1 = w1 * invD, l2 = w2 * invD;
                 Vec4f c;
                 if constexpr (M == ShadeModel::kFlat) {
-                    c = c0;
+                    c = in.c0;
                 } else if constexpr (M == ShadeModel::kSmooth) {
-                    c = c0 + dc1 * l1 + dc2 * l2;
+                    c = in.c0 + in.dc1 * l1 + in.dc2 * l2;
                 } else {
-                    Vec3f p = p0 + dp1 * l1 + dp2 * l2;
-                    Vec3f n = normalize(n0 + dn1 * l1 + dn2 * l2);
+                    Vec3f p = in.p0 + in.dp1 * l1 + in.dp2 * l2;
+                    Vec3f n = normalize(in.n0 + in.dn1 * l1 + in.dn2 * l2);
                     if (face == 1) n = -n;
                     c = clamp01(
                         shading::light_point(lit->model, lit->lights, lit->material[face], p, n));
                 }
                 if (textured) {
-                    Vec2f uv = uv0 + duv1 * l1 + duv2 * l2;
-                    float dudx = (dUx - uv.x * dDx) * invD, dudy = (dUy - uv.x * dDy) * invD;
-                    float dvdx = (dVx - uv.y * dDx) * invD, dvdy = (dVy - uv.y * dDy) * invD;
+                    Vec2f uv = in.uv0 + in.duv1 * l1 + in.duv2 * l2;
+                    float dudx = (in.dUx - uv.x * in.dDx) * invD;
+                    float dudy = (in.dUy - uv.x * in.dDy) * invD;
+                    float dvdx = (in.dVx - uv.y * in.dDx) * invD;
+                    float dvdy = (in.dVy - uv.y * in.dDy) * invD;
                     float lod = texture_lod(*st.texture, dudx, dvdx, dudy, dvdy);
                     c = mul(c, sample_texture(*st.texture, uv, lod));
                 }
                 if (fogged) {
-                    float fv = f0 + df1 * l1 + df2 * l2;
+                    float fv = in.f0 + in.df1 * l1 + in.df2 * l2;
                     float f = st.fog.per_vertex ? std::clamp(fv, 0.0f, 1.0f)
                                                 : shading::fog_factor(st.fog.fog, fv);
                     // GL 2.1 eq. 3.30: C = f·C_r + (1 − f)·C_f.
@@ -245,16 +306,31 @@ void raster_triangle(const Context& ctx, const PixelRect& tile, const Vertex* v0
                     c.z = f * c.z + (1 - f) * fog_color.z;
                 }
                 c = clamp01(c);
-                switch (st.blend) {
-                    case Blend::kNone:
-                        color[idx] = c;
-                        break;
-                    case Blend::kAdd:
-                        color[idx] = color[idx] + c;
-                        break;
-                    case Blend::kAlpha:
-                        color[idx] = c * c.w + color[idx] * (1 - c.w);
-                        break;
+                if (rgb_row) {
+                    Vec3f& d = rgb_row[px];
+                    switch (blend) {
+                        case Blend::kNone:
+                            d = c.xyz();
+                            break;
+                        case Blend::kAdd:
+                            d = d + c.xyz();
+                            break;
+                        case Blend::kAlpha:
+                            d = c.xyz() * c.w + d * (1 - c.w);
+                            break;
+                    }
+                } else {
+                    switch (blend) {
+                        case Blend::kNone:
+                            rgba[idx] = c;
+                            break;
+                        case Blend::kAdd:
+                            rgba[idx] = rgba[idx] + c;
+                            break;
+                        case Blend::kAlpha:
+                            rgba[idx] = c * c.w + rgba[idx] * (1 - c.w);
+                            break;
+                    }
                 }
                 if (depth_write) depth[idx] = z;
             }
@@ -263,21 +339,23 @@ void raster_triangle(const Context& ctx, const PixelRect& tile, const Vertex* v0
     }
 }
 
-template <ShadeModel M>
-void raster_tile(const Context& ctx, const DrawCall& draw, const std::vector<ScreenVertex>& sv,
-                 const std::vector<Chunk>& chunks, int64_t tile) {
+template <ShadeModel M, bool kOne>
+void raster_tile(const Context& ctx, const DrawCall& draw, const ScreenVertex* sv,
+                 const std::vector<Chunk>& chunks, size_t nchunks, int64_t tile) {
     int tx = static_cast<int>(tile % ctx.tiles_x), ty = static_cast<int>(tile / ctx.tiles_x);
     PixelRect rect{tx * ctx.tile_size, ty * ctx.tile_size,
-                   std::min(ctx.fb->width, (tx + 1) * ctx.tile_size) - 1,
-                   std::min(ctx.fb->height, (ty + 1) * ctx.tile_size) - 1};
+                   std::min(ctx.target.width, (tx + 1) * ctx.tile_size) - 1,
+                   std::min(ctx.target.height, (ty + 1) * ctx.tile_size) - 1};
     const Vertex* verts = draw.vertices.data();
     const uint32_t* idx = draw.indices.data();
     const bool face_colors = !draw.face_color[0].empty();
-    Vec4f flat[2];
-    for (const Chunk& ch : chunks) {
-        for (uint32_t e = ch.offsets[tile]; e < ch.offsets[tile + 1]; ++e) {
-            uint32_t entry = ch.entries[e];
-            const Vertex *a, *b, *c;
+    const bool face_back = !draw.face_color[1].empty();
+    for (size_t c = 0; c < nchunks; ++c) {
+        const Chunk& ch = chunks[c];
+        const uint32_t* entries = ch.entries.data();
+        for (uint32_t e = ch.offsets[tile], e_end = ch.offsets[tile + 1]; e < e_end; ++e) {
+            uint32_t entry = entries[e];
+            const Vertex *a, *b, *cc;
             const ScreenVertex *sa, *sb, *sc;
             int back_hint = -1;
             uint32_t tri;
@@ -285,7 +363,7 @@ void raster_tile(const Context& ctx, const DrawCall& draw, const std::vector<Scr
                 const ClippedTri& ct = ch.ctris[entry & ~kClippedBit];
                 a = &ch.cverts[ct.v[0]];
                 b = &ch.cverts[ct.v[1]];
-                c = &ch.cverts[ct.v[2]];
+                cc = &ch.cverts[ct.v[2]];
                 sa = &ch.csv[ct.v[0]];
                 sb = &ch.csv[ct.v[1]];
                 sc = &ch.csv[ct.v[2]];
@@ -296,41 +374,44 @@ void raster_tile(const Context& ctx, const DrawCall& draw, const std::vector<Scr
                 const uint32_t* t = idx + size_t(tri) * 3;
                 a = verts + t[0];
                 b = verts + t[1];
-                c = verts + t[2];
-                sa = &sv[t[0]];
-                sb = &sv[t[1]];
-                sc = &sv[t[2]];
+                cc = verts + t[2];
+                sa = sv + t[0];
+                sb = sv + t[1];
+                sc = sv + t[2];
             }
+            FlatSource flat{nullptr, nullptr};
             if constexpr (M == ShadeModel::kFlat) {
                 if (face_colors) {
-                    flat[0] = draw.face_color[0][tri];
-                    flat[1] = draw.face_color[1].empty() ? flat[0] : draw.face_color[1][tri];
+                    flat.front = &draw.face_color[0][tri];
+                    flat.back = face_back ? &draw.face_color[1][tri] : flat.front;
                 } else {
                     // GL_LAST_VERTEX_CONVENTION: the last vertex of the submitted triangle.
                     const Vertex& pv = verts[idx[size_t(tri) * 3 + 2]];
-                    flat[0] = pv.color[0];
-                    flat[1] = pv.color[1];
+                    flat.front = &pv.color[0];
+                    flat.back = &pv.color[1];
                 }
             }
-            raster_triangle<M>(ctx, rect, a, b, c, sa, sb, sc, back_hint, flat);
+            raster_triangle<M, kOne>(ctx, rect, a, b, cc, sa, sb, sc, back_hint, flat);
         }
     }
 }
 
-void bin_chunk(const Context& ctx, const DrawCall& draw, const std::vector<ScreenVertex>& sv,
-               int64_t chunk_index, Chunk& ch, std::vector<std::pair<uint32_t, uint32_t>>& pairs) {
+void bin_chunk(const Context& ctx, const DrawCall& draw, const ScreenVertex* sv,
+               int64_t chunk_index, Chunk& ch) {
     const RasterState& st = *ctx.state;
     const int64_t tri_count = static_cast<int64_t>(draw.indices.size() / 3);
     const int64_t begin = chunk_index * kTriangleChunk;
     const int64_t end = std::min(tri_count, begin + kTriangleChunk);
     const size_t nverts = draw.vertices.size();
-    const PixelRect viewport{0, 0, ctx.fb->width - 1, ctx.fb->height - 1};
+    const PixelRect viewport{0, 0, ctx.target.width - 1, ctx.target.height - 1};
     const int ts = ctx.tile_size;
-    pairs.clear();
+    ch.binned.clear();
+    ch.cverts.clear();
+    ch.csv.clear();
+    ch.ctris.clear();
+    ch.culled = ch.clipped = 0;
     auto add = [&](const PixelRect& r, uint32_t entry) {
-        for (int ty = r.y0 / ts; ty <= r.y1 / ts; ++ty)
-            for (int tx = r.x0 / ts; tx <= r.x1 / ts; ++tx)
-                pairs.emplace_back(static_cast<uint32_t>(ty * ctx.tiles_x + tx), entry);
+        ch.binned.push_back({entry, r.x0 / ts, r.y0 / ts, r.x1 / ts, r.y1 / ts});
     };
     for (int64_t t = begin; t < end; ++t) {
         const uint32_t* tri = draw.indices.data() + t * 3;
@@ -384,89 +465,144 @@ void bin_chunk(const Context& ctx, const DrawCall& draw, const std::vector<Scree
             add(r, kClippedBit | id);
         }
     }
-    // Counting sort by tile; stable, so each tile keeps the submission order.
+    // Count, then fill: a counting sort by tile, stable, so each tile keeps the submission order.
     const size_t tiles = size_t(ctx.tiles_x) * ctx.tiles_y;
+    const int tiles_x = ctx.tiles_x;
     ch.offsets.assign(tiles + 1, 0);
-    for (const auto& p : pairs) ++ch.offsets[p.first + 1];
+    uint32_t* count = ch.offsets.data() + 1;
+    for (const Binned& b : ch.binned)
+        for (int ty = b.ty0; ty <= b.ty1; ++ty)
+            for (int tx = b.tx0; tx <= b.tx1; ++tx) ++count[ty * tiles_x + tx];
     for (size_t i = 0; i < tiles; ++i) ch.offsets[i + 1] += ch.offsets[i];
-    ch.entries.resize(pairs.size());
-    std::vector<uint32_t> cursor(ch.offsets.begin(), ch.offsets.end() - 1);
-    for (const auto& p : pairs) ch.entries[cursor[p.first]++] = p.second;
+    ch.entries.resize(ch.offsets[tiles]);
+    ch.cursor.assign(ch.offsets.begin(), ch.offsets.end() - 1);
+    uint32_t* cursor = ch.cursor.data();
+    uint32_t* out = ch.entries.data();
+    for (const Binned& b : ch.binned)
+        for (int ty = b.ty0; ty <= b.ty1; ++ty)
+            for (int tx = b.tx0; tx <= b.tx1; ++tx) out[cursor[ty * tiles_x + tx]++] = b.entry;
 }
 
 }  // namespace
 
-int64_t tile_count(const Framebuffer& fb, const RasterState& state) {
+struct DrawScratch::Impl {
+    std::vector<ScreenVertex> sv;
+    std::vector<Chunk> chunks;  // grows to the largest draw's chunk count, never shrinks
+};
+
+DrawScratch::DrawScratch() : impl_(std::make_unique<Impl>()) {}
+DrawScratch::~DrawScratch() = default;
+
+RenderTarget render_target(Framebuffer& fb) {
+    RenderTarget t;
+    t.width = fb.width;
+    t.height = fb.height;
+    t.spp = fb.spp;
+    t.offsets = fb.offsets.data();
+    t.depth = fb.depth.data();
+    t.rgba = fb.color.data();
+    return t;
+}
+
+int64_t tile_count(int width, int height, const RasterState& state) {
     int ts = std::max(8, state.tile_size);
-    return int64_t((fb.width + ts - 1) / ts) * ((fb.height + ts - 1) / ts);
+    return int64_t((width + ts - 1) / ts) * ((height + ts - 1) / ts);
+}
+
+int64_t tile_count(const Framebuffer& fb, const RasterState& state) {
+    return tile_count(fb.width, fb.height, state);
 }
 
 DrawStats draw_triangles(Framebuffer& fb, const DrawCall& draw, const RasterState& state,
                          Progress* progress) {
+    DrawScratch scratch;
+    return draw_triangles(render_target(fb), draw, state, scratch, progress);
+}
+
+DrawStats draw_triangles(const RenderTarget& target, const DrawCall& draw,
+                         const RasterState& state, DrawScratch& scratch, Progress* progress) {
     DrawStats stats;
     stats.triangles = static_cast<int64_t>(draw.indices.size() / 3);
-    if (fb.width <= 0 || fb.height <= 0 || stats.triangles == 0) return stats;
+    if (target.width <= 0 || target.height <= 0 || stats.triangles == 0) return stats;
     if (state.shade_model == ShadeModel::kPerPixel && state.lighting == nullptr) return stats;
+    if (target.depth == nullptr || target.offsets == nullptr || target.spp < 1 ||
+        target.spp > kMaxSamples)
+        return stats;
+    if ((target.rgba == nullptr) == (target.rgb_top_down == nullptr)) return stats;
+    if (target.rgb_top_down != nullptr && target.spp != 1) return stats;
 
     Context ctx;
-    ctx.fb = &fb;
+    ctx.target = target;
     ctx.state = &state;
-    ctx.spp = fb.spp;
+    ctx.spp = target.spp;
     ctx.off_min_x = ctx.off_min_y = kSubpixelOne;
     ctx.off_max_x = ctx.off_max_y = 0;
-    for (const SampleOffset& o : fb.offsets) {
+    for (int s = 0; s < target.spp; ++s) {
+        const SampleOffset& o = target.offsets[s];
         ctx.off_min_x = std::min(ctx.off_min_x, o.x);
         ctx.off_max_x = std::max(ctx.off_max_x, o.x);
         ctx.off_min_y = std::min(ctx.off_min_y, o.y);
         ctx.off_max_y = std::max(ctx.off_max_y, o.y);
     }
     ctx.tile_size = std::max(8, state.tile_size);
-    ctx.tiles_x = (fb.width + ctx.tile_size - 1) / ctx.tile_size;
-    ctx.tiles_y = (fb.height + ctx.tile_size - 1) / ctx.tile_size;
-    ctx.width = static_cast<float>(fb.width);
-    ctx.height = static_cast<float>(fb.height);
-    ctx.guard = guard_band_for(fb.width, fb.height);
+    ctx.tiles_x = (target.width + ctx.tile_size - 1) / ctx.tile_size;
+    ctx.tiles_y = (target.height + ctx.tile_size - 1) / ctx.tile_size;
+    ctx.width = static_cast<float>(target.width);
+    ctx.height = static_cast<float>(target.height);
+    ctx.guard = guard_band_for(target.width, target.height);
 
     // Vertex stage: outcodes and window coordinates, once per vertex (shared by indexed triangles).
+    DrawScratch::Impl& mem = scratch.impl();
     const int64_t nverts = static_cast<int64_t>(draw.vertices.size());
-    std::vector<ScreenVertex> sv(draw.vertices.size());
+    if (mem.sv.size() < draw.vertices.size()) mem.sv.resize(draw.vertices.size());
+    ScreenVertex* sv = mem.sv.data();
     parallel_for((nverts + kVertexChunk - 1) / kVertexChunk, [&](int64_t c) {
         int64_t end = std::min(nverts, (c + 1) * kVertexChunk);
         for (int64_t i = c * kVertexChunk; i < end; ++i) {
             Vec4f p = draw.vertices[i].clip;
             uint32_t oc = outcode(p, ctx.guard);
-            if (oc == 0) sv[i] = to_screen(p, ctx.width, ctx.height);
-            sv[i].outcode = oc;
+            ScreenVertex s;
+            if (oc == 0) s = to_screen(p, ctx.width, ctx.height);
+            s.outcode = oc;
+            sv[i] = s;
         }
     });
 
     // Binning: fixed chunks of triangles, each producing per-tile lists in submission order.
     const int64_t nchunks = (stats.triangles + kTriangleChunk - 1) / kTriangleChunk;
-    std::vector<Chunk> chunks(nchunks);
-    parallel_for(nchunks, [&](int64_t c) {
-        std::vector<std::pair<uint32_t, uint32_t>> pairs;
-        pairs.reserve(kTriangleChunk + kTriangleChunk / 2);
-        bin_chunk(ctx, draw, sv, c, chunks[c], pairs);
-    });
-    for (const Chunk& ch : chunks) {
-        stats.culled += ch.culled;
-        stats.clipped += ch.clipped;
+    if (mem.chunks.size() < size_t(nchunks)) mem.chunks.resize(nchunks);
+    std::vector<Chunk>& chunks = mem.chunks;
+    parallel_for(nchunks, [&](int64_t c) { bin_chunk(ctx, draw, sv, c, chunks[c]); });
+    for (int64_t c = 0; c < nchunks; ++c) {
+        stats.culled += chunks[c].culled;
+        stats.clipped += chunks[c].clipped;
     }
 
     // Tiles: one task each; a tile's triangles in submission order, so no locks and the same
     // image for any thread count.
     const int64_t tiles = int64_t(ctx.tiles_x) * ctx.tiles_y;
+    const bool one = target.spp == 1;
     parallel_for(tiles, [&](int64_t tile) {
         if (cancelled()) return;
         switch (state.shade_model) {
             case ShadeModel::kFlat:
-                raster_tile<ShadeModel::kFlat>(ctx, draw, sv, chunks, tile);
+                if (one)
+                    raster_tile<ShadeModel::kFlat, true>(ctx, draw, sv, chunks, nchunks, tile);
+                else
+                    raster_tile<ShadeModel::kFlat, false>(ctx, draw, sv, chunks, nchunks, tile);
                 break;
             case ShadeModel::kSmooth:
-                raster_tile<ShadeModel::kSmooth>(ctx, draw, sv, chunks, tile);
+                if (one)
+                    raster_tile<ShadeModel::kSmooth, true>(ctx, draw, sv, chunks, nchunks, tile);
+                else
+                    raster_tile<ShadeModel::kSmooth, false>(ctx, draw, sv, chunks, nchunks, tile);
                 break;
             case ShadeModel::kPerPixel:
-                raster_tile<ShadeModel::kPerPixel>(ctx, draw, sv, chunks, tile);
+                if (one)
+                    raster_tile<ShadeModel::kPerPixel, true>(ctx, draw, sv, chunks, nchunks, tile);
+                else
+                    raster_tile<ShadeModel::kPerPixel, false>(ctx, draw, sv, chunks, nchunks,
+                                                              tile);
                 break;
         }
         if (progress) progress->advance();

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 
 #include "candela/core/progress.h"
@@ -77,13 +78,47 @@ struct DrawStats {
     int64_t clipped = 0;    // needed clipping (crossed near/far or the guard band)
 };
 
+// What draw_triangles writes: a depth buffer and one colour buffer, either RGBA per sample in the
+// Framebuffer's layout or, for one sample per pixel, RGB straight into an image whose row 0 is the
+// TOP (a film::Film's rgb, so the scene renderer needs no resolve pass). The RGB target stores no
+// alpha; no blend mode reads the destination alpha, so its RGB is the RGBA target's, bit for bit.
+struct RenderTarget {
+    int width = 0, height = 0, spp = 1;
+    const SampleOffset* offsets = nullptr;  // spp entries
+    float* depth = nullptr;                 // ((y·width + x)·spp + s), y up, window depth
+    Vec4f* rgba = nullptr;                  // same layout; or
+    Vec3f* rgb_top_down = nullptr;          // spp == 1: pixel (x, y) at [(height−1−y)·width + x]
+};
+RenderTarget render_target(Framebuffer& fb);
+
+// Working memory of draw_triangles (window coordinates of the vertices, the per-tile bins, the
+// pieces of clipped triangles). A draw given one keeps its buffers there for the next, so that a
+// warm frame allocates (and page-faults) nothing. One per concurrent draw.
+class DrawScratch {
+public:
+    DrawScratch();
+    ~DrawScratch();
+    DrawScratch(const DrawScratch&) = delete;
+    DrawScratch& operator=(const DrawScratch&) = delete;
+    struct Impl;
+    Impl& impl() { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
 // Rasterizes the triangles into fb (colour and depth). progress, when given, advances once per
 // tile; cancelled() is polled before each tile (a cancelled draw leaves unfinished tiles as they
 // were). Indices out of range are skipped.
 DrawStats draw_triangles(Framebuffer& fb, const DrawCall& draw, const RasterState& state,
                          Progress* progress = nullptr);
+// The same into any target, with reusable working memory.
+DrawStats draw_triangles(const RenderTarget& target, const DrawCall& draw,
+                         const RasterState& state, DrawScratch& scratch,
+                         Progress* progress = nullptr);
 
 // Number of tiles draw_triangles uses for this framebuffer (for sizing progress bars).
 int64_t tile_count(const Framebuffer& fb, const RasterState& state);
+int64_t tile_count(int width, int height, const RasterState& state);
 
 }  // namespace candela::raster

@@ -501,5 +501,75 @@ TEST(RasterizerTest, BitIdenticalAcrossThreadCounts) {
     EXPECT_GT(drawn, 10000);
 }
 
+// The RGB target (one sample per pixel, rows top down, as the renderer's film) holds exactly the
+// RGB of the RGBA framebuffer for every blend mode, and a DrawScratch reused across draws of other
+// sizes changes nothing.
+TEST(RasterizerTest, RgbTargetAndScratchReuseMatchFramebuffer) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.2f, 1.2f), z(-0.9f, 0.9f), c(0, 1);
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    for (int t = 0; t < 2000; ++t) {
+        Vec3f centre{u(rng), u(rng), z(rng)};
+        for (int k = 0; k < 3; ++k) {
+            Vertex x;
+            x.clip = {centre.x + 0.3f * u(rng), centre.y + 0.3f * u(rng), centre.z + 0.1f * z(rng),
+                      1};
+            x.color[0] = {c(rng), c(rng), c(rng), c(rng)};
+            x.color[1] = {c(rng), c(rng), c(rng), c(rng)};
+            v.push_back(x);
+            idx.push_back(static_cast<uint32_t>(v.size() - 1));
+        }
+    }
+    DrawCall d;
+    d.vertices = v;
+    d.indices = idx;
+    DrawScratch scratch;
+    for (Blend blend : {Blend::kNone, Blend::kAdd, Blend::kAlpha}) {
+        for (int threads : {1, 2}) {
+            set_thread_count(threads);
+            RasterState s;
+            s.blend = blend;
+            s.two_sided = true;
+            s.tile_size = 16;
+            const int w = 170, h = 120;
+            Framebuffer fb(w, h, 1, {0.1f, 0.2f, 0.3f, 1});
+            draw_triangles(fb, d, s);
+            // Another draw of another size through the same scratch first.
+            Framebuffer other(61, 203, 4);
+            draw_triangles(render_target(other), d, s, scratch);
+
+            std::vector<Vec3f> rgb(size_t(w) * h, Vec3f{0.1f, 0.2f, 0.3f});
+            std::vector<float> depth(size_t(w) * h, 1.0f);
+            RenderTarget t;
+            t.width = w;
+            t.height = h;
+            t.offsets = fb.offsets.data();
+            t.depth = depth.data();
+            t.rgb_top_down = rgb.data();
+            DrawStats st = draw_triangles(t, d, s, scratch);
+            EXPECT_EQ(st.triangles, 2000);
+            int drawn = 0;
+            for (int y = 0; y < h; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    Vec4f a = fb.color[fb.index(x, y, 0)];
+                    Vec3f b = rgb[size_t(h - 1 - y) * w + x];
+                    ASSERT_EQ(std::memcmp(&a, &b, sizeof(Vec3f)), 0) << x << "," << y;
+                    ASSERT_EQ(fb.depth[fb.index(x, y, 0)], depth[size_t(y) * w + x]);
+                    drawn += depth[size_t(y) * w + x] < 1;
+                }
+            }
+            EXPECT_GT(drawn, 5000);
+            // A second frame through the warm scratch is the first one again.
+            Framebuffer again(w, h, 1, {0.1f, 0.2f, 0.3f, 1});
+            draw_triangles(render_target(again), d, s, scratch);
+            EXPECT_EQ(std::memcmp(again.color.data(), fb.color.data(),
+                                  fb.color.size() * sizeof(Vec4f)),
+                      0);
+        }
+    }
+    set_thread_count(0);
+}
+
 }  // namespace
 }  // namespace candela::raster

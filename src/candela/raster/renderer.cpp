@@ -1,7 +1,6 @@
 #include "candela/raster/renderer.h"
 
 #include <cmath>
-#include <optional>
 #include <vector>
 
 #include "candela/core/parallel.h"
@@ -16,6 +15,7 @@ namespace candela::raster {
 namespace {
 
 constexpr int64_t kVertexChunk = 8192;
+constexpr int64_t kRowBand = 16;  // rows per task of the clears and the depth pass
 
 // Eye-space distance along −z of window depth d, inverting the projection's z and w rows (which
 // do not depend on x and y for perspective and orthographic matrices).
@@ -26,105 +26,198 @@ float eye_distance(const Mat4& clip_from_eye, float d) {
     return -z;
 }
 
+// M·(v, w), the same operations in the same order as core's operator*(Mat4, Vec4f), inlined.
+inline Vec4f mul_point(const Mat4& a, Vec3f v, float w) {
+    Vec4f r;
+    for (int row = 0; row < 4; ++row)
+        r[row] = a.m[0][row] * v.x + a.m[1][row] * v.y + a.m[2][row] * v.z + a.m[3][row] * w;
+    return r;
+}
+
+// transform_normal of core, inlined.
+inline Vec3f mul_normal(const Mat4& inv, Vec3f n) {
+    return {inv.m[0][0] * n.x + inv.m[0][1] * n.y + inv.m[0][2] * n.z,
+            inv.m[1][0] * n.x + inv.m[1][1] * n.y + inv.m[1][2] * n.z,
+            inv.m[2][0] * n.x + inv.m[2][1] * n.y + inv.m[2][2] * n.z};
+}
+
+// Calls body(first, last) for bands of rows [first, last) of an image `height` rows tall.
+template <class F>
+void for_row_bands(int height, const F& body) {
+    parallel_for((height + kRowBand - 1) / kRowBand, [&](int64_t b) {
+        int first = static_cast<int>(b * kRowBand);
+        body(first, std::min(height, first + static_cast<int>(kRowBand)));
+    });
+}
+
 }  // namespace
 
-film::Film render_scene(const scene::Scene& scene, Shading shading, const RenderOptions& options) {
-    const scene::RenderSettings& set = scene.settings;
+PreparedScene::PreparedScene(const scene::Scene& scene)
+    : camera(scene.camera), settings(scene.settings), fog(scene.fog),
+      background(scene.background) {
+    eye_from_world = scene.camera.eye_from_world();
+    if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
+    lights.reserve(scene.lights.size());
+    for (const scene::Light& l : scene.lights)
+        lights.push_back(shading::to_gl_light(l, eye_from_world));
+    model.global_ambient = scene.global_ambient;
+    model.local_viewer = settings.local_viewer;
+    model.eye = Vec3f{0, 0, 0};
+    model.view_axis = Vec3f{0, 0, 1};
+    model.highlight = settings.highlight;
+
+    std::vector<int> texture_slot(scene.textures.size(), -2);  // −2: not built yet
+    const scene::Material default_material;
+    const int nmat = static_cast<int>(scene.materials.size());
+    for (const scene::Shape& shape : scene.shapes) {
+        PreparedShape ps;
+        ps.mesh = scene::tessellate(scene, shape);
+        if (ps.mesh.indices.empty() || ps.mesh.positions.empty()) {
+            ++skipped_shapes;
+            continue;
+        }
+        const bool in_range = shape.material >= 0 && shape.material < nmat;
+        const scene::Material& mat = in_range ? scene.materials[shape.material] : default_material;
+        ps.two_sided = settings.two_sided_lighting || mat.two_sided;
+        const scene::Material& back_mat =
+            (mat.back >= 0 && mat.back < nmat) ? scene.materials[mat.back] : mat;
+        ps.material[0] = shading::to_gl_material(mat);
+        ps.material[1] = ps.two_sided ? shading::to_gl_material(back_mat) : ps.material[0];
+        if (mat.diffuse_texture >= 0 &&
+            mat.diffuse_texture < static_cast<int>(scene.textures.size())) {
+            int& slot = texture_slot[mat.diffuse_texture];
+            if (slot == -2) {
+                MipTexture t = build_mip_texture(scene.textures[mat.diffuse_texture],
+                                                 settings.textures_mipmapped);
+                slot = -1;
+                if (!t.empty()) {
+                    slot = static_cast<int>(textures.size());
+                    textures.push_back(std::move(t));
+                }
+            }
+            ps.texture = slot;
+        }
+        shapes.push_back(std::move(ps));
+    }
+}
+
+struct Rasterizer::Buffers {
+    std::vector<Vertex> verts;
+    std::vector<Vec4f> face_front, face_back;
+    std::vector<float> depth;  // the film target's depth buffer (spp = 1), window depth, y up
+    Framebuffer fb;            // the multisample target (spp > 1)
+    DrawScratch scratch;
+};
+
+Rasterizer::Rasterizer() : buffers_(std::make_unique<Buffers>()) {}
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::render(const PreparedScene& ps, Shading shading, const RenderOptions& options,
+                        film::Film& film) {
+    const scene::RenderSettings& set = ps.settings;
     int width = options.width > 0 ? options.width : set.width;
     int height = options.height > 0 ? options.height : set.height;
     int spp = options.spp > 0 ? options.spp : set.spp;
     width = std::max(width, 1);
     height = std::max(height, 1);
+    spp = std::clamp(spp, 1, kMaxSamples);
+    Buffers& buf = *buffers_;
+    const size_t npix = size_t(width) * height;
+    const Vec3f bg = ps.background;
 
-    Framebuffer fb(width, height, spp, Vec4f(scene.background, 1.0f));
+    // The target, cleared: with one sample per pixel the film itself (RGB, row 0 at the top)
+    // and a depth buffer; with more, the multisample framebuffer, resolved at the end.
+    film.width = width;
+    film.height = height;
+    film.rgb.resize(npix);
+    film.depth.resize(npix);
+    film.normal.clear();
+    film.albedo.clear();
+    RenderTarget target;
+    if (spp == 1) {
+        buf.depth.resize(npix);
+        for_row_bands(height, [&](int y0, int y1) {
+            std::fill(film.rgb.begin() + size_t(y0) * width, film.rgb.begin() + size_t(y1) * width,
+                      bg);
+            std::fill(buf.depth.begin() + size_t(y0) * width,
+                      buf.depth.begin() + size_t(y1) * width, 1.0f);
+        });
+        static const SampleOffset kCentre = sample_pattern(1)[0];
+        target.width = width;
+        target.height = height;
+        target.spp = 1;
+        target.offsets = &kCentre;
+        target.depth = buf.depth.data();
+        target.rgb_top_down = film.rgb.data();
+    } else {
+        if (buf.fb.width != width || buf.fb.height != height || buf.fb.spp != spp)
+            buf.fb = Framebuffer(width, height, spp, Vec4f(bg, 1.0f));
+        else
+            buf.fb.clear(Vec4f(bg, 1.0f));
+        target = render_target(buf.fb);
+    }
 
-    const Mat4 eye_from_world = scene.camera.eye_from_world();
-    Mat4 world_from_eye;
-    if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
+    const Mat4& eye_from_world = ps.eye_from_world;
+    const Mat4& world_from_eye = ps.world_from_eye;
     const Mat4 clip_from_eye =
-        scene.camera.clip_from_eye(static_cast<float>(width) / static_cast<float>(height));
-
-    std::vector<shading::GLLight> lights;
-    lights.reserve(scene.lights.size());
-    for (const scene::Light& l : scene.lights)
-        lights.push_back(shading::to_gl_light(l, eye_from_world));
-    shading::LightModel model;
-    model.global_ambient = scene.global_ambient;
-    model.local_viewer = set.local_viewer;
-    model.eye = Vec3f{0, 0, 0};
-    model.view_axis = Vec3f{0, 0, 1};
-    model.highlight = set.highlight;
+        ps.camera.clip_from_eye(static_cast<float>(width) / static_cast<float>(height));
+    const std::span<const shading::GLLight> lights = ps.lights;
+    const shading::LightModel& model = ps.model;
 
     RasterState state;
     state.shade_model = shading == Shading::kFlat      ? ShadeModel::kFlat
                         : shading == Shading::kGouraud ? ShadeModel::kSmooth
                                                        : ShadeModel::kPerPixel;
     state.cull = set.cull_back_faces ? CullFace::kBack : CullFace::kNone;
-    state.fog.fog = scene.fog;
+    state.fog.fog = ps.fog;
     state.fog.per_vertex = set.fog_per_vertex;
-    const bool fogged = scene.fog.mode != scene::Fog::Mode::kNone;
+    const bool fogged = ps.fog.mode != scene::Fog::Mode::kNone;
 
-    std::vector<std::optional<MipTexture>> textures(scene.textures.size());
-    const scene::Material default_material;
+    const int64_t tiles = tile_count(width, height, state);
+    const int64_t nshapes = static_cast<int64_t>(ps.shapes.size()) + ps.skipped_shapes;
+    Progress progress("raster", tiles * nshapes, options.progress);
+    progress.advance(tiles * ps.skipped_shapes);
 
-    int64_t tiles = tile_count(fb, state);
-    Progress progress("raster", tiles * static_cast<int64_t>(scene.shapes.size()),
-                      options.progress);
-
-    for (const scene::Shape& shape : scene.shapes) {
+    for (const PreparedShape& shape : ps.shapes) {
         if (cancelled()) break;
-        scene::Mesh mesh = scene::tessellate(scene, shape);
-        if (mesh.indices.empty() || mesh.positions.empty()) {
-            progress.advance(tiles);
-            continue;
-        }
-        const bool in_range =
-            shape.material >= 0 && shape.material < static_cast<int>(scene.materials.size());
-        const scene::Material& mat = in_range ? scene.materials[shape.material] : default_material;
-        const bool two_sided = set.two_sided_lighting || mat.two_sided;
-        const scene::Material& back_mat =
-            (mat.back >= 0 && mat.back < static_cast<int>(scene.materials.size()))
-                ? scene.materials[mat.back]
-                : mat;
+        const scene::Mesh& mesh = shape.mesh;
+        const bool two_sided = shape.two_sided;
         PixelLighting lighting;
         lighting.model = model;
         lighting.lights = lights;
-        lighting.material[0] = shading::to_gl_material(mat);
-        lighting.material[1] = two_sided ? shading::to_gl_material(back_mat) : lighting.material[0];
+        lighting.material[0] = shape.material[0];
+        lighting.material[1] = shape.material[1];
 
         state.two_sided = two_sided;
         state.lighting = &lighting;
-        state.texture = nullptr;
-        if (mat.diffuse_texture >= 0 && mat.diffuse_texture < static_cast<int>(textures.size())) {
-            auto& t = textures[mat.diffuse_texture];
-            if (!t)
-                t = build_mip_texture(scene.textures[mat.diffuse_texture], set.textures_mipmapped);
-            if (!t->empty()) state.texture = &*t;
-        }
+        state.texture = shape.texture >= 0 ? &ps.textures[shape.texture] : nullptr;
 
         // Vertex stage: transform and (flat, Gouraud) light each vertex once.
         const size_t n = mesh.positions.size();
         const bool has_normals = mesh.normals.size() == n;
         const bool has_uvs = mesh.uvs.size() == n;
         const bool light_vertices = shading != Shading::kPhong;
-        std::vector<Vertex> verts(n);
+        if (buf.verts.size() < n) buf.verts.resize(n);
+        Vertex* verts = buf.verts.data();
+        const Vec3f* positions = mesh.positions.data();
+        const Vec3f* normals = mesh.normals.data();
+        const Vec2f* uvs = mesh.uvs.data();
         parallel_for(static_cast<int64_t>((n + kVertexChunk - 1) / kVertexChunk), [&](int64_t c) {
             size_t end = std::min(n, size_t(c + 1) * kVertexChunk);
             for (size_t i = size_t(c) * kVertexChunk; i < end; ++i) {
                 Vertex& v = verts[i];
-                Vec3f pe = (eye_from_world * Vec4f(mesh.positions[i], 1.0f)).xyz();
+                Vec3f pe = mul_point(eye_from_world, positions[i], 1.0f).xyz();
                 v.eye_pos = pe;
-                v.clip = clip_from_eye * Vec4f(pe, 1.0f);
-                v.eye_normal = has_normals ? transform_normal(world_from_eye, mesh.normals[i])
+                v.clip = mul_point(clip_from_eye, pe, 1.0f);
+                v.eye_normal = has_normals ? mul_normal(world_from_eye, normals[i])
                                            : Vec3f{0, 0, 1};
-                v.uv = has_uvs ? mesh.uvs[i] : Vec2f{};
+                v.uv = has_uvs ? uvs[i] : Vec2f{};
                 // Per fragment the fog coordinate is −z_eye: linear, so it interpolates (and
                 // clips) exactly, and equal to Mesa's |z_eye| at every visible fragment (all
                 // have z_eye ≤ −near). Interpolating |z_eye| itself, as Mesa does, goes wrong
                 // on triangles reaching behind the eye. Per vertex: GL's f(|z_eye|).
-                v.fog = fogged && set.fog_per_vertex
-                            ? shading::fog_factor(scene.fog, std::fabs(pe.z))
-                            : -pe.z;
+                v.fog = fogged && set.fog_per_vertex ? shading::fog_factor(ps.fog, std::fabs(pe.z))
+                                                     : -pe.z;
                 if (light_vertices) {
                     v.color[0] = shading::clamp_color(shading::light_point(
                         model, lights, lighting.material[0], pe, v.eye_normal));
@@ -132,23 +225,29 @@ film::Film render_scene(const scene::Scene& scene, Shading shading, const Render
                                      ? shading::clamp_color(shading::light_point(
                                            model, lights, lighting.material[1], pe, -v.eye_normal))
                                      : v.color[0];
+                } else {
+                    v.color[0] = v.color[1] = Vec4f{1, 1, 1, 1};
                 }
             }
         });
 
         DrawCall draw;
-        draw.vertices = verts;
+        draw.vertices = std::span<const Vertex>(verts, n);
         draw.indices = mesh.indices;
-        std::vector<Vec4f> face_front, face_back;
         if (shading == Shading::kFlat && set.flat_color_at == scene::FlatColorAt::kCentroid) {
             const size_t nt = mesh.indices.size() / 3;
-            face_front.resize(nt);
-            face_back.resize(nt);
+            if (buf.face_front.size() < nt) {
+                buf.face_front.resize(nt);
+                buf.face_back.resize(nt);
+            }
+            Vec4f* face_front = buf.face_front.data();
+            Vec4f* face_back = buf.face_back.data();
+            const uint32_t* indices = mesh.indices.data();
             parallel_for(
                 static_cast<int64_t>((nt + kVertexChunk - 1) / kVertexChunk), [&](int64_t c) {
                     size_t end = std::min(nt, size_t(c + 1) * kVertexChunk);
                     for (size_t t = size_t(c) * kVertexChunk; t < end; ++t) {
-                        const uint32_t* id = &mesh.indices[t * 3];
+                        const uint32_t* id = &indices[t * 3];
                         if (id[0] >= n || id[1] >= n || id[2] >= n) continue;
                         const Vertex &a = verts[id[0]], &b = verts[id[1]], &d = verts[id[2]];
                         Vec3f p = (a.eye_pos + b.eye_pos + d.eye_pos) / 3.0f;
@@ -160,24 +259,35 @@ film::Film render_scene(const scene::Scene& scene, Shading shading, const Render
                                                  : face_front[t];
                     }
                 });
-            draw.face_color[0] = face_front;
-            draw.face_color[1] = face_back;
+            draw.face_color[0] = std::span<const Vec4f>(face_front, nt);
+            draw.face_color[1] = std::span<const Vec4f>(face_back, nt);
         }
-        draw_triangles(fb, draw, state, &progress);
+        draw_triangles(target, draw, state, buf.scratch, &progress);
     }
     progress.finish();
 
-    film::Film film = resolve(fb);
-    film.depth.assign(size_t(width) * height, INFINITY);
-    parallel_for(height, [&](int64_t row) {
-        int y = static_cast<int>(row);
-        float* out = &film.depth[size_t(height - 1 - y) * width];
-        for (int x = 0; x < width; ++x) {
-            float d = 1.0f;
-            for (int s = 0; s < fb.spp; ++s) d = std::min(d, fb.depth[fb.index(x, y, s)]);
-            if (d < 1.0f) out[x] = eye_distance(clip_from_eye, d);
+    // Depth: eye-space distance of the nearest sample, +inf where nothing was drawn; the film's
+    // rows run top down. With more samples, colour is box-filtered into the film too.
+    if (spp > 1) resolve(buf.fb, film);
+    const float* depth = spp == 1 ? buf.depth.data() : buf.fb.depth.data();
+    for_row_bands(height, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            float* out = &film.depth[size_t(height - 1 - y) * width];
+            const float* in = depth + size_t(y) * width * spp;
+            for (int x = 0; x < width; ++x) {
+                float d = in[size_t(x) * spp];
+                for (int s = 1; s < spp; ++s) d = std::min(d, in[size_t(x) * spp + s]);
+                out[x] = d < 1.0f ? eye_distance(clip_from_eye, d) : INFINITY;
+            }
         }
     });
+}
+
+film::Film render_scene(const scene::Scene& scene, Shading shading, const RenderOptions& options) {
+    PreparedScene prepared(scene);
+    Rasterizer rasterizer;
+    film::Film film;
+    rasterizer.render(prepared, shading, options, film);
     return film;
 }
 

@@ -17,16 +17,67 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "candela/film/film.h"
+#include "candela/raster/texture.h"
 #include "candela/renderer.h"
 #include "candela/scene/scene.h"
+#include "candela/shading/lighting.h"
 
 namespace candela::raster {
 
 enum class Shading { kFlat, kGouraud, kPhong };
 
-// options.width/height/spp override the scene's settings when > 0.
+// A scene made ready to draw, once, the way an OpenGL program keeps its buffer objects: each
+// shape's world-space triangle mesh (scene::tessellate), its GL materials and texture, the lights
+// moved into eye space by the camera, the light model. Frames drawn from it (Rasterizer) redo
+// only the per-frame work: the vertex stage, rasterization and the film. It copies what it needs;
+// the scene may go away.
+struct PreparedShape {
+    scene::Mesh mesh;                      // world space; triangles with out-of-range indices skip
+    shading::GLMaterial material[2];       // [0] front, [1] back (= front unless two-sided)
+    bool two_sided = false;
+    int texture = -1;                      // index into PreparedScene::textures, −1 = none
+};
+
+struct PreparedScene {
+    PreparedScene() = default;
+    explicit PreparedScene(const scene::Scene& scene);
+
+    std::vector<PreparedShape> shapes;     // only those with triangles
+    int64_t skipped_shapes = 0;            // shapes without triangles (they count for progress)
+    std::vector<MipTexture> textures;
+    std::vector<shading::GLLight> lights;  // eye space
+    shading::LightModel model;
+    scene::Camera camera;
+    Mat4 eye_from_world, world_from_eye;
+    scene::RenderSettings settings;
+    scene::Fog fog;
+    Vec3f background{0, 0, 0};
+};
+
+// Draws prepared scenes, keeping its buffers (vertices, depth, bins, scratch) from frame to
+// frame, so that once warm a frame of the same size allocates nothing. Not thread-safe; one per
+// concurrent render.
+class Rasterizer {
+public:
+    Rasterizer();
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
+
+    // Renders into `film`, reusing its storage when the size matches. options.width/height/spp
+    // override the scene's settings when > 0. The result is render_scene's, bit for bit.
+    void render(const PreparedScene& scene, Shading shading, const RenderOptions& options,
+                film::Film& film);
+
+private:
+    struct Buffers;
+    std::unique_ptr<Buffers> buffers_;
+};
+
+// One frame from scratch: PreparedScene, then Rasterizer::render.
 film::Film render_scene(const scene::Scene& scene, Shading shading, const RenderOptions& options);
 
 class RasterRenderer : public Renderer {

@@ -297,5 +297,75 @@ TEST(RasterRenderer, SphereBitIdenticalAcrossThreadsAndFactories) {
     EXPECT_NE(make_gouraud_renderer(), nullptr);
 }
 
+// A prepared scene drawn by one Rasterizer over and over (other methods, sizes and sample counts
+// in between) gives render_scene's image and depth bit for bit, at 1 and 2 threads, and a frame
+// of the size of the last one reuses the film's storage.
+TEST(RasterRenderer, PreparedFramesMatchRenderScene) {
+    scene::Scene s = base_scene();
+    scene::Shape sphere;
+    sphere.type = scene::ShapeType::kSphere;
+    sphere.center = {0.2f, -0.1f, -3};
+    sphere.radius = 1.2f;
+    s.shapes.push_back(sphere);
+    scene::Texture tex;
+    tex.width = tex.height = 2;
+    tex.rgba = {0.5f, 0.25f, 1, 1, 1, 1, 1, 1, 0.2f, 0.9f, 0.4f, 1, 0.5f, 0.25f, 1, 1};
+    s.textures.push_back(tex);
+    scene::Material m2 = s.materials[0];
+    m2.diffuse_texture = 0;
+    s.materials.push_back(m2);
+    Vec3f n{0, 0, 1};
+    add_mesh(s, {{-4, -4, -5}, {4, -4, -5}, {4, 4, -5}, {-4, 4, -5}}, {n, n, n, n},
+             {0, 1, 2, 0, 2, 3}, 1);
+    s.meshes.back().uvs = {{0, 0}, {3, 0}, {3, 3}, {0, 3}};
+    s.fog.mode = scene::Fog::Mode::kLinear;
+    s.fog.start = 2;
+    s.fog.end = 8;
+    s.fog.color = {0.5f, 0.5f, 0.6f};
+    s.settings.flat_color_at = scene::FlatColorAt::kCentroid;
+
+    PreparedScene prepared(s);
+    Rasterizer rasterizer;
+    film::Film film;
+    struct Frame {
+        Shading shading;
+        int w, h, spp;
+    };
+    const Frame frames[] = {{Shading::kPhong, 150, 100, 1},  {Shading::kGouraud, 150, 100, 1},
+                            {Shading::kFlat, 97, 61, 1},     {Shading::kPhong, 97, 61, 4},
+                            {Shading::kGouraud, 150, 100, 1}, {Shading::kPhong, 150, 100, 1}};
+    const Vec3f* storage = nullptr;
+    for (int threads : {1, 2}) {
+        set_thread_count(threads);
+        for (const Frame& f : frames) {
+            SCOPED_TRACE(testing::Message() << int(f.shading) << " " << f.w << "x" << f.h << " spp "
+                                            << f.spp << " threads " << threads);
+            RenderOptions o;
+            o.width = f.w;
+            o.height = f.h;
+            o.spp = f.spp;
+            film::Film ref = render_scene(s, f.shading, o);
+            rasterizer.render(prepared, f.shading, o, film);
+            ASSERT_EQ(film.width, f.w);
+            ASSERT_EQ(film.height, f.h);
+            ASSERT_EQ(film.rgb.size(), ref.rgb.size());
+            ASSERT_EQ(film.depth.size(), ref.depth.size());
+            EXPECT_EQ(std::memcmp(film.rgb.data(), ref.rgb.data(), ref.rgb.size() * sizeof(Vec3f)),
+                      0);
+            EXPECT_EQ(
+                std::memcmp(film.depth.data(), ref.depth.data(), ref.depth.size() * sizeof(float)),
+                0);
+            if (f.w == 150 && f.spp == 1) {
+                if (storage) {
+                    EXPECT_EQ(film.rgb.data(), storage);
+                }
+                storage = film.rgb.data();
+            }
+        }
+    }
+    set_thread_count(0);
+    EXPECT_NE(film.at(78, 52), s.background);
+}
+
 }  // namespace
 }  // namespace candela::raster
