@@ -23,3 +23,10 @@ if(embree_FOUND AND TARGET embree)
   target_link_libraries(accel_bench PRIVATE embree)
   target_compile_definitions(accel_bench PRIVATE CANDELA_BENCH_EMBREE=1)
 endif()
+
+# gl_bench: the same immediate-mode GL program (a 1M-triangle GL_SMOOTH sphere at 1920x1080)
+# through Candela's GL façade and through Mesa (OSMesa), with the ratio of their frame times.
+add_executable(gl_bench gl_bench.cpp ${PROJECT_SOURCE_DIR}/tests/mesa/osmesa_render.cpp)
+target_include_directories(gl_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(gl_bench PRIVATE candela benchmark::benchmark PkgConfig::OSMESA)
+target_compile_options(gl_bench PRIVATE -Wall -Wextra)

@@ -24,3 +24,15 @@ target_include_directories(candela_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME CMakeConsumer.FindPackageAndAddSubdirectory
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(CMakeConsumer.FindPackageAndAddSubdirectory PROPERTIES TIMEOUT 900)
+
+# The GL façade against Mesa (tests/gl): cases.inc is compiled twice, against OSMesa's <GL/gl.h>
+# (mesa_cases.cpp) and against candela/gl/gl.h (candela_cases.cpp), and compared pixel by pixel.
+target_sources(candela_tests PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/gl/mesa_cases.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gl/candela_cases.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gl/gl_conformance_test.cpp)
+
+# The examples (examples/): built with the tests, and each run once by ctest.
+add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)
+add_test(NAME Examples.GLMaterialWritesPng
+         COMMAND gl_material ${PROJECT_BINARY_DIR}/examples/gl_material.png 400 300)

@@ -1,5 +1,6 @@
 #include "candela/raster/texture.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace candela::raster {
@@ -66,15 +67,99 @@ Vec4f sample_bilinear(const MipLevel& level, Vec2f uv) {
     return (t00 * (1 - a) + t10 * a) * (1 - b) + (t01 * (1 - a) + t11 * a) * b;
 }
 
+namespace {
+
+// Texel index along one axis for texcoord u (in texture units) under a wrap mode; −1 means
+// outside (GL_CLAMP's border). `f` is u·n − ½ for linear filtering (offset k = 0 or 1), u·n for
+// nearest.
+inline int wrap_index(float fl, int k, int n, TextureWrap w) {
+    switch (w) {
+        case TextureWrap::kRepeat: {
+            int i = static_cast<int>(std::fmod(fl, static_cast<float>(n))) + k;
+            return wrap(i, n);
+        }
+        case TextureWrap::kClampToEdge:
+        case TextureWrap::kMirroredRepeat: {
+            float c = std::clamp(fl, -1.0f, static_cast<float>(n));
+            return std::clamp(static_cast<int>(c) + k, 0, n - 1);
+        }
+        case TextureWrap::kClamp: {
+            float c = std::clamp(fl, -2.0f, static_cast<float>(n) + 1);
+            int i = static_cast<int>(c) + k;
+            return i < 0 || i >= n ? -1 : i;
+        }
+    }
+    return 0;
+}
+
+// GL 2.1 §3.8.7: the coordinate the texel filters see (mirrored or clamped where the mode says).
+inline float wrap_coord(float u, TextureWrap w) {
+    if (w == TextureWrap::kMirroredRepeat) {
+        float fl = std::floor(u);
+        float fr = u - fl;
+        return std::fmod(fl, 2.0f) == 0 ? fr : 1 - fr;
+    }
+    if (w == TextureWrap::kClamp) return std::clamp(u, 0.0f, 1.0f);
+    return u;
+}
+
+inline bool is_linear(TextureFilter f) {
+    return f == TextureFilter::kLinear || f == TextureFilter::kLinearMipmapNearest ||
+           f == TextureFilter::kLinearMipmapLinear;
+}
+
+}  // namespace
+
+Vec4f sample_level(const MipTexture& t, int level_index, TextureFilter filter, Vec2f uv) {
+    const MipLevel& level = t.levels[level_index];
+    float u = wrap_coord(uv.x, t.wrap_s), v = wrap_coord(uv.y, t.wrap_t);
+    float fu = u * static_cast<float>(level.width), fv = v * static_cast<float>(level.height);
+    if (!std::isfinite(fu) || !std::isfinite(fv)) return level.texels[0];
+    auto fetch = [&](int i, int j) { return i < 0 || j < 0 ? t.border : level.at(i, j); };
+    if (!is_linear(filter)) {
+        // GL 2.1 eq. 3.22: i = ⌊u·w⌋ (u = 1 under clamping gives the last texel).
+        float flu = std::floor(fu), flv = std::floor(fv);
+        if (t.wrap_s != TextureWrap::kRepeat) flu = std::min(flu, float(level.width - 1));
+        if (t.wrap_t != TextureWrap::kRepeat) flv = std::min(flv, float(level.height - 1));
+        return fetch(wrap_index(flu, 0, level.width, t.wrap_s),
+                     wrap_index(flv, 0, level.height, t.wrap_t));
+    }
+    if (t.wrap_s == TextureWrap::kRepeat && t.wrap_t == TextureWrap::kRepeat)
+        return sample_bilinear(level, {u, v});
+    // GL 2.1 eq. 3.23–3.25: i0 = ⌊u·w − ½⌋, α = frac(u·w − ½).
+    fu -= 0.5f;
+    fv -= 0.5f;
+    float flu = std::floor(fu), flv = std::floor(fv);
+    float a = fu - flu, b = fv - flv;
+    int i0 = wrap_index(flu, 0, level.width, t.wrap_s);
+    int i1 = wrap_index(flu, 1, level.width, t.wrap_s);
+    int j0 = wrap_index(flv, 0, level.height, t.wrap_t);
+    int j1 = wrap_index(flv, 1, level.height, t.wrap_t);
+    return (fetch(i0, j0) * (1 - a) + fetch(i1, j0) * a) * (1 - b) +
+           (fetch(i0, j1) * (1 - a) + fetch(i1, j1) * a) * b;
+}
+
 Vec4f sample_texture(const MipTexture& t, Vec2f uv, float lod) {
+    const TextureFilter min = t.min_filter;
+    // GL 2.1 §3.8.9: c = 0.5 when magnifying with GL_LINEAR and minifying with GL_NEAREST_MIPMAP_*.
+    const bool nearest_mip =
+        min == TextureFilter::kNearestMipmapNearest || min == TextureFilter::kNearestMipmapLinear;
+    const float c = t.mag_filter == TextureFilter::kLinear && nearest_mip ? 0.5f : 0.0f;
+    if (!(lod > c)) return sample_level(t, 0, t.mag_filter, uv);
     int q = static_cast<int>(t.levels.size()) - 1;
-    if (q == 0 || !(lod > 0)) return sample_bilinear(t.levels[0], uv);
-    if (lod >= static_cast<float>(q)) return sample_bilinear(t.levels[q], uv);
-    // GL 2.1 §3.8.8, LINEAR_MIPMAP_LINEAR: levels ⌊λ⌋ and ⌊λ⌋+1 blended by frac(λ).
+    if (min == TextureFilter::kNearest || min == TextureFilter::kLinear || q == 0)
+        return sample_level(t, 0, min, uv);
+    if (min == TextureFilter::kNearestMipmapNearest || min == TextureFilter::kLinearMipmapNearest) {
+        // GL 2.1 eq. 3.27: d = ⌈λ + ½⌉ − 1 for λ > ½, else 0.
+        int d = lod <= 0.5f ? 0 : static_cast<int>(std::ceil(std::min(lod, 1e6f) + 0.5f)) - 1;
+        return sample_level(t, std::min(d, q), min, uv);
+    }
+    if (lod >= static_cast<float>(q)) return sample_level(t, q, min, uv);
+    // GL 2.1 §3.8.8, *_MIPMAP_LINEAR: levels ⌊λ⌋ and ⌊λ⌋+1 blended by frac(λ).
     int d = static_cast<int>(lod);
     float f = lod - static_cast<float>(d);
-    Vec4f a = sample_bilinear(t.levels[d], uv);
-    Vec4f b = sample_bilinear(t.levels[d + 1], uv);
+    Vec4f a = sample_level(t, d, min, uv);
+    Vec4f b = sample_level(t, d + 1, min, uv);
     return a * (1 - f) + b * f;
 }
 

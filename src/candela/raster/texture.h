@@ -1,5 +1,8 @@
-// Texture sampling as GL 2.1 §3.8.8 defines it for GL_REPEAT wrapping: GL_LINEAR (bilinear) and
-// GL_LINEAR_MIPMAP_LINEAR (trilinear) over a box-filtered mip-map pyramid. Texels are linear RGBA.
+// Texture sampling as GL 2.1 §3.8.8 defines it: the six minification filters (GL_NEAREST,
+// GL_LINEAR and the four mip-map filters) and the two magnification filters, with GL_REPEAT,
+// GL_CLAMP_TO_EDGE, GL_CLAMP (border colour) or GL_MIRRORED_REPEAT wrapping, over a mip-map
+// pyramid (box-filtered here, or given level by level by the GL façade). Texels are linear RGBA.
+// The defaults (GL_LINEAR_MIPMAP_LINEAR / GL_LINEAR, GL_REPEAT) are the scene renderer's.
 // Levels are stored in GL order, row 0 at the BOTTOM, so texcoord (0,0) is the bottom-left texel
 // corner; scene::Texture (row 0 at the top) is flipped once when the pyramid is built.
 // Texcoords are in texture units (1 = the whole texture); the level of detail is
@@ -19,8 +22,25 @@ struct MipLevel {
     const Vec4f& at(int x, int y) const { return texels[size_t(y) * width + x]; }
 };
 
+enum class TextureFilter {
+    kNearest,
+    kLinear,
+    kNearestMipmapNearest,
+    kLinearMipmapNearest,
+    kNearestMipmapLinear,
+    kLinearMipmapLinear,
+};
+enum class TextureWrap { kRepeat, kClampToEdge, kClamp, kMirroredRepeat };
+
 struct MipTexture {
     std::vector<MipLevel> levels;  // [0] = the full image; one level when not mip-mapped
+    // A mip-map min filter with a single level samples level 0 with the filter's own texel filter
+    // (the scene renderer's unmipmapped textures); GL calls that texture incomplete, and the
+    // façade does not draw with it.
+    TextureFilter min_filter = TextureFilter::kLinearMipmapLinear;
+    TextureFilter mag_filter = TextureFilter::kLinear;  // kNearest or kLinear
+    TextureWrap wrap_s = TextureWrap::kRepeat, wrap_t = TextureWrap::kRepeat;
+    Vec4f border{0, 0, 0, 0};  // GL_TEXTURE_BORDER_COLOR, used by TextureWrap::kClamp
     bool empty() const { return levels.empty() || levels[0].texels.empty(); }
 };
 
@@ -32,7 +52,12 @@ MipTexture build_mip_texture(const scene::Texture& texture, bool mipmapped);
 // GL_LINEAR with GL_REPEAT on one level.
 Vec4f sample_bilinear(const MipLevel& level, Vec2f uv);
 
-// GL_LINEAR for λ ≤ 0 (magnification) or with one level; GL_LINEAR_MIPMAP_LINEAR otherwise.
+// One level with GL_NEAREST or GL_LINEAR (a mip-map filter means its texel filter) and the
+// texture's wrap modes.
+Vec4f sample_level(const MipTexture& texture, int level, TextureFilter filter, Vec2f uv);
+
+// The texture's magnification filter for λ ≤ c, its minification filter otherwise (GL 2.1
+// §3.8.8–3.8.9; c = ½ for a GL_LINEAR magnification with a GL_NEAREST_MIPMAP_* minification).
 Vec4f sample_texture(const MipTexture& texture, Vec2f uv, float lod);
 
 // λ from the screen-space derivatives of the texcoord (texture units per pixel).
