@@ -1,7 +1,7 @@
 # The candela library: one target, sources listed per module in each folder's sources.cmake.
 set(CANDELA_SOURCES)
 set(CANDELA_TEST_SOURCES)
-foreach(module core scene io shading raster film accel trace)
+foreach(module core scene io shading raster film accel trace radiosity)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
 endforeach()
 list(APPEND CANDELA_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/renderer.cpp)

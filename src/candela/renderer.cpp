@@ -1,6 +1,7 @@
 #include "candela/renderer.h"
 
 #include "candela/core/error.h"
+#include "candela/radiosity/radiosity_renderer.h"
 #include "candela/raster/renderer.h"
 #include "candela/trace/raycast.h"
 #include "candela/trace/whitted.h"
@@ -26,6 +27,8 @@ const Entry kRenderers[] = {
      trace::make_raycast_renderer},
     {"whitted", "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
      trace::make_whitted_renderer},
+    {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
+     radiosity::make_radiosity_renderer},
 };
 
 }  // namespace

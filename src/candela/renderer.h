@@ -21,6 +21,10 @@ struct RenderOptions {
     // and an AOV to show instead of the colour (`--aov`, empty = none). Others ignore them.
     std::string accel;
     std::string aov;
+    // Radiosity: a solution baked by `candela bake` to display instead of solving (empty =
+    // solve), and the number of progressive shots to stop after (0 = until converged).
+    std::string solution;
+    int iterations = 0;
 };
 
 class Renderer {

@@ -17,9 +17,25 @@ struct RenderArgs {
     std::string tonemap;     // empty: the scene's
     std::string accel;       // ray-traced methods: bvh, grid, octree, embree, brute
     std::string aov;         // ray-traced methods: normal, depth, primitive, uv, cost
+    std::string solution;    // radiosity: a solution from `candela bake` to display
+    std::string iterations;  // radiosity: "1,2,24,100" = one image after each many shots
+};
+
+struct BakeArgs {
+    std::string scene;
+    std::string output;        // empty: out/<scene stem>.rad
+    std::string solver;        // progressive (default), jacobi, gauss-seidel, hierarchical
+    std::string form_factors;  // hemicube (default), raycast, analytic
+    float patch_size = 0;      // world units; 0 = the renderer's default
+    float element_size = 0;
+    int hemicube = 0;          // hemicube resolution; 0 = default
+    float threshold = 0;       // unshot / change fraction; 0 = default
+    int max_iterations = 0;
+    int threads = 0;
 };
 
 int render_command(const RenderArgs& args);
 int info_command(const std::string& scene_path);
+int bake_command(const BakeArgs& args);
 
 }  // namespace candela::app

@@ -46,6 +46,28 @@ int main(int argc, char** argv) {
     render->add_option("--aov", r.aov,
                        "Ray-traced methods: show normal, depth, primitive, uv or cost instead");
 
+    render->add_option("--solution", r.solution,
+                       "radiosity: display this baked solution (candela bake) without solving");
+    render->add_option("--iterations", r.iterations,
+                       "radiosity: progressive shots, e.g. 1,2,24,100 writes OUT-iter-N per value");
+
+    candela::app::BakeArgs b;
+    CLI::App* bake = cli.add_subcommand("bake", "Solve a scene's radiosity once and write the solution");
+    bake->add_option("scene", b.scene, "Scene file (.json) or mesh (.obj)")->required();
+    bake->add_option("-o,--output", b.output, "Solution file (see docs/radiosity.md)");
+    bake->add_option("--solver", b.solver, "progressive (default), jacobi, gauss-seidel, hierarchical");
+    bake->add_option("--form-factors", b.form_factors, "hemicube (default), raycast, analytic");
+    bake->add_option("--patch-size", b.patch_size, "Patch size, world units")->check(CLI::PositiveNumber);
+    bake->add_option("--element-size", b.element_size, "Element size, world units")
+        ->check(CLI::PositiveNumber);
+    bake->add_option("--hemicube", b.hemicube, "Hemicube resolution")->check(CLI::Range(2, 4096));
+    bake->add_option("--threshold", b.threshold, "Stop below this unshot fraction of the emitted power")
+        ->check(CLI::PositiveNumber);
+    bake->add_option("--max-iterations", b.max_iterations, "Shots or sweeps at most")
+        ->check(CLI::Range(1, 1 << 30));
+    bake->add_option("--threads", b.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
+
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
     info->add_option("scene", info_scene, "Scene file (.json) or mesh (.obj)")->required();
@@ -59,6 +81,7 @@ int main(int argc, char** argv) {
     try {
         if (render->parsed()) return candela::app::render_command(r);
         if (info->parsed()) return candela::app::info_command(info_scene);
+        if (bake->parsed()) return candela::app::bake_command(b);
     } catch (const candela::Error& e) {
         std::fprintf(stderr, "candela: error: %s\n", e.what());
         return 2;

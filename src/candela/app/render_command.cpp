@@ -1,5 +1,7 @@
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <vector>
 #include <filesystem>
 
 #include "candela/app/commands.h"
@@ -74,10 +76,35 @@ int render_command(const RenderArgs& args) {
     set_thread_count(args.threads);
     clear_cancel();
     auto previous = std::signal(SIGINT, on_interrupt);
-    film::Film film = renderer->render(scene, opt);
+    opt.solution = args.solution;
+    // --iterations 1,2,24,100: one image per count, OUT-iter-N.ext (radiosity's classic sequence).
+    std::vector<int> counts;
+    for (size_t i = 0; i < args.iterations.size();) {
+        size_t j = args.iterations.find(',', i);
+        std::string item = args.iterations.substr(i, j == std::string::npos ? j : j - i);
+        char* end = nullptr;
+        long n = std::strtol(item.c_str(), &end, 10);
+        if (item.empty() || *end != 0 || n < 1 || n > (1 << 30))
+            throw Error("--iterations \"" + args.iterations + "\": expected counts like 1,2,24,100");
+        counts.push_back(static_cast<int>(n));
+        i = j == std::string::npos ? args.iterations.size() : j + 1;
+    }
+    film::Film film;
+    if (counts.empty()) {
+        film = renderer->render(scene, opt);
+        write_atomically(out, film, exposure, tm);
+        std::printf("%s\n", out.string().c_str());
+    }
+    for (int n : counts) {
+        if (cancelled()) break;
+        opt.iterations = n;
+        film = renderer->render(scene, opt);
+        fs::path each = out.parent_path() /
+                        (out.stem().string() + "-iter-" + std::to_string(n) + out.extension().string());
+        write_atomically(each, film, exposure, tm);
+        std::printf("%s\n", each.string().c_str());
+    }
     std::signal(SIGINT, previous);
-    write_atomically(out, film, exposure, tm);
-    std::printf("%s\n", out.string().c_str());
     if (cancelled()) {
         std::fprintf(stderr, "candela: interrupted; wrote the part rendered so far\n");
         return 130;

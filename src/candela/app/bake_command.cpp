@@ -1,0 +1,70 @@
+// `candela bake SCENE -o FILE`: solve the scene's radiosity once and write the view-independent
+// solution (radiosity/solution_file.h, docs/radiosity.md) for `candela render -m radiosity
+// --solution FILE` to display from any camera.
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "candela/app/commands.h"
+#include "candela/core/error.h"
+#include "candela/core/parallel.h"
+#include "candela/core/progress.h"
+#include "candela/io/load.h"
+#include "candela/radiosity/radiosity_renderer.h"
+
+namespace candela::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+extern "C" void on_bake_interrupt(int) { request_cancel(); }
+}  // namespace
+
+int bake_command(const BakeArgs& args) {
+    scene::Scene scene = io::load_scene(args.scene);
+    radiosity::BakeOptions o;
+    if (!args.solver.empty()) o.solve.solver = radiosity::parse_solver(args.solver);
+    if (!args.form_factors.empty())
+        o.solve.form_factors.method = radiosity::parse_form_factor_method(args.form_factors);
+    o.mesh.patch_size = args.patch_size;
+    o.mesh.element_size = args.element_size;
+    if (args.hemicube > 0) o.solve.form_factors.hemicube_resolution = args.hemicube;
+    if (args.threshold > 0) o.solve.threshold = args.threshold;
+    o.solve.max_iterations = args.max_iterations;
+    o.solve.progress = Progress::stderr_is_terminal();
+
+    fs::path out = args.output;
+    if (out.empty()) {
+        out = fs::path("out") / (fs::path(args.scene).stem().string() + ".rad");
+        fs::create_directories(out.parent_path());
+    }
+    if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
+        throw Error(out.string() + ": the folder " + out.parent_path().string() + " does not exist");
+    std::error_code ec;
+    if (fs::exists(out, ec) && fs::equivalent(out, args.scene, ec))
+        throw Error(out.string() + ": refusing to overwrite the scene file with the solution");
+
+    set_thread_count(args.threads);
+    clear_cancel();
+    auto previous = std::signal(SIGINT, on_bake_interrupt);
+    radiosity::BakeResult r = radiosity::bake(scene, o);
+    std::signal(SIGINT, previous);
+    if (cancelled()) {
+        std::fprintf(stderr, "candela: interrupted; no solution written\n");
+        return 130;
+    }
+    fs::path tmp = out;
+    tmp += ".partial";
+    radiosity::write_solution(tmp.string(), r.file);
+    fs::rename(tmp, out, ec);
+    if (ec) throw Error(out.string() + ": cannot write: " + ec.message());
+    std::fprintf(stderr,
+                 "candela: %d patches, %d elements, %d iterations, residual %.2g; form factors "
+                 "%.2f s, solve %.2f s\n",
+                 r.patches, r.elements, r.iterations, r.residual, r.form_factor_seconds,
+                 r.solve_seconds);
+    std::printf("%s\n", out.string().c_str());
+    return 0;
+}
+
+}  // namespace candela::app

@@ -1,0 +1,166 @@
+#include "candela/radiosity/display.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "candela/core/parallel.h"
+#include "candela/raster/framebuffer.h"
+#include "candela/raster/rasterizer.h"
+
+namespace candela::radiosity {
+
+namespace {
+
+constexpr float kWeldNormalCos = 0.9f;
+
+// A hash grid of points: cell → ids.
+class PointGrid {
+public:
+    explicit PointGrid(float cell) : inv_(1.0f / cell) {}
+    static uint64_t key(int64_t x, int64_t y, int64_t z) {
+        constexpr uint64_t m = (1u << 21) - 1;
+        return (uint64_t(x) & m) | ((uint64_t(y) & m) << 21) | ((uint64_t(z) & m) << 42);
+    }
+    int64_t coord(float v) const { return static_cast<int64_t>(std::floor(v * inv_)); }
+    void insert(Vec3f p, uint32_t id) { cells_[key(coord(p.x), coord(p.y), coord(p.z))].push_back(id); }
+    // Calls f(id) for every id in the cells overlapping [lo, hi].
+    template <class F>
+    void query(Vec3f lo, Vec3f hi, F&& f) const {
+        for (int64_t z = coord(lo.z); z <= coord(hi.z); ++z)
+            for (int64_t y = coord(lo.y); y <= coord(hi.y); ++y)
+                for (int64_t x = coord(lo.x); x <= coord(hi.x); ++x) {
+                    auto it = cells_.find(key(x, y, z));
+                    if (it == cells_.end()) continue;
+                    for (uint32_t id : it->second) f(id);
+                }
+    }
+
+private:
+    float inv_;
+    std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+};
+
+}  // namespace
+
+DisplayMesh make_display_mesh(std::span<const Element> elements, std::span<const Vec3f> radiance,
+                              float scale) {
+    DisplayMesh out;
+    const float eps = 1e-5f * scale;
+    std::vector<Vec3f> normals;
+    std::vector<Vec3f> sum;
+    std::vector<float> weight;
+    std::vector<uint32_t> corner(elements.size() * 4);
+    PointGrid weld(eps * 4);
+    for (size_t e = 0; e < elements.size(); ++e) {
+        const Element& el = elements[e];
+        for (int k = 0; k < el.poly.n; ++k) {
+            Vec3f p = el.poly.p[k];
+            uint32_t found = UINT32_MAX;
+            weld.query(p - Vec3f(eps), p + Vec3f(eps), [&](uint32_t id) {
+                if (found == UINT32_MAX && length(out.positions[id] - p) <= eps &&
+                    dot(normals[id], el.normal) > kWeldNormalCos)
+                    found = id;
+            });
+            if (found == UINT32_MAX) {
+                found = static_cast<uint32_t>(out.positions.size());
+                out.positions.push_back(p);
+                normals.push_back(el.normal);
+                sum.push_back({});
+                weight.push_back(0);
+                weld.insert(p, found);
+            }
+            corner[e * 4 + k] = found;
+            // Nodal averaging, area-weighted.
+            sum[found] += (e < radiance.size() ? radiance[e] : Vec3f{}) * el.area;
+            weight[found] += el.area;
+        }
+    }
+    out.radiance.resize(out.positions.size());
+    for (size_t v = 0; v < out.positions.size(); ++v)
+        out.radiance[v] = weight[v] > 0 ? sum[v] / weight[v] : Vec3f{};
+
+    // T-vertices: welded vertices lying inside an element's edge.
+    std::vector<float> sizes;
+    sizes.reserve(elements.size());
+    for (const Element& el : elements) sizes.push_back(std::sqrt(el.area));
+    float cell = scale / 64;
+    if (!sizes.empty()) {
+        std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+        cell = std::max(sizes[sizes.size() / 2], eps * 16);
+    }
+    PointGrid grid(cell);
+    for (size_t v = 0; v < out.positions.size(); ++v) grid.insert(out.positions[v], uint32_t(v));
+    std::vector<std::pair<float, uint32_t>> on_edge;
+    for (size_t e = 0; e < elements.size(); ++e) {
+        const Element& el = elements[e];
+        const uint32_t* c = &corner[e * 4];
+        std::vector<uint32_t> poly;
+        Bounds3f b;
+        for (int k = 0; k < el.poly.n; ++k) b.extend(el.poly.p[k]);
+        for (int k = 0; k < el.poly.n; ++k) {
+            poly.push_back(c[k]);
+            Vec3f a = out.positions[c[k]], d = out.positions[c[(k + 1) % el.poly.n]] - a;
+            float len2 = dot(d, d);
+            if (!(len2 > 0)) continue;
+            on_edge.clear();
+            Vec3f lo = min(a, a + d) - Vec3f(eps), hi = max(a, a + d) + Vec3f(eps);
+            grid.query(lo, hi, [&](uint32_t id) {
+                if (id == c[k] || id == c[(k + 1) % el.poly.n]) return;
+                if (dot(normals[id], el.normal) <= kWeldNormalCos) return;
+                Vec3f q = out.positions[id] - a;
+                float t = dot(q, d) / len2;
+                if (t <= 1e-4f || t >= 1 - 1e-4f) return;
+                if (length(q - d * t) > eps * 2) return;
+                on_edge.emplace_back(t, id);
+            });
+            std::sort(on_edge.begin(), on_edge.end());
+            for (const auto& [t, id] : on_edge) poly.push_back(id);
+            out.t_vertices += static_cast<int>(on_edge.size());
+        }
+        // Fan from corner 0 (convex polygon; triangles along its own edges are degenerate).
+        for (size_t k = 1; k + 1 < poly.size(); ++k) {
+            Vec3f p0 = out.positions[poly[0]], p1 = out.positions[poly[k]],
+                  p2 = out.positions[poly[k + 1]];
+            if (length(cross(p1 - p0, p2 - p0)) <= eps * eps) continue;
+            out.indices.insert(out.indices.end(), {poly[0], poly[k], poly[k + 1]});
+        }
+    }
+    return out;
+}
+
+film::Film render_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
+                          int spp) {
+    width = std::max(width, 1);
+    height = std::max(height, 1);
+    // The rasterizer clamps colours to [0,1]: scale the HDR radiance into range and back.
+    float top = max_component(scene.background);
+    for (const Vec3f& r : mesh.radiance) top = std::max(top, max_component(r));
+    const float scale = top > 0 && std::isfinite(top) ? top : 1.0f;
+    raster::Framebuffer fb(width, height, spp, Vec4f(scene.background / scale, 1.0f));
+    const Mat4 eye_from_world = scene.camera.eye_from_world();
+    const Mat4 clip_from_eye = scene.camera.clip_from_eye(float(width) / float(height));
+    const Mat4 clip_from_world = clip_from_eye * eye_from_world;
+    std::vector<raster::Vertex> verts(mesh.positions.size());
+    parallel_for(static_cast<int64_t>(verts.size() + 4095) / 4096, [&](int64_t c) {
+        for (size_t i = c * 4096; i < std::min(verts.size(), size_t(c + 1) * 4096); ++i) {
+            raster::Vertex& v = verts[i];
+            v.clip = clip_from_world * Vec4f(mesh.positions[i], 1.0f);
+            v.eye_pos = (eye_from_world * Vec4f(mesh.positions[i], 1.0f)).xyz();
+            Vec3f c = i < mesh.radiance.size() ? mesh.radiance[i] / scale : Vec3f{};
+            v.color[0] = v.color[1] = Vec4f(c, 1.0f);
+        }
+    });
+    raster::DrawCall draw;
+    draw.vertices = verts;
+    draw.indices = mesh.indices;
+    raster::RasterState state;
+    state.shade_model = raster::ShadeModel::kSmooth;
+    state.cull = raster::CullFace::kNone;
+    raster::draw_triangles(fb, draw, state);
+    film::Film film = raster::resolve(fb);
+    for (Vec3f& c : film.rgb) c *= scale;
+    return film;
+}
+
+}  // namespace candela::radiosity

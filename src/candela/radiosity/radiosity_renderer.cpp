@@ -1,0 +1,85 @@
+#include "candela/radiosity/radiosity_renderer.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "candela/radiosity/display.h"
+#include "candela/radiosity/hierarchical.h"
+
+namespace candela::radiosity {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+class RadiosityRenderer : public Renderer {
+public:
+    film::Film render(const scene::Scene& scene, const RenderOptions& options) override {
+        const scene::RenderSettings& set = scene.settings;
+        int width = options.width > 0 ? options.width : set.width;
+        int height = options.height > 0 ? options.height : set.height;
+        int spp = options.spp > 0 ? options.spp : set.spp;
+        if (!options.solution.empty())
+            return render_display(read_solution(options.solution).display, scene, width, height,
+                                  spp);
+        BakeOptions bo;
+        bo.solve.max_iterations = options.iterations;
+        bo.solve.progress = options.progress;
+        return render_display(bake(scene, bo).file.display, scene, width, height, spp);
+    }
+};
+
+}  // namespace
+
+BakeResult bake(const scene::Scene& scene, const BakeOptions& options) {
+    BakeResult r;
+    auto t0 = std::chrono::steady_clock::now();
+    Mesh mesh = build_mesh(scene, options.mesh);
+    r.mesh_seconds = seconds_since(t0);
+    r.patches = static_cast<int>(mesh.patches.size());
+    std::vector<Element> elements;
+    std::vector<Vec3f> radiance;
+    if (options.solve.solver == SolverKind::kHierarchical) {
+        HierarchicalOptions ho;
+        ho.form_factors = options.solve.form_factors;
+        ho.threshold = options.solve.threshold;
+        ho.max_iterations = options.solve.max_iterations;
+        HierarchicalSolution hs = solve_hierarchical(mesh, ho);
+        elements = std::move(hs.elements);
+        radiance = std::move(hs.radiance);
+        r.iterations = hs.iterations;
+        r.residual = hs.residual;
+        r.form_factor_seconds = hs.form_factor_seconds;
+        r.solve_seconds = hs.solve_seconds;
+    } else {
+        Solution s = solve(mesh, options.solve);
+        elements = mesh.elements;
+        radiance = std::move(s.radiance);
+        r.iterations = s.iterations;
+        r.residual = s.residual;
+        r.form_factor_seconds = s.form_factor_seconds;
+        r.solve_seconds = s.solve_seconds;
+    }
+    r.elements = static_cast<int>(elements.size());
+    r.file.display = make_display_mesh(elements, radiance, mesh.scale);
+    r.file.elements = std::move(elements);
+    r.file.element_radiance = std::move(radiance);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "solver %s form_factors %s", solver_name(options.solve.solver),
+                  method_name(options.solve.form_factors.method));
+    r.file.info.push_back(buf);
+    std::snprintf(buf, sizeof buf, "patches %d elements %d iterations %d residual %.3g", r.patches,
+                  r.elements, r.iterations, r.residual);
+    r.file.info.push_back(buf);
+    std::snprintf(buf, sizeof buf, "seconds mesh %.3f form_factors %.3f solve %.3f",
+                  r.mesh_seconds, r.form_factor_seconds, r.solve_seconds);
+    r.file.info.push_back(buf);
+    if (!scene.source_path.empty()) r.file.info.push_back("scene " + scene.source_path);
+    return r;
+}
+
+std::unique_ptr<Renderer> make_radiosity_renderer() { return std::make_unique<RadiosityRenderer>(); }
+
+}  // namespace candela::radiosity

@@ -1,0 +1,38 @@
+// The baked radiosity solution on disk (`candela bake` writes it, `candela render -m radiosity
+// --solution FILE` reads it): a line-oriented text file, documented in docs/radiosity.md.
+//
+//   candela-radiosity 1
+//   # comment lines anywhere
+//   info <key> <value> ...          (free-form provenance lines: solver, elements, time, …)
+//   vertices <N>
+//   <x> <y> <z> <r> <g> <b>         N lines: display vertex, world space, nodal radiance
+//   triangles <M>
+//   <i> <j> <k>                     M lines: counter-clockwise, 0-based vertex indices
+//   elements <K>
+//   <n> <x0 y0 z0> … <x(n-1) …> <r> <g> <b>   K lines: n = 3 or 4 corners, element radiance
+//
+// Radiance is linear Rec.709 RGB in the scene's units (what ke means). The view-independent
+// display needs only vertices and triangles; elements keep the unaveraged solution (for light
+// maps and for checking).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "candela/radiosity/display.h"
+#include "candela/radiosity/mesh.h"
+
+namespace candela::radiosity {
+
+struct SolutionFile {
+    std::vector<std::string> info;  // "key value…" lines, without the leading "info "
+    DisplayMesh display;
+    std::vector<Element> elements;  // poly, normal, centroid, area filled in; patch = -1
+    std::vector<Vec3f> element_radiance;
+};
+
+// Throw candela::Error naming the path (and line) on failure.
+void write_solution(const std::string& path, const SolutionFile& solution);
+SolutionFile read_solution(const std::string& path);
+
+}  // namespace candela::radiosity

@@ -1,0 +1,14 @@
+# radiosity/: meshing, form factors (hemicube, ray cast, analytic), matrix, progressive and
+# hierarchical solvers, view-independent display, the baked solution file.
+list(APPEND CANDELA_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/form_factor.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/hemicube.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/solver.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/hierarchical.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/display.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/solution_file.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/radiosity_renderer.cpp)
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/form_factor_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/radiosity_test.cpp)
