@@ -1,5 +1,5 @@
 // `candela bake SCENE -o FILE`: solve the scene's radiosity once and write the view-independent
-// solution (radiosity/solution_file.h, docs/radiosity.md) for `candela render -m radiosity
+// solution (io/radiosity_solution.h, docs/radiosity.md) for `candela render -m radiosity
 // --solution FILE` to display from any camera.
 #include <csignal>
 #include <cstdio>

@@ -8,6 +8,16 @@ namespace {
 std::atomic<WarningSink> g_sink{nullptr};
 }
 
+// Out of line and built with append(): GCC 12 reports a false -Wrestrict (GCC bug 105329) for
+// the inlined `s += ":" + std::to_string(n)` form.
+std::string Error::format(const std::string& file, int line, int column, const std::string& msg) {
+    std::string s = file;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    if (line > 0 && column > 0) s.append(":").append(std::to_string(column));
+    if (!s.empty()) s.append(": ");
+    return s.append(msg);
+}
+
 void set_warning_sink(WarningSink sink) { g_sink.store(sink); }
 
 void warn(const std::string& message) {

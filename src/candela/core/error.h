@@ -22,13 +22,8 @@ public:
     int line() const { return line_; }
     int column() const { return column_; }
 
-    static std::string format(const std::string& file, int line, int column, const std::string& msg) {
-        std::string s = file;
-        if (line > 0) s += ":" + std::to_string(line);
-        if (line > 0 && column > 0) s += ":" + std::to_string(column);
-        if (!s.empty()) s += ": ";
-        return s + msg;
-    }
+    // "file:line:column: message", leaving out what is unknown.
+    static std::string format(const std::string& file, int line, int column, const std::string& msg);
 
 private:
     std::string message_;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "candela/radiosity/mesh.h"
-#include "candela/radiosity/solution_file.h"
+#include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/solver.h"
 #include "candela/renderer.h"
 #include "candela/scene/scene.h"

@@ -12,7 +12,7 @@
 #include "candela/radiosity/hierarchical.h"
 #include "candela/radiosity/mesh.h"
 #include "candela/radiosity/radiosity_renderer.h"
-#include "candela/radiosity/solution_file.h"
+#include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/solver.h"
 #include "candela/renderer.h"
 

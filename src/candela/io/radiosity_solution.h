@@ -1,5 +1,6 @@
 // The baked radiosity solution on disk (`candela bake` writes it, `candela render -m radiosity
 // --solution FILE` reads it): a line-oriented text file, documented in docs/radiosity.md.
+// It lives in io/ because only io/ touches the file system; its types are radiosity's.
 //
 //   candela-radiosity 1
 //   # comment lines anywhere

@@ -1,4 +1,4 @@
-#include "candela/radiosity/solution_file.h"
+#include "candela/io/radiosity_solution.h"
 
 #include <cstdio>
 #include <fstream>
