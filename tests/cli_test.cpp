@@ -7,6 +7,7 @@
 #include <string>
 
 #include "candela/io/image.h"
+#include "support/file_fixture.h"
 
 namespace {
 
@@ -30,22 +31,7 @@ CliResult run_cli(const std::string& args) {
     return r;
 }
 
-class Cli : public ::testing::Test {
-protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("candela-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    std::string write(const std::string& name, const std::string& text) {
-        fs::path p = dir_ / name;
-        std::ofstream(p) << text;
-        return p.string();
-    }
-    fs::path dir_;
-};
+using Cli = candela::testing::FileFixture;
 
 const char* kTinyScene = R"({
   "version": 1,

@@ -377,9 +377,11 @@ inline int triangle4_mask(const Triangle4& b, const TraversalRay& r, float t_min
     return mask;
 }
 
-class BvhIntersector final : public Intersector {
+class BvhIntersector final : public PrimitiveSetIntersector<BvhIntersector, Kind::kBvh> {
+    friend PrimitiveSetIntersector;
+
 public:
-    explicit BvhIntersector(Geometry&& g) : prims_(std::move(g)) {
+    explicit BvhIntersector(Geometry&& g) : PrimitiveSetIntersector(std::move(g)) {
         auto start = std::chrono::steady_clock::now();
         if (!prims_.live().empty()) {
             Builder builder(prims_);
@@ -404,31 +406,6 @@ public:
         stats_.memory_bytes = nodes_.size() * sizeof(Node4) + blocks_.size() * sizeof(Triangle4) +
                               others_.size() * 4;
     }
-
-    bool intersect(const Ray& ray, Hit* hit) const override {
-        PrimHit best;
-        best.t = ray.t_max;
-        uint32_t nodes = 0, tested = 0;
-        traverse<false>(ray, &best, &nodes, &tested);
-        if (prims_.has_planes()) prims_.intersect_planes(ray, ray.t_min, &best);
-        hit->nodes_visited = nodes;
-        hit->prims_tested = tested;
-        if (best.prim == ~0u) return false;
-        prims_.finalize(ray, best, hit);
-        return true;
-    }
-
-    bool occluded(const Ray& ray, float t_max) const override {
-        PrimHit best;
-        best.t = t_max;
-        uint32_t nodes = 0, tested = 0;
-        if (traverse<true>(ray, &best, &nodes, &tested)) return true;
-        return prims_.has_planes() && prims_.intersect_planes(ray, ray.t_min, &best);
-    }
-
-    Kind kind() const override { return Kind::kBvh; }
-    BuildStats stats() const override { return stats_; }
-    const Geometry& geometry() const override { return prims_.geometry(); }
 
 private:
     // Returns whether anything was hit; for kAny stops at the first hit.
@@ -625,12 +602,10 @@ private:
         return me;
     }
 
-    PrimitiveSet prims_;
     std::vector<Node4> nodes_;
     std::vector<Triangle4> blocks_;
     std::vector<uint32_t> others_;
     int32_t root_ = kEmpty;
-    BuildStats stats_;
     const std::vector<BinaryNode>* binary_ = nullptr;  // during the build only
     const std::vector<uint32_t>* ids_in_ = nullptr;
 };

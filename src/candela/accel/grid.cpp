@@ -25,9 +25,11 @@ constexpr float kCellsPerPrimitive = 2.0f;
 constexpr int kMaxResolution = 1024;
 constexpr size_t kMaxCells = size_t(1) << 26;
 
-class GridIntersector final : public Intersector {
+class GridIntersector final : public PrimitiveSetIntersector<GridIntersector, Kind::kGrid> {
+    friend PrimitiveSetIntersector;
+
 public:
-    explicit GridIntersector(Geometry&& g) : prims_(std::move(g)) {
+    explicit GridIntersector(Geometry&& g) : PrimitiveSetIntersector(std::move(g)) {
         auto start = std::chrono::steady_clock::now();
         build();
         stats_.build_ms =
@@ -37,31 +39,6 @@ public:
         stats_.memory_bytes = cell_start_.size() * 4 + cell_prims_.size() * 4;
         stats_.leaves = cells_;
     }
-
-    bool intersect(const Ray& ray, Hit* hit) const override {
-        PrimHit best;
-        best.t = ray.t_max;
-        uint32_t visited = 0, tested = 0;
-        walk<false>(ray, &best, &visited, &tested);
-        if (prims_.has_planes()) prims_.intersect_planes(ray, ray.t_min, &best);
-        hit->nodes_visited = visited;
-        hit->prims_tested = tested;
-        if (best.prim == ~0u) return false;
-        prims_.finalize(ray, best, hit);
-        return true;
-    }
-
-    bool occluded(const Ray& ray, float t_max) const override {
-        PrimHit best;
-        best.t = t_max;
-        uint32_t visited = 0, tested = 0;
-        if (walk<true>(ray, &best, &visited, &tested)) return true;
-        return prims_.has_planes() && prims_.intersect_planes(ray, ray.t_min, &best);
-    }
-
-    Kind kind() const override { return Kind::kGrid; }
-    BuildStats stats() const override { return stats_; }
-    const Geometry& geometry() const override { return prims_.geometry(); }
 
 private:
     void cell_range(const Bounds3f& b, int lo[3], int hi[3]) const {
@@ -162,7 +139,7 @@ private:
     }
 
     template <bool kAny>
-    bool walk(const Ray& ray, PrimHit* best, uint32_t* visited_out, uint32_t* tested_out) const {
+    bool traverse(const Ray& ray, PrimHit* best, uint32_t* visited_out, uint32_t* tested_out) const {
         if (cells_ == 0) return false;
         const Vec3f inv = safe_inverse(ray.d);
         float t0, t1;
@@ -220,14 +197,12 @@ private:
         return any;
     }
 
-    PrimitiveSet prims_;
     Bounds3f bounds_;
     int res_[3] = {0, 0, 0};
     Vec3f cell_size_, inv_cell_;
     size_t cells_ = 0;
     std::vector<uint32_t> cell_start_;
     std::vector<uint32_t> cell_prims_;
-    BuildStats stats_;
 };
 
 }  // namespace

@@ -43,9 +43,12 @@ bool overlaps(const Bounds3f& a, const Bounds3f& b) {
            a.lo.z <= b.hi.z && a.hi.z >= b.lo.z;
 }
 
-class OctreeIntersector final : public Intersector {
+class OctreeIntersector final
+    : public PrimitiveSetIntersector<OctreeIntersector, Kind::kOctree> {
+    friend PrimitiveSetIntersector;
+
 public:
-    explicit OctreeIntersector(Geometry&& g) : prims_(std::move(g)) {
+    explicit OctreeIntersector(Geometry&& g) : PrimitiveSetIntersector(std::move(g)) {
         auto start = std::chrono::steady_clock::now();
         const std::vector<uint32_t>& live = prims_.live();
         const uint32_t n = uint32_t(live.size());
@@ -71,31 +74,6 @@ public:
         stats_.memory_bytes = nodes_.size() * sizeof(OctNode) + prim_ids_.size() * 4;
         for (const OctNode& o : nodes_) (o.first_child == ~0u ? stats_.leaves : stats_.nodes)++;
     }
-
-    bool intersect(const Ray& ray, Hit* hit) const override {
-        PrimHit best;
-        best.t = ray.t_max;
-        uint32_t visited = 0, tested = 0;
-        traverse<false>(ray, &best, &visited, &tested);
-        if (prims_.has_planes()) prims_.intersect_planes(ray, ray.t_min, &best);
-        hit->nodes_visited = visited;
-        hit->prims_tested = tested;
-        if (best.prim == ~0u) return false;
-        prims_.finalize(ray, best, hit);
-        return true;
-    }
-
-    bool occluded(const Ray& ray, float t_max) const override {
-        PrimHit best;
-        best.t = t_max;
-        uint32_t visited = 0, tested = 0;
-        if (traverse<true>(ray, &best, &visited, &tested)) return true;
-        return prims_.has_planes() && prims_.intersect_planes(ray, ray.t_min, &best);
-    }
-
-    Kind kind() const override { return Kind::kOctree; }
-    BuildStats stats() const override { return stats_; }
-    const Geometry& geometry() const override { return prims_.geometry(); }
 
 private:
     void build(uint32_t node, const Bounds3f& box, const std::vector<uint32_t>& ids, int depth) {
@@ -179,12 +157,10 @@ private:
         return any;
     }
 
-    PrimitiveSet prims_;
     Bounds3f bounds_;
     std::vector<Bounds3f> pb_;  // during the build only
     std::vector<OctNode> nodes_;
     std::vector<uint32_t> prim_ids_;
-    BuildStats stats_;
 };
 
 }  // namespace

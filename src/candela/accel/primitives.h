@@ -6,9 +6,11 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "candela/accel/geometry.h"
+#include "candela/accel/intersector.h"
 #include "candela/accel/ray.h"
 #include "candela/accel/shapes.h"
 
@@ -73,6 +75,46 @@ private:
     std::vector<uint32_t> live_;
     uint32_t tri_end_ = 0, sphere_end_ = 0, quadric_end_ = 0, disk_end_ = 0, polygon_end_ = 0,
              bezier_end_ = 0;
+};
+
+// What every structure over a PrimitiveSet shares: the Intersector entry points written once in
+// terms of the structure's own traversal, `bool Derived::traverse<kAny>(ray, &best, &nodes,
+// &tested) const` (kAny: stop at the first hit), with the unbounded planes, which no structure
+// stores, tested after it. CRTP, so the traversal is a direct call, not a virtual one.
+template <class Derived, Kind kKind>
+class PrimitiveSetIntersector : public Intersector {
+public:
+    bool intersect(const Ray& ray, Hit* hit) const final {
+        PrimHit best;
+        best.t = ray.t_max;
+        uint32_t nodes = 0, tested = 0;
+        self().template traverse<false>(ray, &best, &nodes, &tested);
+        if (prims_.has_planes()) prims_.intersect_planes(ray, ray.t_min, &best);
+        hit->nodes_visited = nodes;
+        hit->prims_tested = tested;
+        if (best.prim == ~0u) return false;
+        prims_.finalize(ray, best, hit);
+        return true;
+    }
+
+    bool occluded(const Ray& ray, float t_max) const final {
+        PrimHit best;
+        best.t = t_max;
+        uint32_t nodes = 0, tested = 0;
+        if (self().template traverse<true>(ray, &best, &nodes, &tested)) return true;
+        return prims_.has_planes() && prims_.intersect_planes(ray, ray.t_min, &best);
+    }
+
+    Kind kind() const final { return kKind; }
+    BuildStats stats() const final { return stats_; }
+    const Geometry& geometry() const final { return prims_.geometry(); }
+
+protected:
+    explicit PrimitiveSetIntersector(Geometry&& g) : prims_(std::move(g)) {}
+    const Derived& self() const { return static_cast<const Derived&>(*this); }
+
+    PrimitiveSet prims_;
+    BuildStats stats_;
 };
 
 }  // namespace candela::accel

@@ -1,6 +1,7 @@
 #include "candela/film/film.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "candela/core/error.h"
 
@@ -77,6 +78,20 @@ double rmse(const Film& a, const Film& b) {
         s += double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
     }
     return a.rgb.empty() ? 0.0 : std::sqrt(s / (3.0 * a.rgb.size()));
+}
+
+double fraction_within(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int levels,
+                       int channels) {
+    if (a.size() != b.size() || channels <= 0 || a.size() % size_t(channels) != 0)
+        throw Error("fraction_within: images differ in size");
+    if (a.empty()) return 1.0;
+    size_t close = 0;
+    for (size_t i = 0; i < a.size(); i += size_t(channels)) {
+        bool ok = true;
+        for (int c = 0; c < channels; ++c) ok &= std::abs(int(a[i + c]) - int(b[i + c])) <= levels;
+        close += ok;
+    }
+    return double(close) / double(a.size() / size_t(channels));
 }
 
 }  // namespace candela::film

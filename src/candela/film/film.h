@@ -37,5 +37,9 @@ float srgb_decode(float encoded);
 
 // Image metrics between two films of one size.
 double rmse(const Film& a, const Film& b);
+// The fraction of pixels of two 8-bit images (`channels` per pixel, same size) whose every
+// channel differs by at most `levels` — the "≥ 99 % within 1/255" of the comparison tests.
+double fraction_within(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int levels,
+                       int channels = 3);
 
 }  // namespace candela::film

@@ -43,5 +43,15 @@ TEST(Film, RmseOfKnownDifference) {
     EXPECT_NEAR(rmse(a, b), std::sqrt(0.16 * 3 / 12), 1e-6);
 }
 
+TEST(Film, FractionWithinCountsPixelsWhoseEveryChannelIsClose) {
+    std::vector<uint8_t> a = {10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10};
+    std::vector<uint8_t> b = {11, 9, 10, 12, 10, 10, 10, 10, 10, 10, 10, 13};
+    EXPECT_DOUBLE_EQ(fraction_within(a, b, 1), 0.5);  // pixels 0 and 2 are within 1
+    EXPECT_DOUBLE_EQ(fraction_within(a, b, 3), 1.0);
+    EXPECT_DOUBLE_EQ(fraction_within(a, b, 0), 0.25);
+    EXPECT_DOUBLE_EQ(fraction_within(a, b, 1, 4), 1.0 / 3);  // as RGBA: only the middle pixel
+    EXPECT_THROW(fraction_within(a, {1, 2, 3}, 1), Error);
+}
+
 }  // namespace
 }  // namespace candela::film

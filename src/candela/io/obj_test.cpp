@@ -12,40 +12,15 @@
 #include "candela/core/error.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
+#include "support/file_fixture.h"
 
 namespace candela::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> g_warnings;
-void collect_warning(const std::string& m) { g_warnings.push_back(m); }
-
-// A fresh directory per test under the system temp directory, removed afterwards.
-class ObjTest : public ::testing::Test {
+class ObjTest : public candela::testing::FileFixture {
 protected:
-    void SetUp() override {
-        static std::atomic<int> counter{0};
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("candela_obj_" + std::string(info->name()) + "_" + std::to_string(::getpid()) +
-                "_" + std::to_string(counter++));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        g_warnings.clear();
-        set_warning_sink(collect_warning);
-    }
-    void TearDown() override {
-        set_warning_sink(nullptr);
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    std::string write(const std::string& name, const std::string& text) {
-        fs::path p = dir_ / name;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
     // Loads and expects an Error at line:col whose message contains `needle`.
     void expect_error(const std::string& path, int line, int col, const std::string& needle) {
         try {
@@ -60,7 +35,6 @@ protected:
             EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
         }
     }
-    fs::path dir_;
 };
 
 // The asset, from the repository's assets/ or the shared folder beside it; "" when absent.
@@ -168,7 +142,7 @@ TEST_F(ObjTest, TriangulatesAndSplitsByMaterial) {
     EXPECT_EQ(m.materials[m.mesh_material[0]].name, "a");
     EXPECT_EQ(m.meshes[0].triangle_count(), 3u);
     EXPECT_EQ(m.meshes[1].triangle_count(), 1u);
-    EXPECT_TRUE(g_warnings.empty());
+    EXPECT_TRUE(warnings().empty());
 }
 
 TEST_F(ObjTest, NegativeIndicesAndStreams) {
@@ -245,9 +219,9 @@ TEST_F(ObjTest, MissingMtlWarns) {
     ObjModel m = read_obj(p);
     ASSERT_EQ(m.meshes.size(), 1u);
     EXPECT_EQ(m.materials[m.mesh_material[0]].name, "default");
-    ASSERT_GE(g_warnings.size(), 1u);
-    EXPECT_NE(g_warnings[0].find("m.obj:1:8"), std::string::npos) << g_warnings[0];
-    EXPECT_NE(g_warnings[0].find("gone.mtl"), std::string::npos);
+    ASSERT_GE(warnings().size(), 1u);
+    EXPECT_NE(warnings()[0].find("m.obj:1:8"), std::string::npos) << warnings()[0];
+    EXPECT_NE(warnings()[0].find("gone.mtl"), std::string::npos);
 }
 
 TEST_F(ObjTest, DegenerateTrianglesRepairedWithOneWarning) {
@@ -257,15 +231,15 @@ TEST_F(ObjTest, DegenerateTrianglesRepairedWithOneWarning) {
     ObjModel m = read_obj(p);
     ASSERT_EQ(m.meshes.size(), 1u);
     EXPECT_EQ(m.meshes[0].triangle_count(), 2u);
-    ASSERT_EQ(g_warnings.size(), 1u);
-    EXPECT_NE(g_warnings[0].find("removed 2 degenerate"), std::string::npos) << g_warnings[0];
+    ASSERT_EQ(warnings().size(), 1u);
+    EXPECT_NE(warnings()[0].find("removed 2 degenerate"), std::string::npos) << warnings()[0];
 }
 
 TEST_F(ObjTest, MissingNormalsAreRepaired) {
     std::string p = write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n");
     ObjModel m = read_obj(p);
-    ASSERT_EQ(g_warnings.size(), 1u);
-    EXPECT_NE(g_warnings[0].find("replaced 1 bad normal"), std::string::npos) << g_warnings[0];
+    ASSERT_EQ(warnings().size(), 1u);
+    EXPECT_NE(warnings()[0].find("replaced 1 bad normal"), std::string::npos) << warnings()[0];
     for (Vec3f n : m.meshes[0].normals) EXPECT_NEAR(n.z, 1, 1e-6);
 }
 
@@ -297,10 +271,10 @@ TEST_F(ObjTest, MtlMappingRules) {
     EXPECT_NEAR(g.kt.y, 0.8f, 1e-6);
     // One warning for the two clamped shininesses.
     size_t clamp_warnings = 0;
-    for (const std::string& w : g_warnings)
+    for (const std::string& w : warnings())
         clamp_warnings += w.find("clamped to 128") != std::string::npos;
     EXPECT_EQ(clamp_warnings, 1u);
-    EXPECT_NE(g_warnings[0].find("2 materials"), std::string::npos) << g_warnings[0];
+    EXPECT_NE(warnings()[0].find("2 materials"), std::string::npos) << warnings()[0];
 
     // Textures are shared when two models use the same file.
     scene::Scene scene;

@@ -10,39 +10,15 @@
 #include "candela/core/error.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
+#include "support/file_fixture.h"
 
 namespace candela::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> g_warnings;
-void collect_warning(const std::string& m) { g_warnings.push_back(m); }
-
-class SceneJson : public ::testing::Test {
+class SceneJson : public candela::testing::FileFixture {
 protected:
-    void SetUp() override {
-        static std::atomic<int> counter{0};
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("candela_json_" + std::string(info->name()) + "_" + std::to_string(::getpid()) +
-                "_" + std::to_string(counter++));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-        g_warnings.clear();
-        set_warning_sink(collect_warning);
-    }
-    void TearDown() override {
-        set_warning_sink(nullptr);
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    std::string write(const std::string& name, const std::string& text) {
-        fs::path p = dir_ / name;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
     // `marked` is a scene with one '@' where the error must point; the '@' is removed, the scene
     // written to scene.json and loaded, and the Error checked for file:line:col and `needle`.
     void expect_error(const std::string& marked, const std::string& needle,
@@ -74,7 +50,6 @@ protected:
                 << "want \"" << needle << "\" in " << what;
         }
     }
-    fs::path dir_;
 };
 
 // ---- syntax and top level ----
@@ -447,7 +422,7 @@ TEST_F(SceneJson, RoundTripOfEveryFeature) {
              "exposure": 2, "tonemap": "aces"}
 })");
     scene::Scene s = read_scene_json(path);
-    EXPECT_TRUE(g_warnings.empty()) << g_warnings[0];
+    EXPECT_TRUE(warnings().empty()) << warnings()[0];
     EXPECT_EQ(s.version, 1);
     EXPECT_EQ(s.source_path, path);
     // camera
@@ -632,9 +607,9 @@ TEST_F(SceneJson, InlineMeshRepairWarnsOnce) {
        "indices": [0, 1, 2, 0, 0, 1, 0, 1, 3]}]})");
     scene::Scene s = read_scene_json(path);
     EXPECT_EQ(s.meshes[0].triangle_count(), 1u);
-    ASSERT_EQ(g_warnings.size(), 1u);
-    EXPECT_NE(g_warnings[0].find("r.json:2:7"), std::string::npos) << g_warnings[0];
-    EXPECT_NE(g_warnings[0].find("removed 2 degenerate"), std::string::npos) << g_warnings[0];
+    ASSERT_EQ(warnings().size(), 1u);
+    EXPECT_NE(warnings()[0].find("r.json:2:7"), std::string::npos) << warnings()[0];
+    EXPECT_NE(warnings()[0].find("removed 2 degenerate"), std::string::npos) << warnings()[0];
 }
 
 TEST_F(SceneJson, DeepNestingIsAnErrorNotACrash) {

@@ -102,14 +102,7 @@ TEST(Raycast, MatchesRasterizedPhongShadingOfTheSameMeshes) {
         opt.spp = 1;
         film::Film ray = make_raycast_renderer()->render(s, opt);
         film::Film ras = raster::render_scene(s, raster::Shading::kPhong, opt);
-        std::vector<uint8_t> a = film::to_linear8(ray), b = film::to_linear8(ras);
-        size_t close = 0;
-        for (size_t i = 0; i < a.size(); i += 3) {
-            bool ok = true;
-            for (int c = 0; c < 3; ++c) ok &= std::abs(int(a[i + c]) - int(b[i + c])) <= 1;
-            close += ok;
-        }
-        EXPECT_GE(double(close) / double(a.size() / 3), 0.99);
+        EXPECT_GE(film::fraction_within(film::to_linear8(ray), film::to_linear8(ras), 1), 0.99);
     }
 }
 
