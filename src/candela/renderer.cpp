@@ -3,6 +3,7 @@
 #include "candela/core/error.h"
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/raster/renderer.h"
+#include "candela/trace/path.h"
 #include "candela/trace/raycast.h"
 #include "candela/trace/whitted.h"
 
@@ -27,6 +28,8 @@ const Entry kRenderers[] = {
      trace::make_raycast_renderer},
     {"whitted", "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
      trace::make_whitted_renderer},
+    {"path", "Monte Carlo path tracing: Lambertian surfaces, next-event estimation, MIS",
+     trace::make_path_renderer},
     {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
      radiosity::make_radiosity_renderer},
 };

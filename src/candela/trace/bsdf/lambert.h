@@ -1,0 +1,34 @@
+// The Lambertian BRDF f = kd/π (Lambert 1760; Pharr, Jakob & Humphreys, "Physically Based
+// Rendering", 4th ed., §9.2 "DiffuseBxDF"), sampled with the cosine-weighted hemisphere so that
+// f·cosθ/pdf = kd exactly. Directions are world space; `n` is the unit shading normal on the side
+// the light leaves towards (the side wo lies on).
+#pragma once
+
+#include "candela/core/math.h"
+#include "candela/trace/bsdf/sampling.h"
+
+namespace candela::trace {
+
+struct LambertSample {
+    Vec3f wi;       // world space, unit
+    Vec3f f;        // kd/π
+    float pdf = 0;  // cosθ/π over solid angle; 0 = no sample
+};
+
+struct Lambert {
+    Vec3f kd;
+
+    Vec3f f(Vec3f n, Vec3f wi) const { return dot(n, wi) > 0 ? kd / kPi : Vec3f(0); }
+    float pdf(Vec3f n, Vec3f wi) const { return cosine_hemisphere_pdf(dot(n, wi)); }
+    LambertSample sample(Vec3f n, Vec2f u) const {
+        const Vec3f local = sample_cosine_hemisphere(u);
+        LambertSample s;
+        if (!(local.z > 0)) return s;
+        s.wi = normalize(Frame(n).to_world(local));
+        s.f = kd / kPi;
+        s.pdf = cosine_hemisphere_pdf(local.z);
+        return s;
+    }
+};
+
+}  // namespace candela::trace

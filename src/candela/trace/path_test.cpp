@@ -1,0 +1,255 @@
+// Path tracing against closed-form answers: the cosine-hemisphere sampler against its pdf
+// (chi-square), pbrt's sphere with a point light at its centre, a white furnace, and thread
+// independence (Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §2.1 and §B.3
+// for the test cases; Veach 1997 for the MIS the renderer uses).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "candela/core/parallel.h"
+#include "candela/io/load.h"
+#include "candela/trace/bsdf/lambert.h"
+#include "candela/trace/bsdf/sampling.h"
+#include "candela/trace/path.h"
+#include "candela/trace/sampler.h"
+#include "candela/trace/whitted.h"
+
+namespace candela::trace {
+namespace {
+
+// The upper tail of the chi-square distribution with k degrees of freedom, by the Wilson–Hilferty
+// cube-root normal approximation (accurate to ~1e-3 for k in the hundreds).
+double chi2_upper_tail(double x, int k) {
+    const double s = 2.0 / (9.0 * k);
+    const double z = (std::cbrt(x / k) - (1 - s)) / std::sqrt(s);
+    return 0.5 * std::erfc(z / std::sqrt(2.0));
+}
+
+TEST(PathSampling, CosineHemisphereChiSquare) {
+    constexpr int kTheta = 16, kPhi = 32, kN = 200000;
+    std::vector<double> observed(kTheta * kPhi, 0);
+    for (int i = 0; i < kN; ++i) {
+        const PixelSampler rng(42, 0, uint64_t(i));
+        const Vec3f w = sample_cosine_hemisphere(rng.uniform2(0));
+        ASSERT_GE(w.z, 0.0f);
+        ASSERT_NEAR(length(w), 1.0f, 1e-4f);
+        float phi = std::atan2(w.y, w.x);
+        if (phi < 0) phi += 2 * kPi;
+        const int a = std::min(kTheta - 1, int(w.z * kTheta));
+        const int b = std::min(kPhi - 1, int(phi / (2 * kPi) * kPhi));
+        observed[size_t(a) * kPhi + b] += 1;
+    }
+    // ∫ cosθ/π dω over the bin [c0, c1] × [φ0, φ1] = (c1² − c0²)/2 · (φ1 − φ0)/π.
+    double chi2 = 0, total = 0;
+    for (int a = 0; a < kTheta; ++a) {
+        const double c0 = double(a) / kTheta, c1 = double(a + 1) / kTheta;
+        const double p = (c1 * c1 - c0 * c0) / 2 * (2 * M_PI / kPhi) / M_PI;
+        total += p * kPhi;
+        for (int b = 0; b < kPhi; ++b) {
+            const double e = p * kN, o = observed[size_t(a) * kPhi + b];
+            ASSERT_GT(e, 5.0);
+            chi2 += (o - e) * (o - e) / e;
+        }
+    }
+    EXPECT_NEAR(total, 1.0, 1e-9);
+    const double p_value = chi2_upper_tail(chi2, kTheta * kPhi - 1);
+    EXPECT_GT(p_value, 0.01) << "chi2 = " << chi2;
+
+    // The pdf integrates to 1 over the hemisphere and f·cosθ/pdf = kd for the Lambertian BSDF.
+    const Lambert lambert{Vec3f(0.5f)};
+    const Vec3f n = normalize(Vec3f{0.3f, -0.5f, 0.8f});
+    for (int i = 0; i < 64; ++i) {
+        const LambertSample s = lambert.sample(n, PixelSampler(7, 1, uint64_t(i)).uniform2(0));
+        ASSERT_GT(s.pdf, 0);
+        EXPECT_GT(dot(s.wi, n), 0);
+        EXPECT_NEAR(s.f.x * dot(s.wi, n) / s.pdf, 0.5f, 1e-3f);
+        EXPECT_NEAR(lambert.pdf(n, s.wi), s.pdf, 1e-3f);
+    }
+}
+
+scene::Scene sphere_scene(float kd, Vec3f ke) {
+    scene::Scene s;
+    s.settings.width = 16;
+    s.settings.height = 16;
+    s.settings.method = "path";
+    s.settings.whitted.max_depth = 64;  // truncation error 0.5^64
+    s.global_ambient = Vec3f(0);
+    s.camera.position = {0, 0, 0.2f};
+    s.camera.look_at = {0, 0, -1};
+    s.camera.fov_y_deg = 60;
+    scene::Material m;
+    m.name = "wall";
+    m.kd = Vec3f(kd);
+    m.ke = ke;
+    s.materials.push_back(m);
+    scene::Shape sphere;
+    sphere.type = scene::ShapeType::kSphere;
+    sphere.center = {0, 0, 0};
+    sphere.radius = 1;
+    sphere.material = 0;
+    s.shapes.push_back(sphere);
+    return s;
+}
+
+Vec3f mean(const film::Film& f) {
+    Vec3f sum;
+    for (const Vec3f& c : f.rgb) sum += c;
+    return sum / float(f.rgb.size());
+}
+
+// pbrt's analytic case: a point light of radiant intensity π·I at the centre of a sphere of radius
+// r with albedo kd. The wall's radiosity B satisfies B = kd·(π·I/r² + B) (a closed sphere of
+// uniform radiosity irradiates itself by B), so L = B/π = kd·I/(r²·(1 − kd)): 1 for kd = ½, I = 1.
+TEST(PathTracer, PointLightInsideSphere) {
+    scene::Scene s = sphere_scene(0.5f, Vec3f(0));
+    scene::Light l;
+    l.type = scene::LightType::kPoint;
+    l.position = {0, 0, 0};
+    l.diffuse = Vec3f(1);
+    s.lights.push_back(l);
+    RenderOptions opt;
+    opt.spp = 128;
+    const film::Film f = make_path_renderer()->render(s, opt);
+    const Vec3f m = mean(f);
+    EXPECT_NEAR(m.x, 1.0f, 0.02f);
+    EXPECT_NEAR(m.y, 1.0f, 0.02f);
+    EXPECT_NEAR(m.z, 1.0f, 0.02f);
+}
+
+// White furnace: inside a closed sphere of albedo ½ emitting E, L = E + ½·L, so L = 2E.
+TEST(PathTracer, WhiteFurnace) {
+    const scene::Scene s = sphere_scene(0.5f, Vec3f(0.25f, 0.5f, 1.0f));
+    RenderOptions opt;
+    opt.spp = 128;
+    const film::Film f = make_path_renderer()->render(s, opt);
+    const Vec3f m = mean(f);
+    EXPECT_NEAR(m.x, 0.5f, 0.005f);
+    EXPECT_NEAR(m.y, 1.0f, 0.01f);
+    EXPECT_NEAR(m.z, 2.0f, 0.02f);
+}
+
+scene::Scene floor_scene() {
+    scene::Scene s;
+    s.settings.width = 16;
+    s.settings.height = 16;
+    s.settings.whitted.max_depth = 1;  // direct light only: the floor's bounce escapes
+    s.global_ambient = Vec3f(0);
+    s.camera.position = {0, 3, 2};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov_y_deg = 40;
+    scene::Material m;
+    m.name = "floor";
+    m.ka = Vec3f(0);
+    m.kd = Vec3f(0.7f);
+    s.materials.push_back(m);
+    scene::Shape q;  // 4 × 4 in y = 0, facing +y
+    q.type = scene::ShapeType::kQuad;
+    q.u = {4, 0, 0};
+    q.v = {0, 0, -4};
+    s.shapes.push_back(q);
+    return s;
+}
+
+// DESIGN.md's light units: direct diffuse light from point, spot and directional lights is the
+// local model's kd·I·cosθ·spot/d² (GL with kc = 1, kl = kq = 0), so the path tracer's direct term
+// matches Whitted's pixel for pixel (same centre rays, no noise from delta lights).
+TEST(PathTracer, DeltaLightsMatchTheLocalModel) {
+    scene::Scene s = floor_scene();
+    scene::Light point;
+    point.position = {0.5f, 1, 0};
+    point.diffuse = Vec3f(0.3f, 0.2f, 0.1f);
+    point.specular = Vec3f(0);
+    point.kq = 1;  // GL: 1/d²; the path tracer ignores these constants and uses d² anyway
+    point.kc = 0;
+    scene::Light spot = point;
+    spot.type = scene::LightType::kSpot;
+    spot.position = {-0.5f, 1.5f, 0};
+    spot.diffuse = Vec3f(0.5f);
+    spot.spot_direction = {0, -1, 0};
+    spot.spot_cutoff_deg = 30;
+    spot.spot_exponent = 4;
+    scene::Light sun;
+    sun.type = scene::LightType::kDirectional;
+    sun.direction = normalize(Vec3f{1, -2, 0.5f});
+    sun.diffuse = Vec3f(0.2f);
+    sun.specular = Vec3f(0);
+    s.lights = {point, spot, sun};
+    RenderOptions opt;
+    opt.spp = 1;
+    const film::Film p = make_path_renderer()->render(s, opt);
+    const film::Film w = make_whitted_renderer()->render(s, opt);
+    ASSERT_EQ(p.rgb.size(), w.rgb.size());
+    int lit = 0, off = 0;
+    for (size_t i = 0; i < p.rgb.size(); ++i) {
+        ASSERT_LT(max_component(w.rgb[i]), 1.0f);  // below GL's clamp
+        if (max_component(w.rgb[i]) > 0) ++lit;
+        bool differs = false;
+        for (int c = 0; c < 3; ++c)
+            differs |= std::fabs(p.rgb[i][c] - w.rgb[i][c]) > 1e-3f + 1e-3f * w.rgb[i][c];
+        off += differs;
+    }
+    EXPECT_EQ(lit, int(p.rgb.size()));
+    EXPECT_LE(off, 2);  // at most a pixel on the spot's hard edge may round either way
+}
+
+// MIS (Veach 1997): with the emissive quad registered as an area light (light sampling + BSDF
+// sampling, power heuristic) the floor's direct light equals the estimate by BSDF sampling alone
+// (the same quad, not a light).
+TEST(PathTracer, AreaLightMisMatchesBsdfSampling) {
+    scene::Scene s = floor_scene();
+    scene::Material e;
+    e.name = "emitter";
+    e.ka = e.kd = Vec3f(0);
+    e.ke = Vec3f(2);
+    s.materials.push_back(e);
+    scene::Shape q;  // 1 × 1 at y = 0.75, facing −y
+    q.type = scene::ShapeType::kQuad;
+    q.center = {0, 0.75f, 0};
+    q.u = {1, 0, 0};
+    q.v = {0, 0, 1};
+    q.material = 1;
+    s.shapes.push_back(q);
+    s.camera.position = {0, 0.4f, 2.5f};  // the quad itself is out of view
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov_y_deg = 30;
+    RenderOptions opt;
+    opt.spp = 1024;
+    const film::Film bsdf_only = make_path_renderer()->render(s, opt);
+    scene::Light l;
+    l.type = scene::LightType::kArea;
+    l.position = q.center;
+    l.u = q.u;
+    l.v = q.v;
+    l.emission = e.ke;
+    l.shape = 1;
+    s.lights.push_back(l);
+    opt.spp = 64;
+    const film::Film mis = make_path_renderer()->render(s, opt);
+    const Vec3f a = mean(bsdf_only), b = mean(mis);
+    EXPECT_GT(b.x, 0.05f);
+    EXPECT_NEAR(a.x, b.x, 0.02f * b.x);
+}
+
+TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
+    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
+    RenderOptions opt;
+    opt.width = 24;
+    opt.height = 20;
+    opt.spp = 4;
+    set_thread_count(1);
+    const film::Film a = make_path_renderer()->render(s, opt);
+    set_thread_count(2);
+    const film::Film b = make_path_renderer()->render(s, opt);
+    set_thread_count(0);
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    float sum = 0;
+    for (size_t i = 0; i < a.rgb.size(); ++i) {
+        ASSERT_EQ(a.rgb[i], b.rgb[i]) << i;
+        sum += max_component(a.rgb[i]);
+    }
+    EXPECT_GT(sum, 0);  // the box is lit
+}
+
+}  // namespace
+}  // namespace candela::trace
