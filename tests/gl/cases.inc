@@ -524,6 +524,9 @@ static void case_texture_mipmap(int w, int h) {
     glLoadIdentity();
     GLuint names[2];
     glGenTextures(2, names);
+    // checker() packs rows tightly: the 2×2 level's 6-byte rows would be read with a stride of 8
+    // under the default alignment of 4, past the end of the buffer.
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     const GLubyte level_colors[7][3] = {{255, 0, 0},   {0, 255, 0},   {0, 0, 255},    {255, 255, 0},
                                         {0, 255, 255}, {255, 0, 255}, {128, 128, 128}};
     for (int t = 0; t < 2; ++t) {
