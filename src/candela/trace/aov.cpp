@@ -1,6 +1,7 @@
 #include "candela/trace/aov.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "candela/core/error.h"
 
@@ -36,6 +37,21 @@ Vec3f heat(float x) {
     float s = x * 5;
     int i = std::min(int(s), 4);
     return lerp(stops[i], stops[i + 1], s - float(i));
+}
+
+void finish_image_aov(Aov aov, std::span<const uint32_t> cost, film::Film& film) {
+    if (aov == Aov::kDepth) {
+        float dmax = 0;
+        for (float d : film.depth)
+            if (std::isfinite(d)) dmax = std::max(dmax, d);
+        for (size_t i = 0; i < film.rgb.size(); ++i)
+            film.rgb[i] = std::isfinite(film.depth[i]) && dmax > 0 ? Vec3f(film.depth[i] / dmax)
+                                                                   : Vec3f(0.0f);
+    } else if (aov == Aov::kCost) {
+        uint32_t cmax = 1;
+        for (uint32_t c : cost) cmax = std::max(cmax, c);
+        for (size_t i = 0; i < film.rgb.size(); ++i) film.rgb[i] = heat(float(cost[i]) / float(cmax));
+    }
 }
 
 }  // namespace candela::trace

@@ -7,9 +7,11 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "candela/core/math.h"
+#include "candela/film/film.h"
 
 namespace candela::trace {
 
@@ -24,5 +26,10 @@ Vec3f id_color(uint32_t a, uint32_t b);
 
 // Black → blue → green → yellow → red → white over x in [0, 1].
 Vec3f heat(float x);
+
+// The AOVs normalised over the whole image, applied once the image is done: depth (film.depth
+// over its largest finite value) and cost (`cost` per pixel as a heat map over its maximum)
+// replace film.rgb. Every other AOV is per pixel and written while rendering: nothing to do.
+void finish_image_aov(Aov aov, std::span<const uint32_t> cost, film::Film& film);
 
 }  // namespace candela::trace

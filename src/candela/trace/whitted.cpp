@@ -377,20 +377,8 @@ public:
         });
         progress.finish();
 
-        if (aov == Aov::kDepth) {
-            float dmax = 0;
-            for (float d : film.depth)
-                if (std::isfinite(d)) dmax = std::max(dmax, d);
-            for (size_t i = 0; i < film.rgb.size(); ++i)
-                film.rgb[i] = std::isfinite(film.depth[i]) && dmax > 0
-                                  ? Vec3f(film.depth[i] / dmax)
-                                  : Vec3f(0.0f);
-        } else if (aov == Aov::kCost) {
-            uint32_t cmax = 1;
-            for (uint32_t c : cost) cmax = std::max(cmax, c);
-            for (size_t i = 0; i < film.rgb.size(); ++i)
-                film.rgb[i] = heat(float(cost[i]) / float(cmax));
-        } else if (aov == Aov::kDepthTree) {
+        finish_image_aov(aov, cost, film);
+        if (aov == Aov::kDepthTree) {
             for (size_t i = 0; i < film.rgb.size(); ++i)
                 film.rgb[i] = heat(float(tree[i]) / float(ws.max_depth + 1));
         }
