@@ -73,6 +73,18 @@ inline Vec3f checker_color(const Checker& c, Vec2f uv) {
 }
 
 // One struct, two faces (DESIGN.md); this issue uses the classic OpenGL/MTL face.
+// The BSDF the physical renderers use for a material (trace/bsdf/).
+enum class BsdfModel {
+    kAuto,               // from the classic coefficients: Lambert, normalized Phong, mirror, glass
+    kLambert,            // kd/π
+    kPhong,              // energy-conserving normalized Phong: kd/π + ks·(n+2)/(2π)·cosⁿα (R·V)
+    kBlinnPhong,         // the same with N·H: kd/π + ks·(n+8)/(8π)·cosⁿθh
+    kConductor,          // GGX rough conductor (complex IOR eta, k); smooth when roughness = 0
+    kDielectric,         // GGX rough dielectric (ior); smooth when roughness = 0
+    kMetallicRoughness,  // glTF 2.0 metallic-roughness (+ KHR_materials_transmission, ior)
+    kMeasured,           // a MERL measured isotropic BRDF (Matusik et al. 2003)
+};
+
 struct Material {
     std::string name;
     Vec3f ka{0.2f, 0.2f, 0.2f};  // GL defaults
@@ -95,6 +107,24 @@ struct Material {
     // Glossy reflection/refraction for distribution ray tracing (Cook 1984): the Phong exponent of
     // the lobe about the mirror/refraction direction; 0 = a perfect mirror / clear glass.
     float gloss = 0;
+
+    // The physical face (DESIGN.md "Materials"), read by the path tracer. kAuto derives the model
+    // from the classic coefficients above (docs/scene-format.md gives the rules); every other
+    // model reads the fields below that it names.
+    BsdfModel model = BsdfModel::kAuto;
+    Vec3f base_color{0.8f, 0.8f, 0.8f};  // kMetallicRoughness: glTF baseColorFactor (linear)
+    float metallic = 0;                  // kMetallicRoughness, [0, 1]
+    float roughness = 0.5f;              // GGX: perceptual roughness, alpha = roughness²
+    float anisotropy = 0;                // GGX: reserved, 0 = isotropic
+    Vec3f eta{0.2f, 0.92f, 1.1f};        // kConductor: complex IOR eta + i·k per RGB (default gold)
+    Vec3f k{3.9f, 2.45f, 2.14f};
+    float transmission = 0;              // kMetallicRoughness: KHR_materials_transmission
+    std::string measured;                // kMeasured: path of a MERL .binary file (resolved)
+    int base_color_texture = -1;         // glTF: modulates base_color (diffuse_texture for kd)
+    int metallic_roughness_texture = -1; // glTF: G = roughness, B = metallic (linear)
+    int normal_texture = -1;             // tangent-space normal map (linear, [0,1] → [-1,1])
+    float normal_scale = 1;
+    int emissive_texture = -1;           // modulates ke
 };
 
 // Indexed triangle mesh in object space. normals/uvs are empty or one per position.
@@ -103,6 +133,8 @@ struct Mesh {
     std::vector<Vec3f> positions;
     std::vector<Vec3f> normals;
     std::vector<Vec2f> uvs;
+    std::vector<Vec2f> uvs1;        // a second UV set: light-map coordinates (glTF TEXCOORD_1)
+    std::vector<Vec4f> tangents;    // optional: xyz tangent, w = ±1 bitangent sign (glTF TANGENT)
     std::vector<uint32_t> indices;  // 3 per triangle, counter-clockwise front faces
     size_t triangle_count() const { return indices.size() / 3; }
 };
@@ -175,6 +207,27 @@ struct WhittedSettings {
     float focus_distance = 0;       // along the view axis; 0 = the distance to camera.look_at
 };
 
+enum class SamplerKind { kIndependent, kSobol };  // PCG-hash, Owen-scrambled Sobol
+enum class FilterKind { kBox, kGaussian, kMitchell };
+
+struct PathSettings {
+    int max_depth = 8;             // bounces; a path of depth d has d + 1 vertices after the eye
+    int roulette_depth = 3;        // bounces before Russian roulette starts
+    SamplerKind sampler = SamplerKind::kSobol;
+    FilterKind filter = FilterKind::kBox;
+    float filter_radius = 0.5f;    // pixels; box 0.5 = the pixel; gaussian 1.5, mitchell 2 typical
+    float time_limit_s = 0;        // 0 = none; otherwise stop after the pass that crosses it
+};
+
+// Light arriving from infinitely far away along rays that escape the scene. With no map it is
+// the constant `Scene::background`; with one, an equirectangular (lat-long) HDR image, +y up,
+// u = 0.5 looking down -z, scaled by `intensity` and turned by `rotation_deg` about +y.
+struct Environment {
+    int texture = -1;              // into Scene::textures; -1 = constant background
+    float intensity = 1;
+    float rotation_deg = 0;
+};
+
 struct RenderSettings {
     std::string method = "phong";
     int width = 640, height = 480;
@@ -192,6 +245,7 @@ struct RenderSettings {
     float exposure = 1;
     std::string tonemap = "clamp";
     WhittedSettings whitted;
+    PathSettings path;
 };
 
 struct Scene {
@@ -206,6 +260,7 @@ struct Scene {
     Fog fog;
     Vec3f global_ambient{0.2f, 0.2f, 0.2f};  // GL_LIGHT_MODEL_AMBIENT default
     Vec3f background{0, 0, 0};
+    Environment environment;
     RenderSettings settings;
 
     Bounds3f world_bounds() const;
