@@ -47,6 +47,18 @@ void set_transform(Quadric& q, const Mat4& world_from_object) {
 void set_transform(Sphere& s, const Mat4& world_from_object) {
     s.world_from_object = world_from_object;
     s.object_from_world = inverse_or_identity(world_from_object);
+    // A similarity: no projective row, and columns of the 3x3 part orthogonal and of one length.
+    const Mat4& m = world_from_object;
+    const Vec3f c0{m(0, 0), m(1, 0), m(2, 0)}, c1{m(0, 1), m(1, 1), m(2, 1)},
+        c2{m(0, 2), m(1, 2), m(2, 2)};
+    const float l0 = length(c0), l1 = length(c1), l2 = length(c2);
+    const float tol = 1e-5f * std::max({l0, l1, l2});
+    s.similarity = m(3, 0) == 0 && m(3, 1) == 0 && m(3, 2) == 0 && m(3, 3) == 1 && l0 > 0 &&
+                   std::fabs(l1 - l0) <= tol && std::fabs(l2 - l0) <= tol &&
+                   std::fabs(dot(c0, c1)) <= tol * l0 && std::fabs(dot(c0, c2)) <= tol * l0 &&
+                   std::fabs(dot(c1, c2)) <= tol * l0;
+    s.world_center = transform_point(m, s.center);
+    s.world_radius = s.radius * l0;
 }
 
 Quadric make_ellipsoid(Vec3f r) {

@@ -32,6 +32,12 @@ struct Sphere {
     Vec3f center{0, 0, 0};
     float radius = 1;
     int shape = -1;
+    // When world_from_object is a similarity (rotation, uniform scale, translation; the common
+    // case) the sphere is a sphere in world space too: intersect it there, without transforming
+    // every ray. set_transform() decides.
+    bool similarity = false;
+    Vec3f world_center{0, 0, 0};
+    float world_radius = 1;
 };
 
 // The implicit quadric  A x² + B y² + C z² + D xy + E xz + F yz + G x + H y + I z + J = 0  in

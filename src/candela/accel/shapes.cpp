@@ -64,17 +64,21 @@ Bounds3f transformed_bounds(const Mat4& m, const Bounds3f& b) {
 }  // namespace
 
 bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max, float* t) {
-    Vec3f o = transform_point(s.object_from_world, ray.o);
-    Vec3f d = transform_vector(s.object_from_world, ray.d);
+    // Under a similarity, the world-space sphere has the same ray parameters t as the object-
+    // space one (points map affinely), so it is intersected in world space.
+    const Vec3f o = s.similarity ? ray.o : transform_point(s.object_from_world, ray.o);
+    const Vec3f d = s.similarity ? ray.d : transform_vector(s.object_from_world, ray.d);
+    const Vec3f center = s.similarity ? s.world_center : s.center;
+    const float radius = s.similarity ? s.world_radius : s.radius;
     // Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems
     // ch. 7: the discriminant from the distance of the line to the centre (no b² − ac
     // cancellation), the near root from the stable quadratic formula.
-    Vec3f f = o - s.center;
+    Vec3f f = o - center;
     float a = dot(d, d);
     if (!(a > 0)) return false;
     float b = -dot(f, d);
     Vec3f l = f + d * (b / a);
-    float r2 = s.radius * s.radius;
+    float r2 = radius * radius;
     float disc = r2 - dot(l, l);
     if (disc < 0) return false;
     float c = dot(f, f) - r2;
@@ -99,9 +103,17 @@ bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max,
 }
 
 void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit) {
-    Vec3f o = transform_point(s.object_from_world, ray.o);
-    Vec3f d = transform_vector(s.object_from_world, ray.d);
-    Vec3f q = o + d * t - s.center;
+    Vec3f q;
+    if (s.similarity) {
+        // The world-space offset from the centre, taken to object space (one transform per hit
+        // instead of one per test).
+        const Vec3f w = ray.o + ray.d * t - s.world_center;
+        q = transform_vector(s.object_from_world, w);
+    } else {
+        const Vec3f o = transform_point(s.object_from_world, ray.o);
+        const Vec3f d = transform_vector(s.object_from_world, ray.d);
+        q = o + d * t - s.center;
+    }
     float len = length(q);
     if (len > 0) q = q * (s.radius / len);  // back onto the surface (pbrt-v3 §3.9.4)
     Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
