@@ -30,3 +30,9 @@ add_executable(gl_bench gl_bench.cpp ${PROJECT_SOURCE_DIR}/tests/mesa/osmesa_ren
 target_include_directories(gl_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(gl_bench PRIVATE candela benchmark::benchmark PkgConfig::OSMESA)
 target_compile_options(gl_bench PRIVATE -Wall -Wextra)
+
+# exr_compare: means, relative mean difference and RMSE of linear EXR images, for
+# bench/cycles_vs_candela.sh (Candela's path tracer against Blender Cycles).
+add_executable(exr_compare exr_compare.cpp)
+target_link_libraries(exr_compare PRIVATE OpenEXR::OpenEXR)
+target_compile_options(exr_compare PRIVATE -Wall -Wextra)
