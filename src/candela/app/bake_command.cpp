@@ -1,6 +1,8 @@
 // `candela bake SCENE -o FILE`: solve the scene's radiosity once and write the view-independent
 // solution (io/radiosity_solution.h, docs/radiosity.md) for `candela render -m radiosity
-// --solution FILE` to display from any camera.
+// --solution FILE` to display from any camera. With `--lightmap DIR` it also bakes the solution
+// into a light map and a glTF of the scene that uses it (radiosity/lightmap.h,
+// io/lightmap_files.h); the .rad file is then written only when -o names it.
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +11,9 @@
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
+#include "candela/io/lightmap_files.h"
 #include "candela/io/load.h"
+#include "candela/radiosity/lightmap.h"
 #include "candela/radiosity/radiosity_renderer.h"
 
 namespace candela::app {
@@ -33,12 +37,23 @@ int bake_command(const BakeArgs& args) {
     o.solve.max_iterations = args.max_iterations;
     o.solve.progress = Progress::stderr_is_terminal();
 
+    const bool want_rad = !args.output.empty() || args.lightmap.empty();
+    if (!args.lightmap.empty()) {
+        if (!fs::is_directory(args.lightmap))
+            throw Error(args.lightmap + ": the light-map folder does not exist");
+        std::error_code ec;
+        for (const char* name : {"lightmap.exr", "lightmap.png", "scene.gltf", "scene.bin"}) {
+            fs::path f = fs::path(args.lightmap) / name;
+            if (fs::exists(f, ec) && fs::equivalent(f, args.scene, ec))
+                throw Error(f.string() + ": refusing to overwrite the scene file with the light map");
+        }
+    }
     fs::path out = args.output;
-    if (out.empty()) {
+    if (out.empty() && want_rad) {
         out = fs::path("out") / (fs::path(args.scene).stem().string() + ".rad");
         fs::create_directories(out.parent_path());
     }
-    if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
+    if (want_rad && !out.parent_path().empty() && !fs::is_directory(out.parent_path()))
         throw Error(out.string() + ": the folder " + out.parent_path().string() + " does not exist");
     std::error_code ec;
     if (fs::exists(out, ec) && fs::equivalent(out, args.scene, ec))
@@ -53,17 +68,35 @@ int bake_command(const BakeArgs& args) {
         std::fprintf(stderr, "candela: interrupted; no solution written\n");
         return 130;
     }
-    fs::path tmp = out;
-    tmp += ".partial";
-    radiosity::write_solution(tmp.string(), r.file);
-    fs::rename(tmp, out, ec);
-    if (ec) throw Error(out.string() + ": cannot write: " + ec.message());
     std::fprintf(stderr,
                  "candela: %d patches, %d elements, %d iterations, residual %.2g; form factors "
                  "%.2f s, solve %.2f s\n",
                  r.patches, r.elements, r.iterations, r.residual, r.form_factor_seconds,
                  r.solve_seconds);
-    std::printf("%s\n", out.string().c_str());
+    if (want_rad) {
+        fs::path tmp = out;
+        tmp += ".partial";
+        radiosity::write_solution(tmp.string(), r.file);
+        fs::rename(tmp, out, ec);
+        if (ec) throw Error(out.string() + ": cannot write: " + ec.message());
+    }
+    if (!args.lightmap.empty()) {
+        radiosity::LightmapOptions lo;
+        lo.texels_per_unit = args.texels_per_unit;
+        if (args.lightmap_size > 0) lo.size = args.lightmap_size;
+        radiosity::Lightmap map = radiosity::bake_lightmap(scene, r.file.display, lo);
+        io::write_lightmap(args.lightmap, map);
+        std::fprintf(stderr,
+                     "candela: light map %d×%d, %zu charts, %.4g texels per unit, %d texels "
+                     "covered%s\n",
+                     map.width(), map.height(), map.charts.size(), map.texels_per_unit,
+                     map.covered,
+                     map.unmatched ? (", " + std::to_string(map.unmatched) +
+                                      " without a display triangle").c_str()
+                                   : "");
+    }
+    if (want_rad) std::printf("%s\n", out.string().c_str());
+    if (!args.lightmap.empty()) std::printf("%s\n", (fs::path(args.lightmap) / "scene.gltf").string().c_str());
     return 0;
 }
 

@@ -32,6 +32,9 @@ struct BakeArgs {
     float threshold = 0;       // unshot / change fraction; 0 = default
     int max_iterations = 0;
     int threads = 0;
+    std::string lightmap;      // a folder: also bake a light map (lightmap.exr/.png, scene.gltf/.bin)
+    float texels_per_unit = 0; // light-map density; 0 = fit lightmap_size
+    int lightmap_size = 0;     // light-map atlas side; 0 = 1024
 };
 
 int render_command(const RenderArgs& args);

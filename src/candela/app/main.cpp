@@ -67,6 +67,14 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1 << 30));
     bake->add_option("--threads", b.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
+    bake->add_option("--lightmap", b.lightmap,
+                     "Also write a light map into this folder: lightmap.exr, lightmap.png, scene.gltf + .bin");
+    CLI::Option* tpu = bake->add_option("--texels-per-unit", b.texels_per_unit,
+                                        "Light-map density, texels per world unit")
+                           ->check(CLI::PositiveNumber);
+    bake->add_option("--lightmap-size", b.lightmap_size, "Light-map atlas side in texels (default 1024)")
+        ->check(CLI::Range(16, 16384))
+        ->excludes(tpu);
 
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");

@@ -3,7 +3,8 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json.cpp
   ${CMAKE_CURRENT_LIST_DIR}/load.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/radiosity_solution.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/radiosity_solution.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/lightmap_files.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)
