@@ -10,6 +10,8 @@
 // ΔA = (2/res)². The tables are normalized to sum to exactly 1.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -21,6 +23,7 @@ class Hemicube {
 public:
     // resolution: pixels across the top face, rounded up to even, at least 2.
     Hemicube(const Mesh& mesh, int resolution);
+    ~Hemicube();
 
     // out[e] += weight · F_{dA(x, n) → e} for every element e. Thread-safe; the faces are drawn
     // in parallel.
@@ -28,6 +31,16 @@ public:
     int resolution() const { return res_; }
 
 private:
+    // Per-face working memory (vertices, framebuffer, the rasterizer's scratch), kept between
+    // calls so that a row of form factors allocates and page-faults nothing once warm. Taken
+    // from and returned to a pool under a mutex: tasks nest under TBB, so thread-local storage
+    // could be reentered by another face on the same thread.
+    struct Scratch;
+    std::unique_ptr<Scratch> take(int height) const;
+    void give(std::unique_ptr<Scratch> s) const;
+    mutable std::mutex pool_mutex_;
+    mutable std::vector<std::unique_ptr<Scratch>> pool_;
+
     std::vector<Vec3f> positions_;
     std::vector<uint32_t> indices_;
     std::vector<Vec4f> front_, back_;  // per triangle: encoded element id / occluder
