@@ -30,3 +30,14 @@ add_executable(gl_bench gl_bench.cpp ${PROJECT_SOURCE_DIR}/tests/mesa/osmesa_ren
 target_include_directories(gl_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(gl_bench PRIVATE candela benchmark::benchmark PkgConfig::OSMESA)
 target_compile_options(gl_bench PRIVATE -Wall -Wextra)
+
+# radiosity_bench: progressive (hemicube) against hierarchical radiosity on the Cornell box at
+# ~1k, 10k, 100k elements; radiosity_plot draws its CSV as a log-log PNG (no plotting package).
+# bench/radiosity_scaling.sh runs both and writes the table and plot for docs/radiosity.md.
+add_executable(radiosity_bench radiosity_bench.cpp)
+target_link_libraries(radiosity_bench PRIVATE candela)
+target_compile_options(radiosity_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(radiosity_bench PRIVATE CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(radiosity_plot radiosity_plot.cpp)
+target_link_libraries(radiosity_plot PRIVATE candela)
+target_compile_options(radiosity_plot PRIVATE -Wall -Wextra)

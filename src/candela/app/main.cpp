@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
     render->add_option("--accel", r.accel,
                        "Ray-traced methods: bvh (default), grid, octree, embree, brute");
     render->add_option("--aov", r.aov,
-                       "Ray-traced methods: show normal, depth, primitive, uv or cost instead");
+                       "Ray-traced methods: show normal, depth, primitive, uv or cost instead; "
+                       "radiosity: wireframe (the element mesh beside the shaded result)");
 
     render->add_option("--solution", r.solution,
                        "radiosity: display this baked solution (candela bake) without solving");

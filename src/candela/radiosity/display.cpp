@@ -129,18 +129,27 @@ DisplayMesh make_display_mesh(std::span<const Element> elements, std::span<const
     return out;
 }
 
-film::Film render_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
-                          int spp) {
+namespace {
+
+struct Drawn {
+    raster::Framebuffer fb;
+    float scale = 1;
+    Mat4 clip_from_world;
+};
+
+Drawn draw_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
+                   int spp) {
     width = std::max(width, 1);
     height = std::max(height, 1);
     // The rasterizer clamps colours to [0,1]: scale the HDR radiance into range and back.
     float top = max_component(scene.background);
     for (const Vec3f& r : mesh.radiance) top = std::max(top, max_component(r));
     const float scale = top > 0 && std::isfinite(top) ? top : 1.0f;
-    raster::Framebuffer fb(width, height, spp, Vec4f(scene.background / scale, 1.0f));
+    Drawn d{raster::Framebuffer(width, height, spp, Vec4f(scene.background / scale, 1.0f)), scale, {}};
     const Mat4 eye_from_world = scene.camera.eye_from_world();
     const Mat4 clip_from_eye = scene.camera.clip_from_eye(float(width) / float(height));
     const Mat4 clip_from_world = clip_from_eye * eye_from_world;
+    d.clip_from_world = clip_from_world;
     std::vector<raster::Vertex> verts(mesh.positions.size());
     parallel_for(static_cast<int64_t>(verts.size() + 4095) / 4096, [&](int64_t c) {
         for (size_t i = c * 4096; i < std::min(verts.size(), size_t(c + 1) * 4096); ++i) {
@@ -157,10 +166,73 @@ film::Film render_display(const DisplayMesh& mesh, const scene::Scene& scene, in
     raster::RasterState state;
     state.shade_model = raster::ShadeModel::kSmooth;
     state.cull = raster::CullFace::kNone;
-    raster::draw_triangles(fb, draw, state);
-    film::Film film = raster::resolve(fb);
-    for (Vec3f& c : film.rgb) c *= scale;
+    raster::draw_triangles(d.fb, draw, state);
+    return d;
+}
+
+}  // namespace
+
+film::Film render_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
+                          int spp) {
+    Drawn d = draw_display(mesh, scene, width, height, spp);
+    film::Film film = raster::resolve(d.fb);
+    for (Vec3f& c : film.rgb) c *= d.scale;
     return film;
+}
+
+film::Film render_display_wireframe(const DisplayMesh& mesh, std::span<const Element> elements,
+                                    const scene::Scene& scene, int width, int height, int spp,
+                                    Vec3f line) {
+    Drawn d = draw_display(mesh, scene, width, height, spp);
+    film::Film shaded = raster::resolve(d.fb);
+    for (Vec3f& c : shaded.rgb) c *= d.scale;
+    const int W = d.fb.width, H = d.fb.height;
+    // Nearest window depth per pixel over its samples (GL window coordinates, y up).
+    std::vector<float> depth(size_t(W) * H, 1.0f);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            for (int s = 0; s < d.fb.spp; ++s)
+                depth[size_t(y) * W + x] = std::min(depth[size_t(y) * W + x], d.fb.depth[d.fb.index(x, y, s)]);
+    film::Film wire = shaded;
+    auto project = [&](Vec3f p, Vec3f* win) {
+        Vec4f c = d.clip_from_world * Vec4f(p, 1.0f);
+        if (!(c.w > 1e-6f)) return false;
+        *win = {(c.x / c.w * 0.5f + 0.5f) * W, (c.y / c.w * 0.5f + 0.5f) * H, c.z / c.w * 0.5f + 0.5f};
+        return true;
+    };
+    for (const Element& el : elements)
+        for (int k = 0; k < el.poly.n; ++k) {
+            Vec3f a, b;
+            if (!project(el.poly.p[k], &a) || !project(el.poly.p[(k + 1) % el.poly.n], &b)) continue;
+            const float len = std::max(std::fabs(b.x - a.x), std::fabs(b.y - a.y));
+            if (!(len < 4.0f * (W + H))) continue;  // off-screen far away, or NaN
+            const int n = static_cast<int>(std::ceil(len)) + 1;
+            for (int i = 0; i <= n; ++i) {
+                // Interpolating window depth linearly is exact along a projected line.
+                const float t = float(i) / n;
+                const float x = a.x + (b.x - a.x) * t, y = a.y + (b.y - a.y) * t;
+                const float z = a.z + (b.z - a.z) * t;
+                const int px = static_cast<int>(std::floor(x)), py = static_cast<int>(std::floor(y));
+                if (px < 0 || py < 0 || px >= W || py >= H) continue;
+                // Bias by the surface's own depth slope (the farthest of the pixel and its four
+                // neighbours), so that edges lying on a surface seen at a grazing angle are not
+                // hidden by it; an occluder in front still hides them.
+                float zb = depth[size_t(py) * W + px];
+                if (px > 0) zb = std::max(zb, depth[size_t(py) * W + px - 1]);
+                if (px + 1 < W) zb = std::max(zb, depth[size_t(py) * W + px + 1]);
+                if (py > 0) zb = std::max(zb, depth[size_t(py - 1) * W + px]);
+                if (py + 1 < H) zb = std::max(zb, depth[size_t(py + 1) * W + px]);
+                if (z > zb + 1e-5f) continue;
+                wire.at(px, H - 1 - py) = line;
+            }
+        }
+    film::Film out(2 * W, H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            out.at(x, y) = shaded.at(x, y);
+            out.at(W + x, y) = wire.at(x, y);
+        }
+    return out;
 }
 
 }  // namespace candela::radiosity

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "candela/core/error.h"
 #include "candela/radiosity/display.h"
 #include "candela/radiosity/hierarchical.h"
 
@@ -21,13 +22,20 @@ public:
         int width = options.width > 0 ? options.width : set.width;
         int height = options.height > 0 ? options.height : set.height;
         int spp = options.spp > 0 ? options.spp : set.spp;
-        if (!options.solution.empty())
-            return render_display(read_solution(options.solution).display, scene, width, height,
-                                  spp);
-        BakeOptions bo;
-        bo.solve.max_iterations = options.iterations;
-        bo.solve.progress = options.progress;
-        return render_display(bake(scene, bo).file.display, scene, width, height, spp);
+        if (!options.aov.empty() && options.aov != "wireframe")
+            throw Error("--aov \"" + options.aov + "\": the radiosity method shows only \"wireframe\"");
+        SolutionFile file;
+        if (!options.solution.empty()) {
+            file = read_solution(options.solution);
+        } else {
+            BakeOptions bo;
+            bo.solve.max_iterations = options.iterations;
+            bo.solve.progress = options.progress;
+            file = std::move(bake(scene, bo).file);
+        }
+        if (options.aov == "wireframe")
+            return render_display_wireframe(file.display, file.elements, scene, width, height, spp);
+        return render_display(file.display, scene, width, height, spp);
     }
 };
 
