@@ -143,3 +143,54 @@ TEST_F(Cli, NoSubcommandIsAUsageError) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, BakeLightmapWritesTheFourFiles) {
+    const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
+    const fs::path lm = dir_ / "lm";
+    fs::create_directories(lm);
+    CliResult r = run_cli("bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 --lightmap " +
+                          lm.string() + " --lightmap-size 128");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* f : {"lightmap.exr", "lightmap.png", "scene.gltf", "scene.bin"})
+        EXPECT_TRUE(fs::exists(lm / f)) << f;
+    int w = 0, h = 0;
+    candela::io::read_png8((lm / "lightmap.png").string(), &w, &h);
+    EXPECT_EQ(w, 128);
+    EXPECT_EQ(h, 128);
+    for (const auto& e : fs::directory_iterator(lm))
+        EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+    // The density and the size are alternatives; a missing folder is an input error.
+    EXPECT_EQ(run_cli("bake " + scene + " --lightmap " + lm.string() +
+                      " --lightmap-size 64 --texels-per-unit 10").status, 2);
+    EXPECT_EQ(run_cli("bake " + scene + " --lightmap " + (dir_ / "missing").string()).status, 2);
+}
+
+TEST_F(Cli, RadiosityWireframeIsTwiceAsWide) {
+    const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
+    const std::string rad = (dir_ / "c.rad").string(), png = (dir_ / "w.png").string();
+    ASSERT_EQ(run_cli("bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 -o " + rad).status, 0);
+    CliResult r = run_cli("render " + scene + " -m radiosity --solution " + rad +
+                          " --aov wireframe --res 64x48 -o " + png);
+    ASSERT_EQ(r.status, 0) << r.output;
+    int w = 0, h = 0;
+    std::vector<uint8_t> px = candela::io::read_png8(png, &w, &h);
+    ASSERT_EQ(w, 128);
+    ASSERT_EQ(h, 48);
+    // The right half has the black edges the left half lacks.
+    int left = 0, right = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < 64; ++x) {
+            auto black = [&](int xx) {
+                const uint8_t* p = &px[(size_t(y) * w + xx) * 3];
+                return p[0] == 0 && p[1] == 0 && p[2] == 0;
+            };
+            left += black(x);
+            right += black(64 + x);
+        }
+    EXPECT_GT(right, left + 200);
+    EXPECT_EQ(run_cli("render " + scene + " -m radiosity --solution " + rad + " --aov depth -o " + png).status, 2);
+}
+
+}  // namespace
