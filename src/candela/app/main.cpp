@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
     render->add_option("--accel", r.accel,
                        "Ray-traced methods: bvh (default), grid, octree, embree, brute");
     render->add_option("--aov", r.aov,
-                       "Ray-traced methods: show normal, depth, primitive, uv or cost instead");
+                       "Ray-traced methods: show normal, depth, primitive, uv or cost instead; "
+                       "radiosity: wireframe (the element mesh beside the shaded result)");
 
     render->add_option("--solution", r.solution,
                        "radiosity: display this baked solution (candela bake) without solving");
@@ -67,6 +68,14 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1 << 30));
     bake->add_option("--threads", b.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
+    bake->add_option("--lightmap", b.lightmap,
+                     "Also write a light map into this folder: lightmap.exr, lightmap.png, scene.gltf + .bin");
+    CLI::Option* tpu = bake->add_option("--texels-per-unit", b.texels_per_unit,
+                                        "Light-map density, texels per world unit")
+                           ->check(CLI::PositiveNumber);
+    bake->add_option("--lightmap-size", b.lightmap_size, "Light-map atlas side in texels (default 1024)")
+        ->check(CLI::Range(16, 16384))
+        ->excludes(tpu);
 
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
