@@ -36,6 +36,7 @@ target_compile_options(gl_bench PRIVATE -Wall -Wextra)
 add_executable(exr_compare exr_compare.cpp)
 target_link_libraries(exr_compare PRIVATE OpenEXR::OpenEXR)
 target_compile_options(exr_compare PRIVATE -Wall -Wextra)
+
 # radiosity_bench: progressive (hemicube) against hierarchical radiosity on the Cornell box at
 # ~1k, 10k, 100k elements; radiosity_plot draws its CSV as a log-log PNG (no plotting package).
 # bench/radiosity_scaling.sh runs both and writes the table and plot for docs/radiosity.md.
