@@ -6,7 +6,8 @@
 
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
-#include "candela/trace/bsdf/lambert.h"
+#include "candela/trace/bsdf/bsdf.h"
+#include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/camera.h"
 #include "candela/trace/local.h"
@@ -20,7 +21,7 @@ constexpr int kTile = 16;
 constexpr int kRouletteDepth = 3;  // bounces before Russian roulette starts
 
 // What the random numbers at a path vertex are for (sampler.h's node_dimension, node = bounce+1).
-enum Purpose : uint64_t { kBsdf = 1, kRoulette = 2, kAreaLight = 16 };
+enum Purpose : uint64_t { kBsdf = 1, kRoulette = 2, kBsdfLobe = 3, kAreaLight = 16 };
 
 // An emissive quad to sample: world space.
 struct AreaLight {
@@ -42,7 +43,10 @@ struct DeltaLight {
 class Tracer {
 public:
     Tracer(const scene::Scene& scene, const accel::Intersector& accel)
-        : scene_(scene), accel_(accel), max_depth_(std::max(0, scene.settings.whitted.max_depth)) {
+        : scene_(scene),
+          accel_(accel),
+          bsdfs_(scene),
+          max_depth_(std::max(0, scene.settings.whitted.max_depth)) {
         light_of_shape_.assign(scene.shapes.size(), -1);
         for (const scene::Light& l : scene.lights) {
             if (l.type == scene::LightType::kArea) {
@@ -109,17 +113,21 @@ public:
             const Vec3f ng = dot(hit.ng, d) < 0 ? hit.ng : -hit.ng;
             Vec3f n = dot(hit.ns, d) < 0 ? hit.ns : -hit.ns;
             if (!(dot(n, ng) > 0)) n = ng;
-            const Vec3f kd = (m ? m->kd : Vec3f(0.8f)) * texture_color(scene_, m, hit.uv);
-            const Lambert bsdf{kd};
-            if (!(max_component(kd) > 0)) break;
+            // The BSDF's frame is the outward shading normal (n on the side the ray arrives
+            // from, turned back if the ray hit the back), so a dielectric knows inside from out.
+            const SurfaceBsdf bsdf(dot(hit.ng, d) < 0 ? n : -n, -d, bsdfs_.make(m, hit.uv));
             const uint64_t node = uint64_t(depth) + 1;
 
-            L += beta * direct(hit, n, ng, bsdf, node, rng);
+            if (!bsdf.all_delta()) L += beta * direct(hit, n, ng, bsdf, node, rng);
 
-            const LambertSample s = bsdf.sample(n, rng.uniform2(node_dimension(node, kBsdf)));
-            if (!(s.pdf > 0) || !(dot(s.wi, ng) > 0)) break;
-            beta = beta * s.f * (dot(s.wi, n) / s.pdf);
-            bsdf_pdf = s.pdf;
+            const BsdfSample s = bsdf.sample(rng.uniform(node_dimension(node, kBsdfLobe)),
+                                             rng.uniform2(node_dimension(node, kBsdf)));
+            // A reflected wi must leave on the arriving side of both normals, a transmitted one
+            // on the other side of both.
+            const float cos_i = dot(s.wi, n);
+            if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, ng) > 0)) break;
+            beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
+            bsdf_pdf = s.delta() ? 0 : s.pdf;  // after a delta bounce an emitter counts fully
 
             if (depth + 1 >= kRouletteDepth) {
                 const float survive = std::min(1.0f, max_component(beta));
@@ -148,7 +156,7 @@ private:
 
     // Next-event estimation: every delta light, and one sample on every area light, MIS-weighted
     // against the BSDF's pdf.
-    Vec3f direct(const accel::Hit& hit, Vec3f n, Vec3f ng, const Lambert& bsdf, uint64_t node,
+    Vec3f direct(const accel::Hit& hit, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf, uint64_t node,
                  const PixelSampler& rng) const {
         Vec3f c;
         for (const DeltaLight& l : deltas_) {
@@ -173,9 +181,11 @@ private:
                 shadow = accel::spawn_ray_to(hit.p, ng, l.position);
             }
             const float cos_s = dot(n, wi);
-            if (!(cos_s > 0) || !(dot(ng, wi) > 0)) continue;
+            if (!(cos_s * dot(ng, wi) > 0)) continue;  // both normals agree on wi's side
+            const Vec3f f = bsdf.f(wi);
+            if (!(max_component(f) > 0)) continue;
             if (accel_.occluded(shadow, shadow.t_max)) continue;
-            c += bsdf.f(n, wi) * e * cos_s;
+            c += f * e * std::fabs(cos_s);
         }
         for (size_t i = 0; i < areas_.size(); ++i) {
             const AreaLight& a = areas_[i];
@@ -186,18 +196,21 @@ private:
             if (!(d2 > 0)) continue;
             const Vec3f wi = to / std::sqrt(d2);
             const float cos_s = dot(n, wi), cos_l = std::fabs(dot(a.n, wi));
-            if (!(cos_s > 0) || !(dot(ng, wi) > 0) || !(cos_l > 0)) continue;
+            if (!(cos_s * dot(ng, wi) > 0) || !(cos_l > 0)) continue;
+            const Vec3f f = bsdf.f(wi);
+            if (!(max_component(f) > 0)) continue;
             const accel::Ray shadow = accel::spawn_ray_to(hit.p, ng, q);
             if (accel_.occluded(shadow, shadow.t_max)) continue;
             const float light_pdf = d2 / (cos_l * a.area);  // solid angle
-            const float w = power_heuristic(light_pdf, bsdf.pdf(n, wi));
-            c += bsdf.f(n, wi) * a.le * (cos_s * w / light_pdf);
+            const float w = power_heuristic(light_pdf, bsdf.pdf(wi));
+            c += f * a.le * (std::fabs(cos_s) * w / light_pdf);
         }
         return c;
     }
 
     const scene::Scene& scene_;
     const accel::Intersector& accel_;
+    MaterialBsdfs bsdfs_;
     int max_depth_;
     std::vector<AreaLight> areas_;
     std::vector<DeltaLight> deltas_;

@@ -13,6 +13,9 @@ list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/whitted_test.cpp)
 # Monte Carlo path tracing (trace/path.h) and its BSDFs (trace/bsdf/).
 list(APPEND CANDELA_SOURCES
-  ${CMAKE_CURRENT_LIST_DIR}/path.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/path.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bsdf/material_bsdf.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bsdf/measured/merl.cpp)
 list(APPEND CANDELA_TEST_SOURCES
-  ${CMAKE_CURRENT_LIST_DIR}/path_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/path_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bsdf/bsdf_test.cpp)

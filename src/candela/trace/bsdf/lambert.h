@@ -1,10 +1,12 @@
 // The Lambertian BRDF f = kd/π (Lambert 1760; Pharr, Jakob & Humphreys, "Physically Based
 // Rendering", 4th ed., §9.2 "DiffuseBxDF"), sampled with the cosine-weighted hemisphere so that
 // f·cosθ/pdf = kd exactly. Directions are world space; `n` is the unit shading normal on the side
-// the light leaves towards (the side wo lies on).
+// the light leaves towards (the side wo lies on). LambertBxdf is the same model in the local
+// shading frame of trace/bsdf/bsdf.h, two-sided (wo and wi on the same side of the surface).
 #pragma once
 
 #include "candela/core/math.h"
+#include "candela/trace/bsdf/bxdf.h"
 #include "candela/trace/bsdf/sampling.h"
 
 namespace candela::trace {
@@ -29,6 +31,30 @@ struct Lambert {
         s.pdf = cosine_hemisphere_pdf(local.z);
         return s;
     }
+};
+
+struct LambertBxdf {
+    Vec3f kd;
+
+    Vec3f eval(Vec3f wo, Vec3f wi) const {
+        return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0);
+    }
+    float pdf(Vec3f wo, Vec3f wi) const {
+        return same_hemisphere(wo, wi) ? abs_cos_theta(wi) / kPi : 0.0f;
+    }
+    BsdfSample sample(Vec3f wo, float /*u1*/, Vec2f u2) const {
+        BsdfSample s;
+        Vec3f wi = sample_cosine_hemisphere(u2);
+        if (!(wi.z > 0) || wo.z == 0) return s;
+        if (wo.z < 0) wi.z = -wi.z;
+        s.wi = wi;
+        s.f = kd / kPi;
+        s.pdf = std::fabs(wi.z) / kPi;
+        s.flags = kBsdfReflection;
+        return s;
+    }
+    bool has_delta() const { return false; }
+    bool all_delta() const { return false; }
 };
 
 }  // namespace candela::trace

@@ -35,6 +35,7 @@ struct Frame {
         b = {c, s + n.y * n.y * a, -n.y};
     }
     Vec3f to_world(Vec3f v) const { return t * v.x + b * v.y + n * v.z; }
+    Vec3f to_local(Vec3f v) const { return {dot(v, t), dot(v, b), dot(v, n)}; }
 };
 
 // Veach 1997's power heuristic with β = 2 for one sample from each of two strategies.

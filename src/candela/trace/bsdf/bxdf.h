@@ -1,0 +1,59 @@
+// What every BSDF model in trace/bsdf/ shares: the local shading frame (z = the shading normal,
+// both hemispheres meaningful: z < 0 is the back side, where transmitted light goes), the result
+// of sampling, and small local-frame helpers. Directions wo (towards the viewer) and wi (towards
+// the light) point away from the surface and are unit. f is the BSDF value without the cosine;
+// pdf is over solid angle. For delta lobes (perfect mirror, smooth glass) f and pdf carry the
+// Dirac weight implicitly: f·|cosθi|/pdf is the throughput, as in Pharr, Jakob & Humphreys,
+// "Physically Based Rendering", 4th ed. (PBRT), §9.1 "BSDF Representation".
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "candela/core/math.h"
+
+namespace candela::trace {
+
+enum BsdfFlags : uint8_t {
+    kBsdfReflection = 1,
+    kBsdfTransmission = 2,
+    kBsdfDelta = 4,  // a Dirac lobe: not reachable by next-event estimation, no MIS
+};
+
+struct BsdfSample {
+    Vec3f wi;        // local frame, unit
+    Vec3f f;         // BSDF value (radiance transport: transmission divided by η², PBRT §9.5.2)
+    float pdf = 0;   // solid angle; for a delta lobe the discrete probability of choosing it; 0 = none
+    uint8_t flags = 0;
+    bool delta() const { return (flags & kBsdfDelta) != 0; }
+    bool valid() const { return pdf > 0; }
+};
+
+inline float abs_cos_theta(Vec3f w) { return std::fabs(w.z); }
+inline bool same_hemisphere(Vec3f a, Vec3f b) { return a.z * b.z > 0; }
+inline float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+// The mirror direction of w about the unit normal n (PBRT eq. 9.1): -w + 2(w·n)n.
+inline Vec3f reflect_about(Vec3f w, Vec3f n) { return -w + n * (2 * dot(w, n)); }
+
+// Refraction of w (pointing away from the surface) through a boundary with normal n and relative
+// index eta = η_t/η_i of the side opposite n (PBRT §9.3.2 "Refract"). Handles w below n by
+// flipping; *etap receives the relative index actually used. False on total internal reflection.
+inline bool refract_dir(Vec3f w, Vec3f n, float eta, float* etap, Vec3f* wt) {
+    float cos_i = dot(n, w);
+    if (cos_i < 0) {
+        eta = 1 / eta;
+        cos_i = -cos_i;
+        n = -n;
+    }
+    const float sin2_i = std::max(0.0f, 1 - cos_i * cos_i);
+    const float sin2_t = sin2_i / (eta * eta);
+    if (sin2_t >= 1) return false;
+    const float cos_t = std::sqrt(std::max(0.0f, 1 - sin2_t));
+    *wt = -w / eta + n * (cos_i / eta - cos_t);
+    *etap = eta;
+    return true;
+}
+
+}  // namespace candela::trace

@@ -1,0 +1,128 @@
+#include "candela/trace/bsdf/material_bsdf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "candela/trace/local.h"
+
+namespace candela::trace {
+
+namespace {
+
+// Scales a and b by one factor so that a + b ≤ 1 in every channel.
+void conserve(Vec3f* a, Vec3f* b) {
+    const float m = max_component(*a + *b);
+    if (m > 1) {
+        *a = *a / m;
+        *b = *b / m;
+    }
+}
+
+PhongBxdf phong(Vec3f kd, Vec3f ks, float exponent, bool blinn) {
+    conserve(&kd, &ks);
+    return PhongBxdf{kd, ks, std::max(0.0f, exponent), blinn};
+}
+
+}  // namespace
+
+Vec3f texture_rgb(const scene::Scene& scene, int index, Vec2f uv) {
+    if (index < 0 || index >= int(scene.textures.size())) return Vec3f(1);
+    const scene::Texture& t = scene.textures[size_t(index)];
+    if (t.width <= 0 || t.height <= 0 || t.rgba.size() < size_t(t.width) * t.height * 4)
+        return Vec3f(1);
+    // GL_LINEAR with GL_REPEAT on level 0; texcoord (0,0) is the bottom-left (row 0 at the top).
+    const float x = uv.x * float(t.width) - 0.5f;
+    const float y = (1 - uv.y) * float(t.height) - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float ax = x - fx, ay = y - fy;
+    auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
+    auto texel = [&](long i, long j) {
+        const float* p = &t.rgba[(size_t(wrap(j, t.height)) * t.width + wrap(i, t.width)) * 4];
+        return Vec3f{p[0], p[1], p[2]};
+    };
+    const long i0 = long(fx), j0 = long(fy);
+    return lerp(lerp(texel(i0, j0), texel(i0 + 1, j0), ax),
+                lerp(texel(i0, j0 + 1), texel(i0 + 1, j0 + 1), ax), ay);
+}
+
+MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
+    merl_.resize(scene.materials.size());
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        const scene::Material& m = scene.materials[i];
+        if (m.model != scene::BsdfModel::kMeasured || m.measured.empty()) continue;
+        // Materials sharing a file share its table.
+        for (size_t j = 0; j < i; ++j) {
+            if (merl_[j] && scene.materials[j].measured == m.measured) merl_[i] = merl_[j];
+        }
+        if (!merl_[i]) merl_[i] = std::make_shared<const Merl>(Merl::load(m.measured));
+    }
+}
+
+Bsdf MaterialBsdfs::make(const scene::Material* m, Vec2f uv) const {
+    Bsdf b;
+    if (!m) return b;
+    const bool blinn = scene_.settings.highlight == scene::Highlight::kBlinnPhong;
+    auto kd = [&] { return m->kd * texture_color(scene_, m, uv); };
+    switch (m->model) {
+        case scene::BsdfModel::kAuto:
+            if (max_component(m->kt) > 0) {
+                DielectricBxdf d;
+                d.eta = m->ior;
+                d.ggx.alpha = 0;
+                d.tint = m->kt;
+                b.model = d;
+            } else if (max_component(m->kr) > 0) {
+                Vec3f r = m->kr, c = kd();
+                conserve(&r, &c);
+                b.model = MirrorDiffuseBxdf{r, c};
+            } else if (max_component(m->ks) > 0) {
+                b.model = phong(kd(), m->ks, m->shininess, blinn);
+            } else {
+                b.model = LambertBxdf{kd()};
+            }
+            break;
+        case scene::BsdfModel::kLambert: b.model = LambertBxdf{kd()}; break;
+        case scene::BsdfModel::kPhong: b.model = phong(kd(), m->ks, m->shininess, false); break;
+        case scene::BsdfModel::kBlinnPhong: b.model = phong(kd(), m->ks, m->shininess, true); break;
+        case scene::BsdfModel::kConductor: {
+            ConductorBxdf c;
+            c.ggx.alpha = roughness_to_alpha(m->roughness);
+            c.fresnel = {ConductorFresnel::Kind::kComplex, m->eta, m->k};
+            b.model = c;
+            break;
+        }
+        case scene::BsdfModel::kDielectric: {
+            DielectricBxdf d;
+            d.eta = m->ior;
+            d.ggx.alpha = roughness_to_alpha(m->roughness);
+            d.tint = max_component(m->kt) > 0 ? m->kt : Vec3f(1);
+            b.model = d;
+            break;
+        }
+        case scene::BsdfModel::kMetallicRoughness: {
+            const Vec3f base = m->base_color * texture_rgb(scene_, m->base_color_texture, uv);
+            float metallic = m->metallic, roughness = m->roughness;
+            if (m->metallic_roughness_texture >= 0) {
+                const Vec3f mr = texture_rgb(scene_, m->metallic_roughness_texture, uv);
+                roughness *= mr.y;
+                metallic *= mr.z;
+            }
+            const float ior = m->ior == 1 ? 1.5f : m->ior;
+            b.model = MetallicRoughnessBxdf::make(base, metallic, roughness, m->transmission, ior);
+            break;
+        }
+        case scene::BsdfModel::kMeasured: {
+            const size_t i = size_t(m - scene_.materials.data());
+            const Merl* t = i < merl_.size() ? merl_[i].get() : nullptr;
+            if (t) {
+                b.model = MeasuredBxdf{t};
+            } else {
+                b.model = LambertBxdf{kd()};
+            }
+            break;
+        }
+    }
+    return b;
+}
+
+}  // namespace candela::trace

@@ -1,0 +1,52 @@
+// From a scene::Material and a hit's uv to the BSDF the path tracer uses (bsdf.h). The explicit
+// models read the material's physical face (scene.h: model, base_color, metallic, roughness, eta,
+// k, transmission, measured, the PBR textures); BsdfModel::kAuto derives one from the classic
+// coefficients (docs/scene-format.md, "Materials under the path tracer"):
+//   kt > 0           smooth dielectric of index `ior`, refraction tinted by kt
+//   else kr > 0      a perfect mirror of reflectance kr, plus kd/π as a Lambertian layer if kd > 0
+//                    (one lobe per sample, chosen by luminance)
+//   else ks > 0      normalized Phong (settings.highlight = phong) or Blinn-Phong (blinn-phong,
+//                    the default) with exponent `shininess` over kd/π
+//   else             Lambert, kd/π
+// kd is modulated by the diffuse texture or checkerboard; base_color by base_color_texture;
+// roughness and metallic by metallic_roughness_texture's G and B. Where kd + ks (or kd + kr)
+// exceeds 1 in a channel both are scaled down by the same factor so that no surface reflects
+// more than it receives. Explicit models:
+//   lambert            kd
+//   phong, blinn-phong kd, ks, shininess (whatever settings.highlight says)
+//   conductor          eta, k, roughness (alpha = roughness²; a mirror below alpha 1e-3)
+//   dielectric         ior, roughness; refraction tinted by kt if kt > 0, else clear
+//   metallic-roughness base_color, metallic, roughness, transmission, ior (ior = 1, the scene
+//                      default, reads as glTF's 1.5)
+//   measured           the MERL table at `measured`, loaded once when MaterialBsdfs is built
+// Normal maps are not applied yet.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "candela/scene/scene.h"
+#include "candela/trace/bsdf/bsdf.h"
+#include "candela/trace/bsdf/measured/merl.h"
+
+namespace candela::trace {
+
+class MaterialBsdfs {
+public:
+    // Loads every measured material's table; throws candela::Error for a bad file.
+    explicit MaterialBsdfs(const scene::Scene& scene);
+
+    // The BSDF of material m (null: the GL default material, Lambert 0.8) at texture coordinate
+    // uv.
+    Bsdf make(const scene::Material* m, Vec2f uv) const;
+
+private:
+    const scene::Scene& scene_;
+    std::vector<std::shared_ptr<const Merl>> merl_;  // per material; null unless kMeasured
+};
+
+// The bilinear, repeating lookup of texture `index` (1 where there is none), as local.h's
+// texture_color reads the diffuse texture.
+Vec3f texture_rgb(const scene::Scene& scene, int index, Vec2f uv);
+
+}  // namespace candela::trace
