@@ -231,6 +231,108 @@ TEST(PathTracer, AreaLightMisMatchesBsdfSampling) {
     EXPECT_NEAR(a.x, b.x, 0.02f * b.x);
 }
 
+// White furnaces through the physical BSDFs (trace/bsdf/): an object that absorbs nothing, in a
+// uniform environment, is invisible. A smooth glass sphere (exact Fresnel; the 1/η² radiance
+// scaling on entering cancels on leaving) and a conductor whose Fresnel reflectance is 1
+// (k → ∞) must both return the background in every direction.
+scene::Scene furnace_scene(const scene::Material& m, Vec3f background) {
+    scene::Scene s;
+    s.settings.width = 16;
+    s.settings.height = 16;
+    s.settings.whitted.max_depth = 64;
+    s.background = background;
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov_y_deg = 40;  // the sphere fills most of the view
+    s.materials.push_back(m);
+    scene::Shape sphere;
+    sphere.type = scene::ShapeType::kSphere;
+    sphere.radius = 1;
+    s.shapes.push_back(sphere);
+    return s;
+}
+
+TEST(PathTracer, FurnaceThroughGlassAndPerfectConductor) {
+    const Vec3f bg{0.25f, 0.5f, 1.0f};
+    scene::Material glass;
+    glass.model = scene::BsdfModel::kDielectric;
+    glass.roughness = 0;
+    glass.ior = 1.5f;
+    scene::Material classic;  // kAuto: kt → smooth dielectric, kt the tint
+    classic.kd = Vec3f(0);
+    classic.kt = Vec3f(1);
+    classic.ior = 1.33f;
+    scene::Material mirror;
+    mirror.model = scene::BsdfModel::kConductor;
+    mirror.roughness = 0;
+    mirror.eta = Vec3f(1);
+    mirror.k = Vec3f(1e4f);
+    RenderOptions opt;
+    opt.spp = 64;
+    for (const scene::Material& m : {glass, classic, mirror}) {
+        const film::Film f = make_path_renderer()->render(furnace_scene(m, bg), opt);
+        const Vec3f a = mean(f);
+        EXPECT_NEAR(a.x, bg.x, 0.01f * bg.x) << int(m.model);
+        EXPECT_NEAR(a.y, bg.y, 0.01f * bg.y) << int(m.model);
+        EXPECT_NEAR(a.z, bg.z, 0.01f * bg.z) << int(m.model);
+        // The mirror is exact per pixel; the glass per pixel up to Russian roulette's noise.
+        for (const Vec3f& c : f.rgb) {
+            ASSERT_NEAR(c.z, bg.z, m.model == scene::BsdfModel::kConductor ? 1e-3f : 0.2f);
+        }
+    }
+    // A rough conductor of F = 1 loses what single-scattering GGX leaves out, never more than
+    // it receives.
+    mirror.roughness = 0.5f;
+    const Vec3f a = mean(make_path_renderer()->render(furnace_scene(mirror, bg), opt));
+    EXPECT_LE(a.z, bg.z * 1.005f);
+    EXPECT_GT(a.z, bg.z * 0.9f);
+}
+
+// MIS with glossy and transmissive BSDFs: the light's contribution through next-event estimation
+// + BSDF sampling (power heuristic) equals BSDF sampling alone, for a rough conductor floor seen
+// from above and for a rough glass sheet lit from above and seen from below (NEE across the
+// surface, refraction's Jacobian and 1/η² in both estimators).
+TEST(PathTracer, AreaLightMisWithGlossyAndTransmissiveBsdfs) {
+    for (const bool below : {false, true}) {
+        scene::Scene s = floor_scene();
+        scene::Material& floor = s.materials[0];
+        floor.model = below ? scene::BsdfModel::kDielectric : scene::BsdfModel::kConductor;
+        floor.roughness = 0.5f;
+        floor.ior = 1.5f;
+        scene::Material e;
+        e.name = "emitter";
+        e.ka = e.kd = Vec3f(0);
+        e.ke = Vec3f(2);
+        s.materials.push_back(e);
+        scene::Shape q;  // 1 × 1 at y = 0.75, facing −y
+        q.type = scene::ShapeType::kQuad;
+        q.center = {0, 0.75f, 0};
+        q.u = {1, 0, 0};
+        q.v = {0, 0, 1};
+        q.material = 1;
+        s.shapes.push_back(q);
+        s.camera.position = {0, below ? -1.5f : 0.4f, 2.5f};
+        s.camera.look_at = {0, 0, 0};
+        s.camera.fov_y_deg = 30;
+        RenderOptions opt;
+        opt.spp = 1024;
+        const film::Film bsdf_only = make_path_renderer()->render(s, opt);
+        scene::Light l;
+        l.type = scene::LightType::kArea;
+        l.position = q.center;
+        l.u = q.u;
+        l.v = q.v;
+        l.emission = e.ke;
+        l.shape = 1;
+        s.lights.push_back(l);
+        opt.spp = 256;
+        const film::Film mis = make_path_renderer()->render(s, opt);
+        const Vec3f a = mean(bsdf_only), b = mean(mis);
+        EXPECT_GT(b.x, 0.02f) << below;
+        EXPECT_NEAR(a.x, b.x, 0.03f * b.x) << below;
+    }
+}
+
 TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
     scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
     RenderOptions opt;
