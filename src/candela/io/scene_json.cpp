@@ -17,6 +17,7 @@
 #include "candela/core/error.h"
 #include "candela/io/obj.h"
 #include "candela/scene/mesh_ops.h"
+#include "candela/trace/bsdf/conductor.h"
 
 namespace candela::io {
 
@@ -593,7 +594,9 @@ private:
             const json& m = a[i];
             check_keys(m, p,
                        {"name", "ka", "kd", "ks", "ke", "shininess", "alpha", "kr", "kt", "ior",
-                        "illum", "two_sided", "back", "diffuse_texture", "checker", "gloss"});
+                        "illum", "two_sided", "back", "diffuse_texture", "checker", "gloss",
+                        "model", "base_color", "metallic", "roughness", "eta", "k", "conductor",
+                        "transmission", "measured"});
             scene::Material mat;
             mat.name = string(require(m, p, "name"), member(p, "name"));
             if (material_by_name_.count(mat.name)) {
@@ -630,6 +633,7 @@ private:
             }
             if (const json* v = get(m, "gloss"))
                 mat.gloss = number_in(*v, member(p, "gloss"), 0, 1e6, false, false, "[0, 1e6]");
+            read_physical_material(m, p, &mat);
             if (const json* v = get(m, "checker")) {
                 std::string cp = member(p, "checker");
                 if (get(m, "diffuse_texture"))
@@ -666,6 +670,72 @@ private:
             scene_.materials[index].back =
                 material_ref(a[i][std::string("back")], member(element(path, i), "back"));
         }
+    }
+
+    // The physical face of a material (scene.h, BsdfModel; the path tracer's trace/bsdf/).
+    void read_physical_material(const json& m, const std::string& p, scene::Material* mat) {
+        static const std::vector<std::pair<std::string, scene::BsdfModel>> kModels = {
+            {"auto", scene::BsdfModel::kAuto},
+            {"lambert", scene::BsdfModel::kLambert},
+            {"phong", scene::BsdfModel::kPhong},
+            {"blinn-phong", scene::BsdfModel::kBlinnPhong},
+            {"conductor", scene::BsdfModel::kConductor},
+            {"dielectric", scene::BsdfModel::kDielectric},
+            {"metallic-roughness", scene::BsdfModel::kMetallicRoughness},
+            {"measured", scene::BsdfModel::kMeasured}};
+        if (const json* v = get(m, "model")) {
+            std::vector<std::string> names;
+            for (const auto& [n, model] : kModels) names.push_back(n);
+            const std::string name = one_of(*v, member(p, "model"), names);
+            for (const auto& [n, model] : kModels)
+                if (n == name) mat->model = model;
+        }
+        if (const json* v = get(m, "base_color"))
+            mat->base_color = color(*v, member(p, "base_color"));
+        if (const json* v = get(m, "metallic"))
+            mat->metallic = number_in(*v, member(p, "metallic"), 0, 1, false, false, "[0, 1]");
+        if (const json* v = get(m, "roughness"))
+            mat->roughness = number_in(*v, member(p, "roughness"), 0, 1, false, false, "[0, 1]");
+        if (const json* v = get(m, "transmission")) {
+            mat->transmission =
+                number_in(*v, member(p, "transmission"), 0, 1, false, false, "[0, 1]");
+        }
+        if (const json* v = get(m, "conductor")) {
+            const std::string cp = member(p, "conductor");
+            if (get(m, "eta") || get(m, "k"))
+                fail_key(cp, cp + ": give either a conductor preset or eta and k, not both");
+            const std::string name = string(*v, cp);
+            const trace::ConductorPreset* preset = trace::conductor_preset(name);
+            if (!preset) {
+                const std::vector<std::string> names = {"gold", "copper", "silver", "aluminium"};
+                fail(cp, cp + " must be one of " + join(names) + ", got \"" + name + "\"" +
+                             did_you_mean(name, names));
+            }
+            mat->eta = preset->eta;
+            mat->k = preset->k;
+            if (!get(m, "model")) mat->model = scene::BsdfModel::kConductor;
+        }
+        if (const json* v = get(m, "eta")) {
+            const std::string ep = member(p, "eta");
+            if (v->is_number()) {
+                mat->eta = Vec3f(positive(*v, ep));
+            } else {
+                const Vec3f e = vec3(*v, ep);
+                for (int i = 0; i < 3; ++i)
+                    if (!(e[i] > 0)) fail(element(ep, i), element(ep, i) + " must be a number > 0");
+                mat->eta = e;
+            }
+        }
+        if (const json* v = get(m, "k")) mat->k = color(*v, member(p, "k"));
+        if (const json* v = get(m, "measured")) {
+            const std::string mp = member(p, "measured");
+            const std::string full = resolve(string(*v, mp));
+            if (!is_file(full)) fail(mp, mp + ": measured BRDF file \"" + full + "\" not found");
+            mat->measured = full;
+            if (!get(m, "model")) mat->model = scene::BsdfModel::kMeasured;
+        }
+        if (mat->model == scene::BsdfModel::kMeasured && mat->measured.empty())
+            fail_key(member(p, "model"), p + ": model \"measured\" needs a \"measured\" file");
     }
 
     // The checkerboard as an image over uv [0,1]² for the rasterizer (16 texels per square, at

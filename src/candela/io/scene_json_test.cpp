@@ -375,6 +375,71 @@ TEST_F(SceneJson, FogNegativeDensity) {
 
 // ---- every feature, read back ----
 
+// The physical face of materials (trace/bsdf/): every key read back, presets, defaults.
+TEST_F(SceneJson, RoundTripOfPhysicalMaterials) {
+    write("brdf/alum.binary", "not checked until render");
+    std::string path = write("scene.json", R"({
+  "version": 1,
+  "materials": [
+    {"name": "mr", "model": "metallic-roughness", "base_color": [0.9, 0.5, 0.1],
+     "metallic": 0.25, "roughness": 0.75, "transmission": 0.5, "ior": 1.4},
+    {"name": "metal", "model": "conductor", "eta": [0.2, 0.9, 1.1], "k": [3.9, 2.4, 2.1],
+     "roughness": 0},
+    {"name": "copper", "conductor": "copper", "roughness": 0.3},
+    {"name": "glass", "model": "dielectric", "ior": 1.5, "roughness": 0.2},
+    {"name": "merl", "measured": "brdf/alum.binary"},
+    {"name": "classic", "kd": 0.5, "model": "blinn-phong"},
+    {"name": "plain", "kd": 0.5},
+    {"name": "grey-metal", "model": "conductor", "eta": 1.7, "k": 2}
+  ]
+})");
+    scene::Scene s = read_scene_json(path);
+    ASSERT_EQ(s.materials.size(), 8u);
+    const scene::Material& mr = s.materials[0];
+    EXPECT_EQ(mr.model, scene::BsdfModel::kMetallicRoughness);
+    EXPECT_EQ(mr.base_color, (Vec3f{0.9f, 0.5f, 0.1f}));
+    EXPECT_EQ(mr.metallic, 0.25f);
+    EXPECT_EQ(mr.roughness, 0.75f);
+    EXPECT_EQ(mr.transmission, 0.5f);
+    EXPECT_EQ(mr.ior, 1.4f);
+    EXPECT_EQ(s.materials[1].model, scene::BsdfModel::kConductor);
+    EXPECT_EQ(s.materials[1].eta, (Vec3f{0.2f, 0.9f, 1.1f}));
+    EXPECT_EQ(s.materials[1].k, (Vec3f{3.9f, 2.4f, 2.1f}));
+    EXPECT_EQ(s.materials[1].roughness, 0);
+    // A preset fills eta and k (and the model, when none is given).
+    EXPECT_EQ(s.materials[2].model, scene::BsdfModel::kConductor);
+    EXPECT_NEAR(s.materials[2].eta.x, 0.2004f, 1e-3f);
+    EXPECT_NEAR(s.materials[2].k.x, 3.913f, 1e-3f);
+    EXPECT_EQ(s.materials[3].model, scene::BsdfModel::kDielectric);
+    EXPECT_EQ(s.materials[3].roughness, 0.2f);
+    EXPECT_EQ(s.materials[3].ior, 1.5f);
+    EXPECT_EQ(s.materials[4].model, scene::BsdfModel::kMeasured);
+    EXPECT_EQ(s.materials[4].measured, (dir_ / "brdf/alum.binary").string());
+    EXPECT_EQ(s.materials[5].model, scene::BsdfModel::kBlinnPhong);
+    EXPECT_EQ(s.materials[6].model, scene::BsdfModel::kAuto);
+    EXPECT_EQ(s.materials[6].roughness, 0.5f);  // scene.h's defaults
+    EXPECT_EQ(s.materials[7].eta, Vec3f(1.7f));
+    EXPECT_EQ(s.materials[7].k, Vec3f(2));
+}
+
+TEST_F(SceneJson, PhysicalMaterialErrors) {
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"model\": @\"ggx\"}]}",
+                 "materials[0].model must be one of auto, lambert, phong");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"roughness\": @1.5}]}",
+                 "materials[0].roughness must be a number in [0, 1]");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"metallic\": @-0.1}]}",
+                 "materials[0].metallic must be a number in [0, 1]");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"eta\": @0}]}",
+                 "materials[0].eta must be a number > 0");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"conductor\": @\"gld\"}]}",
+                 "did you mean \"gold\"");
+    expect_error(
+        "{\"version\": 1,\n \"materials\": [{\"name\": \"a\", \"measured\": @\"nope.binary\"}]}",
+        "measured BRDF file");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", @\"model\": \"measured\"}]}",
+                 "needs a \"measured\" file");
+}
+
 TEST_F(SceneJson, RoundTripOfEveryFeature) {
     write_png((dir_ / "tex.png").string(), 2, 1, {255, 255, 255, 0, 0, 0});
     write("m.mtl", "newmtl objmat\nKd 0.1 0.2 0.3\nmap_Kd tex.png\n");
