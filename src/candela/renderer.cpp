@@ -28,7 +28,7 @@ const Entry kRenderers[] = {
      trace::make_raycast_renderer},
     {"whitted", "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
      trace::make_whitted_renderer},
-    {"path", "Monte Carlo path tracing: Lambertian surfaces, next-event estimation, MIS",
+    {"path", "Monte Carlo path tracing: physical BSDFs, next-event estimation, MIS",
      trace::make_path_renderer},
     {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
      radiosity::make_radiosity_renderer},

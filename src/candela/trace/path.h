@@ -1,12 +1,14 @@
 // Unidirectional Monte Carlo path tracing (Kajiya, "The Rendering Equation", SIGGRAPH 1986),
-// `candela render -m path`: paths from the camera, Lambertian surfaces (kd/π, textures modulating
-// kd; kr, kt, ks are not yet modelled and shade as their kd), emission from every material's ke
-// (two-sided: quads, meshes, spheres, ... all emit from both faces), and at each vertex next-event
-// estimation towards
+// `candela render -m path`: paths from the camera, surfaces shaded by the physical BSDFs of
+// trace/bsdf/ (material_bsdf.h: Lambert, normalized Phong, GGX conductors and dielectrics, glTF
+// metallic-roughness, MERL; the classic kd, ks, kr, kt map onto them), emission from every
+// material's ke (two-sided: quads, meshes, spheres, ... all emit from both faces), and at each vertex next-event
+// estimation (for BSDFs with a non-delta lobe, on both sides of the surface) towards
 //   - area lights (Light::kArea, the emissive quad named by Light::shape): one uniform area sample
 //     per light per vertex, combined with BSDF sampling by Veach's power heuristic (Veach,
 //     "Robust Monte Carlo Methods for Light Transport Simulation", PhD thesis, 1997, §9.2);
-//     emitters that are no light's shape are found by BSDF sampling alone;
+//     emitters that are no light's shape are found by BSDF sampling alone; after a delta bounce
+//     (mirror, smooth glass) an emitter hit counts fully;
 //   - delta lights: a point or spot light has radiant intensity π·I (I = Light::diffuse, DESIGN.md
 //     "Light units") with inverse-square falloff — GL's kc, kl, kq are ignored — and GL's spot
 //     cone (cutoff, exponent); a directional light gives irradiance π·I·cosθ.
