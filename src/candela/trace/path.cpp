@@ -115,7 +115,10 @@ public:
             if (!(dot(n, ng) > 0)) n = ng;
             // The BSDF's frame is the outward shading normal (n on the side the ray arrives
             // from, turned back if the ray hit the back), so a dielectric knows inside from out.
-            const SurfaceBsdf bsdf(dot(hit.ng, d) < 0 ? n : -n, -d, bsdfs_.make(m, hit.uv));
+            const bool front = dot(hit.ng, d) < 0;
+            const Vec3f n_out = bsdfs_.shading_normal(m, hit, front ? n : -n);  // normal map
+            n = front ? n_out : -n_out;
+            const SurfaceBsdf bsdf(n_out, -d, bsdfs_.make(m, hit.uv));
             const uint64_t node = uint64_t(depth) + 1;
 
             if (!bsdf.all_delta()) L += beta * direct(hit, n, ng, bsdf, node, rng);

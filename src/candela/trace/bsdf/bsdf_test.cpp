@@ -453,6 +453,37 @@ TEST(BsdfMaterial, AutoRules) {
     EXPECT_TRUE(std::holds_alternative<LambertBxdf>(bsdfs.make(nullptr, {}).model));
 }
 
+// Normal maps: a 1×1 map of one tangent-space normal, in the frame of ∂p/∂u and ∂p/∂v.
+TEST(BsdfMaterial, NormalMapTiltsTheShadingNormal) {
+    scene::Scene s;
+    auto texel = [&](Vec3f rgb) {
+        scene::Texture t;
+        t.width = t.height = 1;
+        t.rgba = {rgb.x, rgb.y, rgb.z, 1};
+        s.textures.push_back(t);
+        return int(s.textures.size()) - 1;
+    };
+    scene::Material flat, tilt_u, tilt_v;
+    flat.normal_texture = texel({0.5f, 0.5f, 1});
+    tilt_u.normal_texture = texel({0.75f, 0.5f, 1});  // (0.5, 0, 1)
+    tilt_u.normal_scale = 2;                           // (1, 0, 1)
+    tilt_v.normal_texture = texel({0.5f, 0.75f, 1});  // (0, 0.5, 1)
+    s.materials = {flat, tilt_u, tilt_v, scene::Material{}};
+    const MaterialBsdfs bsdfs(s);
+    accel::Hit hit;
+    hit.ng = hit.ns = {0, 0, 1};
+    hit.dpdu = {2, 0, 0};
+    hit.dpdv = {0, -3, 0};  // the bitangent follows ∂p/∂v, here −y
+    const Vec3f n{0, 0, 1};
+    auto near = [](Vec3f a, Vec3f b) { return length(a - b) < 1e-5f; };
+    EXPECT_TRUE(near(bsdfs.shading_normal(&s.materials[0], hit, n), n));
+    EXPECT_TRUE(near(bsdfs.shading_normal(&s.materials[1], hit, n), normalize(Vec3f{1, 0, 1})));
+    EXPECT_TRUE(near(bsdfs.shading_normal(&s.materials[2], hit, n), normalize(Vec3f{0, -0.5f, 1})));
+    EXPECT_TRUE(near(bsdfs.shading_normal(&s.materials[3], hit, n), n));  // no map
+    // Seen from the back (n = −ng's side), the map works in the flipped frame.
+    EXPECT_TRUE(near(bsdfs.shading_normal(&s.materials[1], hit, -n), normalize(Vec3f{1, 0, -1})));
+}
+
 // MERL: synthetic tables.
 std::vector<double> merl_table(double r, double g, double b) {
     std::vector<double> t(size_t(Merl::kSize) * 3);

@@ -58,6 +58,22 @@ MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
     }
 }
 
+Vec3f MaterialBsdfs::shading_normal(const scene::Material* m, const accel::Hit& hit,
+                                    Vec3f n) const {
+    if (!m || m->normal_texture < 0 || m->normal_texture >= int(scene_.textures.size())) return n;
+    Vec3f t = hit.dpdu - n * dot(hit.dpdu, n);
+    if (!(dot(t, t) > 1e-20f)) return n;
+    t = normalize(t);
+    Vec3f b = cross(n, t);
+    if (dot(b, hit.dpdv) < 0) b = -b;
+    const Vec3f c = texture_rgb(scene_, m->normal_texture, hit.uv) * 2 - Vec3f(1);
+    const Vec3f mapped = t * (c.x * m->normal_scale) + b * (c.y * m->normal_scale) + n * c.z;
+    if (!(dot(mapped, mapped) > 0)) return n;
+    const Vec3f out = normalize(mapped);
+    const Vec3f ng = dot(hit.ng, n) < 0 ? -hit.ng : hit.ng;
+    return dot(out, ng) > 0 ? out : n;
+}
+
 Bsdf MaterialBsdfs::make(const scene::Material* m, Vec2f uv) const {
     Bsdf b;
     if (!m) return b;

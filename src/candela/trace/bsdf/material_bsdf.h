@@ -19,12 +19,16 @@
 //   metallic-roughness base_color, metallic, roughness, transmission, ior (ior = 1, the scene
 //                      default, reads as glTF's 1.5)
 //   measured           the MERL table at `measured`, loaded once when MaterialBsdfs is built
-// Normal maps are not applied yet.
+// Normal maps: normal_texture holds a tangent-space normal, rgb in [0, 1] → [−1, 1], x and y
+// scaled by normal_scale (glTF 2.0 §3.9.3); the tangent frame is the hit's ∂p/∂u made orthogonal
+// to the shading normal, the bitangent n × t turned to agree with ∂p/∂v (Mesh::tangents are not
+// read: the hit record has no barycentrics to interpolate them with).
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "candela/accel/ray.h"
 #include "candela/scene/scene.h"
 #include "candela/trace/bsdf/bsdf.h"
 #include "candela/trace/bsdf/measured/merl.h"
@@ -39,6 +43,11 @@ public:
     // The BSDF of material m (null: the GL default material, Lambert 0.8) at texture coordinate
     // uv.
     Bsdf make(const scene::Material* m, Vec2f uv) const;
+
+    // The shading normal after m's normal map, for the unit shading normal n on the geometric
+    // normal's side; n itself where there is no map, no tangent, or the mapped normal would
+    // leave the geometric normal's hemisphere.
+    Vec3f shading_normal(const scene::Material* m, const accel::Hit& hit, Vec3f n) const;
 
 private:
     const scene::Scene& scene_;
