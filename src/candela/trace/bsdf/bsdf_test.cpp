@@ -484,6 +484,42 @@ TEST(BsdfMaterial, NormalMapTiltsTheShadingNormal) {
     EXPECT_TRUE(near(bsdfs.shading_normal(&s.materials[1], hit, -n), normalize(Vec3f{1, 0, -1})));
 }
 
+// A mesh's own tangents (glTF TANGENT, w the bitangent's sign) take precedence over ∂p/∂u.
+TEST(BsdfMaterial, NormalMapUsesMeshTangents) {
+    scene::Scene s;
+    scene::Texture tex;
+    tex.width = tex.height = 1;
+    tex.rgba = {0.75f, 0.75f, 1, 1};  // (0.5, 0.5, 1)
+    s.textures.push_back(tex);
+    scene::Material m;
+    m.normal_texture = 0;
+    s.materials.push_back(m);
+    scene::Mesh mesh;  // one triangle in z = 0, tangent +x, bitangent −y (w = −1)
+    mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    mesh.indices = {0, 1, 2};
+    mesh.tangents = {{1, 0, 0, -1}, {1, 0, 0, -1}, {1, 0, 0, -1}};
+    s.meshes.push_back(mesh);
+    scene::Shape shape;
+    shape.type = scene::ShapeType::kMesh;
+    shape.mesh = 0;
+    shape.world_from_object = translate(Vec3f{0, 0, 2});
+    s.shapes.push_back(shape);
+    const MaterialBsdfs bsdfs(s);
+    accel::Hit hit;
+    hit.shape = 0;
+    hit.primitive = 0;
+    hit.p = {0.2f, 0.3f, 2};
+    hit.ng = hit.ns = {0, 0, 1};
+    hit.dpdu = {0, 1, 0};  // disagrees with the tangent on purpose
+    hit.dpdv = {1, 0, 0};
+    const Vec3f out = bsdfs.shading_normal(&s.materials[0], hit, {0, 0, 1});
+    EXPECT_LT(length(out - normalize(Vec3f{0.5f, -0.5f, 1})), 1e-5f);
+    // Without tangents, ∂p/∂u and ∂p/∂v give the frame.
+    s.meshes[0].tangents.clear();
+    const Vec3f du = MaterialBsdfs(s).shading_normal(&s.materials[0], hit, {0, 0, 1});
+    EXPECT_LT(length(du - normalize(Vec3f{0.5f, 0.5f, 1})), 1e-5f);
+}
+
 // MERL: synthetic tables.
 std::vector<double> merl_table(double r, double g, double b) {
     std::vector<double> t(size_t(Merl::kSize) * 3);

@@ -58,19 +58,69 @@ MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
     }
 }
 
+namespace {
+
+// The mesh's own tangent (glTF TANGENT: xyz, w = ±1 the bitangent's sign) interpolated at the hit,
+// world space; false where the hit is not on a mesh with tangents.
+bool mesh_tangent(const scene::Scene& scene, const accel::Hit& hit, Vec3f* t, float* sign) {
+    if (hit.shape < 0 || hit.shape >= int(scene.shapes.size())) return false;
+    const scene::Shape& shape = scene.shapes[size_t(hit.shape)];
+    if (shape.type != scene::ShapeType::kMesh || shape.mesh < 0 ||
+        shape.mesh >= int(scene.meshes.size()))
+        return false;
+    const scene::Mesh& mesh = scene.meshes[size_t(shape.mesh)];
+    if (mesh.tangents.size() != mesh.positions.size() || hit.primitive >= mesh.triangle_count())
+        return false;
+    const uint32_t* idx = &mesh.indices[size_t(hit.primitive) * 3];
+    if (idx[0] >= mesh.positions.size() || idx[1] >= mesh.positions.size() ||
+        idx[2] >= mesh.positions.size())
+        return false;
+    // Barycentric coordinates of the hit point in the world-space triangle.
+    const Mat4& w = shape.world_from_object;
+    const Vec3f p0 = transform_point(w, mesh.positions[idx[0]]);
+    const Vec3f e1 = transform_point(w, mesh.positions[idx[1]]) - p0;
+    const Vec3f e2 = transform_point(w, mesh.positions[idx[2]]) - p0;
+    const Vec3f q = hit.p - p0;
+    const float d00 = dot(e1, e1), d01 = dot(e1, e2), d11 = dot(e2, e2);
+    const float d20 = dot(q, e1), d21 = dot(q, e2), den = d00 * d11 - d01 * d01;
+    if (!(std::fabs(den) > 0)) return false;
+    const float b1 = (d11 * d20 - d01 * d21) / den, b2 = (d00 * d21 - d01 * d20) / den;
+    const float b0 = 1 - b1 - b2;
+    const Vec4f& t0 = mesh.tangents[idx[0]];
+    const Vec4f& t1 = mesh.tangents[idx[1]];
+    const Vec4f& t2 = mesh.tangents[idx[2]];
+    const Vec3f local{t0.x * b0 + t1.x * b1 + t2.x * b2, t0.y * b0 + t1.y * b1 + t2.y * b2,
+                      t0.z * b0 + t1.z * b1 + t2.z * b2};
+    *t = transform_vector(w, local);
+    *sign = t0.w < 0 ? -1.0f : 1.0f;
+    return true;
+}
+
+}  // namespace
+
 Vec3f MaterialBsdfs::shading_normal(const scene::Material* m, const accel::Hit& hit,
                                     Vec3f n) const {
     if (!m || m->normal_texture < 0 || m->normal_texture >= int(scene_.textures.size())) return n;
-    Vec3f t = hit.dpdu - n * dot(hit.dpdu, n);
+    Vec3f tangent = hit.dpdu;
+    float sign = 0;  // 0: the bitangent follows ∂p/∂v
+    mesh_tangent(scene_, hit, &tangent, &sign);
+    Vec3f t = tangent - n * dot(tangent, n);
     if (!(dot(t, t) > 1e-20f)) return n;
     t = normalize(t);
-    Vec3f b = cross(n, t);
-    if (dot(b, hit.dpdv) < 0) b = -b;
+    const Vec3f ng = dot(hit.ng, n) < 0 ? -hit.ng : hit.ng;  // on n's side
+    Vec3f b;
+    if (sign != 0) {
+        // glTF: bitangent = cross(normal, tangent)·w with the outward normal, whichever side n is.
+        const Vec3f n_outward = dot(hit.ng, n) < 0 ? -n : n;
+        b = cross(n_outward, t) * sign;
+    } else {
+        b = cross(n, t);
+        if (dot(b, hit.dpdv) < 0) b = -b;
+    }
     const Vec3f c = texture_rgb(scene_, m->normal_texture, hit.uv) * 2 - Vec3f(1);
     const Vec3f mapped = t * (c.x * m->normal_scale) + b * (c.y * m->normal_scale) + n * c.z;
     if (!(dot(mapped, mapped) > 0)) return n;
     const Vec3f out = normalize(mapped);
-    const Vec3f ng = dot(hit.ng, n) < 0 ? -hit.ng : hit.ng;
     return dot(out, ng) > 0 ? out : n;
 }
 
