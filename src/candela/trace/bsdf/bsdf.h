@@ -21,6 +21,7 @@
 #include "candela/trace/bsdf/mirror.h"
 #include "candela/trace/bsdf/phong.h"
 #include "candela/trace/bsdf/sampling.h"
+#include "candela/trace/sampler.h"
 
 namespace candela::trace {
 
@@ -47,16 +48,17 @@ struct Bsdf {
         return std::visit([](const auto& m) { return m.all_delta(); }, model);
     }
 
-    // The directional albedo ∫ f |cosθi| dωi for wo, estimated with n² stratified samples of
-    // sample() (deterministic: the same wo gives the same estimate).
+    // The directional albedo ∫ f |cosθi| dωi for wo, estimated with n² samples of sample():
+    // u2 stratified on an n × n grid, u1 (the lobe choice) hashed independently of it
+    // (deterministic: the same wo gives the same estimate).
     Vec3f albedo(Vec3f wo, int n = 8) const {
         Vec3f sum;
         for (int i = 0; i < n; ++i) {
             for (int j = 0; j < n; ++j) {
-                const float u1 = (float(i * n + j) + 0.5f) / float(n * n);
-                const Vec2f u2{(float(i) + 0.5f) / float(n),
-                               (float(j) + 0.5f) / float(n)};
-                const BsdfSample s = sample(wo, u1, u2);
+                const PixelSampler rng(0x5EED, 0, uint64_t(i * n + j));
+                const Vec2f u2{(float(i) + rng.uniform(1)) / float(n),
+                               (float(j) + rng.uniform(2)) / float(n)};
+                const BsdfSample s = sample(wo, rng.uniform(0), u2);
                 if (s.valid()) sum += s.f * (abs_cos_theta(s.wi) / s.pdf);
             }
         }

@@ -38,7 +38,8 @@ double chi2_upper_tail(double x, int k) {
     return 0.5 * std::erfc(z / std::sqrt(2.0));
 }
 
-constexpr int kChi2Tests = 64;  // an upper bound on the χ² tests below, for Šidák's correction
+// The number of χ² tests below (16 expect_chi2 calls of 6 each, and one), for Šidák's correction.
+constexpr int kChi2Tests = 97;
 const double kSignificance = 1 - std::pow(1 - 0.01, 1.0 / kChi2Tests);
 
 struct Chi2 {
@@ -232,8 +233,10 @@ TEST(BsdfEnergy, AlbedoAtMostOne) {
         EXPECT_NEAR(albedo(Bsdf{PhongBxdf{Vec3f(0), Vec3f(1), n, true}}, direction(0)).x, 1, 0.01);
     }
     // The Bsdf's own deterministic estimate agrees with the Monte Carlo one.
-    const Bsdf g{gold(0.5f)};
-    EXPECT_NEAR(g.albedo(direction(30), 32).x, albedo(g, direction(30)).x, 0.02);
+    for (const Bsdf& g : {Bsdf{gold(0.5f)}, Bsdf{PhongBxdf{Vec3f(0.3f), Vec3f(0.6f), 30, false}},
+                          Bsdf{MetallicRoughnessBxdf::make(Vec3f(0.7f), 0.3f, 0.4f, 0.5f, 1.5f)}}) {
+        EXPECT_NEAR(g.albedo(direction(30), 32).x, albedo(g, direction(30)).x, 0.02);
+    }
 }
 
 TEST(BsdfEnergy, DielectricIsLossless) {
