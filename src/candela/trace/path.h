@@ -2,8 +2,9 @@
 // `candela render -m path`: paths from the camera, surfaces shaded by the physical BSDFs of
 // trace/bsdf/ (material_bsdf.h: Lambert, normalized Phong, GGX conductors and dielectrics, glTF
 // metallic-roughness, MERL; the classic kd, ks, kr, kt map onto them), emission from every
-// material's ke (two-sided: quads, meshes, spheres, ... all emit from both faces), and at each vertex next-event
-// estimation (for BSDFs with a non-delta lobe, on both sides of the surface) towards
+// material's ke (two-sided: quads, meshes, spheres, ... all emit from both faces), and at each
+// vertex next-event estimation (for BSDFs with a non-delta lobe, on both sides of the surface)
+// towards
 //   - area lights (Light::kArea, the emissive quad named by Light::shape): one uniform area sample
 //     per light per vertex, combined with BSDF sampling by Veach's power heuristic (Veach,
 //     "Robust Monte Carlo Methods for Light Transport Simulation", PhD thesis, 1997, §9.2);

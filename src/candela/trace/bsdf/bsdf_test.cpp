@@ -6,6 +6,8 @@
 // ≤ 1), reciprocity, the normalisation of GGX's D, Fresnel against closed forms (normal
 // incidence, Brewster's angle, the conductor reflectance (n−1)²+k² / (n+1)²+k²), total internal
 // reflection, and the MERL reader against synthetic tables.
+#include "candela/trace/bsdf/bsdf.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,7 +18,6 @@
 #include <vector>
 
 #include "candela/core/error.h"
-#include "candela/trace/bsdf/bsdf.h"
 #include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/optics.h"
 #include "candela/trace/sampler.h"
@@ -207,16 +208,20 @@ TEST(BsdfEnergy, AlbedoAtMostOne) {
     std::vector<std::pair<std::string, Bsdf>> models = {
         {"lambert", Bsdf{LambertBxdf{Vec3f(1)}}},
         {"mirror+diffuse", Bsdf{MirrorDiffuseBxdf{Vec3f(0.5f), Vec3f(0.5f)}}},
-        {"measured-free conductor F=1", Bsdf{ConductorBxdf{Ggx{0.3f}, {ConductorFresnel::Kind::kConstant, Vec3f(1), Vec3f(0)}}}},
+        {"measured-free conductor F=1",
+         Bsdf{ConductorBxdf{Ggx{0.3f}, {ConductorFresnel::Kind::kConstant, Vec3f(1), Vec3f(0)}}}},
         {"gold", Bsdf{gold(0.5f)}},
         {"smooth gold", Bsdf{gold(0)}},
         {"mr white dielectric", Bsdf{MetallicRoughnessBxdf::make(Vec3f(1), 0, 0.5f, 0, 1.5f)}},
         {"mr white metal", Bsdf{MetallicRoughnessBxdf::make(Vec3f(1), 1, 0.3f, 0, 1.5f)}},
     };
     for (float n : {0.0f, 1.0f, 10.0f, 100.0f}) {
-        models.push_back({"phong " + std::to_string(n), Bsdf{PhongBxdf{Vec3f(0), Vec3f(1), n, false}}});
-        models.push_back({"phong mixed " + std::to_string(n), Bsdf{PhongBxdf{Vec3f(0.5f), Vec3f(0.5f), n, false}}});
-        models.push_back({"blinn " + std::to_string(n), Bsdf{PhongBxdf{Vec3f(0), Vec3f(1), n, true}}});
+        models.push_back(
+            {"phong " + std::to_string(n), Bsdf{PhongBxdf{Vec3f(0), Vec3f(1), n, false}}});
+        models.push_back({"phong mixed " + std::to_string(n),
+                          Bsdf{PhongBxdf{Vec3f(0.5f), Vec3f(0.5f), n, false}}});
+        models.push_back(
+            {"blinn " + std::to_string(n), Bsdf{PhongBxdf{Vec3f(0), Vec3f(1), n, true}}});
     }
     for (const auto& [name, b] : models) {
         for (float theta : {0.0f, 30.0f, 60.0f, 85.0f}) {
@@ -253,7 +258,9 @@ TEST(BsdfEnergy, DielectricIsLossless) {
                 EXPECT_LE(a, 1.01f) << r << " " << side * theta;
                 // From inside, where most light is totally reflected, single scattering loses
                 // more (Walter et al. 2007 §5.4): 0.74 at roughness 0.6, 60° measured.
-                EXPECT_GE(a, theta >= 80 ? 0.6f : side > 0 ? 0.85f : 0.65f)
+                EXPECT_GE(a, theta >= 80 ? 0.6f
+                             : side > 0  ? 0.85f
+                                         : 0.65f)
                     << r << " " << side * theta;
             }
         }
@@ -469,7 +476,7 @@ TEST(BsdfMaterial, NormalMapTiltsTheShadingNormal) {
     scene::Material flat, tilt_u, tilt_v;
     flat.normal_texture = texel({0.5f, 0.5f, 1});
     tilt_u.normal_texture = texel({0.75f, 0.5f, 1});  // (0.5, 0, 1)
-    tilt_u.normal_scale = 2;                           // (1, 0, 1)
+    tilt_u.normal_scale = 2;                          // (1, 0, 1)
     tilt_v.normal_texture = texel({0.5f, 0.75f, 1});  // (0, 0.5, 1)
     s.materials = {flat, tilt_u, tilt_v, scene::Material{}};
     const MaterialBsdfs bsdfs(s);

@@ -22,9 +22,10 @@ enum BsdfFlags : uint8_t {
 };
 
 struct BsdfSample {
-    Vec3f wi;        // local frame, unit
-    Vec3f f;         // BSDF value (radiance transport: transmission divided by η², PBRT §9.5.2)
-    float pdf = 0;   // solid angle; for a delta lobe the discrete probability of choosing it; 0 = none
+    Vec3f wi;  // local frame, unit
+    Vec3f f;   // BSDF value (radiance transport: transmission divided by η², PBRT §9.5.2)
+    float pdf =
+        0;  // solid angle; for a delta lobe the discrete probability of choosing it; 0 = none
     uint8_t flags = 0;
     bool delta() const { return (flags & kBsdfDelta) != 0; }
     bool valid() const { return pdf > 0; }

@@ -46,9 +46,12 @@ struct ConductorFresnel {
 
     Vec3f eval(float cos_i) const {
         switch (kind) {
-            case Kind::kComplex: return fresnel_complex(cos_i, a, b);
-            case Kind::kSchlick: return fresnel_schlick(cos_i, a);
-            case Kind::kConstant: return a;
+            case Kind::kComplex:
+                return fresnel_complex(cos_i, a, b);
+            case Kind::kSchlick:
+                return fresnel_schlick(cos_i, a);
+            case Kind::kConstant:
+                return a;
         }
         return a;
     }

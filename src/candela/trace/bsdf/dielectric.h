@@ -53,8 +53,7 @@ struct DielectricBxdf {
         if (!half_vector(wo, wi, &wm, &etap)) return Vec3f(0);
         const float co = wo.z, ci = wi.z;
         const float fr = fresnel_dielectric(dot(wo, wm), eta);
-        if (co * ci > 0)
-            return Vec3f(ggx.d(wm) * ggx.g2(wo, wi) * fr / std::fabs(4 * ci * co));
+        if (co * ci > 0) return Vec3f(ggx.d(wm) * ggx.g2(wo, wi) * fr / std::fabs(4 * ci * co));
         const float denom = sq(dot(wi, wm) + dot(wo, wm) / etap) * ci * co;
         const float ft = ggx.d(wm) * (1 - fr) * ggx.g2(wo, wi) *
                          std::fabs(dot(wi, wm) * dot(wo, wm) / denom) / (etap * etap);

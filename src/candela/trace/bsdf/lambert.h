@@ -36,9 +36,7 @@ struct Lambert {
 struct LambertBxdf {
     Vec3f kd;
 
-    Vec3f eval(Vec3f wo, Vec3f wi) const {
-        return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0);
-    }
+    Vec3f eval(Vec3f wo, Vec3f wi) const { return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0); }
     float pdf(Vec3f wo, Vec3f wi) const {
         return same_hemisphere(wo, wi) ? abs_cos_theta(wi) / kPi : 0.0f;
     }

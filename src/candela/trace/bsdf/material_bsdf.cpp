@@ -147,9 +147,15 @@ Bsdf MaterialBsdfs::make(const scene::Material* m, Vec2f uv) const {
                 b.model = LambertBxdf{kd()};
             }
             break;
-        case scene::BsdfModel::kLambert: b.model = LambertBxdf{kd()}; break;
-        case scene::BsdfModel::kPhong: b.model = phong(kd(), m->ks, m->shininess, false); break;
-        case scene::BsdfModel::kBlinnPhong: b.model = phong(kd(), m->ks, m->shininess, true); break;
+        case scene::BsdfModel::kLambert:
+            b.model = LambertBxdf{kd()};
+            break;
+        case scene::BsdfModel::kPhong:
+            b.model = phong(kd(), m->ks, m->shininess, false);
+            break;
+        case scene::BsdfModel::kBlinnPhong:
+            b.model = phong(kd(), m->ks, m->shininess, true);
+            break;
         case scene::BsdfModel::kConductor: {
             ConductorBxdf c;
             c.ggx.alpha = roughness_to_alpha(m->roughness);

@@ -19,11 +19,11 @@
 //   metallic-roughness base_color, metallic, roughness, transmission, ior (ior = 1, the scene
 //                      default, reads as glTF's 1.5)
 //   measured           the MERL table at `measured`, loaded once when MaterialBsdfs is built
-// Normal maps (PBRT ch. 10, "Normal Mapping"): normal_texture holds a tangent-space normal, rgb in [0, 1] → [−1, 1], x and y
-// scaled by normal_scale (glTF 2.0 §3.9.3). The tangent is the mesh's own (Mesh::tangents,
-// interpolated at the hit's barycentric coordinates, bitangent = n × t · w as glTF defines it)
-// where it has them, else the hit's ∂p/∂u with the bitangent n × t turned to agree with ∂p/∂v;
-// either is made orthogonal to the shading normal.
+// Normal maps (PBRT ch. 10, "Normal Mapping"): normal_texture holds a tangent-space normal, rgb in
+// [0, 1] → [−1, 1], x and y scaled by normal_scale (glTF 2.0 §3.9.3). The tangent is the mesh's own
+// (Mesh::tangents, interpolated at the hit's barycentric coordinates, bitangent = n × t · w as glTF
+// defines it) where it has them, else the hit's ∂p/∂u with the bitangent n × t turned to agree with
+// ∂p/∂v; either is made orthogonal to the shading normal.
 #pragma once
 
 #include <memory>

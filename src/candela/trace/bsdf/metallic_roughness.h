@@ -30,8 +30,8 @@
 namespace candela::trace {
 
 struct MetallicRoughnessBxdf {
-    Ggx ggx;             // alpha ≥ kSmoothAlpha
-    Vec3f c_diff;        // base·(1 − metallic)·(1 − transmission)
+    Ggx ggx;               // alpha ≥ kSmoothAlpha
+    Vec3f c_diff;          // base·(1 − metallic)·(1 − transmission)
     Vec3f spec_a, spec_b;  // F = spec_a + spec_b·(1 − wo·h)⁵
     float glass_weight = 0;
     DielectricBxdf glass;

@@ -18,9 +18,7 @@ struct MirrorDiffuseBxdf {
         const float lr = luminance(kr), ld = luminance(kd);
         return lr + ld > 0 ? lr / (lr + ld) : 1.0f;
     }
-    Vec3f eval(Vec3f wo, Vec3f wi) const {
-        return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0);
-    }
+    Vec3f eval(Vec3f wo, Vec3f wi) const { return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0); }
     float pdf(Vec3f wo, Vec3f wi) const {
         return same_hemisphere(wo, wi) ? (1 - mirror_probability()) * abs_cos_theta(wi) / kPi
                                        : 0.0f;

@@ -12,12 +12,10 @@ namespace candela::trace {
 
 namespace {
 
-constexpr double kRedScale = 1.0 / 1500.0, kGreenScale = 1.15 / 1500.0,
-                 kBlueScale = 1.66 / 1500.0;
+constexpr double kRedScale = 1.0 / 1500.0, kGreenScale = 1.15 / 1500.0, kBlueScale = 1.66 / 1500.0;
 
 [[noreturn]] void malformed(const std::string& path, size_t offset, const std::string& what) {
-    throw Error(path, 0, 0,
-                "MERL BRDF: " + what + " at byte offset " + std::to_string(offset));
+    throw Error(path, 0, 0, "MERL BRDF: " + what + " at byte offset " + std::to_string(offset));
 }
 
 int clamp_index(int i, int n) { return std::clamp(i, 0, n - 1); }
