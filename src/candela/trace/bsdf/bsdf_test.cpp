@@ -162,10 +162,14 @@ TEST(BsdfChi2, BlinnPhong) {
 }
 
 TEST(BsdfChi2, RoughConductor) {
-    for (float r : {0.4f, 0.6f, 0.9f}) {
+    for (float r : {0.4f, 0.6f}) {
         expect_chi2(Bsdf{gold(r)}, "conductor roughness " + std::to_string(r),
                     4000 + uint64_t(r * 100));
     }
+}
+
+TEST(BsdfChi2, VeryRoughConductor) {
+    expect_chi2(Bsdf{gold(0.9f)}, "conductor roughness 0.9", 4090);
 }
 
 TEST(BsdfChi2, RoughDielectric) {
@@ -632,7 +636,7 @@ TEST_F(BsdfMerl, MeasuredModelSamplesCosine) {
     const Bsdf b = bsdfs.make(&s.materials[0], {});
     ASSERT_TRUE(std::holds_alternative<MeasuredBxdf>(b.model));
     // A constant table of 1/π is a white Lambertian surface: albedo 1.
-    EXPECT_NEAR(albedo(b, direction(35)).x, 1, 1e-3f);
+    EXPECT_NEAR(albedo(b, direction(35), false, 2000).x, 1, 1e-3f);
     const Chi2 r = chi2_test(b, direction(35), 99, 50000);
     EXPECT_GT(r.p_value, kSignificance) << r.detail;
 }
