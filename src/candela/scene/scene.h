@@ -78,7 +78,7 @@ enum class BsdfModel {
     kAuto,               // from the classic coefficients: Lambert, normalized Phong, mirror, glass
     kLambert,            // kd/π
     kPhong,              // energy-conserving normalized Phong: kd/π + ks·(n+2)/(2π)·cosⁿα (R·V)
-    kBlinnPhong,         // the same with N·H: kd/π + ks·(n+8)/(8π)·cosⁿθh
+    kBlinnPhong,         // the same with N·H, exactly normalized: ks·(n+2)(n+4)/(8π(2^(−n/2)+n))·cosⁿθh
     kConductor,          // GGX rough conductor (complex IOR eta, k); smooth when roughness = 0
     kDielectric,         // GGX rough dielectric (ior); smooth when roughness = 0
     kMetallicRoughness,  // glTF 2.0 metallic-roughness (+ KHR_materials_transmission, ior)
@@ -116,7 +116,7 @@ struct Material {
     float metallic = 0;                  // kMetallicRoughness, [0, 1]
     float roughness = 0.5f;              // GGX: perceptual roughness, alpha = roughness²
     float anisotropy = 0;                // GGX: reserved, 0 = isotropic
-    Vec3f eta{0.2f, 0.92f, 1.1f};        // kConductor: complex IOR eta + i·k per RGB (default gold)
+    Vec3f eta{0.2f, 0.92f, 1.1f};        // kConductor: complex IOR eta + i·k per RGB (default copper)
     Vec3f k{3.9f, 2.45f, 2.14f};
     float transmission = 0;              // kMetallicRoughness: KHR_materials_transmission
     std::string measured;                // kMeasured: path of a MERL .binary file (resolved)
