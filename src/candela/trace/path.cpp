@@ -9,6 +9,7 @@
 #include "candela/trace/bsdf/lambert.h"
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/camera.h"
+#include "candela/trace/lights.h"
 #include "candela/trace/local.h"
 #include "candela/trace/sampler.h"
 
@@ -17,67 +18,21 @@ namespace candela::trace {
 namespace {
 
 constexpr int kTile = 16;
-constexpr int kRouletteDepth = 3;  // bounces before Russian roulette starts
 
 // What the random numbers at a path vertex are for (sampler.h's node_dimension, node = bounce+1).
-enum Purpose : uint64_t { kBsdf = 1, kRoulette = 2, kAreaLight = 16 };
-
-// An emissive quad to sample: world space.
-struct AreaLight {
-    Vec3f corner, u, v, n;  // corner + a·u + b·v, a, b in [0, 1]; n = unit u×v
-    float area = 0;
-    Vec3f le;  // radiance: the quad material's ke
-    int shape = -1;
-};
-
-struct DeltaLight {
-    scene::LightType type = scene::LightType::kPoint;
-    Vec3f position, direction;  // direction: the way a directional light travels (unit)
-    Vec3f intensity;            // π·I
-    Vec3f spot_direction;       // unit
-    float spot_cos = -1, spot_exponent = 0;
-    bool spot = false;
-};
+enum Purpose : uint64_t { kBsdf = 1, kRoulette = 2, kLightSelect = 3, kLightSample = 16 };
 
 class Tracer {
 public:
-    Tracer(const scene::Scene& scene, const accel::Intersector& accel)
-        : scene_(scene), accel_(accel), max_depth_(std::max(0, scene.settings.whitted.max_depth)) {
-        light_of_shape_.assign(scene.shapes.size(), -1);
-        for (const scene::Light& l : scene.lights) {
-            if (l.type == scene::LightType::kArea) {
-                if (l.shape < 0 || l.shape >= int(scene.shapes.size())) continue;
-                const scene::Shape& s = scene.shapes[size_t(l.shape)];
-                if (s.type != scene::ShapeType::kQuad) continue;
-                AreaLight a;
-                const Vec3f c = transform_point(s.world_from_object, s.center);
-                a.u = transform_vector(s.world_from_object, s.u);
-                a.v = transform_vector(s.world_from_object, s.v);
-                a.corner = c - a.u * 0.5f - a.v * 0.5f;
-                const Vec3f uv = cross(a.u, a.v);
-                a.area = length(uv);
-                if (!(a.area > 0)) continue;
-                a.n = uv / a.area;
-                const scene::Material* m = material(l.shape);
-                a.le = m ? m->ke : Vec3f(0);
-                if (!(max_component(a.le) > 0)) continue;
-                a.shape = l.shape;
-                light_of_shape_[size_t(l.shape)] = int(areas_.size());
-                areas_.push_back(a);
-                continue;
-            }
-            DeltaLight d;
-            d.type = l.type;
-            d.position = l.position;
-            d.direction = normalize(l.direction);
-            d.intensity = l.diffuse * kPi;
-            d.spot = l.type == scene::LightType::kSpot && l.spot_cutoff_deg < 180;
-            d.spot_direction = normalize(l.spot_direction);
-            d.spot_cos = std::cos(radians(l.spot_cutoff_deg));
-            d.spot_exponent = l.spot_exponent;
-            deltas_.push_back(d);
-        }
-    }
+    Tracer(const scene::Scene& scene, const accel::Intersector& accel,
+           PathStrategy strategy = PathStrategy::kMis)
+        : scene_(scene),
+          accel_(accel),
+          lights_(scene),
+          max_depth_(std::max(0, scene.settings.path.max_depth)),
+          roulette_depth_(std::max(0, scene.settings.path.roulette_depth)),
+          nee_(strategy != PathStrategy::kBsdf),
+          bsdf_hits_(strategy != PathStrategy::kLight) {}
 
     // The radiance arriving along `ray` from the first surface it hits.
     Vec3f radiance(accel::Ray ray, const PixelSampler& rng) const {
@@ -86,22 +41,19 @@ public:
         for (int depth = 0;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
-                L += beta * scene_.background;
+                L += beta * lights_.environment(normalize(ray.d)) *
+                     emitted_weight(bsdf_pdf, lights_.pdf_environment(normalize(ray.d)));
                 break;
             }
             const Vec3f d = normalize(ray.d);
             const scene::Material* m = material(hit.shape);
             if (m && max_component(m->ke) > 0) {
-                float w = 1;
-                const int li = light_of(hit.shape);
-                if (li >= 0 && bsdf_pdf > 0) {
-                    const AreaLight& a = areas_[size_t(li)];
-                    const float dist = hit.t * length(ray.d);
-                    const float cos_l = std::fabs(dot(a.n, d));
-                    const float light_pdf = cos_l > 0 ? dist * dist / (cos_l * a.area) : 0;
-                    w = power_heuristic(bsdf_pdf, light_pdf);
-                }
-                L += beta * m->ke * w;
+                float light_pdf = 0;  // 0: not a light NEE can sample
+                const int li = lights_.light_of_shape(hit.shape);
+                if (li >= 0 && bsdf_pdf > 0)
+                    light_pdf = lights_.pdf(size_t(li), ray.o, d, hit.p, hit.ng,
+                                            hit.t * length(ray.d));
+                L += beta * m->ke * emitted_weight(bsdf_pdf, light_pdf);
             }
             if (depth >= max_depth_) break;
 
@@ -121,7 +73,7 @@ public:
             beta = beta * s.f * (dot(s.wi, n) / s.pdf);
             bsdf_pdf = s.pdf;
 
-            if (depth + 1 >= kRouletteDepth) {
+            if (depth + 1 >= roulette_depth_) {
                 const float survive = std::min(1.0f, max_component(beta));
                 if (!(survive > 0)) break;
                 if (survive < 1) {
@@ -141,17 +93,21 @@ private:
         if (mi < 0 || mi >= int(scene_.materials.size())) return nullptr;
         return &scene_.materials[size_t(mi)];
     }
-    int light_of(int shape) const {
-        return shape >= 0 && shape < int(light_of_shape_.size()) ? light_of_shape_[size_t(shape)]
-                                                                 : -1;
+    // The MIS weight of emission found by a BSDF-sampled ray whose light-sampling pdf is
+    // `light_pdf` (0: NEE cannot sample it): 1 for camera rays and unsampled emitters.
+    float emitted_weight(float bsdf_pdf, float light_pdf) const {
+        if (!(bsdf_pdf > 0) || !(light_pdf > 0)) return 1;
+        if (!nee_) return 1;
+        if (!bsdf_hits_) return 0;
+        return power_heuristic(bsdf_pdf, light_pdf);
     }
 
-    // Next-event estimation: every delta light, and one sample on every area light, MIS-weighted
-    // against the BSDF's pdf.
+    // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
+    // MIS-weighted against the BSDF's pdf.
     Vec3f direct(const accel::Hit& hit, Vec3f n, Vec3f ng, const Lambert& bsdf, uint64_t node,
                  const PixelSampler& rng) const {
         Vec3f c;
-        for (const DeltaLight& l : deltas_) {
+        for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
             accel::Ray shadow;
             if (l.type == scene::LightType::kDirectional) {
@@ -177,31 +133,25 @@ private:
             if (accel_.occluded(shadow, shadow.t_max)) continue;
             c += bsdf.f(n, wi) * e * cos_s;
         }
-        for (size_t i = 0; i < areas_.size(); ++i) {
-            const AreaLight& a = areas_[i];
-            const Vec2f u = rng.uniform2(node_dimension(node, kAreaLight + i));
-            const Vec3f q = a.corner + a.u * u.x + a.v * u.y;
-            const Vec3f to = q - hit.p;
-            const float d2 = dot(to, to);
-            if (!(d2 > 0)) continue;
-            const Vec3f wi = to / std::sqrt(d2);
-            const float cos_s = dot(n, wi), cos_l = std::fabs(dot(a.n, wi));
-            if (!(cos_s > 0) || !(dot(ng, wi) > 0) || !(cos_l > 0)) continue;
-            const accel::Ray shadow = accel::spawn_ray_to(hit.p, ng, q);
-            if (accel_.occluded(shadow, shadow.t_max)) continue;
-            const float light_pdf = d2 / (cos_l * a.area);  // solid angle
-            const float w = power_heuristic(light_pdf, bsdf.pdf(n, wi));
-            c += bsdf.f(n, wi) * a.le * (cos_s * w / light_pdf);
-        }
+        if (!nee_ || !lights_.has_emitters()) return c;
+        const LightSample ls = lights_.sample(hit.p, rng.uniform(node_dimension(node, kLightSelect)),
+                                              rng.uniform2(node_dimension(node, kLightSample)));
+        if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
+        const float cos_s = dot(n, ls.wi);
+        if (!(cos_s > 0) || !(dot(ng, ls.wi) > 0)) return c;
+        const accel::Ray shadow = ls.infinite ? accel::spawn_ray(hit.p, ng, ls.wi)
+                                              : accel::spawn_ray_to(hit.p, ng, ls.p);
+        if (accel_.occluded(shadow, shadow.t_max)) return c;
+        const float w = bsdf_hits_ ? power_heuristic(ls.pdf, bsdf.pdf(n, ls.wi)) : 1.0f;
+        c += bsdf.f(n, ls.wi) * ls.le * (cos_s * w / ls.pdf);
         return c;
     }
 
     const scene::Scene& scene_;
     const accel::Intersector& accel_;
-    int max_depth_;
-    std::vector<AreaLight> areas_;
-    std::vector<DeltaLight> deltas_;
-    std::vector<int> light_of_shape_;  // shape → index in areas_, or −1
+    LightSet lights_;
+    int max_depth_, roulette_depth_;
+    bool nee_, bsdf_hits_;  // the estimators PathStrategy enables
 };
 
 class PathRenderer final : public Renderer {
@@ -221,7 +171,7 @@ public:
         const uint64_t seed = scene.settings.seed;
         auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
         const CameraRays camera(scene.camera, w, h);
-        const Tracer tracer(scene, *accel);
+        const Tracer tracer(scene, *accel, options_.strategy);
 
         // Stratified jitter over an nx × ny grid of the pixel.
         const int nx = std::max(1, int(std::sqrt(double(spp))));

@@ -2,18 +2,21 @@
 // `candela render -m path`: paths from the camera, Lambertian surfaces (kd/π, textures modulating
 // kd; kr, kt, ks are not yet modelled and shade as their kd), emission from every material's ke
 // (two-sided: quads, meshes, spheres, ... all emit from both faces), and at each vertex next-event
-// estimation towards
-//   - area lights (Light::kArea, the emissive quad named by Light::shape): one uniform area sample
-//     per light per vertex, combined with BSDF sampling by Veach's power heuristic (Veach,
-//     "Robust Monte Carlo Methods for Light Transport Simulation", PhD thesis, 1997, §9.2);
-//     emitters that are no light's shape are found by BSDF sampling alone;
-//   - delta lights: a point or spot light has radiant intensity π·I (I = Light::diffuse, DESIGN.md
-//     "Light units") with inverse-square falloff — GL's kc, kl, kq are ignored — and GL's spot
-//     cone (cutoff, exponent); a directional light gives irradiance π·I·cosθ.
+// estimation (trace/lights.h) towards
+//   - every delta light at every vertex: a point or spot light has radiant intensity π·I
+//     (I = Light::diffuse, DESIGN.md "Light units") with inverse-square falloff — GL's kc, kl, kq
+//     are ignored — and GL's spot cone (cutoff, exponent); a directional light gives irradiance
+//     π·I·cosθ;
+//   - one emitter per vertex chosen in proportion to its power: every emissive quad, sphere and
+//     triangle mesh (no Light::kArea entry needed) and the environment (the background colour or
+//     an HDR map, trace/environment.h), combined with BSDF sampling by Veach's power heuristic
+//     (Veach, "Robust Monte Carlo Methods for Light Transport Simulation", PhD thesis, 1997,
+//     §9.2) — for BSDF rays that hit an emitter and for those that escape; emitters of other
+//     shapes are found by BSDF sampling alone.
 // Ambient terms and fog are the local model's and are ignored. Paths end on escaping (adding the
-// scene background as radiance), after settings.whitted.max_depth bounces (shared with Whitted;
-// default 5), or by Russian roulette after 3 bounces (survival probability max(β), at most 1,
-// Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §14.5.1 ff.).
+// environment's radiance), after settings.path.max_depth bounces (default 8), or by Russian
+// roulette after settings.path.roulette_depth bounces (default 3; survival probability max(β), at
+// most 1, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §14.5.1 ff.).
 // Every random number is keyed by (seed, pixel, sample, dimension) (trace/sampler.h) and tiles
 // run in parallel: images are bit-identical for any thread count.
 #pragma once
@@ -25,8 +28,14 @@
 
 namespace candela::trace {
 
+// Which estimators of direct light from emitters (not delta lights) a render uses: both,
+// combined by the power heuristic (the default), or one alone — for tests that check that the
+// three agree.
+enum class PathStrategy { kMis, kLight, kBsdf };
+
 struct PathOptions {
     accel::Kind accel = accel::Kind::kBvh;
+    PathStrategy strategy = PathStrategy::kMis;
 };
 
 std::unique_ptr<Renderer> make_path_renderer();

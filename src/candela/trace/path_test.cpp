@@ -73,7 +73,7 @@ scene::Scene sphere_scene(float kd, Vec3f ke) {
     s.settings.width = 16;
     s.settings.height = 16;
     s.settings.method = "path";
-    s.settings.whitted.max_depth = 64;  // truncation error 0.5^64
+    s.settings.path.max_depth = 64;  // truncation error 0.5^64
     s.global_ambient = Vec3f(0);
     s.camera.position = {0, 0, 0.2f};
     s.camera.look_at = {0, 0, -1};
@@ -133,7 +133,7 @@ scene::Scene floor_scene() {
     scene::Scene s;
     s.settings.width = 16;
     s.settings.height = 16;
-    s.settings.whitted.max_depth = 1;  // direct light only: the floor's bounce escapes
+    s.settings.path.max_depth = 1;  // direct light only: the floor's bounce escapes
     s.global_ambient = Vec3f(0);
     s.camera.position = {0, 3, 2};
     s.camera.look_at = {0, 0, 0};
@@ -193,42 +193,94 @@ TEST(PathTracer, DeltaLightsMatchTheLocalModel) {
     EXPECT_LE(off, 2);  // at most a pixel on the spot's hard edge may round either way
 }
 
-// MIS (Veach 1997): with the emissive quad registered as an area light (light sampling + BSDF
-// sampling, power heuristic) the floor's direct light equals the estimate by BSDF sampling alone
-// (the same quad, not a light).
-TEST(PathTracer, AreaLightMisMatchesBsdfSampling) {
-    scene::Scene s = floor_scene();
-    scene::Material e;
-    e.name = "emitter";
-    e.ka = e.kd = Vec3f(0);
-    e.ke = Vec3f(2);
-    s.materials.push_back(e);
-    scene::Shape q;  // 1 × 1 at y = 0.75, facing −y
-    q.type = scene::ShapeType::kQuad;
-    q.center = {0, 0.75f, 0};
-    q.u = {1, 0, 0};
-    q.v = {0, 0, 1};
-    q.material = 1;
-    s.shapes.push_back(q);
-    s.camera.position = {0, 0.4f, 2.5f};  // the quad itself is out of view
-    s.camera.look_at = {0, 0, 0};
-    s.camera.fov_y_deg = 30;
-    RenderOptions opt;
-    opt.spp = 1024;
-    const film::Film bsdf_only = make_path_renderer()->render(s, opt);
-    scene::Light l;
-    l.type = scene::LightType::kArea;
-    l.position = q.center;
-    l.u = q.u;
-    l.v = q.v;
-    l.emission = e.ke;
-    l.shape = 1;
-    s.lights.push_back(l);
-    opt.spp = 64;
-    const film::Film mis = make_path_renderer()->render(s, opt);
-    const Vec3f a = mean(bsdf_only), b = mean(mis);
-    EXPECT_GT(b.x, 0.05f);
-    EXPECT_NEAR(a.x, b.x, 0.02f * b.x);
+// MIS (Veach 1997): the floor's direct light from an emitter is the same whether estimated by
+// light sampling alone (NEE), by BSDF sampling alone, or by both under the power heuristic — for
+// each kind of emitter NEE samples: a quad (by area), a sphere (by solid angle) and a triangle
+// mesh (by area over its triangles). The quad is also named by a Light::kArea entry, which adds
+// nothing: emitters are found from their materials.
+TEST(PathTracer, EmitterEstimatorsAgree) {
+    for (int kind = 0; kind < 3; ++kind) {
+        scene::Scene s = floor_scene();
+        scene::Material e;
+        e.name = "emitter";
+        e.ka = e.kd = Vec3f(0);
+        e.ke = Vec3f(2);
+        s.materials.push_back(e);
+        scene::Shape q;  // 1 × 1 at y = 0.75, facing −y
+        q.type = scene::ShapeType::kQuad;
+        q.center = {0, 0.75f, 0};
+        q.u = {1, 0, 0};
+        q.v = {0, 0, 1};
+        q.material = 1;
+        if (kind == 1) {
+            q.type = scene::ShapeType::kSphere;
+            q.radius = 0.3f;
+        } else if (kind == 2) {  // a tetrahedron
+            scene::Mesh m;
+            m.positions = {{-0.4f, 0.6f, -0.3f}, {0.4f, 0.6f, -0.3f}, {0, 0.6f, 0.4f}, {0, 1, 0}};
+            m.indices = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+            s.meshes.push_back(m);
+            q.type = scene::ShapeType::kMesh;
+            q.mesh = 0;
+        }
+        s.shapes.push_back(q);
+        if (kind == 0) {
+            scene::Light l;
+            l.type = scene::LightType::kArea;
+            l.position = q.center;
+            l.u = q.u;
+            l.v = q.v;
+            l.emission = e.ke;
+            l.shape = 1;
+            s.lights.push_back(l);
+        }
+        s.camera.position = {0, 0.4f, 2.5f};  // the emitter itself is out of view
+        s.camera.look_at = {0, 0, 0};
+        s.camera.fov_y_deg = 30;
+        RenderOptions opt;
+        opt.spp = 1024;
+        PathOptions po;
+        po.strategy = PathStrategy::kBsdf;
+        const Vec3f bsdf = mean(make_path_renderer(po)->render(s, opt));
+        opt.spp = 64;
+        po.strategy = PathStrategy::kLight;
+        const Vec3f nee = mean(make_path_renderer(po)->render(s, opt));
+        po.strategy = PathStrategy::kMis;
+        const Vec3f mis = mean(make_path_renderer(po)->render(s, opt));
+        EXPECT_GT(mis.x, 0.02f) << kind;
+        EXPECT_NEAR(bsdf.x, mis.x, 0.02f * mis.x) << kind;
+        EXPECT_NEAR(nee.x, mis.x, 0.02f * mis.x) << kind;
+    }
+}
+
+// A convex Lambertian sphere of albedo ρ in a uniform environment of radiance L reflects ρ·L
+// everywhere (it never sees itself): a constant background and a constant map (through the map's
+// importance sampling) both converge to it. The sphere fills the view.
+TEST(PathTracer, UniformEnvironmentAroundDiffuseSphere) {
+    for (const bool map : {false, true}) {
+        scene::Scene s = sphere_scene(0.6f, Vec3f(0));
+        s.camera.position = {0, 0, 3};
+        s.camera.look_at = {0, 0, 0};
+        s.camera.fov_y_deg = 20;
+        s.settings.path.max_depth = 8;
+        if (map) {
+            scene::Texture t;
+            t.width = 16;
+            t.height = 8;
+            t.rgba.assign(size_t(t.width) * t.height * 4, 0.5f);
+            s.textures.push_back(t);
+            s.environment.texture = 0;
+            s.environment.intensity = 3;  // L = 1.5
+            s.environment.rotation_deg = 10;
+        } else {
+            s.background = Vec3f(1, 0.5f, 2);
+        }
+        RenderOptions opt;
+        opt.spp = 64;
+        const Vec3f m = mean(make_path_renderer()->render(s, opt));
+        const Vec3f want = map ? Vec3f(0.9f) : Vec3f(0.6f, 0.3f, 1.2f);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c], want[c], 0.01f * want[c]) << map;
+    }
 }
 
 TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
