@@ -471,7 +471,7 @@ private:
         const json& r = root_;
         check_keys(r, "",
                    {"version", "camera", "lights", "materials", "shapes", "fog", "render",
-                    "global_ambient", "background"});
+                    "global_ambient", "background", "environment"});
         const json& ver = require(r, "", "version");
         if (!ver.is_number_integer() || ver.get<int64_t>() != 1) {
             fail("version", "unsupported scene version " + source("version", ver) +
@@ -481,6 +481,7 @@ private:
         if (const json* v = get(r, "global_ambient"))
             scene_.global_ambient = color(*v, "global_ambient");
         if (const json* v = get(r, "background")) scene_.background = color(*v, "background");
+        if (const json* v = get(r, "environment")) read_environment(*v, "environment");
         if (const json* v = get(r, "materials")) read_materials(*v, "materials");
         if (const json* v = get(r, "shapes")) {
             const json& a = array(*v, "shapes");
@@ -505,7 +506,7 @@ private:
                     "fog_per_vertex", "cull_back_faces", "mipmaps", "exposure", "tonemap",
                     "max_depth", "min_contribution", "shadows", "transmissive_shadows", "fresnel",
                     "adaptive", "adaptive_threshold", "adaptive_depth", "area_light_samples",
-                    "glossy", "aperture", "focus_distance"});
+                    "glossy", "aperture", "focus_distance", "path"});
         scene::RenderSettings& s = scene_.settings;
         if (const json* v = get(j, "method"))
             s.method = one_of(*v, member(path, "method"), methods_);
@@ -583,6 +584,55 @@ private:
             w.aperture = non_negative(*v, member(path, "aperture"));
         if (const json* v = get(j, "focus_distance"))
             w.focus_distance = positive(*v, member(path, "focus_distance"));
+        if (const json* v = get(j, "path")) read_path_settings(*v, member(path, "path"));
+    }
+
+    void read_path_settings(const json& j, const std::string& path) {
+        check_keys(j, path,
+                   {"max_depth", "roulette_depth", "sampler", "filter", "filter_radius",
+                    "time_limit"});
+        scene::PathSettings& p = scene_.settings.path;
+        if (const json* v = get(j, "max_depth"))
+            p.max_depth = static_cast<int>(integer_in(*v, member(path, "max_depth"), 0, 1024));
+        if (const json* v = get(j, "roulette_depth"))
+            p.roulette_depth =
+                static_cast<int>(integer_in(*v, member(path, "roulette_depth"), 0, 1024));
+        if (const json* v = get(j, "sampler"))
+            p.sampler = one_of(*v, member(path, "sampler"), {"independent", "sobol"}) == "sobol"
+                            ? scene::SamplerKind::kSobol
+                            : scene::SamplerKind::kIndependent;
+        if (const json* v = get(j, "filter")) {
+            const std::string f = one_of(*v, member(path, "filter"), {"box", "gaussian", "mitchell"});
+            p.filter = f == "box"        ? scene::FilterKind::kBox
+                       : f == "gaussian" ? scene::FilterKind::kGaussian
+                                         : scene::FilterKind::kMitchell;
+        }
+        if (const json* v = get(j, "filter_radius"))
+            p.filter_radius =
+                number_in(*v, member(path, "filter_radius"), 0, 8, true, false, "(0, 8]");
+        if (const json* v = get(j, "time_limit"))
+            p.time_limit_s = non_negative(*v, member(path, "time_limit"));
+    }
+
+    // "environment": {"map": "sky.hdr", "intensity": 1, "rotation": 0} — an equirectangular map
+    // (trace/environment.h), relative to the scene file, kept linear.
+    void read_environment(const json& j, const std::string& path) {
+        check_keys(j, path, {"map", "intensity", "rotation"});
+        scene::Environment& e = scene_.environment;
+        if (const json* v = get(j, "intensity")) e.intensity = non_negative(*v, member(path, "intensity"));
+        if (const json* v = get(j, "rotation"))
+            e.rotation_deg =
+                number_in(*v, member(path, "rotation"), -360, 360, false, false, "[-360, 360]");
+        if (const json* v = get(j, "map")) {
+            const std::string mp = member(path, "map");
+            const std::string full = resolve(string(*v, mp));
+            if (!is_file(full)) fail(mp, mp + ": environment map \"" + full + "\" not found");
+            try {
+                e.texture = add_texture(scene_, full);
+            } catch (const std::exception& ex) {
+                fail(mp, mp + ": cannot read environment map \"" + full + "\": " + ex.what());
+            }
+        }
     }
 
     void read_materials(const json& j, const std::string& path) {

@@ -12,6 +12,8 @@
 #include "candela/io/load.h"
 #include "support/file_fixture.h"
 
+#include <stb/stb_image_write.h>
+
 namespace candela::io {
 namespace {
 
@@ -672,6 +674,78 @@ TEST_F(SceneJson, WhittedSettingsAreChecked) {
     expect_error("{\"version\": 1, \"render\": {\"focus_distance\": @0}}", "must be a number > 0");
     expect_error("{\"version\": 1, \"render\": {@\"max_dpth\": 3}}",
                  "unknown key \"max_dpth\" in render (did you mean \"max_depth\"?)");
+}
+
+TEST_F(SceneJson, PathSettingsAreRead) {
+    std::string path = write("p.json", R"({"version": 1, "render": {"seed": 12, "max_depth": 3,
+        "path": {"max_depth": 20, "roulette_depth": 5, "sampler": "independent",
+                 "filter": "mitchell", "filter_radius": 2, "time_limit": 1.5}}})");
+    scene::Scene s = read_scene_json(path);
+    const scene::PathSettings& p = s.settings.path;
+    EXPECT_EQ(s.settings.seed, 12u);
+    EXPECT_EQ(s.settings.whitted.max_depth, 3);  // Whitted's own, apart from the path tracer's
+    EXPECT_EQ(p.max_depth, 20);
+    EXPECT_EQ(p.roulette_depth, 5);
+    EXPECT_EQ(p.sampler, scene::SamplerKind::kIndependent);
+    EXPECT_EQ(p.filter, scene::FilterKind::kMitchell);
+    EXPECT_FLOAT_EQ(p.filter_radius, 2.0f);
+    EXPECT_FLOAT_EQ(p.time_limit_s, 1.5f);
+    s = read_scene_json(write("q.json", R"({"version": 1, "render": {"path": {
+        "sampler": "sobol", "filter": "gaussian"}}})"));
+    EXPECT_EQ(s.settings.path.sampler, scene::SamplerKind::kSobol);
+    EXPECT_EQ(s.settings.path.filter, scene::FilterKind::kGaussian);
+}
+
+TEST_F(SceneJson, PathSettingsAreChecked) {
+    expect_error("{\"version\": 1, \"render\": {\"path\": {\"max_depth\": @-1}}}",
+                 "render.path.max_depth must be an integer in [0, 1024]");
+    expect_error("{\"version\": 1, \"render\": {\"path\": {\"sampler\": @\"sobl\"}}}",
+                 "did you mean \"sobol\"?");
+    expect_error("{\"version\": 1, \"render\": {\"path\": {\"filter\": @\"tent\"}}}",
+                 "render.path.filter must be one of");
+    expect_error("{\"version\": 1, \"render\": {\"path\": {\"filter_radius\": @0}}}",
+                 "render.path.filter_radius must be a number in (0, 8]");
+    expect_error("{\"version\": 1, \"render\": {\"path\": {\"time_limit\": @-2}}}",
+                 "must be a number >= 0");
+    expect_error("{\"version\": 1, \"render\": {\"path\": {@\"max_dept\": 3}}}",
+                 "unknown key \"max_dept\" in render.path (did you mean \"max_depth\"?)");
+    expect_error("{\"version\": 1, \"render\": {\"path\": @3}}", "render.path must be an object");
+}
+
+TEST_F(SceneJson, EnvironmentMapIsReadLinear) {
+    // A 4 × 2 Radiance .hdr written by stb, read back as linear floats.
+    std::vector<float> rgb(4 * 2 * 3);
+    for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = 0.25f * float(i % 7) + 0.5f;
+    fs::create_directories(dir_ / "sky");
+    const std::string hdr = (dir_ / "sky" / "env.hdr").string();
+    ASSERT_TRUE(stbi_write_hdr(hdr.c_str(), 4, 2, 3, rgb.data()));
+    std::string path = write("e.json", R"({"version": 1,
+        "environment": {"map": "sky/env.hdr", "intensity": 2.5, "rotation": -90}})");
+    scene::Scene s = read_scene_json(path);
+    ASSERT_GE(s.environment.texture, 0);
+    const scene::Texture& t = s.textures[size_t(s.environment.texture)];
+    EXPECT_EQ(t.width, 4);
+    EXPECT_EQ(t.height, 2);
+    for (size_t i = 0; i < 8; ++i)
+        for (int c = 0; c < 3; ++c)  // RGBE keeps 8 bits of mantissa
+            EXPECT_NEAR(t.rgba[i * 4 + c], rgb[i * 3 + c], 0.01f * rgb[i * 3 + c]);
+    EXPECT_FLOAT_EQ(s.environment.intensity, 2.5f);
+    EXPECT_FLOAT_EQ(s.environment.rotation_deg, -90.0f);
+}
+
+TEST_F(SceneJson, EnvironmentErrors) {
+    expect_error("{\"version\": 1, \"environment\": {\"map\": @\"none.hdr\"}}",
+                 "none.hdr\" not found");
+    write("bad.hdr", "#?RADIANCE\nthis is not a picture\n");
+    expect_error("{\"version\": 1, \"environment\": {\"map\": @\"bad.hdr\"}}",
+                 "cannot read environment map");
+    write("bad.exr", "not an exr");
+    expect_error("{\"version\": 1, \"environment\": {\"map\": @\"bad.exr\"}}",
+                 "cannot read EXR");
+    expect_error("{\"version\": 1, \"environment\": {\"intensity\": @-1}}",
+                 "environment.intensity must be a number >= 0");
+    expect_error("{\"version\": 1, \"environment\": {@\"rotate\": 1}}",
+                 "did you mean \"rotation\"?");
 }
 
 TEST_F(SceneJson, QuadricsDisksPolygonsAndPatches) {

@@ -8,6 +8,7 @@
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/trace/camera.h"
+#include "candela/trace/environment.h"
 #include "candela/trace/local.h"
 
 namespace candela::trace {
@@ -48,7 +49,10 @@ public:
                     accel::Hit hit;
                     const bool found = accel->intersect(ray, &hit);
                     cost[i] = hit.nodes_visited + hit.prims_tested;
-                    if (!found) continue;
+                    if (!found) {
+                        if (aov == Aov::kNone) film.rgb[i] = environment_radiance(scene, ray.d);
+                        continue;
+                    }
                     const SurfacePoint sp = surface_point(ls, hit, ray.d);
                     film.depth[i] = -sp.p_eye.z;
                     film.normal[i] = hit.ns;

@@ -8,6 +8,7 @@
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/trace/camera.h"
+#include "candela/trace/environment.h"
 #include "candela/trace/local.h"
 #include "candela/trace/optics.h"
 #include "candela/trace/sampler.h"
@@ -63,7 +64,7 @@ public:
         accel::Hit hit;
         const bool found = accel_.intersect(ray, &hit);
         counters->cost += hit.nodes_visited + hit.prims_tested;
-        if (!found) return scene_.background;
+        if (!found) return environment_radiance(scene_, ray.d);
         counters->tree_depth = std::max(counters->tree_depth, level + 1);
 
         const Vec3f d = normalize(ray.d);
