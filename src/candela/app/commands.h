@@ -19,6 +19,8 @@ struct RenderArgs {
     std::string aov;         // ray-traced methods: normal, depth, primitive, uv, cost
     std::string solution;    // radiosity: a solution from `candela bake` to display
     std::string iterations;  // radiosity: "1,2,24,100" = one image after each many shots
+    std::string sampler;     // path: independent, sobol; empty: the scene's
+    float time_limit = -1;   // path: seconds, stop after the pass that crosses it; < 0: scene's
 };
 
 struct BakeArgs {

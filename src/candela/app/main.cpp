@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
 
     render->add_option("--solution", r.solution,
                        "radiosity: display this baked solution (candela bake) without solving");
+    render->add_option("--sampler", r.sampler, "Path tracing: independent or sobol (default)");
+    render->add_option("--time-limit", r.time_limit,
+                       "Path tracing: stop after the pass of samples that crosses S seconds")
+        ->check(CLI::NonNegativeNumber);
     render->add_option("--iterations", r.iterations,
                        "radiosity: progressive shots, e.g. 1,2,24,100 writes OUT-iter-N per value");
 

@@ -53,6 +53,13 @@ int render_command(const RenderArgs& args) {
     std::unique_ptr<Renderer> renderer = make_renderer(opt.method);  // unknown names fail here
     if (!args.resolution.empty()) parse_resolution(args.resolution, &opt.width, &opt.height);
     opt.spp = args.spp;
+    if (!args.sampler.empty()) {
+        if (args.sampler != "independent" && args.sampler != "sobol")
+            throw Error("--sampler \"" + args.sampler + "\": expected independent or sobol");
+        scene.settings.path.sampler = args.sampler == "sobol" ? scene::SamplerKind::kSobol
+                                                              : scene::SamplerKind::kIndependent;
+    }
+    if (args.time_limit >= 0) scene.settings.path.time_limit_s = args.time_limit;
     opt.accel = args.accel;
     opt.aov = args.aov;
     opt.progress = Progress::stderr_is_terminal();

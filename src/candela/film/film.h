@@ -15,7 +15,8 @@ struct Film {
     std::vector<Vec3f> rgb;       // width·height
     std::vector<float> depth;     // eye-space distance along -z, +inf where nothing was hit
     std::vector<Vec3f> normal;    // world-space shading normal
-    std::vector<Vec3f> albedo;
+    std::vector<Vec3f> albedo;    // first-hit reflectance (kd × texture)
+    std::vector<float> spp;       // samples taken per pixel (the path tracer)
 
     Film() = default;
     Film(int w, int h, Vec3f fill = Vec3f{}) : width(w), height(h), rgb(size_t(w) * h, fill) {}

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <map>
 
 #include "candela/core/error.h"
 
@@ -36,24 +37,57 @@ void write_png(const std::string& path, int w, int h, const std::vector<uint8_t>
 void write_exr(const std::string& path, const film::Film& film) {
     try {
         Imf::Header header(film.width, film.height);
-        const char* names[3] = {"R", "G", "B"};
-        for (const char* n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
-        bool has_depth = film.depth.size() == film.rgb.size();
-        if (has_depth) header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-        Imf::OutputFile file(path.c_str(), header);
         Imf::FrameBuffer fb;
-        char* base = reinterpret_cast<char*>(const_cast<Vec3f*>(film.rgb.data()));
-        for (int c = 0; c < 3; ++c)
-            fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(Vec3f),
-                                           sizeof(Vec3f) * film.width));
-        if (has_depth)
-            fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(film.depth.data())),
-                                      sizeof(float), sizeof(float) * film.width));
+        const size_t n = film.rgb.size();
+        // A channel per float of a strided array of `n` pixels (Vec3f or float).
+        auto add = [&](const char* name, const void* data, size_t offset, size_t stride) {
+            header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+            char* base = const_cast<char*>(static_cast<const char*>(data)) + offset;
+            fb.insert(name, Imf::Slice(Imf::FLOAT, base, stride, stride * size_t(film.width)));
+        };
+        auto add3 = [&](const std::vector<Vec3f>& v, const char* x, const char* y, const char* z) {
+            if (v.size() != n) return;
+            add(x, v.data(), 0, sizeof(Vec3f));
+            add(y, v.data(), sizeof(float), sizeof(Vec3f));
+            add(z, v.data(), 2 * sizeof(float), sizeof(Vec3f));
+        };
+        add3(film.rgb, "R", "G", "B");
+        if (film.depth.size() == n) add("Z", film.depth.data(), 0, sizeof(float));
+        add3(film.albedo, "albedo.R", "albedo.G", "albedo.B");
+        add3(film.normal, "N.X", "N.Y", "N.Z");
+        if (film.spp.size() == n) add("spp", film.spp.data(), 0, sizeof(float));
+        Imf::OutputFile file(path.c_str(), header);
         file.setFrameBuffer(fb);
         file.writePixels(film.height);
     } catch (const std::exception& e) {
         throw Error(path + ": cannot write EXR: " + e.what());
     }
+}
+
+std::map<std::string, std::vector<float>> read_exr_channels(const std::string& path, int* width,
+                                                            int* height) {
+    std::map<std::string, std::vector<float>> out;
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i dw = file.header().dataWindow();
+        const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+        Imf::FrameBuffer fb;
+        for (auto it = file.header().channels().begin(); it != file.header().channels().end();
+             ++it) {
+            std::vector<float>& v = out[it.name()];
+            v.assign(size_t(w) * h, 0.0f);
+            char* base = reinterpret_cast<char*>(v.data()) -
+                         (size_t(dw.min.x) + size_t(dw.min.y) * w) * sizeof(float);
+            fb.insert(it.name(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+        }
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        if (width) *width = w;
+        if (height) *height = h;
+    } catch (const std::exception& e) {
+        throw Error(path + ": cannot read EXR: " + e.what());
+    }
+    return out;
 }
 
 void write_image(const std::string& path, const film::Film& film, float exposure, film::ToneMap tm) {

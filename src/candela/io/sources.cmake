@@ -7,3 +7,6 @@ list(APPEND CANDELA_SOURCES
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)
+# Image files: EXR AOV channels, HDR/EXR texture errors.
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/image_test.cpp)

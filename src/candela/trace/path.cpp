@@ -1,11 +1,13 @@
 #include "candela/trace/path.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
+#include "candela/film/filter.h"
 #include "candela/trace/bsdf/lambert.h"
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/camera.h"
@@ -18,6 +20,13 @@ namespace candela::trace {
 namespace {
 
 constexpr int kTile = 16;
+
+const scene::Material* material_of(const scene::Scene& scene, int shape) {
+    if (shape < 0 || shape >= int(scene.shapes.size())) return nullptr;
+    const int mi = scene.shapes[size_t(shape)].material;
+    if (mi < 0 || mi >= int(scene.materials.size())) return nullptr;
+    return &scene.materials[size_t(mi)];
+}
 
 // What the random numbers at a path vertex are for (sampler.h's node_dimension, node = bounce+1).
 enum Purpose : uint64_t { kBsdf = 1, kRoulette = 2, kLightSelect = 3, kLightSample = 16 };
@@ -161,53 +170,161 @@ public:
     film::Film render(const scene::Scene& scene, const RenderOptions& ro) override {
         const int w = ro.width > 0 ? ro.width : scene.settings.width;
         const int h = ro.height > 0 ? ro.height : scene.settings.height;
-        film::Film film(std::max(w, 0), std::max(h, 0), scene.background);
+        film::Film film(std::max(w, 0), std::max(h, 0), Vec3f{});
         if (w <= 0 || h <= 0) return film;
-        film.depth.assign(size_t(w) * h, INFINITY);
-        film.normal.assign(size_t(w) * h, Vec3f{});
+        const size_t n = size_t(w) * h;
+        film.depth.assign(n, INFINITY);
+        film.normal.assign(n, Vec3f{});
+        film.albedo.assign(n, Vec3f{});
+        film.spp.assign(n, 0.0f);
 
         const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
         const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
         const uint64_t seed = scene.settings.seed;
+        const scene::PathSettings& ps = scene.settings.path;
+        const scene::SamplerKind sampler = ps.sampler;
+        const film::Filter filter{ps.filter, ps.filter_radius > 0 ? ps.filter_radius : 0.5f};
         auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
         const CameraRays camera(scene.camera, w, h);
         const Tracer tracer(scene, *accel, options_.strategy);
-
-        // Stratified jitter over an nx × ny grid of the pixel.
-        const int nx = std::max(1, int(std::sqrt(double(spp))));
-        const int ny = (spp + nx - 1) / nx;
         const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-        Progress progress("path", int64_t(tiles_x) * tiles_y, ro.progress);
-        parallel_for(int64_t(tiles_x) * tiles_y, [&](int64_t tile) {
-            if (cancelled()) return;
-            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-            const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
-            for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) {
-                    const size_t i = size_t(y) * w + x;
-                    Vec3f c;
-                    for (int k = 0; k < spp; ++k) {
-                        const PixelSampler rng(seed, i, uint64_t(k));
-                        Vec2f j{0.5f, 0.5f};
-                        if (spp > 1) {
-                            const Vec2f u = rng.uniform2(kDimPixel);
-                            j = {(float(k % nx) + u.x) / float(nx),
-                                 (float(k / nx) + u.y) / float(ny)};
-                        }
-                        c += tracer.radiance(camera.ray(float(x) + j.x, float(y) + j.y), rng);
-                    }
-                    film.rgb[i] = c / float(spp);
+        const int64_t tiles = int64_t(tiles_x) * tiles_y;
 
+        // AOVs of the first surface along each pixel's centre ray.
+        parallel_for(tiles, [&](int64_t tile) {
+            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+            for (int y = y0; y < std::min(y0 + kTile, h); ++y)
+                for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+                    const size_t i = size_t(y) * w + x;
                     const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
                     accel::Hit hit;
                     if (!accel->intersect(ray, &hit)) continue;
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
+                    const scene::Material* m = material_of(scene, hit.shape);
+                    film.albedo[i] = (m ? m->kd : Vec3f(0.8f)) * texture_color(scene, m, hit.uv);
+                }
+        });
+
+        // The independent sampler keeps the stratified jitter over an nx × ny grid of the
+        // pixel (one stratum per sample of the spp asked for); Sobol's pixel pair is stratified
+        // by construction at every power of two.
+        const int nx = std::max(1, int(std::sqrt(double(spp))));
+        const int ny = (spp + nx - 1) / nx;
+        // Splatting (film/filter.h) without races: a tile owns its pixels and accumulates into
+        // a private buffer that covers its pixels and an apron of `apron` pixels around them.
+        // The buffer starts from the film's running sums of its own pixels; after the pass
+        // they are copied back, and then the aprons are added in tile order — the same
+        // additions in the same order for any thread count.
+        const int apron = std::max(0, int(std::ceil(filter.radius - 0.5f)));
+        const int bw = kTile + 2 * apron;
+        std::vector<Vec3f> sum(n);
+        std::vector<float> weight(n, 0.0f);
+        std::vector<std::vector<Vec3f>> tile_sum(static_cast<size_t>(tiles));
+        std::vector<std::vector<float>> tile_weight(static_cast<size_t>(tiles));
+
+        Progress progress("path", tiles * spp, ro.progress);
+        const auto start = std::chrono::steady_clock::now();
+        int done = 0;  // samples per pixel in the film
+        while (done < spp && !cancelled()) {
+            // Passes of 1, 1, 2, 4, ... samples: the image after a pass is the image of
+            // exactly that many spp.
+            const int k0 = done, k1 = std::min(spp, done + std::max(1, done));
+            parallel_for(tiles, [&](int64_t tile) {
+                if (cancelled()) return;
+                const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+                const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+                std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
+                std::vector<float>& bwt = tile_weight[size_t(tile)];
+                bs.assign(size_t(bw) * bw, Vec3f{});
+                bwt.assign(size_t(bw) * bw, 0.0f);
+                const int ox = x0 - apron, oy = y0 - apron;  // buffer origin in pixels
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        const size_t b = size_t(y - oy) * bw + size_t(x - ox);
+                        bs[b] = sum[size_t(y) * w + x];
+                        bwt[b] = weight[size_t(y) * w + x];
+                    }
+                for (int y = y0; y < y1; ++y) {
+                    for (int x = x0; x < x1; ++x) {
+                        const size_t i = size_t(y) * w + x;
+                        for (int k = k0; k < k1; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k), sampler);
+                            Vec2f j{0.5f, 0.5f};
+                            if (sampler == scene::SamplerKind::kSobol) {
+                                j = rng.uniform2(kDimPixel);
+                            } else if (spp > 1) {
+                                const Vec2f u = rng.uniform2(kDimPixel);
+                                j = {(float(k % nx) + u.x) / float(nx),
+                                     (float(k / nx) + u.y) / float(ny)};
+                            }
+                            const float sx = float(x) + j.x, sy = float(y) + j.y;
+                            const Vec3f c = tracer.radiance(camera.ray(sx, sy), rng);
+                            // The pixels whose centres lie in (s − r, s + r], clipped to the
+                            // image and the buffer.
+                            const int px0 = std::max({int(std::floor(sx - 0.5f - filter.radius)) + 1, 0, ox});
+                            const int px1 = std::min({int(std::floor(sx - 0.5f + filter.radius)), w - 1, ox + bw - 1});
+                            const int py0 = std::max({int(std::floor(sy - 0.5f - filter.radius)) + 1, 0, oy});
+                            const int py1 = std::min({int(std::floor(sy - 0.5f + filter.radius)), h - 1, oy + bw - 1});
+                            for (int py = py0; py <= py1; ++py) {
+                                const float fy = filter.eval_1d(sy - (float(py) + 0.5f));
+                                for (int px = px0; px <= px1; ++px) {
+                                    const float f = filter.eval_1d(sx - (float(px) + 0.5f)) * fy;
+                                    if (f == 0) continue;
+                                    const size_t b = size_t(py - oy) * bw + size_t(px - ox);
+                                    bs[b] += c * f;
+                                    bwt[b] += f;
+                                }
+                            }
+                        }
+                    }
+                }
+                progress.advance(k1 - k0);
+            });
+            if (cancelled()) break;  // keep the passes finished before
+            for (int64_t tile = 0; tile < tiles; ++tile) {  // own pixels first
+                const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+                const std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
+                const std::vector<float>& bwt = tile_weight[size_t(tile)];
+                for (int y = y0; y < std::min(y0 + kTile, h); ++y)
+                    for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+                        const size_t b = size_t(y - y0 + apron) * bw + size_t(x - x0 + apron);
+                        sum[size_t(y) * w + x] = bs[b];
+                        weight[size_t(y) * w + x] = bwt[b];
+                    }
+            }
+            if (apron > 0) {
+                for (int64_t tile = 0; tile < tiles; ++tile) {  // then the aprons, in tile order
+                    const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+                    const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+                    const std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
+                    const std::vector<float>& bwt = tile_weight[size_t(tile)];
+                    for (int by = 0; by < bw; ++by) {
+                        const int y = y0 - apron + by;
+                        if (y < 0 || y >= h) continue;
+                        for (int bx = 0; bx < bw; ++bx) {
+                            const int x = x0 - apron + bx;
+                            if (x < 0 || x >= w || (x >= x0 && x < x1 && y >= y0 && y < y1))
+                                continue;
+                            const size_t b = size_t(by) * bw + size_t(bx);
+                            if (bwt[b] == 0 && bs[b] == Vec3f{}) continue;
+                            sum[size_t(y) * w + x] += bs[b];
+                            weight[size_t(y) * w + x] += bwt[b];
+                        }
+                    }
                 }
             }
-            progress.advance();
-        });
+            done = k1;
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (ps.time_limit_s > 0 && elapsed >= double(ps.time_limit_s)) break;
+        }
         progress.finish();
+        for (size_t i = 0; i < n; ++i) {
+            // The weighted average (pbrt-v4 §5.4.2); a pixel whose weights cancel stays black.
+            film.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
+            film.spp[i] = float(done);
+        }
         return film;
     }
 

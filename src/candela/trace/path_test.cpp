@@ -175,6 +175,9 @@ TEST(PathTracer, DeltaLightsMatchTheLocalModel) {
     sun.diffuse = Vec3f(0.2f);
     sun.specular = Vec3f(0);
     s.lights = {point, spot, sun};
+    // The independent sampler puts a lone sample at the pixel centre, as Whitted does (Sobol's
+    // first sample is scrambled within the pixel).
+    s.settings.path.sampler = scene::SamplerKind::kIndependent;
     RenderOptions opt;
     opt.spp = 1;
     const film::Film p = make_path_renderer()->render(s, opt);
@@ -301,6 +304,120 @@ TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
         sum += max_component(a.rgb[i]);
     }
     EXPECT_GT(sum, 0);  // the box is lit
+}
+
+}  // namespace
+}  // namespace candela::trace
+
+namespace candela::trace {
+namespace {
+
+// Splatting normalises by the weight sum (pbrt's weighted average): inside a closed sphere that
+// only emits (kd = 0) every sample is exactly ke, so every pixel — borders included, and with
+// Mitchell's negative lobes — is ke whatever the filter and radius.
+TEST(PathFilm, FiltersNormaliseByTheirWeights) {
+    scene::Scene s = sphere_scene(0, Vec3f(0.25f, 0.5f, 1));
+    s.materials[0].kd = Vec3f(0);
+    for (const auto& [kind, radius] : std::vector<std::pair<scene::FilterKind, float>>{
+             {scene::FilterKind::kBox, 0.5f},
+             {scene::FilterKind::kBox, 1.0f},
+             {scene::FilterKind::kGaussian, 1.5f},
+             {scene::FilterKind::kMitchell, 2.0f}}) {
+        s.settings.path.filter = kind;
+        s.settings.path.filter_radius = radius;
+        RenderOptions opt;
+        opt.width = 19;  // not a multiple of the tile size
+        opt.height = 17;
+        opt.spp = 8;
+        const film::Film f = make_path_renderer()->render(s, opt);
+        for (size_t i = 0; i < f.rgb.size(); ++i)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(f.rgb[i][c], s.materials[0].ke[c], 1e-5f * s.materials[0].ke[c])
+                    << "filter " << int(kind) << " pixel " << i;
+    }
+}
+
+// DESIGN.md's determinism with the Sobol sampler and filters wider than a pixel (the tiles'
+// aprons): bit-identical images at 1 and 2 threads.
+TEST(PathFilm, SobolGaussianBitIdenticalAtOneAndTwoThreads) {
+    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
+    s.settings.path.sampler = scene::SamplerKind::kSobol;
+    for (const auto& [kind, radius] : std::vector<std::pair<scene::FilterKind, float>>{
+             {scene::FilterKind::kGaussian, 1.5f}, {scene::FilterKind::kMitchell, 2.0f}}) {
+        s.settings.path.filter = kind;
+        s.settings.path.filter_radius = radius;
+        RenderOptions opt;
+        opt.width = 40;  // 3 × 2 tiles
+        opt.height = 20;
+        opt.spp = 4;
+        set_thread_count(1);
+        const film::Film a = make_path_renderer()->render(s, opt);
+        set_thread_count(2);
+        const film::Film b = make_path_renderer()->render(s, opt);
+        set_thread_count(0);
+        ASSERT_EQ(a.rgb.size(), b.rgb.size());
+        float sum = 0;
+        for (size_t i = 0; i < a.rgb.size(); ++i) {
+            ASSERT_EQ(a.rgb[i], b.rgb[i]) << i;
+            sum += max_component(a.rgb[i]);
+        }
+        EXPECT_GT(sum, 0);
+    }
+}
+
+// Progressive rendering: a time limit stops after the pass that crosses it, here the first
+// (1 spp of the 64 asked for), and that image is bit for bit the 1-spp image; the spp AOV says
+// how many samples were taken. The passes are 1, 1, 2, 4, ...: 4 spp = three passes, equal to
+// rendering 4 spp with a generous limit.
+TEST(PathFilm, TimeLimitKeepsWholePasses) {
+    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
+    s.settings.path.filter = scene::FilterKind::kGaussian;
+    s.settings.path.filter_radius = 1.5f;
+    RenderOptions opt;
+    opt.width = 24;
+    opt.height = 20;
+    opt.spp = 1;
+    const film::Film one = make_path_renderer()->render(s, opt);
+    s.settings.path.time_limit_s = 1e-9f;
+    opt.spp = 64;
+    const film::Film limited = make_path_renderer()->render(s, opt);
+    ASSERT_EQ(limited.spp.size(), one.rgb.size());
+    for (size_t i = 0; i < one.rgb.size(); ++i) {
+        ASSERT_EQ(limited.spp[i], 1.0f);
+        ASSERT_EQ(limited.rgb[i], one.rgb[i]) << i;
+    }
+    s.settings.path.time_limit_s = 1e6f;
+    opt.spp = 4;
+    const film::Film four = make_path_renderer()->render(s, opt);
+    s.settings.path.time_limit_s = 0;
+    const film::Film four_again = make_path_renderer()->render(s, opt);
+    for (size_t i = 0; i < four.rgb.size(); ++i) {
+        ASSERT_EQ(four.spp[i], 4.0f);
+        ASSERT_EQ(four.rgb[i], four_again.rgb[i]);
+    }
+}
+
+// The AOVs: depth, shading normal and albedo (kd) of the first hit along the pixel centre.
+TEST(PathFilm, AovsOfTheFirstHit) {
+    scene::Scene s = sphere_scene(0.6f, Vec3f(0));
+    s.materials[0].kd = Vec3f(0.6f, 0.4f, 0.2f);
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov_y_deg = 20;
+    s.background = Vec3f(1);
+    RenderOptions opt;
+    opt.spp = 2;
+    const film::Film f = make_path_renderer()->render(s, opt);
+    ASSERT_EQ(f.albedo.size(), f.rgb.size());
+    for (size_t i = 0; i < f.rgb.size(); ++i) {
+        EXPECT_EQ(f.albedo[i], s.materials[0].kd);
+        EXPECT_EQ(f.spp[i], 2.0f);
+        EXPECT_GT(f.depth[i], 2.0f - 1e-4f);  // the sphere's front is at z = 1, eye at z = 3
+        EXPECT_LT(f.depth[i], 3.0f);
+        // On the unit sphere the normal is the hit point, whose z is 3 − depth.
+        EXPECT_NEAR(f.normal[i].z, 3 - f.depth[i], 1e-4f);
+        EXPECT_NEAR(length(f.normal[i]), 1.0f, 1e-4f);
+    }
 }
 
 }  // namespace

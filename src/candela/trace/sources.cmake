@@ -23,3 +23,6 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/lights.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/lights_test.cpp)
+# The independent and Owen-scrambled Sobol samplers (trace/sampler.h).
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/sampler_test.cpp)

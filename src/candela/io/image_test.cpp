@@ -1,0 +1,74 @@
+// Image files: an EXR with the film's AOVs as named channels reads back exactly (float32,
+// lossless), and unreadable HDR/EXR textures give a candela::Error naming the file.
+#include "candela/io/image.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "candela/core/error.h"
+#include "support/file_fixture.h"
+
+namespace candela::io {
+namespace {
+
+class Image : public candela::testing::FileFixture {};
+
+TEST_F(Image, ExrAovChannelsRoundTrip) {
+    film::Film f(5, 3);
+    const size_t n = 15;
+    f.depth.resize(n);
+    f.albedo.resize(n);
+    f.normal.resize(n);
+    f.spp.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const float v = float(i);
+        f.rgb[i] = {v, v + 0.25f, -v * 1e-3f};  // negative and fractional values survive
+        f.depth[i] = i == 4 ? INFINITY : 0.5f * v;
+        f.albedo[i] = {0.1f * v, 0.2f, 0.3f};
+        f.normal[i] = {1, -v, 0.5f};
+        f.spp[i] = float(1 << (i % 5));
+    }
+    const std::string path = (dir_ / "aov.exr").string();
+    write_image(path, f);
+    int w = 0, h = 0;
+    const auto ch = read_exr_channels(path, &w, &h);
+    EXPECT_EQ(w, 5);
+    EXPECT_EQ(h, 3);
+    for (const char* name : {"R", "G", "B", "Z", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y",
+                             "N.Z", "spp"})
+        ASSERT_EQ(ch.count(name), 1u) << name;
+    EXPECT_EQ(ch.size(), 11u);
+    for (size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(ch.at("R")[i], f.rgb[i].x);
+        EXPECT_EQ(ch.at("G")[i], f.rgb[i].y);
+        EXPECT_EQ(ch.at("B")[i], f.rgb[i].z);
+        EXPECT_EQ(ch.at("Z")[i], f.depth[i]);
+        EXPECT_EQ(ch.at("albedo.R")[i], f.albedo[i].x);
+        EXPECT_EQ(ch.at("albedo.B")[i], f.albedo[i].z);
+        EXPECT_EQ(ch.at("N.Y")[i], f.normal[i].y);
+        EXPECT_EQ(ch.at("N.Z")[i], f.normal[i].z);
+        EXPECT_EQ(ch.at("spp")[i], f.spp[i]);
+    }
+    // A film without AOVs writes colour only.
+    film::Film plain(2, 2, Vec3f(1));
+    write_image(path, plain);
+    EXPECT_EQ(read_exr_channels(path).size(), 3u);
+}
+
+TEST_F(Image, BadHdrAndExrAreErrors) {
+    const std::string hdr = write("bad.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\nno size line\n");
+    try {
+        read_texture(hdr);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.hdr"), std::string::npos) << e.what();
+    }
+    const std::string exr = write("bad.exr", "v/1\x01 not really");
+    EXPECT_THROW(read_texture(exr), Error);
+    EXPECT_THROW(read_exr_channels(exr), Error);
+    EXPECT_THROW(read_texture((dir_ / "missing.hdr").string()), Error);
+}
+
+}  // namespace
+}  // namespace candela::io
