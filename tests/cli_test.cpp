@@ -80,6 +80,32 @@ TEST_F(Cli, ExrOutputIsLinear) {
     EXPECT_FLOAT_EQ(t.rgba[2], 1.0f);  // background blue, exactly
 }
 
+// Path tracing from the command line: --sampler and --time-limit reach the renderer, and an EXR
+// carries the AOV channels (spp: the samples every pixel actually got).
+TEST_F(Cli, PathSamplerTimeLimitAndAovs) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string out = (dir_ / "p.exr").string();
+    CliResult r = run_cli("render " + scene + " -m path --spp 4 --sampler independent -o " + out);
+    ASSERT_EQ(r.status, 0) << r.output;
+    auto ch = candela::io::read_exr_channels(out);
+    for (const char* name : {"R", "G", "B", "Z", "albedo.R", "N.X", "spp"})
+        ASSERT_EQ(ch.count(name), 1u) << name;
+    for (float v : ch.at("spp")) ASSERT_EQ(v, 4.0f);
+    EXPECT_FLOAT_EQ(ch.at("B")[0], 1.0f);  // the corner sees the blue background
+    const size_t c = 12 * 32 + 16;
+    EXPECT_FLOAT_EQ(ch.at("albedo.R")[c], 1.0f);  // the red sphere's kd
+    EXPECT_NEAR(ch.at("Z")[c], 2.5f, 0.01f);     // its front at z = 0.5, the eye at z = 3
+    // A limit the first pass crosses keeps just that pass.
+    r = run_cli("render " + scene + " -m path --spp 64 --time-limit 0.000001 -o " + out);
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (float v : candela::io::read_exr_channels(out).at("spp")) ASSERT_EQ(v, 1.0f);
+    r = run_cli("render " + scene + " -m path --sampler halton -o " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--sampler \"halton\": expected independent or sobol"),
+              std::string::npos)
+        << r.output;
+}
+
 TEST_F(Cli, SceneErrorNamesFileLineAndColumnAndExitsTwo) {
     std::string scene = write("bad.json", "{\n  \"version\": 1,\n  \"camera\": {\"fov\": 200}\n}\n");
     CliResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());

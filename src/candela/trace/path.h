@@ -17,8 +17,17 @@
 // environment's radiance), after settings.path.max_depth bounces (default 8), or by Russian
 // roulette after settings.path.roulette_depth bounces (default 3; survival probability max(β), at
 // most 1, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §14.5.1 ff.).
-// Every random number is keyed by (seed, pixel, sample, dimension) (trace/sampler.h) and tiles
-// run in parallel: images are bit-identical for any thread count.
+// Every random number is keyed by (seed, pixel, sample, dimension) (trace/sampler.h; the
+// independent hash or Owen-scrambled Sobol, settings.path.sampler) and tiles run in parallel.
+// Samples are splatted with settings.path.filter (film/filter.h) into per-tile buffers with an
+// apron; a tile starts from the film's sums for its own pixels, and after each pass the tiles'
+// own pixels are copied back and their aprons added in tile order, so images are bit-identical
+// for any thread count (and a box filter of radius ½ gives each pixel the plain mean of its
+// samples, summed in sample order as before filters existed). Rendering goes in passes of 1, 1,
+// 2, 4, ... samples per pixel up to spp, so the image after k passes is the image of that many
+// spp; settings.path.time_limit_s stops after the pass that crosses it, and cancelled() discards
+// only the pass in flight. The film carries the AOVs depth, normal and albedo (kd × texture) of
+// the first hit along each pixel centre, and spp, the samples each pixel got.
 #pragma once
 
 #include <memory>
