@@ -98,7 +98,8 @@ TEST_F(Cli, PathSamplerTimeLimitAndAovs) {
     // A limit the first pass crosses keeps just that pass.
     r = run_cli("render " + scene + " -m path --spp 64 --time-limit 0.000001 -o " + out);
     ASSERT_EQ(r.status, 0) << r.output;
-    for (float v : candela::io::read_exr_channels(out).at("spp")) ASSERT_EQ(v, 1.0f);
+    ch = candela::io::read_exr_channels(out);
+    for (float v : ch.at("spp")) ASSERT_EQ(v, 1.0f);
     r = run_cli("render " + scene + " -m path --sampler halton -o " + out);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("--sampler \"halton\": expected independent or sobol"),
