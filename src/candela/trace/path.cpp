@@ -1,15 +1,18 @@
 #include "candela/trace/path.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
+#include "candela/film/filter.h"
 #include "candela/trace/bsdf/bsdf.h"
 #include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/camera.h"
+#include "candela/trace/lights.h"
 #include "candela/trace/local.h"
 #include "candela/trace/sampler.h"
 
@@ -18,70 +21,31 @@ namespace candela::trace {
 namespace {
 
 constexpr int kTile = 16;
-constexpr int kRouletteDepth = 3;  // bounces before Russian roulette starts
+
+const scene::Material* material_of(const scene::Scene& scene, int shape) {
+    if (shape < 0 || shape >= int(scene.shapes.size())) return nullptr;
+    const int mi = scene.shapes[size_t(shape)].material;
+    if (mi < 0 || mi >= int(scene.materials.size())) return nullptr;
+    return &scene.materials[size_t(mi)];
+}
 
 // What the random numbers at a path vertex are for (sampler.h's node_dimension, node = bounce+1).
-enum Purpose : uint64_t { kBsdf = 1, kRoulette = 2, kBsdfLobe = 3, kAreaLight = 16 };
-
-// An emissive quad to sample: world space.
-struct AreaLight {
-    Vec3f corner, u, v, n;  // corner + a·u + b·v, a, b in [0, 1]; n = unit u×v
-    float area = 0;
-    Vec3f le;  // radiance: the quad material's ke
-    int shape = -1;
-};
-
-struct DeltaLight {
-    scene::LightType type = scene::LightType::kPoint;
-    Vec3f position, direction;  // direction: the way a directional light travels (unit)
-    Vec3f intensity;            // π·I
-    Vec3f spot_direction;       // unit
-    float spot_cos = -1, spot_exponent = 0;
-    bool spot = false;
+enum Purpose : uint64_t {
+    kBsdf = 1, kRoulette = 2, kLightSelect = 3, kBsdfLobe = 4, kLightSample = 16
 };
 
 class Tracer {
 public:
-    Tracer(const scene::Scene& scene, const accel::Intersector& accel)
+    Tracer(const scene::Scene& scene, const accel::Intersector& accel,
+           PathStrategy strategy = PathStrategy::kMis)
         : scene_(scene),
           accel_(accel),
+          lights_(scene),
           bsdfs_(scene),
-          max_depth_(std::max(0, scene.settings.whitted.max_depth)) {
-        light_of_shape_.assign(scene.shapes.size(), -1);
-        for (const scene::Light& l : scene.lights) {
-            if (l.type == scene::LightType::kArea) {
-                if (l.shape < 0 || l.shape >= int(scene.shapes.size())) continue;
-                const scene::Shape& s = scene.shapes[size_t(l.shape)];
-                if (s.type != scene::ShapeType::kQuad) continue;
-                AreaLight a;
-                const Vec3f c = transform_point(s.world_from_object, s.center);
-                a.u = transform_vector(s.world_from_object, s.u);
-                a.v = transform_vector(s.world_from_object, s.v);
-                a.corner = c - a.u * 0.5f - a.v * 0.5f;
-                const Vec3f uv = cross(a.u, a.v);
-                a.area = length(uv);
-                if (!(a.area > 0)) continue;
-                a.n = uv / a.area;
-                const scene::Material* m = material(l.shape);
-                a.le = m ? m->ke : Vec3f(0);
-                if (!(max_component(a.le) > 0)) continue;
-                a.shape = l.shape;
-                light_of_shape_[size_t(l.shape)] = int(areas_.size());
-                areas_.push_back(a);
-                continue;
-            }
-            DeltaLight d;
-            d.type = l.type;
-            d.position = l.position;
-            d.direction = normalize(l.direction);
-            d.intensity = l.diffuse * kPi;
-            d.spot = l.type == scene::LightType::kSpot && l.spot_cutoff_deg < 180;
-            d.spot_direction = normalize(l.spot_direction);
-            d.spot_cos = std::cos(radians(l.spot_cutoff_deg));
-            d.spot_exponent = l.spot_exponent;
-            deltas_.push_back(d);
-        }
-    }
+          max_depth_(std::max(0, scene.settings.path.max_depth)),
+          roulette_depth_(std::max(0, scene.settings.path.roulette_depth)),
+          nee_(strategy != PathStrategy::kBsdf),
+          bsdf_hits_(strategy != PathStrategy::kLight) {}
 
     // The radiance arriving along `ray` from the first surface it hits.
     Vec3f radiance(accel::Ray ray, const PixelSampler& rng) const {
@@ -90,22 +54,19 @@ public:
         for (int depth = 0;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
-                L += beta * scene_.background;
+                L += beta * lights_.environment(normalize(ray.d)) *
+                     emitted_weight(bsdf_pdf, lights_.pdf_environment(normalize(ray.d)));
                 break;
             }
             const Vec3f d = normalize(ray.d);
             const scene::Material* m = material(hit.shape);
             if (m && max_component(m->ke) > 0) {
-                float w = 1;
-                const int li = light_of(hit.shape);
-                if (li >= 0 && bsdf_pdf > 0) {
-                    const AreaLight& a = areas_[size_t(li)];
-                    const float dist = hit.t * length(ray.d);
-                    const float cos_l = std::fabs(dot(a.n, d));
-                    const float light_pdf = cos_l > 0 ? dist * dist / (cos_l * a.area) : 0;
-                    w = power_heuristic(bsdf_pdf, light_pdf);
-                }
-                L += beta * m->ke * w;
+                float light_pdf = 0;  // 0: not a light NEE can sample
+                const int li = lights_.light_of_shape(hit.shape);
+                if (li >= 0 && bsdf_pdf > 0)
+                    light_pdf = lights_.pdf(size_t(li), ray.o, d, hit.p, hit.ng,
+                                            hit.t * length(ray.d));
+                L += beta * m->ke * emitted_weight(bsdf_pdf, light_pdf);
             }
             if (depth >= max_depth_) break;
 
@@ -132,7 +93,7 @@ public:
             beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
             bsdf_pdf = s.delta() ? 0 : s.pdf;  // after a delta bounce an emitter counts fully
 
-            if (depth + 1 >= kRouletteDepth) {
+            if (depth + 1 >= roulette_depth_) {
                 const float survive = std::min(1.0f, max_component(beta));
                 if (!(survive > 0)) break;
                 if (survive < 1) {
@@ -152,17 +113,21 @@ private:
         if (mi < 0 || mi >= int(scene_.materials.size())) return nullptr;
         return &scene_.materials[size_t(mi)];
     }
-    int light_of(int shape) const {
-        return shape >= 0 && shape < int(light_of_shape_.size()) ? light_of_shape_[size_t(shape)]
-                                                                 : -1;
+    // The MIS weight of emission found by a BSDF-sampled ray whose light-sampling pdf is
+    // `light_pdf` (0: NEE cannot sample it): 1 for camera rays and unsampled emitters.
+    float emitted_weight(float bsdf_pdf, float light_pdf) const {
+        if (!(bsdf_pdf > 0) || !(light_pdf > 0)) return 1;
+        if (!nee_) return 1;
+        if (!bsdf_hits_) return 0;
+        return power_heuristic(bsdf_pdf, light_pdf);
     }
 
-    // Next-event estimation: every delta light, and one sample on every area light, MIS-weighted
-    // against the BSDF's pdf.
+    // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
+    // MIS-weighted against the BSDF's pdf.
     Vec3f direct(const accel::Hit& hit, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf, uint64_t node,
                  const PixelSampler& rng) const {
         Vec3f c;
-        for (const DeltaLight& l : deltas_) {
+        for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
             accel::Ray shadow;
             if (l.type == scene::LightType::kDirectional) {
@@ -190,34 +155,28 @@ private:
             if (accel_.occluded(shadow, shadow.t_max)) continue;
             c += f * e * std::fabs(cos_s);
         }
-        for (size_t i = 0; i < areas_.size(); ++i) {
-            const AreaLight& a = areas_[i];
-            const Vec2f u = rng.uniform2(node_dimension(node, kAreaLight + i));
-            const Vec3f q = a.corner + a.u * u.x + a.v * u.y;
-            const Vec3f to = q - hit.p;
-            const float d2 = dot(to, to);
-            if (!(d2 > 0)) continue;
-            const Vec3f wi = to / std::sqrt(d2);
-            const float cos_s = dot(n, wi), cos_l = std::fabs(dot(a.n, wi));
-            if (!(cos_s * dot(ng, wi) > 0) || !(cos_l > 0)) continue;
-            const Vec3f f = bsdf.f(wi);
-            if (!(max_component(f) > 0)) continue;
-            const accel::Ray shadow = accel::spawn_ray_to(hit.p, ng, q);
-            if (accel_.occluded(shadow, shadow.t_max)) continue;
-            const float light_pdf = d2 / (cos_l * a.area);  // solid angle
-            const float w = power_heuristic(light_pdf, bsdf.pdf(wi));
-            c += f * a.le * (std::fabs(cos_s) * w / light_pdf);
-        }
+        if (!nee_ || !lights_.has_emitters()) return c;
+        const LightSample ls = lights_.sample(hit.p, rng.uniform(node_dimension(node, kLightSelect)),
+                                              rng.uniform2(node_dimension(node, kLightSample)));
+        if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
+        const float cos_s = dot(n, ls.wi);
+        if (!(cos_s * dot(ng, ls.wi) > 0)) return c;  // both normals agree on wi's side
+        const Vec3f f = bsdf.f(ls.wi);
+        if (!(max_component(f) > 0)) return c;
+        const accel::Ray shadow = ls.infinite ? accel::spawn_ray(hit.p, ng, ls.wi)
+                                              : accel::spawn_ray_to(hit.p, ng, ls.p);
+        if (accel_.occluded(shadow, shadow.t_max)) return c;
+        const float w = bsdf_hits_ ? power_heuristic(ls.pdf, bsdf.pdf(ls.wi)) : 1.0f;
+        c += f * ls.le * (std::fabs(cos_s) * w / ls.pdf);
         return c;
     }
 
     const scene::Scene& scene_;
     const accel::Intersector& accel_;
+    LightSet lights_;
     MaterialBsdfs bsdfs_;
-    int max_depth_;
-    std::vector<AreaLight> areas_;
-    std::vector<DeltaLight> deltas_;
-    std::vector<int> light_of_shape_;  // shape → index in areas_, or −1
+    int max_depth_, roulette_depth_;
+    bool nee_, bsdf_hits_;  // the estimators PathStrategy enables
 };
 
 class PathRenderer final : public Renderer {
@@ -227,53 +186,161 @@ public:
     film::Film render(const scene::Scene& scene, const RenderOptions& ro) override {
         const int w = ro.width > 0 ? ro.width : scene.settings.width;
         const int h = ro.height > 0 ? ro.height : scene.settings.height;
-        film::Film film(std::max(w, 0), std::max(h, 0), scene.background);
+        film::Film film(std::max(w, 0), std::max(h, 0), Vec3f{});
         if (w <= 0 || h <= 0) return film;
-        film.depth.assign(size_t(w) * h, INFINITY);
-        film.normal.assign(size_t(w) * h, Vec3f{});
+        const size_t n = size_t(w) * h;
+        film.depth.assign(n, INFINITY);
+        film.normal.assign(n, Vec3f{});
+        film.albedo.assign(n, Vec3f{});
+        film.spp.assign(n, 0.0f);
 
         const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
         const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
         const uint64_t seed = scene.settings.seed;
+        const scene::PathSettings& ps = scene.settings.path;
+        const scene::SamplerKind sampler = ps.sampler;
+        const film::Filter filter{ps.filter, ps.filter_radius > 0 ? ps.filter_radius : 0.5f};
         auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
         const CameraRays camera(scene.camera, w, h);
-        const Tracer tracer(scene, *accel);
-
-        // Stratified jitter over an nx × ny grid of the pixel.
-        const int nx = std::max(1, int(std::sqrt(double(spp))));
-        const int ny = (spp + nx - 1) / nx;
+        const Tracer tracer(scene, *accel, options_.strategy);
         const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-        Progress progress("path", int64_t(tiles_x) * tiles_y, ro.progress);
-        parallel_for(int64_t(tiles_x) * tiles_y, [&](int64_t tile) {
-            if (cancelled()) return;
-            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-            const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
-            for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) {
-                    const size_t i = size_t(y) * w + x;
-                    Vec3f c;
-                    for (int k = 0; k < spp; ++k) {
-                        const PixelSampler rng(seed, i, uint64_t(k));
-                        Vec2f j{0.5f, 0.5f};
-                        if (spp > 1) {
-                            const Vec2f u = rng.uniform2(kDimPixel);
-                            j = {(float(k % nx) + u.x) / float(nx),
-                                 (float(k / nx) + u.y) / float(ny)};
-                        }
-                        c += tracer.radiance(camera.ray(float(x) + j.x, float(y) + j.y), rng);
-                    }
-                    film.rgb[i] = c / float(spp);
+        const int64_t tiles = int64_t(tiles_x) * tiles_y;
 
+        // AOVs of the first surface along each pixel's centre ray.
+        parallel_for(tiles, [&](int64_t tile) {
+            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+            for (int y = y0; y < std::min(y0 + kTile, h); ++y)
+                for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+                    const size_t i = size_t(y) * w + x;
                     const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
                     accel::Hit hit;
                     if (!accel->intersect(ray, &hit)) continue;
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
+                    const scene::Material* m = material_of(scene, hit.shape);
+                    film.albedo[i] = (m ? m->kd : Vec3f(0.8f)) * texture_color(scene, m, hit.uv);
+                }
+        });
+
+        // The independent sampler keeps the stratified jitter over an nx × ny grid of the
+        // pixel (one stratum per sample of the spp asked for); Sobol's pixel pair is stratified
+        // by construction at every power of two.
+        const int nx = std::max(1, int(std::sqrt(double(spp))));
+        const int ny = (spp + nx - 1) / nx;
+        // Splatting (film/filter.h) without races: a tile owns its pixels and accumulates into
+        // a private buffer that covers its pixels and an apron of `apron` pixels around them.
+        // The buffer starts from the film's running sums of its own pixels; after the pass
+        // they are copied back, and then the aprons are added in tile order — the same
+        // additions in the same order for any thread count.
+        const int apron = std::max(0, int(std::ceil(filter.radius - 0.5f)));
+        const int bw = kTile + 2 * apron;
+        std::vector<Vec3f> sum(n);
+        std::vector<float> weight(n, 0.0f);
+        std::vector<std::vector<Vec3f>> tile_sum(static_cast<size_t>(tiles));
+        std::vector<std::vector<float>> tile_weight(static_cast<size_t>(tiles));
+
+        Progress progress("path", tiles * spp, ro.progress);
+        const auto start = std::chrono::steady_clock::now();
+        int done = 0;  // samples per pixel in the film
+        while (done < spp && !cancelled()) {
+            // Passes of 1, 1, 2, 4, ... samples: the image after a pass is the image of
+            // exactly that many spp.
+            const int k0 = done, k1 = std::min(spp, done + std::max(1, done));
+            parallel_for(tiles, [&](int64_t tile) {
+                if (cancelled()) return;
+                const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+                const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+                std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
+                std::vector<float>& bwt = tile_weight[size_t(tile)];
+                bs.assign(size_t(bw) * bw, Vec3f{});
+                bwt.assign(size_t(bw) * bw, 0.0f);
+                const int ox = x0 - apron, oy = y0 - apron;  // buffer origin in pixels
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        const size_t b = size_t(y - oy) * bw + size_t(x - ox);
+                        bs[b] = sum[size_t(y) * w + x];
+                        bwt[b] = weight[size_t(y) * w + x];
+                    }
+                for (int y = y0; y < y1; ++y) {
+                    for (int x = x0; x < x1; ++x) {
+                        const size_t i = size_t(y) * w + x;
+                        for (int k = k0; k < k1; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k), sampler);
+                            Vec2f j{0.5f, 0.5f};
+                            if (sampler == scene::SamplerKind::kSobol) {
+                                j = rng.uniform2(kDimPixel);
+                            } else if (spp > 1) {
+                                const Vec2f u = rng.uniform2(kDimPixel);
+                                j = {(float(k % nx) + u.x) / float(nx),
+                                     (float(k / nx) + u.y) / float(ny)};
+                            }
+                            const float sx = float(x) + j.x, sy = float(y) + j.y;
+                            const Vec3f c = tracer.radiance(camera.ray(sx, sy), rng);
+                            // The pixels whose centres lie in (s − r, s + r], clipped to the
+                            // image and the buffer.
+                            const int px0 = std::max({int(std::floor(sx - 0.5f - filter.radius)) + 1, 0, ox});
+                            const int px1 = std::min({int(std::floor(sx - 0.5f + filter.radius)), w - 1, ox + bw - 1});
+                            const int py0 = std::max({int(std::floor(sy - 0.5f - filter.radius)) + 1, 0, oy});
+                            const int py1 = std::min({int(std::floor(sy - 0.5f + filter.radius)), h - 1, oy + bw - 1});
+                            for (int py = py0; py <= py1; ++py) {
+                                const float fy = filter.eval_1d(sy - (float(py) + 0.5f));
+                                for (int px = px0; px <= px1; ++px) {
+                                    const float f = filter.eval_1d(sx - (float(px) + 0.5f)) * fy;
+                                    if (f == 0) continue;
+                                    const size_t b = size_t(py - oy) * bw + size_t(px - ox);
+                                    bs[b] += c * f;
+                                    bwt[b] += f;
+                                }
+                            }
+                        }
+                    }
+                }
+                progress.advance(k1 - k0);
+            });
+            if (cancelled()) break;  // keep the passes finished before
+            for (int64_t tile = 0; tile < tiles; ++tile) {  // own pixels first
+                const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+                const std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
+                const std::vector<float>& bwt = tile_weight[size_t(tile)];
+                for (int y = y0; y < std::min(y0 + kTile, h); ++y)
+                    for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+                        const size_t b = size_t(y - y0 + apron) * bw + size_t(x - x0 + apron);
+                        sum[size_t(y) * w + x] = bs[b];
+                        weight[size_t(y) * w + x] = bwt[b];
+                    }
+            }
+            if (apron > 0) {
+                for (int64_t tile = 0; tile < tiles; ++tile) {  // then the aprons, in tile order
+                    const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
+                    const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+                    const std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
+                    const std::vector<float>& bwt = tile_weight[size_t(tile)];
+                    for (int by = 0; by < bw; ++by) {
+                        const int y = y0 - apron + by;
+                        if (y < 0 || y >= h) continue;
+                        for (int bx = 0; bx < bw; ++bx) {
+                            const int x = x0 - apron + bx;
+                            if (x < 0 || x >= w || (x >= x0 && x < x1 && y >= y0 && y < y1))
+                                continue;
+                            const size_t b = size_t(by) * bw + size_t(bx);
+                            if (bwt[b] == 0 && bs[b] == Vec3f{}) continue;
+                            sum[size_t(y) * w + x] += bs[b];
+                            weight[size_t(y) * w + x] += bwt[b];
+                        }
+                    }
                 }
             }
-            progress.advance();
-        });
+            done = k1;
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (ps.time_limit_s > 0 && elapsed >= double(ps.time_limit_s)) break;
+        }
         progress.finish();
+        for (size_t i = 0; i < n; ++i) {
+            // The weighted average (pbrt-v4 §5.4.2); a pixel whose weights cancel stays black.
+            film.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
+            film.spp[i] = float(done);
+        }
         return film;
     }
 

@@ -73,7 +73,7 @@ scene::Scene sphere_scene(float kd, Vec3f ke) {
     s.settings.width = 16;
     s.settings.height = 16;
     s.settings.method = "path";
-    s.settings.whitted.max_depth = 64;  // truncation error 0.5^64
+    s.settings.path.max_depth = 64;  // truncation error 0.5^64
     s.global_ambient = Vec3f(0);
     s.camera.position = {0, 0, 0.2f};
     s.camera.look_at = {0, 0, -1};
@@ -133,7 +133,7 @@ scene::Scene floor_scene() {
     scene::Scene s;
     s.settings.width = 16;
     s.settings.height = 16;
-    s.settings.whitted.max_depth = 1;  // direct light only: the floor's bounce escapes
+    s.settings.path.max_depth = 1;  // direct light only: the floor's bounce escapes
     s.global_ambient = Vec3f(0);
     s.camera.position = {0, 3, 2};
     s.camera.look_at = {0, 0, 0};
@@ -175,6 +175,9 @@ TEST(PathTracer, DeltaLightsMatchTheLocalModel) {
     sun.diffuse = Vec3f(0.2f);
     sun.specular = Vec3f(0);
     s.lights = {point, spot, sun};
+    // The independent sampler puts a lone sample at the pixel centre, as Whitted does (Sobol's
+    // first sample is scrambled within the pixel).
+    s.settings.path.sampler = scene::SamplerKind::kIndependent;
     RenderOptions opt;
     opt.spp = 1;
     const film::Film p = make_path_renderer()->render(s, opt);
@@ -193,42 +196,94 @@ TEST(PathTracer, DeltaLightsMatchTheLocalModel) {
     EXPECT_LE(off, 2);  // at most a pixel on the spot's hard edge may round either way
 }
 
-// MIS (Veach 1997): with the emissive quad registered as an area light (light sampling + BSDF
-// sampling, power heuristic) the floor's direct light equals the estimate by BSDF sampling alone
-// (the same quad, not a light).
-TEST(PathTracer, AreaLightMisMatchesBsdfSampling) {
-    scene::Scene s = floor_scene();
-    scene::Material e;
-    e.name = "emitter";
-    e.ka = e.kd = Vec3f(0);
-    e.ke = Vec3f(2);
-    s.materials.push_back(e);
-    scene::Shape q;  // 1 × 1 at y = 0.75, facing −y
-    q.type = scene::ShapeType::kQuad;
-    q.center = {0, 0.75f, 0};
-    q.u = {1, 0, 0};
-    q.v = {0, 0, 1};
-    q.material = 1;
-    s.shapes.push_back(q);
-    s.camera.position = {0, 0.4f, 2.5f};  // the quad itself is out of view
-    s.camera.look_at = {0, 0, 0};
-    s.camera.fov_y_deg = 30;
-    RenderOptions opt;
-    opt.spp = 1024;
-    const film::Film bsdf_only = make_path_renderer()->render(s, opt);
-    scene::Light l;
-    l.type = scene::LightType::kArea;
-    l.position = q.center;
-    l.u = q.u;
-    l.v = q.v;
-    l.emission = e.ke;
-    l.shape = 1;
-    s.lights.push_back(l);
-    opt.spp = 64;
-    const film::Film mis = make_path_renderer()->render(s, opt);
-    const Vec3f a = mean(bsdf_only), b = mean(mis);
-    EXPECT_GT(b.x, 0.05f);
-    EXPECT_NEAR(a.x, b.x, 0.02f * b.x);
+// MIS (Veach 1997): the floor's direct light from an emitter is the same whether estimated by
+// light sampling alone (NEE), by BSDF sampling alone, or by both under the power heuristic — for
+// each kind of emitter NEE samples: a quad (by area), a sphere (by solid angle) and a triangle
+// mesh (by area over its triangles). The quad is also named by a Light::kArea entry, which adds
+// nothing: emitters are found from their materials.
+TEST(PathTracer, EmitterEstimatorsAgree) {
+    for (int kind = 0; kind < 3; ++kind) {
+        scene::Scene s = floor_scene();
+        scene::Material e;
+        e.name = "emitter";
+        e.ka = e.kd = Vec3f(0);
+        e.ke = Vec3f(2);
+        s.materials.push_back(e);
+        scene::Shape q;  // 1 × 1 at y = 0.75, facing −y
+        q.type = scene::ShapeType::kQuad;
+        q.center = {0, 0.75f, 0};
+        q.u = {1, 0, 0};
+        q.v = {0, 0, 1};
+        q.material = 1;
+        if (kind == 1) {
+            q.type = scene::ShapeType::kSphere;
+            q.radius = 0.3f;
+        } else if (kind == 2) {  // a tetrahedron
+            scene::Mesh m;
+            m.positions = {{-0.4f, 0.6f, -0.3f}, {0.4f, 0.6f, -0.3f}, {0, 0.6f, 0.4f}, {0, 1, 0}};
+            m.indices = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+            s.meshes.push_back(m);
+            q.type = scene::ShapeType::kMesh;
+            q.mesh = 0;
+        }
+        s.shapes.push_back(q);
+        if (kind == 0) {
+            scene::Light l;
+            l.type = scene::LightType::kArea;
+            l.position = q.center;
+            l.u = q.u;
+            l.v = q.v;
+            l.emission = e.ke;
+            l.shape = 1;
+            s.lights.push_back(l);
+        }
+        s.camera.position = {0, 0.4f, 2.5f};  // the emitter itself is out of view
+        s.camera.look_at = {0, 0, 0};
+        s.camera.fov_y_deg = 30;
+        RenderOptions opt;
+        opt.spp = 1024;
+        PathOptions po;
+        po.strategy = PathStrategy::kBsdf;
+        const Vec3f bsdf = mean(make_path_renderer(po)->render(s, opt));
+        opt.spp = 64;
+        po.strategy = PathStrategy::kLight;
+        const Vec3f nee = mean(make_path_renderer(po)->render(s, opt));
+        po.strategy = PathStrategy::kMis;
+        const Vec3f mis = mean(make_path_renderer(po)->render(s, opt));
+        EXPECT_GT(mis.x, 0.02f) << kind;
+        EXPECT_NEAR(bsdf.x, mis.x, 0.02f * mis.x) << kind;
+        EXPECT_NEAR(nee.x, mis.x, 0.02f * mis.x) << kind;
+    }
+}
+
+// A convex Lambertian sphere of albedo ρ in a uniform environment of radiance L reflects ρ·L
+// everywhere (it never sees itself): a constant background and a constant map (through the map's
+// importance sampling) both converge to it. The sphere fills the view.
+TEST(PathTracer, UniformEnvironmentAroundDiffuseSphere) {
+    for (const bool map : {false, true}) {
+        scene::Scene s = sphere_scene(0.6f, Vec3f(0));
+        s.camera.position = {0, 0, 3};
+        s.camera.look_at = {0, 0, 0};
+        s.camera.fov_y_deg = 20;
+        s.settings.path.max_depth = 8;
+        if (map) {
+            scene::Texture t;
+            t.width = 16;
+            t.height = 8;
+            t.rgba.assign(size_t(t.width) * t.height * 4, 0.5f);
+            s.textures.push_back(t);
+            s.environment.texture = 0;
+            s.environment.intensity = 3;  // L = 1.5
+            s.environment.rotation_deg = 10;
+        } else {
+            s.background = Vec3f(1, 0.5f, 2);
+        }
+        RenderOptions opt;
+        opt.spp = 64;
+        const Vec3f m = mean(make_path_renderer()->render(s, opt));
+        const Vec3f want = map ? Vec3f(0.9f) : Vec3f(0.6f, 0.3f, 1.2f);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c], want[c], 0.01f * want[c]) << map;
+    }
 }
 
 // White furnaces through the physical BSDFs (trace/bsdf/): an object that absorbs nothing, in a
@@ -351,6 +406,120 @@ TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
         sum += max_component(a.rgb[i]);
     }
     EXPECT_GT(sum, 0);  // the box is lit
+}
+
+}  // namespace
+}  // namespace candela::trace
+
+namespace candela::trace {
+namespace {
+
+// Splatting normalises by the weight sum (pbrt's weighted average): inside a closed sphere that
+// only emits (kd = 0) every sample is exactly ke, so every pixel — borders included, and with
+// Mitchell's negative lobes — is ke whatever the filter and radius.
+TEST(PathFilm, FiltersNormaliseByTheirWeights) {
+    scene::Scene s = sphere_scene(0, Vec3f(0.25f, 0.5f, 1));
+    s.materials[0].kd = Vec3f(0);
+    for (const auto& [kind, radius] : std::vector<std::pair<scene::FilterKind, float>>{
+             {scene::FilterKind::kBox, 0.5f},
+             {scene::FilterKind::kBox, 1.0f},
+             {scene::FilterKind::kGaussian, 1.5f},
+             {scene::FilterKind::kMitchell, 2.0f}}) {
+        s.settings.path.filter = kind;
+        s.settings.path.filter_radius = radius;
+        RenderOptions opt;
+        opt.width = 19;  // not a multiple of the tile size
+        opt.height = 17;
+        opt.spp = 8;
+        const film::Film f = make_path_renderer()->render(s, opt);
+        for (size_t i = 0; i < f.rgb.size(); ++i)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(f.rgb[i][c], s.materials[0].ke[c], 1e-5f * s.materials[0].ke[c])
+                    << "filter " << int(kind) << " pixel " << i;
+    }
+}
+
+// DESIGN.md's determinism with the Sobol sampler and filters wider than a pixel (the tiles'
+// aprons): bit-identical images at 1 and 2 threads.
+TEST(PathFilm, SobolGaussianBitIdenticalAtOneAndTwoThreads) {
+    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
+    s.settings.path.sampler = scene::SamplerKind::kSobol;
+    for (const auto& [kind, radius] : std::vector<std::pair<scene::FilterKind, float>>{
+             {scene::FilterKind::kGaussian, 1.5f}, {scene::FilterKind::kMitchell, 2.0f}}) {
+        s.settings.path.filter = kind;
+        s.settings.path.filter_radius = radius;
+        RenderOptions opt;
+        opt.width = 40;  // 3 × 2 tiles
+        opt.height = 20;
+        opt.spp = 4;
+        set_thread_count(1);
+        const film::Film a = make_path_renderer()->render(s, opt);
+        set_thread_count(2);
+        const film::Film b = make_path_renderer()->render(s, opt);
+        set_thread_count(0);
+        ASSERT_EQ(a.rgb.size(), b.rgb.size());
+        float sum = 0;
+        for (size_t i = 0; i < a.rgb.size(); ++i) {
+            ASSERT_EQ(a.rgb[i], b.rgb[i]) << i;
+            sum += max_component(a.rgb[i]);
+        }
+        EXPECT_GT(sum, 0);
+    }
+}
+
+// Progressive rendering: a time limit stops after the pass that crosses it, here the first
+// (1 spp of the 64 asked for), and that image is bit for bit the 1-spp image; the spp AOV says
+// how many samples were taken. The passes are 1, 1, 2, 4, ...: 4 spp = three passes, equal to
+// rendering 4 spp with a generous limit.
+TEST(PathFilm, TimeLimitKeepsWholePasses) {
+    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
+    s.settings.path.filter = scene::FilterKind::kGaussian;
+    s.settings.path.filter_radius = 1.5f;
+    RenderOptions opt;
+    opt.width = 24;
+    opt.height = 20;
+    opt.spp = 1;
+    const film::Film one = make_path_renderer()->render(s, opt);
+    s.settings.path.time_limit_s = 1e-9f;
+    opt.spp = 64;
+    const film::Film limited = make_path_renderer()->render(s, opt);
+    ASSERT_EQ(limited.spp.size(), one.rgb.size());
+    for (size_t i = 0; i < one.rgb.size(); ++i) {
+        ASSERT_EQ(limited.spp[i], 1.0f);
+        ASSERT_EQ(limited.rgb[i], one.rgb[i]) << i;
+    }
+    s.settings.path.time_limit_s = 1e6f;
+    opt.spp = 4;
+    const film::Film four = make_path_renderer()->render(s, opt);
+    s.settings.path.time_limit_s = 0;
+    const film::Film four_again = make_path_renderer()->render(s, opt);
+    for (size_t i = 0; i < four.rgb.size(); ++i) {
+        ASSERT_EQ(four.spp[i], 4.0f);
+        ASSERT_EQ(four.rgb[i], four_again.rgb[i]);
+    }
+}
+
+// The AOVs: depth, shading normal and albedo (kd) of the first hit along the pixel centre.
+TEST(PathFilm, AovsOfTheFirstHit) {
+    scene::Scene s = sphere_scene(0.6f, Vec3f(0));
+    s.materials[0].kd = Vec3f(0.6f, 0.4f, 0.2f);
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov_y_deg = 20;
+    s.background = Vec3f(1);
+    RenderOptions opt;
+    opt.spp = 2;
+    const film::Film f = make_path_renderer()->render(s, opt);
+    ASSERT_EQ(f.albedo.size(), f.rgb.size());
+    for (size_t i = 0; i < f.rgb.size(); ++i) {
+        EXPECT_EQ(f.albedo[i], s.materials[0].kd);
+        EXPECT_EQ(f.spp[i], 2.0f);
+        EXPECT_GT(f.depth[i], 2.0f - 1e-4f);  // the sphere's front is at z = 1, eye at z = 3
+        EXPECT_LT(f.depth[i], 3.0f);
+        // On the unit sphere the normal is the hit point, whose z is 3 − depth.
+        EXPECT_NEAR(f.normal[i].z, 3 - f.depth[i], 1e-4f);
+        EXPECT_NEAR(length(f.normal[i]), 1.0f, 1e-4f);
+    }
 }
 
 }  // namespace

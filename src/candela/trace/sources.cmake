@@ -19,3 +19,13 @@ list(APPEND CANDELA_SOURCES
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/path_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bsdf/bsdf_test.cpp)
+# The physical renderers' lights: emitters, environment, delta lights, selection by power.
+list(APPEND CANDELA_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/distribution.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/environment.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/lights.cpp)
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/lights_test.cpp)
+# The independent and Owen-scrambled Sobol samplers (trace/sampler.h).
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/sampler_test.cpp)
