@@ -196,6 +196,63 @@ TEST_P(FormFactorMethods, ClosedEnclosureRowsSumToOne) {
     }
 }
 
+TEST_P(FormFactorMethods, ASurfaceListedTwiceIsMeshedOnce) {
+    // A unit square light under a parallel unit square at height 1 that the scene lists twice
+    // (as McGuire's Cornell box lists a side of each box again as its "bottom"), plus the
+    // receiver's mirror image (its back side, a different surface). Two coincident copies would
+    // split what one surface receives: a ray cast gives each copy the whole factor (the row
+    // sums to twice C-11), an item buffer gives every pixel to one copy and none to the other.
+    scene::Scene scene;
+    scene.materials.resize(2);
+    scene.materials[0].ke = Vec3f(1);
+    scene.materials[1].kd = Vec3f(0.5f);
+    scene::Shape light;
+    light.type = scene::ShapeType::kQuad;
+    light.center = {0, 0, 0};
+    light.u = {1, 0, 0};
+    light.v = {0, 0, -1};  // facing +y
+    light.material = 0;
+    scene::Shape down = light;
+    down.center = {0, 1, 0};
+    down.v = {0, 0, 1};  // facing −y, towards the light
+    down.material = 1;
+    scene::Shape up = down;
+    up.v = {0, 0, -1};
+    scene.shapes = {light, down, down, up};
+    MeshOptions mo;
+    mo.patch_size = 0.5f;
+    mo.element_size = 0.25f;
+    const Mesh mesh = build_mesh(scene, mo);
+    EXPECT_NEAR(mesh.total_area(), 3.0f, 1e-4f) << "the light, the receiver and its back side";
+    ASSERT_EQ(mesh.patches[0].shape, 0);
+    ASSERT_EQ(mesh.patches[0].element_count, 16);  // one emitter patch of 4 × 4 elements
+
+    FormFactorOptions o = fine(GetParam());
+    o.points = GetParam() == FormFactorMethod::kHemicube ? 4 : 3;
+    o.ray_samples = 64;
+    FormFactors ff(mesh, o);
+    std::vector<float> row(mesh.elements.size());
+    ff.row(0, row);
+    double sum = 0;
+    for (size_t e = 0; e < mesh.elements.size(); ++e) {
+        const Element& el = mesh.elements[e];
+        if (el.patch == 0) continue;
+        sum += row[e];
+        // Reference: F_{p→e} = (A_e / A_p) F_{e→p}, F_{e→p} the exact point-to-polygon factor
+        // averaged over 8 × 8 points of the element (nothing occludes here).
+        double ref = 0;
+        for (int j = 0; j < 8; ++j)
+            for (int i = 0; i < 8; ++i)
+                ref += point_to_polygon(point_at(el.poly, (i + 0.5f) / 8, (j + 0.5f) / 8),
+                                        el.normal, mesh.patches[0].poly) / 64.0;
+        ref *= el.area / mesh.patches[0].area;
+        EXPECT_NEAR(row[e], ref, 0.05 * ref + 1e-5) << "element " << e << " of shape "
+                                                    << mesh.patches[size_t(el.patch)].shape;
+    }
+    const double expect = parallel_rectangles(1, 1, 1);
+    EXPECT_NEAR(sum, expect, 0.01 * expect);
+}
+
 INSTANTIATE_TEST_SUITE_P(, FormFactorMethods,
                          ::testing::Values(FormFactorMethod::kHemicube, FormFactorMethod::kRayCast,
                                            FormFactorMethod::kAnalytic),

@@ -1,7 +1,9 @@
 #include "candela/radiosity/mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <set>
 
 #include "candela/scene/tessellate.h"
 
@@ -62,6 +64,25 @@ bool merge_to_quad(const Polygon& a, const Polygon& b, Polygon* quad) {
         }
     }
     return false;
+}
+
+// The corners from the lexicographically smallest one on, in their order: two polygons with the
+// same key are one surface with one facing, listed twice. (A polygon and its mirror image — the
+// two sides of a thin sheet — have different keys.)
+std::array<float, 13> surface_key(const Polygon& poly) {
+    auto less = [](Vec3f a, Vec3f b) {
+        return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    };
+    int first = 0;
+    for (int k = 1; k < poly.n; ++k)
+        if (less(poly.p[k], poly.p[first])) first = k;
+    std::array<float, 13> key{};
+    key[0] = float(poly.n);
+    for (int k = 0; k < poly.n; ++k) {
+        Vec3f p = poly.p[(first + k) % poly.n];
+        key[1 + 3 * k] = p.x, key[2 + 3 * k] = p.y, key[3 + 3 * k] = p.z;
+    }
+    return key;
 }
 
 }  // namespace
@@ -202,6 +223,13 @@ Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
     float patch_size = options.patch_size > 0 ? options.patch_size : diag / 10;
     float element_size = options.element_size > 0 ? options.element_size : patch_size / 4;
     const scene::Material default_material;
+    // Polygons already meshed. A surface listed twice (McGuire's CornellBox-Original.obj gives
+    // each box a "bottom" face whose relative indices name one of its side faces again) is meshed
+    // once: two coincident copies would each receive the full form factor from a ray cast (and
+    // shoot it again, doubling that surface's reflection), while a hemicube's item buffer gives
+    // every pixel to the copy drawn first and nothing to the other, whose zero radiosity the
+    // display's nodal averaging then mixes into the shared vertices at half weight.
+    std::set<std::array<float, 13>> meshed;
     for (size_t s = 0; s < scene.shapes.size(); ++s) {
         const scene::Shape& shape = scene.shapes[s];
         const bool known =
@@ -224,12 +252,12 @@ Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
         for (size_t t = 0; t < nt; ++t) {
             Polygon a, b, q;
             if (!tri(t, &a)) continue;
-            if (t + 1 < nt && tri(t + 1, &b) && merge_to_quad(a, b, &q)) {
-                add_surface(mesh, q, e, rho, psize, element_size, static_cast<int>(s));
+            if (t + 1 < nt && tri(t + 1, &b) && merge_to_quad(a, b, &q))
                 ++t;
-            } else {
-                add_surface(mesh, a, e, rho, psize, element_size, static_cast<int>(s));
-            }
+            else
+                q = a;
+            if (!meshed.insert(surface_key(q)).second) continue;  // a copy: the first one stays
+            add_surface(mesh, q, e, rho, psize, element_size, static_cast<int>(s));
         }
     }
     finish_mesh(mesh);

@@ -70,7 +70,8 @@ struct MeshOptions {
 
 // Meshes every shape of the scene (scene::tessellate; triangle pairs that form planar convex
 // quads are merged so walls become quads). Emitters are one patch per polygon. Reflectance is
-// clamped to 0.999 so that a closed scene still converges.
+// clamped to 0.999 so that a closed scene still converges. A polygon with exactly the corners,
+// order and facing of one already meshed (a surface listed twice) is skipped: the first copy stays.
 Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options = {});
 
 // Adds one input polygon as patches of `patch_size` cut into elements of `element_size`
