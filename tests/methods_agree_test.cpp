@@ -1,0 +1,128 @@
+// Where physics says two methods must agree, they do (DESIGN.md "Validation"): on a purely
+// diffuse scene, converged radiosity and the path tracer solve the same rendering equation, so the
+// mean radiance they show from one camera agrees to within radiosity's discretisation error and
+// the path tracer's noise (issue "Radiosity": within 2 % mean on the diffuse Cornell box), for
+// each way of computing the form factors.
+#include <gtest/gtest.h>
+
+#include "candela/film/film.h"
+#include "candela/io/load.h"
+#include "candela/radiosity/display.h"
+#include "candela/radiosity/form_factor.h"
+#include "candela/radiosity/radiosity_renderer.h"
+#include "candela/renderer.h"
+
+namespace candela {
+namespace {
+
+constexpr int kSize = 24;
+
+// The mean over the pixels that see neither the light (radiance 17 against the walls' < 1) nor
+// its edge: the light's few pixels would otherwise decide the mean, and how a rasterizer and a
+// path tracer cover a light's outline is a matter of pixel filtering, not of light transport.
+Vec3f mean_off_light(const film::Film& a, const film::Film& b, int* counted) {
+    auto bright = [&](int x, int y) {
+        if (x < 0 || y < 0 || x >= a.width || y >= a.height) return false;
+        return max_component(a.at(x, y)) > 1.5f || max_component(b.at(x, y)) > 1.5f;
+    };
+    Vec3f s;
+    *counted = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            bool near = false;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) near = near || bright(x + dx, y + dy);
+            if (near) continue;
+            s += a.at(x, y);
+            ++*counted;
+        }
+    return *counted > 0 ? s / float(*counted) : s;
+}
+
+// The diffuse Cornell box with one emitter, the scene's area light. McGuire's OBJ brings its own
+// emissive quad 1 mm above that light: switched off here (only BSDF-sampled paths through the gap
+// could find it: a firefly source that would make the path tracer slow to converge, not a
+// difference between the methods), made black and widened to 1.5 times the light as a lid over
+// its back. The path tracer's area lights emit from both sides and radiosity's from the front
+// only; with the back's light absorbed by the lid instead of escaping sideways through the gap
+// to the ceiling (about 0.5 % of the image's mean), both solve the same problem.
+const scene::Scene& cornell_box() {
+    static const scene::Scene scene = [] {
+        scene::Scene s = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-box.json");
+        // Enough bounces that the path tracer's truncation is far below 0.1 % (the box's albedo
+        // is below 0.8, so 0.8^40 ≈ 1e-4), as converged radiosity has every bounce.
+        s.settings.whitted.max_depth = 40;
+        s.settings.path.max_depth = 40;
+        std::vector<bool> light_material(s.materials.size(), false);
+        for (const scene::Light& l : s.lights)
+            if (l.shape >= 0) light_material[size_t(s.shapes[size_t(l.shape)].material)] = true;
+        for (size_t i = 0; i < s.materials.size(); ++i)
+            if (!light_material[i]) s.materials[i].ke = Vec3f(0);
+        const scene::Light& light = s.lights.at(0);
+        for (scene::Shape& shape : s.shapes) {
+            scene::Material& m = s.materials[size_t(shape.material)];
+            if (m.name != "light") continue;
+            m.kd = Vec3f(0);
+            const Vec3f c = light.position;
+            shape.world_from_object = translate(c) * scale(Vec3f(1.5f, 1, 1.5f)) * translate(-c) *
+                                      shape.world_from_object;
+        }
+        return s;
+    }();
+    return scene;
+}
+
+// The path-traced reference, rendered once for both tests.
+const film::Film& path_traced() {
+    static const film::Film film = [] {
+        RenderOptions ro;
+        ro.method = "path";
+        ro.width = ro.height = kSize;
+        ro.spp = 512;
+        return make_renderer("path")->render(cornell_box(), ro);
+    }();
+    return film;
+}
+
+void expect_radiosity_matches_path_tracing(radiosity::FormFactorMethod method) {
+    const scene::Scene& scene = cornell_box();
+    // Patches of 0.25 m, 2 × 2 elements each: the mean is 1.2–1.5 % below the path tracer's
+    // (substructuring shoots each patch's mean radiosity; patches of 0.5 m give 2–2.5 %), the
+    // same with elements of 0.06 m; in direct light alone (kd × 0.02) ray-cast radiosity
+    // agrees to 0.1 %.
+    radiosity::BakeOptions bo;
+    bo.mesh.patch_size = 0.25f;
+    bo.mesh.element_size = 0.125f;
+    bo.solve.form_factors.method = method;
+    bo.solve.form_factors.hemicube_resolution = 64;
+    // The hemicube sees the light from 2 × 2 points of it (one point, its centre, would make
+    // it a point source: hard shadows, 1.7 % less direct light on this scene's mean). The
+    // resolution changes the mean by under 0.1 %.
+    bo.solve.form_factors.points = method == radiosity::FormFactorMethod::kHemicube ? 2 : 1;
+    bo.solve.threshold = 1e-4f;
+    const radiosity::BakeResult r = radiosity::bake(scene, bo);
+    ASSERT_LT(r.residual, 1e-3f);
+    const film::Film rad = radiosity::render_display(r.file.display, scene, kSize, kSize, 4);
+    const film::Film& path = path_traced();
+
+    int n = 0, m = 0;
+    const Vec3f a = mean_off_light(rad, path, &n), b = mean_off_light(path, rad, &m);
+    ASSERT_EQ(n, m);
+    EXPECT_GT(n, kSize * kSize * 9 / 10);
+    for (int c = 0; c < 3; ++c) {
+        SCOPED_TRACE(c);
+        EXPECT_GT(b[c], 0.01f);
+        EXPECT_NEAR(a[c] / b[c], 1.0f, 0.02f) << "radiosity " << a[c] << ", path " << b[c];
+    }
+}
+
+TEST(MethodsAgree, RadiosityMatchesPathTracingOnTheDiffuseCornellBoxWithHemicubeFormFactors) {
+    expect_radiosity_matches_path_tracing(radiosity::FormFactorMethod::kHemicube);
+}
+
+TEST(MethodsAgree, RadiosityMatchesPathTracingOnTheDiffuseCornellBoxWithRayCastFormFactors) {
+    expect_radiosity_matches_path_tracing(radiosity::FormFactorMethod::kRayCast);
+}
+
+}  // namespace
+}  // namespace candela
