@@ -5,7 +5,10 @@
 // the ratio to Embree, and a hit checksum (hit count, mean t) that shows both found the same hits.
 //
 //   accel_bench [--bunny PATH] [--big-side N] [--repeat N] [--structures bvh,grid,octree]
-//               [--json FILE]
+//               [--primary-side N] [--incoherent N] [--threads 1,2] [--json FILE]
+//
+// The Candela rows also give the mean traversal cost per ray (inner nodes visited, primitives
+// tested: the --aov cost counters), measured in an untimed pass.
 //
 // Candela is timed through Intersector::intersect (which also completes the hit record: normal,
 // uv, ∂p/∂u…), Embree through rtcIntersect1/rtcOccluded1 alone, so the ratio is conservative.
@@ -43,7 +46,20 @@ struct Options {
     std::string json;
     int primary_side = 1024;
     int incoherent = 1 << 19;
+    std::vector<int> threads = {1, 2};
 };
+
+std::vector<std::string> split_list(const std::string& s) {
+    std::vector<std::string> out;
+    size_t p = 0;
+    while (p <= s.size()) {
+        size_t q = s.find(',', p);
+        if (q == std::string::npos) q = s.size();
+        if (q > p) out.push_back(s.substr(p, q - p));
+        p = q + 1;
+    }
+    return out;
+}
 
 TriangleMesh load_obj(const std::string& path) {
     tinyobj::ObjReader reader;
@@ -167,6 +183,7 @@ struct Record {
     double mrays, build_ms, mean_t, ratio;
     uint64_t hits;
     double bytes_per_tri;
+    double nodes_per_ray, prims_per_ray;  // Candela only (intersect's cost counters)
 };
 
 #ifdef CANDELA_BENCH_EMBREE
@@ -209,12 +226,12 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
     struct Built {
         std::string name;
         std::unique_ptr<Intersector> s;
-        double build_ms[2];
+        std::vector<double> build_ms;  // per entry of opt.threads
     };
     std::vector<Built> built;
     for (const std::string& s : opt.structures) {
-        Built bt{s, nullptr, {0, 0}};
-        for (int threads : {1, 2}) {
+        Built bt{s, nullptr, {}};
+        for (int threads : opt.threads) {
             tbb::task_arena arena(threads);
             std::vector<double> ms;
             for (int r = 0; r < opt.repeat; ++r) {
@@ -222,10 +239,13 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 ms.push_back(bt.s->stats().build_ms);
             }
             std::sort(ms.begin(), ms.end());
-            bt.build_ms[threads - 1] = ms[ms.size() / 2];
+            bt.build_ms.push_back(ms[ms.size() / 2]);
         }
         built.push_back(std::move(bt));
     }
+
+    std::string threads_label;
+    for (int t : opt.threads) threads_label += (threads_label.empty() ? "" : "/") + std::to_string(t);
 
     std::vector<Case> cases(3);
     cases[0].name = "primary";
@@ -249,8 +269,8 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
 
 #ifdef CANDELA_BENCH_EMBREE
     EmbreeScene es(mesh);
-    double embree_build[2] = {0, 0};
-    for (int threads : {1, 2}) {
+    std::vector<double> embree_build;
+    for (int threads : opt.threads) {
         tbb::task_arena arena(threads);
         std::vector<double> ms;
         for (int r = 0; r < opt.repeat; ++r)
@@ -259,19 +279,24 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 ms.push_back(tmp.build_ms);
             });
         std::sort(ms.begin(), ms.end());
-        embree_build[threads - 1] = ms[ms.size() / 2];
+        embree_build.push_back(ms[ms.size() / 2]);
     }
-    std::printf("  build ms (1 / 2 threads): embree %.1f / %.1f\n", embree_build[0], embree_build[1]);
+    std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), "embree");
+    for (double ms : embree_build) std::printf(" %8.1f", ms);
+    std::printf("\n");
 #endif
-    for (const Built& bt : built)
-        std::printf("  build ms (1 / 2 threads): %-6s %.1f / %.1f   %.1f bytes/triangle\n",
-                    bt.name.c_str(), bt.build_ms[0], bt.build_ms[1],
+    for (const Built& bt : built) {
+        std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), bt.name.c_str());
+        for (double ms : bt.build_ms) std::printf(" %8.1f", ms);
+        std::printf("   %.1f bytes/triangle\n",
                     double(bt.s->stats().memory_bytes) / double(mesh.triangle_count()));
+    }
 
-    std::printf("  %-10s %-7s %3s %9s %10s %8s %10s %10s\n", "case", "struct", "thr", "rays",
-                "Mrays/s", "vs embree", "hits", "mean t");
+    std::printf("  %-10s %-7s %3s %9s %10s %8s %10s %10s %7s %7s\n", "case", "struct", "thr",
+                "rays", "Mrays/s", "vs embree", "hits", "mean t", "nodes", "prims");
     for (const Case& c : cases) {
-        for (int threads : {1, 2}) {
+        for (size_t ti = 0; ti < opt.threads.size(); ++ti) {
+            const int threads = opt.threads[ti];
             double embree_mrays = 0;
 #ifdef CANDELA_BENCH_EMBREE
             {
@@ -300,7 +325,7 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                             "embree", threads, c.rays.size(), embree_mrays, "1.00",
                             (unsigned long long)r.hits, mean_t);
                 records->push_back({name, "embree", c.name, threads, c.rays.size(), embree_mrays,
-                                    embree_build[threads - 1], mean_t, 1.0, r.hits, 0});
+                                    embree_build[ti], mean_t, 1.0, r.hits, 0, 0, 0});
             }
 #endif
             for (const Built& bt : built) {
@@ -320,12 +345,24 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
                 char ratio_s[16];
                 std::snprintf(ratio_s, sizeof ratio_s, embree_mrays > 0 ? "%.2f" : "-", ratio);
-                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10llu %10.5f\n", c.name.c_str(),
-                            bt.name.c_str(), threads, c.rays.size(), mrays, ratio_s,
-                            (unsigned long long)r.hits, mean_t);
+                // The traversal cost per ray (what --aov cost shows), untimed: intersect() only,
+                // since occluded() does not report it.
+                double nodes = 0, prims = 0;
+                for (const Ray& ray : c.rays) {
+                    Hit h;
+                    s.intersect(ray, &h);
+                    nodes += h.nodes_visited;
+                    prims += h.prims_tested;
+                }
+                nodes /= double(c.rays.size());
+                prims /= double(c.rays.size());
+                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10llu %10.5f %7.1f %7.1f\n",
+                            c.name.c_str(), bt.name.c_str(), threads, c.rays.size(), mrays, ratio_s,
+                            (unsigned long long)r.hits, mean_t, nodes, prims);
                 records->push_back({name, bt.name, c.name, threads, c.rays.size(), mrays,
-                                    bt.build_ms[threads - 1], mean_t, ratio, r.hits,
-                                    double(s.stats().memory_bytes) / double(mesh.triangle_count())});
+                                    bt.build_ms[ti], mean_t, ratio, r.hits,
+                                    double(s.stats().memory_bytes) / double(mesh.triangle_count()),
+                                    nodes, prims});
             }
         }
     }
@@ -350,21 +387,17 @@ int main(int argc, char** argv) {
         else if (a == "--json") opt.json = next();
         else if (a == "--primary-side") opt.primary_side = std::stoi(next());
         else if (a == "--incoherent") opt.incoherent = std::stoi(next());
-        else if (a == "--structures") {
-            opt.structures.clear();
-            std::string s = next();
-            size_t p = 0;
-            while (p <= s.size()) {
-                size_t q = s.find(',', p);
-                if (q == std::string::npos) q = s.size();
-                if (q > p) opt.structures.push_back(s.substr(p, q - p));
-                p = q + 1;
-            }
-        } else {
+        else if (a == "--threads") {
+            opt.threads.clear();
+            for (const std::string& t : split_list(next())) opt.threads.push_back(std::max(1, std::stoi(t)));
+            if (opt.threads.empty()) opt.threads = {1};
+        }
+        else if (a == "--structures") opt.structures = split_list(next());
+        else {
             std::fprintf(stderr,
                          "usage: accel_bench [--bunny PATH] [--big-side N] [--repeat N] "
                          "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] "
-                         "[--json FILE]\n");
+                         "[--threads 1,2] [--json FILE]\n");
             return 2;
         }
     }
@@ -387,10 +420,12 @@ int main(int argc, char** argv) {
                           "  {\"mesh\": \"%s\", \"structure\": \"%s\", \"case\": \"%s\", "
                           "\"threads\": %d, \"rays\": %zu, \"mrays_per_s\": %.4f, "
                           "\"ratio_to_embree\": %.4f, \"build_ms\": %.3f, \"hits\": %llu, "
-                          "\"mean_t\": %.6f, \"bytes_per_triangle\": %.2f}%s\n",
+                          "\"mean_t\": %.6f, \"bytes_per_triangle\": %.2f, "
+                          "\"nodes_per_ray\": %.2f, \"prims_per_ray\": %.2f}%s\n",
                           r.mesh.c_str(), r.structure.c_str(), r.case_name.c_str(), r.threads,
                           r.rays, r.mrays, r.ratio, r.build_ms, (unsigned long long)r.hits,
-                          r.mean_t, r.bytes_per_tri, i + 1 < records.size() ? "," : "");
+                          r.mean_t, r.bytes_per_tri, r.nodes_per_ray, r.prims_per_ray,
+                          i + 1 < records.size() ? "," : "");
             f << buf;
         }
         f << "]\n";

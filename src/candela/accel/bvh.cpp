@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "candela/accel/primitives.h"
@@ -23,7 +24,7 @@ using bvh::kEmpty;
 using bvh::Node4;
 using bvh::Triangle4;
 
-constexpr int kBins = 32;
+constexpr int kBins = 32;                   // at most; small nodes use fewer (bin_count)
 constexpr uint32_t kMaxLeaf = 4;
 constexpr uint32_t kParallelBuild = 4096;   // subtrees above this size build in parallel
 constexpr uint32_t kParallelBinning = 65536;
@@ -40,216 +41,368 @@ float half_area(const Bounds3f& b) {
 float blocks(uint32_t n) { return float((n + 3) / 4); }
 
 // --- build ----------------------------------------------------------------------------------
+//
+// The build sorts primitive references (bounds + id, 32 bytes, contiguous) rather than an id list
+// gathering into per-primitive arrays, so binning and partitioning stream through memory (as
+// Embree's PrimRef). Boxes are SSE registers, lane 3 unused; centroids are kept doubled
+// (lo + hi), which bins the same and saves a multiply. Everything a node needs for its children —
+// their bounds and centroid bounds — comes out of the binning pass (each bin keeps both), so a
+// node costs one binning pass and one partition pass. Determinism: bins are merged with min, max
+// and integer sums, exact in any order, and whether a node bins or partitions in parallel depends
+// on its size only, never on the thread count.
 
-struct BinaryNode {
-    Bounds3f bounds;
-    uint32_t left = 0, right = 0;  // inner
-    uint32_t first = 0, count = 0; // leaf: ids[first, first + count)
-    bool leaf = false;
+struct alignas(32) PrimRef {
+    float lo[3];
+    uint32_t id;
+    float hi[3];
+    uint32_t pad;
 };
 
+struct Box4 {
+    __m128 lo = _mm_set1_ps(INFINITY), hi = _mm_set1_ps(-INFINITY);
+    void extend(__m128 l, __m128 h) {
+        lo = _mm_min_ps(lo, l);
+        hi = _mm_max_ps(hi, h);
+    }
+    void extend(const Box4& b) { extend(b.lo, b.hi); }
+    Bounds3f bounds() const {
+        alignas(16) float l[4], h[4];
+        _mm_store_ps(l, lo);
+        _mm_store_ps(h, hi);
+        Bounds3f b;
+        b.lo = {l[0], l[1], l[2]};
+        b.hi = {h[0], h[1], h[2]};
+        return b;
+    }
+};
+
+// Half the surface area of a box known to be non-empty (dx·dy + dy·dz + dz·dx).
+float half_area(const Box4& b) {
+    const __m128 d = _mm_sub_ps(b.hi, b.lo);
+    const __m128 r = _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1));  // (dy, dz, dx, ·)
+    alignas(16) float p[4];
+    _mm_store_ps(p, _mm_mul_ps(d, r));
+    return p[0] + p[1] + p[2];
+}
+
+// Plain data (no initialisers), so that a BinSet sets up only the bins it uses.
 struct Bin {
-    Bounds3f bounds;
-    uint32_t count = 0;
+    __m128 lo, hi, clo, chi;  // primitive bounds, doubled-centroid bounds
+    uint32_t count;
+    void clear() {
+        lo = clo = _mm_set1_ps(INFINITY);
+        hi = chi = _mm_set1_ps(-INFINITY);
+        count = 0;
+    }
+    void add(__m128 l, __m128 h, __m128 c) {
+        lo = _mm_min_ps(lo, l);
+        hi = _mm_max_ps(hi, h);
+        clo = _mm_min_ps(clo, c);
+        chi = _mm_max_ps(chi, c);
+        ++count;
+    }
+    void merge(const Bin& o) {
+        lo = _mm_min_ps(lo, o.lo);
+        hi = _mm_max_ps(hi, o.hi);
+        clo = _mm_min_ps(clo, o.clo);
+        chi = _mm_max_ps(chi, o.chi);
+        count += o.count;
+    }
 };
 
+// The bins of one node on the three axes; only the first `count` per axis are used (and
+// initialised: a small node does not pay for 96 bins).
 struct BinSet {
+    int count;
     Bin bins[3][kBins];
+    explicit BinSet(int n) : count(n) {
+        for (int a = 0; a < 3; ++a)
+            for (int i = 0; i < n; ++i) bins[a][i].clear();
+    }
+    BinSet(const BinSet& o) : count(o.count) {
+        for (int a = 0; a < 3; ++a) std::copy(o.bins[a], o.bins[a] + count, bins[a]);
+    }
+    BinSet& operator=(const BinSet& o) {
+        count = o.count;
+        for (int a = 0; a < 3; ++a) std::copy(o.bins[a], o.bins[a] + count, bins[a]);
+        return *this;
+    }
     void merge(const BinSet& o) {
         for (int a = 0; a < 3; ++a)
-            for (int i = 0; i < kBins; ++i) {
-                bins[a][i].bounds.extend(o.bins[a][i].bounds);
-                bins[a][i].count += o.bins[a][i].count;
-            }
+            for (int i = 0; i < count; ++i) bins[a][i].merge(o.bins[a][i]);
     }
 };
 
-struct SideBounds {
-    Bounds3f b[2], cb[2];
-    void merge(const SideBounds& o) {
-        for (int i = 0; i < 2; ++i) {
-            b[i].extend(o.b[i]);
-            cb[i].extend(o.cb[i]);
+// Embree's choice (ObjectBinning): 4 + n/20 bins, at most kBins. Depends on n only.
+int bin_count(uint32_t n) { return int(std::min<uint32_t>(kBins, 4 + n / 20)); }
+
+// Maps doubled centroids to bins on the three axes at once (Wald 2007, eq. 1).
+struct Binner {
+    __m128 origin, scale, last;
+    Binner(const Box4& cb, int bins) {
+        alignas(16) float lo[4], hi[4], k[4] = {0, 0, 0, 0};
+        _mm_store_ps(lo, cb.lo);
+        _mm_store_ps(hi, cb.hi);
+        for (int a = 0; a < 3; ++a) {
+            const float ext = hi[a] - lo[a];
+            k[a] = ext > 0 ? float(bins) * (1 - 1e-6f) / ext : 0;
         }
+        origin = cb.lo;
+        scale = _mm_load_ps(k);
+        last = _mm_set1_ps(float(bins - 1));
     }
+    // Lane a: the bin on axis a. max() before min() maps lane 3's NaN (if any) to 0.
+    __m128i index(__m128 c2) const {
+        __m128 f = _mm_mul_ps(_mm_sub_ps(c2, origin), scale);
+        f = _mm_min_ps(_mm_max_ps(f, _mm_setzero_ps()), last);
+        return _mm_cvttps_epi32(f);
+    }
+};
+
+inline __m128 load_lo(const PrimRef& r) { return _mm_load_ps(r.lo); }
+inline __m128 load_hi(const PrimRef& r) { return _mm_load_ps(r.hi); }
+inline __m128 doubled_centroid(const PrimRef& r) { return _mm_add_ps(load_lo(r), load_hi(r)); }
+
+inline int lane(__m128i v, int a) {
+    alignas(16) int32_t x[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(x), v);
+    return x[a];
+}
+
+// Plain data (the node array is allocated, not initialised), 32 bytes.
+struct BinaryNode {
+    static constexpr uint32_t kLeaf = 0x80000000u;
+    float lo[3], hi[3];
+    uint32_t a, b;  // inner: left, right child; leaf: first reference, count | kLeaf
+    bool leaf() const { return b & kLeaf; }
+    uint32_t left() const { return a; }
+    uint32_t right() const { return b; }
+    uint32_t first() const { return a; }
+    uint32_t count() const { return b & ~kLeaf; }
+};
+
+Bounds3f node_bounds(const BinaryNode& n) {
+    Bounds3f b;
+    b.lo = {n.lo[0], n.lo[1], n.lo[2]};
+    b.hi = {n.hi[0], n.hi[1], n.hi[2]};
+    return b;
+}
+
+struct Split {
+    int axis = -1, bin = 0;
+    float cost = INFINITY;
+    Box4 b[2], cb[2];  // left, right children
 };
 
 class Builder {
 public:
-    explicit Builder(const PrimitiveSet& prims) : prims_(prims) {
-        ids_ = prims.live();
-        const uint32_t n = uint32_t(ids_.size());
-        bounds_.resize(prims.size());
-        centroids_.resize(prims.size());
-        tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 4096),
+    explicit Builder(const PrimitiveSet& prims) {
+        const std::vector<uint32_t>& live = prims.live();
+        n_ = uint32_t(live.size());
+        refs_.reset(new PrimRef[n_]);
+        nodes_.reset(new BinaryNode[2 * size_t(n_) + 1]);
+        PrimRef* refs = refs_.get();
+        tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n_, 4096),
                           [&](const tbb::blocked_range<uint32_t>& r) {
                               for (uint32_t i = r.begin(); i != r.end(); ++i) {
-                                  const uint32_t id = ids_[i];
-                                  bounds_[id] = prims.bounds(id);
-                                  centroids_[id] = bounds_[id].center();
+                                  const Bounds3f b = prims.bounds(live[i]);
+                                  refs[i] = {{b.lo.x, b.lo.y, b.lo.z}, live[i],
+                                             {b.hi.x, b.hi.y, b.hi.z}, 0};
                               }
                           });
-        nodes_.resize(n > 0 ? 2 * size_t(n) : 1);
     }
 
     // Returns the root's index in nodes().
     uint32_t build() {
-        const uint32_t n = uint32_t(ids_.size());
-        SideBounds all = side_bounds(0, n, [](uint32_t) { return 0; });
-        return build(0, n, all.b[0], all.cb[0], 0);
+        Box4 b, cb;
+        bounds_of(0, n_, &b, &cb);
+        return build(0, n_, b, cb, 0);
     }
 
-    const std::vector<BinaryNode>& nodes() const { return nodes_; }
-    const std::vector<uint32_t>& ids() const { return ids_; }
+    const BinaryNode* nodes() const { return nodes_.get(); }
+    const PrimRef* refs() const { return refs_.get(); }
+    uint32_t leaf_count() const { return leaves_; }
+    uint32_t node_count() const { return next_; }
 
 private:
-    template <typename Side>
-    SideBounds side_bounds(uint32_t begin, uint32_t end, Side side) const {
-        auto body = [&](const tbb::blocked_range<uint32_t>& r, SideBounds s) {
+    void bounds_of(uint32_t begin, uint32_t end, Box4* b, Box4* cb) const {
+        struct Acc {
+            Box4 b, cb;
+        };
+        auto body = [this](const tbb::blocked_range<uint32_t>& r, Acc s) {
             for (uint32_t i = r.begin(); i != r.end(); ++i) {
-                uint32_t id = ids_[i];
-                int k = side(i);
-                s.b[k].extend(bounds_[id]);
-                s.cb[k].extend(centroids_[id]);
+                const PrimRef& p = refs_[i];
+                s.b.extend(load_lo(p), load_hi(p));
+                const __m128 c = doubled_centroid(p);
+                s.cb.extend(c, c);
             }
             return s;
         };
-        if (end - begin < kParallelBinning)
-            return body(tbb::blocked_range<uint32_t>(begin, end), SideBounds{});
-        return tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(begin, end, 8192), SideBounds{}, body,
-            [](SideBounds a, const SideBounds& b) {
-                a.merge(b);
-                return a;
-            });
+        Acc acc = end - begin < kParallelBinning
+                      ? body(tbb::blocked_range<uint32_t>(begin, end), Acc{})
+                      : tbb::parallel_reduce(tbb::blocked_range<uint32_t>(begin, end, 16384),
+                                             Acc{}, body, [](Acc x, const Acc& y) {
+                                                 x.b.extend(y.b);
+                                                 x.cb.extend(y.cb);
+                                                 return x;
+                                             });
+        *b = acc.b;
+        *cb = acc.cb;
     }
 
-    BinSet bin(uint32_t begin, uint32_t end, const Bounds3f& cb) const {
-        float k[3];
-        for (int a = 0; a < 3; ++a) {
-            float ext = cb.hi[a] - cb.lo[a];
-            k[a] = ext > 0 ? float(kBins) * (1 - 1e-6f) / ext : 0;
-        }
-        auto body = [&](const tbb::blocked_range<uint32_t>& r, BinSet s) {
+    void bin(uint32_t begin, uint32_t end, const Binner& binner, BinSet* out) const {
+        auto body = [&](const tbb::blocked_range<uint32_t>& r, BinSet& s) {
             for (uint32_t i = r.begin(); i != r.end(); ++i) {
-                uint32_t id = ids_[i];
-                for (int a = 0; a < 3; ++a) {
-                    int bi = std::clamp(int((centroids_[id][a] - cb.lo[a]) * k[a]), 0, kBins - 1);
-                    s.bins[a][bi].count++;
-                    s.bins[a][bi].bounds.extend(bounds_[id]);
-                }
+                const PrimRef& p = refs_[i];
+                const __m128 lo = load_lo(p), hi = load_hi(p), c = _mm_add_ps(lo, hi);
+                alignas(16) int32_t k[4];
+                _mm_store_si128(reinterpret_cast<__m128i*>(k), binner.index(c));
+                s.bins[0][k[0]].add(lo, hi, c);
+                s.bins[1][k[1]].add(lo, hi, c);
+                s.bins[2][k[2]].add(lo, hi, c);
             }
-            return s;
         };
-        if (end - begin < kParallelBinning)
-            return body(tbb::blocked_range<uint32_t>(begin, end), BinSet{});
-        return tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(begin, end, 16384), BinSet{}, body,
+        if (end - begin < kParallelBinning) {
+            body(tbb::blocked_range<uint32_t>(begin, end), *out);
+            return;
+        }
+        *out = tbb::parallel_reduce(
+            tbb::blocked_range<uint32_t>(begin, end, 16384), BinSet(out->count),
+            [&](const tbb::blocked_range<uint32_t>& r, BinSet s) {
+                body(r, s);
+                return s;
+            },
             [](BinSet a, const BinSet& b) {
                 a.merge(b);
                 return a;
             });
     }
 
+    // The binned SAH split of [begin, end) (axis −1: none, all centroids coincide). Apart from
+    // build() so that the bins do not sit in the recursion's stack frames.
+    __attribute__((noinline)) Split find_split(uint32_t begin, uint32_t end,
+                                               const Box4& cb) const {
+        const int nb = bin_count(end - begin);
+        const Binner binner(cb, nb);
+        BinSet bins(nb);
+        bin(begin, end, binner, &bins);
+        const Bounds3f cbb = cb.bounds();
+        Split best;
+        for (int a = 0; a < 3; ++a) {
+            if (!(cbb.hi[a] - cbb.lo[a] > 0)) continue;
+            const Bin* row = bins.bins[a];
+            float right_area[kBins];
+            uint32_t right_count[kBins];
+            Box4 acc;
+            uint32_t cnt = 0;
+            for (int i = nb - 1; i > 0; --i) {
+                acc.extend(row[i].lo, row[i].hi);
+                cnt += row[i].count;
+                right_area[i] = half_area(acc);
+                right_count[i] = cnt;
+            }
+            acc = Box4{};
+            cnt = 0;
+            for (int i = 1; i < nb; ++i) {
+                acc.extend(row[i - 1].lo, row[i - 1].hi);
+                cnt += row[i - 1].count;
+                if (cnt == 0 || right_count[i] == 0) continue;
+                const float cost =
+                    half_area(acc) * blocks(cnt) + right_area[i] * blocks(right_count[i]);
+                if (cost < best.cost) {
+                    best.cost = cost;
+                    best.axis = a;
+                    best.bin = i;
+                }
+            }
+        }
+        if (best.axis >= 0) {
+            for (int i = 0; i < nb; ++i) {
+                const Bin& bn = bins.bins[best.axis][i];
+                const int side = i < best.bin ? 0 : 1;
+                best.b[side].extend(bn.lo, bn.hi);
+                best.cb[side].extend(bn.clo, bn.chi);
+            }
+        }
+        return best;
+    }
+
+    // Moves the references whose bin on `axis` is below `split` to the front; returns the middle.
+    uint32_t partition(uint32_t begin, uint32_t end, const Binner& binner, int axis, int split) {
+        PrimRef* refs = refs_.get();
+        return uint32_t(std::partition(refs + begin, refs + end,
+                                       [&](const PrimRef& p) {
+                                           return lane(binner.index(doubled_centroid(p)), axis) <
+                                                  split;
+                                       }) -
+                        refs);
+    }
+
     uint32_t make_leaf(uint32_t index, uint32_t begin, uint32_t end) {
         BinaryNode& node = nodes_[index];
-        node.leaf = true;
-        node.first = begin;
-        node.count = end - begin;
+        node.a = begin;
+        node.b = (end - begin) | BinaryNode::kLeaf;
+        leaves_.fetch_add(1, std::memory_order_relaxed);
         return index;
     }
 
-    uint32_t build(uint32_t begin, uint32_t end, const Bounds3f& b, const Bounds3f& cb, int depth) {
+    uint32_t build(uint32_t begin, uint32_t end, const Box4& b, const Box4& cb, int depth) {
         const uint32_t index = next_.fetch_add(1, std::memory_order_relaxed);
-        nodes_[index].bounds = b;
+        const Bounds3f bb = b.bounds();
+        for (int a = 0; a < 3; ++a) {
+            nodes_[index].lo[a] = bb.lo[a];
+            nodes_[index].hi[a] = bb.hi[a];
+        }
         const uint32_t n = end - begin;
         if (n <= 1) return make_leaf(index, begin, end);
 
-        // Binned SAH over the three axes.
-        int best_axis = -1, best_split = 0;
-        float best_cost = INFINITY;
-        float k_axis = 0;
-        if (depth < kMaxSahDepth) {
-            BinSet bins = bin(begin, end, cb);
-            for (int a = 0; a < 3; ++a) {
-                if (!(cb.hi[a] - cb.lo[a] > 0)) continue;
-                float right_area[kBins];
-                uint32_t right_count[kBins];
-                Bounds3f acc;
-                uint32_t cnt = 0;
-                for (int i = kBins - 1; i > 0; --i) {
-                    acc.extend(bins.bins[a][i].bounds);
-                    cnt += bins.bins[a][i].count;
-                    right_area[i] = half_area(acc);
-                    right_count[i] = cnt;
-                }
-                acc = Bounds3f{};
-                cnt = 0;
-                for (int i = 1; i < kBins; ++i) {
-                    acc.extend(bins.bins[a][i - 1].bounds);
-                    cnt += bins.bins[a][i - 1].count;
-                    if (cnt == 0 || right_count[i] == 0) continue;
-                    float cost = half_area(acc) * blocks(cnt) + right_area[i] * blocks(right_count[i]);
-                    if (cost < best_cost) {
-                        best_cost = cost;
-                        best_axis = a;
-                        best_split = i;
-                    }
-                }
-            }
-            if (best_axis >= 0) {
-                float ext = cb.hi[best_axis] - cb.lo[best_axis];
-                k_axis = float(kBins) * (1 - 1e-6f) / ext;
-            }
-        }
+        Split split;
+        if (depth < kMaxSahDepth) split = find_split(begin, end, cb);
         const float area = half_area(b);
-        if (n <= kMaxLeaf && (best_axis < 0 || blocks(n) * area <= kTraversalCost * area + best_cost))
+        if (n <= kMaxLeaf &&
+            (split.axis < 0 || blocks(n) * area <= kTraversalCost * area + split.cost))
             return make_leaf(index, begin, end);
 
         uint32_t mid;
-        if (best_axis >= 0) {
-            const int a = best_axis;
-            const float lo = cb.lo[a];
-            uint32_t* first = ids_.data() + begin;
-            uint32_t* last = ids_.data() + end;
-            mid = uint32_t(std::partition(first, last, [&](uint32_t id) {
-                                int bi = std::clamp(int((centroids_[id][a] - lo) * k_axis), 0,
-                                                    kBins - 1);
-                                return bi < best_split;
-                            }) - ids_.data());
+        Box4 cb_l, cb_r, b_l, b_r;
+        if (split.axis >= 0) {
+            mid = partition(begin, end, Binner(cb, bin_count(n)), split.axis, split.bin);
+            b_l = split.b[0];
+            b_r = split.b[1];
+            cb_l = split.cb[0];
+            cb_r = split.cb[1];
         } else {
-            // Object median along the widest centroid axis (every centroid may coincide).
-            Vec3f d = cb.diagonal();
-            int a = d.x > d.y ? (d.x > d.z ? 0 : 2) : (d.y > d.z ? 1 : 2);
+            // Object median along the widest centroid axis, ties by id (every centroid may
+            // coincide, or the depth limit was reached).
+            const Vec3f d = cb.bounds().diagonal();
+            const int a = d.x > d.y ? (d.x > d.z ? 0 : 2) : (d.y > d.z ? 1 : 2);
             mid = begin + n / 2;
-            std::nth_element(ids_.data() + begin, ids_.data() + mid, ids_.data() + end,
-                             [&](uint32_t x, uint32_t y) {
-                                 return centroids_[x][a] < centroids_[y][a] ||
-                                        (centroids_[x][a] == centroids_[y][a] && x < y);
+            std::nth_element(refs_.get() + begin, refs_.get() + mid, refs_.get() + end,
+                             [a](const PrimRef& x, const PrimRef& y) {
+                                 const float cx = x.lo[a] + x.hi[a], cy = y.lo[a] + y.hi[a];
+                                 return cx < cy || (cx == cy && x.id < y.id);
                              });
+            bounds_of(begin, mid, &b_l, &cb_l);
+            bounds_of(mid, end, &b_r, &cb_r);
         }
-        if (mid == begin || mid == end) mid = begin + n / 2;
 
-        SideBounds sb = side_bounds(begin, end, [mid](uint32_t i) { return i < mid ? 0 : 1; });
         uint32_t left = 0, right = 0;
         if (n > kParallelBuild) {
-            tbb::parallel_invoke([&] { left = build(begin, mid, sb.b[0], sb.cb[0], depth + 1); },
-                                 [&] { right = build(mid, end, sb.b[1], sb.cb[1], depth + 1); });
+            tbb::parallel_invoke([&] { left = build(begin, mid, b_l, cb_l, depth + 1); },
+                                 [&] { right = build(mid, end, b_r, cb_r, depth + 1); });
         } else {
-            left = build(begin, mid, sb.b[0], sb.cb[0], depth + 1);
-            right = build(mid, end, sb.b[1], sb.cb[1], depth + 1);
+            left = build(begin, mid, b_l, cb_l, depth + 1);
+            right = build(mid, end, b_r, cb_r, depth + 1);
         }
-        nodes_[index].left = left;
-        nodes_[index].right = right;
+        nodes_[index].a = left;
+        nodes_[index].b = right;
         return index;
     }
 
-    const PrimitiveSet& prims_;
-    std::vector<Bounds3f> bounds_;
-    std::vector<Vec3f> centroids_;
-    std::vector<uint32_t> ids_;
-    std::vector<BinaryNode> nodes_;
-    std::atomic<uint32_t> next_{0};
+    uint32_t n_ = 0;
+    std::unique_ptr<PrimRef[]> refs_;
+    std::unique_ptr<BinaryNode[]> nodes_;
+    std::atomic<uint32_t> next_{0}, leaves_{0};
 };
 
 // Pads a box outwards by a few ulps so that rays grazing a face still enter it.
@@ -386,16 +539,16 @@ public:
         if (!prims_.live().empty()) {
             Builder builder(prims_);
             uint32_t root = builder.build();
-            binary_ = &builder.nodes();
-            ids_in_ = &builder.ids();
-            nodes_.reserve(prims_.size() / 2 + 1);
-            blocks_.reserve(prims_.size() / 2 + 1);
+            binary_ = builder.nodes();
+            refs_in_ = builder.refs();
+            // Upper bounds (each wide node takes at least one binary inner node), so that the
+            // arrays never move; the untouched rest of a reservation costs no memory.
+            nodes_.reserve(builder.node_count() - builder.leaf_count() + 1);
+            blocks_.reserve(builder.leaf_count());
             root_ = collapse(root);
             binary_ = nullptr;
-            ids_in_ = nullptr;
+            refs_in_ = nullptr;
         }
-        nodes_.shrink_to_fit();
-        blocks_.shrink_to_fit();
         others_.shrink_to_fit();
         stats_.build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -536,8 +689,8 @@ private:
         Triangle4 b;
         std::memset(&b, 0, sizeof b);
         b.other_first = uint32_t(others_.size());
-        for (uint32_t i = 0; i < leaf.count; ++i) {
-            const uint32_t id = (*ids_in_)[leaf.first + i];
+        for (uint32_t i = 0; i < leaf.count(); ++i) {
+            const uint32_t id = refs_in_[leaf.first() + i].id;
             if (prims_.is_triangle(id) && b.tri_count < 4) {
                 const Vec3f* v = prims_.triangle(id);
                 const uint32_t l = b.tri_count++;
@@ -558,16 +711,16 @@ private:
     }
 
     int32_t collapse(uint32_t index) {
-        const std::vector<BinaryNode>& bin = *binary_;
-        if (bin[index].leaf) return make_leaf(bin[index]);
-        uint32_t kids[4] = {bin[index].left, bin[index].right, 0, 0};
+        const BinaryNode* bin = binary_;
+        if (bin[index].leaf()) return make_leaf(bin[index]);
+        uint32_t kids[4] = {bin[index].left(), bin[index].right(), 0, 0};
         int k = 2;
         while (k < 4) {
             int open = -1;
             float best_area = -1;
             for (int i = 0; i < k; ++i) {
-                if (bin[kids[i]].leaf) continue;
-                float a = half_area(bin[kids[i]].bounds);
+                if (bin[kids[i]].leaf()) continue;
+                float a = half_area(node_bounds(bin[kids[i]]));
                 if (a > best_area) {
                     best_area = a;
                     open = i;
@@ -575,8 +728,8 @@ private:
             }
             if (open < 0) break;
             const uint32_t o = kids[open];
-            kids[open] = bin[o].left;
-            kids[k++] = bin[o].right;
+            kids[open] = bin[o].left();
+            kids[k++] = bin[o].right();
         }
         const int32_t me = int32_t(nodes_.size());
         nodes_.emplace_back();
@@ -591,7 +744,7 @@ private:
                 continue;
             }
             Vec3f lo, hi;
-            padded(bin[kids[i]].bounds, &lo, &hi);
+            padded(node_bounds(bin[kids[i]]), &lo, &hi);
             for (int a = 0; a < 3; ++a) {
                 n.bounds[2 * a][i] = lo[a];
                 n.bounds[2 * a + 1][i] = hi[a];
@@ -606,8 +759,8 @@ private:
     std::vector<Triangle4> blocks_;
     std::vector<uint32_t> others_;
     int32_t root_ = kEmpty;
-    const std::vector<BinaryNode>* binary_ = nullptr;  // during the build only
-    const std::vector<uint32_t>* ids_in_ = nullptr;
+    const BinaryNode* binary_ = nullptr;  // during the build only
+    const PrimRef* refs_in_ = nullptr;
 };
 
 }  // namespace
