@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <string>
@@ -135,8 +136,15 @@ std::vector<Ray> incoherent_rays(const Bounds3f& b, int count) {
     return rays;
 }
 
+double cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 struct Result {
     double seconds = 0;
+    double cpu_seconds = 0;  // CPU time of the whole process over the run (all threads)
     uint64_t hits = 0;
     double sum_t = 0;
 };
@@ -147,6 +155,7 @@ Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
     const size_t n = rays.size();
     std::vector<uint8_t> hit(n);
     std::vector<float> ts(n);
+    const double cpu_start = cpu_now();
     auto start = std::chrono::steady_clock::now();
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
@@ -160,6 +169,7 @@ Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
     });
     Result res;
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    res.cpu_seconds = cpu_now() - cpu_start;
     for (size_t i = 0; i < n; ++i)
         if (hit[i]) {
             ++res.hits;
@@ -168,12 +178,18 @@ Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
     return res;
 }
 
+// Medians of wall and of CPU time, each over the runs.
 template <typename Trace>
 Result median_run(const std::vector<Ray>& rays, int threads, int repeat, Trace trace) {
     std::vector<Result> rs;
     for (int i = 0; i < repeat; ++i) rs.push_back(run(rays, threads, trace));
+    std::vector<double> cpu;
+    for (const Result& r : rs) cpu.push_back(r.cpu_seconds);
     std::sort(rs.begin(), rs.end(), [](const Result& a, const Result& b) { return a.seconds < b.seconds; });
-    return rs[rs.size() / 2];
+    std::sort(cpu.begin(), cpu.end());
+    Result m = rs[rs.size() / 2];
+    m.cpu_seconds = cpu[cpu.size() / 2];
+    return m;
 }
 
 struct Record {
@@ -184,6 +200,7 @@ struct Record {
     uint64_t hits;
     double bytes_per_tri;
     double nodes_per_ray, prims_per_ray;  // Candela only (intersect's cost counters)
+    double cpu_mrays, cpu_ratio;          // per CPU second of the process (all its threads)
 };
 
 #ifdef CANDELA_BENCH_EMBREE
@@ -292,12 +309,13 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                     double(bt.s->stats().memory_bytes) / double(mesh.triangle_count()));
     }
 
-    std::printf("  %-10s %-7s %3s %9s %10s %8s %10s %10s %7s %7s\n", "case", "struct", "thr",
-                "rays", "Mrays/s", "vs embree", "hits", "mean t", "nodes", "prims");
+    std::printf("  %-10s %-7s %3s %9s %10s %8s %10s %8s %10s %10s %7s %7s\n", "case", "struct",
+                "thr", "rays", "Mrays/s", "vs embree", "cpu Mr/s", "vs embree", "hits", "mean t",
+                "nodes", "prims");
     for (const Case& c : cases) {
         for (size_t ti = 0; ti < opt.threads.size(); ++ti) {
             const int threads = opt.threads[ti];
-            double embree_mrays = 0;
+            double embree_mrays = 0, embree_cpu = 0;
 #ifdef CANDELA_BENCH_EMBREE
             {
                 Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
@@ -320,12 +338,14 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                     return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
                 });
                 embree_mrays = double(c.rays.size()) / r.seconds * 1e-6;
+                embree_cpu = double(c.rays.size()) / r.cpu_seconds * 1e-6;
                 double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
-                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10llu %10.5f\n", c.name.c_str(),
-                            "embree", threads, c.rays.size(), embree_mrays, "1.00",
-                            (unsigned long long)r.hits, mean_t);
+                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10.2f %8s %10llu %10.5f\n",
+                            c.name.c_str(), "embree", threads, c.rays.size(), embree_mrays, "1.00",
+                            embree_cpu, "1.00", (unsigned long long)r.hits, mean_t);
                 records->push_back({name, "embree", c.name, threads, c.rays.size(), embree_mrays,
-                                    embree_build[ti], mean_t, 1.0, r.hits, 0, 0, 0});
+                                    embree_build[ti], mean_t, 1.0, r.hits, 0, 0, 0, embree_cpu,
+                                    1.0});
             }
 #endif
             for (const Built& bt : built) {
@@ -342,9 +362,14 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 });
                 double mrays = double(c.rays.size()) / r.seconds * 1e-6;
                 double ratio = embree_mrays > 0 ? mrays / embree_mrays : 0;
+                double cpu = double(c.rays.size()) / r.cpu_seconds * 1e-6;
+                double cpu_ratio = embree_cpu > 0 ? cpu / embree_cpu : 0;
                 double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
                 char ratio_s[16];
                 std::snprintf(ratio_s, sizeof ratio_s, embree_mrays > 0 ? "%.2f" : "-", ratio);
+                char cpu_ratio_s[16];
+                std::snprintf(cpu_ratio_s, sizeof cpu_ratio_s, embree_cpu > 0 ? "%.2f" : "-",
+                              cpu_ratio);
                 // The traversal cost per ray (what --aov cost shows), untimed: intersect() only,
                 // since occluded() does not report it.
                 double nodes = 0, prims = 0;
@@ -356,13 +381,13 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 }
                 nodes /= double(c.rays.size());
                 prims /= double(c.rays.size());
-                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10llu %10.5f %7.1f %7.1f\n",
+                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10.2f %8s %10llu %10.5f %7.1f %7.1f\n",
                             c.name.c_str(), bt.name.c_str(), threads, c.rays.size(), mrays, ratio_s,
-                            (unsigned long long)r.hits, mean_t, nodes, prims);
+                            cpu, cpu_ratio_s, (unsigned long long)r.hits, mean_t, nodes, prims);
                 records->push_back({name, bt.name, c.name, threads, c.rays.size(), mrays,
                                     bt.build_ms[ti], mean_t, ratio, r.hits,
                                     double(s.stats().memory_bytes) / double(mesh.triangle_count()),
-                                    nodes, prims});
+                                    nodes, prims, cpu, cpu_ratio});
             }
         }
     }
@@ -415,17 +440,18 @@ int main(int argc, char** argv) {
         f << "[\n";
         for (size_t i = 0; i < records.size(); ++i) {
             const Record& r = records[i];
-            char buf[512];
+            char buf[768];
             std::snprintf(buf, sizeof buf,
                           "  {\"mesh\": \"%s\", \"structure\": \"%s\", \"case\": \"%s\", "
                           "\"threads\": %d, \"rays\": %zu, \"mrays_per_s\": %.4f, "
                           "\"ratio_to_embree\": %.4f, \"build_ms\": %.3f, \"hits\": %llu, "
                           "\"mean_t\": %.6f, \"bytes_per_triangle\": %.2f, "
-                          "\"nodes_per_ray\": %.2f, \"prims_per_ray\": %.2f}%s\n",
+                          "\"nodes_per_ray\": %.2f, \"prims_per_ray\": %.2f, "
+                          "\"cpu_mrays_per_s\": %.4f, \"cpu_ratio_to_embree\": %.4f}%s\n",
                           r.mesh.c_str(), r.structure.c_str(), r.case_name.c_str(), r.threads,
                           r.rays, r.mrays, r.ratio, r.build_ms, (unsigned long long)r.hits,
                           r.mean_t, r.bytes_per_tri, r.nodes_per_ray, r.prims_per_ray,
-                          i + 1 < records.size() ? "," : "");
+                          r.cpu_mrays, r.cpu_ratio, i + 1 < records.size() ? "," : "");
             f << buf;
         }
         f << "]\n";

@@ -25,7 +25,7 @@ using bvh::Node4;
 using bvh::Triangle4;
 
 constexpr int kBins = 32;                   // at most; small nodes use fewer (bin_count)
-constexpr uint32_t kMaxLeaf = 4;
+constexpr uint32_t kMaxLeaf = 8;             // primitives: up to two Triangle4 blocks
 constexpr uint32_t kParallelBuild = 4096;   // subtrees above this size build in parallel
 constexpr uint32_t kParallelBinning = 65536;
 constexpr int kMaxSahDepth = 48;            // beyond: object median, which bounds the depth
@@ -223,6 +223,7 @@ public:
     const PrimRef* refs() const { return refs_.get(); }
     uint32_t leaf_count() const { return leaves_; }
     uint32_t node_count() const { return next_; }
+    uint32_t block_count() const { return blocks_; }  // an upper bound
 
 private:
     void bounds_of(uint32_t begin, uint32_t end, Box4* b, Box4* cb) const {
@@ -343,6 +344,7 @@ private:
         node.a = begin;
         node.b = (end - begin) | BinaryNode::kLeaf;
         leaves_.fetch_add(1, std::memory_order_relaxed);
+        blocks_.fetch_add((end - begin + 3) / 4, std::memory_order_relaxed);
         return index;
     }
 
@@ -402,7 +404,7 @@ private:
     uint32_t n_ = 0;
     std::unique_ptr<PrimRef[]> refs_;
     std::unique_ptr<BinaryNode[]> nodes_;
-    std::atomic<uint32_t> next_{0}, leaves_{0};
+    std::atomic<uint32_t> next_{0}, leaves_{0}, blocks_{0};
 };
 
 // Pads a box outwards by a few ulps so that rays grazing a face still enter it.
@@ -544,7 +546,7 @@ public:
             // Upper bounds (each wide node takes at least one binary inner node), so that the
             // arrays never move; the untouched rest of a reservation costs no memory.
             nodes_.reserve(builder.node_count() - builder.leaf_count() + 1);
-            blocks_.reserve(builder.leaf_count());
+            blocks_.reserve(builder.block_count());
             root_ = collapse(root);
             binary_ = nullptr;
             refs_in_ = nullptr;
@@ -554,13 +556,29 @@ public:
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
         stats_.nodes = nodes_.size();
-        stats_.leaves = blocks_.size();
+        stats_.leaves = leaves_;
         stats_.primitives = prims_.live().size();
         stats_.memory_bytes = nodes_.size() * sizeof(Node4) + blocks_.size() * sizeof(Triangle4) +
                               others_.size() * 4;
     }
 
 private:
+    void prefetch(int32_t ref) const {
+        if (ref >= 0) {
+            const char* p = reinterpret_cast<const char*>(&nodes_[ref]);
+            _mm_prefetch(p, _MM_HINT_T0);
+            _mm_prefetch(p + 64, _MM_HINT_T0);
+        } else {
+            prefetch_block(~ref);
+        }
+    }
+    void prefetch_block(int32_t block) const {
+        const char* p = reinterpret_cast<const char*>(&blocks_[block]);
+        _mm_prefetch(p, _MM_HINT_T0);
+        _mm_prefetch(p + 64, _MM_HINT_T0);
+        _mm_prefetch(p + 128, _MM_HINT_T0);
+    }
+
     // Returns whether anything was hit; for kAny stops at the first hit.
     template <bool kAny>
     bool traverse(const Ray& ray, PrimHit* best, uint32_t* nodes_visited,
@@ -589,6 +607,13 @@ private:
                 if (mask == 0) {
                     pop = true;
                 } else {
+                    // Fetch every child that will be visited now: incoherent rays are bound by
+                    // memory latency, and this overlaps the children's misses.
+                    for (unsigned m = mask; m; m &= m - 1) {
+                        const int c = ctz(m);
+                        prefetch(n.child[c]);
+                        if (n.child[c] < 0 && n.blocks[c] > 1) prefetch_block(~n.child[c] + 1);
+                    }
                     alignas(16) float d[4];
                     _mm_store_ps(d, tn);
                     const int i0 = ctz(mask);
@@ -624,7 +649,9 @@ private:
                     continue;
                 }
             } else {
-                const Triangle4& b = blocks_[~ref];
+                bool done = false;
+                for (const Triangle4* bp = &blocks_[~ref];; ++bp) {
+                const Triangle4& b = *bp;
                 if (b.tri_count) {
                     tested += b.tri_count;
                     alignas(16) float T[4], det[4], V[4], W[4];
@@ -638,7 +665,7 @@ private:
                             Vec3f v2{b.v[6][l], b.v[7][l], b.v[8][l]};
                             float t, b1, b2;
                             if (intersect_triangle(wr, v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
-                                *best = {t, b.prim[l], b1, b2};
+                                *best = {t, b.prim[l], b1, b2, &b.v[0][0], l};
                                 any = true;
                                 if (kAny) break;
                             }
@@ -651,11 +678,16 @@ private:
                                 mask &= mask - 1;
                                 const float inv = 1.0f / det[l];
                                 const float t = T[l] * inv;
-                                if (t < best->t) *best = {t, b.prim[l], V[l] * inv, W[l] * inv};
+                                if (t < best->t)
+                                    *best = {t, b.prim[l], V[l] * inv, W[l] * inv, &b.v[0][0],
+                                             uint32_t(l)};
                             }
                         }
                     }
-                    if (kAny && any) break;
+                    if (kAny && any) {
+                        done = true;
+                        break;
+                    }
                 }
                 for (uint32_t i = 0; i < b.other_count; ++i) {
                     ++tested;
@@ -664,7 +696,12 @@ private:
                         if (kAny) break;
                     }
                 }
-                if (kAny && any) break;
+                if ((kAny && any) || !b.more) {
+                    done = kAny && any;
+                    break;
+                }
+                }
+                if (done) break;
                 pop = true;
             }
             if (pop) {
@@ -685,34 +722,50 @@ private:
         return any;
     }
 
-    int32_t make_leaf(const BinaryNode& leaf) {
+    // A binary leaf as consecutive blocks of four triangles (the last one padded by repeating
+    // its first lane), the other primitives listed from the first block. Returns ~first block.
+    int32_t make_leaf(const BinaryNode& leaf, uint32_t* block_count) {
+        ++leaves_;
+        const int32_t first = int32_t(blocks_.size());
+        const uint32_t other_first = uint32_t(others_.size());
         Triangle4 b;
         std::memset(&b, 0, sizeof b);
-        b.other_first = uint32_t(others_.size());
+        auto flush = [&] {
+            for (uint32_t l = b.tri_count; l < 4 && b.tri_count > 0; ++l) {
+                for (int r = 0; r < 9; ++r) b.v[r][l] = b.v[r][0];
+                b.prim[l] = b.prim[0];
+            }
+            b.more = 1;
+            blocks_.push_back(b);
+            std::memset(&b, 0, sizeof b);
+        };
         for (uint32_t i = 0; i < leaf.count(); ++i) {
             const uint32_t id = refs_in_[leaf.first() + i].id;
-            if (prims_.is_triangle(id) && b.tri_count < 4) {
-                const Vec3f* v = prims_.triangle(id);
-                const uint32_t l = b.tri_count++;
-                for (int k = 0; k < 3; ++k)
-                    for (int a = 0; a < 3; ++a) b.v[3 * k + a][l] = v[k][a];
-                b.prim[l] = id;
-            } else {
+            if (!prims_.is_triangle(id)) {
                 others_.push_back(id);
+                continue;
             }
+            if (b.tri_count == 4) flush();
+            const Vec3f* v = prims_.triangle(id);
+            const uint32_t l = b.tri_count++;
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) b.v[3 * k + a][l] = v[k][a];
+            b.prim[l] = id;
         }
-        b.other_count = uint32_t(others_.size()) - b.other_first;
-        for (uint32_t l = b.tri_count; l < 4 && b.tri_count > 0; ++l) {
-            for (int r = 0; r < 9; ++r) b.v[r][l] = b.v[r][0];
-            b.prim[l] = b.prim[0];
-        }
-        blocks_.push_back(b);
-        return ~int32_t(blocks_.size() - 1);
+        if (b.tri_count > 0 || int32_t(blocks_.size()) == first) flush();
+        blocks_.back().more = 0;
+        blocks_[first].other_first = other_first;
+        blocks_[first].other_count = uint32_t(others_.size()) - other_first;
+        *block_count = uint32_t(blocks_.size()) - uint32_t(first);
+        return ~first;
     }
 
     int32_t collapse(uint32_t index) {
         const BinaryNode* bin = binary_;
-        if (bin[index].leaf()) return make_leaf(bin[index]);
+        if (bin[index].leaf()) {
+            uint32_t blocks;
+            return make_leaf(bin[index], &blocks);
+        }
         uint32_t kids[4] = {bin[index].left(), bin[index].right(), 0, 0};
         int k = 2;
         while (k < 4) {
@@ -741,6 +794,7 @@ private:
                     n.bounds[2 * a + 1][i] = -INFINITY;
                 }
                 n.child[i] = kEmpty;
+                n.blocks[i] = 0;
                 continue;
             }
             Vec3f lo, hi;
@@ -749,8 +803,12 @@ private:
                 n.bounds[2 * a][i] = lo[a];
                 n.bounds[2 * a + 1][i] = hi[a];
             }
-            const int32_t c = collapse(kids[i]);  // may grow nodes_: re-index afterwards
+            uint32_t blocks = 0;
+            int32_t c;
+            if (bin[kids[i]].leaf()) c = make_leaf(bin[kids[i]], &blocks);
+            else c = collapse(kids[i]);  // may grow nodes_: re-index afterwards
             nodes_[me].child[i] = c;
+            nodes_[me].blocks[i] = blocks;
         }
         return me;
     }
@@ -759,6 +817,7 @@ private:
     std::vector<Triangle4> blocks_;
     std::vector<uint32_t> others_;
     int32_t root_ = kEmpty;
+    uint32_t leaves_ = 0;
     const BinaryNode* binary_ = nullptr;  // during the build only
     const PrimRef* refs_in_ = nullptr;
 };

@@ -26,18 +26,26 @@ namespace candela::accel::bvh {
 // Node of the 4-wide tree, structure of arrays: bounds[2·axis + (0 lo, 1 hi)][child].
 struct alignas(64) Node4 {
     float bounds[6][4];
-    int32_t child[4];  // ≥ 0: inner node; < 0: leaf block ~child; kEmpty: unused slot
+    int32_t child[4];  // ≥ 0: inner node; < 0: leaf, first block ~child; kEmpty: unused slot
+    uint32_t blocks[4];  // leaf children: their block count (for prefetching)
 };
+static_assert(sizeof(Node4) == 128);
 constexpr int32_t kEmpty = INT32_MIN;
 
 // A leaf: up to four triangles as v[3·vertex + axis][lane] (unused lanes repeat lane 0), and the
-// ids of the leaf's other primitives in the tree's id list.
-struct alignas(16) Triangle4 {
-    float v[9][4];
+// ids of the leaf's other primitives in the tree's id list. Exactly three cache lines, the counts
+// in the first, so a leaf costs three line fetches, issued together (the traversal prefetches).
+// A leaf is one or more consecutive blocks (up to kMaxLeaf primitives); the first carries the
+// other primitives.
+struct alignas(64) Triangle4 {
     uint32_t prim[4];
     uint32_t tri_count;
     uint32_t other_first;
     uint32_t other_count;
+    uint32_t more;  // 1: the leaf goes on in the next block
+    float v[9][4];
+    float pad2_[4];
 };
+static_assert(sizeof(Triangle4) == 192);
 
 }  // namespace candela::accel::bvh

@@ -153,7 +153,14 @@ void PrimitiveSet::finalize(const Ray& ray, const PrimHit& best, Hit* hit) const
         hit->primitive = p - mesh_first_[m];
         hit->shape = mesh.shape;
         hit->mesh = int(m);
-        surface_triangle(mesh, hit->primitive, best.u, best.v, hit);
+        Vec3f v[3];
+        if (best.soa) {
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) v[k][a] = best.soa[4 * (3 * k + a) + best.lane];
+        } else {
+            for (int k = 0; k < 3; ++k) v[k] = triangle(p)[k];
+        }
+        surface_triangle(mesh, hit->primitive, v, best.u, best.v, hit);
     } else if (p < sphere_end_) {
         const Sphere& s = geo_.spheres[p - tri_end_];
         hit->kind = ShapeKind::kSphere;

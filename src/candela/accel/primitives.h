@@ -21,6 +21,11 @@ struct PrimHit {
     float t = INFINITY;
     uint32_t prim = ~0u;
     float u = 0, v = 0;  // triangle barycentrics b1, b2; Bézier patch parameters
+    // Optional, triangles: where the traversal found the vertices, as a structure of arrays of
+    // four lanes (vertex k, axis a at soa[4·(3k + a) + lane]) — the BVH's leaf, still in cache,
+    // which finalize then reads instead of the packed triangle list. Same values either way.
+    const float* soa = nullptr;
+    uint32_t lane = 0;
 };
 
 class PrimitiveSet {

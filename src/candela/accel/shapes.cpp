@@ -259,22 +259,30 @@ void surface_polygon(const Polygon& pg, const Ray& ray, float t, Hit* hit) {
     hit->dpdv = pg.v_edge;
 }
 
-void surface_triangle(const TriangleMesh& m, uint32_t tri, float b1, float b2, Hit* hit) {
-    const uint32_t i0 = m.indices[3 * tri], i1 = m.indices[3 * tri + 1], i2 = m.indices[3 * tri + 2];
-    const Vec3f p0 = m.positions[i0], p1 = m.positions[i1], p2 = m.positions[i2];
+void surface_triangle(const TriangleMesh& m, uint32_t tri, const Vec3f v[3], float b1, float b2,
+                      Hit* hit) {
+    const Vec3f p0 = v[0], p1 = v[1], p2 = v[2];
     const float b0 = 1 - b1 - b2;
     hit->p = p0 * b0 + p1 * b1 + p2 * b2;
     Vec3f e1 = p1 - p0, e2 = p2 - p0;
     Vec3f ng = normalize(cross(e1, e2));
     hit->ng = ng;
-    if (m.normals.size() == m.positions.size()) {
+    const bool has_normals = m.normals.size() == m.positions.size();
+    const bool has_uvs = m.uvs.size() == m.positions.size();
+    uint32_t i0 = 0, i1 = 0, i2 = 0;
+    if (has_normals || has_uvs) {
+        i0 = m.indices[3 * tri];
+        i1 = m.indices[3 * tri + 1];
+        i2 = m.indices[3 * tri + 2];
+    }
+    if (has_normals) {
         Vec3f ns = normalize(m.normals[i0] * b0 + m.normals[i1] * b1 + m.normals[i2] * b2);
         hit->ns = dot(ns, ns) > 0 ? ns : ng;
     } else {
         hit->ns = ng;
     }
     Vec2f t0{0, 0}, t1{1, 0}, t2{0, 1};
-    if (m.uvs.size() == m.positions.size()) {
+    if (has_uvs) {
         t0 = m.uvs[i0];
         t1 = m.uvs[i1];
         t2 = m.uvs[i2];

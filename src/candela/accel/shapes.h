@@ -87,8 +87,11 @@ bool intersect_polygon(const Polygon& p, const Vec2f* projected, int drop_axis, 
 bool intersect_bezier(const BezierPiece& piece, const Ray& ray, float t_min, float t_max, float* t,
                       float* u, float* v);
 
-// Full hit records from the traversal's (t, u, v).
-void surface_triangle(const TriangleMesh& mesh, uint32_t tri, float b1, float b2, Hit* hit);
+// Full hit records from the traversal's (t, u, v). surface_triangle takes the triangle's three
+// vertices (mesh.positions of its indices, e.g. PrimitiveSet's packed copy) and reads the index
+// list only for vertex normals and uvs.
+void surface_triangle(const TriangleMesh& mesh, uint32_t tri, const Vec3f v[3], float b1, float b2,
+                      Hit* hit);
 void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit);
 void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit);
 void surface_disk(const Disk& d, const Ray& ray, float t, Hit* hit);
