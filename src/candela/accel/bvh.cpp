@@ -1,6 +1,6 @@
 #include "candela/accel/bvh.h"
 
-#include <emmintrin.h>
+#include <immintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
@@ -15,13 +15,13 @@
 
 #include "candela/accel/primitives.h"
 #include "candela/accel/structures.h"
+#include "candela/core/error.h"
 
 namespace candela::accel {
 
 namespace {
 
 using bvh::kEmpty;
-using bvh::Node4;
 using bvh::Triangle4;
 
 constexpr int kBins = 32;                   // at most; small nodes use fewer (bin_count)
@@ -30,7 +30,6 @@ constexpr uint32_t kParallelBuild = 4096;   // subtrees above this size build in
 constexpr uint32_t kParallelBinning = 65536;
 constexpr int kMaxSahDepth = 48;            // beyond: object median, which bounds the depth
 constexpr float kTraversalCost = 1.0f;      // relative to one Triangle4 block (Embree's choice)
-constexpr int kStackSize = 256;
 
 float half_area(const Bounds3f& b) {
     if (b.empty()) return 0;
@@ -417,126 +416,39 @@ void padded(const Bounds3f& b, Vec3f* lo, Vec3f* hi) {
 
 // --- traversal ------------------------------------------------------------------------------
 
-// Ize 2013: with the slab distances computed in float, scaling the far distance by 1 + 2γ₃
-// makes the box test conservative.
-constexpr float kRobustFar = 1.0f + 2.0f * (3 * 0x1p-24f) / (1 - 3 * 0x1p-24f);
-
-struct TraversalRay {
-    __m128 ox, oy, oz, ix, iy, iz;
-    int near_x, near_y, near_z, far_x, far_y, far_z;
-    // Watertight triangle test (see shapes.h), broadcast.
-    int kx, ky, kz;
-    __m128 sx, sy, sz, okx, oky, okz;
-
-    TraversalRay(const Ray& r, const WatertightRay& w) {
-        auto inv = [](float d) {
-            constexpr float kTiny = 1e-20f;
-            return 1.0f / (std::fabs(d) < kTiny ? std::copysign(kTiny, d) : d);
-        };
-        ox = _mm_set1_ps(r.o.x);
-        oy = _mm_set1_ps(r.o.y);
-        oz = _mm_set1_ps(r.o.z);
-        ix = _mm_set1_ps(inv(r.d.x));
-        iy = _mm_set1_ps(inv(r.d.y));
-        iz = _mm_set1_ps(inv(r.d.z));
-        near_x = std::signbit(r.d.x) ? 1 : 0;
-        near_y = std::signbit(r.d.y) ? 3 : 2;
-        near_z = std::signbit(r.d.z) ? 5 : 4;
-        far_x = near_x ^ 1;
-        far_y = near_y ^ 1;
-        far_z = near_z ^ 1;
-        kx = w.kx;
-        ky = w.ky;
-        kz = w.kz;
-        sx = _mm_set1_ps(w.sx);
-        sy = _mm_set1_ps(w.sy);
-        sz = _mm_set1_ps(w.sz);
-        okx = _mm_set1_ps(r.o[kx]);
-        oky = _mm_set1_ps(r.o[ky]);
-        okz = _mm_set1_ps(r.o[kz]);
-    }
+// What a traversal reads: the tree of one width.
+template <int W>
+struct TreeView {
+    const bvh::Node<W>* nodes;
+    const Triangle4* blocks;
+    const uint32_t* others;
+    const PrimitiveSet* prims;
+    int32_t root;
 };
 
-inline int box_mask(const Node4& n, const TraversalRay& r, __m128 t_min, __m128 t_max,
-                    __m128* t_near) {
-    const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.near_x]), r.ox), r.ix);
-    const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.near_y]), r.oy), r.iy);
-    const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.near_z]), r.oz), r.iz);
-    const __m128 fx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.far_x]), r.ox), r.ix);
-    const __m128 fy = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.far_y]), r.oy), r.iy);
-    const __m128 fz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.far_z]), r.oz), r.iz);
-    const __m128 tn = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, t_min));
-    const __m128 tf = _mm_min_ps(
-        _mm_mul_ps(_mm_min_ps(_mm_min_ps(fx, fy), fz), _mm_set1_ps(kRobustFar)), t_max);
-    *t_near = tn;
-    return _mm_movemask_ps(_mm_cmple_ps(tn, tf));
-}
+namespace w4 {
+#define CANDELA_BVH_WIDTH 4
+#include "candela/accel/bvh_traverse.inc"
+#undef CANDELA_BVH_WIDTH
+}  // namespace w4
 
-inline int ctz(unsigned m) { return __builtin_ctz(m); }
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace w8 {
+#define CANDELA_BVH_WIDTH 8
+#include "candela/accel/bvh_traverse.inc"
+#undef CANDELA_BVH_WIDTH
+}  // namespace w8
+#pragma GCC pop_options
 
-// Four watertight tests at once. Returns the mask of lanes hit in (t_min, t_best) and T, det,
-// V, W per lane; *fallback is set when an edge function is exactly zero in a used lane (the
-// caller then decides that block with the scalar test, which resolves it in double).
-inline int triangle4_mask(const Triangle4& b, const TraversalRay& r, float t_min, float t_best,
-                          float* T_out, float* det_out, float* V_out, float* W_out,
-                          bool* fallback) {
-    const int kx = r.kx, ky = r.ky, kz = r.kz;
-    const __m128 a_x = _mm_sub_ps(_mm_load_ps(b.v[kx]), r.okx);
-    const __m128 a_y = _mm_sub_ps(_mm_load_ps(b.v[ky]), r.oky);
-    const __m128 a_z = _mm_sub_ps(_mm_load_ps(b.v[kz]), r.okz);
-    const __m128 b_x = _mm_sub_ps(_mm_load_ps(b.v[3 + kx]), r.okx);
-    const __m128 b_y = _mm_sub_ps(_mm_load_ps(b.v[3 + ky]), r.oky);
-    const __m128 b_z = _mm_sub_ps(_mm_load_ps(b.v[3 + kz]), r.okz);
-    const __m128 c_x = _mm_sub_ps(_mm_load_ps(b.v[6 + kx]), r.okx);
-    const __m128 c_y = _mm_sub_ps(_mm_load_ps(b.v[6 + ky]), r.oky);
-    const __m128 c_z = _mm_sub_ps(_mm_load_ps(b.v[6 + kz]), r.okz);
-    const __m128 ax = _mm_sub_ps(a_x, _mm_mul_ps(r.sx, a_z));
-    const __m128 ay = _mm_sub_ps(a_y, _mm_mul_ps(r.sy, a_z));
-    const __m128 bx = _mm_sub_ps(b_x, _mm_mul_ps(r.sx, b_z));
-    const __m128 by = _mm_sub_ps(b_y, _mm_mul_ps(r.sy, b_z));
-    const __m128 cx = _mm_sub_ps(c_x, _mm_mul_ps(r.sx, c_z));
-    const __m128 cy = _mm_sub_ps(c_y, _mm_mul_ps(r.sy, c_z));
-    const __m128 U = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
-    const __m128 V = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
-    const __m128 W = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
-    const __m128 zero = _mm_setzero_ps();
-    const int used = (1 << b.tri_count) - 1;
-    const __m128 any_zero =
-        _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(U, zero), _mm_cmpeq_ps(V, zero)), _mm_cmpeq_ps(W, zero));
-    if (_mm_movemask_ps(any_zero) & used) {
-        *fallback = true;
-        return 0;
-    }
-    const __m128 neg =
-        _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(U, zero), _mm_cmplt_ps(V, zero)), _mm_cmplt_ps(W, zero));
-    const __m128 pos =
-        _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(U, zero), _mm_cmpgt_ps(V, zero)), _mm_cmpgt_ps(W, zero));
-    const __m128 det = _mm_add_ps(_mm_add_ps(U, V), W);
-    const __m128 az = _mm_mul_ps(r.sz, a_z);
-    const __m128 bz = _mm_mul_ps(r.sz, b_z);
-    const __m128 cz = _mm_mul_ps(r.sz, c_z);
-    const __m128 T = _mm_add_ps(_mm_add_ps(_mm_mul_ps(U, az), _mm_mul_ps(V, bz)), _mm_mul_ps(W, cz));
-    const __m128 sign = _mm_and_ps(det, _mm_set1_ps(-0.0f));
-    const __m128 ts = _mm_xor_ps(T, sign);
-    const __m128 da = _mm_xor_ps(det, sign);
-    __m128 ok = _mm_andnot_ps(_mm_and_ps(neg, pos), _mm_cmpneq_ps(det, zero));
-    ok = _mm_and_ps(ok, _mm_cmpgt_ps(ts, _mm_mul_ps(_mm_set1_ps(t_min), da)));
-    ok = _mm_and_ps(ok, _mm_cmplt_ps(ts, _mm_mul_ps(_mm_set1_ps(t_best), da)));
-    const int mask = _mm_movemask_ps(ok) & used;
-    if (mask) {
-        _mm_store_ps(T_out, T);
-        _mm_store_ps(det_out, det);
-        _mm_store_ps(V_out, V);
-        _mm_store_ps(W_out, W);
-    }
-    return mask;
-}
+int default_width() { return __builtin_cpu_supports("avx2") ? 8 : 4; }
 
 class BvhIntersector final : public PrimitiveSetIntersector<BvhIntersector, Kind::kBvh> {
     friend PrimitiveSetIntersector;
 
 public:
-    explicit BvhIntersector(Geometry&& g) : PrimitiveSetIntersector(std::move(g)) {
+    BvhIntersector(Geometry&& g, int width)
+        : PrimitiveSetIntersector(std::move(g)), width_(width == 8 ? 8 : 4) {
         auto start = std::chrono::steady_clock::now();
         if (!prims_.live().empty()) {
             Builder builder(prims_);
@@ -545,9 +457,15 @@ public:
             refs_in_ = builder.refs();
             // Upper bounds (each wide node takes at least one binary inner node), so that the
             // arrays never move; the untouched rest of a reservation costs no memory.
-            nodes_.reserve(builder.node_count() - builder.leaf_count() + 1);
+            const size_t max_nodes = builder.node_count() - builder.leaf_count() + 1;
             blocks_.reserve(builder.block_count());
-            root_ = collapse(root);
+            if (width_ == 8) {
+                nodes8_.reserve(max_nodes);
+                root_ = collapse(root, &nodes8_);
+            } else {
+                nodes4_.reserve(max_nodes);
+                root_ = collapse(root, &nodes4_);
+            }
             binary_ = nullptr;
             refs_in_ = nullptr;
         }
@@ -555,171 +473,25 @@ public:
         stats_.build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
-        stats_.nodes = nodes_.size();
+        stats_.nodes = nodes4_.size() + nodes8_.size();
         stats_.leaves = leaves_;
         stats_.primitives = prims_.live().size();
-        stats_.memory_bytes = nodes_.size() * sizeof(Node4) + blocks_.size() * sizeof(Triangle4) +
-                              others_.size() * 4;
+        stats_.memory_bytes = nodes4_.size() * sizeof(bvh::Node<4>) +
+                              nodes8_.size() * sizeof(bvh::Node<8>) +
+                              blocks_.size() * sizeof(Triangle4) + others_.size() * 4;
     }
 
 private:
-    void prefetch(int32_t ref) const {
-        if (ref >= 0) {
-            const char* p = reinterpret_cast<const char*>(&nodes_[ref]);
-            _mm_prefetch(p, _MM_HINT_T0);
-            _mm_prefetch(p + 64, _MM_HINT_T0);
-        } else {
-            prefetch_block(~ref);
-        }
-    }
-    void prefetch_block(int32_t block) const {
-        const char* p = reinterpret_cast<const char*>(&blocks_[block]);
-        _mm_prefetch(p, _MM_HINT_T0);
-        _mm_prefetch(p + 64, _MM_HINT_T0);
-        _mm_prefetch(p + 128, _MM_HINT_T0);
-    }
-
-    // Returns whether anything was hit; for kAny stops at the first hit.
     template <bool kAny>
     bool traverse(const Ray& ray, PrimHit* best, uint32_t* nodes_visited,
                   uint32_t* prims_tested) const {
-        if (root_ == kEmpty) return false;
-        const WatertightRay wr(ray);
-        const TraversalRay tr(ray, wr);
-        const float t_min = ray.t_min;
-        const __m128 t_min4 = _mm_set1_ps(t_min);
-        struct Entry {
-            int32_t ref;
-            float t;
-        };
-        Entry stack[kStackSize];
-        int sp = 0;
-        int32_t ref = root_;
-        bool any = false;
-        uint32_t visited = 0, tested = 0;
-        for (;;) {
-            bool pop = false;
-            if (ref >= 0) {
-                const Node4& n = nodes_[ref];
-                ++visited;
-                __m128 tn;
-                unsigned mask = unsigned(box_mask(n, tr, t_min4, _mm_set1_ps(best->t), &tn));
-                if (mask == 0) {
-                    pop = true;
-                } else {
-                    // Fetch every child that will be visited now: incoherent rays are bound by
-                    // memory latency, and this overlaps the children's misses.
-                    for (unsigned m = mask; m; m &= m - 1) {
-                        const int c = ctz(m);
-                        prefetch(n.child[c]);
-                        if (n.child[c] < 0 && n.blocks[c] > 1) prefetch_block(~n.child[c] + 1);
-                    }
-                    alignas(16) float d[4];
-                    _mm_store_ps(d, tn);
-                    const int i0 = ctz(mask);
-                    mask &= mask - 1;
-                    if (mask == 0) {
-                        ref = n.child[i0];
-                        continue;
-                    }
-                    const int i1 = ctz(mask);
-                    mask &= mask - 1;
-                    if (mask == 0) {
-                        if (d[i0] <= d[i1]) {
-                            stack[sp++] = {n.child[i1], d[i1]};
-                            ref = n.child[i0];
-                        } else {
-                            stack[sp++] = {n.child[i0], d[i0]};
-                            ref = n.child[i1];
-                        }
-                        continue;
-                    }
-                    // Three or four: push in order far to near, continue with the nearest.
-                    int idx[4] = {i0, i1, 0, 0};
-                    int k = 2;
-                    while (mask) {
-                        idx[k++] = ctz(mask);
-                        mask &= mask - 1;
-                    }
-                    for (int i = 1; i < k; ++i)
-                        for (int j = i; j > 0 && d[idx[j]] > d[idx[j - 1]]; --j)
-                            std::swap(idx[j], idx[j - 1]);
-                    for (int i = 0; i < k - 1; ++i) stack[sp++] = {n.child[idx[i]], d[idx[i]]};
-                    ref = n.child[idx[k - 1]];
-                    continue;
-                }
-            } else {
-                bool done = false;
-                for (const Triangle4* bp = &blocks_[~ref];; ++bp) {
-                const Triangle4& b = *bp;
-                if (b.tri_count) {
-                    tested += b.tri_count;
-                    alignas(16) float T[4], det[4], V[4], W[4];
-                    bool fallback = false;
-                    unsigned mask = unsigned(
-                        triangle4_mask(b, tr, t_min, best->t, T, det, V, W, &fallback));
-                    if (fallback) {
-                        for (uint32_t l = 0; l < b.tri_count; ++l) {
-                            Vec3f v0{b.v[0][l], b.v[1][l], b.v[2][l]};
-                            Vec3f v1{b.v[3][l], b.v[4][l], b.v[5][l]};
-                            Vec3f v2{b.v[6][l], b.v[7][l], b.v[8][l]};
-                            float t, b1, b2;
-                            if (intersect_triangle(wr, v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
-                                *best = {t, b.prim[l], b1, b2, &b.v[0][0], l};
-                                any = true;
-                                if (kAny) break;
-                            }
-                        }
-                    } else if (mask) {
-                        any = true;
-                        if (!kAny) {
-                            while (mask) {
-                                const int l = ctz(mask);
-                                mask &= mask - 1;
-                                const float inv = 1.0f / det[l];
-                                const float t = T[l] * inv;
-                                if (t < best->t)
-                                    *best = {t, b.prim[l], V[l] * inv, W[l] * inv, &b.v[0][0],
-                                             uint32_t(l)};
-                            }
-                        }
-                    }
-                    if (kAny && any) {
-                        done = true;
-                        break;
-                    }
-                }
-                for (uint32_t i = 0; i < b.other_count; ++i) {
-                    ++tested;
-                    if (prims_.intersect(others_[b.other_first + i], ray, wr, t_min, best)) {
-                        any = true;
-                        if (kAny) break;
-                    }
-                }
-                if ((kAny && any) || !b.more) {
-                    done = kAny && any;
-                    break;
-                }
-                }
-                if (done) break;
-                pop = true;
-            }
-            if (pop) {
-                bool found = false;
-                while (sp > 0) {
-                    const Entry& e = stack[--sp];
-                    if (e.t <= best->t) {
-                        ref = e.ref;
-                        found = true;
-                        break;
-                    }
-                }
-                if (!found) break;
-            }
-        }
-        *nodes_visited = visited;
-        *prims_tested = tested;
-        return any;
+        if (width_ == 8)
+            return w8::traverse<kAny>(TreeView<8>{nodes8_.data(), blocks_.data(), others_.data(),
+                                                  &prims_, root_},
+                                      ray, best, nodes_visited, prims_tested);
+        return w4::traverse<kAny>(
+            TreeView<4>{nodes4_.data(), blocks_.data(), others_.data(), &prims_, root_}, ray,
+            best, nodes_visited, prims_tested);
     }
 
     // A binary leaf as consecutive blocks of four triangles (the last one padded by repeating
@@ -760,15 +532,16 @@ private:
         return ~first;
     }
 
-    int32_t collapse(uint32_t index) {
+    template <int W>
+    int32_t collapse(uint32_t index, std::vector<bvh::Node<W>>* nodes) {
         const BinaryNode* bin = binary_;
         if (bin[index].leaf()) {
             uint32_t blocks;
             return make_leaf(bin[index], &blocks);
         }
-        uint32_t kids[4] = {bin[index].left(), bin[index].right(), 0, 0};
+        uint32_t kids[W] = {bin[index].left(), bin[index].right()};
         int k = 2;
-        while (k < 4) {
+        while (k < W) {
             int open = -1;
             float best_area = -1;
             for (int i = 0; i < k; ++i) {
@@ -784,10 +557,10 @@ private:
             kids[open] = bin[o].left();
             kids[k++] = bin[o].right();
         }
-        const int32_t me = int32_t(nodes_.size());
-        nodes_.emplace_back();
-        for (int i = 0; i < 4; ++i) {
-            Node4& n = nodes_[me];
+        const int32_t me = int32_t(nodes->size());
+        nodes->emplace_back();
+        for (int i = 0; i < W; ++i) {
+            bvh::Node<W>& n = (*nodes)[me];
             if (i >= k) {
                 for (int a = 0; a < 3; ++a) {
                     n.bounds[2 * a][i] = INFINITY;
@@ -806,14 +579,16 @@ private:
             uint32_t blocks = 0;
             int32_t c;
             if (bin[kids[i]].leaf()) c = make_leaf(bin[kids[i]], &blocks);
-            else c = collapse(kids[i]);  // may grow nodes_: re-index afterwards
-            nodes_[me].child[i] = c;
-            nodes_[me].blocks[i] = blocks;
+            else c = collapse(kids[i], nodes);  // may grow *nodes: re-index afterwards
+            (*nodes)[me].child[i] = c;
+            (*nodes)[me].blocks[i] = blocks;
         }
         return me;
     }
 
-    std::vector<Node4> nodes_;
+    int width_;
+    std::vector<bvh::Node<4>> nodes4_;  // the tree, one of the two by width_
+    std::vector<bvh::Node<8>> nodes8_;
     std::vector<Triangle4> blocks_;
     std::vector<uint32_t> others_;
     int32_t root_ = kEmpty;
@@ -825,7 +600,16 @@ private:
 }  // namespace
 
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry) {
-    return std::make_unique<BvhIntersector>(std::move(geometry));
+    return std::make_unique<BvhIntersector>(std::move(geometry), default_width());
 }
+
+std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry, int width) {
+    if (width == 8 && !bvh_avx2_available())
+        throw Error("an 8-wide BVH needs a processor with AVX2");
+    if (width != 4 && width != 8) throw Error("a BVH is 4 or 8 wide");
+    return std::make_unique<BvhIntersector>(std::move(geometry), width);
+}
+
+bool bvh_avx2_available() { return default_width() == 8; }
 
 }  // namespace candela::accel

@@ -1,35 +1,37 @@
-// The default acceleration structure: a 4-wide bounding volume hierarchy with SSE traversal.
+// The default acceleration structure: a wide bounding volume hierarchy, 8 children per node
+// with AVX2 traversal where the processor has AVX2 (checked at run time: the project builds
+// without -march), else 4 with SSE2 (the x86-64 baseline).
 //
 // Build: a binary tree by binned SAH (Wald, "On fast Construction of SAH-based Bounding Volume
-// Hierarchies", 2007: 32 bins on each of the three axes, leaf cost counted in blocks of four
-// triangles as Embree does), in parallel over subtrees with oneTBB above a size threshold, then
-// collapsed to four children per node by repeatedly opening the child of largest surface area
-// (Dammertz et al., "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent
-// Rays", 2008; Wald et al. 2008). The tree's shape depends only on the input, never on the
-// thread count. Mixed primitive kinds share one tree: a leaf holds up to four primitives, its
-// triangles packed in a Triangle4 block (structure of arrays), the rest listed by id.
+// Hierarchies", 2007: 4 + n/20 bins, at most 32, on each of the three axes as Embree's object
+// binning; leaf cost counted in blocks of four triangles), over contiguous primitive references,
+// in parallel over subtrees and, for large nodes, in the binning too (oneTBB); then collapsed to
+// W children per node by repeatedly opening the child of largest surface area (Dammertz et al.,
+// "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", 2008;
+// Wald et al. 2008). The tree's shape depends only on the input and W, never on the thread
+// count. Mixed primitive kinds share one tree: a leaf holds up to eight primitives, its
+// triangles packed in one or two Triangle4 blocks (structure of arrays), the rest listed by id.
 //
-// Traversal: one ray against the four child boxes at once (slab test with per-ray near/far plane
-// selection, far distances scaled by 1 + 2γ₃ as in Ize, "Robust BVH Ray Traversal", JCGT 2013,
-// and boxes padded outwards by a few ulps), children visited front to back from a small stack,
-// popped entries culled against the best hit; occluded() stops at the first hit. Leaves test
-// four triangles at once with the watertight test (Woop et al. 2013) in SSE, falling back to
-// the scalar double-precision edge test when an edge function is exactly zero.
-//
-// Needs only SSE2 (the x86-64 baseline); CANDELA_NATIVE builds may let the compiler use more.
+// Traversal (bvh_traverse.inc): W boxes at once, front to back, prefetching the hit children,
+// robust far distances (Ize 2013); leaves test four triangles at once with the watertight test
+// (Woop et al. 2013). Both widths perform the same IEEE operations per box and triangle, so they
+// find the same hits; where two surfaces meet at exactly the same t (a shared edge) the one
+// reported may differ between widths, as between any two structures.
 #pragma once
 
 #include <cstdint>
 
 namespace candela::accel::bvh {
 
-// Node of the 4-wide tree, structure of arrays: bounds[2·axis + (0 lo, 1 hi)][child].
-struct alignas(64) Node4 {
-    float bounds[6][4];
-    int32_t child[4];  // ≥ 0: inner node; < 0: leaf, first block ~child; kEmpty: unused slot
-    uint32_t blocks[4];  // leaf children: their block count (for prefetching)
+// Node of the W-wide tree, structure of arrays: bounds[2·axis + (0 lo, 1 hi)][child].
+// 128 bytes for W = 4, 256 for W = 8.
+template <int W>
+struct alignas(64) Node {
+    float bounds[6][W];
+    int32_t child[W];   // ≥ 0: inner node; < 0: leaf, first block ~child; kEmpty: unused slot
+    uint32_t blocks[W]; // leaf children: their block count (for prefetching)
 };
-static_assert(sizeof(Node4) == 128);
+static_assert(sizeof(Node<4>) == 128 && sizeof(Node<8>) == 256);
 constexpr int32_t kEmpty = INT32_MIN;
 
 // A leaf: up to four triangles as v[3·vertex + axis][lane] (unused lanes repeat lane 0), and the

@@ -9,6 +9,10 @@ namespace candela::accel {
 
 std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry);
+// The BVH at a given node width, 4 (SSE2) or 8 (AVX2; throws candela::Error without it). The
+// default picks 8 where the processor has AVX2. For the tests, which check both.
+std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry, int width);
+bool bvh_avx2_available();
 std::unique_ptr<Intersector> make_grid_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_octree_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_embree_intersector(Geometry&& geometry);  // throws without Embree
