@@ -1,12 +1,14 @@
 // Every acceleration structure against brute force: random scenes, random and adversarial rays,
 // watertightness on closed meshes, occluded() against intersect().
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "candela/accel/intersector.h"
+#include "candela/accel/structures.h"
 #include "candela/core/error.h"
 
 namespace candela::accel {
@@ -390,6 +392,101 @@ TEST(Bvh, BuildIsIndependentOfThreadsAndReportsStats) {
             EXPECT_EQ(ha.t, hb.t);
             EXPECT_EQ(ha.primitive, hb.primitive);
             EXPECT_EQ(ha.nodes_visited, hb.nodes_visited);
+        }
+    }
+}
+
+// The node widths the processor can run: 4 (SSE2) always, 8 where it has AVX2.
+std::vector<int> bvh_widths() {
+    std::vector<int> w = {4};
+    if (bvh_avx2_available()) w.push_back(8);
+    return w;
+}
+
+std::unique_ptr<Intersector> make_bvh(const Geometry& g, int width) {
+    return make_bvh_intersector(Geometry(g), width);
+}
+
+// The default (widest) BVH is covered by the tests above; this runs the same comparison with brute
+// force for every width, on triangles and on every shape kind.
+TEST(Bvh, EveryWidthMatchesBruteForce) {
+    Geometry soup = random_soup(17, 1000), mixed = mixed_scene(4);
+    std::vector<Ray> soup_rays = random_rays(soup, 19, 25000), mixed_rays = random_rays(mixed, 6, 5000);
+    Reference soup_ref = trace_all(*make_intersector(Kind::kBrute, soup), soup_rays);
+    Reference mixed_ref = trace_all(*make_intersector(Kind::kBrute, mixed), mixed_rays);
+    for (int w : bvh_widths()) {
+        SCOPED_TRACE("width " + std::to_string(w));
+        expect_same(soup_ref, *make_bvh(soup, w), soup_rays, true);
+        expect_same(mixed_ref, *make_bvh(mixed, w), mixed_rays, true);
+    }
+    EXPECT_THROW(make_bvh(soup, 3), Error);
+}
+
+// Large enough for the parallel paths (subtrees above 4096 primitives, binning above 65536): the
+// tree built on one thread and on two is the same, so every ray costs the same and finds the same.
+TEST(Bvh, SameTreeAtOneAndTwoThreads) {
+    Geometry g = random_soup(23, 70000);
+    std::vector<Ray> rays = random_rays(g, 29, 4000);
+    for (int w : bvh_widths()) {
+        SCOPED_TRACE("width " + std::to_string(w));
+        std::unique_ptr<Intersector> one, two;
+        tbb::task_arena(1).execute([&] { one = make_bvh(g, w); });
+        tbb::task_arena(2).execute([&] { two = make_bvh(g, w); });
+        EXPECT_EQ(one->stats().nodes, two->stats().nodes);
+        EXPECT_EQ(one->stats().leaves, two->stats().leaves);
+        EXPECT_EQ(one->stats().memory_bytes, two->stats().memory_bytes);
+        int differ = 0;
+        for (const Ray& r : rays) {
+            Hit a, b;
+            const bool x = one->intersect(r, &a), y = two->intersect(r, &b);
+            if (x != y || a.nodes_visited != b.nodes_visited || a.prims_tested != b.prims_tested ||
+                (x && (a.t != b.t || a.primitive != b.primitive)))
+                ++differ;
+        }
+        EXPECT_EQ(differ, 0);
+    }
+}
+
+// Degenerate inputs: every primitive with the same bounding-box centre (no split plane separates
+// them, so the build must fall back to a median split), and the smallest trees.
+TEST(Bvh, DegenerateInputsMatchBruteForce) {
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(0.05f, 1);
+    Geometry same;
+    TriangleMesh m;
+    for (int i = 0; i < 300; ++i) {
+        // Bounds [−a, a] × [−b, b] × [−e, e]: centre exactly 0 whatever a, b, e.
+        const float a = u(rng), b = u(rng), e = u(rng);
+        const uint32_t k = uint32_t(m.positions.size());
+        m.positions.push_back({-a, -b, i % 2 ? e : -e});
+        m.positions.push_back({a, 0, i % 2 ? -e : e});
+        m.positions.push_back({0, b, 0});
+        m.indices.insert(m.indices.end(), {k, k + 1, k + 2});
+    }
+    m.shape = 0;
+    same.meshes.push_back(m);
+    append_sphere(same, {0, 0, 0}, 0.3f, {}, 1);  // a non-triangle with the same centre
+    std::vector<Geometry> scenes = {same};
+    for (int n : {1, 2, 3, 5}) scenes.push_back(random_soup(37 + n, n));
+    for (size_t s = 0; s < scenes.size(); ++s) {
+        Geometry& g = scenes[s];
+        if (s > 0) {
+            // random_soup appends its fixed adversarial triangles: keep only the first n.
+            TriangleMesh& t = g.meshes[0];
+            const int n = s == 1 ? 1 : s == 2 ? 2 : s == 3 ? 3 : 5;
+            t.positions.resize(3 * size_t(n));
+            t.indices.resize(3 * size_t(n));
+        }
+        std::vector<Ray> rays = random_rays(g, 41 + uint32_t(s), 4000);
+        Reference ref = trace_all(*make_intersector(Kind::kBrute, g), rays);
+        size_t hits = 0;
+        for (char h : ref.hit) hits += h;
+        EXPECT_GT(hits, 0u) << "scene " << s;  // the comparison is not vacuous
+        for (int w : bvh_widths()) {
+            SCOPED_TRACE("scene " + std::to_string(s) + " width " + std::to_string(w));
+            auto bvh = make_bvh(g, w);
+            EXPECT_EQ(bvh->stats().primitives, s == 0 ? 301u : uint32_t(g.meshes[0].triangle_count()));
+            expect_same(ref, *bvh, rays, true);
         }
     }
 }
