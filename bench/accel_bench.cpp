@@ -243,18 +243,24 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
     struct Built {
         std::string name;
         std::unique_ptr<Intersector> s;
-        std::vector<double> build_ms;  // per entry of opt.threads
+        std::vector<double> build_ms;      // per entry of opt.threads
+        std::vector<double> build_cpu_ms;  // CPU time of make_intersector (with its geometry copy)
     };
     std::vector<Built> built;
     for (const std::string& s : opt.structures) {
-        Built bt{s, nullptr, {}};
+        Built bt{s, nullptr, {}, {}};
         for (int threads : opt.threads) {
             tbb::task_arena arena(threads);
-            std::vector<double> ms;
+            std::vector<double> ms, cpu;
             for (int r = 0; r < opt.repeat; ++r) {
+                bt.s.reset();
+                const double c0 = cpu_now();
                 arena.execute([&] { bt.s = make_intersector(parse_kind(s), g); });
+                cpu.push_back(1e3 * (cpu_now() - c0));
                 ms.push_back(bt.s->stats().build_ms);
             }
+            std::sort(cpu.begin(), cpu.end());
+            bt.build_cpu_ms.push_back(cpu[cpu.size() / 2]);
             std::sort(ms.begin(), ms.end());
             bt.build_ms.push_back(ms[ms.size() / 2]);
         }
@@ -286,25 +292,33 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
 
 #ifdef CANDELA_BENCH_EMBREE
     EmbreeScene es(mesh);
-    std::vector<double> embree_build;
+    std::vector<double> embree_build, embree_build_cpu;
     for (int threads : opt.threads) {
         tbb::task_arena arena(threads);
-        std::vector<double> ms;
+        std::vector<double> ms, cpu;
         for (int r = 0; r < opt.repeat; ++r)
             arena.execute([&] {
+                const double c0 = cpu_now();
                 EmbreeScene tmp(mesh);
+                cpu.push_back(1e3 * (cpu_now() - c0));
                 ms.push_back(tmp.build_ms);
             });
         std::sort(ms.begin(), ms.end());
+        std::sort(cpu.begin(), cpu.end());
         embree_build.push_back(ms[ms.size() / 2]);
+        embree_build_cpu.push_back(cpu[cpu.size() / 2]);
     }
     std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), "embree");
     for (double ms : embree_build) std::printf(" %8.1f", ms);
+    std::printf("   cpu ms");
+    for (double ms : embree_build_cpu) std::printf(" %8.1f", ms);
     std::printf("\n");
 #endif
     for (const Built& bt : built) {
         std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), bt.name.c_str());
         for (double ms : bt.build_ms) std::printf(" %8.1f", ms);
+        std::printf("   cpu ms");
+        for (double ms : bt.build_cpu_ms) std::printf(" %8.1f", ms);
         std::printf("   %.1f bytes/triangle\n",
                     double(bt.s->stats().memory_bytes) / double(mesh.triangle_count()));
     }

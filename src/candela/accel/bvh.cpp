@@ -6,7 +6,12 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cassert>
+#include <cstdlib>
+#include <new>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -38,6 +43,56 @@ float half_area(const Bounds3f& b) {
 }
 
 float blocks(uint32_t n) { return float((n + 3) / 4); }
+
+// --- memory ---------------------------------------------------------------------------------
+
+// A fixed-capacity array of plain data for the build's large buffers and the tree itself. Large
+// ones are asked to sit on transparent huge pages (Linux, madvise): a 1M-triangle build touches
+// ~150 MB, and on 4 KiB pages the page faults alone cost as much as the binning (and a traversal
+// misses the TLB on most nodes). Elements are not initialised.
+template <typename T>
+class LargeArray {
+public:
+    static constexpr size_t kHuge = size_t(2) << 20;
+
+    LargeArray() = default;
+    explicit LargeArray(size_t capacity) { reserve(capacity); }
+    LargeArray(const LargeArray&) = delete;
+    LargeArray& operator=(const LargeArray&) = delete;
+    ~LargeArray() { std::free(data_); }
+
+    void reserve(size_t capacity) {
+        std::free(data_);
+        data_ = nullptr;
+        size_ = 0;
+        capacity_ = capacity;
+        if (capacity == 0) return;
+        size_t bytes = capacity * sizeof(T);
+        const size_t align = bytes >= kHuge ? kHuge : std::max<size_t>(64, alignof(T));
+        bytes = (bytes + align - 1) / align * align;
+        data_ = static_cast<T*>(std::aligned_alloc(align, bytes));
+        if (!data_) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+        if (align == kHuge) madvise(data_, bytes, MADV_HUGEPAGE);
+#endif
+    }
+    T* data() { return data_; }
+    const T* data() const { return data_; }
+    size_t size() const { return size_; }
+    T& operator[](size_t i) { return data_[i]; }
+    const T& operator[](size_t i) const { return data_[i]; }
+    T& back() { return data_[size_ - 1]; }
+    // Appends an uninitialised element (within the capacity).
+    T& grow() {
+        assert(size_ < capacity_);
+        return data_[size_++];
+    }
+    void push_back(const T& x) { grow() = x; }
+
+private:
+    T* data_ = nullptr;
+    size_t size_ = 0, capacity_ = 0;
+};
 
 // --- build ----------------------------------------------------------------------------------
 //
@@ -198,9 +253,9 @@ public:
     explicit Builder(const PrimitiveSet& prims) {
         const std::vector<uint32_t>& live = prims.live();
         n_ = uint32_t(live.size());
-        refs_.reset(new PrimRef[n_]);
-        nodes_.reset(new BinaryNode[2 * size_t(n_) + 1]);
-        PrimRef* refs = refs_.get();
+        refs_.reserve(n_);
+        nodes_.reserve(2 * size_t(n_) + 1);
+        PrimRef* refs = refs_.data();
         tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n_, 4096),
                           [&](const tbb::blocked_range<uint32_t>& r) {
                               for (uint32_t i = r.begin(); i != r.end(); ++i) {
@@ -218,8 +273,8 @@ public:
         return build(0, n_, b, cb, 0);
     }
 
-    const BinaryNode* nodes() const { return nodes_.get(); }
-    const PrimRef* refs() const { return refs_.get(); }
+    const BinaryNode* nodes() const { return nodes_.data(); }
+    const PrimRef* refs() const { return refs_.data(); }
     uint32_t leaf_count() const { return leaves_; }
     uint32_t node_count() const { return next_; }
     uint32_t block_count() const { return blocks_; }  // an upper bound
@@ -329,7 +384,7 @@ private:
 
     // Moves the references whose bin on `axis` is below `split` to the front; returns the middle.
     uint32_t partition(uint32_t begin, uint32_t end, const Binner& binner, int axis, int split) {
-        PrimRef* refs = refs_.get();
+        PrimRef* refs = refs_.data();
         return uint32_t(std::partition(refs + begin, refs + end,
                                        [&](const PrimRef& p) {
                                            return lane(binner.index(doubled_centroid(p)), axis) <
@@ -355,7 +410,8 @@ private:
             nodes_[index].hi[a] = bb.hi[a];
         }
         const uint32_t n = end - begin;
-        if (n <= 1) return make_leaf(index, begin, end);
+        // One block: a leaf costs blocks(n)·A = A ≤ A + any split's cost, so it is always chosen.
+        if (n <= 4) return make_leaf(index, begin, end);
 
         Split split;
         if (depth < kMaxSahDepth) split = find_split(begin, end, cb);
@@ -378,7 +434,7 @@ private:
             const Vec3f d = cb.bounds().diagonal();
             const int a = d.x > d.y ? (d.x > d.z ? 0 : 2) : (d.y > d.z ? 1 : 2);
             mid = begin + n / 2;
-            std::nth_element(refs_.get() + begin, refs_.get() + mid, refs_.get() + end,
+            std::nth_element(refs_.data() + begin, refs_.data() + mid, refs_.data() + end,
                              [a](const PrimRef& x, const PrimRef& y) {
                                  const float cx = x.lo[a] + x.hi[a], cy = y.lo[a] + y.hi[a];
                                  return cx < cy || (cx == cy && x.id < y.id);
@@ -401,8 +457,8 @@ private:
     }
 
     uint32_t n_ = 0;
-    std::unique_ptr<PrimRef[]> refs_;
-    std::unique_ptr<BinaryNode[]> nodes_;
+    LargeArray<PrimRef> refs_;  // indexed directly: sizes are not tracked
+    LargeArray<BinaryNode> nodes_;
     std::atomic<uint32_t> next_{0}, leaves_{0}, blocks_{0};
 };
 
@@ -533,7 +589,7 @@ private:
     }
 
     template <int W>
-    int32_t collapse(uint32_t index, std::vector<bvh::Node<W>>* nodes) {
+    int32_t collapse(uint32_t index, LargeArray<bvh::Node<W>>* nodes) {
         const BinaryNode* bin = binary_;
         if (bin[index].leaf()) {
             uint32_t blocks;
@@ -558,7 +614,7 @@ private:
             kids[k++] = bin[o].right();
         }
         const int32_t me = int32_t(nodes->size());
-        nodes->emplace_back();
+        nodes->grow();
         for (int i = 0; i < W; ++i) {
             bvh::Node<W>& n = (*nodes)[me];
             if (i >= k) {
@@ -587,9 +643,9 @@ private:
     }
 
     int width_;
-    std::vector<bvh::Node<4>> nodes4_;  // the tree, one of the two by width_
-    std::vector<bvh::Node<8>> nodes8_;
-    std::vector<Triangle4> blocks_;
+    LargeArray<bvh::Node<4>> nodes4_;  // the tree, one of the two by width_
+    LargeArray<bvh::Node<8>> nodes8_;
+    LargeArray<Triangle4> blocks_;
     std::vector<uint32_t> others_;
     int32_t root_ = kEmpty;
     uint32_t leaves_ = 0;
