@@ -411,7 +411,8 @@ std::unique_ptr<Intersector> make_bvh(const Geometry& g, int width) {
 // force for every width, on triangles and on every shape kind.
 TEST(Bvh, EveryWidthMatchesBruteForce) {
     Geometry soup = random_soup(17, 1000), mixed = mixed_scene(4);
-    std::vector<Ray> soup_rays = random_rays(soup, 19, 25000), mixed_rays = random_rays(mixed, 6, 5000);
+    std::vector<Ray> soup_rays = random_rays(soup, 19, 25000);
+    std::vector<Ray> mixed_rays = random_rays(mixed, 6, 5000);
     Reference soup_ref = trace_all(*make_intersector(Kind::kBrute, soup), soup_rays);
     Reference mixed_ref = trace_all(*make_intersector(Kind::kBrute, mixed), mixed_rays);
     for (int w : bvh_widths()) {
@@ -485,7 +486,8 @@ TEST(Bvh, DegenerateInputsMatchBruteForce) {
         for (int w : bvh_widths()) {
             SCOPED_TRACE("scene " + std::to_string(s) + " width " + std::to_string(w));
             auto bvh = make_bvh(g, w);
-            EXPECT_EQ(bvh->stats().primitives, s == 0 ? 301u : uint32_t(g.meshes[0].triangle_count()));
+            EXPECT_EQ(bvh->stats().primitives,
+                      s == 0 ? 301u : uint32_t(g.meshes[0].triangle_count()));
             expect_same(ref, *bvh, rays, true);
         }
     }
@@ -515,6 +517,38 @@ TEST(Grid, HandlesFlatScenes) {
         auto s = make_intersector(k, g);
         expect_same(*brute, *s, rays, true);
     }
+}
+
+// A triangle across the whole scene diagonally: its bounding box covers every cell, its surface
+// only a slab of them. Clipped insertion lists it in few cells (and rays still agree with brute
+// force, so no cell it touches was dropped).
+TEST(Grid, ClipsTrianglesToTheCellsTheyOverlap) {
+    Geometry g = random_soup(43, 2000);
+    TriangleMesh& m = g.meshes[0];
+    // Triangles 0 and 1 become tiny ones at two opposite corners A and B; then triangle 0 the
+    // diagonal one from A to B. Same primitive count and bounds, so the same cells.
+    const Vec3f a{-1.5f, -1.5f, -1.5f}, b{1.5f, 1.5f, 1.5f};
+    auto tiny = [&](int t, Vec3f p) {
+        m.positions[3 * t] = p;
+        m.positions[3 * t + 1] = p + Vec3f{0.01f, 0, 0};
+        m.positions[3 * t + 2] = p + Vec3f{0, 0.01f, 0};
+    };
+    tiny(0, a);
+    tiny(1, b);
+    auto without = make_intersector(Kind::kGrid, g);
+    m.positions[0] = a;
+    m.positions[1] = {b.x, b.y, a.z};
+    m.positions[2] = b;
+    auto with = make_intersector(Kind::kGrid, g);
+    ASSERT_EQ(with->stats().leaves, without->stats().leaves);  // the same cells
+    const size_t cells = with->stats().leaves;
+    // memory_bytes = 4·(cells + 1) + 4·references: the diagonal triangle's references.
+    const double extra =
+        (double(with->stats().memory_bytes) - double(without->stats().memory_bytes)) / 4;
+    EXPECT_GT(extra, 0.0);
+    EXPECT_LT(extra, 0.25 * double(cells));  // a box insertion would add ≈ all of them
+    std::vector<Ray> rays = random_rays(g, 47, 6000);
+    expect_same(*make_intersector(Kind::kBrute, g), *with, rays, true);
 }
 
 TEST(Octree, AdaptsToClusteredPrimitives) {

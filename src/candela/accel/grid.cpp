@@ -1,8 +1,8 @@
 // Uniform grid with 3D-DDA traversal (Amanatides & Woo, "A Fast Voxel Traversal Algorithm for Ray
 // Tracing", Eurographics 1987). Resolution from the primitive count: about λ·N cells shaped like
 // the scene's bounds (Cleary & Wyvill 1988; pbrt-v1 GridAccel), λ = 2. Each cell lists the
-// primitives whose (slightly grown) bounding boxes overlap it, in one flat array indexed by a
-// prefix sum. A hit found in a cell may lie beyond it (primitives span cells): the walk ends only
+// primitives whose (slightly grown) bounding boxes overlap it — triangles only where their surface
+// does (Akenine-Möller 2001, box.h) — in one flat array indexed by a prefix sum. A hit found in a cell may lie beyond it (primitives span cells): the walk ends only
 // once the best hit is no farther than the current cell's exit.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -102,15 +102,10 @@ private:
         for (auto& c : count) c.store(0, std::memory_order_relaxed);
         tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, 1024),
                           [&](const tbb::blocked_range<uint32_t>& r) {
-                              for (uint32_t i = r.begin(); i != r.end(); ++i) {
-                                  int lo[3], hi[3];
-                                  cell_range(pb[i], lo, hi);
-                                  for (int z = lo[2]; z <= hi[2]; ++z)
-                                      for (int y = lo[1]; y <= hi[1]; ++y)
-                                          for (int x = lo[0]; x <= hi[0]; ++x)
-                                              count[index(x, y, z)].fetch_add(
-                                                  1, std::memory_order_relaxed);
-                              }
+                              for (uint32_t i = r.begin(); i != r.end(); ++i)
+                                  for_each_cell(live[i], pb[i], [&](size_t c) {
+                                      count[c].fetch_add(1, std::memory_order_relaxed);
+                                  });
                           });
         cell_start_.resize(cells + 1);
         uint32_t sum = 0;
@@ -122,16 +117,38 @@ private:
         cell_prims_.resize(sum);
         // Serial fill keeps each cell's list in id order (deterministic).
         std::vector<uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-        for (uint32_t i = 0; i < n; ++i) {
-            int lo[3], hi[3];
-            cell_range(pb[i], lo, hi);
-            for (int z = lo[2]; z <= hi[2]; ++z)
-                for (int y = lo[1]; y <= hi[1]; ++y)
-                    for (int x = lo[0]; x <= hi[0]; ++x)
-                        cell_prims_[fill[index(x, y, z)]++] = live[i];
-        }
+        for (uint32_t i = 0; i < n; ++i)
+            for_each_cell(live[i], pb[i], [&](size_t c) { cell_prims_[fill[c]++] = live[i]; });
         for (size_t c = 0; c < cells; ++c)
             if (cell_start_[c + 1] > cell_start_[c]) ++stats_.nodes;
+    }
+
+    // Calls f(cell index) for every cell primitive p (grown bounds b) is inserted into: every cell
+    // its bounds overlap, and for a triangle spanning several cells only those its surface
+    // overlaps (triangle_box_overlap, each cell grown by the same margin as the bounds).
+    template <typename F>
+    void for_each_cell(uint32_t p, const Bounds3f& b, F f) const {
+        int lo[3], hi[3];
+        cell_range(b, lo, hi);
+        const bool clip =
+            prims_.is_triangle(p) && (lo[0] != hi[0] || lo[1] != hi[1] || lo[2] != hi[2]);
+        const Vec3f* v = clip ? prims_.triangle(p) : nullptr;
+        Vec3f half;
+        for (int a = 0; a < 3; ++a) half[a] = cell_size_[a] * (0.5f + 1e-4f);
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) {
+                    if (clip) {
+                        const int cell[3] = {x, y, z};
+                        Vec3f c, h = half;
+                        for (int a = 0; a < 3; ++a) {
+                            c[a] = bounds_.lo[a] + (float(cell[a]) + 0.5f) * cell_size_[a];
+                            h[a] += std::fabs(c[a]) * 1e-6f + 1e-30f;
+                        }
+                        if (!triangle_box_overlap(c, h, v[0], v[1], v[2])) continue;
+                    }
+                    f(index(x, y, z));
+                }
     }
 
     size_t index(int x, int y, int z) const {
