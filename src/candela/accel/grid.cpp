@@ -125,13 +125,16 @@ private:
 
     // Calls f(cell index) for every cell primitive p (grown bounds b) is inserted into: every cell
     // its bounds overlap, and for a triangle spanning several cells only those its surface
-    // overlaps (triangle_box_overlap, each cell grown by the same margin as the bounds).
+    // overlaps (triangle_box_overlap, each cell grown by the same margin as the bounds). Count and
+    // fill call it alike, so they agree.
     template <typename F>
     void for_each_cell(uint32_t p, const Bounds3f& b, F f) const {
         int lo[3], hi[3];
         cell_range(b, lo, hi);
-        const bool clip =
-            prims_.is_triangle(p) && (lo[0] != hi[0] || lo[1] != hi[1] || lo[2] != hi[2]);
+        // Spanning several cells along one axis only, a triangle (connected, and covering its
+        // bounds' extent on that axis) overlaps every one of them: clip only across two axes.
+        const int spans = (lo[0] != hi[0]) + (lo[1] != hi[1]) + (lo[2] != hi[2]);
+        const bool clip = spans >= 2 && prims_.is_triangle(p);
         const Vec3f* v = clip ? prims_.triangle(p) : nullptr;
         Vec3f half;
         for (int a = 0; a < 3; ++a) half[a] = cell_size_[a] * (0.5f + 1e-4f);
