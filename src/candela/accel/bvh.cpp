@@ -488,14 +488,24 @@ namespace w4 {
 #undef CANDELA_BVH_WIDTH
 }  // namespace w4
 
+// The 8-wide traversal is compiled for AVX2 whatever the build flags, and only called where the
+// processor has it (default_width).
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 namespace w8 {
 #define CANDELA_BVH_WIDTH 8
 #include "candela/accel/bvh_traverse.inc"
 #undef CANDELA_BVH_WIDTH
 }  // namespace w8
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 int default_width() { return __builtin_cpu_supports("avx2") ? 8 : 4; }
 
