@@ -107,6 +107,24 @@ TEST_F(Cli, PathSamplerTimeLimitAndAovs) {
         << r.output;
 }
 
+// --seed replaces the scene's render.seed: the same seed gives the same image bit for bit, another
+// seed another one (the path tracer's noise moves), and the scene's own seed equals --seed 0.
+TEST_F(Cli, SeedSelectsTheRandomSequence) {
+    std::string scene = write("tiny.json", kTinyScene);
+    auto render = [&](const std::string& flags, const std::string& name) {
+        const std::string out = (dir_ / name).string();
+        CliResult r = run_cli("render " + scene + " -m path --spp 2 " + flags + " -o " + out);
+        EXPECT_EQ(r.status, 0) << r.output;
+        return candela::io::read_exr_channels(out).at("R");
+    };
+    const auto a = render("--seed 7", "a.exr"), b = render("--seed 7", "b.exr");
+    const auto c = render("--seed 8", "c.exr"), d = render("", "d.exr");
+    const auto e = render("--seed 0", "e.exr");
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
+    EXPECT_EQ(d, e);
+}
+
 TEST_F(Cli, SceneErrorNamesFileLineAndColumnAndExitsTwo) {
     std::string scene = write("bad.json", "{\n  \"version\": 1,\n  \"camera\": {\"fov\": 200}\n}\n");
     CliResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());

@@ -2,6 +2,7 @@
 // 0 success, 2 bad input (candela::Error), 130 interrupted (the partial image is still written).
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace candela::app {
@@ -21,6 +22,7 @@ struct RenderArgs {
     std::string iterations;  // radiosity: "1,2,24,100" = one image after each many shots
     std::string sampler;     // path: independent, sobol; empty: the scene's
     float time_limit = -1;   // path: seconds, stop after the pass that crosses it; < 0: scene's
+    std::optional<uint64_t> seed;  // ray tracers' random seed; unset: the scene's render.seed
 };
 
 struct BakeArgs {

@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
     render->add_option("--time-limit", r.time_limit,
                        "Path tracing: stop after the pass of samples that crosses S seconds")
         ->check(CLI::NonNegativeNumber);
+    render->add_option("--seed", r.seed,
+                       "Ray-traced methods: the random seed (default: the scene's render.seed)");
     render->add_option("--iterations", r.iterations,
                        "radiosity: progressive shots, e.g. 1,2,24,100 writes OUT-iter-N per value");
 

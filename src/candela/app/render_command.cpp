@@ -60,6 +60,7 @@ int render_command(const RenderArgs& args) {
                                                               : scene::SamplerKind::kIndependent;
     }
     if (args.time_limit >= 0) scene.settings.path.time_limit_s = args.time_limit;
+    if (args.seed) scene.settings.seed = *args.seed;
     opt.accel = args.accel;
     opt.aov = args.aov;
     opt.progress = Progress::stderr_is_terminal();
