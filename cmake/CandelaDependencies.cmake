@@ -18,6 +18,12 @@ find_package(tinyobjloader CONFIG QUIET)
 if(NOT tinyobjloader_FOUND)
   candela_missing("tinyobjloader" "libtinyobjloader-dev")
 endif()
+# tinygltf is used as the header it is (io/tiny_gltf_impl.cpp compiles its implementation against
+# the project's nlohmann-json and libstb's stb_image), not as Debian's libtinygltf.so.
+find_path(CANDELA_TINYGLTF_INCLUDE_DIR tiny_gltf.h)
+if(NOT CANDELA_TINYGLTF_INCLUDE_DIR)
+  candela_missing("tinygltf (tiny_gltf.h)" "libtinygltf-dev")
+endif()
 find_package(OpenEXR CONFIG QUIET)
 if(NOT OpenEXR_FOUND)
   candela_missing("OpenEXR" "libopenexr-dev")

@@ -10,6 +10,7 @@ packages=(
   libtbb-dev
   nlohmann-json3-dev
   libtinyobjloader-dev
+  libtinygltf-dev
   libstb-dev
   libopenexr-dev
   libcli11-dev

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
 
     candela::app::RenderArgs r;
     CLI::App* render = cli.add_subcommand("render", "Render a scene (.json or a bare .obj) to PNG or EXR");
-    render->add_option("scene", r.scene, "Scene file (.json) or mesh (.obj)")->required();
+    render->add_option("scene", r.scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
     render->add_option("-m,--method", r.method, "Rendering method:" + method_list());
     render->add_option("-o,--output", r.output, "Output image (.png sRGB, .exr linear)");
     render->add_option("--res", r.resolution, "Resolution WxH, e.g. 1280x720");
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
 
     candela::app::BakeArgs b;
     CLI::App* bake = cli.add_subcommand("bake", "Solve a scene's radiosity once and write the solution");
-    bake->add_option("scene", b.scene, "Scene file (.json) or mesh (.obj)")->required();
+    bake->add_option("scene", b.scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
     bake->add_option("-o,--output", b.output, "Solution file (see docs/radiosity.md)");
     bake->add_option("--solver", b.solver, "progressive (default), jacobi, gauss-seidel, hierarchical");
     bake->add_option("--form-factors", b.form_factors, "hemicube (default), raycast, analytic");
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
 
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
-    info->add_option("scene", info_scene, "Scene file (.json) or mesh (.obj)")->required();
+    info->add_option("scene", info_scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
 
     try {
         cli.parse(argc, argv);

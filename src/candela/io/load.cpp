@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "candela/core/error.h"
+#include "candela/io/gltf.h"
 #include "candela/io/obj.h"
 
 namespace candela::io {
@@ -33,7 +34,9 @@ scene::Scene load_scene(const std::string& path, const std::vector<std::string>&
         s.global_ambient = Vec3f(0.2f);
         return s;
     }
-    throw Error(path, 0, 0, "unknown scene file type \"" + ext + "\" (expected .json or .obj)");
+    if (ext == ".gltf" || ext == ".glb") return load_gltf(path);
+    throw Error(path, 0, 0,
+                "unknown scene file type \"" + ext + "\" (expected .json, .obj, .gltf or .glb)");
 }
 
 }  // namespace candela::io

@@ -1,7 +1,8 @@
 // Scene loading by file extension: `.json` is a Candela scene (scene_json.h), `.obj` a bare
 // Wavefront model (obj.h) that renders as it is: it gets a camera framing its bounds, one white
 // directional light from over the viewer's right shoulder and GL's default global ambient (0.2).
-// Anything else throws candela::Error naming the file.
+// `.gltf`/`.glb` is a glTF 2.0 model (gltf.h) with its own cameras and lights, or the same
+// defaults when it has none. Anything else throws candela::Error naming the file.
 #pragma once
 
 #include <string>

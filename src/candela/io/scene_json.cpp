@@ -15,6 +15,7 @@
 
 #include "candela/accel/teapot_data.h"
 #include "candela/core/error.h"
+#include "candela/io/gltf.h"
 #include "candela/io/obj.h"
 #include "candela/scene/mesh_ops.h"
 
@@ -764,7 +765,7 @@ private:
         const std::string type = one_of(require(j, path, "type"), member(path, "type"),
                                         {"mesh", "sphere", "quad", "plane", "box", "cylinder",
                                          "cone", "paraboloid", "hyperboloid", "ellipsoid", "disk",
-                                         "polygon", "bezier", "teapot"});
+                                         "polygon", "bezier", "teapot", "gltf"});
         std::vector<std::string> keys = {"type", "material", "transform"};
         const std::map<std::string, std::vector<std::string>> extra = {
             {"mesh", {"file", "positions", "indices", "normals", "uvs"}},
@@ -780,7 +781,8 @@ private:
             {"disk", {"center", "normal", "radius", "inner_radius"}},
             {"polygon", {"vertices"}},
             {"bezier", {"file", "patches"}},
-            {"teapot", {}}};
+            {"teapot", {}},
+            {"gltf", {"file"}}};
         for (const std::string& k : extra.at(type)) keys.push_back(k);
         check_keys(j, path, keys);
 
@@ -793,6 +795,15 @@ private:
 
         if (type == "mesh") {
             read_mesh_shape(j, path, s, material);
+            return;
+        }
+        if (type == "gltf") {
+            // The model's default scene under this transform; its lights come along, its
+            // cameras do not (the scene has its own).
+            std::string fp = member(path, "file");
+            std::string full = resolve(string(require(j, path, "file"), fp));
+            if (!is_file(full)) fail(fp, fp + ": glTF file \"" + full + "\" not found");
+            add_gltf(scene_, full, s.world_from_object, material);
             return;
         }
         s.material = material >= 0 ? material : default_material();

@@ -1,9 +1,12 @@
 list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/tiny_gltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json.cpp
   ${CMAKE_CURRENT_LIST_DIR}/load.cpp
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_solution.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gltf_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)

@@ -112,6 +112,9 @@ RepairReport repair_mesh(Mesh& mesh) {
 void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg) {
     const size_t nt = mesh.indices.size() / 3;
     const bool has_uvs = mesh.uvs.size() == mesh.positions.size() && !mesh.uvs.empty();
+    const bool has_uvs1 = mesh.uvs1.size() == mesh.positions.size() && !mesh.uvs1.empty();
+    const bool has_tangents =
+        mesh.tangents.size() == mesh.positions.size() && !mesh.tangents.empty();
     if (mode == NormalMode::kFromFile) {
         if (!mesh.normals.empty() && mesh.normals.size() == mesh.positions.size()) return;
         mode = NormalMode::kAngleWeighted;
@@ -132,6 +135,8 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
                 out.positions.push_back(mesh.positions[i]);
                 out.normals.push_back(n);
                 if (has_uvs) out.uvs.push_back(mesh.uvs[i]);
+                if (has_uvs1) out.uvs1.push_back(mesh.uvs1[i]);
+                if (has_tangents) out.tangents.push_back(mesh.tangents[i]);
             }
         }
         mesh = std::move(out);
@@ -189,12 +194,15 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
     };
     std::unordered_map<Key, uint32_t, KeyHash> remap;
     std::vector<Vec3f> positions, normals;
-    std::vector<Vec2f> uvs;
+    std::vector<Vec2f> uvs, uvs1;
+    std::vector<Vec4f> tangents;
     std::vector<uint32_t> indices(nt * 3);
     // Keep unreferenced vertices where they are so that indices stay stable when nothing splits.
     positions = mesh.positions;
     normals.assign(mesh.positions.size(), Vec3f{});
     if (has_uvs) uvs = mesh.uvs;
+    if (has_uvs1) uvs1 = mesh.uvs1;
+    if (has_tangents) tangents = mesh.tangents;
     std::vector<bool> claimed(mesh.positions.size(), false);
     for (size_t c = 0; c < nt * 3; ++c) {
         uint32_t v = mesh.indices[c];
@@ -214,6 +222,8 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
             positions.push_back(mesh.positions[v]);
             normals.push_back(corner_n[c]);
             if (has_uvs) uvs.push_back(mesh.uvs[v]);
+            if (has_uvs1) uvs1.push_back(mesh.uvs1[v]);
+            if (has_tangents) tangents.push_back(mesh.tangents[v]);
         }
         remap.emplace(key, out);
         indices[c] = out;
@@ -223,6 +233,8 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
     mesh.positions = std::move(positions);
     mesh.normals = std::move(normals);
     if (has_uvs) mesh.uvs = std::move(uvs);
+    if (has_uvs1) mesh.uvs1 = std::move(uvs1);
+    if (has_tangents) mesh.tangents = std::move(tangents);
     mesh.indices = std::move(indices);
 }
 
