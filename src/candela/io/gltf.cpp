@@ -494,23 +494,34 @@ private:
             m.alpha = base_alpha >= float(g.alphaCutoff) ? 1.0f : 0.0f;
         else
             m.alpha = 1;
-        classic_face(m);
+        // The classic face has no per-texel metallic or roughness: it takes the factors times
+        // the texture's mean B (metallic) and G (roughness) channels.
+        float metal = m.metallic, rough = m.roughness;
+        if (m.metallic_roughness_texture >= 0) {
+            const std::vector<float>& px = scene_.textures[size_t(m.metallic_roughness_texture)].rgba;
+            double g = 0, b = 0;
+            for (size_t i = 0; i + 3 < px.size(); i += 4) g += px[i + 1], b += px[i + 2];
+            const double n = double(std::max<size_t>(1, px.size() / 4));
+            metal *= float(b / n);
+            rough *= float(g / n);
+        }
+        classic_face(m, metal, rough);
         m.diffuse_texture = m.base_color_texture;
         return m;
     }
 
     // DESIGN.md "Materials": kd = base·(1 − metallic), ks = mix(0.04, base, metallic),
-    // shininess = 2/α² − 2 with α = roughness² (Walter et al. 2007's Beckmann-to-Phong
-    // correspondence), clamped to GL's [0, 128]; transmission moves the dielectric part of kd
-    // into kt (KHR_materials_transmission: the base colour tints what passes through).
-    static void classic_face(scene::Material& m) {
+    // shininess = 2/α² − 2 with α = roughness² (the Phong exponent whose lobe matches a Beckmann
+    // distribution of slope α; Walter et al. 2007, §5.2), clamped to GL's [0, 128]; transmission
+    // moves the dielectric part of kd into kt (KHR_materials_transmission: the base colour tints
+    // what passes through). ka = kd, so that the global ambient shows the surface's colour.
+    static void classic_face(scene::Material& m, float metal, float rough) {
         const Vec3f base = m.base_color;
-        const float metal = m.metallic;
         const float t = m.transmission;
         m.kd = base * ((1 - metal) * (1 - t));
         m.ka = m.kd;
         m.ks = lerp(Vec3f(0.04f), base, metal);
-        const float alpha = m.roughness * m.roughness;
+        const float alpha = rough * rough;
         m.shininess = alpha > 0 ? std::clamp(2 / (alpha * alpha) - 2, 0.0f, 128.0f) : 128.0f;
         m.kt = base * ((1 - metal) * t);
         m.illum = 2;
@@ -537,7 +548,7 @@ private:
             m.metallic = 0;
             m.roughness = 0.5f;
             m.ior = 1.5f;
-            classic_face(m);
+            classic_face(m, m.metallic, m.roughness);
             default_material_ = int(scene_.materials.size());
             scene_.materials.push_back(std::move(m));
         }

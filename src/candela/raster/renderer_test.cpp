@@ -272,6 +272,31 @@ TEST(RasterRenderer, TextureModulatesLitColour) {
     EXPECT_NEAR(b.z, a.z, 1e-5f);
 }
 
+// GL has one emission colour per material: an emissive texture (glTF) contributes its mean. A
+// 2×2 emission map with one white texel of four gives a quarter of ke, with no light at all.
+TEST(RasterRenderer, EmissiveTextureContributesItsMean) {
+    scene::Scene s = base_scene();
+    s.lights.clear();
+    s.global_ambient = Vec3f(0);
+    s.materials[0] = scene::Material{};
+    s.materials[0].ke = {0.8f, 0.4f, 1};
+    scene::Texture tex;
+    tex.width = tex.height = 2;
+    tex.rgba = {1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    s.textures.push_back(tex);
+    Vec3f n{0, 0, 1};
+    add_mesh(s, {{-4, -4, -3}, {4, -4, -3}, {4, 4, -3}, {-4, 4, -3}}, {n, n, n, n},
+             {0, 1, 2, 0, 2, 3});
+    film::Film plain = render_scene(s, Shading::kPhong, {});
+    EXPECT_NEAR(plain.at(20, 30).x, 0.8f, 1e-6f);
+    s.materials[0].emissive_texture = 0;
+    film::Film textured = render_scene(s, Shading::kPhong, {});
+    Vec3f b = textured.at(20, 30);
+    EXPECT_NEAR(b.x, 0.8f / 4, 1e-6f);
+    EXPECT_NEAR(b.y, 0.4f / 4, 1e-6f);
+    EXPECT_NEAR(b.z, 1.0f / 4, 1e-6f);
+}
+
 TEST(RasterRenderer, SphereBitIdenticalAcrossThreadsAndFactories) {
     scene::Scene s = base_scene();
     scene::Shape sphere;

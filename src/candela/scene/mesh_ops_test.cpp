@@ -149,6 +149,33 @@ TEST(MeshOps, FaceModeGivesEachTriangleItsOwnVertices) {
     }
 }
 
+// Splitting vertices (face normals, creases) carries every per-vertex attribute along: the second
+// UV set and the tangents stay one per position and belong to the same corner as before.
+TEST(MeshOps, SplittingKeepsUvs1AndTangentsWithTheirVertices) {
+    for (NormalMode mode : {NormalMode::kFace, NormalMode::kAngleWeighted}) {
+        Mesh m = unit_cube();
+        for (size_t i = 0; i < m.positions.size(); ++i) {
+            Vec3f p = m.positions[i];
+            m.uvs.push_back({p.x, p.y});
+            m.uvs1.push_back({p.y, p.z});
+            m.tangents.push_back(Vec4f(p, i % 2 ? 1.0f : -1.0f));
+        }
+        const Mesh before = m;
+        compute_vertex_normals(m, mode, 60);  // the cube's 90° edges split: 24 or 36 vertices
+        EXPECT_GT(m.positions.size(), before.positions.size());
+        ASSERT_EQ(m.uvs1.size(), m.positions.size());
+        ASSERT_EQ(m.tangents.size(), m.positions.size());
+        for (size_t c = 0; c < m.indices.size(); ++c) {
+            uint32_t now = m.indices[c], was = before.indices[c];
+            EXPECT_EQ(m.positions[now], before.positions[was]);
+            EXPECT_EQ(m.uvs1[now].x, before.uvs1[was].x);
+            EXPECT_EQ(m.uvs1[now].y, before.uvs1[was].y);
+            EXPECT_EQ(m.tangents[now].xyz(), before.tangents[was].xyz());
+            EXPECT_EQ(m.tangents[now].w, before.tangents[was].w);
+        }
+    }
+}
+
 TEST(MeshOps, FromFileKeepsNormalsOrFallsBackToAngleWeighted) {
     Mesh m = unit_cube();
     m.normals.assign(8, Vec3f{0, 1, 0});
