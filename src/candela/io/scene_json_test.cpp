@@ -227,8 +227,8 @@ TEST_F(SceneJson, MissingMaterialReferenceSuggests) {
 TEST_F(SceneJson, UnknownShapeTypeSuggests) {
     expect_error("{\"version\": 1, \"shapes\": [{\"type\": @\"spher\"}]}",
                  "shapes[0].type must be one of mesh, sphere, quad, plane, box, cylinder, cone, "
-                 "paraboloid, hyperboloid, ellipsoid, disk, polygon, bezier, teapot, gltf, got \"spher\" "
-                 "(did you mean \"sphere\"?)");
+                 "paraboloid, hyperboloid, ellipsoid, disk, polygon, bezier, teapot, gltf, "
+                 "got \"spher\" (did you mean \"sphere\"?)");
 }
 
 TEST_F(SceneJson, ShapeKeysAreTypeSpecific) {

@@ -1,6 +1,5 @@
 #include "candela/raster/renderer.h"
 
-#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -51,21 +50,6 @@ void for_row_bands(int height, const F& body) {
     });
 }
 
-// The GL material of `m`. GL has one emission colour per material: an emissive texture (glTF)
-// contributes its mean, so that a mostly dark emission map does not light the whole surface.
-shading::GLMaterial gl_material(const scene::Scene& scene, const scene::Material& m) {
-    shading::GLMaterial g = shading::to_gl_material(m);
-    if (m.emissive_texture >= 0 && m.emissive_texture < static_cast<int>(scene.textures.size())) {
-        const std::vector<float>& px = scene.textures[m.emissive_texture].rgba;
-        double sum[3] = {0, 0, 0};
-        for (size_t i = 0; i + 3 < px.size(); i += 4)
-            for (int c = 0; c < 3; ++c) sum[c] += px[i + c];
-        const double n = double(std::max<size_t>(1, px.size() / 4));
-        g.emission *= Vec3f(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
-    }
-    return g;
-}
-
 }  // namespace
 
 PreparedScene::PreparedScene(const scene::Scene& scene)
@@ -97,8 +81,9 @@ PreparedScene::PreparedScene(const scene::Scene& scene)
         ps.two_sided = settings.two_sided_lighting || mat.two_sided;
         const scene::Material& back_mat =
             (mat.back >= 0 && mat.back < nmat) ? scene.materials[mat.back] : mat;
-        ps.material[0] = gl_material(scene, mat);
-        ps.material[1] = ps.two_sided ? gl_material(scene, back_mat) : ps.material[0];
+        ps.material[0] = shading::to_gl_material(mat, scene.textures);
+        ps.material[1] =
+            ps.two_sided ? shading::to_gl_material(back_mat, scene.textures) : ps.material[0];
         if (mat.diffuse_texture >= 0 &&
             mat.diffuse_texture < static_cast<int>(scene.textures.size())) {
             int& slot = texture_slot[mat.diffuse_texture];

@@ -1,5 +1,6 @@
 #include "candela/shading/lighting.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace candela::shading {
@@ -111,6 +112,19 @@ GLMaterial to_gl_material(const scene::Material& m) {
     g.emission = m.ke;
     g.shininess = m.shininess;
     g.alpha = m.alpha;
+    return g;
+}
+
+GLMaterial to_gl_material(const scene::Material& m, const std::vector<scene::Texture>& textures) {
+    GLMaterial g = to_gl_material(m);
+    if (m.emissive_texture >= 0 && m.emissive_texture < static_cast<int>(textures.size())) {
+        const std::vector<float>& px = textures[m.emissive_texture].rgba;
+        double sum[3] = {0, 0, 0};
+        for (size_t i = 0; i + 3 < px.size(); i += 4)
+            for (int c = 0; c < 3; ++c) sum[c] += px[i + c];
+        const double n = double(std::max<size_t>(1, px.size() / 4));
+        g.emission *= Vec3f(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
+    }
     return g;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "candela/core/math.h"
 #include "candela/scene/scene.h"
@@ -73,6 +74,9 @@ GLMaterial apply_color_material(GLMaterial m, ColorMaterial mode, Vec4f color);
 // Area lights become point lights at their centre.
 GLLight to_gl_light(const scene::Light& light, const Mat4& frame_from_world);
 GLMaterial to_gl_material(const scene::Material& m);
+// The same for a scene's material: GL has one emission colour per material, so an emissive
+// texture (glTF's emissiveTexture, which modulates ke) contributes its mean colour.
+GLMaterial to_gl_material(const scene::Material& m, const std::vector<scene::Texture>& textures);
 
 // Fog blend factor f in [0,1] (GL 2.1 §3.10): 1 = no fog. c = f·c_fragment + (1−f)·c_fog.
 float fog_factor(const scene::Fog& fog, float distance);

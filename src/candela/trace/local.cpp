@@ -20,7 +20,8 @@ LocalShading::LocalShading(const scene::Scene& s, const Mat4& efw)
         g.ambient = Vec3f(0);
         lit.push_back(g);
     }
-    for (const scene::Material& m : s.materials) materials.push_back(shading::to_gl_material(m));
+    for (const scene::Material& m : s.materials)
+        materials.push_back(shading::to_gl_material(m, s.textures));
 }
 
 SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d) {
