@@ -36,13 +36,20 @@ std::string one_line(const std::string& s) {
 // glTF 2.0 §3.6.2.2 (accessor data types).
 int component_count(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        case TINYGLTF_TYPE_MAT2: return 4;
-        case TINYGLTF_TYPE_MAT3: return 9;
-        case TINYGLTF_TYPE_MAT4: return 16;
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        case TINYGLTF_TYPE_MAT2:
+            return 4;
+        case TINYGLTF_TYPE_MAT3:
+            return 9;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;
     }
     return 0;
 }
@@ -50,11 +57,14 @@ int component_count(int type) {
 int component_size(int component_type) {
     switch (component_type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
     }
     return 0;
 }
@@ -97,7 +107,8 @@ float decode_component(const unsigned char* p, int component_type, bool normaliz
 
 uint32_t decode_index(const unsigned char* p, int component_type) {
     switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return p[0];
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             uint16_t u;
             std::memcpy(&u, p, 2);
@@ -121,8 +132,8 @@ Mat4 node_matrix(const tinygltf::Node& n) {
         return Mat4::from_column_major(v);
     }
     if (n.translation.size() == 3)
-        m = translate(Vec3f(float(n.translation[0]), float(n.translation[1]),
-                            float(n.translation[2])));
+        m = translate(
+            Vec3f(float(n.translation[0]), float(n.translation[1]), float(n.translation[2])));
     if (n.rotation.size() == 4) {
         double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
         double len = std::sqrt(x * x + y * y + z * z + w * w);
@@ -144,6 +155,12 @@ Mat4 node_matrix(const tinygltf::Node& n) {
     if (n.scale.size() == 3)
         m = m * scale(Vec3f(float(n.scale[0]), float(n.scale[1]), float(n.scale[2])));
     return m;
+}
+
+float determinant3(const Mat4& m) {
+    return m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+           m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+           m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
 }
 
 double number(const tinygltf::Value& obj, const char* key, double fallback) {
@@ -212,11 +229,11 @@ public:
             const Vec3f forward = normalize(c.look_at - c.position);
             const Bounds3f b = scene_.world_bounds();
             if (!b.empty()) {
-                c.look_at = c.position + forward * std::max(1.0f, dot(b.center() - c.position,
-                                                                      forward));
+                c.look_at =
+                    c.position + forward * std::max(1.0f, dot(b.center() - c.position, forward));
                 if (camera_far_missing_)
-                    c.z_far = std::max(c.z_far, 2 * (length(b.center() - c.position) +
-                                                     length(b.diagonal())));
+                    c.z_far = std::max(
+                        c.z_far, 2 * (length(b.center() - c.position) + length(b.diagonal())));
             }
         }
         return result_;
@@ -241,6 +258,18 @@ private:
             fail("cannot read glTF: " + (msg.empty() ? std::string("unknown error") : msg));
         }
         warnings_ = one_line(warnings);
+        // glTF 2.0 §3.12: a required extension the loader does not know makes the asset
+        // unloadable; an unknown optional one is ignored, with a warning.
+        static const std::set<std::string> supported = {
+            "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
+            "KHR_materials_ior"};
+        for (const std::string& e : model_.extensionsRequired)
+            if (!supported.count(e))
+                fail("requires the extension " + e + ", which Candela does not support");
+        std::string ignored;
+        for (const std::string& e : model_.extensionsUsed)
+            if (!supported.count(e)) ignored += (ignored.empty() ? "" : ", ") + e;
+        if (!ignored.empty()) warn(path_ + ": extensions not supported, ignored: " + ignored);
     }
 
     // ---- accessors ------------------------------------------------------------------------
@@ -277,13 +306,12 @@ private:
         *stride = s;
         if (count == 0) return buf.data() + v.byteOffset;
         const size_t len = v.byteLength;
-        bool fits = offset <= len && element <= len - offset &&
-                    (count - 1) <= (len - offset - element) / s;
+        bool fits =
+            offset <= len && element <= len - offset && (count - 1) <= (len - offset - element) / s;
         if (!fits)
             fail(who + " (offset " + std::to_string(offset) + ", " + std::to_string(count) +
-                 " elements of " + std::to_string(element) + " bytes, stride " +
-                 std::to_string(s) + ") runs past the end of " + vname + " (" +
-                 std::to_string(len) + " bytes)");
+                 " elements of " + std::to_string(element) + " bytes, stride " + std::to_string(s) +
+                 ") runs past the end of " + vname + " (" + std::to_string(len) + " bytes)");
         return buf.data() + v.byteOffset + offset;
     }
 
@@ -304,9 +332,12 @@ private:
         if (acc.bufferView >= 0) {
             out.data = view_bytes(acc.bufferView, acc.byteOffset, acc.count, element, &out.stride,
                                   accessor_name(a));
-        } else if (!acc.sparse.isSparse && acc.count > 0) {
-            // All zeros (glTF 2.0 §3.6.2.3) — allowed, but a count beyond any buffer is suspect.
-            if (acc.count > (size_t(1) << 28)) fail(accessor_name(a) + " has an absurd count");
+        } else if (acc.count > kMaxUnbackedCount) {
+            // No buffer view: zeros (glTF 2.0 §3.6.2.3), maybe with sparse values. Nothing bounds
+            // the count but good sense; refuse to allocate gigabytes of zeros.
+            fail(accessor_name(a) + " has no buffer view and a count of " +
+                 std::to_string(acc.count) + " (more than " + std::to_string(kMaxUnbackedCount) +
+                 ")");
         }
         return out;
     }
@@ -340,14 +371,12 @@ private:
                 fail(who + ": invalid index component type");
             size_t istride, vstride;
             const size_t element = size_t(want) * size_t(cs);
-            const unsigned char* ip =
-                view_bytes(acc.sparse.indices.bufferView,
-                           size_t(std::max(0, acc.sparse.indices.byteOffset)), n, size_t(ics),
-                           &istride, who + " indices");
-            const unsigned char* vp =
-                view_bytes(acc.sparse.values.bufferView,
-                           size_t(std::max(0, acc.sparse.values.byteOffset)), n, element,
-                           &vstride, who + " values");
+            const unsigned char* ip = view_bytes(acc.sparse.indices.bufferView,
+                                                 size_t(std::max(0, acc.sparse.indices.byteOffset)),
+                                                 n, size_t(ics), &istride, who + " indices");
+            const unsigned char* vp = view_bytes(acc.sparse.values.bufferView,
+                                                 size_t(std::max(0, acc.sparse.values.byteOffset)),
+                                                 n, element, &vstride, who + " values");
             istride = size_t(ics), vstride = element;  // sparse arrays are tightly packed
             for (size_t k = 0; k < n; ++k) {
                 uint32_t idx = decode_index(ip + k * istride, ict);
@@ -368,8 +397,7 @@ private:
         if (v.ncomp != 1 || !(v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
                               v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
                               v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
-            fail(what + " (" + accessor_name(a) +
-                 ") must be SCALAR unsigned byte, short or int");
+            fail(what + " (" + accessor_name(a) + ") must be SCALAR unsigned byte, short or int");
         if (acc.sparse.isSparse || !v.data) {
             std::vector<float> f = floats(a, 1, what);  // exact below 2^24 — enough for indices
             return std::vector<uint32_t>(f.begin(), f.end());
@@ -408,8 +436,8 @@ private:
             label = (fs::path(path_).parent_path() / img.uri).lexically_normal().string();
         else
             label = path_ + "#images[" + std::to_string(im) + "]";
-        const std::string iname = "image " + std::to_string(im) +
-                                  (external ? " (\"" + img.uri + "\")" : std::string());
+        const std::string iname =
+            "image " + std::to_string(im) + (external ? " (\"" + img.uri + "\")" : std::string());
         if (img.image.empty() || img.width <= 0 || img.height <= 0)
             fail(iname + " could not be read" +
                  (warnings_.empty() ? std::string() : ": " + warnings_));
@@ -424,25 +452,27 @@ private:
         out.height = img.height;
         const size_t count = size_t(img.width) * size_t(img.height);
         out.rgba.resize(count * 4);
-        auto channel = [&](size_t i, int c) {
+        // Colour channels through a table for 8-bit images (as io/image.cpp does), directly for
+        // 16-bit ones; alpha is linear in glTF.
+        float lut[256];
+        for (int i = 0; i < 256; ++i) lut[i] = srgb ? film::srgb_decode(i / 255.0f) : i / 255.0f;
+        auto channel = [&](size_t i, int c, bool colour) {
             size_t at = (i * size_t(nc) + size_t(c)) * size_t(bytes);
-            if (bytes == 1) return img.image[at] / 255.0f;
+            if (bytes == 1) return colour ? lut[img.image[at]] : img.image[at] / 255.0f;
             uint16_t u;
             std::memcpy(&u, &img.image[at], 2);
-            return u / 65535.0f;
+            float v = u / 65535.0f;
+            return colour && srgb ? film::srgb_decode(v) : v;
         };
         for (size_t i = 0; i < count; ++i) {
-            float rgb[3], a = 1;
+            float* px = &out.rgba[i * 4];
             if (nc <= 2) {
-                rgb[0] = rgb[1] = rgb[2] = channel(i, 0);
-                if (nc == 2) a = channel(i, 1);
+                px[0] = px[1] = px[2] = channel(i, 0, true);
+                px[3] = nc == 2 ? channel(i, 1, false) : 1.0f;
             } else {
-                for (int c = 0; c < 3; ++c) rgb[c] = channel(i, c);
-                if (nc == 4) a = channel(i, 3);
+                for (int c = 0; c < 3; ++c) px[c] = channel(i, c, true);
+                px[3] = nc == 4 ? channel(i, 3, false) : 1.0f;
             }
-            for (int c = 0; c < 3; ++c)
-                out.rgba[i * 4 + size_t(c)] = srgb ? film::srgb_decode(rgb[c]) : rgb[c];
-            out.rgba[i * 4 + 3] = a;
         }
         int index = int(scene_.textures.size());
         scene_.textures.push_back(std::move(out));
@@ -498,7 +528,8 @@ private:
         // the texture's mean B (metallic) and G (roughness) channels.
         float metal = m.metallic, rough = m.roughness;
         if (m.metallic_roughness_texture >= 0) {
-            const std::vector<float>& px = scene_.textures[size_t(m.metallic_roughness_texture)].rgba;
+            const std::vector<float>& px =
+                scene_.textures[size_t(m.metallic_roughness_texture)].rgba;
             double g = 0, b = 0;
             for (size_t i = 0; i + 3 < px.size(); i += 4) g += px[i + 1], b += px[i + 2];
             const double n = double(std::max<size_t>(1, px.size() / 4));
@@ -558,7 +589,24 @@ private:
     // ---- meshes -----------------------------------------------------------------------------
 
     // The scene mesh of primitive p of mesh mi, built on first use; -1 when it is skipped.
-    int scene_mesh(int mi, size_t p) {
+    int scene_mesh(int mi, size_t p, bool mirrored) {
+        if (mirrored) {
+            auto key = std::make_pair(mi, p);
+            if (auto it = mirror_cache_.find(key); it != mirror_cache_.end()) return it->second;
+            int base = scene_mesh(mi, p, false);
+            int index = base;
+            if (base >= 0) {
+                scene::Mesh m = scene_.meshes[size_t(base)];
+                m.name += "/mirrored";
+                for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+                    std::swap(m.indices[t + 1], m.indices[t + 2]);
+                for (Vec4f& tg : m.tangents) tg.w = -tg.w;
+                index = int(scene_.meshes.size());
+                scene_.meshes.push_back(std::move(m));
+            }
+            mirror_cache_[key] = index;
+            return index;
+        }
         auto key = std::make_pair(mi, p);
         if (auto it = mesh_cache_.find(key); it != mesh_cache_.end()) return it->second;
         const tinygltf::Mesh& gm = model_.meshes[size_t(mi)];
@@ -571,10 +619,8 @@ private:
             warn(path_ + ": " + who + " has no POSITION attribute; skipped");
         } else {
             index = int(scene_.meshes.size());
-            scene_.meshes.push_back(build_mesh(prim, who, gm.name.empty()
-                                                              ? "mesh" + std::to_string(mi)
-                                                              : gm.name,
-                                               p));
+            scene_.meshes.push_back(
+                build_mesh(prim, who, gm.name.empty() ? "mesh" + std::to_string(mi) : gm.name, p));
         }
         mesh_cache_[key] = index;
         return index;
@@ -591,7 +637,8 @@ private:
         };
         std::vector<float> pos = floats(attr("POSITION"), 3, who + " POSITION");
         const size_t n = pos.size() / 3;
-        for (size_t i = 0; i < n; ++i) mesh.positions.push_back({pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]});
+        for (size_t i = 0; i < n; ++i)
+            mesh.positions.push_back({pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]});
         auto same_count = [&](const std::vector<float>& v, int nc, const char* what) {
             if (v.size() != n * size_t(nc))
                 fail(who + " " + what + " has " + std::to_string(v.size() / size_t(nc)) +
@@ -600,7 +647,8 @@ private:
         if (int a = attr("NORMAL"); a >= 0) {
             std::vector<float> v = floats(a, 3, who + " NORMAL");
             same_count(v, 3, "NORMAL");
-            for (size_t i = 0; i < n; ++i) mesh.normals.push_back({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
+            for (size_t i = 0; i < n; ++i)
+                mesh.normals.push_back({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
         }
         // glTF's UV origin is the image's top-left, Candela's the bottom-left: v → 1 − v.
         auto read_uvs = [&](const char* key, std::vector<Vec2f>& out) {
@@ -648,7 +696,9 @@ private:
 
     // ---- nodes ------------------------------------------------------------------------------
 
-    void visit(int ni, const Mat4& parent, std::vector<bool>& on_path) {
+    void visit(int ni, const Mat4& parent, std::vector<bool>& on_path, int depth = 0) {
+        if (depth > kMaxDepth)
+            fail("the node hierarchy is deeper than " + std::to_string(kMaxDepth) + " levels");
         if (ni < 0 || size_t(ni) >= model_.nodes.size())
             fail("node " + std::to_string(ni) + " does not exist (" +
                  std::to_string(model_.nodes.size()) + " nodes)");
@@ -662,8 +712,13 @@ private:
                 fail("node " + std::to_string(ni) + ": mesh " + std::to_string(node.mesh) +
                      " does not exist (" + std::to_string(model_.meshes.size()) + " meshes)");
             const tinygltf::Mesh& gm = model_.meshes[size_t(node.mesh)];
+            // glTF 2.0 §3.7.2.1: a node whose world transform has a negative determinant (a
+            // mirror) turns counter-clockwise triangles clockwise; such instances use a copy
+            // with the winding reversed, so that front faces stay counter-clockwise in world
+            // space (and the tangent frames' handedness, w, flips with them).
+            const bool mirrored = determinant3(world) < 0;
             for (size_t p = 0; p < gm.primitives.size(); ++p) {
-                int mesh = scene_mesh(node.mesh, p);
+                int mesh = scene_mesh(node.mesh, p, mirrored);
                 if (mesh < 0) continue;
                 scene::Shape s;
                 s.type = scene::ShapeType::kMesh;
@@ -690,7 +745,7 @@ private:
             result_.lights.push_back(int(scene_.lights.size()));
             scene_.lights.push_back(light(model_.lights[size_t(li)], world, int(li)));
         }
-        for (int c : node.children) visit(c, world, on_path);
+        for (int c : node.children) visit(c, world, on_path, depth + 1);
         on_path[size_t(ni)] = false;
     }
 
@@ -762,12 +817,14 @@ private:
 public:
     void report_ignored() const {
         if (non_repeat_samplers_ > 0)
-            warn(path_ + ": texture sampler wrap modes other than REPEAT are not supported "
-                         "(scene textures repeat); " + std::to_string(non_repeat_samplers_) +
-                 " texture reference(s) affected");
+            warn(path_ +
+                 ": texture sampler wrap modes other than REPEAT are not supported "
+                 "(scene textures repeat); " +
+                 std::to_string(non_repeat_samplers_) + " texture reference(s) affected");
         if (ignored_transmission_textures_ > 0)
-            warn(path_ + ": KHR_materials_transmission textures are not supported; the factor "
-                         "is used");
+            warn(path_ +
+                 ": KHR_materials_transmission textures are not supported; the factor "
+                 "is used");
         if (ranged_lights_ > 0)
             warn(path_ + ": KHR_lights_punctual range is not supported; lights fall off as 1/d²");
     }
@@ -782,7 +839,9 @@ private:
     GltfImport result_;
     std::map<std::pair<int, bool>, int> texture_cache_;
     std::map<int, int> material_cache_;
-    std::map<std::pair<int, size_t>, int> mesh_cache_;
+    std::map<std::pair<int, size_t>, int> mesh_cache_, mirror_cache_;
+    static constexpr size_t kMaxUnbackedCount = size_t(1) << 24;
+    static constexpr int kMaxDepth = 1024;  // deeper hierarchies are an error, not a stack overflow
     int default_material_ = -1;
     int camera_node_ = -1;
     bool camera_far_missing_ = false;

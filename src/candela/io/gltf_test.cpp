@@ -38,8 +38,8 @@ std::string model(const std::string& rel) {
     return "";
 }
 
-#define REQUIRE_MODEL(var, rel)                                   \
-    const std::string var = model(rel);                           \
+#define REQUIRE_MODEL(var, rel)         \
+    const std::string var = model(rel); \
     if (var.empty()) GTEST_SKIP() << "sample model " << rel << " not found"
 
 // The JSON chunk of a .glb or the whole .gltf, parsed independently of tinygltf.
@@ -89,7 +89,8 @@ float srgb_to_linear(float c) {
 
 Bounds3f shape_bounds(const scene::Scene& s, const scene::Shape& sh) {
     Bounds3f b;
-    for (Vec3f p : s.meshes[size_t(sh.mesh)].positions) b.extend(transform_point(sh.world_from_object, p));
+    for (Vec3f p : s.meshes[size_t(sh.mesh)].positions)
+        b.extend(transform_point(sh.world_from_object, p));
     return b;
 }
 
@@ -127,32 +128,35 @@ protected:
         size_t uv_off = buf.size();
         append(buf, uv8);
         size_t n = positions.size() / 3;
-        json views = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", n * 12}},
-                                  {{"buffer", 0}, {"byteOffset", idx_off},
-                                   {"byteLength", indices.size()}}});
+        json views =
+            json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", n * 12}},
+                         {{"buffer", 0}, {"byteOffset", idx_off}, {"byteLength", indices.size()}}});
         json accessors = json::array(
             {{{"bufferView", 0}, {"componentType", 5126}, {"count", n}, {"type", "VEC3"}},
-             {{"bufferView", 1}, {"componentType", 5121}, {"count", indices.size()},
+             {{"bufferView", 1},
+              {"componentType", 5121},
+              {"count", indices.size()},
               {"type", "SCALAR"}}});
         json attributes = {{"POSITION", 0}};
         if (!uv8.empty()) {
             views.push_back({{"buffer", 0}, {"byteOffset", uv_off}, {"byteLength", uv8.size()}});
-            accessors.push_back({{"bufferView", 2}, {"componentType", 5121}, {"normalized", true},
-                                 {"count", uv8.size() / 2}, {"type", "VEC2"}});
+            accessors.push_back({{"bufferView", 2},
+                                 {"componentType", 5121},
+                                 {"normalized", true},
+                                 {"count", uv8.size() / 2},
+                                 {"type", "VEC2"}});
             attributes["TEXCOORD_0"] = 2;
         }
-        json g = {
-            {"asset", {{"version", "2.0"}}},
-            {"scenes", json::array({{{"nodes", json::array({0})}}})},
-            {"nodes", json::array({{{"mesh", 0}}})},
-            {"meshes",
-             json::array({{{"primitives",
-                            json::array({{{"attributes", attributes}, {"indices", 1}}})}}})},
-            {"buffers", json::array({{{"byteLength", buf.size()},
-                                      {"uri", "data:application/octet-stream;base64," +
-                                                  base64(buf)}}})},
-            {"bufferViews", views},
-            {"accessors", accessors}};
+        json g = {{"asset", {{"version", "2.0"}}},
+                  {"scenes", json::array({{{"nodes", json::array({0})}}})},
+                  {"nodes", json::array({{{"mesh", 0}}})},
+                  {"meshes", json::array({{{"primitives", json::array({{{"attributes", attributes},
+                                                                        {"indices", 1}}})}}})},
+                  {"buffers",
+                   json::array({{{"byteLength", buf.size()},
+                                 {"uri", "data:application/octet-stream;base64," + base64(buf)}}})},
+                  {"bufferViews", views},
+                  {"accessors", accessors}};
         return write(name, g.dump());
     }
 };
@@ -307,7 +311,8 @@ TEST_F(GltfTest, MetalRoughSpheresGiveTheFactorGrid) {
     for (const scene::Shape& sh : s.shapes) {
         const scene::Material& m = s.materials[size_t(sh.material)];
         EXPECT_EQ(m.model, scene::BsdfModel::kMetallicRoughness);
-        by_colour[m.base_color.x].push_back({shape_bounds(s, sh).center(), m.metallic, m.roughness});
+        by_colour[m.base_color.x].push_back(
+            {shape_bounds(s, sh).center(), m.metallic, m.roughness});
     }
     int grids = 0;
     for (auto& [red, spheres] : by_colour) {
@@ -605,15 +610,58 @@ TEST_F(GltfTest, FlatNormalsAndNormalizedByteUvs) {
     EXPECT_TRUE(found);
 }
 
+// A mirroring node (negative determinant) turns its triangles clockwise (glTF 2.0 §3.7.2.1): the
+// loader reverses that instance's winding, so that in world space the counter-clockwise normal
+// cross(b − a, c − a) agrees with the transformed vertex normals on both instances.
+TEST_F(GltfTest, MirroredInstanceKeepsCounterClockwiseFrontFaces) {
+    std::string p = triangle_gltf("tri.gltf", {0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
+    json g = json::parse(read_bytes(p));
+    g["nodes"].push_back({{"mesh", 0}, {"scale", {-1, 1, 1}}, {"translation", {3, 0, 0}}});
+    g["scenes"][0]["nodes"].push_back(1);
+    scene::Scene s = load_gltf(write("mirror.gltf", g.dump()));
+    ASSERT_EQ(s.shapes.size(), 2u);
+    EXPECT_NE(s.shapes[0].mesh, s.shapes[1].mesh);
+    for (const scene::Shape& sh : s.shapes) {
+        const scene::Mesh& m = s.meshes[size_t(sh.mesh)];
+        Mat4 inv;
+        ASSERT_TRUE(invert(sh.world_from_object, &inv));
+        Vec3f a = transform_point(sh.world_from_object, m.positions[m.indices[0]]);
+        Vec3f b = transform_point(sh.world_from_object, m.positions[m.indices[1]]);
+        Vec3f c = transform_point(sh.world_from_object, m.positions[m.indices[2]]);
+        Vec3f n = normalize(transform_normal(inv, m.normals[m.indices[0]]));
+        EXPECT_GT(dot(cross(b - a, c - a), n), 0) << m.name;
+    }
+    // A hierarchy nested beyond any sensible depth is an error, not a stack overflow.
+    json deep = json::parse(read_bytes(p));
+    deep["nodes"] = json::array();
+    for (int i = 0; i < 5000; ++i)
+        deep["nodes"].push_back(i + 1 < 5000 ? json{{"children", {i + 1}}} : json{{"mesh", 0}});
+    expect_error(write("deep.gltf", deep.dump()), "deeper than");
+    // A required extension Candela does not know is an error; an optional one a warning.
+    json required = json::parse(read_bytes(p));
+    required["extensionsUsed"] = {"KHR_draco_mesh_compression", "KHR_texture_transform"};
+    required["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    expect_error(write("required.gltf", required.dump()), "KHR_draco_mesh_compression");
+    required.erase("extensionsRequired");
+    warnings().clear();
+    EXPECT_NO_THROW(load_gltf(write("optional.gltf", required.dump())));
+    ASSERT_EQ(warnings().size(), 1u);
+    EXPECT_NE(warnings()[0].find("KHR_texture_transform"), std::string::npos) << warnings()[0];
+    json cycle = json::parse(read_bytes(p));
+    cycle["nodes"] = json::array({{{"children", {1}}}, {{"children", {0}}}});
+    expect_error(write("cycle.gltf", cycle.dump()), "cycle");
+}
+
 // A JSON scene places a glTF model as a shape: its transform premultiplies the node's.
 TEST_F(GltfTest, JsonSceneGltfShape) {
     REQUIRE_MODEL(path, "BoxTextured/glTF-Binary/BoxTextured.glb");
-    json scene = {{"version", 1},
-                  {"camera", {{"position", {0, 0, 10}}, {"look_at", {0, 0, 0}}}},
-                  {"lights", json::array({{{"type", "directional"}, {"direction", {0, 0, -1}}}})},
-                  {"shapes", json::array({{{"type", "gltf"},
-                                           {"file", path},
-                                           {"transform", json::array({{{"translate", {3, 0, 0}}}})}}})}};
+    json scene = {
+        {"version", 1},
+        {"camera", {{"position", {0, 0, 10}}, {"look_at", {0, 0, 0}}}},
+        {"lights", json::array({{{"type", "directional"}, {"direction", {0, 0, -1}}}})},
+        {"shapes", json::array({{{"type", "gltf"},
+                                 {"file", path},
+                                 {"transform", json::array({{{"translate", {3, 0, 0}}}})}}})}};
     scene::Scene s = read_scene_json(write("scene.json", scene.dump()));
     ASSERT_EQ(s.shapes.size(), 1u);
     ASSERT_EQ(s.meshes.size(), 1u);
@@ -666,7 +714,9 @@ TEST_F(GltfTest, CliInfoAndPhongRenderOfBoxTextured) {
     std::vector<uint8_t> rgb = read_png8(png, &w, &h);
     ASSERT_EQ(w, 64);
     ASSERT_EQ(h, 48);
-    auto at = [&](int x, int y, int c) { return int(rgb[(size_t(y) * 64 + size_t(x)) * 3 + size_t(c)]); };
+    auto at = [&](int x, int y, int c) {
+        return int(rgb[(size_t(y) * 64 + size_t(x)) * 3 + size_t(c)]);
+    };
     int lit = 0;
     std::set<int> colours;
     for (int y = 16; y < 32; ++y)
@@ -678,7 +728,8 @@ TEST_F(GltfTest, CliInfoAndPhongRenderOfBoxTextured) {
     EXPECT_GT(lit, 16 * 16 * 9 / 10);  // the box covers the centre
     EXPECT_GT(colours.size(), 2u);     // and is textured, not flat
     for (int x : {0, 63})
-        for (int y : {0, 47}) EXPECT_EQ(at(x, y, 0) + at(x, y, 1) + at(x, y, 2), 0) << x << "," << y;
+        for (int y : {0, 47})
+            EXPECT_EQ(at(x, y, 0) + at(x, y, 1) + at(x, y, 2), 0) << x << "," << y;
 }
 
 }  // namespace
