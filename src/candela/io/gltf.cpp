@@ -214,6 +214,11 @@ public:
         }
         std::vector<bool> on_path(model_.nodes.size(), false);
         for (int r : roots) visit(r, world_, on_path);
+        if (repaired_meshes_ > 0)
+            warn(path_ + ": " + std::to_string(repaired_meshes_) + " mesh primitive(s) repaired: " +
+                 "removed " + std::to_string(repaired_.degenerate_triangles) +
+                 " degenerate triangle(s), replaced " + std::to_string(repaired_.bad_normals) +
+                 " bad normal(s)");
         if (skipped_modes_ > 0)
             warn(path_ + ": skipped " + std::to_string(skipped_modes_) +
                  " primitive(s) that are not TRIANGLES (points, lines, strips and fans are not "
@@ -682,10 +687,11 @@ private:
             fail(who + ": " + std::to_string(mesh.indices.size()) +
                  " indices is not a whole number of triangles");
         scene::RepairReport r = scene::repair_mesh(mesh);
-        if (r.degenerate_triangles > 0 || r.bad_normals > 0)
-            warn(path_ + ": " + who + ": removed " + std::to_string(r.degenerate_triangles) +
-                 " degenerate triangle(s), replaced " + std::to_string(r.bad_normals) +
-                 " bad normal(s)");
+        if (r.degenerate_triangles > 0 || r.bad_normals > 0) {
+            ++repaired_meshes_;  // one warning per file, in run()
+            repaired_.degenerate_triangles += r.degenerate_triangles;
+            repaired_.bad_normals += r.bad_normals;
+        }
         // glTF 2.0 §3.7.2.1: without normals, flat normals (and the tangents are then ignored).
         if (mesh.normals.empty()) {
             mesh.tangents.clear();
@@ -845,7 +851,8 @@ private:
     int default_material_ = -1;
     int camera_node_ = -1;
     bool camera_far_missing_ = false;
-    int skipped_modes_ = 0, uv1_textures_ = 0, non_repeat_samplers_ = 0;
+    int skipped_modes_ = 0, uv1_textures_ = 0, non_repeat_samplers_ = 0, repaired_meshes_ = 0;
+    scene::RepairReport repaired_;
     int ignored_transmission_textures_ = 0, ranged_lights_ = 0;
 };
 

@@ -338,6 +338,8 @@ TEST_F(GltfTest, MetalRoughSpheresGiveTheFactorGrid) {
         EXPECT_EQ(rs.size(), 7u);
     }
     EXPECT_GE(grids, 1);
+    // The 98 sphere meshes have two degenerate triangles each: one warning for the file, not 98.
+    EXPECT_EQ(warnings().size(), 1u);
     json g = gltf_json(path);
     size_t double_sided = 0, two_sided = 0;
     for (const json& m : g["materials"]) double_sided += m.value("doubleSided", false);
