@@ -81,8 +81,9 @@ PreparedScene::PreparedScene(const scene::Scene& scene)
         ps.two_sided = settings.two_sided_lighting || mat.two_sided;
         const scene::Material& back_mat =
             (mat.back >= 0 && mat.back < nmat) ? scene.materials[mat.back] : mat;
-        ps.material[0] = shading::to_gl_material(mat);
-        ps.material[1] = ps.two_sided ? shading::to_gl_material(back_mat) : ps.material[0];
+        ps.material[0] = shading::to_gl_material(mat, scene.textures);
+        ps.material[1] =
+            ps.two_sided ? shading::to_gl_material(back_mat, scene.textures) : ps.material[0];
         if (mat.diffuse_texture >= 0 &&
             mat.diffuse_texture < static_cast<int>(scene.textures.size())) {
             int& slot = texture_slot[mat.diffuse_texture];
