@@ -11,9 +11,14 @@
 #   - Candela's and Cycles' render time (Cycles: bpy.ops.render.render alone; Blender's start-up and
 #     scene building are reported separately, as the median wall time of an empty script), medians
 #     of REPS runs, and samples per second (pixels·spp / render time) with the Candela/Cycles ratio;
-#   - each image's mean radiance per channel and its relative difference to the other renderer;
+#   - the relative difference of the mean radiance per channel, over the whole image and over the
+#     pixels that see neither the light (radiance > 2) nor its outline (its few pixels dominate
+#     the whole-image mean, and how the light's edge falls into pixels is not light transport);
 #   - each image's RMSE against a reference (Candela at REF_SPP, rendered once), so that "which
 #     renderer reaches a given RMSE first" reads off the (time, RMSE) pairs.
+# Bounces: Candela's render.path.max_depth = BOUNCES gathers light (emission and next-event
+# estimation) at BOUNCES surface vertices; Cycles' max_bounces = 0 already gathers at the first, so
+# Cycles gets max_bounces = BOUNCES − 1 — the same set of paths.
 # Environment: RES=WxH (512x512) SPPS="16 64 256" REF_SPP=4096 BOUNCES=8 THREADS="2" REPS=3
 # Blender comes from bench/setup-peers.sh (Debian package blender).
 set -euo pipefail
@@ -48,7 +53,7 @@ python3 - "$root/bench/cycles/cornell-box.json" "$tmp/scene.json" "$BOUNCES" <<'
 import json, os, sys
 src, dst, bounces = sys.argv[1], sys.argv[2], int(sys.argv[3])
 s = json.load(open(src))
-for shape in s["shapes"]:
+for shape in (x for x in s["shapes"] if "file" in x):
     shape["file"] = os.path.normpath(os.path.join(os.path.dirname(src), shape["file"]))
 s["render"]["path"] = {"max_depth": bounces}
 json.dump(s, open(dst, "w"))
@@ -61,13 +66,13 @@ candela_run() {  # spp threads out.exr -> prints seconds
   local t0 t1
   t0=$(now)
   "$candela" render "$tmp/scene.json" -m path --res "${W}x${H}" --spp "$1" --threads "$2" \
-    -o "$3" >/dev/null 2>&1
+    ${SEED_FLAGS:-} -o "$3" >/dev/null 2>&1
   t1=$(now)
   echo "$t1 - $t0" | bc -l
 }
 cycles_run() {  # spp threads out.exr -> prints render seconds
   blender -b --factory-startup -P "$root/bench/cycles/cornell_box.py" -- \
-    "$obj" "$3" "$W" "$H" "$1" "$BOUNCES" "$2" 2>&1 | awk '/cycles-render-seconds/ {print $2}'
+    "$obj" "$3" "$W" "$H" "$1" "$((BOUNCES - 1))" "$2" 2>&1 | awk '/cycles-render-seconds/ {print $2}'
 }
 
 echo "# Cornell box ${W}x${H}, ${BOUNCES} bounces, box filter; medians of ${REPS} runs"
@@ -76,23 +81,25 @@ startup=$(for r in $(seq "$REPS"); do
   echo "$t1 - $t0" | bc -l; done | median)
 printf "blender start-up (empty script, wall): %.2f s\n" "$startup"
 
-echo "reference: candela at ${REF_SPP} spp ..."
-candela_run "$REF_SPP" "$(nproc)" "$tmp/ref.exr" >/dev/null
+echo "reference: candela at ${REF_SPP} spp, another seed ..."
+SEED_FLAGS="--seed 977" candela_run "$REF_SPP" "$(nproc)" "$tmp/ref.exr" >/dev/null
 
-printf "\n| spp | threads | Candela s | Cycles s | Candela Msamples/s | Cycles Msamples/s | ratio | mean diff R G B (Candela vs Cycles) | RMSE Candela | RMSE Cycles |\n"
-printf "|---|---|---|---|---|---|---|---|---|---|\n"
+printf "\n| spp | threads | Candela s | Cycles s | Candela Msamples/s | Cycles Msamples/s | ratio | mean diff R G B (Candela vs Cycles) | same, off the light | RMSE Candela | RMSE Cycles |\n"
+printf "|---|---|---|---|---|---|---|---|---|---|---|\n"
 for spp in $SPPS; do
   for t in $THREADS; do
     tc=$(for r in $(seq "$REPS"); do candela_run "$spp" "$t" "$tmp/c.exr"; done | median)
     ty=$(for r in $(seq "$REPS"); do cycles_run "$spp" "$t" "$tmp/y.exr"; done | median)
-    diff=$("$compare" "$tmp/c.exr" "$tmp/y.exr" | awk '/reldiff/ {printf "%+.2f%% %+.2f%% %+.2f%%", 100*$2, 100*$3, 100*$4}')
+    diff=$("$compare" "$tmp/c.exr" "$tmp/y.exr" 2 | awk '/^reldiff / {printf "%+.2f%% %+.2f%% %+.2f%%", 100*$2, 100*$3, 100*$4}')
+    off=$("$compare" "$tmp/c.exr" "$tmp/y.exr" 2 | awk '/^reldiff_off/ {printf "%+.2f%% %+.2f%% %+.2f%%", 100*$2, 100*$3, 100*$4}')
+    [ -n "${KEEP:-}" ] && cp "$tmp/c.exr" "$KEEP-candela-$spp.exr" && cp "$tmp/y.exr" "$KEEP-cycles-$spp.exr"
     rc=$("$compare" "$tmp/c.exr" "$tmp/ref.exr" | awk '/rmse/ {print $2}')
     ry=$("$compare" "$tmp/y.exr" "$tmp/ref.exr" | awk '/rmse/ {print $2}')
     samples=$(echo "$W * $H * $spp" | bc)
     sc=$(echo "$samples / $tc / 1000000" | bc -l)
     sy=$(echo "$samples / $ty / 1000000" | bc -l)
-    printf "| %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %.4f | %.4f |\n" \
-      "$spp" "$t" "$tc" "$ty" "$sc" "$sy" "$(echo "$sc / $sy" | bc -l)" "$diff" "$rc" "$ry"
+    printf "| %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s | %.4f | %.4f |\n" \
+      "$spp" "$t" "$tc" "$ty" "$sc" "$sy" "$(echo "$sc / $sy" | bc -l)" "$diff" "$off" "$rc" "$ry"
   done
 done
 echo

@@ -1,14 +1,18 @@
 // exr_compare: the statistics bench/cycles_vs_candela.sh needs from linear EXR images.
 //
-//   exr_compare A.exr [B.exr]
+//   exr_compare A.exr [B.exr [BRIGHT]]
 //
 // Prints the mean of R, G, B of A ("mean R G B"), and with B (same size) the per-channel relative
-// mean difference (A − B)/B and the RMSE of A against B over all pixels and channels. Reads the
+// mean difference (A − B)/B and the RMSE of A against B over all pixels and channels; with BRIGHT,
+// also "reldiff_off R G B": the relative mean difference over the pixels that neither image shows
+// brighter than BRIGHT in any channel, nor any of their 8 neighbours — i.e. without the light
+// itself and its outline, whose few pixels would otherwise dominate the mean. Reads the
 // R, G, B channels of any EXR (OpenEXR's RGBA interface), so Candela's and Blender's files alike.
 #include <ImfRgbaFile.h>
 #include <ImfArray.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <vector>
@@ -49,8 +53,8 @@ void means(const Image& im, double m[3]) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc < 2 || argc > 3) {
-        std::fprintf(stderr, "usage: exr_compare A.exr [B.exr]\n");
+    if (argc < 2 || argc > 4) {
+        std::fprintf(stderr, "usage: exr_compare A.exr [B.exr [BRIGHT]]\n");
         return 2;
     }
     try {
@@ -58,7 +62,7 @@ int main(int argc, char** argv) {
         double ma[3];
         means(a, ma);
         std::printf("mean %.6f %.6f %.6f\n", ma[0], ma[1], ma[2]);
-        if (argc == 3) {
+        if (argc >= 3) {
             const Image b = read(argv[2]);
             if (a.width != b.width || a.height != b.height) {
                 std::fprintf(stderr, "exr_compare: %s is %dx%d, %s is %dx%d\n", argv[1], a.width,
@@ -75,6 +79,31 @@ int main(int argc, char** argv) {
                 se += d * d;
             }
             std::printf("rmse %.6f\n", std::sqrt(se / double(a.rgb.size())));
+            if (argc == 4) {
+                const double bright = std::atof(argv[3]);
+                auto lit = [&](int x, int y) {
+                    if (x < 0 || y < 0 || x >= a.width || y >= a.height) return false;
+                    const size_t i = (size_t(y) * a.width + x) * 3;
+                    for (int c = 0; c < 3; ++c)
+                        if (a.rgb[i + c] > bright || b.rgb[i + c] > bright) return true;
+                    return false;
+                };
+                double sa[3] = {0, 0, 0}, sb[3] = {0, 0, 0};
+                for (int y = 0; y < a.height; ++y)
+                    for (int x = 0; x < a.width; ++x) {
+                        bool near = false;
+                        for (int dy = -1; dy <= 1; ++dy)
+                            for (int dx = -1; dx <= 1; ++dx) near = near || lit(x + dx, y + dy);
+                        if (near) continue;
+                        const size_t i = (size_t(y) * a.width + x) * 3;
+                        for (int c = 0; c < 3; ++c) {
+                            sa[c] += a.rgb[i + c];
+                            sb[c] += b.rgb[i + c];
+                        }
+                    }
+                std::printf("reldiff_off %.5f %.5f %.5f\n", (sa[0] - sb[0]) / sb[0],
+                            (sa[1] - sb[1]) / sb[1], (sa[2] - sb[2]) / sb[2]);
+            }
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "exr_compare: %s\n", e.what());

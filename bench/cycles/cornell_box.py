@@ -6,10 +6,10 @@
 # Builds the scene from the OBJ/MTL itself (no importer, so no axis conversion: Candela's y-up
 # coordinates are used as they are and only the camera's orientation matters): every material a
 # Diffuse BSDF of colour Kd, every material with Ke > 0 also an Emission of colour Ke and
-# strength 1 (radiance Ke, as Candela's ke), a black world, Candela's camera (position, look_at,
+# strength 1 (radiance Ke, as Candela's ke), duplicated faces dropped (see below), a black world, Candela's camera (position, look_at,
 # up, vertical field of view). Cycles on the CPU with no denoising, no adaptive sampling, no
-# clamping, a 1-pixel box filter (Candela's default), MAX_BOUNCES bounces (Candela's
-# render.path.max_depth counts the same bounces), linear float EXR out. Prints
+# clamping, a 1-pixel box filter (Candela's default), MAX_BOUNCES bounces (Cycles' count: 0 =
+# direct light only, i.e. Candela's render.path.max_depth − 1), linear float EXR out. Prints
 # "cycles-render-seconds S" (the time of bpy.ops.render.render alone, without start-up or
 # scene building).
 import math
@@ -64,7 +64,28 @@ bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
 
 verts, faces, mtllib = read_obj(obj_path)
+# McGuire's boxes list one side face twice (each box's "bottom" indexes a side face): two
+# coincident faces shadow each other in Cycles (a shadow ray leaving one hits the other), which
+# Candela's ray offsets avoid. The copy adds nothing to the scene, so it is dropped here.
+seen, unique = set(), []
+for f, m in faces:
+    key = frozenset(verts[i] for i in f)
+    if key not in seen:
+        seen.add(key)
+        unique.append((f, m))
+faces = unique
+# A black lid over the back of the light, 5 mm above it and 1.5 times its size (also in
+# bench/cycles/cornell-box.json): Candela's emitters emit from both faces, Cycles' from the
+# front, and the light's back faces the ceiling 1 cm above it; with the lid neither renderer's
+# convention reaches the picture.
+LID = [(-0.3575, 1.985, -0.315), (0.3475, 1.985, -0.315), (0.3475, 1.985, 0.255),
+       (-0.3575, 1.985, 0.255)]
+base = len(verts)
+verts = verts + LID
+faces.append(([base, base + 1, base + 2, base + 3], "__lid"))
+LID_MATERIAL = {"Kd": (0, 0, 0), "Ke": (0, 0, 0)}
 mtl = read_mtl(os.path.join(os.path.dirname(obj_path), mtllib)) if mtllib else {}
+mtl["__lid"] = LID_MATERIAL
 names = sorted({m for _, m in faces if m})
 mesh = bpy.data.meshes.new("cornell")
 mesh.from_pydata(verts, [], [f for f, _ in faces])
@@ -104,7 +125,7 @@ scene.world = world
 
 cam_data = bpy.data.cameras.new("camera")
 cam_data.sensor_fit = "VERTICAL"
-cam_data.angle = math.radians(CAMERA["fov"])
+cam_data.angle_y = math.radians(CAMERA["fov"])  # with a vertical fit: the vertical field of view
 cam_data.clip_start, cam_data.clip_end = 0.01, 1000
 cam = bpy.data.objects.new("camera", cam_data)
 eye = mathutils.Vector(CAMERA["position"])
@@ -127,6 +148,7 @@ c.glossy_bounces = c.transmission_bounces = c.volume_bounces = 0
 c.transparent_max_bounces = 0
 c.sample_clamp_direct = c.sample_clamp_indirect = 0
 c.blur_glossy = 0
+c.light_sampling_threshold = 0
 c.caustics_reflective = c.caustics_refractive = True
 c.pixel_filter_type = "BOX"
 c.filter_width = 1.0
@@ -137,9 +159,12 @@ scene.render.resolution_x, scene.render.resolution_y = width, height
 scene.render.resolution_percentage = 100
 scene.render.use_persistent_data = False
 scene.view_settings.view_transform = "Standard"
-scene.render.image_settings.file_format = "OPEN_EXR"
-scene.render.image_settings.color_depth = "32"
-scene.render.image_settings.exr_codec = "NONE"
+if out_path.endswith(".png"):  # for looking at: sRGB, clamped, as Candela's default PNG
+    scene.render.image_settings.file_format = "PNG"
+else:
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.image_settings.color_depth = "32"
+    scene.render.image_settings.exr_codec = "NONE"
 scene.render.filepath = out_path
 
 t0 = time.perf_counter()
