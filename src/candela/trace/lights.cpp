@@ -50,6 +50,9 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
         if (s.material < 0 || s.material >= int(scene.materials.size())) continue;
         const Vec3f ke = scene.materials[size_t(s.material)].ke;
         if (!(max_component(ke) > 0)) continue;
+        // Emission that varies over the surface (an emissive texture) is not sampled: such
+        // surfaces (glTF emissive maps: glowing labels, screens) are found by BSDF rays alone.
+        if (scene.materials[size_t(s.material)].emissive_texture >= 0) continue;
         Emitter e;
         e.shape = int(si);
         e.le = ke;

@@ -63,11 +63,9 @@ Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<c
     return c;
 }
 
-Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {
-    if (!m) return Vec3f(1);
-    if (m->has_checker) return scene::checker_color(m->checker, uv);
-    if (m->diffuse_texture < 0 || m->diffuse_texture >= int(scene.textures.size())) return Vec3f(1);
-    const scene::Texture& t = scene.textures[m->diffuse_texture];
+Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv) {
+    if (texture < 0 || texture >= int(scene.textures.size())) return Vec3f(1);
+    const scene::Texture& t = scene.textures[size_t(texture)];
     if (t.width <= 0 || t.height <= 0 || t.rgba.size() < size_t(t.width) * t.height * 4)
         return Vec3f(1);
     // GL_LINEAR with GL_REPEAT on level 0; texcoord (0,0) is the bottom-left (row 0 at the top).
@@ -83,6 +81,18 @@ Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f u
     const long i0 = long(fx), j0 = long(fy);
     return lerp(lerp(texel(i0, j0), texel(i0 + 1, j0), ax),
                 lerp(texel(i0, j0 + 1), texel(i0 + 1, j0 + 1), ax), ay);
+}
+
+Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {
+    if (!m) return Vec3f(1);
+    if (m->has_checker) return scene::checker_color(m->checker, uv);
+    return texture_lookup(scene, m->diffuse_texture, uv);
+}
+
+Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {
+    if (!m) return Vec3f(0);
+    if (m->emissive_texture < 0) return m->ke;
+    return m->ke * texture_lookup(scene, m->emissive_texture, uv);
 }
 
 Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit) {

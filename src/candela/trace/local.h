@@ -55,6 +55,10 @@ Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<c
 // The diffuse texture or checkerboard colour at uv (1 where the material has none), and the local
 // colour clamped and modulated by it.
 Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
+// Bilinear, repeating lookup of scene.textures[texture] at uv (1 for no texture).
+Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv);
+// The emitted radiance at uv: ke, modulated by the emissive texture (glTF) where there is one.
+Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
 Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit);
 
 // GL fog over the eye-space distance |z_eye|, as the rasterizer applies it per fragment.

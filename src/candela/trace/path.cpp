@@ -66,7 +66,8 @@ public:
                 if (li >= 0 && bsdf_pdf > 0)
                     light_pdf = lights_.pdf(size_t(li), ray.o, d, hit.p, hit.ng,
                                             hit.t * length(ray.d));
-                L += beta * m->ke * emitted_weight(bsdf_pdf, light_pdf);
+                L += beta * emission_color(scene_, m, hit.uv) *
+                     emitted_weight(bsdf_pdf, light_pdf);
             }
             if (depth >= max_depth_) break;
 

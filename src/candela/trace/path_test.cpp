@@ -117,6 +117,43 @@ TEST(PathTracer, PointLightInsideSphere) {
     EXPECT_NEAR(m.z, 1.0f, 0.02f);
 }
 
+// An emissive texture modulates ke where a ray sees the surface (glTF emissive maps): a black
+// quad with ke = 2 under a texture whose left half is 0.25 and right half 1 shows 0.5 and 2.
+TEST(PathTracer, EmissiveTextureModulatesEmission) {
+    scene::Scene s;
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov_y_deg = 30;
+    scene::Texture t;
+    t.width = 2;
+    t.height = 1;
+    t.rgba = {0.25f, 0.25f, 0.25f, 1, 1, 1, 1, 1};
+    s.textures.push_back(t);
+    scene::Material m;
+    m.kd = Vec3f(0);
+    m.ke = Vec3f(2);
+    m.emissive_texture = 0;
+    s.materials.push_back(m);
+    scene::Shape q;
+    q.type = scene::ShapeType::kQuad;
+    q.u = {4, 0, 0};
+    q.v = {0, 4, 0};
+    s.shapes.push_back(q);
+    s.settings.width = 16;
+    s.settings.height = 16;
+    RenderOptions opt;
+    opt.spp = 4;
+    const film::Film f = make_path_renderer()->render(s, opt);
+    // The view covers the quad's middle (u in about [0.4, 0.6]): left of centre the texture's
+    // first texel dominates, right of it the second (bilinear between the two texel centres).
+    const float left = f.at(2, 8).x, right = f.at(13, 8).x;
+    EXPECT_GT(left, 0.5f - 1e-3f);
+    EXPECT_LT(left, 1.25f);
+    EXPECT_GT(right, 1.25f);
+    EXPECT_LT(right, 2.0f + 1e-3f);
+    EXPECT_NEAR(f.at(8, 2).x, f.at(8, 13).x, 0.02f);  // constant along v (up to pixel jitter in u)
+}
+
 // White furnace: inside a closed sphere of albedo ½ emitting E, L = E + ½·L, so L = 2E.
 TEST(PathTracer, WhiteFurnace) {
     const scene::Scene s = sphere_scene(0.5f, Vec3f(0.25f, 0.5f, 1.0f));
