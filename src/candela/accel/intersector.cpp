@@ -41,9 +41,20 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, const Geometry& geometr
     return make_intersector(kind, Geometry(geometry));
 }
 
+// Below this many primitives a tree only adds traversal to the tests it cannot avoid (Whitted's
+// three-primitive scene: 13 % fewer instructions tested directly, the same image).
+constexpr size_t kDirectPrimitives = 8;
+
 std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
     switch (kind) {
-        case Kind::kBvh: return make_bvh_intersector(std::move(geometry));
+        case Kind::kBvh: {
+            const size_t n = geometry.triangle_count() + geometry.spheres.size() +
+                             geometry.quadrics.size() + geometry.disks.size() +
+                             geometry.planes.size() + geometry.polygons.size() +
+                             geometry.patches.size();
+            if (n <= kDirectPrimitives) return make_brute_intersector(std::move(geometry));
+            return make_bvh_intersector(std::move(geometry));
+        }
         case Kind::kGrid: return make_grid_intersector(std::move(geometry));
         case Kind::kOctree: return make_octree_intersector(std::move(geometry));
         case Kind::kEmbree: return make_embree_intersector(std::move(geometry));

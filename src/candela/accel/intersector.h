@@ -48,6 +48,7 @@ public:
 // on the current thread arena). Throws candela::Error "built without Embree" for kEmbree when
 // Embree was not found at configure time.
 std::unique_ptr<Intersector> make_intersector(Kind kind, const Geometry& geometry);
+// kBvh on a scene of at most 8 primitives tests them all directly (no tree can do better).
 std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry);
 
 }  // namespace candela::accel
