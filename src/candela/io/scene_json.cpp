@@ -17,8 +17,8 @@
 #include "candela/core/error.h"
 #include "candela/io/gltf.h"
 #include "candela/io/obj.h"
+#include "candela/scene/conductors.h"
 #include "candela/scene/mesh_ops.h"
-#include "candela/trace/bsdf/conductor.h"
 
 namespace candela::io {
 
@@ -756,7 +756,7 @@ private:
             if (get(m, "eta") || get(m, "k"))
                 fail_key(cp, cp + ": give either a conductor preset or eta and k, not both");
             const std::string name = string(*v, cp);
-            const trace::ConductorPreset* preset = trace::conductor_preset(name);
+            const scene::ConductorPreset* preset = scene::conductor_preset(name);
             if (!preset) {
                 const std::vector<std::string> names = {"gold", "copper", "silver", "aluminium"};
                 fail(cp, cp + " must be one of " + join(names) + ", got \"" + name + "\"" +
