@@ -7,6 +7,8 @@
 #include <string>
 
 #include "candela/io/image.h"
+#include "candela/io/load.h"
+#include "candela/radiosity/lightmap.h"
 #include "support/file_fixture.h"
 
 namespace {
@@ -236,6 +238,44 @@ TEST_F(Cli, RadiosityWireframeIsTwiceAsWide) {
         }
     EXPECT_GT(right, left + 200);
     EXPECT_EQ(run_cli("render " + scene + " -m radiosity --solution " + rad + " --aov depth -o " + png).status, 2);
+}
+
+// `--lightmap-source path`: the path tracer's light map, no radiosity solve and no .rad; the EXR
+// is the library's bake_lightmap_path of the same scene, size and samples, texel for texel (the
+// bake is deterministic for any thread count). Misused options are input errors.
+TEST_F(Cli, BakeLightmapFromThePathTracer) {
+    const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
+    const fs::path lm = dir_ / "lm";
+    fs::create_directories(lm);
+    CliResult r = run_cli("bake " + scene + " --lightmap " + lm.string() +
+                          " --lightmap-source path --lightmap-spp 8 --lightmap-size 64");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find(".rad"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("patches"), std::string::npos) << "no radiosity solve: " << r.output;
+    for (const char* f : {"lightmap.exr", "lightmap.png", "scene.gltf", "scene.bin"})
+        EXPECT_TRUE(fs::exists(lm / f)) << f;
+    candela::radiosity::LightmapOptions o;
+    o.size = 64;
+    candela::radiosity::PathLightmapOptions po;
+    po.spp = 8;
+    const candela::radiosity::Lightmap map =
+        candela::radiosity::bake_lightmap_path(candela::io::load_scene(scene), o, po);
+    candela::scene::Texture exr = candela::io::read_texture((lm / "lightmap.exr").string(), true);
+    ASSERT_EQ(exr.width, map.width());
+    ASSERT_EQ(exr.height, map.height());
+    float lit = 0;
+    for (size_t i = 0; i < map.image.rgb.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            ASSERT_EQ(exr.rgba[4 * i + k], map.image.rgb[i][k]) << i;
+            lit += map.image.rgb[i][k];
+        }
+    EXPECT_GT(lit, 0);
+    const std::string base = "bake " + scene + " --lightmap " + lm.string();
+    EXPECT_EQ(run_cli(base + " --lightmap-source photon").status, 2);
+    EXPECT_EQ(run_cli(base + " --lightmap-spp 8").status, 2) << "--lightmap-spp needs path";
+    EXPECT_EQ(run_cli(base + " --lightmap-source path -o " + (dir_ / "c.rad").string()).status, 2);
+    EXPECT_EQ(run_cli("bake " + scene + " --lightmap-source path").status, 2);
+    EXPECT_FALSE(fs::exists(dir_ / "c.rad"));
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 // solution (io/radiosity_solution.h, docs/radiosity.md) for `candela render -m radiosity
 // --solution FILE` to display from any camera. With `--lightmap DIR` it also bakes the solution
 // into a light map and a glTF of the scene that uses it (radiosity/lightmap.h,
-// io/lightmap_files.h); the .rad file is then written only when -o names it.
+// io/lightmap_files.h); the .rad file is then written only when -o names it. With
+// `--lightmap-source path` the light map comes from the path tracer instead
+// (radiosity::bake_lightmap_path, `--lightmap-spp N` samples per texel) and nothing is solved.
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -37,7 +40,14 @@ int bake_command(const BakeArgs& args) {
     o.solve.max_iterations = args.max_iterations;
     o.solve.progress = Progress::stderr_is_terminal();
 
-    const bool want_rad = !args.output.empty() || args.lightmap.empty();
+    const bool from_path = args.lightmap_source == "path";
+    if (!args.lightmap_source.empty() && args.lightmap.empty())
+        throw Error("--lightmap-source needs --lightmap DIR");
+    if (args.lightmap_spp > 0 && !from_path)
+        throw Error("--lightmap-spp applies to --lightmap-source path");
+    if (from_path && !args.output.empty())
+        throw Error("--lightmap-source path solves no radiosity, so there is no solution for -o");
+    const bool want_rad = !from_path && (!args.output.empty() || args.lightmap.empty());
     if (!args.lightmap.empty()) {
         if (!fs::is_directory(args.lightmap))
             throw Error(args.lightmap + ": the light-map folder does not exist");
@@ -61,30 +71,48 @@ int bake_command(const BakeArgs& args) {
 
     set_thread_count(args.threads);
     clear_cancel();
-    auto previous = std::signal(SIGINT, on_bake_interrupt);
-    radiosity::BakeResult r = radiosity::bake(scene, o);
-    std::signal(SIGINT, previous);
-    if (cancelled()) {
-        std::fprintf(stderr, "candela: interrupted; no solution written\n");
-        return 130;
-    }
-    std::fprintf(stderr,
-                 "candela: %d patches, %d elements, %d iterations, residual %.2g; form factors "
-                 "%.2f s, solve %.2f s\n",
-                 r.patches, r.elements, r.iterations, r.residual, r.form_factor_seconds,
-                 r.solve_seconds);
-    if (want_rad) {
-        fs::path tmp = out;
-        tmp += ".partial";
-        radiosity::write_solution(tmp.string(), r.file);
-        fs::rename(tmp, out, ec);
-        if (ec) throw Error(out.string() + ": cannot write: " + ec.message());
+    radiosity::LightmapOptions lo;
+    lo.texels_per_unit = args.texels_per_unit;
+    if (args.lightmap_size > 0) lo.size = args.lightmap_size;
+    radiosity::Lightmap map;
+    if (from_path) {
+        radiosity::PathLightmapOptions po;
+        if (args.lightmap_spp > 0) po.spp = args.lightmap_spp;
+        po.progress = Progress::stderr_is_terminal();
+        auto previous = std::signal(SIGINT, on_bake_interrupt);
+        const auto start = std::chrono::steady_clock::now();
+        map = radiosity::bake_lightmap_path(scene, lo, po);
+        std::signal(SIGINT, previous);
+        if (cancelled()) {
+            std::fprintf(stderr, "candela: interrupted; no light map written\n");
+            return 130;
+        }
+        std::fprintf(stderr, "candela: light map path traced, %d samples per texel, %.2f s\n",
+                     po.spp,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    } else {
+        auto previous = std::signal(SIGINT, on_bake_interrupt);
+        radiosity::BakeResult r = radiosity::bake(scene, o);
+        std::signal(SIGINT, previous);
+        if (cancelled()) {
+            std::fprintf(stderr, "candela: interrupted; no solution written\n");
+            return 130;
+        }
+        std::fprintf(stderr,
+                     "candela: %d patches, %d elements, %d iterations, residual %.2g; form factors "
+                     "%.2f s, solve %.2f s\n",
+                     r.patches, r.elements, r.iterations, r.residual, r.form_factor_seconds,
+                     r.solve_seconds);
+        if (want_rad) {
+            fs::path tmp = out;
+            tmp += ".partial";
+            radiosity::write_solution(tmp.string(), r.file);
+            fs::rename(tmp, out, ec);
+            if (ec) throw Error(out.string() + ": cannot write: " + ec.message());
+        }
+        if (!args.lightmap.empty()) map = radiosity::bake_lightmap(scene, r.file.display, lo);
     }
     if (!args.lightmap.empty()) {
-        radiosity::LightmapOptions lo;
-        lo.texels_per_unit = args.texels_per_unit;
-        if (args.lightmap_size > 0) lo.size = args.lightmap_size;
-        radiosity::Lightmap map = radiosity::bake_lightmap(scene, r.file.display, lo);
         io::write_lightmap(args.lightmap, map);
         std::fprintf(stderr,
                      "candela: light map %d×%d, %zu charts, %.4g texels per unit, %d texels "

@@ -39,6 +39,8 @@ struct BakeArgs {
     std::string lightmap;      // a folder: also bake a light map (lightmap.exr/.png, scene.gltf/.bin)
     float texels_per_unit = 0; // light-map density; 0 = fit lightmap_size
     int lightmap_size = 0;     // light-map atlas side; 0 = 1024
+    std::string lightmap_source;  // radiosity (default) or path (no radiosity solve)
+    int lightmap_spp = 0;         // path: samples per texel; 0 = 64
 };
 
 int render_command(const RenderArgs& args);

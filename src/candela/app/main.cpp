@@ -75,13 +75,21 @@ int main(int argc, char** argv) {
     bake->add_option("--threads", b.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
     bake->add_option("--lightmap", b.lightmap,
-                     "Also write a light map into this folder: lightmap.exr, lightmap.png, scene.gltf + .bin");
+                     "Also write a light map into this folder: lightmap.exr, lightmap.png, scene.gltf + .bin "
+                     "(from the radiosity solution, or from the path tracer with --lightmap-source path)");
     CLI::Option* tpu = bake->add_option("--texels-per-unit", b.texels_per_unit,
                                         "Light-map density, texels per world unit")
                            ->check(CLI::PositiveNumber);
     bake->add_option("--lightmap-size", b.lightmap_size, "Light-map atlas side in texels (default 1024)")
         ->check(CLI::Range(16, 16384))
         ->excludes(tpu);
+    bake->add_option("--lightmap-source", b.lightmap_source,
+                     "What the light map stores: radiosity (default; the solve's display field) or "
+                     "path (the path tracer's estimate per texel, no radiosity solve)")
+        ->check(CLI::IsMember({"radiosity", "path"}));
+    bake->add_option("--lightmap-spp", b.lightmap_spp,
+                     "--lightmap-source path: path samples per texel (default 64)")
+        ->check(CLI::Range(1, 1 << 20));
 
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");

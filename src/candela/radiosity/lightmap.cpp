@@ -484,13 +484,18 @@ Vec3f DisplayField::at(Vec3f p, Vec3f n, bool* found) const {
 
 // ---------------------------------------------------------------------------------------------
 
-Lightmap bake_lightmap(const scene::Scene& scene, const DisplayMesh& display,
-                       const LightmapOptions& options) {
+Lightmap layout_lightmap(const scene::Scene& scene, const LightmapOptions& options) {
     std::vector<Chart> charts = make_charts(scene);
     int W = 0, H = 0;
     float d = 0;
     pack_charts(charts, options, &W, &H, &d);
-    Lightmap map = rasterize_charts(std::move(charts), W, H, d, std::max(options.gutter, 2));
+    return rasterize_charts(std::move(charts), W, H, d, std::max(options.gutter, 2));
+}
+
+Lightmap bake_lightmap(const scene::Scene& scene, const DisplayMesh& display,
+                       const LightmapOptions& options) {
+    Lightmap map = layout_lightmap(scene, options);
+    const int W = map.width(), H = map.height();
     DisplayField field(display);
     std::vector<int> misses(size_t(H), 0);
     parallel_for(H, [&](int64_t y) {

@@ -24,6 +24,11 @@
 //    shows and what ke means), from the nodal-averaged, Gouraud-interpolated field of the
 //    display mesh (DisplayField below) — the light map reproduces `candela render -m radiosity`
 //    on its surfaces. Diffuse surfaces only; the albedo is already in B.
+//  * Or, with bake_lightmap_path (lightmap_path.cpp), the same B estimated by the path tracer at
+//    each texel's sample point (trace::DiffuseRadiance: the point shaded as a Lambertian path
+//    vertex of the shape's material kd and ke, texture ignored as the radiosity solve ignores
+//    it) — no radiosity solve, every bounce of the path tracer's light transport, noise instead
+//    of the mesh's interpolation error.
 //  * Dilation. Empty texels next to covered (or already filled) ones copy the value of a filled
 //    neighbour (4-neighbours first, then diagonals), `dilate` passes, so bilinear filtering at a
 //    chart's edge never reads the black gutter.
@@ -33,6 +38,7 @@
 #include <span>
 #include <vector>
 
+#include "candela/accel/intersector.h"
 #include "candela/film/film.h"
 #include "candela/radiosity/display.h"
 #include "candela/scene/scene.h"
@@ -109,9 +115,27 @@ Lightmap rasterize_charts(std::vector<Chart> charts, int width, int height, floa
 // Fills empty texels from filled neighbours, `passes` times (Lightmap::owner records whence).
 void dilate(Lightmap& map, int passes);
 
+// Charts, packing and rasterization of a scene's light map: the texels and their sample points,
+// no radiance yet (what both bakes below start from).
+Lightmap layout_lightmap(const scene::Scene& scene, const LightmapOptions& options = {});
+
 // The whole bake: charts, packing, rasterization, B from the display mesh, dilation.
 Lightmap bake_lightmap(const scene::Scene& scene, const DisplayMesh& display,
                        const LightmapOptions& options = {});
+
+struct PathLightmapOptions {
+    int spp = 64;                          // path samples per texel
+    accel::Kind accel = accel::Kind::kBvh;
+    bool progress = false;                 // a progress bar on stderr
+};
+
+// The bake from the path tracer: the same layout and dilation as bake_lightmap, each covered
+// texel's B = trace::DiffuseRadiance at its sample point and normal, with the chart's shape's
+// material (kd, ke; textures ignored), the scene's settings.path (max_depth, roulette, sampler)
+// and render seed, keyed by the texel index: bit-identical for any thread count. Texels run in
+// parallel by rows; after cancel() (Ctrl-C) the rows not started stay black.
+Lightmap bake_lightmap_path(const scene::Scene& scene, const LightmapOptions& options = {},
+                            const PathLightmapOptions& path = {});
 
 // Bilinear lookup of the atlas at uv (texel centres at (i + ½)/W), clamped at the border.
 Vec3f sample_bilinear(const film::Film& image, Vec2f uv);

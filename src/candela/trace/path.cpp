@@ -49,9 +49,34 @@ public:
 
     // The radiance arriving along `ray` from the first surface it hits.
     Vec3f radiance(accel::Ray ray, const PixelSampler& rng) const {
-        Vec3f L, beta(1);
-        float bsdf_pdf = 0;  // the last bounce's pdf; 0 = camera ray (no MIS)
-        for (int depth = 0;; ++depth) {
+        return trace(ray, rng, Vec3f(1), 0, 0);
+    }
+
+    // The light a Lambertian point (p, unit normal n on the side light leaves towards) of
+    // reflectance kd reflects: the same estimate as at the first vertex of a camera path that hit
+    // it (node 1), its BSDF kd/π — next-event estimation MIS-weighted against the BSDF, then
+    // one bounce along the cosine-distributed direction from u (f·cosθ/pdf = kd) continued by
+    // trace(). Its emission is the caller's.
+    Vec3f reflected(Vec3f p, Vec3f n, Vec3f kd, Vec2f u, const PixelSampler& rng) const {
+        if (max_depth_ < 1) return {};  // a path of depth 0 sees emission only
+        const SurfaceBsdf bsdf(n, n, Bsdf{LambertBxdf{kd}});
+        constexpr uint64_t kNode = 1;
+        Vec3f L = direct(p, n, n, bsdf, kNode, rng);
+        const BsdfSample s = bsdf.sample(0, u);
+        const float cos_i = dot(s.wi, n);
+        if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i > 0)) return L;
+        Vec3f beta = s.f * (cos_i / s.pdf);
+        if (!roulette(0, kNode, rng, &beta)) return L;
+        return L + trace(accel::spawn_ray(p, n, s.wi), rng, beta, s.pdf, 1);
+    }
+
+private:
+    // The path from `ray` on, its vertices at depth, depth + 1, ... (node = depth + 1), with
+    // throughput beta and the pdf of the BSDF sample that chose `ray` (0: a camera ray, no MIS).
+    Vec3f trace(accel::Ray ray, const PixelSampler& rng, Vec3f beta, float bsdf_pdf,
+                int first_depth) const {
+        Vec3f L;
+        for (int depth = first_depth;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
                 L += beta * lights_.environment(normalize(ray.d)) *
@@ -82,7 +107,7 @@ public:
             const SurfaceBsdf bsdf(n_out, -d, bsdfs_.make(m, hit.uv));
             const uint64_t node = uint64_t(depth) + 1;
 
-            if (!bsdf.all_delta()) L += beta * direct(hit, n, ng, bsdf, node, rng);
+            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, node, rng);
 
             const BsdfSample s = bsdf.sample(rng.uniform(node_dimension(node, kBsdfLobe)),
                                              rng.uniform2(node_dimension(node, kBsdf)));
@@ -92,21 +117,25 @@ public:
             if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, ng) > 0)) break;
             beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
             bsdf_pdf = s.delta() ? 0 : s.pdf;  // after a delta bounce an emitter counts fully
-
-            if (depth + 1 >= roulette_depth_) {
-                const float survive = std::min(1.0f, max_component(beta));
-                if (!(survive > 0)) break;
-                if (survive < 1) {
-                    if (rng.uniform(node_dimension(node, kRoulette)) >= survive) break;
-                    beta = beta / survive;
-                }
-            }
+            if (!roulette(depth, node, rng, &beta)) break;
             ray = accel::spawn_ray(hit.p, ng, s.wi);
         }
         return L;
     }
 
-private:
+    // Russian roulette after the bounce at `depth`: false ends the path; a survivor's
+    // throughput is divided by its survival probability.
+    bool roulette(int depth, uint64_t node, const PixelSampler& rng, Vec3f* beta) const {
+        if (depth + 1 < roulette_depth_) return true;
+        const float survive = std::min(1.0f, max_component(*beta));
+        if (!(survive > 0)) return false;
+        if (survive < 1) {
+            if (rng.uniform(node_dimension(node, kRoulette)) >= survive) return false;
+            *beta = *beta / survive;
+        }
+        return true;
+    }
+
     const scene::Material* material(int shape) const {
         if (shape < 0 || shape >= int(scene_.shapes.size())) return nullptr;
         const int mi = scene_.shapes[size_t(shape)].material;
@@ -124,7 +153,7 @@ private:
 
     // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
     // MIS-weighted against the BSDF's pdf.
-    Vec3f direct(const accel::Hit& hit, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf, uint64_t node,
+    Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf, uint64_t node,
                  const PixelSampler& rng) const {
         Vec3f c;
         for (const DeltaLight& l : lights_.deltas()) {
@@ -133,9 +162,9 @@ private:
             if (l.type == scene::LightType::kDirectional) {
                 wi = -l.direction;
                 e = l.intensity;
-                shadow = accel::spawn_ray(hit.p, ng, wi);
+                shadow = accel::spawn_ray(p, ng, wi);
             } else {
-                const Vec3f to = l.position - hit.p;
+                const Vec3f to = l.position - p;
                 const float d2 = dot(to, to);
                 if (!(d2 > 0)) continue;
                 wi = to / std::sqrt(d2);
@@ -146,7 +175,7 @@ private:
                     spot = l.spot_exponent > 0 ? std::pow(std::max(cs, 0.0f), l.spot_exponent) : 1;
                 }
                 e = l.intensity * (spot / d2);
-                shadow = accel::spawn_ray_to(hit.p, ng, l.position);
+                shadow = accel::spawn_ray_to(p, ng, l.position);
             }
             const float cos_s = dot(n, wi);
             if (!(cos_s * dot(ng, wi) > 0)) continue;  // both normals agree on wi's side
@@ -156,15 +185,15 @@ private:
             c += f * e * std::fabs(cos_s);
         }
         if (!nee_ || !lights_.has_emitters()) return c;
-        const LightSample ls = lights_.sample(hit.p, rng.uniform(node_dimension(node, kLightSelect)),
+        const LightSample ls = lights_.sample(p, rng.uniform(node_dimension(node, kLightSelect)),
                                               rng.uniform2(node_dimension(node, kLightSample)));
         if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
         const float cos_s = dot(n, ls.wi);
         if (!(cos_s * dot(ng, ls.wi) > 0)) return c;  // both normals agree on wi's side
         const Vec3f f = bsdf.f(ls.wi);
         if (!(max_component(f) > 0)) return c;
-        const accel::Ray shadow = ls.infinite ? accel::spawn_ray(hit.p, ng, ls.wi)
-                                              : accel::spawn_ray_to(hit.p, ng, ls.p);
+        const accel::Ray shadow = ls.infinite ? accel::spawn_ray(p, ng, ls.wi)
+                                              : accel::spawn_ray_to(p, ng, ls.p);
         if (accel_.occluded(shadow, shadow.t_max)) return c;
         const float w = bsdf_hits_ ? power_heuristic(ls.pdf, bsdf.pdf(ls.wi)) : 1.0f;
         c += f * ls.le * (std::fabs(cos_s) * w / ls.pdf);
@@ -354,6 +383,45 @@ std::unique_ptr<Renderer> make_path_renderer() { return make_path_renderer(PathO
 
 std::unique_ptr<Renderer> make_path_renderer(const PathOptions& options) {
     return std::make_unique<PathRenderer>(options);
+}
+
+struct DiffuseRadiance::Impl {
+    Impl(const scene::Scene& scene, const accel::Intersector& accel, PathStrategy strategy)
+        : tracer(scene, accel, strategy), sampler(scene.settings.path.sampler) {}
+    Tracer tracer;
+    scene::SamplerKind sampler;
+};
+
+DiffuseRadiance::DiffuseRadiance(const scene::Scene& scene, const accel::Intersector& accel,
+                                 PathStrategy strategy)
+    : impl_(std::make_unique<Impl>(scene, accel, strategy)) {}
+
+DiffuseRadiance::~DiffuseRadiance() = default;
+
+Vec3f DiffuseRadiance::estimate(Vec3f p, Vec3f n, Vec3f kd, Vec3f ke, int samples, uint64_t seed,
+                                uint64_t key) const {
+    const int spp = std::max(1, samples);
+    n = normalize(n);
+    kd = max(kd, Vec3f(0));
+    // As the camera's pixel jitter: Sobol's pair is stratified by construction; the independent
+    // sampler jitters within one cell of an nx × ny grid per sample.
+    const bool sobol = impl_->sampler == scene::SamplerKind::kSobol;
+    const int nx = std::max(1, int(std::sqrt(double(spp))));
+    const int ny = (spp + nx - 1) / nx;
+    Vec3f sum;
+    for (int k = 0; k < spp; ++k) {
+        const PixelSampler rng(seed, key, uint64_t(k), impl_->sampler);
+        Vec2f u = rng.uniform2(node_dimension(1, kBsdf));
+        if (!sobol && spp > 1)
+            u = {(float(k % nx) + u.x) / float(nx), (float(k / nx) + u.y) / float(ny)};
+        sum += impl_->tracer.reflected(p, n, kd, u, rng);
+    }
+    return max(ke, Vec3f(0)) + sum / float(spp);
+}
+
+Vec3f diffuse_radiance(const scene::Scene& scene, const accel::Intersector& accel, Vec3f p,
+                       Vec3f n, Vec3f kd, Vec3f ke, int samples, uint64_t seed, uint64_t key) {
+    return DiffuseRadiance(scene, accel).estimate(p, n, kd, ke, samples, seed, key);
 }
 
 }  // namespace candela::trace

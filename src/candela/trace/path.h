@@ -31,12 +31,17 @@
 // spp; settings.path.time_limit_s stops after the pass that crosses it, and cancelled() discards
 // only the pass in flight. The film carries the AOVs depth, normal and albedo (kd × texture) of
 // the first hit along each pixel centre, and spp, the samples each pixel got.
+// DiffuseRadiance (below) shades a given surface point the same way, for light maps baked by
+// path tracing (radiosity/lightmap.h, bake_lightmap_path).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "candela/accel/intersector.h"
+#include "candela/core/math.h"
 #include "candela/renderer.h"
+#include "candela/scene/scene.h"
 
 namespace candela::trace {
 
@@ -52,5 +57,40 @@ struct PathOptions {
 
 std::unique_ptr<Renderer> make_path_renderer();
 std::unique_ptr<Renderer> make_path_renderer(const PathOptions& options);
+
+// The outgoing radiance of a Lambertian surface point as this path tracer sees it — what a light
+// map baked by path tracing stores (radiosity/lightmap.h): the point (p, unit normal n on the
+// side light leaves towards) of reflectance kd and emission ke is shaded as the first vertex of a
+// camera path that hit it, with the same lights, BSDFs further on, MIS, roulette and max_depth
+// (the point is depth 0: max_depth 0 gives ke, 1 direct light only). Each of `samples` samples
+// takes one cosine-distributed direction about n (Sobol's (0, 2) pair, or a jittered grid for
+// the independent sampler) and follows it with the path tracer, plus next-event estimation at
+// the point, MIS-weighted against that direction's pdf as at every path vertex: cosine sampling
+// alone would find a small light in a fraction of a percent of its directions. The result is
+//   B = ke + (1/N) Σ [NEE_k + kd · L(ω_k) · w_k],
+// whose expectation is ke + kd · E/π (E the irradiance; for cosine sampling E/π is the mean of
+// the incident radiance L). Every random number is keyed by (seed, key, sample, dimension),
+// key e.g. a texel index: deterministic, whatever thread calls it. Radiance units, as ke.
+class DiffuseRadiance {
+public:
+    // Builds the light set once (per scene, not per point); `accel` must outlive this.
+    DiffuseRadiance(const scene::Scene& scene, const accel::Intersector& accel,
+                    PathStrategy strategy = PathStrategy::kMis);
+    ~DiffuseRadiance();
+    DiffuseRadiance(const DiffuseRadiance&) = delete;
+    DiffuseRadiance& operator=(const DiffuseRadiance&) = delete;
+
+    // Thread-safe (const, no shared scratch).
+    Vec3f estimate(Vec3f p, Vec3f n, Vec3f kd, Vec3f ke, int samples, uint64_t seed,
+                   uint64_t key) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// One point's DiffuseRadiance::estimate; builds the light set each call (use the class for many).
+Vec3f diffuse_radiance(const scene::Scene& scene, const accel::Intersector& accel, Vec3f p,
+                       Vec3f n, Vec3f kd, Vec3f ke, int samples, uint64_t seed, uint64_t key);
 
 }  // namespace candela::trace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "candela/accel/geometry.h"
 #include "candela/core/parallel.h"
 #include "candela/io/load.h"
 #include "candela/trace/bsdf/lambert.h"
@@ -520,6 +521,55 @@ TEST(PathFilm, AovsOfTheFirstHit) {
         EXPECT_NEAR(f.normal[i].z, 3 - f.depth[i], 1e-4f);
         EXPECT_NEAR(length(f.normal[i]), 1.0f, 1e-4f);
     }
+}
+
+}  // namespace
+}  // namespace candela::trace
+
+namespace candela::trace {
+namespace {
+
+// DiffuseRadiance (a surface point shaded as a path's first vertex) in direct light from delta
+// lights: with max_depth 1 the bounce escapes into the black background, so the estimate is
+// exactly ke + kd·I·cosθ/d² for the point light plus kd·I·cosθ for the sun (DESIGN.md "Light
+// units": radiant intensity π·I against the BRDF kd/π) whatever the samples; with max_depth 0 a
+// path of depth 0 sees the point's emission only.
+TEST(PathDiffuseRadiance, DeltaLightsAreExactAndMaxDepthZeroIsEmission) {
+    scene::Scene s = floor_scene();
+    scene::Light point;
+    point.position = {0.5f, 1, 0};
+    point.diffuse = Vec3f(0.3f, 0.2f, 0.1f);
+    scene::Light sun;
+    sun.type = scene::LightType::kDirectional;
+    sun.direction = normalize(Vec3f{1, -2, 0.5f});
+    sun.diffuse = Vec3f(0.2f);
+    s.lights = {point, sun};
+    const auto accel = accel::make_intersector(accel::Kind::kBvh, accel::build_geometry(s));
+    const Vec3f p{0.1f, 0, 0.2f}, n{0, 1, 0}, kd{0.7f, 0.5f, 0.3f}, ke{0.05f, 0, 0.01f};
+    const Vec3f to = point.position - p;
+    const float d2 = dot(to, to), cos_p = dot(n, to) / std::sqrt(d2), cos_s = dot(n, -sun.direction);
+    const Vec3f want = ke + kd * (point.diffuse * (cos_p / d2) + sun.diffuse * cos_s);
+    const DiffuseRadiance estimator(s, *accel);
+    for (uint64_t key : {0u, 17u}) {
+        const Vec3f got = estimator.estimate(p, n, kd, ke, 16, 1, key);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-5f) << c;
+    }
+    s.settings.path.max_depth = 0;
+    EXPECT_EQ(diffuse_radiance(s, *accel, p, n, kd, ke, 16, 1, 0), ke);
+}
+
+// The white furnace at a single point: inside the closed sphere of albedo ½ emitting E, the
+// outgoing radiance at any point of the wall is E/(1 − ½) = 2E. Keyed estimates repeat exactly.
+TEST(PathDiffuseRadiance, WhiteFurnaceAtAPointOfTheWall) {
+    const scene::Scene s = sphere_scene(0.5f, Vec3f(0.25f, 0.5f, 1.0f));
+    const auto accel = accel::make_intersector(accel::Kind::kBvh, accel::build_geometry(s));
+    const DiffuseRadiance estimator(s, *accel);
+    const Vec3f p = normalize(Vec3f{0.3f, -0.9f, 0.2f}), n = -p;  // the inside faces the centre
+    const Vec3f got = estimator.estimate(p, n, Vec3f(0.5f), Vec3f(0.25f, 0.5f, 1.0f), 4096, 3, 5);
+    EXPECT_NEAR(got.x, 0.5f, 0.01f);
+    EXPECT_NEAR(got.y, 1.0f, 0.02f);
+    EXPECT_NEAR(got.z, 2.0f, 0.04f);
+    EXPECT_EQ(estimator.estimate(p, n, Vec3f(0.5f), Vec3f(0.25f, 0.5f, 1.0f), 4096, 3, 5), got);
 }
 
 }  // namespace
