@@ -212,6 +212,30 @@ TEST_F(Cli, BakeLightmapWritesTheFourFiles) {
     EXPECT_EQ(run_cli("bake " + scene + " --lightmap " + (dir_ / "missing").string()).status, 2);
 }
 
+TEST_F(Cli, BakeAdaptiveAddsElements) {
+    const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
+    const std::string rad = (dir_ / "a.rad").string();
+    const std::string base = "bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 -o " + rad;
+    auto elements = [](const std::string& out) {
+        int patches = 0, elements = 0;
+        size_t at = out.rfind("candela: ", out.find(" patches, "));  // not a warning line
+        if (at != std::string::npos)
+            std::sscanf(out.c_str() + at, "candela: %d patches, %d elements", &patches, &elements);
+        return elements;
+    };
+    CliResult plain = run_cli(base);
+    ASSERT_EQ(plain.status, 0) << plain.output;
+    CliResult adaptive = run_cli(base + " --adaptive 1 --adaptive-threshold 0.1");
+    ASSERT_EQ(adaptive.status, 0) << adaptive.output;
+    EXPECT_NE(adaptive.output.find("adaptive subdivision split"), std::string::npos) << adaptive.output;
+    EXPECT_GT(elements(plain.output), 0) << plain.output;
+    EXPECT_GT(elements(adaptive.output), elements(plain.output)) << adaptive.output;
+    // The hierarchical solver refines on its own; a baked solution is shown as it was baked.
+    EXPECT_EQ(run_cli(base + " --adaptive 1 --solver hierarchical").status, 2);
+    EXPECT_EQ(run_cli("render " + scene + " -m radiosity --solution " + rad + " --adaptive 1 -o " +
+                      (dir_ / "x.png").string()).status, 2);
+}
+
 TEST_F(Cli, RadiosityWireframeIsTwiceAsWide) {
     const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
     const std::string rad = (dir_ / "c.rad").string(), png = (dir_ / "w.png").string();

@@ -25,6 +25,10 @@ struct RenderOptions {
     // solve), and the number of progressive shots to stop after (0 = until converged).
     std::string solution;
     int iterations = 0;
+    // Radiosity: rounds of adaptive element subdivision (0 = none) and its threshold (relative
+    // luminance difference between neighbours; 0 = the default), radiosity/adaptive.h.
+    int adaptive_levels = 0;
+    float adaptive_threshold = 0;
 };
 
 class Renderer {

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "candela/app/commands.h"
 #include "candela/core/error.h"
@@ -32,6 +33,9 @@ int bake_command(const BakeArgs& args) {
         o.solve.form_factors.method = radiosity::parse_form_factor_method(args.form_factors);
     o.mesh.patch_size = args.patch_size;
     o.mesh.element_size = args.element_size;
+    o.mesh.adaptive_levels = args.adaptive;
+    if (args.adaptive_threshold > 0) o.mesh.adaptive_threshold = args.adaptive_threshold;
+    o.mesh.min_element_size = args.min_element_size;
     if (args.hemicube > 0) o.solve.form_factors.hemicube_resolution = args.hemicube;
     if (args.threshold > 0) o.solve.threshold = args.threshold;
     o.solve.max_iterations = args.max_iterations;
@@ -73,6 +77,15 @@ int bake_command(const BakeArgs& args) {
                  "%.2f s, solve %.2f s\n",
                  r.patches, r.elements, r.iterations, r.residual, r.form_factor_seconds,
                  r.solve_seconds);
+    if (!r.adaptive_split.empty()) {
+        std::string rounds;
+        for (int n : r.adaptive_split) {
+            if (!rounds.empty()) rounds += ", ";
+            rounds += std::to_string(n);
+        }
+        std::fprintf(stderr, "candela: adaptive subdivision split %s elements in %zu rounds\n",
+                     rounds.c_str(), r.adaptive_split.size());
+    }
     if (want_rad) {
         fs::path tmp = out;
         tmp += ".partial";

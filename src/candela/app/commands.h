@@ -20,6 +20,8 @@ struct RenderArgs {
     std::string aov;         // ray-traced methods: normal, depth, primitive, uv, cost
     std::string solution;    // radiosity: a solution from `candela bake` to display
     std::string iterations;  // radiosity: "1,2,24,100" = one image after each many shots
+    int adaptive = 0;              // radiosity: rounds of adaptive subdivision (0 = none)
+    float adaptive_threshold = 0;  // radiosity: its threshold; 0 = default
     std::string sampler;     // path: independent, sobol; empty: the scene's
     float time_limit = -1;   // path: seconds, stop after the pass that crosses it; < 0: scene's
     std::optional<uint64_t> seed;  // ray tracers' random seed; unset: the scene's render.seed
@@ -35,6 +37,9 @@ struct BakeArgs {
     int hemicube = 0;          // hemicube resolution; 0 = default
     float threshold = 0;       // unshot / change fraction; 0 = default
     int max_iterations = 0;
+    int adaptive = 0;              // rounds of adaptive subdivision (radiosity/adaptive.h); 0 = none
+    float adaptive_threshold = 0;  // relative luminance difference; 0 = default (0.1)
+    float min_element_size = 0;    // adaptive: no element split below this; 0 = no limit
     int threads = 0;
     std::string lightmap;      // a folder: also bake a light map (lightmap.exr/.png, scene.gltf/.bin)
     float texels_per_unit = 0; // light-map density; 0 = fit lightmap_size

@@ -57,6 +57,12 @@ int main(int argc, char** argv) {
                        "Ray-traced methods: the random seed (default: the scene's render.seed)");
     render->add_option("--iterations", r.iterations,
                        "radiosity: progressive shots, e.g. 1,2,24,100 writes OUT-iter-N per value");
+    render->add_option("--adaptive", r.adaptive,
+                       "radiosity: rounds of adaptive element subdivision where radiosity changes fast")
+        ->check(CLI::Range(0, 16));
+    render->add_option("--adaptive-threshold", r.adaptive_threshold,
+                       "radiosity: split where neighbours differ by more than T of the brightest (0.1)")
+        ->check(CLI::PositiveNumber);
 
     candela::app::BakeArgs b;
     CLI::App* bake = cli.add_subcommand("bake", "Solve a scene's radiosity once and write the solution");
@@ -72,6 +78,15 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     bake->add_option("--max-iterations", b.max_iterations, "Shots or sweeps at most")
         ->check(CLI::Range(1, 1 << 30));
+    bake->add_option("--adaptive", b.adaptive,
+                     "Rounds of adaptive element subdivision where radiosity changes fast")
+        ->check(CLI::Range(0, 16));
+    bake->add_option("--adaptive-threshold", b.adaptive_threshold,
+                     "Adaptive: split where neighbours differ by more than T of the brightest (0.1)")
+        ->check(CLI::PositiveNumber);
+    bake->add_option("--min-element-size", b.min_element_size,
+                     "Adaptive: split no element into pieces shorter than this, world units")
+        ->check(CLI::PositiveNumber);
     bake->add_option("--threads", b.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
     bake->add_option("--lightmap", b.lightmap,

@@ -85,6 +85,10 @@ int render_command(const RenderArgs& args) {
     clear_cancel();
     auto previous = std::signal(SIGINT, on_interrupt);
     opt.solution = args.solution;
+    if (!args.solution.empty() && args.adaptive > 0)
+        throw Error("--adaptive: a baked --solution is displayed as it is (bake it with --adaptive)");
+    opt.adaptive_levels = args.adaptive;
+    opt.adaptive_threshold = args.adaptive_threshold;
     // --iterations 1,2,24,100: one image per count, OUT-iter-N.ext (radiosity's classic sequence).
     std::vector<int> counts;
     for (size_t i = 0; i < args.iterations.size();) {

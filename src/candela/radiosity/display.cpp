@@ -96,9 +96,10 @@ DisplayMesh make_display_mesh(std::span<const Element> elements, std::span<const
         const Element& el = elements[e];
         const uint32_t* c = &corner[e * 4];
         std::vector<uint32_t> poly;
-        Bounds3f b;
-        for (int k = 0; k < el.poly.n; ++k) b.extend(el.poly.p[k]);
+        int at[4] = {0, 0, 0, 0};                      // where corner k sits in poly
+        bool split[4] = {false, false, false, false};  // edge k (corner k → k+1) has T-vertices
         for (int k = 0; k < el.poly.n; ++k) {
+            at[k] = static_cast<int>(poly.size());
             poly.push_back(c[k]);
             Vec3f a = out.positions[c[k]], d = out.positions[c[(k + 1) % el.poly.n]] - a;
             float len2 = dot(d, d);
@@ -116,14 +117,40 @@ DisplayMesh make_display_mesh(std::span<const Element> elements, std::span<const
             });
             std::sort(on_edge.begin(), on_edge.end());
             for (const auto& [t, id] : on_edge) poly.push_back(id);
+            split[k] = !on_edge.empty();
             out.t_vertices += static_cast<int>(on_edge.size());
         }
-        // Fan from corner 0 (convex polygon; triangles along its own edges are degenerate).
-        for (size_t k = 1; k + 1 < poly.size(); ++k) {
-            Vec3f p0 = out.positions[poly[0]], p1 = out.positions[poly[k]],
-                  p2 = out.positions[poly[k + 1]];
-            if (length(cross(p1 - p0, p2 - p0)) <= eps * eps) continue;
-            out.indices.insert(out.indices.end(), {poly[0], poly[k], poly[k + 1]});
+        // Fan from a corner neither of whose edges carries a T-vertex (convex polygon; the
+        // triangles along the apex's own edges are degenerate, so T-vertices there would be
+        // skipped and leave a crack). Where every corner touches such an edge — a quad with
+        // smaller neighbours on opposite sides — fan from an added centre vertex instead, whose
+        // radiance is the mean of the corners' (the bilinear value at the centre of a quad).
+        const int n = el.poly.n;
+        int apex = -1;
+        for (int k = 0; k < n && apex < 0; ++k)
+            if (!split[k] && !split[(k + n - 1) % n]) apex = k;
+        const size_t m = poly.size();
+        if (apex >= 0) {
+            const size_t a = static_cast<size_t>(at[apex]);
+            for (size_t k = 1; k + 1 < m; ++k) {
+                const uint32_t v0 = poly[a], v1 = poly[(a + k) % m], v2 = poly[(a + k + 1) % m];
+                Vec3f p0 = out.positions[v0], p1 = out.positions[v1], p2 = out.positions[v2];
+                if (length(cross(p1 - p0, p2 - p0)) <= eps * eps) continue;
+                out.indices.insert(out.indices.end(), {v0, v1, v2});
+            }
+        } else {
+            const uint32_t centre = static_cast<uint32_t>(out.positions.size());
+            Vec3f mean;
+            for (int k = 0; k < n; ++k) mean += out.radiance[c[k]];
+            out.positions.push_back(centroid(el.poly));
+            out.radiance.push_back(mean / static_cast<float>(n));
+            normals.push_back(el.normal);
+            for (size_t k = 0; k < m; ++k) {
+                const uint32_t v1 = poly[k], v2 = poly[(k + 1) % m];
+                Vec3f p0 = out.positions[centre], p1 = out.positions[v1], p2 = out.positions[v2];
+                if (length(cross(p1 - p0, p2 - p0)) <= eps * eps) continue;
+                out.indices.insert(out.indices.end(), {centre, v1, v2});
+            }
         }
     }
     return out;

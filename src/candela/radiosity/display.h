@@ -7,7 +7,9 @@
 // become one vertex, so creases (floor meets wall) keep separate values. T-vertices — a corner
 // of a small element in the middle of a larger neighbour's edge, left by non-uniform or adaptive
 // subdivision — are inserted into that neighbour's polygon before it is triangulated (Baum et
-// al. 1991), so the displayed mesh has no cracks and no colour discontinuity across the edge.
+// al. 1991), so the displayed mesh has no cracks and no colour discontinuity across the edge. The
+// polygon is fanned from a corner whose two edges carry no T-vertex, or, where there is none,
+// from an added centre vertex (radiance: the mean of the corners').
 #pragma once
 
 #include <cstdint>

@@ -66,6 +66,12 @@ struct Mesh {
 struct MeshOptions {
     float patch_size = 0;    // world units; 0 = scene diagonal / 10
     float element_size = 0;  // world units; 0 = patch size / 4
+    // Adaptive subdivision after the solve (adaptive.h): rounds of splitting elements whose
+    // reflected luminance differs from a neighbour's by more than adaptive_threshold × the
+    // scene's largest, down to elements min_element_size long (0 = no limit but the rounds).
+    int adaptive_levels = 0;  // 0 = off
+    float adaptive_threshold = 0.1f;
+    float min_element_size = 0;
 };
 
 // Meshes every shape of the scene (scene::tessellate; triangle pairs that form planar convex

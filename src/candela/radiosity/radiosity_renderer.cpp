@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "candela/core/error.h"
+#include "candela/radiosity/adaptive.h"
 #include "candela/radiosity/display.h"
 #include "candela/radiosity/hierarchical.h"
 
@@ -30,6 +32,9 @@ public:
         } else {
             BakeOptions bo;
             bo.solve.max_iterations = options.iterations;
+            bo.mesh.adaptive_levels = options.adaptive_levels;
+            if (options.adaptive_threshold > 0)
+                bo.mesh.adaptive_threshold = options.adaptive_threshold;
             bo.solve.progress = options.progress;
             file = std::move(bake(scene, bo).file);
         }
@@ -43,6 +48,9 @@ public:
 
 BakeResult bake(const scene::Scene& scene, const BakeOptions& options) {
     BakeResult r;
+    if (options.mesh.adaptive_levels > 0 && options.solve.solver == SolverKind::kHierarchical)
+        throw Error("adaptive subdivision needs the progressive, jacobi or gauss-seidel solver; "
+                    "the hierarchical solver refines its own quadtrees");
     auto t0 = std::chrono::steady_clock::now();
     Mesh mesh = build_mesh(scene, options.mesh);
     r.mesh_seconds = seconds_since(t0);
@@ -62,7 +70,11 @@ BakeResult bake(const scene::Scene& scene, const BakeOptions& options) {
         r.form_factor_seconds = hs.form_factor_seconds;
         r.solve_seconds = hs.solve_seconds;
     } else {
-        Solution s = solve(mesh, options.solve);
+        AdaptiveReport ar;
+        Solution s = options.mesh.adaptive_levels > 0
+                         ? solve_adaptive(mesh, options.solve, options.mesh, &ar)
+                         : solve(mesh, options.solve);
+        r.adaptive_split = std::move(ar.split);
         elements = mesh.elements;
         radiance = std::move(s.radiance);
         r.iterations = s.iterations;
@@ -81,6 +93,16 @@ BakeResult bake(const scene::Scene& scene, const BakeOptions& options) {
     std::snprintf(buf, sizeof buf, "patches %d elements %d iterations %d residual %.3g", r.patches,
                   r.elements, r.iterations, r.residual);
     r.file.info.push_back(buf);
+    if (options.mesh.adaptive_levels > 0) {
+        std::snprintf(buf, sizeof buf, "adaptive levels %d threshold %g split",
+                      options.mesh.adaptive_levels, options.mesh.adaptive_threshold);
+        std::string line = buf;
+        for (int n : r.adaptive_split) {
+            line += ' ';
+            line += std::to_string(n);
+        }
+        r.file.info.push_back(line);
+    }
     std::snprintf(buf, sizeof buf, "seconds mesh %.3f form_factors %.3f solve %.3f",
                   r.mesh_seconds, r.form_factor_seconds, r.solve_seconds);
     r.file.info.push_back(buf);

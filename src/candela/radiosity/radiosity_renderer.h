@@ -1,7 +1,8 @@
 // The `radiosity` method: mesh the scene, solve (progressive refinement by default), and draw the
 // view-independent solution with the rasterizer — or, given RenderOptions::solution, draw a
 // solution baked earlier (`candela bake`) without solving again. RenderOptions::iterations > 0
-// stops progressive refinement after that many shots (for the classic 1, 2, 24, 100 sequence).
+// stops progressive refinement after that many shots (for the classic 1, 2, 24, 100 sequence);
+// RenderOptions::adaptive_levels > 0 refines the elements adaptively (adaptive.h) before drawing.
 #pragma once
 
 #include <memory>
@@ -17,7 +18,7 @@
 namespace candela::radiosity {
 
 struct BakeOptions {
-    MeshOptions mesh;
+    MeshOptions mesh;  // adaptive subdivision too (mesh.adaptive_levels, adaptive.h)
     SolveOptions solve;
 };
 
@@ -25,6 +26,7 @@ struct BakeResult {
     SolutionFile file;  // display mesh, elements, provenance lines
     int elements = 0, patches = 0, iterations = 0;
     float residual = 0;
+    std::vector<int> adaptive_split;  // elements split in each adaptive round (adaptive.h)
     double mesh_seconds = 0, form_factor_seconds = 0, solve_seconds = 0;
 };
 

@@ -6,10 +6,12 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/hemicube.cpp
   ${CMAKE_CURRENT_LIST_DIR}/solver.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hierarchical.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/adaptive.cpp
   ${CMAKE_CURRENT_LIST_DIR}/display.cpp
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/form_factor_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/lightmap_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/lightmap_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/adaptive_test.cpp)
