@@ -286,7 +286,8 @@ TEST(Adaptive, CornellBoxRefinesTheShadowsAndApproachesTheFineSolution) {
     // Ray-cast form factors: a 64² hemicube's aliasing on the fine elements (0.06 m seen from
     // 2 m is about one pixel) is larger than the discretisation error measured here (mean |ΔY|
     // coarse 0.0149, adaptive 0.0160 with it; 0.0105 and 0.0095 at 128²).
-    const SolveOptions so = progressive(FormFactorMethod::kRayCast);
+    SolveOptions so = progressive(FormFactorMethod::kRayCast);
+    so.form_factors.ray_samples = 8;  // half the default: the fine reference dominates the time
     const Mesh coarse = build_mesh(scene, mo);
     const Solution coarse_b = solve(coarse, so);
     Mesh adaptive = coarse;
@@ -319,7 +320,7 @@ TEST(Adaptive, CornellBoxRefinesTheShadowsAndApproachesTheFineSolution) {
 
     const double err_coarse = mean_difference(coarse, coarse_b.radiance, ref, ref_b.radiance);
     const double err_adaptive = mean_difference(adaptive, adaptive_b.radiance, ref, ref_b.radiance);
-    // Measured 0.0056 → 0.0046: the unrefined elements (most of the area) are the coarse ones.
+    // Measured 0.0058 → 0.0048: the unrefined elements (most of the area) are the coarse ones.
     EXPECT_LT(err_adaptive, 0.9 * err_coarse)
         << "mean |ΔY| to the fine solution: coarse " << err_coarse << ", adaptive " << err_adaptive;
     // ... with far fewer elements than the fine mesh.
