@@ -548,7 +548,7 @@ std::string merl_bytes(const std::vector<double>& t, int32_t d0 = 90, int32_t d1
     std::string bytes(12 + t.size() * 8, '\0');
     const int32_t dims[3] = {d0, d1, d2};
     std::memcpy(bytes.data(), dims, 12);
-    std::memcpy(bytes.data() + 12, t.data(), t.size() * 8);
+    if (!t.empty()) std::memcpy(bytes.data() + 12, t.data(), t.size() * 8);  // no memcpy from null
     return bytes;
 }
 
