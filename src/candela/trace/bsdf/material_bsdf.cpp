@@ -26,23 +26,7 @@ PhongBxdf phong(Vec3f kd, Vec3f ks, float exponent, bool blinn) {
 }  // namespace
 
 Vec3f texture_rgb(const scene::Scene& scene, int index, Vec2f uv) {
-    if (index < 0 || index >= int(scene.textures.size())) return Vec3f(1);
-    const scene::Texture& t = scene.textures[size_t(index)];
-    if (t.width <= 0 || t.height <= 0 || t.rgba.size() < size_t(t.width) * t.height * 4)
-        return Vec3f(1);
-    // GL_LINEAR with GL_REPEAT on level 0; texcoord (0,0) is the bottom-left (row 0 at the top).
-    const float x = uv.x * float(t.width) - 0.5f;
-    const float y = (1 - uv.y) * float(t.height) - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
-    const float ax = x - fx, ay = y - fy;
-    auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
-    auto texel = [&](long i, long j) {
-        const float* p = &t.rgba[(size_t(wrap(j, t.height)) * t.width + wrap(i, t.width)) * 4];
-        return Vec3f{p[0], p[1], p[2]};
-    };
-    const long i0 = long(fx), j0 = long(fy);
-    return lerp(lerp(texel(i0, j0), texel(i0 + 1, j0), ax),
-                lerp(texel(i0, j0 + 1), texel(i0 + 1, j0 + 1), ax), ay);
+    return texture_lookup(scene, index, uv);  // trace/local.h: the one bilinear lookup
 }
 
 MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
