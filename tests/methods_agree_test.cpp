@@ -11,6 +11,7 @@
 #include "candela/radiosity/form_factor.h"
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/renderer.h"
+#include "support/test_scenes.h"
 
 namespace candela {
 namespace {
@@ -39,34 +40,13 @@ Vec3f mean_off_light(const film::Film& a, const film::Film& b, int* counted) {
     return *counted > 0 ? s / float(*counted) : s;
 }
 
-// The diffuse Cornell box with one emitter, the scene's area light. McGuire's OBJ brings its own
-// emissive quad 1 mm above that light: switched off here (only BSDF-sampled paths through the gap
-// could find it: a firefly source that would make the path tracer slow to converge, not a
-// difference between the methods), made black and widened to 1.5 times the light as a lid over
-// its back. The path tracer's area lights emit from both sides and radiosity's from the front
-// only; with the back's light absorbed by the lid instead of escaping sideways through the gap
-// to the ceiling (about 0.5 % of the image's mean), both solve the same problem.
+// The diffuse Cornell box with one emitter (tests/support/test_scenes.h), with enough bounces
+// that the path tracer's truncation is far below 0.1 % (the box's albedo is below 0.8, so
+// 0.8^40 ≈ 1e-4), as converged radiosity has every bounce.
 const scene::Scene& cornell_box() {
     static const scene::Scene scene = [] {
-        scene::Scene s = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-box.json");
-        // Enough bounces that the path tracer's truncation is far below 0.1 % (the box's albedo
-        // is below 0.8, so 0.8^40 ≈ 1e-4), as converged radiosity has every bounce.
+        scene::Scene s = testing::cornell_box_one_emitter(40);
         s.settings.whitted.max_depth = 40;
-        s.settings.path.max_depth = 40;
-        std::vector<bool> light_material(s.materials.size(), false);
-        for (const scene::Light& l : s.lights)
-            if (l.shape >= 0) light_material[size_t(s.shapes[size_t(l.shape)].material)] = true;
-        for (size_t i = 0; i < s.materials.size(); ++i)
-            if (!light_material[i]) s.materials[i].ke = Vec3f(0);
-        const scene::Light& light = s.lights.at(0);
-        for (scene::Shape& shape : s.shapes) {
-            scene::Material& m = s.materials[size_t(shape.material)];
-            if (m.name != "light") continue;
-            m.kd = Vec3f(0);
-            const Vec3f c = light.position;
-            shape.world_from_object = translate(c) * scale(Vec3f(1.5f, 1, 1.5f)) * translate(-c) *
-                                      shape.world_from_object;
-        }
         return s;
     }();
     return scene;

@@ -14,53 +14,17 @@
 #include "candela/io/load.h"
 #include "candela/radiosity/lightmap.h"
 #include "candela/radiosity/radiosity_renderer.h"
+#include "support/test_scenes.h"
 
 namespace candela::radiosity {
 namespace {
 
-// The inside of the unit box as six inward-facing quads of one material (as lightmap_test.cpp).
-scene::Scene furnace_scene(float rho, float e) {
-    scene::Scene s;
-    scene::Material m;
-    m.kd = Vec3f(rho);
-    m.ke = Vec3f(e);
-    s.materials.push_back(m);
-    const Vec3f n[6] = {{0, 1, 0}, {0, -1, 0}, {1, 0, 0}, {-1, 0, 0}, {0, 0, 1}, {0, 0, -1}};
-    for (Vec3f in : n) {
-        scene::Shape q;
-        q.type = scene::ShapeType::kQuad;
-        q.center = Vec3f(0.5f) - in * 0.5f;
-        q.u = std::fabs(in.x) > 0.5f ? Vec3f(0, 1, 0) : Vec3f(1, 0, 0);
-        q.v = cross(in, q.u);  // u × v = in: the front faces the inside
-        s.shapes.push_back(q);
-    }
-    return s;
-}
+using testing::furnace_scene;
 
-// The diffuse Cornell box with one emitter, as tests/methods_agree_test.cpp builds it: the OBJ's
-// own emissive quad switched off, made black and widened into a lid over the area light's back
-// (the path tracer's emitters are two-sided, radiosity's one-sided), and enough bounces that the
-// path tracer's truncation is negligible (albedo < 0.8: 0.8^40 ≈ 1e-4).
+// The diffuse Cornell box with one emitter, as tests/methods_agree_test.cpp renders it, with
+// enough bounces that the path tracer's truncation is negligible (albedo < 0.8: 0.8^40 ≈ 1e-4).
 const scene::Scene& cornell_box() {
-    static const scene::Scene scene = [] {
-        scene::Scene s = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-box.json");
-        s.settings.path.max_depth = 40;
-        std::vector<bool> light_material(s.materials.size(), false);
-        for (const scene::Light& l : s.lights)
-            if (l.shape >= 0) light_material[size_t(s.shapes[size_t(l.shape)].material)] = true;
-        for (size_t i = 0; i < s.materials.size(); ++i)
-            if (!light_material[i]) s.materials[i].ke = Vec3f(0);
-        const scene::Light& light = s.lights.at(0);
-        for (scene::Shape& shape : s.shapes) {
-            scene::Material& m = s.materials[size_t(shape.material)];
-            if (m.name != "light") continue;
-            m.kd = Vec3f(0);
-            const Vec3f c = light.position;
-            shape.world_from_object = translate(c) * scale(Vec3f(1.5f, 1, 1.5f)) * translate(-c) *
-                                      shape.world_from_object;
-        }
-        return s;
-    }();
+    static const scene::Scene scene = testing::cornell_box_one_emitter(40);
     return scene;
 }
 

@@ -18,30 +18,14 @@
 #include "candela/io/load.h"
 #include "candela/radiosity/lightmap.h"
 #include "candela/radiosity/radiosity_renderer.h"
+#include "support/test_scenes.h"
 
 namespace candela::radiosity {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The inside of the unit box as six inward-facing quads of one material.
-scene::Scene furnace_scene(float rho, float e) {
-    scene::Scene s;
-    scene::Material m;
-    m.kd = Vec3f(rho);
-    m.ke = Vec3f(e);
-    s.materials.push_back(m);
-    const Vec3f n[6] = {{0, 1, 0}, {0, -1, 0}, {1, 0, 0}, {-1, 0, 0}, {0, 0, 1}, {0, 0, -1}};
-    for (Vec3f in : n) {
-        scene::Shape q;
-        q.type = scene::ShapeType::kQuad;
-        q.center = Vec3f(0.5f) - in * 0.5f;
-        q.u = std::fabs(in.x) > 0.5f ? Vec3f(0, 1, 0) : Vec3f(1, 0, 0);
-        q.v = cross(in, q.u);  // u × v = in: the front faces the inside
-        s.shapes.push_back(q);
-    }
-    return s;
-}
+using testing::furnace_scene;
 
 const BakeResult& bake_cornell() {
     static BakeResult cached = [] {
