@@ -6,6 +6,9 @@
 //
 //   accel_bench [--bunny PATH] [--big-side N] [--repeat N] [--structures bvh,grid,octree]
 //               [--primary-side N] [--incoherent N] [--threads 1,2] [--json FILE]
+//               [--cases primary,incoherent,shadow] [--meshes bunny,procedural] [--no-embree]
+//
+// --cases, --meshes and --no-embree restrict a run to what is being profiled.
 //
 // The Candela rows also give the mean traversal cost per ray (inner nodes visited, primitives
 // tested: the --aov cost counters), measured in an untimed pass.
@@ -24,6 +27,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -48,7 +52,14 @@ struct Options {
     int primary_side = 1024;
     int incoherent = 1 << 19;
     std::vector<int> threads = {1, 2};
+    std::vector<std::string> cases = {"primary", "incoherent", "shadow"};
+    std::vector<std::string> meshes = {"bunny", "procedural"};
+    bool peer = true;  // --no-embree: Candela only (for profiling)
 };
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+}
 
 std::vector<std::string> split_list(const std::string& s) {
     std::vector<std::string> out;
@@ -291,9 +302,11 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
     }
 
 #ifdef CANDELA_BENCH_EMBREE
-    EmbreeScene es(mesh);
+    std::unique_ptr<EmbreeScene> es;
     std::vector<double> embree_build, embree_build_cpu;
+    if (opt.peer) es = std::make_unique<EmbreeScene>(mesh);
     for (int threads : opt.threads) {
+        if (!opt.peer) break;
         tbb::task_arena arena(threads);
         std::vector<double> ms, cpu;
         for (int r = 0; r < opt.repeat; ++r)
@@ -308,11 +321,13 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
         embree_build.push_back(ms[ms.size() / 2]);
         embree_build_cpu.push_back(cpu[cpu.size() / 2]);
     }
-    std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), "embree");
-    for (double ms : embree_build) std::printf(" %8.1f", ms);
-    std::printf("   cpu ms");
-    for (double ms : embree_build_cpu) std::printf(" %8.1f", ms);
-    std::printf("\n");
+    if (opt.peer) {
+        std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), "embree");
+        for (double ms : embree_build) std::printf(" %8.1f", ms);
+        std::printf("   cpu ms");
+        for (double ms : embree_build_cpu) std::printf(" %8.1f", ms);
+        std::printf("\n");
+    }
 #endif
     for (const Built& bt : built) {
         std::printf("  build ms at %s threads: %-6s", threads_label.c_str(), bt.name.c_str());
@@ -327,11 +342,12 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 "thr", "rays", "Mrays/s", "vs embree", "cpu Mr/s", "vs embree", "hits", "mean t",
                 "nodes", "prims");
     for (const Case& c : cases) {
+        if (!contains(opt.cases, c.name)) continue;
         for (size_t ti = 0; ti < opt.threads.size(); ++ti) {
             const int threads = opt.threads[ti];
             double embree_mrays = 0, embree_cpu = 0;
 #ifdef CANDELA_BENCH_EMBREE
-            {
+            if (opt.peer) {
                 Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
                     const Ray& ray = c.rays[i];
                     RTCIntersectContext ctx;
@@ -339,7 +355,7 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                     if (c.shadow) {
                         RTCRay er{ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
                                   0, c.t_max[i], 0xFFFFFFFFu, 0, 0};
-                        rtcOccluded1(es.scene, &ctx, &er);
+                        rtcOccluded1(es->scene, &ctx, &er);
                         *t = 1;
                         return er.tfar == -INFINITY;
                     }
@@ -347,7 +363,7 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                     rh.ray = {ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
                               0, ray.t_max, 0xFFFFFFFFu, 0, 0};
                     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                    rtcIntersect1(es.scene, &ctx, &rh);
+                    rtcIntersect1(es->scene, &ctx, &rh);
                     *t = rh.ray.tfar;
                     return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
                 });
@@ -432,11 +448,15 @@ int main(int argc, char** argv) {
             if (opt.threads.empty()) opt.threads = {1};
         }
         else if (a == "--structures") opt.structures = split_list(next());
+        else if (a == "--cases") opt.cases = split_list(next());
+        else if (a == "--meshes") opt.meshes = split_list(next());
+        else if (a == "--no-embree") opt.peer = false;
         else {
             std::fprintf(stderr,
                          "usage: accel_bench [--bunny PATH] [--big-side N] [--repeat N] "
                          "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] "
-                         "[--threads 1,2] [--json FILE]\n");
+                         "[--threads 1,2] [--json FILE] [--cases primary,incoherent,shadow] "
+                         "[--meshes bunny,procedural] [--no-embree]\n");
             return 2;
         }
     }
@@ -447,8 +467,10 @@ int main(int argc, char** argv) {
 #endif
     std::vector<Record> records;
     TriangleMesh bunny = load_obj(opt.bunny);
-    if (bunny.triangle_count() > 0) bench_mesh("bunny", bunny, opt, &records);
-    if (opt.big_side > 0) bench_mesh("procedural", procedural_mesh(opt.big_side), opt, &records);
+    if (bunny.triangle_count() > 0 && contains(opt.meshes, "bunny"))
+        bench_mesh("bunny", bunny, opt, &records);
+    if (opt.big_side > 0 && contains(opt.meshes, "procedural"))
+        bench_mesh("procedural", procedural_mesh(opt.big_side), opt, &records);
     if (!opt.json.empty()) {
         std::ofstream f(opt.json);
         f << "[\n";

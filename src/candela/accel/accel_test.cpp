@@ -448,6 +448,63 @@ TEST(Bvh, SameTreeAtOneAndTwoThreads) {
     }
 }
 
+// Leaves of two Triangle4 blocks, which the 8-wide traversal tests in one 8-lane pass: far-apart
+// fans of eight triangles around a shared centre (no split beats one leaf of eight), some with two
+// spheres in the leaf beside six triangles. Rays through the centres and along the spokes (edge
+// functions exactly zero: the scalar fallback over both blocks), and random ones.
+TEST(Bvh, TwoBlockLeavesMatchBruteForce) {
+    std::mt19937 rng(53);
+    std::uniform_real_distribution<float> u(-1, 1);
+    Geometry g;
+    TriangleMesh m;
+    std::vector<Vec3f> centres;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            for (int k = 0; k < 6; ++k) {
+                const Vec3f c = Vec3f{float(i), float(j), float(k)} * 2.0f +
+                                Vec3f{u(rng), u(rng), u(rng)} * 0.2f;
+                centres.push_back(c);
+                const bool mixed = (i + j + k) % 3 == 0;
+                const int fan = mixed ? 6 : 8;
+                const Vec3f tilt{u(rng) * 0.3f, u(rng) * 0.3f, 1};
+                const uint32_t base = uint32_t(m.positions.size());
+                m.positions.push_back(c);
+                for (int s = 0; s < fan; ++s) {
+                    const float a = 6.2831853f * float(s) / float(fan);
+                    m.positions.push_back(c + Vec3f{0.5f * std::cos(a), 0.5f * std::sin(a), 0} +
+                                          tilt * (0.1f * std::sin(3 * a)));
+                }
+                for (int s = 0; s < fan; ++s)
+                    m.indices.insert(m.indices.end(), {base, base + 1 + uint32_t(s),
+                                                       base + 1 + uint32_t((s + 1) % fan)});
+                if (mixed) {
+                    append_sphere(g, c + Vec3f{0.2f, 0.1f, 0}, 0.08f, {}, 1);
+                    append_sphere(g, c + Vec3f{-0.2f, -0.1f, 0}, 0.08f, {}, 1);
+                }
+            }
+    m.shape = 0;
+    g.meshes.push_back(m);
+    std::vector<Ray> rays = random_rays(g, 59, 6000);
+    const Vec3f eye{-3.1f, 5.3f, -4.7f};
+    for (size_t c = 0; c < centres.size(); ++c) {
+        rays.push_back(Ray(eye, centres[c] - eye));                       // the shared vertex
+        const uint32_t spoke = m.indices[(c * 8 + 1) % m.indices.size()];  // a vertex on a spoke
+        rays.push_back(Ray(eye, (m.positions[spoke] + centres[c]) * 0.5f - eye));
+        rays.push_back(Ray(centres[c] + Vec3f{0.1f, 0.05f, 3}, Vec3f{0, 0, -1}));
+    }
+    Reference ref = trace_all(*make_intersector(Kind::kBrute, g), rays);
+    size_t hits = 0;
+    for (char h : ref.hit) hits += h;
+    EXPECT_GT(hits, rays.size() / 4);
+    for (int w : bvh_widths()) {
+        SCOPED_TRACE("width " + std::to_string(w));
+        auto bvh = make_bvh(g, w);
+        // One leaf per fan: eight triangles (two blocks) or six and two spheres.
+        EXPECT_EQ(bvh->stats().leaves, centres.size());
+        expect_same(ref, *bvh, rays, true);
+    }
+}
+
 // Degenerate inputs: every primitive with the same bounding-box centre (no split plane separates
 // them, so the build must fall back to a median split), and the smallest trees.
 TEST(Bvh, DegenerateInputsMatchBruteForce) {

@@ -20,24 +20,65 @@ using Node = bvh::Node<kWidth>;
 using VFloat = __m256;
 inline VFloat vbroadcast(float x) { return _mm256_set1_ps(x); }
 inline VFloat vload(const float* p) { return _mm256_load_ps(p); }
+inline VFloat vzero() { return _mm256_setzero_ps(); }
+inline VFloat vadd(VFloat a, VFloat b) { return _mm256_add_ps(a, b); }
 inline VFloat vsub(VFloat a, VFloat b) { return _mm256_sub_ps(a, b); }
 inline VFloat vmul(VFloat a, VFloat b) { return _mm256_mul_ps(a, b); }
 inline VFloat vmin(VFloat a, VFloat b) { return _mm256_min_ps(a, b); }
 inline VFloat vmax(VFloat a, VFloat b) { return _mm256_max_ps(a, b); }
-// _CMP_LE_OS is the predicate of SSE's cmpleps, so both widths decide alike.
-inline int vle_mask(VFloat a, VFloat b) { return _mm256_movemask_ps(_mm256_cmp_ps(a, b, _CMP_LE_OS)); }
+inline VFloat vand(VFloat a, VFloat b) { return _mm256_and_ps(a, b); }
+inline VFloat vandnot(VFloat a, VFloat b) { return _mm256_andnot_ps(a, b); }
+inline VFloat vor(VFloat a, VFloat b) { return _mm256_or_ps(a, b); }
+inline VFloat vxor(VFloat a, VFloat b) { return _mm256_xor_ps(a, b); }
+// The predicates of SSE's cmpeqps, cmpneqps, cmpltps, cmpleps (and cmpltps with the operands
+// swapped for >), so that both widths decide alike, NaNs included.
+inline VFloat veq(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_EQ_OQ); }
+inline VFloat vneq(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ); }
+inline VFloat vlt(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
+inline VFloat vgt(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
+inline int vmask(VFloat a) { return _mm256_movemask_ps(a); }
+inline int vle_mask(VFloat a, VFloat b) { return vmask(_mm256_cmp_ps(a, b, _CMP_LE_OS)); }
 inline void vstore(float* p, VFloat a) { _mm256_store_ps(p, a); }
 #else
 using VFloat = __m128;
 inline VFloat vbroadcast(float x) { return _mm_set1_ps(x); }
 inline VFloat vload(const float* p) { return _mm_load_ps(p); }
+inline VFloat vzero() { return _mm_setzero_ps(); }
+inline VFloat vadd(VFloat a, VFloat b) { return _mm_add_ps(a, b); }
 inline VFloat vsub(VFloat a, VFloat b) { return _mm_sub_ps(a, b); }
 inline VFloat vmul(VFloat a, VFloat b) { return _mm_mul_ps(a, b); }
 inline VFloat vmin(VFloat a, VFloat b) { return _mm_min_ps(a, b); }
 inline VFloat vmax(VFloat a, VFloat b) { return _mm_max_ps(a, b); }
-inline int vle_mask(VFloat a, VFloat b) { return _mm_movemask_ps(_mm_cmple_ps(a, b)); }
+inline VFloat vand(VFloat a, VFloat b) { return _mm_and_ps(a, b); }
+inline VFloat vandnot(VFloat a, VFloat b) { return _mm_andnot_ps(a, b); }
+inline VFloat vor(VFloat a, VFloat b) { return _mm_or_ps(a, b); }
+inline VFloat vxor(VFloat a, VFloat b) { return _mm_xor_ps(a, b); }
+inline VFloat veq(VFloat a, VFloat b) { return _mm_cmpeq_ps(a, b); }
+inline VFloat vneq(VFloat a, VFloat b) { return _mm_cmpneq_ps(a, b); }
+inline VFloat vlt(VFloat a, VFloat b) { return _mm_cmplt_ps(a, b); }
+inline VFloat vgt(VFloat a, VFloat b) { return _mm_cmpgt_ps(a, b); }
+inline int vmask(VFloat a) { return _mm_movemask_ps(a); }
+inline int vle_mask(VFloat a, VFloat b) { return vmask(_mm_cmple_ps(a, b)); }
 inline void vstore(float* p, VFloat a) { _mm_store_ps(p, a); }
 #endif
+
+// A leaf's triangles are tested kWidth at a time: one Triangle4 block per pass at width 4, the
+// leaf's one or two blocks (kMaxLeaf = 8 triangles at most) in a single pass at width 8.
+constexpr int kBlocksPerPass = kWidth / 4;
+static_assert(kMaxLeaf <= 4 * 2, "a leaf is at most two blocks");
+
+// Row `row` of v[9][4] over the pass's blocks: at width 8 block 0 in lanes 0–3 and block 1 (or,
+// for a one-block pass, block 0 again: finite values, masked off) in lanes 4–7.
+inline VFloat load_row(const Triangle4* b, bool two, int row) {
+#if CANDELA_BVH_WIDTH == 8
+    const __m128 lo = _mm_load_ps(b[0].v[row]);
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(lo),
+                                two ? _mm_load_ps(b[1].v[row]) : lo, 1);
+#else
+    (void)two;
+    return _mm_load_ps(b->v[row]);
+#endif
+}
 
 // Ize 2013: with the slab distances computed in float, scaling the far distance by 1 + 2γ₃
 // makes the box test conservative.
@@ -48,9 +89,9 @@ constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1;
 struct TraversalRay {
     VFloat ox, oy, oz, ix, iy, iz;
     int near_x, near_y, near_z, far_x, far_y, far_z;
-    // Watertight triangle test (see shapes.h), broadcast to the four triangles of a block.
+    // Watertight triangle test (see shapes.h), broadcast to the lanes of a leaf pass.
     int kx, ky, kz;
-    __m128 sx, sy, sz, okx, oky, okz;
+    VFloat sx, sy, sz, okx, oky, okz;
 
     TraversalRay(const Ray& r, const WatertightRay& w) {
         auto inv = [](float d) {
@@ -72,12 +113,12 @@ struct TraversalRay {
         kx = w.kx;
         ky = w.ky;
         kz = w.kz;
-        sx = _mm_set1_ps(w.sx);
-        sy = _mm_set1_ps(w.sy);
-        sz = _mm_set1_ps(w.sz);
-        okx = _mm_set1_ps(r.o[kx]);
-        oky = _mm_set1_ps(r.o[ky]);
-        okz = _mm_set1_ps(r.o[kz]);
+        sx = vbroadcast(w.sx);
+        sy = vbroadcast(w.sy);
+        sz = vbroadcast(w.sz);
+        okx = vbroadcast(r.o[kx]);
+        oky = vbroadcast(r.o[ky]);
+        okz = vbroadcast(r.o[kz]);
     }
 };
 
@@ -97,62 +138,104 @@ inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t
 
 inline int ctz(unsigned m) { return __builtin_ctz(m); }
 
-// Four watertight tests at once. Returns the mask of lanes hit in (t_min, t_best) and T, det,
-// V, W per lane; *fallback is set when an edge function is exactly zero in a used lane (the
-// caller then decides that block with the scalar test, which resolves it in double).
-inline int triangle4_mask(const Triangle4& b, const TraversalRay& r, float t_min, float t_best,
-                          float* T_out, float* det_out, float* V_out, float* W_out,
-                          bool* fallback) {
+// kWidth watertight tests at once over the blocks of one pass (`used`: the lanes holding
+// triangles). Returns the mask of used lanes hit in (t_min, t_best) and T, det, V, W per lane;
+// *fallback is set when an edge function is exactly zero in a used lane (the caller then decides
+// those triangles with the scalar test, which resolves it in double).
+inline int triangle_mask(const Triangle4* blk, bool two, int used, const TraversalRay& r,
+                         float t_min, float t_best, float* T_out, float* det_out, float* V_out,
+                         float* W_out, bool* fallback) {
     const int kx = r.kx, ky = r.ky, kz = r.kz;
-    const __m128 a_x = _mm_sub_ps(_mm_load_ps(b.v[kx]), r.okx);
-    const __m128 a_y = _mm_sub_ps(_mm_load_ps(b.v[ky]), r.oky);
-    const __m128 a_z = _mm_sub_ps(_mm_load_ps(b.v[kz]), r.okz);
-    const __m128 b_x = _mm_sub_ps(_mm_load_ps(b.v[3 + kx]), r.okx);
-    const __m128 b_y = _mm_sub_ps(_mm_load_ps(b.v[3 + ky]), r.oky);
-    const __m128 b_z = _mm_sub_ps(_mm_load_ps(b.v[3 + kz]), r.okz);
-    const __m128 c_x = _mm_sub_ps(_mm_load_ps(b.v[6 + kx]), r.okx);
-    const __m128 c_y = _mm_sub_ps(_mm_load_ps(b.v[6 + ky]), r.oky);
-    const __m128 c_z = _mm_sub_ps(_mm_load_ps(b.v[6 + kz]), r.okz);
-    const __m128 ax = _mm_sub_ps(a_x, _mm_mul_ps(r.sx, a_z));
-    const __m128 ay = _mm_sub_ps(a_y, _mm_mul_ps(r.sy, a_z));
-    const __m128 bx = _mm_sub_ps(b_x, _mm_mul_ps(r.sx, b_z));
-    const __m128 by = _mm_sub_ps(b_y, _mm_mul_ps(r.sy, b_z));
-    const __m128 cx = _mm_sub_ps(c_x, _mm_mul_ps(r.sx, c_z));
-    const __m128 cy = _mm_sub_ps(c_y, _mm_mul_ps(r.sy, c_z));
-    const __m128 U = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
-    const __m128 V = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
-    const __m128 W = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
-    const __m128 zero = _mm_setzero_ps();
-    const int used = (1 << b.tri_count) - 1;
-    const __m128 any_zero =
-        _mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(U, zero), _mm_cmpeq_ps(V, zero)), _mm_cmpeq_ps(W, zero));
-    if (_mm_movemask_ps(any_zero) & used) {
+    const VFloat a_x = vsub(load_row(blk, two, kx), r.okx);
+    const VFloat a_y = vsub(load_row(blk, two, ky), r.oky);
+    const VFloat a_z = vsub(load_row(blk, two, kz), r.okz);
+    const VFloat b_x = vsub(load_row(blk, two, 3 + kx), r.okx);
+    const VFloat b_y = vsub(load_row(blk, two, 3 + ky), r.oky);
+    const VFloat b_z = vsub(load_row(blk, two, 3 + kz), r.okz);
+    const VFloat c_x = vsub(load_row(blk, two, 6 + kx), r.okx);
+    const VFloat c_y = vsub(load_row(blk, two, 6 + ky), r.oky);
+    const VFloat c_z = vsub(load_row(blk, two, 6 + kz), r.okz);
+    const VFloat ax = vsub(a_x, vmul(r.sx, a_z));
+    const VFloat ay = vsub(a_y, vmul(r.sy, a_z));
+    const VFloat bx = vsub(b_x, vmul(r.sx, b_z));
+    const VFloat by = vsub(b_y, vmul(r.sy, b_z));
+    const VFloat cx = vsub(c_x, vmul(r.sx, c_z));
+    const VFloat cy = vsub(c_y, vmul(r.sy, c_z));
+    const VFloat U = vsub(vmul(cx, by), vmul(cy, bx));
+    const VFloat V = vsub(vmul(ax, cy), vmul(ay, cx));
+    const VFloat W = vsub(vmul(bx, ay), vmul(by, ax));
+    const VFloat zero = vzero();
+    const VFloat any_zero = vor(vor(veq(U, zero), veq(V, zero)), veq(W, zero));
+    if (vmask(any_zero) & used) {
         *fallback = true;
         return 0;
     }
-    const __m128 neg =
-        _mm_or_ps(_mm_or_ps(_mm_cmplt_ps(U, zero), _mm_cmplt_ps(V, zero)), _mm_cmplt_ps(W, zero));
-    const __m128 pos =
-        _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(U, zero), _mm_cmpgt_ps(V, zero)), _mm_cmpgt_ps(W, zero));
-    const __m128 det = _mm_add_ps(_mm_add_ps(U, V), W);
-    const __m128 az = _mm_mul_ps(r.sz, a_z);
-    const __m128 bz = _mm_mul_ps(r.sz, b_z);
-    const __m128 cz = _mm_mul_ps(r.sz, c_z);
-    const __m128 T = _mm_add_ps(_mm_add_ps(_mm_mul_ps(U, az), _mm_mul_ps(V, bz)), _mm_mul_ps(W, cz));
-    const __m128 sign = _mm_and_ps(det, _mm_set1_ps(-0.0f));
-    const __m128 ts = _mm_xor_ps(T, sign);
-    const __m128 da = _mm_xor_ps(det, sign);
-    __m128 ok = _mm_andnot_ps(_mm_and_ps(neg, pos), _mm_cmpneq_ps(det, zero));
-    ok = _mm_and_ps(ok, _mm_cmpgt_ps(ts, _mm_mul_ps(_mm_set1_ps(t_min), da)));
-    ok = _mm_and_ps(ok, _mm_cmplt_ps(ts, _mm_mul_ps(_mm_set1_ps(t_best), da)));
-    const int mask = _mm_movemask_ps(ok) & used;
+    const VFloat neg = vor(vor(vlt(U, zero), vlt(V, zero)), vlt(W, zero));
+    const VFloat pos = vor(vor(vgt(U, zero), vgt(V, zero)), vgt(W, zero));
+    const VFloat det = vadd(vadd(U, V), W);
+    const VFloat az = vmul(r.sz, a_z);
+    const VFloat bz = vmul(r.sz, b_z);
+    const VFloat cz = vmul(r.sz, c_z);
+    const VFloat T = vadd(vadd(vmul(U, az), vmul(V, bz)), vmul(W, cz));
+    const VFloat sign = vand(det, vbroadcast(-0.0f));
+    const VFloat ts = vxor(T, sign);
+    const VFloat da = vxor(det, sign);
+    VFloat ok = vandnot(vand(neg, pos), vneq(det, zero));
+    ok = vand(ok, vgt(ts, vmul(vbroadcast(t_min), da)));
+    ok = vand(ok, vlt(ts, vmul(vbroadcast(t_best), da)));
+    const int mask = vmask(ok) & used;
     if (mask) {
-        _mm_store_ps(T_out, T);
-        _mm_store_ps(det_out, det);
-        _mm_store_ps(V_out, V);
-        _mm_store_ps(W_out, W);
+        vstore(T_out, T);
+        vstore(det_out, det);
+        vstore(V_out, V);
+        vstore(W_out, W);
     }
     return mask;
+}
+
+// The triangles of one pass (one block, or two at width 8) over (t_min, best->t); updates *best
+// (nearest hit) and returns whether anything was hit. kAny: stops at the first hit, *best is
+// then only meaningful as "hit".
+template <bool kAny>
+bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const WatertightRay& wr,
+               float t_min, PrimHit* best) {
+    const int used = ((1 << blk[0].tri_count) - 1) | (two ? ((1 << blk[1].tri_count) - 1) << 4 : 0);
+    alignas(32) float T[kWidth], det[kWidth], V[kWidth], W[kWidth];
+    bool fallback = false;
+    unsigned mask =
+        unsigned(triangle_mask(blk, two, used, tr, t_min, best->t, T, det, V, W, &fallback));
+    if (fallback) {
+        bool any = false;
+        for (int k = 0; k < (two ? 2 : 1); ++k) {
+            const Triangle4& b = blk[k];
+            for (uint32_t l = 0; l < b.tri_count; ++l) {
+                Vec3f v0{b.v[0][l], b.v[1][l], b.v[2][l]};
+                Vec3f v1{b.v[3][l], b.v[4][l], b.v[5][l]};
+                Vec3f v2{b.v[6][l], b.v[7][l], b.v[8][l]};
+                float t, b1, b2;
+                if (intersect_triangle(wr, v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
+                    *best = {t, b.prim[l], b1, b2, &b.v[0][0], l};
+                    if (kAny) return true;
+                    any = true;
+                }
+            }
+        }
+        return any;
+    }
+    if (mask == 0) return false;
+    if (kAny) return true;
+    // The nearest of the lanes hit (the lowest lane on a tie, as the scalar loop would).
+    while (mask) {
+        const int l = ctz(mask);
+        mask &= mask - 1;
+        const float inv = 1.0f / det[l];
+        const float t = T[l] * inv;
+        if (t < best->t) {
+            const Triangle4& b = blk[l >> 2];
+            *best = {t, b.prim[l & 3], V[l] * inv, W[l] * inv, &b.v[0][0], uint32_t(l & 3)};
+        }
+    }
+    return true;
 }
 
 inline void prefetch_block(const Triangle4* b) {
@@ -249,60 +332,35 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 continue;
             }
         } else {
-            bool done = false;
-            for (const Triangle4* bp = &tree.blocks[~ref];; ++bp) {
-                const Triangle4& b = *bp;
-                if (b.tri_count) {
-                    tested += b.tri_count;
-                    alignas(16) float T[4], det[4], V[4], W[4];
-                    bool fallback = false;
-                    unsigned mask =
-                        unsigned(triangle4_mask(b, tr, t_min, best->t, T, det, V, W, &fallback));
-                    if (fallback) {
-                        for (uint32_t l = 0; l < b.tri_count; ++l) {
-                            Vec3f v0{b.v[0][l], b.v[1][l], b.v[2][l]};
-                            Vec3f v1{b.v[3][l], b.v[4][l], b.v[5][l]};
-                            Vec3f v2{b.v[6][l], b.v[7][l], b.v[8][l]};
-                            float t, b1, b2;
-                            if (intersect_triangle(wr, v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
-                                *best = {t, b.prim[l], b1, b2, &b.v[0][0], l};
-                                any = true;
-                                if (kAny) break;
-                            }
-                        }
-                    } else if (mask) {
-                        any = true;
-                        if (!kAny) {
-                            while (mask) {
-                                const int l = ctz(mask);
-                                mask &= mask - 1;
-                                const float inv = 1.0f / det[l];
-                                const float t = T[l] * inv;
-                                if (t < best->t)
-                                    *best = {t, b.prim[l], V[l] * inv, W[l] * inv, &b.v[0][0],
-                                             uint32_t(l)};
-                            }
-                        }
-                    }
-                    if (kAny && any) {
-                        done = true;
-                        break;
-                    }
-                }
-                for (uint32_t i = 0; i < b.other_count; ++i) {
-                    ++tested;
-                    if (tree.prims->intersect(tree.others[b.other_first + i], ray, wr, t_min,
-                                              best)) {
-                        any = true;
+            // The leaf's triangles, a pass per block (width 4) or one pass (width 8), then the
+            // other primitives, listed from its first block.
+            const Triangle4* first = &tree.blocks[~ref];
+            bool hit = false;
+            for (const Triangle4* bp = first;;) {
+                const bool two = kBlocksPerPass == 2 && bp->more;
+                const Triangle4* last = two ? bp + 1 : bp;
+                if (bp->tri_count) {
+                    tested += bp->tri_count + (two ? last->tri_count : 0);
+                    if (test_pass<kAny>(bp, two, tr, wr, t_min, best)) {
+                        hit = true;
                         if (kAny) break;
                     }
                 }
-                if ((kAny && any) || !b.more) {
-                    done = kAny && any;
-                    break;
+                if (!last->more) break;
+                bp = last + 1;
+            }
+            if (!(kAny && hit)) {
+                for (uint32_t i = 0; i < first->other_count; ++i) {
+                    ++tested;
+                    if (tree.prims->intersect(tree.others[first->other_first + i], ray, wr, t_min,
+                                              best)) {
+                        hit = true;
+                        if (kAny) break;
+                    }
                 }
             }
-            if (done) break;
+            any = any || hit;
+            if (kAny && hit) break;
             pop = true;
         }
         if (pop) {
