@@ -88,6 +88,11 @@ public:
         return data_[size_++];
     }
     void push_back(const T& x) { grow() = x; }
+    // Sets the size (within the capacity); new elements are not initialised.
+    void resize(size_t n) {
+        assert(n <= capacity_);
+        size_ = n;
+    }
 
 private:
     T* data_ = nullptr;
@@ -99,9 +104,9 @@ private:
 // The build sorts primitive references (bounds + id, 32 bytes, contiguous) rather than an id list
 // gathering into per-primitive arrays, so binning and partitioning stream through memory (as
 // Embree's PrimRef). Boxes are SSE registers, lane 3 unused; centroids are kept doubled
-// (lo + hi), which bins the same and saves a multiply. Everything a node needs for its children —
-// their bounds and centroid bounds — comes out of the binning pass (each bin keeps both), so a
-// node costs one binning pass and one partition pass. Determinism: bins are merged with min, max
+// (lo + hi), which bins the same and saves a multiply. Everything a node needs for its children
+// comes out of its two passes: their bounds from the binning pass (each bin keeps its primitives'
+// bounds), their centroid bounds from the partition pass. Determinism: bins are merged with min, max
 // and integer sums, exact in any order, and whether a node bins or partitions in parallel depends
 // on its size only, never on the thread count.
 
@@ -139,27 +144,25 @@ float half_area(const Box4& b) {
     return p[0] + p[1] + p[2];
 }
 
-// Plain data (no initialisers), so that a BinSet sets up only the bins it uses.
+// Plain data (no initialisers), so that a BinSet sets up only the bins it uses. A bin keeps its
+// primitives' bounds and count only; the children's centroid bounds come out of the partition
+// pass, which looks at every centroid anyway (half the min/max work of keeping them per bin).
 struct Bin {
-    __m128 lo, hi, clo, chi;  // primitive bounds, doubled-centroid bounds
+    __m128 lo, hi;
     uint32_t count;
     void clear() {
-        lo = clo = _mm_set1_ps(INFINITY);
-        hi = chi = _mm_set1_ps(-INFINITY);
+        lo = _mm_set1_ps(INFINITY);
+        hi = _mm_set1_ps(-INFINITY);
         count = 0;
     }
-    void add(__m128 l, __m128 h, __m128 c) {
+    void add(__m128 l, __m128 h) {
         lo = _mm_min_ps(lo, l);
         hi = _mm_max_ps(hi, h);
-        clo = _mm_min_ps(clo, c);
-        chi = _mm_max_ps(chi, c);
         ++count;
     }
     void merge(const Bin& o) {
         lo = _mm_min_ps(lo, o.lo);
         hi = _mm_max_ps(hi, o.hi);
-        clo = _mm_min_ps(clo, o.clo);
-        chi = _mm_max_ps(chi, o.chi);
         count += o.count;
     }
 };
@@ -245,7 +248,7 @@ Bounds3f node_bounds(const BinaryNode& n) {
 struct Split {
     int axis = -1, bin = 0;
     float cost = INFINITY;
-    Box4 b[2], cb[2];  // left, right children
+    Box4 b[2];  // left, right children's bounds
 };
 
 class Builder {
@@ -312,9 +315,9 @@ private:
                 const __m128 lo = load_lo(p), hi = load_hi(p), c = _mm_add_ps(lo, hi);
                 alignas(16) int32_t k[4];
                 _mm_store_si128(reinterpret_cast<__m128i*>(k), binner.index(c));
-                s.bins[0][k[0]].add(lo, hi, c);
-                s.bins[1][k[1]].add(lo, hi, c);
-                s.bins[2][k[2]].add(lo, hi, c);
+                s.bins[0][k[0]].add(lo, hi);
+                s.bins[1][k[1]].add(lo, hi);
+                s.bins[2][k[2]].add(lo, hi);
             }
         };
         if (end - begin < kParallelBinning) {
@@ -374,23 +377,33 @@ private:
         if (best.axis >= 0) {
             for (int i = 0; i < nb; ++i) {
                 const Bin& bn = bins.bins[best.axis][i];
-                const int side = i < best.bin ? 0 : 1;
-                best.b[side].extend(bn.lo, bn.hi);
-                best.cb[side].extend(bn.clo, bn.chi);
+                best.b[i < best.bin ? 0 : 1].extend(bn.lo, bn.hi);
             }
         }
         return best;
     }
 
-    // Moves the references whose bin on `axis` is below `split` to the front; returns the middle.
-    uint32_t partition(uint32_t begin, uint32_t end, const Binner& binner, int axis, int split) {
+    // Moves the references whose bin on `axis` is below `split` to the front and returns the
+    // middle; *cb_l, *cb_r: the (doubled) centroid bounds of the two sides. Each reference is
+    // classified once: a left one stays, a right one is swapped with the last unclassified one.
+    uint32_t partition(uint32_t begin, uint32_t end, const Binner& binner, int axis, int split,
+                       Box4* cb_l, Box4* cb_r) {
         PrimRef* refs = refs_.data();
-        return uint32_t(std::partition(refs + begin, refs + end,
-                                       [&](const PrimRef& p) {
-                                           return lane(binner.index(doubled_centroid(p)), axis) <
-                                                  split;
-                                       }) -
-                        refs);
+        uint32_t l = begin, r = end;
+        Box4 left, right;
+        while (l < r) {
+            const __m128 c = doubled_centroid(refs[l]);
+            if (lane(binner.index(c), axis) < split) {
+                left.extend(c, c);
+                ++l;
+            } else {
+                right.extend(c, c);
+                std::swap(refs[l], refs[--r]);
+            }
+        }
+        *cb_l = left;
+        *cb_r = right;
+        return l;
     }
 
     uint32_t make_leaf(uint32_t index, uint32_t begin, uint32_t end) {
@@ -423,11 +436,10 @@ private:
         uint32_t mid;
         Box4 cb_l, cb_r, b_l, b_r;
         if (split.axis >= 0) {
-            mid = partition(begin, end, Binner(cb, bin_count(n)), split.axis, split.bin);
+            mid = partition(begin, end, Binner(cb, bin_count(n)), split.axis, split.bin, &cb_l,
+                            &cb_r);
             b_l = split.b[0];
             b_r = split.b[1];
-            cb_l = split.cb[0];
-            cb_r = split.cb[1];
         } else {
             // Object median along the widest centroid axis, ties by id (every centroid may
             // coincide, or the depth limit was reached).
@@ -527,10 +539,10 @@ public:
             blocks_.reserve(builder.block_count());
             if (width_ == 8) {
                 nodes8_.reserve(max_nodes);
-                root_ = collapse(root, &nodes8_);
+                root_ = collapse_tree(root, &nodes8_);
             } else {
                 nodes4_.reserve(max_nodes);
-                root_ = collapse(root, &nodes4_);
+                root_ = collapse_tree(root, &nodes4_);
             }
             binary_ = nullptr;
             refs_in_ = nullptr;
@@ -560,50 +572,82 @@ private:
             best, nodes_visited, prims_tested);
     }
 
+    // Where a collapse writes next: wide node, block and other-primitive slots, and the leaves
+    // made so far.
+    struct Cursor {
+        uint32_t node = 0, block = 0, other = 0, leaves = 0;
+    };
+    // A subtree the top of the tree leaves to be collapsed in parallel: the binary node, and the
+    // wide node and slot that will point at it.
+    struct Task {
+        uint32_t binary;
+        int32_t parent;
+        int slot;
+        Cursor first, end;  // its ranges in the output arrays
+    };
+    // Wide nodes at this depth hand their inner children to tasks: up to W² subtrees, enough to
+    // balance two threads or a few more, decided by the tree alone (not the thread count).
+    static constexpr int kTaskDepth = 1;
+
     // A binary leaf as consecutive blocks of four triangles (the last one padded by repeating
-    // its first lane), the other primitives listed from the first block. Returns ~first block.
-    int32_t make_leaf(const BinaryNode& leaf, uint32_t* block_count) {
-        ++leaves_;
-        const int32_t first = int32_t(blocks_.size());
-        const uint32_t other_first = uint32_t(others_.size());
-        Triangle4 b;
-        std::memset(&b, 0, sizeof b);
-        auto flush = [&] {
-            for (uint32_t l = b.tri_count; l < 4 && b.tri_count > 0; ++l) {
-                for (int r = 0; r < 9; ++r) b.v[r][l] = b.v[r][0];
-                b.prim[l] = b.prim[0];
-            }
-            b.more = 1;
-            blocks_.push_back(b);
-            std::memset(&b, 0, sizeof b);
-        };
+    // its first lane), the other primitives listed from the first block, written at the cursor
+    // (kWrite; otherwise only counted). Returns ~first block and sets *block_count.
+    template <bool kWrite>
+    int32_t make_leaf(const BinaryNode& leaf, Cursor* at, uint32_t* block_count) {
+        ++at->leaves;
+        const uint32_t first = at->block, other_first = at->other;
+        uint32_t tris = 0;
+        Triangle4* b = kWrite ? &blocks_[first] : nullptr;
         for (uint32_t i = 0; i < leaf.count(); ++i) {
             const uint32_t id = refs_in_[leaf.first() + i].id;
             if (!prims_.is_triangle(id)) {
-                others_.push_back(id);
+                if (kWrite) others_[at->other] = id;
+                ++at->other;
                 continue;
             }
-            if (b.tri_count == 4) flush();
-            const Vec3f* v = prims_.triangle(id);
-            const uint32_t l = b.tri_count++;
-            for (int k = 0; k < 3; ++k)
-                for (int a = 0; a < 3; ++a) b.v[3 * k + a][l] = v[k][a];
-            b.prim[l] = id;
+            if (kWrite) {
+                const uint32_t l = tris % 4;
+                if (l == 0) {
+                    b = &blocks_[first + tris / 4];
+                    std::memset(b, 0, sizeof *b);
+                    b->more = 1;
+                }
+                const Vec3f* v = prims_.triangle(id);
+                for (int k = 0; k < 3; ++k)
+                    for (int a = 0; a < 3; ++a) b->v[3 * k + a][l] = v[k][a];
+                b->prim[l] = id;
+                b->tri_count = l + 1;
+            }
+            ++tris;
         }
-        if (b.tri_count > 0 || int32_t(blocks_.size()) == first) flush();
-        blocks_.back().more = 0;
-        blocks_[first].other_first = other_first;
-        blocks_[first].other_count = uint32_t(others_.size()) - other_first;
-        *block_count = uint32_t(blocks_.size()) - uint32_t(first);
-        return ~first;
+        const uint32_t count = std::max<uint32_t>(1, (tris + 3) / 4);
+        if (kWrite) {
+            if (tris == 0) std::memset(&blocks_[first], 0, sizeof(Triangle4));
+            // Pad the last block's unused lanes with its first triangle.
+            Triangle4& last = blocks_[first + count - 1];
+            for (uint32_t l = last.tri_count; l < 4 && last.tri_count > 0; ++l) {
+                for (int r = 0; r < 9; ++r) last.v[r][l] = last.v[r][0];
+                last.prim[l] = last.prim[0];
+            }
+            last.more = 0;
+            blocks_[first].other_first = other_first;
+            blocks_[first].other_count = at->other - other_first;
+        }
+        at->block += count;
+        *block_count = count;
+        return ~int32_t(first);
     }
 
-    template <int W>
-    int32_t collapse(uint32_t index, LargeArray<bvh::Node<W>>* nodes) {
+    // Collapses the binary subtree at `index` into W-wide nodes written at the cursor, in
+    // depth-first order (kWrite; otherwise counts what it would write). With `tasks`, inner
+    // children of nodes at kTaskDepth are left to tasks (their slots are filled later).
+    template <int W, bool kWrite>
+    int32_t collapse(uint32_t index, LargeArray<bvh::Node<W>>* nodes, Cursor* at, int depth,
+                     std::vector<Task>* tasks) {
         const BinaryNode* bin = binary_;
         if (bin[index].leaf()) {
             uint32_t blocks;
-            return make_leaf(bin[index], &blocks);
+            return make_leaf<kWrite>(bin[index], at, &blocks);
         }
         uint32_t kids[W] = {bin[index].left(), bin[index].right()};
         int k = 2;
@@ -623,33 +667,70 @@ private:
             kids[open] = bin[o].left();
             kids[k++] = bin[o].right();
         }
-        const int32_t me = int32_t(nodes->size());
-        nodes->grow();
+        const int32_t me = int32_t(at->node++);
         for (int i = 0; i < W; ++i) {
-            bvh::Node<W>& n = (*nodes)[me];
             if (i >= k) {
-                for (int a = 0; a < 3; ++a) {
-                    n.bounds[2 * a][i] = INFINITY;
-                    n.bounds[2 * a + 1][i] = -INFINITY;
+                if (kWrite) {
+                    bvh::Node<W>& n = (*nodes)[me];
+                    for (int a = 0; a < 3; ++a) {
+                        n.bounds[2 * a][i] = INFINITY;
+                        n.bounds[2 * a + 1][i] = -INFINITY;
+                    }
+                    n.child[i] = kEmpty;
+                    n.blocks[i] = 0;
                 }
-                n.child[i] = kEmpty;
-                n.blocks[i] = 0;
                 continue;
             }
-            Vec3f lo, hi;
-            padded(node_bounds(bin[kids[i]]), &lo, &hi);
-            for (int a = 0; a < 3; ++a) {
-                n.bounds[2 * a][i] = lo[a];
-                n.bounds[2 * a + 1][i] = hi[a];
-            }
             uint32_t blocks = 0;
-            int32_t c;
-            if (bin[kids[i]].leaf()) c = make_leaf(bin[kids[i]], &blocks);
-            else c = collapse(kids[i], nodes);  // may grow *nodes: re-index afterwards
-            (*nodes)[me].child[i] = c;
-            (*nodes)[me].blocks[i] = blocks;
+            int32_t c = 0;
+            if (bin[kids[i]].leaf()) c = make_leaf<kWrite>(bin[kids[i]], at, &blocks);
+            else if (tasks && depth == kTaskDepth) tasks->push_back({kids[i], me, i, {}, {}});
+            else c = collapse<W, kWrite>(kids[i], nodes, at, depth + 1, tasks);
+            if (kWrite) {
+                bvh::Node<W>& n = (*nodes)[me];
+                Vec3f lo, hi;
+                padded(node_bounds(bin[kids[i]]), &lo, &hi);
+                for (int a = 0; a < 3; ++a) {
+                    n.bounds[2 * a][i] = lo[a];
+                    n.bounds[2 * a + 1][i] = hi[a];
+                }
+                n.child[i] = c;
+                n.blocks[i] = blocks;
+            }
         }
         return me;
+    }
+
+    // The whole collapse: the top kTaskDepth + 1 levels on this thread, then the subtrees below
+    // in parallel — each first counted, so that every one writes to ranges fixed by the counts
+    // of those before it (the same layout for any thread count).
+    template <int W>
+    int32_t collapse_tree(uint32_t root, LargeArray<bvh::Node<W>>* nodes) {
+        others_.resize(prims_.live().size());  // an upper bound, shrunk below
+        std::vector<Task> tasks;
+        Cursor at;
+        const int32_t top = collapse<W, true>(root, nodes, &at, 0, &tasks);
+        tbb::parallel_for(size_t(0), tasks.size(), [&](size_t t) {
+            collapse<W, false>(tasks[t].binary, nodes, &tasks[t].end, 0, nullptr);
+        });
+        for (Task& t : tasks) {
+            const Cursor count = t.end;
+            t.first = at;
+            at.node += count.node;
+            at.block += count.block;
+            at.other += count.other;
+            at.leaves += count.leaves;
+        }
+        nodes->resize(at.node);
+        blocks_.resize(at.block);
+        tbb::parallel_for(size_t(0), tasks.size(), [&](size_t t) {
+            Cursor c = tasks[t].first;
+            const int32_t sub = collapse<W, true>(tasks[t].binary, nodes, &c, 0, nullptr);
+            (*nodes)[tasks[t].parent].child[tasks[t].slot] = sub;
+        });
+        others_.resize(at.other);
+        leaves_ = at.leaves;
+        return top;
     }
 
     int width_;
