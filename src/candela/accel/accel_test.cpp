@@ -448,26 +448,28 @@ TEST(Bvh, SameTreeAtOneAndTwoThreads) {
     }
 }
 
-// Leaves of two Triangle4 blocks, which the 8-wide traversal tests in one 8-lane pass: far-apart
-// fans of eight triangles around a shared centre (no split beats one leaf of eight), some with two
-// spheres in the leaf beside six triangles. Rays through the centres and along the spokes (edge
-// functions exactly zero: the scalar fallback over both blocks), and random ones.
-TEST(Bvh, TwoBlockLeavesMatchBruteForce) {
+// Leaves of several Triangle4 blocks, which the 8-wide traversal tests two at a time: far-apart
+// fans of 8 or 16 triangles around a shared centre (no split beats one leaf), some with two
+// spheres in the leaf beside 6 or 14 triangles. Rays through the centres and along the spokes
+// (edge functions exactly zero: the scalar fallback over both blocks of a pass), and random ones.
+TEST(Bvh, MultiBlockLeavesMatchBruteForce) {
     std::mt19937 rng(53);
     std::uniform_real_distribution<float> u(-1, 1);
     Geometry g;
     TriangleMesh m;
     std::vector<Vec3f> centres;
+    std::vector<uint32_t> fan_rim;  // a rim vertex of each fan
     for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 6; ++j)
             for (int k = 0; k < 6; ++k) {
                 const Vec3f c = Vec3f{float(i), float(j), float(k)} * 2.0f +
                                 Vec3f{u(rng), u(rng), u(rng)} * 0.2f;
                 centres.push_back(c);
-                const bool mixed = (i + j + k) % 3 == 0;
-                const int fan = mixed ? 6 : 8;
+                const bool mixed = (i + j + k) % 3 == 0, big = (i + 2 * j + k) % 2 == 0;
+                const int fan = (big ? 16 : 8) - (mixed ? 2 : 0);
                 const Vec3f tilt{u(rng) * 0.3f, u(rng) * 0.3f, 1};
                 const uint32_t base = uint32_t(m.positions.size());
+                fan_rim.push_back(base + 1);
                 m.positions.push_back(c);
                 for (int s = 0; s < fan; ++s) {
                     const float a = 6.2831853f * float(s) / float(fan);
@@ -487,9 +489,8 @@ TEST(Bvh, TwoBlockLeavesMatchBruteForce) {
     std::vector<Ray> rays = random_rays(g, 59, 6000);
     const Vec3f eye{-3.1f, 5.3f, -4.7f};
     for (size_t c = 0; c < centres.size(); ++c) {
-        rays.push_back(Ray(eye, centres[c] - eye));                       // the shared vertex
-        const uint32_t spoke = m.indices[(c * 8 + 1) % m.indices.size()];  // a vertex on a spoke
-        rays.push_back(Ray(eye, (m.positions[spoke] + centres[c]) * 0.5f - eye));
+        rays.push_back(Ray(eye, centres[c] - eye));  // the shared vertex
+        rays.push_back(Ray(eye, (m.positions[fan_rim[c]] + centres[c]) * 0.5f - eye));  // a spoke
         rays.push_back(Ray(centres[c] + Vec3f{0.1f, 0.05f, 3}, Vec3f{0, 0, -1}));
     }
     Reference ref = trace_all(*make_intersector(Kind::kBrute, g), rays);
@@ -499,7 +500,8 @@ TEST(Bvh, TwoBlockLeavesMatchBruteForce) {
     for (int w : bvh_widths()) {
         SCOPED_TRACE("width " + std::to_string(w));
         auto bvh = make_bvh(g, w);
-        // One leaf per fan: eight triangles (two blocks) or six and two spheres.
+        // One leaf per fan: two or four blocks (the last with two lanes unused where the fan
+        // shares its leaf with two spheres).
         EXPECT_EQ(bvh->stats().leaves, centres.size());
         expect_same(ref, *bvh, rays, true);
     }

@@ -30,11 +30,15 @@ using bvh::kEmpty;
 using bvh::Triangle4;
 
 constexpr int kBins = 32;                   // at most; small nodes use fewer (bin_count)
-constexpr uint32_t kMaxLeaf = 8;             // primitives: up to two Triangle4 blocks
+constexpr uint32_t kMaxLeaf = 16;            // primitives: up to four Triangle4 blocks
 constexpr uint32_t kParallelBuild = 4096;   // subtrees above this size build in parallel
 constexpr uint32_t kParallelBinning = 65536;
 constexpr int kMaxSahDepth = 48;            // beyond: object median, which bounds the depth
-constexpr float kTraversalCost = 1.0f;      // relative to one Triangle4 block (Embree's choice)
+// Relative to testing one Triangle4 block. Embree's choice is 1; 2 gives shallower trees with
+// larger leaves (bunny: 5.1 instead of 5.6 nodes per incoherent ray, 13.6 instead of 6.7
+// primitives, 12 % less memory), faster on incoherent and shadow rays, where a node visit is a
+// dependent cache miss and a leaf's consecutive blocks are fetched together.
+constexpr float kTraversalCost = 2.0f;
 
 float half_area(const Bounds3f& b) {
     if (b.empty()) return 0;

@@ -4,17 +4,18 @@
 //
 // Build: a binary tree by binned SAH (Wald, "On fast Construction of SAH-based Bounding Volume
 // Hierarchies", 2007: 4 + n/20 bins, at most 32, on each of the three axes as Embree's object
-// binning; leaf cost counted in blocks of four triangles), over contiguous primitive references,
-// in parallel over subtrees and, for large nodes, in the binning too (oneTBB); then collapsed to
-// W children per node by repeatedly opening the child of largest surface area (Dammertz et al.,
-// "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", 2008;
-// Wald et al. 2008). The tree's shape depends only on the input and W, never on the thread
-// count. Mixed primitive kinds share one tree: a leaf holds up to eight primitives, its
-// triangles packed in one or two Triangle4 blocks (structure of arrays), the rest listed by id.
+// binning; leaf cost counted in blocks of four triangles, a node visit as two blocks), over
+// contiguous primitive references, in parallel over subtrees and, for large nodes, in the binning
+// too (oneTBB); then collapsed to W children per node by repeatedly opening the child of largest
+// surface area (Dammertz et al., "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing
+// of Incoherent Rays", 2008; Wald et al. 2008), the subtrees below the top levels in parallel.
+// The tree's shape and layout depend only on the input and W, never on the thread count. Mixed
+// primitive kinds share one tree: a leaf holds up to sixteen primitives, its triangles packed in
+// up to four Triangle4 blocks (structure of arrays), the rest listed by id.
 //
 // Traversal (bvh_traverse.inc): W boxes at once, front to back, prefetching the hit children,
-// robust far distances (Ize 2013); leaves test four triangles at once with the watertight test
-// (Woop et al. 2013). Both widths perform the same IEEE operations per box and triangle, so they
+// robust far distances (Ize 2013); leaves test W triangles at once (one block at width 4, two
+// consecutive blocks at width 8) with the watertight test (Woop et al. 2013). Both widths perform the same IEEE operations per box and triangle, so they
 // find the same hits; where two surfaces meet at exactly the same t (a shared edge) the one
 // reported may differ between widths, as between any two structures.
 #pragma once
@@ -34,11 +35,11 @@ struct alignas(64) Node {
 static_assert(sizeof(Node<4>) == 128 && sizeof(Node<8>) == 256);
 constexpr int32_t kEmpty = INT32_MIN;
 
-// A leaf: up to four triangles as v[3·vertex + axis][lane] (unused lanes repeat lane 0), and the
-// ids of the leaf's other primitives in the tree's id list. Exactly three cache lines, the counts
-// in the first, so a leaf costs three line fetches, issued together (the traversal prefetches).
-// A leaf is one or more consecutive blocks (up to kMaxLeaf primitives); the first carries the
-// other primitives.
+// A block of a leaf: up to four triangles as v[3·vertex + axis][lane] (unused lanes repeat lane
+// 0), and the ids of the leaf's other primitives in the tree's id list. Exactly three cache
+// lines, the counts in the first, so a block costs three line fetches, issued together (the
+// traversal prefetches a leaf's first two blocks). A leaf is one or more consecutive blocks (up
+// to kMaxLeaf primitives); the first carries the other primitives.
 struct alignas(64) Triangle4 {
     uint32_t prim[4];
     uint32_t tri_count;

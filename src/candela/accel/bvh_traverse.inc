@@ -62,13 +62,13 @@ inline int vle_mask(VFloat a, VFloat b) { return vmask(_mm_cmple_ps(a, b)); }
 inline void vstore(float* p, VFloat a) { _mm_store_ps(p, a); }
 #endif
 
-// A leaf's triangles are tested kWidth at a time: one Triangle4 block per pass at width 4, the
-// leaf's one or two blocks (kMaxLeaf = 8 triangles at most) in a single pass at width 8.
+// A leaf's triangles are tested kWidth at a time: one Triangle4 block per pass at width 4, two
+// consecutive blocks per pass at width 8 (a leaf is up to kMaxLeaf / 4 blocks).
 constexpr int kBlocksPerPass = kWidth / 4;
-static_assert(kMaxLeaf <= 4 * 2, "a leaf is at most two blocks");
 
 // Row `row` of v[9][4] over the pass's blocks: at width 8 block 0 in lanes 0–3 and block 1 (or,
-// for a one-block pass, block 0 again: finite values, masked off) in lanes 4–7.
+// for a one-block pass — a leaf's odd last block — block 0 again: finite values, masked off) in
+// lanes 4–7.
 inline VFloat load_row(const Triangle4* b, bool two, int row) {
 #if CANDELA_BVH_WIDTH == 8
     const __m128 lo = _mm_load_ps(b[0].v[row]);
@@ -332,8 +332,8 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 continue;
             }
         } else {
-            // The leaf's triangles, a pass per block (width 4) or one pass (width 8), then the
-            // other primitives, listed from its first block.
+            // The leaf's triangles, a pass per block (width 4) or per two blocks (width 8), then
+            // the other primitives, listed from its first block.
             const Triangle4* first = &tree.blocks[~ref];
             bool hit = false;
             for (const Triangle4* bp = first;;) {
