@@ -110,9 +110,9 @@ private:
 // Embree's PrimRef). Boxes are SSE registers, lane 3 unused; centroids are kept doubled
 // (lo + hi), which bins the same and saves a multiply. Everything a node needs for its children
 // comes out of its two passes: their bounds from the binning pass (each bin keeps its primitives'
-// bounds), their centroid bounds from the partition pass. Determinism: bins are merged with min, max
-// and integer sums, exact in any order, and whether a node bins or partitions in parallel depends
-// on its size only, never on the thread count.
+// bounds), their centroid bounds from the partition pass. Determinism: bins are merged with min,
+// max and integer sums, exact in any order, and whether a node bins or partitions in parallel
+// depends on its size only, never on the thread count.
 
 struct alignas(32) PrimRef {
     float lo[3];
@@ -427,7 +427,7 @@ private:
             nodes_[index].hi[a] = bb.hi[a];
         }
         const uint32_t n = end - begin;
-        // One block: a leaf costs blocks(n)·A = A ≤ A + any split's cost, so it is always chosen.
+        // One block: a leaf costs blocks(n)·A = A < kTraversalCost·A + any split's cost: a leaf.
         if (n <= 4) return make_leaf(index, begin, end);
 
         Split split;

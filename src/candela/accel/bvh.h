@@ -15,9 +15,10 @@
 //
 // Traversal (bvh_traverse.inc): W boxes at once, front to back, prefetching the hit children,
 // robust far distances (Ize 2013); leaves test W triangles at once (one block at width 4, two
-// consecutive blocks at width 8) with the watertight test (Woop et al. 2013). Both widths perform the same IEEE operations per box and triangle, so they
-// find the same hits; where two surfaces meet at exactly the same t (a shared edge) the one
-// reported may differ between widths, as between any two structures.
+// consecutive blocks at width 8) with the watertight test (Woop et al. 2013). Both widths
+// perform the same IEEE operations per box and triangle, so they find the same hits; where two
+// surfaces meet at exactly the same t (a shared edge) the one reported may differ between
+// widths, as between any two structures.
 #pragma once
 
 #include <cstdint>

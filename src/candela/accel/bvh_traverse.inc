@@ -199,7 +199,8 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
 template <bool kAny>
 bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const WatertightRay& wr,
                float t_min, PrimHit* best) {
-    const int used = ((1 << blk[0].tri_count) - 1) | (two ? ((1 << blk[1].tri_count) - 1) << 4 : 0);
+    const int used =
+        ((1 << blk[0].tri_count) - 1) | (two ? ((1 << blk[1].tri_count) - 1) << 4 : 0);
     alignas(32) float T[kWidth], det[kWidth], V[kWidth], W[kWidth];
     bool fallback = false;
     unsigned mask =
