@@ -230,6 +230,73 @@ TEST(Accel, EveryStructureMatchesBruteForceOnMixedShapes) {
     }
 }
 
+bool same_vec(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+// The few-primitive path of make_intersector(kBvh) (make_direct_intersector, any count here):
+// bit for bit the brute intersector's hits, occluded() agreeing, and its lazy records — the hit
+// of intersect_surface, then complete_hit — the very same values.
+TEST(Accel, DirectIntersectorIsBruteForceBitForBit) {
+    for (uint32_t seed : {3u, 8u}) {
+        Geometry g = mixed_scene(seed);
+        std::vector<Ray> rays = random_rays(g, seed + 40, 3000);
+        auto brute = make_intersector(Kind::kBrute, g);
+        auto direct = make_direct_intersector(Geometry(g));
+        expect_same(*brute, *direct, rays, true);
+        int mismatches = 0;
+        for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
+            Hit a, b, c;
+            const bool ha = brute->intersect(rays[i], &a);
+            const bool hb = direct->intersect(rays[i], &b);
+            const bool hc = direct->intersect_surface(rays[i], &c);
+            bool ok = ha == hb && ha == hc && a.prims_tested == c.prims_tested;
+            if (ok && ha) {
+                ok = a.t == b.t && a.t == c.t && a.shape == c.shape && a.kind == c.kind &&
+                     a.primitive == c.primitive && a.mesh == c.mesh && same_vec(a.p, c.p) &&
+                     same_vec(a.ng, c.ng) && same_vec(a.ns, c.ns) && same_vec(a.p, b.p) &&
+                     same_vec(a.dpdu, b.dpdu) && a.uv.x == b.uv.x && a.uv.y == b.uv.y;
+                direct->complete_hit(rays[i], &c);
+                ok = ok && a.uv.x == c.uv.x && a.uv.y == c.uv.y && same_vec(a.dpdu, c.dpdu) &&
+                     same_vec(a.dpdv, c.dpdv) && same_vec(a.p, c.p) && same_vec(a.ng, c.ng);
+            }
+            if (!ok) {
+                ++mismatches;
+                ADD_FAILURE() << "ray " << i << ": brute " << ha << " kind " << int(a.kind)
+                              << " prim " << a.primitive << " t=" << a.t << " vs direct " << hb
+                              << "/" << hc << " kind " << int(c.kind) << " prim " << c.primitive
+                              << " t=" << c.t;
+            }
+        }
+        EXPECT_EQ(mismatches, 0);
+    }
+}
+
+// make_intersector(kBvh) takes the direct path for a scene of a few primitives, and its hits are
+// those of the brute intersector there too.
+TEST(Accel, FewPrimitivesAreTestedDirectly) {
+    Geometry g;
+    append_sphere(g, {0, 0, 0}, 1, {}, 0);
+    append_sphere(g, {0.5f, 0.2f, 0.1f}, 0.3f, scale({1, 2, 1}), 1);  // not a similarity
+    append_rectangle(g, {-2, -1, -2}, {4, 0, 0}, {0, 0, 4}, 2);
+    append_disk(g, {0, 1.5f, 0}, {0, 1, 0}, 0.5f, 0.1f, 3);
+    append_plane(g, {0, -3, 0}, {0, 1, 0}, 4);
+    auto bvh = make_intersector(Kind::kBvh, g);
+    EXPECT_EQ(bvh->kind(), Kind::kBrute);
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> u(-3, 3);
+    auto brute = make_intersector(Kind::kBrute, g);
+    int agree = 0, n = 5000;
+    for (int i = 0; i < n; ++i) {
+        Vec3f o{u(rng), u(rng), u(rng)}, target{u(rng) / 3, u(rng) / 3, u(rng) / 3};
+        Ray r(o, target - o);
+        Hit a, b;
+        const bool ha = brute->intersect(r, &a), hb = bvh->intersect_surface(r, &b);
+        if (ha == hb && (!ha || (a.t == b.t && a.shape == b.shape && same_vec(a.p, b.p))))
+            ++agree;
+        EXPECT_EQ(brute->occluded(r, 1.0f), bvh->occluded(r, 1.0f));
+    }
+    EXPECT_EQ(agree, n);
+}
+
 TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
     Geometry g = mixed_scene(9);
     auto brute = make_intersector(Kind::kBrute, g);

@@ -52,7 +52,7 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
                              geometry.quadrics.size() + geometry.disks.size() +
                              geometry.planes.size() + geometry.polygons.size() +
                              geometry.patches.size();
-            if (n <= kDirectPrimitives) return make_brute_intersector(std::move(geometry));
+            if (n <= kDirectPrimitives) return make_direct_intersector(std::move(geometry));
             return make_bvh_intersector(std::move(geometry));
         }
         case Kind::kGrid: return make_grid_intersector(std::move(geometry));
@@ -104,7 +104,169 @@ private:
     BuildStats stats_;
 };
 
+// A scene of a few primitives (Whitted's two spheres and a floor): every primitive tested, as the
+// brute intersector does and in its order (ascending ids, so that ties go the same way), but each
+// analytic kind in a loop of its own calling its shape test directly — spheres inline, d·d once
+// per ray — and triangles and Bézier pieces through PrimitiveSet, the watertight shear computed
+// only when there are any. intersect_surface leaves out a sphere's uv and derivatives (an atan2,
+// an acos, sines and cosines), which complete_hit adds when a texture needs them.
+class DirectIntersector final : public Intersector {
+public:
+    explicit DirectIntersector(Geometry&& g) : prims_(std::move(g)) {
+        stats_.primitives = prims_.live().size();
+        stats_.memory_bytes = prims_.memory_bytes();
+        const Geometry& geo = prims_.geometry();
+        first_sphere_ = prims_.triangle_count();
+        first_quadric_ = first_sphere_ + uint32_t(geo.spheres.size());
+        first_disk_ = first_quadric_ + uint32_t(geo.quadrics.size());
+        first_polygon_ = first_disk_ + uint32_t(geo.disks.size());
+        first_bezier_ = first_polygon_ + uint32_t(geo.polygons.size());
+        for (uint32_t p : prims_.live()) {
+            if (p < first_sphere_) triangles_.push_back(p);
+            if (p >= first_bezier_) pieces_.push_back(p);
+        }
+        polygon_2d_.resize(geo.polygon_vertices.size());
+        for (const Polygon& pg : geo.polygons) {
+            const int drop = polygon_drop_axis(pg.normal);
+            polygon_drop_.push_back(drop);
+            const int ax = drop == 0 ? 1 : 0, ay = drop == 2 ? 1 : 2;
+            for (uint32_t i = 0; i < pg.count; ++i) {
+                const Vec3f& v = geo.polygon_vertices[pg.first + i];
+                polygon_2d_[pg.first + i] = {v[ax], v[ay]};
+            }
+        }
+    }
+
+    bool intersect(const Ray& ray, Hit* hit) const override {
+        PrimHit best;
+        if (!nearest(ray, &best, hit)) return false;
+        prims_.finalize(ray, best, hit);
+        return true;
+    }
+
+    bool intersect_surface(const Ray& ray, Hit* hit) const override {
+        PrimHit best;
+        if (!nearest(ray, &best, hit)) return false;
+        if (best.prim < first_sphere_ || best.prim >= first_quadric_) {
+            prims_.finalize(ray, best, hit);  // complete at once
+            return true;
+        }
+        const uint32_t i = best.prim - first_sphere_;
+        const Sphere& s = prims_.geometry().spheres[i];
+        hit->t = best.t;
+        hit->kind = ShapeKind::kSphere;
+        hit->primitive = i;
+        hit->shape = s.shape;
+        hit->mesh = -1;
+        surface_sphere_point(s, ray, best.t, hit);
+        return true;
+    }
+
+    void complete_hit(const Ray& ray, Hit* hit) const override {
+        if (hit->kind != ShapeKind::kSphere) return;
+        surface_sphere(prims_.geometry().spheres[hit->primitive], ray, hit->t, hit);
+    }
+
+    bool occluded(const Ray& ray, float t_max) const override {
+        PrimHit best;
+        best.t = t_max;
+        return test<true>(ray, &best);
+    }
+
+    Kind kind() const override { return Kind::kBrute; }
+    BuildStats stats() const override { return stats_; }
+    const Geometry& geometry() const override { return prims_.geometry(); }
+
+private:
+    // The nearest hit into *best, the cost counters into *hit (as the brute intersector counts).
+    bool nearest(const Ray& ray, PrimHit* best, Hit* hit) const {
+        best->t = ray.t_max;
+        test<false>(ray, best);
+        hit->nodes_visited = 0;
+        hit->prims_tested = uint32_t(prims_.live().size());
+        return best->prim != ~0u;
+    }
+
+    // Every primitive over (t_min, best->t), then the planes; kAny: stop at the first hit.
+    template <bool kAny>
+    bool test(const Ray& ray, PrimHit* best) const {
+        const Geometry& geo = prims_.geometry();
+        const float t_min = ray.t_min;
+        bool any = false;
+        auto found = [&](float t, uint32_t prim) {
+            *best = {t, prim, 0, 0};
+            any = true;
+        };
+        auto through_set = [&](const std::vector<uint32_t>& ids) {
+            const WatertightRay wr(ray);
+            for (uint32_t p : ids) {
+                if (!prims_.intersect(p, ray, wr, t_min, best)) continue;
+                any = true;
+                if (kAny) return;
+            }
+        };
+        if (!triangles_.empty()) {
+            through_set(triangles_);
+            if (kAny && any) return true;
+        }
+        const float a = dot(ray.d, ray.d);
+        for (uint32_t i = 0; i < geo.spheres.size(); ++i) {
+            const Sphere& s = geo.spheres[i];
+            float t;
+            if (s.similarity ? intersect_sphere_at(s.world_center, s.world_radius, ray.o, ray.d, a,
+                                                   t_min, best->t, &t)
+                             : intersect_sphere(s, ray, t_min, best->t, &t)) {
+                found(t, first_sphere_ + i);
+                if (kAny) return true;
+            }
+        }
+        for (uint32_t i = 0; i < geo.quadrics.size(); ++i) {
+            float t;
+            if (intersect_quadric(geo.quadrics[i], ray, t_min, best->t, &t)) {
+                found(t, first_quadric_ + i);
+                if (kAny) return true;
+            }
+        }
+        for (uint32_t i = 0; i < geo.disks.size(); ++i) {
+            float t;
+            if (intersect_disk(geo.disks[i], ray, t_min, best->t, &t)) {
+                found(t, first_disk_ + i);
+                if (kAny) return true;
+            }
+        }
+        for (uint32_t i = 0; i < geo.polygons.size(); ++i) {
+            const Polygon& pg = geo.polygons[i];
+            float t;
+            if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min,
+                                  best->t, &t)) {
+                found(t, first_polygon_ + i);
+                if (kAny) return true;
+            }
+        }
+        if (!pieces_.empty()) {
+            through_set(pieces_);
+            if (kAny && any) return true;
+        }
+        if (prims_.has_planes() && prims_.intersect_planes(ray, t_min, best)) any = true;
+        return any;
+    }
+
+    PrimitiveSet prims_;
+    BuildStats stats_;
+    // PrimitiveSet's id ranges (primitives.h): triangles, spheres, quadrics, disks, polygons,
+    // Bézier pieces.
+    uint32_t first_sphere_ = 0, first_quadric_ = 0, first_disk_ = 0, first_polygon_ = 0,
+             first_bezier_ = 0;
+    std::vector<uint32_t> triangles_, pieces_;  // their live ids
+    std::vector<Vec2f> polygon_2d_;             // polygon vertices with the drop axis removed
+    std::vector<int> polygon_drop_;
+};
+
 }  // namespace
+
+std::unique_ptr<Intersector> make_direct_intersector(Geometry&& geometry) {
+    return std::make_unique<DirectIntersector>(std::move(geometry));
+}
 
 std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry) {
     return std::make_unique<BruteIntersector>(std::move(geometry));

@@ -38,6 +38,16 @@ public:
     virtual bool intersect(const Ray& ray, Hit* hit) const = 0;
     // Whether anything lies on the ray with t in (ray.t_min, t_max).
     virtual bool occluded(const Ray& ray, float t_max) const = 0;
+    // Lazy hit records, for renderers that need uv and ∂p/∂u, ∂p/∂v only on some surfaces (a
+    // texture): intersect_surface finds the hit intersect would, with the same t, p, ng, ns, ids
+    // and cost counters, but may leave uv, dpdu and dpdv unset; complete_hit then fills them in
+    // for that hit and the same ray (exactly the values intersect gives). By default the record
+    // is complete at once and complete_hit does nothing.
+    virtual bool intersect_surface(const Ray& ray, Hit* hit) const { return intersect(ray, hit); }
+    virtual void complete_hit(const Ray& ray, Hit* hit) const {
+        (void)ray;
+        (void)hit;
+    }
     virtual Kind kind() const = 0;
     virtual BuildStats stats() const = 0;
     // The geometry this structure was built over (its own copy).
@@ -48,7 +58,8 @@ public:
 // on the current thread arena). Throws candela::Error "built without Embree" for kEmbree when
 // Embree was not found at configure time.
 std::unique_ptr<Intersector> make_intersector(Kind kind, const Geometry& geometry);
-// kBvh on a scene of at most 8 primitives tests them all directly (no tree can do better).
+// kBvh on a scene of at most 8 primitives tests them all directly (no tree can do better), kind
+// kBrute: spheres in a loop of their own, lazy records for spheres (intersect_surface).
 std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry);
 
 }  // namespace candela::accel

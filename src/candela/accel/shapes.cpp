@@ -66,43 +66,18 @@ Bounds3f transformed_bounds(const Mat4& m, const Bounds3f& b) {
 bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max, float* t) {
     // Under a similarity, the world-space sphere has the same ray parameters t as the object-
     // space one (points map affinely), so it is intersected in world space.
-    const Vec3f o = s.similarity ? ray.o : transform_point(s.object_from_world, ray.o);
-    const Vec3f d = s.similarity ? ray.d : transform_vector(s.object_from_world, ray.d);
-    const Vec3f center = s.similarity ? s.world_center : s.center;
-    const float radius = s.similarity ? s.world_radius : s.radius;
-    // Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems
-    // ch. 7: the discriminant from the distance of the line to the centre (no b² − ac
-    // cancellation), the near root from the stable quadratic formula.
-    Vec3f f = o - center;
-    float a = dot(d, d);
-    if (!(a > 0)) return false;
-    float b = -dot(f, d);
-    Vec3f l = f + d * (b / a);
-    float r2 = radius * radius;
-    float disc = r2 - dot(l, l);
-    if (disc < 0) return false;
-    float c = dot(f, f) - r2;
-    float q = b + std::copysign(std::sqrt(a * disc), b);
-    float t0, t1;
-    if (q == 0) {
-        t0 = t1 = 0;
-    } else {
-        t0 = c / q;
-        t1 = q / a;
-    }
-    if (t0 > t1) std::swap(t0, t1);
-    if (t0 > t_min && t0 < t_max) {
-        *t = t0;
-        return true;
-    }
-    if (t1 > t_min && t1 < t_max) {
-        *t = t1;
-        return true;
-    }
-    return false;
+    if (s.similarity)
+        return intersect_sphere_at(s.world_center, s.world_radius, ray.o, ray.d, dot(ray.d, ray.d),
+                                   t_min, t_max, t);
+    const Vec3f o = transform_point(s.object_from_world, ray.o);
+    const Vec3f d = transform_vector(s.object_from_world, ray.d);
+    return intersect_sphere_at(s.center, s.radius, o, d, dot(d, d), t_min, t_max, t);
 }
 
-void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit) {
+namespace {
+
+// The hit's offset from the sphere's centre in object space, put back onto the surface.
+Vec3f sphere_offset(const Sphere& s, const Ray& ray, float t) {
     Vec3f q;
     if (s.similarity) {
         // The world-space offset from the centre, taken to object space (one transform per hit
@@ -116,19 +91,36 @@ void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit) {
     }
     float len = length(q);
     if (len > 0) q = q * (s.radius / len);  // back onto the surface (pbrt-v3 §3.9.4)
+    return q;
+}
+
+// p, ng and ns from the object-space offset q.
+void sphere_point(const Sphere& s, Vec3f q, Hit* hit) {
+    Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
+    hit->p = transform_point(s.world_from_object, s.center + q);
+    hit->ng = normalize(transform_normal(s.object_from_world, n));
+    hit->ns = hit->ng;
+}
+
+}  // namespace
+
+void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit) {
+    const Vec3f q = sphere_offset(s, ray, t);
+    sphere_point(s, q, hit);
     Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
     float phi = std::atan2(-q.z, q.x);
     if (phi < 0) phi += float(kTwoPi);
     float theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
-    hit->p = transform_point(s.world_from_object, s.center + q);
-    hit->ng = normalize(transform_normal(s.object_from_world, n));
-    hit->ns = hit->ng;
     hit->uv = {phi / float(kTwoPi), 1.0f - theta / kPi};
     Vec3f dpdu{q.z * float(kTwoPi), 0, -q.x * float(kTwoPi)};
     Vec3f dpdv = Vec3f{std::cos(theta) * std::cos(phi), -std::sin(theta),
                        -std::cos(theta) * std::sin(phi)} * (-kPi * s.radius);
     hit->dpdu = transform_vector(s.world_from_object, dpdu);
     hit->dpdv = transform_vector(s.world_from_object, dpdv);
+}
+
+void surface_sphere_point(const Sphere& s, const Ray& ray, float t, Hit* hit) {
+    sphere_point(s, sphere_offset(s, ray, t), hit);
 }
 
 bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t) {

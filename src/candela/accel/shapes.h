@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "candela/accel/geometry.h"
 #include "candela/accel/ray.h"
@@ -76,6 +77,40 @@ struct BezierPiece {
 // Each returns true on a hit with *t in (t_min, t_max). Where a shape needs its hit parameters
 // later they are written to *u, *v.
 bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max, float* t);
+// The sphere test itself, on a ray o + t·d in the sphere's own frame with a = d·d > 0 given (a
+// caller testing several spheres computes it once per ray). Haines et al., "Precision
+// Improvements for Ray/Sphere Intersection", Ray Tracing Gems ch. 7: the discriminant from the
+// distance of the line to the centre (no b² − ac cancellation), the near root from the stable
+// quadratic formula.
+inline bool intersect_sphere_at(Vec3f center, float radius, Vec3f o, Vec3f d, float a,
+                                float t_min, float t_max, float* t) {
+    if (!(a > 0)) return false;
+    const Vec3f f = o - center;
+    const float b = -dot(f, d);
+    const Vec3f l = f + d * (b / a);
+    const float r2 = radius * radius;
+    const float disc = r2 - dot(l, l);
+    if (disc < 0) return false;
+    const float c = dot(f, f) - r2;
+    const float q = b + std::copysign(std::sqrt(a * disc), b);
+    float t0, t1;
+    if (q == 0) {
+        t0 = t1 = 0;
+    } else {
+        t0 = c / q;
+        t1 = q / a;
+    }
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > t_min && t0 < t_max) {
+        *t = t0;
+        return true;
+    }
+    if (t1 > t_min && t1 < t_max) {
+        *t = t1;
+        return true;
+    }
+    return false;
+}
 bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t);
 bool intersect_disk(const Disk& d, const Ray& ray, float t_min, float t_max, float* t);
 bool intersect_plane(const Plane& p, const Ray& ray, float t_min, float t_max, float* t);
@@ -93,6 +128,9 @@ bool intersect_bezier(const BezierPiece& piece, const Ray& ray, float t_min, flo
 void surface_triangle(const TriangleMesh& mesh, uint32_t tri, const Vec3f v[3], float b1, float b2,
                       Hit* hit);
 void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit);
+// Only p, ng and ns of surface_sphere (the same values): uv and the derivatives take an atan2,
+// an acos and four sines and cosines, which a surface without a texture does not need.
+void surface_sphere_point(const Sphere& s, const Ray& ray, float t, Hit* hit);
 void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit);
 void surface_disk(const Disk& d, const Ray& ray, float t, Hit* hit);
 void surface_plane(const Plane& p, const Ray& ray, float t, Hit* hit);

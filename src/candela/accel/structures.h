@@ -8,6 +8,9 @@
 namespace candela::accel {
 
 std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry);
+// Brute force for a few primitives (make_intersector(kBvh) takes it for ≤ 8): the same hits as
+// make_brute_intersector, lazy records for spheres (Intersector::intersect_surface).
+std::unique_ptr<Intersector> make_direct_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry);
 // The BVH at a given node width, 4 (SSE2) or 8 (AVX2; throws candela::Error without it). The
 // default picks 8 where the processor has AVX2. For the tests, which check both.

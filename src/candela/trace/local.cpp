@@ -97,7 +97,7 @@ Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f 
 
 Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit) {
     Vec3f c = clamp01(lit);
-    if (sp.material && (sp.material->has_checker || sp.material->diffuse_texture >= 0))
+    if (textured(sp.material))
         c = c * texture_color(scene, sp.material, uv);
     return c;
 }

@@ -52,6 +52,12 @@ Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp);
 // pass one sample position at a time through this.
 Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<const Vec3f> shadow);
 
+// Whether the material's colour depends on uv (a diffuse texture or a checkerboard), so that a hit
+// on it needs its uv (accel::Intersector::complete_hit after intersect_surface).
+inline bool textured(const scene::Material* m) {
+    return m && (m->has_checker || m->diffuse_texture >= 0);
+}
+
 // The diffuse texture or checkerboard colour at uv (1 where the material has none), and the local
 // colour clamped and modulated by it.
 Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);

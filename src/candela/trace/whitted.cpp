@@ -62,13 +62,14 @@ public:
     Vec3f trace(const accel::Ray& ray, int level, Vec3f weight, const MediumStack& media,
                 uint64_t node, const PixelSampler& rng, Counters* counters) const {
         accel::Hit hit;
-        const bool found = accel_.intersect(ray, &hit);
+        const bool found = accel_.intersect_surface(ray, &hit);
         counters->cost += hit.nodes_visited + hit.prims_tested;
         if (!found) return environment_radiance(scene_, ray.d);
         counters->tree_depth = std::max(counters->tree_depth, level + 1);
 
         const Vec3f d = normalize(ray.d);
         const SurfacePoint sp = surface_point(ls_, hit, d);
+        if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
         const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters));
         const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
                               emitter_[size_t(hit.shape)];
@@ -191,7 +192,7 @@ private:
         Vec3f s(1);
         for (int k = 0; k < kMaxShadowCrossings; ++k) {
             accel::Hit h;
-            const bool blocked = accel_.intersect(ray, &h);
+            const bool blocked = accel_.intersect_surface(ray, &h);
             counters->cost += h.nodes_visited + h.prims_tested;
             if (!blocked || (L.shape >= 0 && h.shape == L.shape)) return s;
             const int mi = h.shape >= 0 && h.shape < int(scene_.shapes.size())
@@ -265,7 +266,7 @@ public:
             Vec3f c = tracer.trace(ray, 0, Vec3f(1), MediumStack{}, 1, rng, counters);
             if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
                 accel::Hit hit;
-                if (accel->intersect(ray, &hit)) {
+                if (accel->intersect_surface(ray, &hit)) {
                     const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
                     c = apply_fog(scene.fog, c, std::fabs(pe.z));
                 }
@@ -358,7 +359,8 @@ public:
                     // The film's depth and normal and the geometric AOVs: the centre ray.
                     const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
                     accel::Hit hit;
-                    if (!accel->intersect(ray, &hit)) continue;
+                    if (!accel->intersect_surface(ray, &hit)) continue;
+                    if (aov == Aov::kUv) accel->complete_hit(ray, &hit);
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
                     switch (aov) {
