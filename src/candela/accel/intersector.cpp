@@ -121,6 +121,11 @@ public:
         first_disk_ = first_quadric_ + uint32_t(geo.quadrics.size());
         first_polygon_ = first_disk_ + uint32_t(geo.disks.size());
         first_bezier_ = first_polygon_ + uint32_t(geo.polygons.size());
+        for (const Sphere& sp : geo.spheres)
+            untransformed_.push_back(sp.world_from_object == Mat4::identity() &&
+                                     sp.object_from_world == Mat4::identity());
+        counts_ = {uint32_t(geo.spheres.size()), uint32_t(geo.quadrics.size()),
+                   uint32_t(geo.disks.size()), uint32_t(geo.polygons.size())};
         for (uint32_t p : prims_.live()) {
             if (p < first_sphere_) triangles_.push_back(p);
             if (p >= first_bezier_) pieces_.push_back(p);
@@ -158,7 +163,11 @@ public:
         hit->primitive = i;
         hit->shape = s.shape;
         hit->mesh = -1;
-        surface_sphere_point(s, ray, best.t, hit);
+        if (untransformed_[i]) {
+            surface_sphere_point_untransformed(s, ray, best.t, hit);
+        } else {
+            surface_sphere_point(s, ray, best.t, hit);
+        }
         return true;
     }
 
@@ -210,7 +219,7 @@ private:
             if (kAny && any) return true;
         }
         const float a = dot(ray.d, ray.d);
-        for (uint32_t i = 0; i < geo.spheres.size(); ++i) {
+        for (uint32_t i = 0; i < counts_.spheres; ++i) {
             const Sphere& s = geo.spheres[i];
             float t;
             if (s.similarity ? intersect_sphere_at(s.world_center, s.world_radius, ray.o, ray.d, a,
@@ -220,21 +229,21 @@ private:
                 if (kAny) return true;
             }
         }
-        for (uint32_t i = 0; i < geo.quadrics.size(); ++i) {
+        for (uint32_t i = 0; i < counts_.quadrics; ++i) {
             float t;
             if (intersect_quadric(geo.quadrics[i], ray, t_min, best->t, &t)) {
                 found(t, first_quadric_ + i);
                 if (kAny) return true;
             }
         }
-        for (uint32_t i = 0; i < geo.disks.size(); ++i) {
+        for (uint32_t i = 0; i < counts_.disks; ++i) {
             float t;
             if (intersect_disk(geo.disks[i], ray, t_min, best->t, &t)) {
                 found(t, first_disk_ + i);
                 if (kAny) return true;
             }
         }
-        for (uint32_t i = 0; i < geo.polygons.size(); ++i) {
+        for (uint32_t i = 0; i < counts_.polygons; ++i) {
             const Polygon& pg = geo.polygons[i];
             float t;
             if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min,
@@ -260,6 +269,10 @@ private:
     std::vector<uint32_t> triangles_, pieces_;  // their live ids
     std::vector<Vec2f> polygon_2d_;             // polygon vertices with the drop axis removed
     std::vector<int> polygon_drop_;
+    std::vector<char> untransformed_;           // per sphere: world_from_object is the identity
+    struct {
+        uint32_t spheres = 0, quadrics = 0, disks = 0, polygons = 0;
+    } counts_;
 };
 
 }  // namespace

@@ -131,6 +131,9 @@ void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit);
 // Only p, ng and ns of surface_sphere (the same values): uv and the derivatives take an atan2,
 // an acos and four sines and cosines, which a surface without a texture does not need.
 void surface_sphere_point(const Sphere& s, const Ray& ray, float t, Hit* hit);
+// surface_sphere_point for a sphere whose world_from_object is the identity (a sphere given by
+// its centre and radius, the common case): the same values without the three transforms.
+void surface_sphere_point_untransformed(const Sphere& s, const Ray& ray, float t, Hit* hit);
 void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit);
 void surface_disk(const Disk& d, const Ray& ray, float t, Hit* hit);
 void surface_plane(const Plane& p, const Ray& ray, float t, Hit* hit);

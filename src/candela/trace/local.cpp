@@ -5,14 +5,37 @@
 
 namespace candela::trace {
 
+namespace {
+
+// A rotation and a translation: orthonormal 3×3 part (to float rounding), no projective row.
+bool rigid(const Mat4& m) {
+    if (!(m(3, 0) == 0 && m(3, 1) == 0 && m(3, 2) == 0 && m(3, 3) == 1)) return false;
+    constexpr float kTolerance = 1e-5f;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = i; j < 3; ++j) {
+            const float d = m(0, i) * m(0, j) + m(1, i) * m(1, j) + m(2, i) * m(2, j);
+            if (!(std::fabs(d - (i == j ? 1.0f : 0.0f)) <= kTolerance)) return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
 LocalShading::LocalShading(const scene::Scene& s, const Mat4& efw)
     : scene(&s), eye_from_world(efw) {
     if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
+    world_frame = rigid(eye_from_world);
+    frame_from_world = world_frame ? Mat4::identity() : eye_from_world;
     model.global_ambient = s.global_ambient;
     model.local_viewer = s.settings.local_viewer;
     model.highlight = s.settings.highlight;
+    if (world_frame) {
+        model.eye = transform_point(world_from_eye, {0, 0, 0});
+        model.view_axis = normalize(transform_vector(world_from_eye, {0, 0, 1}));
+    }
     for (const scene::Light& l : s.lights) {
-        shading::GLLight g = shading::to_gl_light(l, eye_from_world);
+        shading::GLLight g = shading::to_gl_light(l, frame_from_world);
         lights.push_back(g);
         shading::GLLight a = g;
         a.diffuse = a.specular = Vec3f(0);
@@ -27,8 +50,13 @@ LocalShading::LocalShading(const scene::Scene& s, const Mat4& efw)
 SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d) {
     const scene::Scene& scene = *ls.scene;
     SurfacePoint sp;
-    sp.p_eye = transform_point(ls.eye_from_world, hit.p);
-    sp.n_eye = normalize(transform_normal(ls.world_from_eye, hit.ns));
+    if (ls.world_frame) {
+        sp.p = hit.p;
+        sp.n = hit.ns;
+    } else {
+        sp.p = transform_point(ls.eye_from_world, hit.p);
+        sp.n = normalize(transform_normal(ls.world_from_eye, hit.ns));
+    }
     const int mi = hit.shape >= 0 && hit.shape < int(scene.shapes.size())
                        ? scene.shapes[hit.shape].material
                        : -1;
@@ -38,7 +66,7 @@ SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f 
     const scene::Material* m = sp.material;
     const bool transmissive = m && max_component(m->kt) > 0;
     if (sp.back && (scene.settings.two_sided_lighting || (m && m->two_sided) || transmissive)) {
-        sp.n_eye = -sp.n_eye;
+        sp.n = -sp.n;
         if (m && m->back >= 0 && m->back < int(ls.materials.size())) {
             sp.gl = &ls.materials[m->back];
             sp.material = &scene.materials[m->back];
@@ -48,17 +76,17 @@ SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f 
 }
 
 Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp) {
-    return shading::light_point(ls.model, ls.lights, *sp.gl, sp.p_eye, sp.n_eye).xyz();
+    return shading::light_point(ls.model, ls.lights, *sp.gl, sp.p, sp.n).xyz();
 }
 
 Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<const Vec3f> shadow) {
     Vec3f c = shading::emission_and_ambient(ls.model, *sp.gl);
     for (size_t i = 0; i < ls.lights.size(); ++i) {
         if (!(ls.ambient[i].ambient == Vec3f(0)))
-            c += shading::light_contribution(ls.model, ls.ambient[i], *sp.gl, sp.p_eye, sp.n_eye);
+            c += shading::light_contribution(ls.model, ls.ambient[i], *sp.gl, sp.p, sp.n);
         if (shadow[i] == Vec3f(0)) continue;
         c += shadow[i] *
-             shading::light_contribution(ls.model, ls.lit[i], *sp.gl, sp.p_eye, sp.n_eye);
+             shading::light_contribution(ls.model, ls.lit[i], *sp.gl, sp.p, sp.n);
     }
     return c;
 }

@@ -1,5 +1,6 @@
 // The local term of the ray-traced renderers: the OpenGL lighting equation of shading/ (the code
-// the rasterizer runs) evaluated at a ray hit, in eye space, with per-light shadow factors:
+// the rasterizer runs) evaluated at a ray hit, in eye space (or, for a rigid camera, in world
+// space with the same result: LocalShading), with per-light shadow factors:
 //
 //   I_local = e_m + a_m·a_s + Σ_i [ a_m·a_i·att_i·spot_i  +  S_i ⊙ I_i(diffuse + specular) ]
 //
@@ -18,12 +19,21 @@
 
 namespace candela::trace {
 
-// Per render: the scene's lights and materials in GL form, lights in eye space.
+// Per render: the scene's lights and materials in GL form, lights in the shading frame.
+//
+// The shading frame is eye space, where GL evaluates its lighting, or world space when the
+// camera's eye_from_world is rigid (a rotation and a translation, as gluLookAt builds it): the
+// equation takes only dot products and lengths of differences, which a rigid motion keeps, so
+// world space gives GL's eye-space result to float rounding without transforming every hit. The
+// viewer keeps GL's conventions there: the local viewer at the eye, the infinite one along the
+// eye's +z axis.
 struct LocalShading {
     const scene::Scene* scene = nullptr;
     Mat4 eye_from_world, world_from_eye;
-    shading::LightModel model;
-    std::vector<shading::GLLight> lights;      // as glLightfv stores them (eye space)
+    bool world_frame = false;   // shading in world space (a rigid camera)
+    Mat4 frame_from_world;      // the identity, or eye_from_world
+    shading::LightModel model;  // eye and view axis in the shading frame
+    std::vector<shading::GLLight> lights;      // as glLightfv stores them, in the shading frame
     std::vector<shading::GLLight> lit;         // the same without their ambient terms
     std::vector<shading::GLLight> ambient;     // only their ambient terms
     std::vector<shading::GLMaterial> materials;
@@ -32,13 +42,14 @@ struct LocalShading {
     LocalShading(const scene::Scene& scene, const Mat4& eye_from_world);
 };
 
-// What a hit needs for shading: its material in both vocabularies and the eye-space point and
-// normal. GL two-sided lighting (the scene's or the material's), and any transmissive material
-// (kt > 0, seen from inside), turn back faces round: the back material and the reversed normal.
+// What a hit needs for shading: its material in both vocabularies and the point and normal in the
+// shading frame. GL two-sided lighting (the scene's or the material's), and any transmissive
+// material (kt > 0, seen from inside), turn back faces round: the back material and the reversed
+// normal.
 struct SurfacePoint {
     const scene::Material* material = nullptr;  // null: the GL default material
     const shading::GLMaterial* gl = nullptr;
-    Vec3f p_eye, n_eye;
+    Vec3f p, n;         // in the shading frame (LocalShading::frame_from_world)
     bool back = false;  // the ray arrived at the back of the geometric normal
 };
 

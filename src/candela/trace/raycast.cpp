@@ -54,10 +54,11 @@ public:
                         continue;
                     }
                     const SurfacePoint sp = surface_point(ls, hit, ray.d);
-                    film.depth[i] = -sp.p_eye.z;
+                    const float z_eye = transform_point(camera.eye_from_world(), hit.p).z;
+                    film.depth[i] = -z_eye;
                     film.normal[i] = hit.ns;
                     Vec3f rgb = finish_local(scene, sp, hit.uv, local_unshadowed(ls, sp));
-                    rgb = apply_fog(scene.fog, rgb, std::fabs(sp.p_eye.z));
+                    rgb = apply_fog(scene.fog, rgb, std::fabs(z_eye));
                     switch (aov) {
                         case Aov::kNone: film.rgb[i] = rgb; break;
                         case Aov::kNormal: film.rgb[i] = hit.ns * 0.5f + Vec3f(0.5f); break;

@@ -150,13 +150,12 @@ private:
         Vec3f c = shading::emission_and_ambient(ls_.model, *sp.gl);
         for (size_t i = 0; i < lights_.size(); ++i) {
             if (!(ls_.ambient[i].ambient == Vec3f(0)))
-                c += shading::light_contribution(ls_.model, ls_.ambient[i], *sp.gl, sp.p_eye,
-                                                 sp.n_eye);
+                c += shading::light_contribution(ls_.model, ls_.ambient[i], *sp.gl, sp.p, sp.n);
             const ShadowLight& L = lights_[i];
             const int n = L.type == scene::LightType::kArea ? ws_.area_light_samples : 1;
             if (n <= 1) {
                 const Vec3f lc =
-                    shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p_eye, sp.n_eye);
+                    shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
                 c += lc * shadow(hit, L, L.position, counters);
                 continue;
@@ -167,9 +166,9 @@ private:
                 const Vec2f j = rng.uniform2(node_dimension(node, kAreaLight + i * 4096 + k));
                 const float a = (float(k % n) + j.x) / float(n), b = (float(k / n) + j.y) / float(n);
                 const Vec3f q = L.corner + L.u * a + L.v * b;
-                g.position = Vec4f(transform_point(ls_.eye_from_world, q), 1.0f);
+                g.position = Vec4f(transform_point(ls_.frame_from_world, q), 1.0f);
                 const Vec3f lc =
-                    shading::light_contribution(ls_.model, g, *sp.gl, sp.p_eye, sp.n_eye);
+                    shading::light_contribution(ls_.model, g, *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
                 sum += lc * shadow(hit, L, q, counters);
             }
@@ -347,8 +346,10 @@ public:
                                 j = {(float(k % nx) + u.x) / float(nx),
                                      (float(k / nx) + u.y) / float(ny)};
                             }
-                            c += sample(float(x) + j.x, float(y) + j.y, i, uint64_t(k),
-                                        rng.uniform2(kDimLens), &counters);
+                            // The lens position only matters for a thin lens.
+                            const Vec2f lens = ws.aperture > 0 ? rng.uniform2(kDimLens) : Vec2f{};
+                            c += sample(float(x) + j.x, float(y) + j.y, i, uint64_t(k), lens,
+                                        &counters);
                         }
                         c = c / float(spp);
                     }
