@@ -297,6 +297,64 @@ TEST(Accel, FewPrimitivesAreTestedDirectly) {
     EXPECT_EQ(agree, n);
 }
 
+// The direct intersector's one-pass transmittance against a walk from hit to hit with the brute
+// intersector (each crossing's shape multiplied in; a ray's interval restarted just past the hit),
+// on rays that do not meet two surfaces within that step of each other.
+TEST(Accel, DirectTransmittanceIsTheProductOverEveryCrossing) {
+    Geometry g;
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(-1, 1);
+    int shape = 0;
+    for (int i = 0; i < 3; ++i)
+        append_sphere(g, {u(rng), u(rng), u(rng)}, 0.3f + 0.2f * std::fabs(u(rng)), {}, shape++);
+    append_sphere(g, {0, 0, 0}, 1, scale({0.3f, 0.5f, 0.2f}) * translate({1, 0.5f, 0}), shape++);
+    Quadric q = make_cylinder(0.3f, -0.4f, 0.4f);
+    set_transform(q, translate({-0.5f, 0.3f, 0.2f}) * rotate(0.5f, {1, 0, 0}));
+    append_quadric(g, q, shape++);
+    append_disk(g, {0.2f, -0.5f, 0.1f}, {0.3f, 1, 0.2f}, 0.6f, 0.1f, shape++);
+    append_rectangle(g, {-1, -1, -0.9f}, {2, 0, 0}, {0, 2, 0.2f}, shape++);
+    append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, shape++);
+    const int opaque = 1;  // one shape blocks everything
+    std::vector<Vec3f> kt;
+    for (int i = 0; i < shape; ++i)
+        kt.push_back(i == opaque ? Vec3f(0) : Vec3f{0.9f, 0.7f + 0.05f * i, 0.5f});
+    const int ignore = 2;
+    auto brute = make_intersector(Kind::kBrute, g);
+    auto direct = make_direct_intersector(Geometry(g));
+    Vec3f unused;
+    EXPECT_FALSE(make_intersector(Kind::kBrute, g)->transmittance(Ray(), kt, -1, &unused));
+    int n = 0, agree = 0, blocked = 0, through = 0;
+    for (int i = 0; i < 4000; ++i) {
+        const Vec3f o{2 * u(rng), 2 * u(rng), 2 * u(rng)}, target{u(rng), u(rng), u(rng)};
+        const Ray r(o, (target - o) * 2.0f, 0, i % 2 ? 1.0f : INFINITY);
+        Vec3f expect(1);
+        bool clean = true;
+        Ray walk = r;
+        for (int k = 0; k < 64; ++k) {
+            Hit h;
+            if (!brute->intersect(walk, &h)) break;
+            const float step = 1e-3f * std::max(1.0f, h.t);
+            Hit next;
+            Ray probe = walk;
+            probe.t_min = h.t;
+            if (brute->intersect(probe, &next) && next.t < h.t + step) clean = false;
+            if (h.shape != ignore) expect = expect * kt[size_t(h.shape)];
+            walk.t_min = h.t + step;
+        }
+        if (!clean) continue;
+        ++n;
+        Vec3f got;
+        ASSERT_TRUE(direct->transmittance(r, kt, ignore, &got));
+        const Vec3f e = expect - got;
+        if (std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}) <= 1e-5f) ++agree;
+        if (max_component(expect) == 0) ++blocked;
+        else if (max_component(expect) < 1) ++through;
+    }
+    EXPECT_GE(agree, n * 999 / 1000);
+    EXPECT_GT(blocked, n / 20);
+    EXPECT_GT(through, n / 20);
+}
+
 TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
     Geometry g = mixed_scene(9);
     auto brute = make_intersector(Kind::kBrute, g);

@@ -182,6 +182,65 @@ public:
         return test<true>(ray, &best);
     }
 
+    // Each analytic primitive's crossings counted by asking for its next root after the last one
+    // on the same ray (a deterministic function of the ray, so the root found is never found
+    // again); planar ones cross once at most. Triangles would need their mesh's shape id, and
+    // Bézier pieces may cross many times: those scenes take the caller's walk.
+    bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
+                       Vec3f* out) const override {
+        if (!triangles_.empty() || !pieces_.empty()) return false;
+        const Geometry& geo = prims_.geometry();
+        const float t_min = ray.t_min, t_max = ray.t_max;
+        Vec3f s(1);
+        // Multiplies in one crossing of `shape`; false once nothing gets through.
+        auto cross = [&](int shape) {
+            if (shape == ignore) return true;
+            if (shape < 0 || size_t(shape) >= transmission.size()) return false;
+            s = s * transmission[size_t(shape)];
+            return max_component(s) > 0;
+        };
+        // Up to two crossings of a closed shape whose test(t_from, &t) finds the first root.
+        auto closed = [&](int shape, auto&& test) {
+            float t0, t1;
+            if (!test(t_min, &t0)) return true;
+            if (!cross(shape)) return false;
+            return !test(t0, &t1) || cross(shape);
+        };
+        const float a = dot(ray.d, ray.d);
+        for (uint32_t i = 0; i < counts_.spheres; ++i) {
+            const Sphere& sp = geo.spheres[i];
+            const bool through = closed(sp.shape, [&](float from, float* t) {
+                return sp.similarity ? intersect_sphere_at(sp.world_center, sp.world_radius, ray.o,
+                                                           ray.d, a, from, t_max, t)
+                                     : intersect_sphere(sp, ray, from, t_max, t);
+            });
+            if (!through) return *out = Vec3f(0), true;
+        }
+        for (uint32_t i = 0; i < counts_.quadrics; ++i) {
+            const Quadric& q = geo.quadrics[i];
+            const bool through = closed(q.shape, [&](float from, float* t) {
+                return intersect_quadric(q, ray, from, t_max, t);
+            });
+            if (!through) return *out = Vec3f(0), true;
+        }
+        float t;
+        for (uint32_t i = 0; i < counts_.disks; ++i)
+            if (intersect_disk(geo.disks[i], ray, t_min, t_max, &t) && !cross(geo.disks[i].shape))
+                return *out = Vec3f(0), true;
+        for (uint32_t i = 0; i < counts_.polygons; ++i) {
+            const Polygon& pg = geo.polygons[i];
+            if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max,
+                                  &t) &&
+                !cross(pg.shape))
+                return *out = Vec3f(0), true;
+        }
+        for (const Plane& pl : geo.planes)
+            if (intersect_plane(pl, ray, t_min, t_max, &t) && !cross(pl.shape))
+                return *out = Vec3f(0), true;
+        *out = s;
+        return true;
+    }
+
     Kind kind() const override { return Kind::kBrute; }
     BuildStats stats() const override { return stats_; }
     const Geometry& geometry() const override { return prims_.geometry(); }

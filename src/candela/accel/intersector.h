@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "candela/accel/geometry.h"
@@ -47,6 +48,20 @@ public:
     virtual void complete_hit(const Ray& ray, Hit* hit) const {
         (void)ray;
         (void)hit;
+    }
+    // Shadow feelers through transparent surfaces in one pass, where a structure offers it: into
+    // *out the product, over every crossing of a surface by the ray with t in (ray.t_min,
+    // ray.t_max), of transmission[shape] — a closed shape's entry and exit are two crossings, an
+    // opaque shape has transmission 0, shapes outside the table count as opaque, and `ignore`
+    // (say an area light's own quad, or −1) as fully transparent. Returns false where the
+    // structure does not offer it (the default); the caller then walks the feeler from hit to hit.
+    virtual bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
+                               Vec3f* out) const {
+        (void)ray;
+        (void)transmission;
+        (void)ignore;
+        (void)out;
+        return false;
     }
     virtual Kind kind() const = 0;
     virtual BuildStats stats() const = 0;

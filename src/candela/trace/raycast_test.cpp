@@ -7,6 +7,7 @@
 #include "candela/io/load.h"
 #include "candela/raster/renderer.h"
 #include "candela/shading/lighting.h"
+#include "candela/trace/local.h"
 #include "candela/trace/raycast.h"
 
 namespace candela::trace {
@@ -35,6 +36,64 @@ scene::Scene sphere_scene() {
     s.global_ambient = {0.1f, 0.1f, 0.1f};
     s.background = {0.1f, 0.2f, 0.3f};
     return s;
+}
+
+// LocalShading shades in world space for a rigid camera: the same colours as GL's eye-space
+// evaluation (lights through the model-view, viewer at the origin or along +z) to rounding, for
+// every light kind, both viewer conventions and both highlight models; eye space when the view
+// matrix is not rigid.
+TEST(Raycast, WorldSpaceShadingEqualsTheEyeSpaceEquation) {
+    scene::Scene s = sphere_scene();
+    s.camera.position = {1.5f, 2, 4};
+    s.camera.look_at = {0.2f, -0.1f, 0};
+    scene::Light spot;
+    spot.type = scene::LightType::kSpot;
+    spot.position = {-2, 2, 1};
+    spot.spot_direction = {1, -1, -0.5f};
+    spot.spot_cutoff_deg = 40;
+    spot.spot_exponent = 8;
+    spot.kl = 0.2f;
+    spot.ambient = {0.05f, 0.05f, 0.05f};
+    s.lights.push_back(spot);
+    scene::Light sun;
+    sun.type = scene::LightType::kDirectional;
+    sun.direction = {-0.3f, -1, -0.2f};
+    s.lights.push_back(sun);
+    const Mat4 eye = s.camera.eye_from_world();
+    for (bool local_viewer : {false, true}) {
+        for (scene::Highlight hl : {scene::Highlight::kBlinnPhong, scene::Highlight::kPhong}) {
+            s.settings.local_viewer = local_viewer;
+            s.settings.highlight = hl;
+            const LocalShading ls(s, eye);
+            EXPECT_TRUE(ls.world_frame);
+            std::vector<shading::GLLight> gl;
+            for (const scene::Light& l : s.lights) gl.push_back(shading::to_gl_light(l, eye));
+            shading::LightModel model;
+            model.global_ambient = s.global_ambient;
+            model.local_viewer = local_viewer;
+            model.highlight = hl;
+            const shading::GLMaterial m = shading::to_gl_material(s.materials[0]);
+            for (int i = 0; i < 200; ++i) {
+                // Points on the unit sphere facing every way.
+                const float a = 0.37f * float(i), b = std::acos(1 - 2 * (float(i) + 0.5f) / 200);
+                const Vec3f n{std::sin(b) * std::cos(a), std::cos(b), std::sin(b) * std::sin(a)};
+                accel::Hit hit;
+                hit.p = n;
+                hit.ng = hit.ns = n;
+                hit.shape = 0;
+                const SurfacePoint sp = surface_point(ls, hit, -n);
+                const Vec3f got = local_unshadowed(ls, sp);
+                const Vec3f want =
+                    shading::light_point(model, gl, m, transform_point(eye, n),
+                                         normalize(transform_normal(ls.world_from_eye, n)))
+                        .xyz();
+                EXPECT_NEAR(got.x, want.x, 2e-5f) << i;
+                EXPECT_NEAR(got.y, want.y, 2e-5f) << i;
+                EXPECT_NEAR(got.z, want.z, 2e-5f) << i;
+            }
+        }
+    }
+    EXPECT_FALSE(LocalShading(s, scale({1, 2, 1}) * eye).world_frame);
 }
 
 TEST(Raycast, CentrePixelMatchesTheLightingEquation) {

@@ -52,6 +52,11 @@ public:
             s.shape = l.type == scene::LightType::kArea ? l.shape : -1;
             lights_.push_back(s);
         }
+        // Each shape's transmission for the shadow feelers: its material's kt, 0 without one.
+        for (const scene::Shape& sh : scene.shapes)
+            shape_kt_.push_back(sh.material >= 0 && sh.material < int(scene.materials.size())
+                                    ? scene.materials[size_t(sh.material)].kt
+                                    : Vec3f(0));
         emitter_.assign(scene.shapes.size(), false);
         for (const scene::Light& l : scene.lights)
             if (l.shape >= 0 && l.shape < int(emitter_.size())) emitter_[size_t(l.shape)] = true;
@@ -189,6 +194,9 @@ private:
         accel::Ray ray = feeler(hit.p, hit.ng);
         if (!ws_.transmissive_shadows) return accel_.occluded(ray, ray.t_max) ? Vec3f(0) : Vec3f(1);
         Vec3f s(1);
+        // In one pass where the structure can (the product of kt over the crossings is the same
+        // in any order), else surface by surface, each feeler starting afresh on the far side.
+        if (accel_.transmittance(ray, shape_kt_, L.shape, &s)) return s;
         for (int k = 0; k < kMaxShadowCrossings; ++k) {
             accel::Hit h;
             const bool blocked = accel_.intersect_surface(ray, &h);
@@ -223,6 +231,7 @@ private:
     const LocalShading& ls_;
     const scene::WhittedSettings& ws_;
     std::vector<ShadowLight> lights_;
+    std::vector<Vec3f> shape_kt_;  // by shape id: the transmission of its material
     std::vector<bool> emitter_;
 };
 
