@@ -57,6 +57,8 @@ public:
             shape_kt_.push_back(sh.material >= 0 && sh.material < int(scene.materials.size())
                                     ? scene.materials[size_t(sh.material)].kt
                                     : Vec3f(0));
+        // A structure that offers the one-pass feeler tests every primitive once (brute force).
+        feeler_cost_ = uint32_t(accel.stats().primitives);
         emitter_.assign(scene.shapes.size(), false);
         for (const scene::Light& l : scene.lights)
             if (l.shape >= 0 && l.shape < int(emitter_.size())) emitter_[size_t(l.shape)] = true;
@@ -196,7 +198,10 @@ private:
         Vec3f s(1);
         // In one pass where the structure can (the product of kt over the crossings is the same
         // in any order), else surface by surface, each feeler starting afresh on the far side.
-        if (accel_.transmittance(ray, shape_kt_, L.shape, &s)) return s;
+        if (accel_.transmittance(ray, shape_kt_, L.shape, &s)) {
+            counters->cost += feeler_cost_;
+            return s;
+        }
         for (int k = 0; k < kMaxShadowCrossings; ++k) {
             accel::Hit h;
             const bool blocked = accel_.intersect_surface(ray, &h);
@@ -232,6 +237,7 @@ private:
     const scene::WhittedSettings& ws_;
     std::vector<ShadowLight> lights_;
     std::vector<Vec3f> shape_kt_;  // by shape id: the transmission of its material
+    uint32_t feeler_cost_ = 0;     // what a one-pass feeler adds to Counters::cost
     std::vector<bool> emitter_;
 };
 
@@ -246,11 +252,12 @@ public:
         if (w <= 0 || h <= 0) return film;
         film.depth.assign(size_t(w) * h, INFINITY);
         film.normal.assign(size_t(w) * h, Vec3f{});
-        std::vector<uint32_t> cost(size_t(w) * h, 0);
-        std::vector<int> tree(size_t(w) * h, 0);
-
         const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
         const Aov aov = ro.aov.empty() ? options_.aov : parse_aov(ro.aov);
+        // The per-pixel counters only where an AOV shows them (at 1080p they would be 16 MB
+        // filled by one thread before the parallel loop).
+        std::vector<uint32_t> cost(aov == Aov::kCost ? size_t(w) * h : 0, 0);
+        std::vector<int> tree(aov == Aov::kDepthTree ? size_t(w) * h : 0, 0);
         const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
         const scene::WhittedSettings& ws = scene.settings.whitted;
         const uint64_t seed = scene.settings.seed;
@@ -263,11 +270,10 @@ public:
                                 ? ws.focus_distance
                                 : length(scene.camera.look_at - scene.camera.position);
 
-        // One sample: the ray through film position (fx, fy), keyed by (pixel, sample) for the
-        // sampler; returns the colour with fog.
-        auto sample = [&](float fx, float fy, uint64_t pixel, uint64_t index, Vec2f lens,
+        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
+        // sample) key; returns the colour with fog.
+        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
                           Counters* counters) {
-            const PixelSampler rng(seed, pixel, index);
             const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
             int depth_before = counters->tree_depth;
             counters->tree_depth = 0;
@@ -299,9 +305,9 @@ public:
             // so that tiles sharing an edge trace the very same rays.
             auto lattice = [&](int X, int Y, Counters* counters) {
                 const uint64_t key = uint64_t(Y) * lattice_w + uint64_t(X);
-                const PixelSampler lens_rng(seed, key, 0);
-                return sample(float(X) / float(grid), float(Y) / float(grid), key, 0,
-                              lens_rng.uniform2(kDimLens), counters);
+                const PixelSampler rng(seed, key, 0);
+                return sample(float(X) / float(grid), float(Y) / float(grid), rng,
+                              rng.uniform2(kDimLens), counters);
             };
             // Whitted 1980, §4: the square with lattice corner (X, Y) and side s, corners c[4]
             // (top-left, top-right, bottom-left, bottom-right), split in four while they differ.
@@ -357,14 +363,13 @@ public:
                             }
                             // The lens position only matters for a thin lens.
                             const Vec2f lens = ws.aperture > 0 ? rng.uniform2(kDimLens) : Vec2f{};
-                            c += sample(float(x) + j.x, float(y) + j.y, i, uint64_t(k), lens,
-                                        &counters);
+                            c += sample(float(x) + j.x, float(y) + j.y, rng, lens, &counters);
                         }
                         c = c / float(spp);
                     }
                     film.rgb[i] = c;
-                    tree[i] = counters.tree_depth;
-                    cost[i] = counters.cost;
+                    if (!tree.empty()) tree[i] = counters.tree_depth;
+                    if (!cost.empty()) cost[i] = counters.cost;
 
                     // The film's depth and normal and the geometric AOVs: the centre ray.
                     const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
