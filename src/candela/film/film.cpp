@@ -1,9 +1,11 @@
 #include "candela/film/film.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 #include "candela/core/error.h"
+#include "candela/core/parallel.h"
 
 namespace candela::film {
 
@@ -55,11 +57,18 @@ uint8_t quantize(float v) {
 
 std::vector<uint8_t> to_srgb8(const Film& film, float exposure, ToneMap tm) {
     std::vector<uint8_t> out(film.rgb.size() * 3);
-    for (size_t i = 0; i < film.rgb.size(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            float v = film.rgb[i][c] * exposure;
-            out[i * 3 + c] = quantize(srgb_encode(tonemap(std::max(v, 0.0f), tm)));
-        }
+    // In parallel over blocks of pixels (a 1920 × 1080 image is 6 million pow()s); each value
+    // depends on its own pixel only.
+    constexpr size_t kBlock = 16384;
+    const size_t n = film.rgb.size();
+    parallel_for(int64_t((n + kBlock - 1) / kBlock), [&](int64_t b) {
+        const size_t end = std::min(n, (size_t(b) + 1) * kBlock);
+        for (size_t i = size_t(b) * kBlock; i < end; ++i)
+            for (int c = 0; c < 3; ++c) {
+                float v = film.rgb[i][c] * exposure;
+                out[i * 3 + c] = quantize(srgb_encode(tonemap(std::max(v, 0.0f), tm)));
+            }
+    });
     return out;
 }
 

@@ -1,10 +1,12 @@
 // Image files: an EXR with the film's AOVs as named channels reads back exactly (float32,
-// lossless), and unreadable HDR/EXR textures give a candela::Error naming the file.
+// lossless), so does a PNG (8-bit), and unreadable HDR/EXR textures give a candela::Error naming the file.
 #include "candela/io/image.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "candela/core/error.h"
 #include "support/file_fixture.h"
@@ -54,6 +56,33 @@ TEST_F(Image, ExrAovChannelsRoundTrip) {
     film::Film plain(2, 2, Vec3f(1));
     write_image(path, plain);
     EXPECT_EQ(read_exr_channels(path).size(), 3u);
+}
+
+// The PNG writer (zlib, Up filter) reads back byte for byte with stb_image, at sizes with one row
+// and one column too; write_image's PNG is the film's sRGB encoding.
+TEST_F(Image, PngRoundTripsExactly) {
+    for (auto [w, h] : {std::pair{37, 23}, std::pair{1, 9}, std::pair{64, 1}}) {
+        std::vector<uint8_t> rgb(size_t(w) * h * 3);
+        uint32_t x = 12345;
+        for (uint8_t& b : rgb) {
+            x = x * 1664525u + 1013904223u;
+            b = uint8_t(x >> 24);
+        }
+        const std::string path = (dir_ / "rgb.png").string();
+        write_png(path, w, h, rgb);
+        int rw = 0, rh = 0;
+        EXPECT_EQ(read_png8(path, &rw, &rh), rgb);
+        EXPECT_EQ(rw, w);
+        EXPECT_EQ(rh, h);
+    }
+    film::Film f(3, 2, Vec3f(0.25f));
+    f.at(1, 1) = {2, -1, 0.5f};
+    const std::string path = (dir_ / "film.png").string();
+    write_image(path, f);
+    int rw = 0, rh = 0;
+    EXPECT_EQ(read_png8(path, &rw, &rh), film::to_srgb8(f, 1, film::ToneMap::kClamp));
+    EXPECT_THROW(write_png(path, 2, 2, std::vector<uint8_t>(5)), Error);
+    EXPECT_THROW(write_png((dir_ / "no" / "such" / "dir.png").string(), 1, 1, {1, 2, 3}), Error);
 }
 
 TEST_F(Image, BadHdrAndExrAreErrors) {
