@@ -194,7 +194,7 @@ public:
         Vec3f s(1);
         // Multiplies in one crossing of `shape`; false once nothing gets through.
         auto cross = [&](int shape) {
-            if (shape == ignore) return true;
+            if (ignore >= 0 && shape == ignore) return true;
             if (shape < 0 || size_t(shape) >= transmission.size()) return false;
             s = s * transmission[size_t(shape)];
             return max_component(s) > 0;
