@@ -230,6 +230,131 @@ TEST(Accel, EveryStructureMatchesBruteForceOnMixedShapes) {
     }
 }
 
+bool same_vec(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+// The few-primitive path of make_intersector(kBvh) (make_direct_intersector, any count here):
+// bit for bit the brute intersector's hits, occluded() agreeing, and its lazy records — the hit
+// of intersect_surface, then complete_hit — the very same values.
+TEST(Accel, DirectIntersectorIsBruteForceBitForBit) {
+    for (uint32_t seed : {3u, 8u}) {
+        Geometry g = mixed_scene(seed);
+        std::vector<Ray> rays = random_rays(g, seed + 40, 3000);
+        auto brute = make_intersector(Kind::kBrute, g);
+        auto direct = make_direct_intersector(Geometry(g));
+        expect_same(*brute, *direct, rays, true);
+        int mismatches = 0;
+        for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
+            Hit a, b, c;
+            const bool ha = brute->intersect(rays[i], &a);
+            const bool hb = direct->intersect(rays[i], &b);
+            const bool hc = direct->intersect_surface(rays[i], &c);
+            bool ok = ha == hb && ha == hc && a.prims_tested == c.prims_tested;
+            if (ok && ha) {
+                ok = a.t == b.t && a.t == c.t && a.shape == c.shape && a.kind == c.kind &&
+                     a.primitive == c.primitive && a.mesh == c.mesh && same_vec(a.p, c.p) &&
+                     same_vec(a.ng, c.ng) && same_vec(a.ns, c.ns) && same_vec(a.p, b.p) &&
+                     same_vec(a.dpdu, b.dpdu) && a.uv.x == b.uv.x && a.uv.y == b.uv.y;
+                direct->complete_hit(rays[i], &c);
+                ok = ok && a.uv.x == c.uv.x && a.uv.y == c.uv.y && same_vec(a.dpdu, c.dpdu) &&
+                     same_vec(a.dpdv, c.dpdv) && same_vec(a.p, c.p) && same_vec(a.ng, c.ng);
+            }
+            if (!ok) {
+                ++mismatches;
+                ADD_FAILURE() << "ray " << i << ": brute " << ha << " kind " << int(a.kind)
+                              << " prim " << a.primitive << " t=" << a.t << " vs direct " << hb
+                              << "/" << hc << " kind " << int(c.kind) << " prim " << c.primitive
+                              << " t=" << c.t;
+            }
+        }
+        EXPECT_EQ(mismatches, 0);
+    }
+}
+
+// make_intersector(kBvh) takes the direct path for a scene of a few primitives, and its hits are
+// those of the brute intersector there too.
+TEST(Accel, FewPrimitivesAreTestedDirectly) {
+    Geometry g;
+    append_sphere(g, {0, 0, 0}, 1, {}, 0);
+    append_sphere(g, {0.5f, 0.2f, 0.1f}, 0.3f, scale({1, 2, 1}), 1);  // not a similarity
+    append_rectangle(g, {-2, -1, -2}, {4, 0, 0}, {0, 0, 4}, 2);
+    append_disk(g, {0, 1.5f, 0}, {0, 1, 0}, 0.5f, 0.1f, 3);
+    append_plane(g, {0, -3, 0}, {0, 1, 0}, 4);
+    auto bvh = make_intersector(Kind::kBvh, g);
+    EXPECT_EQ(bvh->kind(), Kind::kBrute);
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> u(-3, 3);
+    auto brute = make_intersector(Kind::kBrute, g);
+    int agree = 0, n = 5000;
+    for (int i = 0; i < n; ++i) {
+        Vec3f o{u(rng), u(rng), u(rng)}, target{u(rng) / 3, u(rng) / 3, u(rng) / 3};
+        Ray r(o, target - o);
+        Hit a, b;
+        const bool ha = brute->intersect(r, &a), hb = bvh->intersect_surface(r, &b);
+        if (ha == hb && (!ha || (a.t == b.t && a.shape == b.shape && same_vec(a.p, b.p))))
+            ++agree;
+        EXPECT_EQ(brute->occluded(r, 1.0f), bvh->occluded(r, 1.0f));
+    }
+    EXPECT_EQ(agree, n);
+}
+
+// The direct intersector's one-pass transmittance against a walk from hit to hit with the brute
+// intersector (each crossing's shape multiplied in; a ray's interval restarted just past the hit),
+// on rays that do not meet two surfaces within that step of each other.
+TEST(Accel, DirectTransmittanceIsTheProductOverEveryCrossing) {
+    Geometry g;
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(-1, 1);
+    int shape = 0;
+    for (int i = 0; i < 3; ++i)
+        append_sphere(g, {u(rng), u(rng), u(rng)}, 0.3f + 0.2f * std::fabs(u(rng)), {}, shape++);
+    append_sphere(g, {0, 0, 0}, 1, scale({0.3f, 0.5f, 0.2f}) * translate({1, 0.5f, 0}), shape++);
+    Quadric q = make_cylinder(0.3f, -0.4f, 0.4f);
+    set_transform(q, translate({-0.5f, 0.3f, 0.2f}) * rotate(0.5f, {1, 0, 0}));
+    append_quadric(g, q, shape++);
+    append_disk(g, {0.2f, -0.5f, 0.1f}, {0.3f, 1, 0.2f}, 0.6f, 0.1f, shape++);
+    append_rectangle(g, {-1, -1, -0.9f}, {2, 0, 0}, {0, 2, 0.2f}, shape++);
+    append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, shape++);
+    const int opaque = 1;  // one shape blocks everything
+    std::vector<Vec3f> kt;
+    for (int i = 0; i < shape; ++i)
+        kt.push_back(i == opaque ? Vec3f(0) : Vec3f{0.9f, 0.7f + 0.05f * i, 0.5f});
+    const int ignore = 2;
+    auto brute = make_intersector(Kind::kBrute, g);
+    auto direct = make_direct_intersector(Geometry(g));
+    Vec3f unused;
+    EXPECT_FALSE(make_intersector(Kind::kBrute, g)->transmittance(Ray(), kt, -1, &unused));
+    int n = 0, agree = 0, blocked = 0, through = 0;
+    for (int i = 0; i < 4000; ++i) {
+        const Vec3f o{2 * u(rng), 2 * u(rng), 2 * u(rng)}, target{u(rng), u(rng), u(rng)};
+        const Ray r(o, (target - o) * 2.0f, 0, i % 2 ? 1.0f : INFINITY);
+        Vec3f expect(1);
+        bool clean = true;
+        Ray walk = r;
+        for (int k = 0; k < 64; ++k) {
+            Hit h;
+            if (!brute->intersect(walk, &h)) break;
+            const float step = 1e-3f * std::max(1.0f, h.t);
+            Hit next;
+            Ray probe = walk;
+            probe.t_min = h.t;
+            if (brute->intersect(probe, &next) && next.t < h.t + step) clean = false;
+            if (h.shape != ignore) expect = expect * kt[size_t(h.shape)];
+            walk.t_min = h.t + step;
+        }
+        if (!clean) continue;
+        ++n;
+        Vec3f got;
+        ASSERT_TRUE(direct->transmittance(r, kt, ignore, &got));
+        const Vec3f e = expect - got;
+        if (std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}) <= 1e-5f) ++agree;
+        if (max_component(expect) == 0) ++blocked;
+        else if (max_component(expect) < 1) ++through;
+    }
+    EXPECT_GE(agree, n * 999 / 1000);
+    EXPECT_GT(blocked, n / 20);
+    EXPECT_GT(through, n / 20);
+}
+
 TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
     Geometry g = mixed_scene(9);
     auto brute = make_intersector(Kind::kBrute, g);

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "candela/accel/geometry.h"
@@ -38,6 +39,30 @@ public:
     virtual bool intersect(const Ray& ray, Hit* hit) const = 0;
     // Whether anything lies on the ray with t in (ray.t_min, t_max).
     virtual bool occluded(const Ray& ray, float t_max) const = 0;
+    // Lazy hit records, for renderers that need uv and ∂p/∂u, ∂p/∂v only on some surfaces (a
+    // texture): intersect_surface finds the hit intersect would, with the same t, p, ng, ns, ids
+    // and cost counters, but may leave uv, dpdu and dpdv unset; complete_hit then fills them in
+    // for that hit and the same ray (exactly the values intersect gives). By default the record
+    // is complete at once and complete_hit does nothing.
+    virtual bool intersect_surface(const Ray& ray, Hit* hit) const { return intersect(ray, hit); }
+    virtual void complete_hit(const Ray& ray, Hit* hit) const {
+        (void)ray;
+        (void)hit;
+    }
+    // Shadow feelers through transparent surfaces in one pass, where a structure offers it: into
+    // *out the product, over every crossing of a surface by the ray with t in (ray.t_min,
+    // ray.t_max), of transmission[shape] — a closed shape's entry and exit are two crossings, an
+    // opaque shape has transmission 0, shapes outside the table count as opaque, and `ignore`
+    // (say an area light's own quad, or −1) as fully transparent. Returns false where the
+    // structure does not offer it (the default); the caller then walks the feeler from hit to hit.
+    virtual bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
+                               Vec3f* out) const {
+        (void)ray;
+        (void)transmission;
+        (void)ignore;
+        (void)out;
+        return false;
+    }
     virtual Kind kind() const = 0;
     virtual BuildStats stats() const = 0;
     // The geometry this structure was built over (its own copy).
@@ -48,7 +73,8 @@ public:
 // on the current thread arena). Throws candela::Error "built without Embree" for kEmbree when
 // Embree was not found at configure time.
 std::unique_ptr<Intersector> make_intersector(Kind kind, const Geometry& geometry);
-// kBvh on a scene of at most 8 primitives tests them all directly (no tree can do better).
+// kBvh on a scene of at most 8 primitives tests them all directly (no tree can do better), kind
+// kBrute: spheres in a loop of their own, lazy records for spheres (intersect_surface).
 std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry);
 
 }  // namespace candela::accel

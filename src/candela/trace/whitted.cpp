@@ -52,6 +52,13 @@ public:
             s.shape = l.type == scene::LightType::kArea ? l.shape : -1;
             lights_.push_back(s);
         }
+        // Each shape's transmission for the shadow feelers: its material's kt, 0 without one.
+        for (const scene::Shape& sh : scene.shapes)
+            shape_kt_.push_back(sh.material >= 0 && sh.material < int(scene.materials.size())
+                                    ? scene.materials[size_t(sh.material)].kt
+                                    : Vec3f(0));
+        // A structure that offers the one-pass feeler tests every primitive once (brute force).
+        feeler_cost_ = uint32_t(accel.stats().primitives);
         emitter_.assign(scene.shapes.size(), false);
         for (const scene::Light& l : scene.lights)
             if (l.shape >= 0 && l.shape < int(emitter_.size())) emitter_[size_t(l.shape)] = true;
@@ -62,13 +69,14 @@ public:
     Vec3f trace(const accel::Ray& ray, int level, Vec3f weight, const MediumStack& media,
                 uint64_t node, const PixelSampler& rng, Counters* counters) const {
         accel::Hit hit;
-        const bool found = accel_.intersect(ray, &hit);
+        const bool found = accel_.intersect_surface(ray, &hit);
         counters->cost += hit.nodes_visited + hit.prims_tested;
         if (!found) return environment_radiance(scene_, ray.d);
         counters->tree_depth = std::max(counters->tree_depth, level + 1);
 
         const Vec3f d = normalize(ray.d);
         const SurfacePoint sp = surface_point(ls_, hit, d);
+        if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
         const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters));
         const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
                               emitter_[size_t(hit.shape)];
@@ -149,13 +157,12 @@ private:
         Vec3f c = shading::emission_and_ambient(ls_.model, *sp.gl);
         for (size_t i = 0; i < lights_.size(); ++i) {
             if (!(ls_.ambient[i].ambient == Vec3f(0)))
-                c += shading::light_contribution(ls_.model, ls_.ambient[i], *sp.gl, sp.p_eye,
-                                                 sp.n_eye);
+                c += shading::light_contribution(ls_.model, ls_.ambient[i], *sp.gl, sp.p, sp.n);
             const ShadowLight& L = lights_[i];
             const int n = L.type == scene::LightType::kArea ? ws_.area_light_samples : 1;
             if (n <= 1) {
                 const Vec3f lc =
-                    shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p_eye, sp.n_eye);
+                    shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
                 c += lc * shadow(hit, L, L.position, counters);
                 continue;
@@ -166,9 +173,9 @@ private:
                 const Vec2f j = rng.uniform2(node_dimension(node, kAreaLight + i * 4096 + k));
                 const float a = (float(k % n) + j.x) / float(n), b = (float(k / n) + j.y) / float(n);
                 const Vec3f q = L.corner + L.u * a + L.v * b;
-                g.position = Vec4f(transform_point(ls_.eye_from_world, q), 1.0f);
+                g.position = Vec4f(transform_point(ls_.frame_from_world, q), 1.0f);
                 const Vec3f lc =
-                    shading::light_contribution(ls_.model, g, *sp.gl, sp.p_eye, sp.n_eye);
+                    shading::light_contribution(ls_.model, g, *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
                 sum += lc * shadow(hit, L, q, counters);
             }
@@ -189,9 +196,15 @@ private:
         accel::Ray ray = feeler(hit.p, hit.ng);
         if (!ws_.transmissive_shadows) return accel_.occluded(ray, ray.t_max) ? Vec3f(0) : Vec3f(1);
         Vec3f s(1);
+        // In one pass where the structure can (the product of kt over the crossings is the same
+        // in any order), else surface by surface, each feeler starting afresh on the far side.
+        if (accel_.transmittance(ray, shape_kt_, L.shape, &s)) {
+            counters->cost += feeler_cost_;
+            return s;
+        }
         for (int k = 0; k < kMaxShadowCrossings; ++k) {
             accel::Hit h;
-            const bool blocked = accel_.intersect(ray, &h);
+            const bool blocked = accel_.intersect_surface(ray, &h);
             counters->cost += h.nodes_visited + h.prims_tested;
             if (!blocked || (L.shape >= 0 && h.shape == L.shape)) return s;
             const int mi = h.shape >= 0 && h.shape < int(scene_.shapes.size())
@@ -223,6 +236,8 @@ private:
     const LocalShading& ls_;
     const scene::WhittedSettings& ws_;
     std::vector<ShadowLight> lights_;
+    std::vector<Vec3f> shape_kt_;  // by shape id: the transmission of its material
+    uint32_t feeler_cost_ = 0;     // what a one-pass feeler adds to Counters::cost
     std::vector<bool> emitter_;
 };
 
@@ -237,11 +252,12 @@ public:
         if (w <= 0 || h <= 0) return film;
         film.depth.assign(size_t(w) * h, INFINITY);
         film.normal.assign(size_t(w) * h, Vec3f{});
-        std::vector<uint32_t> cost(size_t(w) * h, 0);
-        std::vector<int> tree(size_t(w) * h, 0);
-
         const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
         const Aov aov = ro.aov.empty() ? options_.aov : parse_aov(ro.aov);
+        // The per-pixel counters only where an AOV shows them (at 1080p they would be 16 MB
+        // filled by one thread before the parallel loop).
+        std::vector<uint32_t> cost(aov == Aov::kCost ? size_t(w) * h : 0, 0);
+        std::vector<int> tree(aov == Aov::kDepthTree ? size_t(w) * h : 0, 0);
         const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
         const scene::WhittedSettings& ws = scene.settings.whitted;
         const uint64_t seed = scene.settings.seed;
@@ -254,18 +270,17 @@ public:
                                 ? ws.focus_distance
                                 : length(scene.camera.look_at - scene.camera.position);
 
-        // One sample: the ray through film position (fx, fy), keyed by (pixel, sample) for the
-        // sampler; returns the colour with fog.
-        auto sample = [&](float fx, float fy, uint64_t pixel, uint64_t index, Vec2f lens,
+        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
+        // sample) key; returns the colour with fog.
+        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
                           Counters* counters) {
-            const PixelSampler rng(seed, pixel, index);
             const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
             int depth_before = counters->tree_depth;
             counters->tree_depth = 0;
             Vec3f c = tracer.trace(ray, 0, Vec3f(1), MediumStack{}, 1, rng, counters);
             if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
                 accel::Hit hit;
-                if (accel->intersect(ray, &hit)) {
+                if (accel->intersect_surface(ray, &hit)) {
                     const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
                     c = apply_fog(scene.fog, c, std::fabs(pe.z));
                 }
@@ -290,9 +305,9 @@ public:
             // so that tiles sharing an edge trace the very same rays.
             auto lattice = [&](int X, int Y, Counters* counters) {
                 const uint64_t key = uint64_t(Y) * lattice_w + uint64_t(X);
-                const PixelSampler lens_rng(seed, key, 0);
-                return sample(float(X) / float(grid), float(Y) / float(grid), key, 0,
-                              lens_rng.uniform2(kDimLens), counters);
+                const PixelSampler rng(seed, key, 0);
+                return sample(float(X) / float(grid), float(Y) / float(grid), rng,
+                              rng.uniform2(kDimLens), counters);
             };
             // Whitted 1980, §4: the square with lattice corner (X, Y) and side s, corners c[4]
             // (top-left, top-right, bottom-left, bottom-right), split in four while they differ.
@@ -346,19 +361,21 @@ public:
                                 j = {(float(k % nx) + u.x) / float(nx),
                                      (float(k / nx) + u.y) / float(ny)};
                             }
-                            c += sample(float(x) + j.x, float(y) + j.y, i, uint64_t(k),
-                                        rng.uniform2(kDimLens), &counters);
+                            // The lens position only matters for a thin lens.
+                            const Vec2f lens = ws.aperture > 0 ? rng.uniform2(kDimLens) : Vec2f{};
+                            c += sample(float(x) + j.x, float(y) + j.y, rng, lens, &counters);
                         }
                         c = c / float(spp);
                     }
                     film.rgb[i] = c;
-                    tree[i] = counters.tree_depth;
-                    cost[i] = counters.cost;
+                    if (!tree.empty()) tree[i] = counters.tree_depth;
+                    if (!cost.empty()) cost[i] = counters.cost;
 
                     // The film's depth and normal and the geometric AOVs: the centre ray.
                     const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
                     accel::Hit hit;
-                    if (!accel->intersect(ray, &hit)) continue;
+                    if (!accel->intersect_surface(ray, &hit)) continue;
+                    if (aov == Aov::kUv) accel->complete_hit(ray, &hit);
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
                     switch (aov) {
