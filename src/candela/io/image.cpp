@@ -7,7 +7,7 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <stb/stb_image.h>
-#include <zlib.h>
+#include <stb/stb_image_write.h>
 
 #include <algorithm>
 #include <cstring>
@@ -28,53 +28,20 @@ std::string extension(const std::string& path) {
 }
 }  // namespace
 
-namespace {
-
-void put_u32(std::string& out, uint32_t v) {
-    const char b[4] = {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
-    out.append(b, 4);
-}
-
-// One PNG chunk: length, type, data, CRC-32 of type and data (PNG spec §5.3).
-void put_chunk(std::string& out, const char* type, const uint8_t* data, size_t n) {
-    put_u32(out, uint32_t(n));
-    const size_t start = out.size();
-    out.append(type, 4);
-    out.append(reinterpret_cast<const char*>(data), n);
-    put_u32(out, uint32_t(crc32(0, reinterpret_cast<const Bytef*>(out.data() + start),
-                                uInt(out.size() - start))));
-}
-
-}  // namespace
-
-// 8-bit RGB, every row with the Up filter, deflated by zlib at its fastest level: stb_image_write
-// (its own deflate, five filters tried per row) took about 0.6 s for a 1920 × 1080 render —
-// serial time after a parallel render — for a file of the same size.
+// 8-bit RGB through stb_image_write with every row's filter fixed to Up and a short match search:
+// the library's defaults (five filters tried per row, compression level 8) took about twice as
+// long on a 1920 × 1080 render — serial time after a parallel render — for a file 9 % smaller.
+// The settings are libstb's globals, set once, before the first write.
 void write_png(const std::string& path, int w, int h, const std::vector<uint8_t>& rgb8) {
     if (w <= 0 || h <= 0 || rgb8.size() != size_t(w) * h * 3)
         throw Error(path + ": image data has the wrong size");
-    const size_t stride = size_t(w) * 3;
-    std::vector<uint8_t> filtered((stride + 1) * size_t(h));
-    for (size_t y = 0; y < size_t(h); ++y) {
-        uint8_t* row = &filtered[y * (stride + 1)];
-        const uint8_t* cur = &rgb8[y * stride];
-        row[0] = 2;  // Up: each byte minus the one above it (the row above row 0 is zeros)
-        for (size_t i = 0; i < stride; ++i)
-            row[1 + i] = uint8_t(cur[i] - (y > 0 ? cur[i - stride] : 0));
-    }
-    uLongf zlen = compressBound(uLong(filtered.size()));
-    std::vector<uint8_t> z(zlen);
-    if (compress2(z.data(), &zlen, filtered.data(), uLong(filtered.size()), Z_BEST_SPEED) != Z_OK)
-        throw Error(path + ": cannot compress PNG data");
-    std::string png("\x89PNG\r\n\x1a\n", 8);
-    uint8_t ihdr[13] = {uint8_t(w >> 24), uint8_t(w >> 16), uint8_t(w >> 8), uint8_t(w),
-                        uint8_t(h >> 24), uint8_t(h >> 16), uint8_t(h >> 8), uint8_t(h),
-                        8, 2, 0, 0, 0};  // 8 bits, RGB, deflate, adaptive filtering, no interlace
-    put_chunk(png, "IHDR", ihdr, sizeof ihdr);
-    put_chunk(png, "IDAT", z.data(), zlen);
-    put_chunk(png, "IEND", nullptr, 0);
-    std::ofstream f(path, std::ios::binary);
-    if (!f.write(png.data(), std::streamsize(png.size())) || !f.flush())
+    static const bool configured = [] {
+        stbi_write_force_png_filter = 2;       // Up: each byte minus the one above it
+        stbi_write_png_compression_level = 2;  // shorter match search; the file grows ~9 %
+        return true;
+    }();
+    (void)configured;
+    if (!stbi_write_png(path.c_str(), w, h, 3, rgb8.data(), w * 3))
         throw Error(path + ": cannot write PNG (does the folder exist and is it writable?)");
 }
 

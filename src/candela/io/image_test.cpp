@@ -58,7 +58,7 @@ TEST_F(Image, ExrAovChannelsRoundTrip) {
     EXPECT_EQ(read_exr_channels(path).size(), 3u);
 }
 
-// The PNG writer (zlib, Up filter) reads back byte for byte with stb_image, at sizes with one row
+// The PNG writer (stb_image_write, Up filter) reads back byte for byte with stb_image, at sizes with one row
 // and one column too; write_image's PNG is the film's sRGB encoding.
 TEST_F(Image, PngRoundTripsExactly) {
     for (auto [w, h] : {std::pair{37, 23}, std::pair{1, 9}, std::pair{64, 1}}) {
