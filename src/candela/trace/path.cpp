@@ -34,6 +34,22 @@ enum Purpose : uint64_t {
     kBsdf = 1, kRoulette = 2, kLightSelect = 3, kBsdfLobe = 4, kLightSample = 16
 };
 
+// The dimensions of one path vertex, their hashes computed once per render (sampler.h).
+struct VertexDimensions {
+    SampleDimension bsdf, roulette, light_select, bsdf_lobe, light_sample;
+    VertexDimensions() = default;
+    explicit VertexDimensions(uint64_t node)
+        : bsdf(node_dimension(node, kBsdf)),
+          roulette(node_dimension(node, kRoulette)),
+          light_select(node_dimension(node, kLightSelect)),
+          bsdf_lobe(node_dimension(node, kBsdfLobe)),
+          light_sample(node_dimension(node, kLightSample)) {}
+};
+
+// Vertices past this many are rare enough (max_depth is 8 by default) to hash their dimensions
+// when they are reached.
+constexpr int kTabulatedNodes = 64;
+
 class Tracer {
 public:
     Tracer(const scene::Scene& scene, const accel::Intersector& accel,
@@ -45,7 +61,10 @@ public:
           max_depth_(std::max(0, scene.settings.path.max_depth)),
           roulette_depth_(std::max(0, scene.settings.path.roulette_depth)),
           nee_(strategy != PathStrategy::kBsdf),
-          bsdf_hits_(strategy != PathStrategy::kLight) {}
+          bsdf_hits_(strategy != PathStrategy::kLight) {
+        for (int node = 0; node <= std::min(max_depth_, kTabulatedNodes); ++node)
+            dimensions_.emplace_back(uint64_t(node));
+    }
 
     // The radiance arriving along `ray` from the first surface it hits.
     Vec3f radiance(accel::Ray ray, const PixelSampler& rng) const {
@@ -61,12 +80,14 @@ public:
         if (max_depth_ < 1) return {};  // a path of depth 0 sees emission only
         const SurfaceBsdf bsdf(n, n, Bsdf{LambertBxdf{kd}});
         constexpr uint64_t kNode = 1;
-        Vec3f L = direct(p, n, n, bsdf, kNode, rng);
+        VertexDimensions scratch;
+        const VertexDimensions& dims = dimensions(kNode, &scratch);
+        Vec3f L = direct(p, n, n, bsdf, dims, rng);
         const BsdfSample s = bsdf.sample(0, u);
         const float cos_i = dot(s.wi, n);
         if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i > 0)) return L;
         Vec3f beta = s.f * (cos_i / s.pdf);
-        if (!roulette(0, kNode, rng, &beta)) return L;
+        if (!roulette(0, dims, rng, &beta)) return L;
         return L + trace(accel::spawn_ray(p, n, s.wi), rng, beta, s.pdf, 1);
     }
 
@@ -76,6 +97,7 @@ private:
     Vec3f trace(accel::Ray ray, const PixelSampler& rng, Vec3f beta, float bsdf_pdf,
                 int first_depth) const {
         Vec3f L;
+        VertexDimensions scratch;
         for (int depth = first_depth;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
@@ -106,19 +128,19 @@ private:
             const Vec3f n_out = bsdfs_.shading_normal(m, hit, front ? n : -n);  // normal map
             n = front ? n_out : -n_out;
             const SurfaceBsdf bsdf(n_out, -d, bsdfs_.make(m, hit.uv));
-            const uint64_t node = uint64_t(depth) + 1;
+            const VertexDimensions& dims = dimensions(uint64_t(depth) + 1, &scratch);
 
-            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, node, rng);
+            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, dims, rng);
 
-            const BsdfSample s = bsdf.sample(rng.uniform(node_dimension(node, kBsdfLobe)),
-                                             rng.uniform2(node_dimension(node, kBsdf)));
+            const BsdfSample s =
+                bsdf.sample(rng.uniform(dims.bsdf_lobe), rng.uniform2(dims.bsdf));
             // A reflected wi must leave on the arriving side of both normals, a transmitted one
             // on the other side of both.
             const float cos_i = dot(s.wi, n);
             if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, ng) > 0)) break;
             beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
             bsdf_pdf = s.delta() ? 0 : s.pdf;  // after a delta bounce an emitter counts fully
-            if (!roulette(depth, node, rng, &beta)) break;
+            if (!roulette(depth, dims, rng, &beta)) break;
             ray = accel::spawn_ray(hit.p, ng, s.wi);
         }
         return L;
@@ -126,12 +148,13 @@ private:
 
     // Russian roulette after the bounce at `depth`: false ends the path; a survivor's
     // throughput is divided by its survival probability.
-    bool roulette(int depth, uint64_t node, const PixelSampler& rng, Vec3f* beta) const {
+    bool roulette(int depth, const VertexDimensions& dims, const PixelSampler& rng,
+                  Vec3f* beta) const {
         if (depth + 1 < roulette_depth_) return true;
         const float survive = std::min(1.0f, max_component(*beta));
         if (!(survive > 0)) return false;
         if (survive < 1) {
-            if (rng.uniform(node_dimension(node, kRoulette)) >= survive) return false;
+            if (rng.uniform(dims.roulette) >= survive) return false;
             *beta = *beta / survive;
         }
         return true;
@@ -154,8 +177,8 @@ private:
 
     // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
     // MIS-weighted against the BSDF's pdf.
-    Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf, uint64_t node,
-                 const PixelSampler& rng) const {
+    Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
+                 const VertexDimensions& dims, const PixelSampler& rng) const {
         Vec3f c;
         for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
@@ -186,8 +209,8 @@ private:
             c += f * e * std::fabs(cos_s);
         }
         if (!nee_ || !lights_.has_emitters()) return c;
-        const LightSample ls = lights_.sample(p, rng.uniform(node_dimension(node, kLightSelect)),
-                                              rng.uniform2(node_dimension(node, kLightSample)));
+        const LightSample ls =
+            lights_.sample(p, rng.uniform(dims.light_select), rng.uniform2(dims.light_sample));
         if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
         const float cos_s = dot(n, ls.wi);
         if (!(cos_s * dot(ng, ls.wi) > 0)) return c;  // both normals agree on wi's side
@@ -201,8 +224,16 @@ private:
         return c;
     }
 
+    // The dimensions of vertex `node`: from the table, or hashed into *scratch past its end.
+    const VertexDimensions& dimensions(uint64_t node, VertexDimensions* scratch) const {
+        if (node < dimensions_.size()) return dimensions_[node];
+        *scratch = VertexDimensions(node);
+        return *scratch;
+    }
+
     const scene::Scene& scene_;
     const accel::Intersector& accel_;
+    std::vector<VertexDimensions> dimensions_;  // indexed by node
     LightSet lights_;
     MaterialBsdfs bsdfs_;
     int max_depth_, roulette_depth_;
@@ -257,6 +288,7 @@ public:
         // by construction at every power of two.
         const int nx = std::max(1, int(std::sqrt(double(spp))));
         const int ny = (spp + nx - 1) / nx;
+        const SampleDimension pixel_dimension(kDimPixel);
         // Splatting (film/filter.h) without races: a tile owns its pixels and accumulates into
         // a private buffer that covers its pixels and an apron of `apron` pixels around them.
         // The buffer starts from the film's running sums of its own pixels; after the pass
@@ -298,9 +330,9 @@ public:
                             const PixelSampler rng(seed, i, uint64_t(k), sampler);
                             Vec2f j{0.5f, 0.5f};
                             if (sampler == scene::SamplerKind::kSobol) {
-                                j = rng.uniform2(kDimPixel);
+                                j = rng.uniform2(pixel_dimension);
                             } else if (spp > 1) {
-                                const Vec2f u = rng.uniform2(kDimPixel);
+                                const Vec2f u = rng.uniform2(pixel_dimension);
                                 j = {(float(k % nx) + u.x) / float(nx),
                                      (float(k / nx) + u.y) / float(ny)};
                             }

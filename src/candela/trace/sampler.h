@@ -40,7 +40,7 @@ inline uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
     return x;
 }
 
-inline uint32_t reverse_bits(uint32_t x) {
+constexpr uint32_t reverse_bits(uint32_t x) {
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
     x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
@@ -54,13 +54,57 @@ inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
 
 // The first two Sobol dimensions of `index` as 32-bit fractions: dimension 0 is the bit reversal;
 // dimension 1 has direction numbers v_1 = 2^31, v_k = v_{k−1} ⊕ (v_{k−1} >> 1).
-inline uint32_t sobol_dim0(uint32_t index) { return reverse_bits(index); }
-inline uint32_t sobol_dim1(uint32_t index) {
+constexpr uint32_t sobol_dim0(uint32_t index) { return reverse_bits(index); }
+constexpr uint32_t sobol_dim1(uint32_t index) {
     uint32_t x = 0, v = 0x80000000u;
     for (; index; index >>= 1, v ^= v >> 1)
         if (index & 1) x ^= v;
     return x;
 }
+
+// sobol_dim1 is linear over GF(2) in the index's bits, so it is the XOR of one table entry per
+// byte of the index: four lookups instead of a loop over up to 32 bits (a scrambled index has
+// all 32). The tables hold the results bit-reversed — the order the Owen scramble works in.
+class SobolDim1Tables {
+public:
+    constexpr SobolDim1Tables() {
+        for (uint32_t byte = 0; byte < 4; ++byte)
+            for (uint32_t b = 0; b < 256; ++b)
+                table_[byte][b] = reverse_bits(sobol_dim1(b << (8 * byte)));
+    }
+    // reverse_bits(sobol_dim1(index)).
+    constexpr uint32_t reversed(uint32_t index) const {
+        return table_[0][index & 0xFF] ^ table_[1][(index >> 8) & 0xFF] ^
+               table_[2][(index >> 16) & 0xFF] ^ table_[3][index >> 24];
+    }
+
+private:
+    uint32_t table_[4][256] = {};
+};
+
+inline constexpr SobolDim1Tables kSobolDim1Tables{};  // built at compile time
+
+// A dimension's share of the sampler's hashes, which depends on the dimension alone: a renderer
+// that draws from the same dimensions at every pixel sample (a path vertex's, say) computes these
+// once instead of at every draw. PixelSampler gives the same numbers for a SampleDimension as for
+// its plain index.
+struct SampleDimension {
+    uint64_t independent = 0;  // uniform(), independent sampler
+    uint64_t sobol_1d = 0;     // uniform(), Sobol
+    uint64_t sobol_2d = 0;     // uniform2(), Sobol
+    uint64_t independent_x = 0, independent_y = 0;  // uniform2(), independent: 2d and 2d + 1
+
+    SampleDimension() = default;
+    explicit SampleDimension(uint64_t dimension)
+        : independent(hash_independent(dimension)),
+          sobol_1d(mix64(dimension + 0x3C6EF372FE94F82Bull)),
+          sobol_2d(mix64(dimension + 0xA54FF53A5F1D36F1ull)),
+          independent_x(hash_independent(2 * dimension)),
+          independent_y(hash_independent(2 * dimension + 1)) {}
+
+private:
+    static uint64_t hash_independent(uint64_t d) { return mix64(d + 0x632BE59BD9B4E019ull); }
+};
 
 class PixelSampler {
 public:
@@ -68,33 +112,45 @@ public:
                  scene::SamplerKind kind = scene::SamplerKind::kIndependent)
         : pixel_key_(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ pixel)),
           key_(mix64(pixel_key_ ^ sample)),
-          index_(uint32_t(sample)),
+          index_reversed_(reverse_bits(uint32_t(sample))),
           sobol_(kind == scene::SamplerKind::kSobol) {}
 
-    float uniform(uint64_t dimension) const {
+    float uniform(uint64_t dimension) const { return uniform(SampleDimension(dimension)); }
+    Vec2f uniform2(uint64_t dimension) const { return uniform2(SampleDimension(dimension)); }
+
+    float uniform(const SampleDimension& d) const {
         if (sobol_) {
-            const uint64_t h = mix64(pixel_key_ ^ mix64(dimension + 0x3C6EF372FE94F82Bull));
-            const uint32_t i = nested_uniform_scramble(index_, uint32_t(h));
-            return to_float(nested_uniform_scramble(sobol_dim0(i), uint32_t(h >> 32)));
+            const uint64_t h = mix64(pixel_key_ ^ d.sobol_1d);
+            // nested_uniform_scramble(sobol_dim0(i), s) with the reversals that cancel taken out.
+            return to_float(reverse_bits(laine_karras_permutation(index(uint32_t(h)),
+                                                                  uint32_t(h >> 32))));
         }
-        return float(mix64(key_ ^ mix64(dimension + 0x632BE59BD9B4E019ull)) >> 40) * 0x1p-24f;
+        return hashed(d.independent);
     }
-    Vec2f uniform2(uint64_t dimension) const {
+    Vec2f uniform2(const SampleDimension& d) const {
         if (sobol_) {
-            const uint64_t h = mix64(pixel_key_ ^ mix64(dimension + 0xA54FF53A5F1D36F1ull));
-            const uint32_t i = nested_uniform_scramble(index_, uint32_t(h));
+            const uint64_t h = mix64(pixel_key_ ^ d.sobol_2d);
+            const uint32_t i = index(uint32_t(h));
             const uint64_t s = mix64(h);
-            return {to_float(nested_uniform_scramble(sobol_dim0(i), uint32_t(s))),
-                    to_float(nested_uniform_scramble(sobol_dim1(i), uint32_t(s >> 32)))};
+            return {to_float(reverse_bits(laine_karras_permutation(i, uint32_t(s)))),
+                    to_float(reverse_bits(laine_karras_permutation(
+                        kSobolDim1Tables.reversed(i), uint32_t(s >> 32))))};
         }
-        return {uniform(2 * dimension), uniform(2 * dimension + 1)};
+        return {hashed(d.independent_x), hashed(d.independent_y)};
     }
 
 private:
     static float to_float(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
+    // The shuffled sample index: nested_uniform_scramble(sample, seed).
+    uint32_t index(uint32_t seed) const {
+        return reverse_bits(laine_karras_permutation(index_reversed_, seed));
+    }
+    float hashed(uint64_t dimension_hash) const {
+        return float(mix64(key_ ^ dimension_hash) >> 40) * 0x1p-24f;
+    }
 
     uint64_t pixel_key_, key_;
-    uint32_t index_;
+    uint32_t index_reversed_;
     bool sobol_;
 };
 

@@ -24,6 +24,66 @@ TEST(Sampler, SobolDirectionNumbers) {
     EXPECT_EQ(reverse_bits(0x12345678u), 0x1E6A2C48u);
 }
 
+// The byte tables are the loop's sobol_dim1, bit-reversed, for every bit pattern tried.
+TEST(Sampler, SobolDim1TablesAgreeWithTheLoop) {
+    uint64_t z = 1;
+    for (int i = 0; i < 100000; ++i) {
+        z = mix64(z);
+        const uint32_t index = i < 256 ? uint32_t(i) : uint32_t(z);
+        ASSERT_EQ(kSobolDim1Tables.reversed(index), reverse_bits(sobol_dim1(index))) << index;
+    }
+}
+
+// The sampler's numbers are the textbook composition (Burley 2020: shuffle the index by a nested
+// uniform scramble, then Owen-scramble each Sobol coordinate; the independent hash of the key and
+// the dimension) — the shortcuts it takes (cancelled reversals, the dimension-1 tables, hashes
+// per dimension computed once in a SampleDimension) change no bit.
+TEST(Sampler, ShortcutsGiveTheReferenceNumbers) {
+    auto to_float = [](uint32_t x) { return float(x >> 8) * 0x1p-24f; };
+    uint64_t z = 7;
+    for (int n = 0; n < 20000; ++n) {
+        const uint64_t seed = (z = mix64(z)) & 0xFFFF, pixel = (z = mix64(z)) & 0xFFFFF;
+        const uint64_t sample = n < 1000 ? uint64_t(n) : (z = mix64(z)) & 0xFFFFFF;
+        const uint64_t dim = n % 3 == 0 ? uint64_t(n % 7) : (z = mix64(z));
+        const uint64_t pixel_key = mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ pixel);
+        const uint64_t key = mix64(pixel_key ^ sample);
+        const SampleDimension d(dim);
+        // Sobol, 1D.
+        {
+            const uint64_t h = mix64(pixel_key ^ mix64(dim + 0x3C6EF372FE94F82Bull));
+            const uint32_t i = nested_uniform_scramble(uint32_t(sample), uint32_t(h));
+            const float want = to_float(nested_uniform_scramble(sobol_dim0(i), uint32_t(h >> 32)));
+            const PixelSampler s(seed, pixel, sample, scene::SamplerKind::kSobol);
+            ASSERT_EQ(s.uniform(dim), want);
+            ASSERT_EQ(s.uniform(d), want);
+        }
+        // Sobol, 2D.
+        {
+            const uint64_t h = mix64(pixel_key ^ mix64(dim + 0xA54FF53A5F1D36F1ull));
+            const uint32_t i = nested_uniform_scramble(uint32_t(sample), uint32_t(h));
+            const uint64_t t = mix64(h);
+            const Vec2f want{to_float(nested_uniform_scramble(sobol_dim0(i), uint32_t(t))),
+                             to_float(nested_uniform_scramble(sobol_dim1(i), uint32_t(t >> 32)))};
+            const PixelSampler s(seed, pixel, sample, scene::SamplerKind::kSobol);
+            ASSERT_EQ(s.uniform2(dim).x, want.x);
+            ASSERT_EQ(s.uniform2(dim).y, want.y);
+            ASSERT_EQ(s.uniform2(d).x, want.x);
+            ASSERT_EQ(s.uniform2(d).y, want.y);
+        }
+        // Independent.
+        {
+            auto u = [&](uint64_t x) {
+                return float(mix64(key ^ mix64(x + 0x632BE59BD9B4E019ull)) >> 40) * 0x1p-24f;
+            };
+            const PixelSampler s(seed, pixel, sample);
+            ASSERT_EQ(s.uniform(dim), u(dim));
+            ASSERT_EQ(s.uniform(d), u(dim));
+            ASSERT_EQ(s.uniform2(d).x, u(2 * dim));
+            ASSERT_EQ(s.uniform2(d).y, u(2 * dim + 1));
+        }
+    }
+}
+
 TEST(Sampler, SobolPairsAreZeroTwoNets) {
     for (const uint64_t pixel : {0ull, 7ull, 123456ull}) {
         for (const uint64_t dim : {uint64_t(kDimPixel), uint64_t(5), uint64_t(987654321)}) {
