@@ -61,6 +61,37 @@ float Distribution1D::pdf(float x) const {
     return func_[i] / (integral_ > 0 ? integral_ : 1.0f);
 }
 
+AliasTable::AliasTable(const std::vector<float>& w) : bins_(w.size()) {
+    const size_t n = w.size();
+    if (n == 0) return;
+    double sum = 0;
+    for (float x : w) sum += x > 0 ? double(x) : 0.0;
+    // Each bin's share of the mean, n·p_i; bins under 1 ("small") are topped up by an alias
+    // ("large") that gives away what they lack (Vose 1991).
+    std::vector<double> share(n);
+    for (size_t i = 0; i < n; ++i) {
+        const double p = sum > 0 ? (w[i] > 0 ? double(w[i]) / sum : 0.0) : 1.0 / double(n);
+        bins_[i].p = float(p);
+        share[i] = p * double(n);
+    }
+    std::vector<uint32_t> small, large;
+    for (size_t i = 0; i < n; ++i) (share[i] < 1 ? small : large).push_back(uint32_t(i));
+    while (!small.empty() && !large.empty()) {
+        const uint32_t s = small.back(), l = large.back();
+        small.pop_back();
+        bins_[s].q = float(share[s]);
+        bins_[s].alias = l;
+        share[l] -= 1 - share[s];
+        if (share[l] < 1) {
+            large.pop_back();
+            small.push_back(l);
+        }
+    }
+    // What is left is 1 up to rounding: those bins keep their own index.
+    for (uint32_t i : small) bins_[i].q = 1, bins_[i].alias = i;
+    for (uint32_t i : large) bins_[i].q = 1, bins_[i].alias = i;
+}
+
 Distribution2D::Distribution2D(const std::vector<float>& f, int nu, int nv) {
     conditional_.reserve(size_t(nv));
     std::vector<float> rows(static_cast<size_t>(nv));

@@ -93,13 +93,14 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
                 tri_v0_.push_back(p0);
                 tri_e1_.push_back(e1);
                 tri_e2_.push_back(e2);
+                tri_n_.push_back(normalize(cross(e1, e2)));
                 areas.push_back(a);
                 e.area += a;
             }
             e.count = uint32_t(tri_v0_.size()) - e.first;
             if (e.count == 0 || !(e.area > 0)) continue;
-            e.cdf = uint32_t(mesh_cdf_.size());
-            mesh_cdf_.emplace_back(std::move(areas));
+            e.cdf = uint32_t(mesh_triangles_.size());
+            mesh_triangles_.emplace_back(areas);
         } else {
             continue;
         }
@@ -146,7 +147,7 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
 
     std::vector<float> powers;
     for (const Emitter& e : emitters_) powers.push_back(e.power);
-    select_ = Distribution1D(std::move(powers));
+    select_ = AliasTable(powers);
 
     for (const scene::Light& l : scene.lights) {
         if (l.type == scene::LightType::kArea) continue;  // its quad is an emitter already
@@ -165,15 +166,15 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
 
 LightSample LightSet::sample(Vec3f ref, float u_select, Vec2f u) const {
     if (emitters_.empty()) return {};
-    float p_select = 0;
-    const size_t i = select_.sample_discrete(u_select, &p_select);
-    LightSample s = sample_emitter(i, ref, u);
-    s.pdf *= p_select;
+    float u_piece = 0;
+    const size_t i = select_.sample(u_select, &u_piece);
+    LightSample s = sample_emitter(i, ref, u_piece, u);
+    s.pdf *= select_.probability(i);
     s.light = int(i);
     return s;
 }
 
-LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
+LightSample LightSet::sample_emitter(size_t i, Vec3f ref, float u_piece, Vec2f u) const {
     LightSample s;
     const Emitter& e = emitters_[i];
     Vec3f p, n;  // a point on a finite emitter and its normal; the area pdf 1/A
@@ -184,17 +185,13 @@ LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
             n = e.n;
             break;
         case EmitterKind::kMesh: {
-            // Reuse u.x: pick the triangle, and the position within its bin is a fresh uniform.
-            size_t t = 0;
-            const Distribution1D& cdf = mesh_cdf_[e.cdf];
-            const float x = cdf.sample(u.x, nullptr, &t) * float(cdf.size()) - float(t);
-            const float ux = std::clamp(x, 0.0f, 0.99999994f);
-            // Uniform barycentrics (pbrt-v4 §6.5.4, the square-root warp).
-            const float su = std::sqrt(ux);
+            // A triangle in proportion to its area, then a uniform point in it: uniform over
+            // the mesh's area. Uniform barycentrics: pbrt-v4 §6.5.4, the square-root warp.
+            const size_t k = e.first + mesh_triangles_[e.cdf].sample(u_piece);
+            const float su = std::sqrt(u.x);
             const float b1 = 1 - su, b2 = u.y * su;
-            const size_t k = e.first + t;
             p = tri_v0_[k] + tri_e1_[k] * b1 + tri_e2_[k] * b2;
-            n = normalize(cross(tri_e1_[k], tri_e2_[k]));
+            n = tri_n_[k];
             break;
         }
         case EmitterKind::kSphere: {

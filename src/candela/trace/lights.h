@@ -14,7 +14,7 @@
 //   - delta lights: point, spot and directional, with radiant intensity π·I (DESIGN.md "Light
 //     units").
 // Next-event estimation picks one emitter per sample with probability proportional to its power
-// (a CDF, Distribution1D): Φ = 2π·A·lum(Le) for a two-sided emitter of area A, and
+// (an alias table, distribution.h — constant time however many lights): Φ = 2π·A·lum(Le) for a two-sided emitter of area A, and
 // π·R²·4π·lum(mean L) for the environment with R the radius of the scene's bounding sphere (pbrt
 // §12.5, "Phi"). Delta lights are few and noise-free: the path tracer evaluates every one of them
 // at every vertex instead of selecting among them, so its direct light from point, spot and
@@ -44,7 +44,7 @@ struct Emitter {
     Vec3f center;        // sphere (world space)
     float radius = 0;
     uint32_t first = 0, count = 0;  // mesh: its triangles in LightSet's triangle arrays
-    uint32_t cdf = 0;               // mesh: its area CDF in LightSet
+    uint32_t cdf = 0;               // mesh: its triangle table (by area) in LightSet
 };
 
 struct DeltaLight {
@@ -75,10 +75,12 @@ public:
 
     // The probability that sample() picks emitter i.
     float pdf_select(size_t i) const { return select_.probability(i); }
-    // Picks one emitter by power with u_select and samples a point/direction on it with u.
+    // Picks one emitter by power with u_select (and, on a mesh, a triangle by area with what the
+    // choice left of u_select) and samples a point/direction on it with u.
     LightSample sample(Vec3f ref, float u_select, Vec2f u) const;
-    // The same for a given emitter; the pdf excludes the selection probability.
-    LightSample sample_emitter(size_t i, Vec3f ref, Vec2f u) const;
+    // The same for a given emitter, u_piece choosing a mesh's triangle; the pdf excludes the
+    // selection probability.
+    LightSample sample_emitter(size_t i, Vec3f ref, float u_piece, Vec2f u) const;
 
     // The emitter index of a shape, or −1 if BSDF sampling alone finds it.
     int light_of_shape(int shape) const {
@@ -98,11 +100,12 @@ private:
     std::vector<Emitter> emitters_;
     std::vector<DeltaLight> deltas_;
     std::vector<int> light_of_shape_;
-    Distribution1D select_;
+    AliasTable select_;
     int environment_ = -1;  // index in emitters_
-    // Mesh triangles in world space (v0, v1 − v0, v2 − v0) and, per mesh, the CDF over them.
-    std::vector<Vec3f> tri_v0_, tri_e1_, tri_e2_;
-    std::vector<Distribution1D> mesh_cdf_;  // indexed by Emitter::cdf
+    // Mesh triangles in world space (v0, v1 − v0, v2 − v0, the unit normal) and, per mesh, the
+    // table that picks one by area.
+    std::vector<Vec3f> tri_v0_, tri_e1_, tri_e2_, tri_n_;
+    std::vector<AliasTable> mesh_triangles_;  // indexed by Emitter::cdf
     const scene::Texture* env_map_ = nullptr;
     Distribution2D env_dist_;
     float env_intensity_ = 1, env_rotation_ = 0;

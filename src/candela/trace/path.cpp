@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "candela/core/parallel.h"
@@ -37,7 +38,6 @@ enum Purpose : uint64_t {
 // The dimensions of one path vertex, their hashes computed once per render (sampler.h).
 struct VertexDimensions {
     SampleDimension bsdf, roulette, light_select, bsdf_lobe, light_sample;
-    VertexDimensions() = default;
     explicit VertexDimensions(uint64_t node)
         : bsdf(node_dimension(node, kBsdf)),
           roulette(node_dimension(node, kRoulette)),
@@ -80,7 +80,7 @@ public:
         if (max_depth_ < 1) return {};  // a path of depth 0 sees emission only
         const SurfaceBsdf bsdf(n, n, Bsdf{LambertBxdf{kd}});
         constexpr uint64_t kNode = 1;
-        VertexDimensions scratch;
+        std::optional<VertexDimensions> scratch;
         const VertexDimensions& dims = dimensions(kNode, &scratch);
         Vec3f L = direct(p, n, n, bsdf, dims, rng);
         const BsdfSample s = bsdf.sample(0, u);
@@ -97,7 +97,7 @@ private:
     Vec3f trace(accel::Ray ray, const PixelSampler& rng, Vec3f beta, float bsdf_pdf,
                 int first_depth) const {
         Vec3f L;
-        VertexDimensions scratch;
+        std::optional<VertexDimensions> scratch;
         for (int depth = first_depth;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
@@ -225,10 +225,10 @@ private:
     }
 
     // The dimensions of vertex `node`: from the table, or hashed into *scratch past its end.
-    const VertexDimensions& dimensions(uint64_t node, VertexDimensions* scratch) const {
+    const VertexDimensions& dimensions(uint64_t node,
+                                       std::optional<VertexDimensions>* scratch) const {
         if (node < dimensions_.size()) return dimensions_[node];
-        *scratch = VertexDimensions(node);
-        return *scratch;
+        return scratch->emplace(node);
     }
 
     const scene::Scene& scene_;

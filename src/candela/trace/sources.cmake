@@ -25,6 +25,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/environment.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lights.cpp)
 list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/distribution_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lights_test.cpp)
 # The independent and Owen-scrambled Sobol samplers (trace/sampler.h).
 list(APPEND CANDELA_TEST_SOURCES

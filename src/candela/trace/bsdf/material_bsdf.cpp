@@ -40,6 +40,14 @@ MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
         }
         if (!merl_[i]) merl_[i] = std::make_shared<const Merl>(Merl::load(m.measured));
     }
+    uniform_.resize(scene.materials.size());
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        const scene::Material& m = scene.materials[i];
+        if (m.has_checker || m.diffuse_texture >= 0 || m.base_color_texture >= 0 ||
+            m.metallic_roughness_texture >= 0)
+            continue;
+        uniform_[i] = build(&m, Vec2f{0, 0});
+    }
 }
 
 namespace {
@@ -108,7 +116,7 @@ Vec3f MaterialBsdfs::shading_normal(const scene::Material* m, const accel::Hit& 
     return dot(out, ng) > 0 ? out : n;
 }
 
-Bsdf MaterialBsdfs::make(const scene::Material* m, Vec2f uv) const {
+Bsdf MaterialBsdfs::build(const scene::Material* m, Vec2f uv) const {
     Bsdf b;
     if (!m) return b;
     const bool blinn = scene_.settings.highlight == scene::Highlight::kBlinnPhong;

@@ -26,7 +26,9 @@
 // ∂p/∂v; either is made orthogonal to the shading normal.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "candela/accel/ray.h"
@@ -42,8 +44,15 @@ public:
     explicit MaterialBsdfs(const scene::Scene& scene);
 
     // The BSDF of material m (null: the GL default material, Lambert 0.8) at texture coordinate
-    // uv.
-    Bsdf make(const scene::Material* m, Vec2f uv) const;
+    // uv. A material without textures has one BSDF everywhere, built once with the scene.
+    Bsdf make(const scene::Material* m, Vec2f uv) const {
+        const scene::Material* first = scene_.materials.data();
+        if (m && !std::less<>()(m, first) && std::less<>()(m, first + uniform_.size())) {
+            const std::optional<Bsdf>& b = uniform_[size_t(m - first)];
+            if (b) return *b;
+        }
+        return build(m, uv);
+    }
 
     // The shading normal after m's normal map, for the unit shading normal n on the geometric
     // normal's side; n itself where there is no map, no tangent, or the mapped normal would
@@ -51,8 +60,11 @@ public:
     Vec3f shading_normal(const scene::Material* m, const accel::Hit& hit, Vec3f n) const;
 
 private:
+    Bsdf build(const scene::Material* m, Vec2f uv) const;
+
     const scene::Scene& scene_;
     std::vector<std::shared_ptr<const Merl>> merl_;  // per material; null unless kMeasured
+    std::vector<std::optional<Bsdf>> uniform_;        // per material; empty where textured
 };
 
 // The bilinear, repeating lookup of texture `index` (1 where there is none), as local.h's
