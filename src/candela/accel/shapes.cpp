@@ -293,12 +293,15 @@ void surface_triangle(const TriangleMesh& m, uint32_t tri, const Vec3f v[3], flo
     } else {
         hit->ns = ng;
     }
-    Vec2f t0{0, 0}, t1{1, 0}, t2{0, 1};
-    if (has_uvs) {
-        t0 = m.uvs[i0];
-        t1 = m.uvs[i1];
-        t2 = m.uvs[i2];
+    if (!has_uvs) {
+        // The default uvs (0, 0), (1, 0), (0, 1): uv is (b1, b2) and ∂p/∂u, ∂p/∂v are the edges
+        // — what the general formulas below give for them, without the arithmetic.
+        hit->uv = {b1, b2};
+        hit->dpdu = e1;
+        hit->dpdv = e2;
+        return;
     }
+    const Vec2f t0 = m.uvs[i0], t1 = m.uvs[i1], t2 = m.uvs[i2];
     hit->uv = t0 * b0 + t1 * b1 + t2 * b2;
     // ∂p/∂u, ∂p/∂v from the uv parameterisation (pbrt-v3 §3.6.2); any tangent frame when the uvs
     // are degenerate.

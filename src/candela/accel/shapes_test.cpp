@@ -227,6 +227,36 @@ TEST(Shape, TriangleInterpolatesNormalsAndUvs) {
     EXPECT_EQ(h.ng, Vec3f(0, 0, 1));
 }
 
+// A mesh without uvs gets the default (0, 0), (1, 0), (0, 1) at every triangle: the same hit
+// record, field for field, as a mesh that lists those uvs, on random triangles and barycentrics.
+TEST(Shape, TriangleWithoutUvsIsTheDefaultUvs) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> x(-3, 3), b(0, 1);
+    for (int n = 0; n < 2000; ++n) {
+        TriangleMesh bare;
+        bare.positions = {{x(rng), x(rng), x(rng)}, {x(rng), x(rng), x(rng)},
+                          {x(rng), x(rng), x(rng)}};
+        if (n % 2) bare.normals = {{x(rng), x(rng), x(rng)}, {0, 1, 0}, {x(rng), 1, x(rng)}};
+        bare.indices = {0, 1, 2};
+        TriangleMesh with_uvs = bare;
+        with_uvs.uvs = {{0, 0}, {1, 0}, {0, 1}};
+        float b1 = b(rng), b2 = b(rng);
+        if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+        Hit h0, h1;
+        surface_triangle(bare, 0, bare.positions.data(), b1, b2, &h0);
+        surface_triangle(with_uvs, 0, with_uvs.positions.data(), b1, b2, &h1);
+        for (int k = 0; k < 3; ++k) {
+            ASSERT_EQ(h0.p[k], h1.p[k]);
+            ASSERT_EQ(h0.ng[k], h1.ng[k]);
+            ASSERT_EQ(h0.ns[k], h1.ns[k]);
+            ASSERT_EQ(h0.dpdu[k], h1.dpdu[k]);
+            ASSERT_EQ(h0.dpdv[k], h1.dpdv[k]);
+        }
+        ASSERT_EQ(h0.uv.x, h1.uv.x);
+        ASSERT_EQ(h0.uv.y, h1.uv.y);
+    }
+}
+
 TEST(Shape, FlatBezierPatchIsExact) {
     Vec3f cp[16];
     for (int r = 0; r < 4; ++r)

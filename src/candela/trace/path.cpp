@@ -132,8 +132,9 @@ private:
 
             if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, dims, rng);
 
-            const BsdfSample s =
-                bsdf.sample(rng.uniform(dims.bsdf_lobe), rng.uniform2(dims.bsdf));
+            // u1 chooses a lobe; a one-lobe model ignores it, so it is not drawn.
+            const float u1 = bsdf.uses_lobe_sample() ? rng.uniform(dims.bsdf_lobe) : 0.0f;
+            const BsdfSample s = bsdf.sample(u1, rng.uniform2(dims.bsdf));
             // A reflected wi must leave on the arriving side of both normals, a transmitted one
             // on the other side of both.
             const float cos_i = dot(s.wi, n);

@@ -9,6 +9,7 @@
 // SurfaceBsdf adds the frame: world-space directions for the integrator.
 #pragma once
 
+#include <type_traits>
 #include <utility>
 #include <variant>
 
@@ -46,6 +47,17 @@ struct Bsdf {
     }
     bool all_delta() const {
         return std::visit([](const auto& m) { return m.all_delta(); }, model);
+    }
+    // Whether sample() reads u1 (chooses among lobes); a model that declares kOneLobe ignores it,
+    // and an integrator need not draw it.
+    bool uses_lobe_sample() const {
+        return std::visit(
+            [](const auto& m) {
+                using M = std::decay_t<decltype(m)>;
+                if constexpr (requires { M::kOneLobe; }) return !M::kOneLobe;
+                return true;
+            },
+            model);
     }
 
     // The directional albedo ∫ f |cosθi| dωi for wo, estimated with n² samples of sample():
@@ -85,6 +97,7 @@ struct SurfaceBsdf {
         return s;
     }
     bool all_delta() const { return bsdf.all_delta(); }
+    bool uses_lobe_sample() const { return bsdf.uses_lobe_sample(); }
 };
 
 }  // namespace candela::trace

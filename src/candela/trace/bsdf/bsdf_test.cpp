@@ -301,6 +301,43 @@ TEST(BsdfSampling, SampleAgreesWithEvalAndPdf) {
     }
 }
 
+// A model that says it ignores u1 (so the path tracer does not draw it) samples the same
+// direction, value and pdf whatever u1 is; the models with lobes to choose say so.
+TEST(BsdfSampling, OneLobeModelsIgnoreU1) {
+    const std::vector<std::pair<std::string, Bsdf>> one_lobe = {
+        {"lambert", Bsdf{LambertBxdf{Vec3f(0.6f)}}},
+        {"gold", Bsdf{gold(0.4f)}},
+        {"smooth gold", Bsdf{gold(0.0f)}},
+        {"measured (no table)", Bsdf{MeasuredBxdf{}}},
+    };
+    for (const auto& [name, b] : one_lobe) {
+        EXPECT_FALSE(b.uses_lobe_sample()) << name;
+        for (int i = 0; i < 500; ++i) {
+            const PixelSampler rng(6, 0, uint64_t(i));
+            Vec3f wo = sample_cosine_hemisphere(rng.uniform2(0));
+            if (i % 2) wo.z = -wo.z;
+            const Vec2f u2 = rng.uniform2(4);
+            const BsdfSample a = b.sample(wo, 0.0f, u2);
+            for (const float u1 : {rng.uniform(3), 0.5f, 0.99999994f}) {
+                const BsdfSample c = b.sample(wo, u1, u2);
+                ASSERT_EQ(a.valid(), c.valid()) << name;
+                if (!a.valid()) continue;
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_EQ(a.wi[k], c.wi[k]) << name;
+                    ASSERT_EQ(a.f[k], c.f[k]) << name;
+                }
+                ASSERT_EQ(a.pdf, c.pdf) << name;
+                ASSERT_EQ(a.flags, c.flags) << name;
+            }
+        }
+    }
+    EXPECT_TRUE((Bsdf{PhongBxdf{Vec3f(0.2f), Vec3f(0.7f), 15, false}}.uses_lobe_sample()));
+    EXPECT_TRUE(Bsdf{glass(0.4f)}.uses_lobe_sample());
+    EXPECT_TRUE((Bsdf{MirrorDiffuseBxdf{Vec3f(0.5f), Vec3f(0.3f)}}.uses_lobe_sample()));
+    EXPECT_TRUE(Bsdf{MetallicRoughnessBxdf::make(Vec3f(0.7f), 0.2f, 0.5f, 0.5f, 1.5f)}
+                    .uses_lobe_sample());
+}
+
 TEST(BsdfReciprocity, ReflectionModels) {
     const Vec3f base{0.8f, 0.5f, 0.2f};
     const std::vector<std::pair<std::string, Bsdf>> models = {

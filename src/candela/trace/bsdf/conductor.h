@@ -45,6 +45,7 @@ struct ConductorFresnel {
 struct ConductorBxdf {
     Ggx ggx;
     ConductorFresnel fresnel;
+    static constexpr bool kOneLobe = true;  // sample() ignores u1 (bsdf.h)
 
     Vec3f eval(Vec3f wo, Vec3f wi) const {
         if (ggx.smooth() || !same_hemisphere(wo, wi)) return Vec3f(0);

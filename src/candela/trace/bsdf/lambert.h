@@ -35,6 +35,7 @@ struct Lambert {
 
 struct LambertBxdf {
     Vec3f kd;
+    static constexpr bool kOneLobe = true;  // sample() ignores u1 (bsdf.h)
 
     Vec3f eval(Vec3f wo, Vec3f wi) const { return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0); }
     float pdf(Vec3f wo, Vec3f wi) const {

@@ -12,6 +12,7 @@ namespace candela::trace {
 
 struct MeasuredBxdf {
     const Merl* merl = nullptr;
+    static constexpr bool kOneLobe = true;  // sample() ignores u1 (bsdf.h)
 
     Vec3f eval(Vec3f wo, Vec3f wi) const {
         if (!merl || !same_hemisphere(wo, wi)) return Vec3f(0);
