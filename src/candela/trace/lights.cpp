@@ -166,15 +166,14 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
 
 LightSample LightSet::sample(Vec3f ref, float u_select, Vec2f u) const {
     if (emitters_.empty()) return {};
-    float u_piece = 0;
-    const size_t i = select_.sample(u_select, &u_piece);
-    LightSample s = sample_emitter(i, ref, u_piece, u);
+    const size_t i = select_.sample(u_select);
+    LightSample s = sample_emitter(i, ref, u);
     s.pdf *= select_.probability(i);
     s.light = int(i);
     return s;
 }
 
-LightSample LightSet::sample_emitter(size_t i, Vec3f ref, float u_piece, Vec2f u) const {
+LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
     LightSample s;
     const Emitter& e = emitters_[i];
     Vec3f p, n;  // a point on a finite emitter and its normal; the area pdf 1/A
@@ -185,10 +184,14 @@ LightSample LightSet::sample_emitter(size_t i, Vec3f ref, float u_piece, Vec2f u
             n = e.n;
             break;
         case EmitterKind::kMesh: {
-            // A triangle in proportion to its area, then a uniform point in it: uniform over
-            // the mesh's area. Uniform barycentrics: pbrt-v4 §6.5.4, the square-root warp.
-            const size_t k = e.first + mesh_triangles_[e.cdf].sample(u_piece);
-            const float su = std::sqrt(u.x);
+            // A triangle in proportion to its area by u.x, then a uniform point in it (uniform
+            // over the mesh's area) by what the choice left of u.x and u.y — so that a 2D
+            // stratified u stays stratified over the triangles (for a quad's two halves, the
+            // alias table splits u.x at ½ as a CDF does). Uniform barycentrics: pbrt-v4
+            // §6.5.4, the square-root warp.
+            float ux = 0;
+            const size_t k = e.first + mesh_triangles_[e.cdf].sample(u.x, &ux);
+            const float su = std::sqrt(ux);
             const float b1 = 1 - su, b2 = u.y * su;
             p = tri_v0_[k] + tri_e1_[k] * b1 + tri_e2_[k] * b2;
             n = tri_n_[k];

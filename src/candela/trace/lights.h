@@ -75,12 +75,10 @@ public:
 
     // The probability that sample() picks emitter i.
     float pdf_select(size_t i) const { return select_.probability(i); }
-    // Picks one emitter by power with u_select (and, on a mesh, a triangle by area with what the
-    // choice left of u_select) and samples a point/direction on it with u.
+    // Picks one emitter by power with u_select and samples a point/direction on it with u.
     LightSample sample(Vec3f ref, float u_select, Vec2f u) const;
-    // The same for a given emitter, u_piece choosing a mesh's triangle; the pdf excludes the
-    // selection probability.
-    LightSample sample_emitter(size_t i, Vec3f ref, float u_piece, Vec2f u) const;
+    // The same for a given emitter; the pdf excludes the selection probability.
+    LightSample sample_emitter(size_t i, Vec3f ref, Vec2f u) const;
 
     // The emitter index of a shape, or −1 if BSDF sampling alone finds it.
     int light_of_shape(int shape) const {

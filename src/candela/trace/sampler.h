@@ -40,12 +40,12 @@ inline uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
     return x;
 }
 
+// The bytes swapped in one instruction, then the bits within each byte.
 constexpr uint32_t reverse_bits(uint32_t x) {
+    x = __builtin_bswap32(x);
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
-    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
-    return (x >> 16) | (x << 16);
+    return ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
 }
 
 inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {

@@ -24,13 +24,17 @@ TEST(Sampler, SobolDirectionNumbers) {
     EXPECT_EQ(reverse_bits(0x12345678u), 0x1E6A2C48u);
 }
 
-// The byte tables are the loop's sobol_dim1, bit-reversed, for every bit pattern tried.
+// The byte tables are the loop's sobol_dim1, bit-reversed, and reverse_bits is the bit-by-bit
+// reversal, for every bit pattern tried.
 TEST(Sampler, SobolDim1TablesAgreeWithTheLoop) {
     uint64_t z = 1;
     for (int i = 0; i < 100000; ++i) {
         z = mix64(z);
         const uint32_t index = i < 256 ? uint32_t(i) : uint32_t(z);
         ASSERT_EQ(kSobolDim1Tables.reversed(index), reverse_bits(sobol_dim1(index))) << index;
+        uint32_t r = 0;  // reverse_bits, one bit at a time
+        for (int k = 0; k < 32; ++k) r |= ((index >> k) & 1u) << (31 - k);
+        ASSERT_EQ(reverse_bits(index), r) << index;
     }
 }
 
