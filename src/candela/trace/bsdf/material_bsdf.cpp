@@ -90,8 +90,8 @@ bool mesh_tangent(const scene::Scene& scene, const accel::Hit& hit, Vec3f* t, fl
 
 }  // namespace
 
-Vec3f MaterialBsdfs::shading_normal(const scene::Material* m, const accel::Hit& hit,
-                                    Vec3f n) const {
+Vec3f MaterialBsdfs::mapped_normal(const scene::Material* m, const accel::Hit& hit,
+                                   Vec3f n) const {
     if (!m || m->normal_texture < 0 || m->normal_texture >= int(scene_.textures.size())) return n;
     Vec3f tangent = hit.dpdu;
     float sign = 0;  // 0: the bitangent follows ∂p/∂v

@@ -57,10 +57,14 @@ public:
     // The shading normal after m's normal map, for the unit shading normal n on the geometric
     // normal's side; n itself where there is no map, no tangent, or the mapped normal would
     // leave the geometric normal's hemisphere.
-    Vec3f shading_normal(const scene::Material* m, const accel::Hit& hit, Vec3f n) const;
+    Vec3f shading_normal(const scene::Material* m, const accel::Hit& hit, Vec3f n) const {
+        if (!m || m->normal_texture < 0) return n;
+        return mapped_normal(m, hit, n);
+    }
 
 private:
     Bsdf build(const scene::Material* m, Vec2f uv) const;
+    Vec3f mapped_normal(const scene::Material* m, const accel::Hit& hit, Vec3f n) const;
 
     const scene::Scene& scene_;
     std::vector<std::shared_ptr<const Merl>> merl_;  // per material; null unless kMeasured
