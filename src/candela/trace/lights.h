@@ -2,8 +2,9 @@
 //   - emitters: every quad, sphere and triangle-mesh shape whose material has ke > 0 is a light,
 //     automatically — a Light::kArea entry is not needed (and adds nothing: its quad is the shape
 //     already counted). Emission is two-sided (trace/path.h). A quad is sampled uniformly by area;
-//     a mesh by area over all its triangles (a CDF over the triangle areas, then a uniform point
-//     in the triangle, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §6.5.4);
+//     a mesh by area over all its triangles (an alias table over the triangle areas, then a
+//     uniform point in the triangle, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th
+//     ed., §6.5.4);
 //     a sphere by the solid angle it subtends, uniformly within its cone of directions (pbrt-v4
 //     §6.2.4 "Sphere sampling"; by area from inside). A sphere under a non-uniform scale, and the
 //     other analytic shapes (box, disk, quadrics, polygons, Bézier patches), are emitters found by
@@ -14,11 +15,11 @@
 //   - delta lights: point, spot and directional, with radiant intensity π·I (DESIGN.md "Light
 //     units").
 // Next-event estimation picks one emitter per sample with probability proportional to its power
-// (an alias table, distribution.h — constant time however many lights): Φ = 2π·A·lum(Le) for a two-sided emitter of area A, and
-// π·R²·4π·lum(mean L) for the environment with R the radius of the scene's bounding sphere (pbrt
-// §12.5, "Phi"). Delta lights are few and noise-free: the path tracer evaluates every one of them
-// at every vertex instead of selecting among them, so its direct light from point, spot and
-// directional lights stays the local model's exactly.
+// (an alias table, distribution.h — constant time however many lights): Φ = 2π·A·lum(Le) for a
+// two-sided emitter of area A, and π·R²·4π·lum(mean L) for the environment with R the radius of
+// the scene's bounding sphere (pbrt §12.5, "Phi"). Delta lights are few and noise-free: the path
+// tracer evaluates every one of them at every vertex instead of selecting among them, so its
+// direct light from point, spot and directional lights stays the local model's exactly.
 // All pdfs returned here are per unit solid angle at the reference point and include the
 // selection probability, ready for the power heuristic.
 #pragma once

@@ -215,12 +215,13 @@ private:
         if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
         const float cos_s = dot(n, ls.wi);
         if (!(cos_s * dot(ng, ls.wi) > 0)) return c;  // both normals agree on wi's side
-        const Vec3f f = bsdf.f(ls.wi);
+        float bsdf_pdf = 0;
+        const Vec3f f = bsdf.f(ls.wi, &bsdf_pdf);
         if (!(max_component(f) > 0)) return c;
         const accel::Ray shadow = ls.infinite ? accel::spawn_ray(p, ng, ls.wi)
                                               : accel::spawn_ray_to(p, ng, ls.p);
         if (accel_.occluded(shadow, shadow.t_max)) return c;
-        const float w = bsdf_hits_ ? power_heuristic(ls.pdf, bsdf.pdf(ls.wi)) : 1.0f;
+        const float w = bsdf_hits_ ? power_heuristic(ls.pdf, bsdf_pdf) : 1.0f;
         c += f * ls.le * (std::fabs(cos_s) * w / ls.pdf);
         return c;
     }

@@ -14,6 +14,10 @@
 // hash), with seeds hashed from (seed, pixel, dimension) — Burley's padding, so that pairs of
 // different dimensions are independent while each pair on its own is a (0, 2)-sequence: the first
 // 2^k samples of a pixel put exactly one point in every elementary interval of area 2^−k.
+// Cost (a draw per path vertex and purpose): reversals that cancel are left out, dimension 1 is
+// four table lookups rather than a loop over the index's bits, and a renderer that draws the same
+// dimensions at every sample hashes them once (SampleDimension) — the numbers stay those of the
+// plain composition above, bit for bit (sampler_test.cpp).
 #pragma once
 
 #include <cstdint>

@@ -37,6 +37,15 @@ struct Bsdf {
     float pdf(Vec3f wo, Vec3f wi) const {
         return std::visit([&](const auto& m) { return m.pdf(wo, wi); }, model);
     }
+    // eval and pdf at once (one dispatch), for next-event estimation's MIS weight.
+    Vec3f eval(Vec3f wo, Vec3f wi, float* pdf) const {
+        return std::visit(
+            [&](const auto& m) {
+                *pdf = m.pdf(wo, wi);
+                return m.eval(wo, wi);
+            },
+            model);
+    }
     BsdfSample sample(Vec3f wo, float u1, Vec2f u2) const {
         return std::visit([&](const auto& m) { return m.sample(wo, u1, u2); }, model);
     }
@@ -90,6 +99,7 @@ struct SurfaceBsdf {
 
     Vec3f f(Vec3f wi) const { return bsdf.eval(wo, frame.to_local(wi)); }
     float pdf(Vec3f wi) const { return bsdf.pdf(wo, frame.to_local(wi)); }
+    Vec3f f(Vec3f wi, float* pdf) const { return bsdf.eval(wo, frame.to_local(wi), pdf); }
     // The sample with wi in world space.
     BsdfSample sample(float u1, Vec2f u2) const {
         BsdfSample s = bsdf.sample(wo, u1, u2);

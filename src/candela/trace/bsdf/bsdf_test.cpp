@@ -296,6 +296,11 @@ TEST(BsdfSampling, SampleAgreesWithEvalAndPdf) {
             for (int k = 0; k < 3; ++k)
                 ASSERT_NEAR(s.f[k], f[k], 2e-3f * std::max(1.0f, f[k])) << name;
             ASSERT_NEAR(s.pdf, b.pdf(wo, s.wi), 2e-3f * std::max(1.0f, s.pdf)) << name;
+            // eval with the pdf at once is eval and pdf, exactly.
+            float pdf = -1;
+            const Vec3f f2 = b.eval(wo, s.wi, &pdf);
+            for (int k = 0; k < 3; ++k) ASSERT_EQ(f2[k], f[k]) << name;
+            ASSERT_EQ(pdf, b.pdf(wo, s.wi)) << name;
         }
         EXPECT_GT(n, 1000) << name;
     }
