@@ -2,8 +2,9 @@
 //   - emitters: every quad, sphere and triangle-mesh shape whose material has ke > 0 is a light,
 //     automatically — a Light::kArea entry is not needed (and adds nothing: its quad is the shape
 //     already counted). Emission is two-sided (trace/path.h). A quad is sampled uniformly by area;
-//     a mesh by area over all its triangles (a CDF over the triangle areas, then a uniform point
-//     in the triangle, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §6.5.4);
+//     a mesh by area over all its triangles (an alias table over the triangle areas, then a
+//     uniform point in the triangle, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th
+//     ed., §6.5.4);
 //     a sphere by the solid angle it subtends, uniformly within its cone of directions (pbrt-v4
 //     §6.2.4 "Sphere sampling"; by area from inside). A sphere under a non-uniform scale, and the
 //     other analytic shapes (box, disk, quadrics, polygons, Bézier patches), are emitters found by
@@ -14,11 +15,11 @@
 //   - delta lights: point, spot and directional, with radiant intensity π·I (DESIGN.md "Light
 //     units").
 // Next-event estimation picks one emitter per sample with probability proportional to its power
-// (a CDF, Distribution1D): Φ = 2π·A·lum(Le) for a two-sided emitter of area A, and
-// π·R²·4π·lum(mean L) for the environment with R the radius of the scene's bounding sphere (pbrt
-// §12.5, "Phi"). Delta lights are few and noise-free: the path tracer evaluates every one of them
-// at every vertex instead of selecting among them, so its direct light from point, spot and
-// directional lights stays the local model's exactly.
+// (an alias table, distribution.h — constant time however many lights): Φ = 2π·A·lum(Le) for a
+// two-sided emitter of area A, and π·R²·4π·lum(mean L) for the environment with R the radius of
+// the scene's bounding sphere (pbrt §12.5, "Phi"). Delta lights are few and noise-free: the path
+// tracer evaluates every one of them at every vertex instead of selecting among them, so its
+// direct light from point, spot and directional lights stays the local model's exactly.
 // All pdfs returned here are per unit solid angle at the reference point and include the
 // selection probability, ready for the power heuristic.
 #pragma once
@@ -44,7 +45,7 @@ struct Emitter {
     Vec3f center;        // sphere (world space)
     float radius = 0;
     uint32_t first = 0, count = 0;  // mesh: its triangles in LightSet's triangle arrays
-    uint32_t cdf = 0;               // mesh: its area CDF in LightSet
+    uint32_t cdf = 0;               // mesh: its triangle table (by area) in LightSet
 };
 
 struct DeltaLight {
@@ -98,11 +99,12 @@ private:
     std::vector<Emitter> emitters_;
     std::vector<DeltaLight> deltas_;
     std::vector<int> light_of_shape_;
-    Distribution1D select_;
+    AliasTable select_;
     int environment_ = -1;  // index in emitters_
-    // Mesh triangles in world space (v0, v1 − v0, v2 − v0) and, per mesh, the CDF over them.
-    std::vector<Vec3f> tri_v0_, tri_e1_, tri_e2_;
-    std::vector<Distribution1D> mesh_cdf_;  // indexed by Emitter::cdf
+    // Mesh triangles in world space (v0, v1 − v0, v2 − v0, the unit normal) and, per mesh, the
+    // table that picks one by area.
+    std::vector<Vec3f> tri_v0_, tri_e1_, tri_e2_, tri_n_;
+    std::vector<AliasTable> mesh_triangles_;  // indexed by Emitter::cdf
     const scene::Texture* env_map_ = nullptr;
     Distribution2D env_dist_;
     float env_intensity_ = 1, env_rotation_ = 0;

@@ -9,6 +9,7 @@
 // SurfaceBsdf adds the frame: world-space directions for the integrator.
 #pragma once
 
+#include <type_traits>
 #include <utility>
 #include <variant>
 
@@ -36,6 +37,15 @@ struct Bsdf {
     float pdf(Vec3f wo, Vec3f wi) const {
         return std::visit([&](const auto& m) { return m.pdf(wo, wi); }, model);
     }
+    // eval and pdf at once (one dispatch), for next-event estimation's MIS weight.
+    Vec3f eval(Vec3f wo, Vec3f wi, float* pdf) const {
+        return std::visit(
+            [&](const auto& m) {
+                *pdf = m.pdf(wo, wi);
+                return m.eval(wo, wi);
+            },
+            model);
+    }
     BsdfSample sample(Vec3f wo, float u1, Vec2f u2) const {
         return std::visit([&](const auto& m) { return m.sample(wo, u1, u2); }, model);
     }
@@ -46,6 +56,17 @@ struct Bsdf {
     }
     bool all_delta() const {
         return std::visit([](const auto& m) { return m.all_delta(); }, model);
+    }
+    // Whether sample() reads u1 (chooses among lobes); a model that declares kOneLobe ignores it,
+    // and an integrator need not draw it.
+    bool uses_lobe_sample() const {
+        return std::visit(
+            [](const auto& m) {
+                using M = std::decay_t<decltype(m)>;
+                if constexpr (requires { M::kOneLobe; }) return !M::kOneLobe;
+                return true;
+            },
+            model);
     }
 
     // The directional albedo ∫ f |cosθi| dωi for wo, estimated with n² samples of sample():
@@ -78,6 +99,7 @@ struct SurfaceBsdf {
 
     Vec3f f(Vec3f wi) const { return bsdf.eval(wo, frame.to_local(wi)); }
     float pdf(Vec3f wi) const { return bsdf.pdf(wo, frame.to_local(wi)); }
+    Vec3f f(Vec3f wi, float* pdf) const { return bsdf.eval(wo, frame.to_local(wi), pdf); }
     // The sample with wi in world space.
     BsdfSample sample(float u1, Vec2f u2) const {
         BsdfSample s = bsdf.sample(wo, u1, u2);
@@ -85,6 +107,7 @@ struct SurfaceBsdf {
         return s;
     }
     bool all_delta() const { return bsdf.all_delta(); }
+    bool uses_lobe_sample() const { return bsdf.uses_lobe_sample(); }
 };
 
 }  // namespace candela::trace
