@@ -22,30 +22,7 @@ Mat4 operator*(const Mat4& a, const Mat4& b) {
     return r;
 }
 
-Vec4f operator*(const Mat4& a, Vec4f v) {
-    Vec4f r;
-    for (int row = 0; row < 4; ++row) {
-        r[row] = a.m[0][row] * v.x + a.m[1][row] * v.y + a.m[2][row] * v.z + a.m[3][row] * v.w;
-    }
-    return r;
-}
-
 bool operator==(const Mat4& a, const Mat4& b) { return std::memcmp(a.m, b.m, sizeof(a.m)) == 0; }
-
-Vec3f transform_point(const Mat4& a, Vec3f p) {
-    Vec4f r = a * Vec4f(p, 1.0f);
-    if (r.w != 1.0f && r.w != 0.0f) return r.xyz() / r.w;
-    return r.xyz();
-}
-
-Vec3f transform_vector(const Mat4& a, Vec3f v) { return (a * Vec4f(v, 0.0f)).xyz(); }
-
-Vec3f transform_normal(const Mat4& inv, Vec3f n) {
-    // (inv^T) n: row r of the transpose is column r of inv.
-    return {inv.m[0][0] * n.x + inv.m[0][1] * n.y + inv.m[0][2] * n.z,
-            inv.m[1][0] * n.x + inv.m[1][1] * n.y + inv.m[1][2] * n.z,
-            inv.m[2][0] * n.x + inv.m[2][1] * n.y + inv.m[2][2] * n.z};
-}
 
 Mat4 transpose(const Mat4& a) {
     Mat4 r;

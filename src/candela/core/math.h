@@ -91,12 +91,30 @@ struct Mat4 {
 };
 
 Mat4 operator*(const Mat4& a, const Mat4& b);
-Vec4f operator*(const Mat4& a, Vec4f v);
 bool operator==(const Mat4& a, const Mat4& b);
-Vec3f transform_point(const Mat4& a, Vec3f p);   // w = 1, divides by the resulting w
-Vec3f transform_vector(const Mat4& a, Vec3f v);  // upper 3x3 only
+// The per-ray and per-vertex transforms are inline: they run for every camera ray and every
+// transformed shape test.
+inline Vec4f operator*(const Mat4& a, Vec4f v) {
+    Vec4f r;
+    for (int row = 0; row < 4; ++row)
+        r[row] = a.m[0][row] * v.x + a.m[1][row] * v.y + a.m[2][row] * v.z + a.m[3][row] * v.w;
+    return r;
+}
+// w = 1, divides by the resulting w.
+inline Vec3f transform_point(const Mat4& a, Vec3f p) {
+    const Vec4f r = a * Vec4f(p, 1.0f);
+    if (r.w != 1.0f && r.w != 0.0f) return r.xyz() / r.w;
+    return r.xyz();
+}
+// The upper 3x3 only.
+inline Vec3f transform_vector(const Mat4& a, Vec3f v) { return (a * Vec4f(v, 0.0f)).xyz(); }
 // Normals map with the inverse transpose of the matrix that maps points (GL 2.1 §2.11.3).
-Vec3f transform_normal(const Mat4& inverse_of_a, Vec3f n);
+inline Vec3f transform_normal(const Mat4& inv, Vec3f n) {
+    // (inv^T) n: row r of the transpose is column r of inv.
+    return {inv.m[0][0] * n.x + inv.m[0][1] * n.y + inv.m[0][2] * n.z,
+            inv.m[1][0] * n.x + inv.m[1][1] * n.y + inv.m[1][2] * n.z,
+            inv.m[2][0] * n.x + inv.m[2][1] * n.y + inv.m[2][2] * n.z};
+}
 Mat4 transpose(const Mat4& a);
 // Returns false (and leaves out untouched) when a is singular.
 bool invert(const Mat4& a, Mat4* out);

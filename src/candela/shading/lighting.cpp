@@ -38,6 +38,10 @@ Vec3f light_contribution(const LightModel& model, const GLLight& L, const GLMate
     float ndotl = dot(n, vp);
     if (ndotl > 0) {
         color += m.diffuse * L.diffuse * ndotl;
+        // No highlight to add (a matte material or a light without specular colour): the term
+        // below would be 0 · spec, with spec in [0, 1], so skipping it changes no bit.
+        const Vec3f ks = m.specular * L.specular;
+        if (ks == Vec3f(0)) return color * k;
         Vec3f v = model.local_viewer ? normalize(model.eye - p) : model.view_axis;
         float s;
         if (model.highlight == scene::Highlight::kBlinnPhong) {
@@ -49,7 +53,7 @@ Vec3f light_contribution(const LightModel& model, const GLLight& L, const GLMate
         }
         // GL defines 0^0 = 1 (a shininess of 0 gives a constant highlight on the lit side).
         float spec = m.shininess == 0 ? 1.0f : (s > 0 ? std::pow(s, m.shininess) : 0.0f);
-        color += m.specular * L.specular * spec;
+        color += ks * spec;
     }
     return color * k;
 }
