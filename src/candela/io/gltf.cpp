@@ -702,17 +702,10 @@ private:
 
     // ---- nodes ------------------------------------------------------------------------------
 
-    void visit(int ni, const Mat4& parent, std::vector<bool>& on_path, int depth = 0) {
-        if (depth > kMaxDepth)
-            fail("the node hierarchy is deeper than " + std::to_string(kMaxDepth) + " levels");
-        if (ni < 0 || size_t(ni) >= model_.nodes.size())
-            fail("node " + std::to_string(ni) + " does not exist (" +
-                 std::to_string(model_.nodes.size()) + " nodes)");
-        if (on_path[size_t(ni)])
-            fail("node " + std::to_string(ni) + " is its own ancestor (the hierarchy has a cycle)");
-        on_path[size_t(ni)] = true;
-        const tinygltf::Node& node = model_.nodes[size_t(ni)];
-        const Mat4 world = parent * node_matrix(node);
+    // What node ni itself holds (meshes, a camera, a punctual light), placed by `world`. Kept out
+    // of visit, whose frame is then small: a hierarchy at the depth limit stays far from the end
+    // of the stack also in sanitizer builds, whose frames are several times larger.
+    [[gnu::noinline]] void add_node_contents(int ni, const tinygltf::Node& node, const Mat4& world) {
         if (node.mesh >= 0) {
             if (size_t(node.mesh) >= model_.meshes.size())
                 fail("node " + std::to_string(ni) + ": mesh " + std::to_string(node.mesh) +
@@ -751,6 +744,25 @@ private:
             result_.lights.push_back(int(scene_.lights.size()));
             scene_.lights.push_back(light(model_.lights[size_t(li)], world, int(li)));
         }
+    }
+
+    // The errors a node can make in the hierarchy: too deep, missing, its own ancestor.
+    [[gnu::noinline]] void check_node(int ni, const std::vector<bool>& on_path, int depth) {
+        if (depth > kMaxDepth)
+            fail("the node hierarchy is deeper than " + std::to_string(kMaxDepth) + " levels");
+        if (ni < 0 || size_t(ni) >= model_.nodes.size())
+            fail("node " + std::to_string(ni) + " does not exist (" +
+                 std::to_string(model_.nodes.size()) + " nodes)");
+        if (on_path[size_t(ni)])
+            fail("node " + std::to_string(ni) + " is its own ancestor (the hierarchy has a cycle)");
+    }
+
+    void visit(int ni, const Mat4& parent, std::vector<bool>& on_path, int depth = 0) {
+        check_node(ni, on_path, depth);
+        on_path[size_t(ni)] = true;
+        const tinygltf::Node& node = model_.nodes[size_t(ni)];
+        const Mat4 world = parent * node_matrix(node);
+        add_node_contents(ni, node, world);
         for (int c : node.children) visit(c, world, on_path, depth + 1);
         on_path[size_t(ni)] = false;
     }
