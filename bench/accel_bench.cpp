@@ -8,7 +8,8 @@
 //               [--primary-side N] [--incoherent N] [--threads 1,2] [--json FILE]
 //               [--cases primary,incoherent,shadow] [--meshes bunny,procedural] [--no-embree]
 //
-// --cases, --meshes and --no-embree restrict a run to what is being profiled.
+// --cases, --meshes and --no-embree restrict a run to what is being profiled; --cases build
+// (no ray case) only builds.
 //
 // The Candela rows also give the mean traversal cost per ray (inner nodes visited, primitives
 // tested: the --aov cost counters), measured in an untimed pass.
@@ -281,14 +282,17 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
     std::string threads_label;
     for (int t : opt.threads) threads_label += (threads_label.empty() ? "" : "/") + std::to_string(t);
 
+    // Only the rays of the cases asked for (the shadow rays start at the primary hits), so that
+    // a build-only run (--cases build) traces nothing.
     std::vector<Case> cases(3);
     cases[0].name = "primary";
-    cases[0].rays = primary_rays(b, opt.primary_side);
+    if (contains(opt.cases, "primary") || contains(opt.cases, "shadow"))
+        cases[0].rays = primary_rays(b, opt.primary_side);
     cases[1].name = "incoherent";
-    cases[1].rays = incoherent_rays(b, opt.incoherent);
+    if (contains(opt.cases, "incoherent")) cases[1].rays = incoherent_rays(b, opt.incoherent);
     cases[2].name = "shadow";
     cases[2].shadow = true;
-    {
+    if (contains(opt.cases, "shadow")) {
         // From the primary hits (found by brute-force-checked BVH) towards a light above.
         auto bvh = make_intersector(Kind::kBvh, g);
         Vec3f light = b.center() + Vec3f{0.3f, 1.5f, 0.2f} * length(b.diagonal());

@@ -224,10 +224,18 @@ inline __m128 load_lo(const PrimRef& r) { return _mm_load_ps(r.lo); }
 inline __m128 load_hi(const PrimRef& r) { return _mm_load_ps(r.hi); }
 inline __m128 doubled_centroid(const PrimRef& r) { return _mm_add_ps(load_lo(r), load_hi(r)); }
 
-inline int lane(__m128i v, int a) {
-    alignas(16) int32_t x[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(x), v);
-    return x[a];
+// A triangle's reference: the bounds PrimitiveSet::bounds gives (Bounds3f::extend's std::min
+// and std::max, as minps/maxps with the new vertex first), without its dispatch. The last vertex
+// is read as the 16 bytes ending with it, so that no load runs past the triangle list.
+inline void triangle_ref(const Vec3f* v, uint32_t id, PrimRef* out) {
+    const float* f = &v[0].x;
+    const __m128 v0 = _mm_loadu_ps(f), v1 = _mm_loadu_ps(f + 3);
+    const __m128 t = _mm_loadu_ps(f + 5);  // v1.z, v2.x, v2.y, v2.z
+    const __m128 v2 = _mm_shuffle_ps(t, t, _MM_SHUFFLE(0, 3, 2, 1));
+    _mm_store_ps(out->lo, _mm_min_ps(v2, _mm_min_ps(v1, v0)));
+    _mm_store_ps(out->hi, _mm_max_ps(v2, _mm_max_ps(v1, v0)));
+    out->id = id;
+    out->pad = 0;
 }
 
 // Plain data (the node array is allocated, not initialised), 32 bytes.
@@ -266,8 +274,13 @@ public:
         tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n_, 4096),
                           [&](const tbb::blocked_range<uint32_t>& r) {
                               for (uint32_t i = r.begin(); i != r.end(); ++i) {
-                                  const Bounds3f b = prims.bounds(live[i]);
-                                  refs[i] = {{b.lo.x, b.lo.y, b.lo.z}, live[i],
+                                  const uint32_t id = live[i];
+                                  if (prims.is_triangle(id)) {
+                                      triangle_ref(prims.triangle(id), id, &refs[i]);
+                                      continue;
+                                  }
+                                  const Bounds3f b = prims.bounds(id);
+                                  refs[i] = {{b.lo.x, b.lo.y, b.lo.z}, id,
                                              {b.hi.x, b.hi.y, b.hi.z}, 0};
                               }
                           });
@@ -395,9 +408,19 @@ private:
         PrimRef* refs = refs_.data();
         uint32_t l = begin, r = end;
         Box4 left, right;
+        // The bin test on one axis in scalar code: bin < split exactly when !(f >= split) for
+        // f = (c − origin)·scale, the same IEEE operations as Binner::index's lane (clamping and
+        // truncation do not move f across an integer split; a NaN f bins to 0, left, in both).
+        // It decides sooner than extracting the lane from the vector, which matters here: the
+        // branch is unpredictable, and a misprediction costs the whole chain of the decision.
+        alignas(16) float origin[4], scale[4];
+        _mm_store_ps(origin, binner.origin);
+        _mm_store_ps(scale, binner.scale);
+        const float o = origin[axis], k = scale[axis], s = float(split);
         while (l < r) {
-            const __m128 c = doubled_centroid(refs[l]);
-            if (lane(binner.index(c), axis) < split) {
+            const PrimRef& p = refs[l];
+            const __m128 c = doubled_centroid(p);
+            if (!((p.lo[axis] + p.hi[axis] - o) * k >= s)) {
                 left.extend(c, c);
                 ++l;
             } else {
