@@ -527,13 +527,13 @@ namespace w4 {
 #undef CANDELA_BVH_WIDTH
 }  // namespace w4
 
-// The 8-wide traversal is compiled for AVX2 whatever the build flags, and only called where the
-// processor has it (default_width).
+// The 8-wide traversal is compiled for AVX2 and POPCNT whatever the build flags, and only called
+// where the processor has both (default_width).
 #if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#pragma clang attribute push(__attribute__((target("avx2,popcnt"))), apply_to = function)
 #else
 #pragma GCC push_options
-#pragma GCC target("avx2")
+#pragma GCC target("avx2,popcnt")
 #endif
 namespace w8 {
 #define CANDELA_BVH_WIDTH 8
@@ -546,7 +546,9 @@ namespace w8 {
 #pragma GCC pop_options
 #endif
 
-int default_width() { return __builtin_cpu_supports("avx2") ? 8 : 4; }
+int default_width() {
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") ? 8 : 4;
+}
 
 class BvhIntersector final : public PrimitiveSetIntersector<BvhIntersector, Kind::kBvh> {
     friend PrimitiveSetIntersector;

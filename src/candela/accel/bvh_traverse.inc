@@ -84,7 +84,9 @@ inline VFloat load_row(const Triangle4* b, bool two, int row) {
 // makes the box test conservative.
 constexpr float kRobustFar = 1.0f + 2.0f * (3 * 0x1p-24f) / (1 - 3 * 0x1p-24f);
 // The deepest tree: kMaxSahDepth binned levels, then object medians (≤ 32 more levels).
-constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1;
+// (+ kWidth: the ordering of three or more children at width 8 writes one entry past those it
+// pushes.)
+constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1 + kWidth;
 
 struct TraversalRay {
     VFloat ox, oy, oz, ix, iy, iz;
@@ -319,6 +321,26 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                     continue;
                 }
                 // Three or more: push in order far to near, continue with the nearest.
+#if CANDELA_BVH_WIDTH == 8
+                // Each child's place in that order computed at once, without branches (an
+                // insertion sort mispredicts on every incoherent ray): the children farther than
+                // it, and those as far with a lower index — the order of a stable sort by
+                // descending distance, as the insertion sort below.
+                {
+                    const unsigned hit = mask | (1u << i0) | (1u << i1);
+                    const int k = __builtin_popcount(hit);
+                    for (unsigned m = hit; m; m &= m - 1) {
+                        const int c = ctz(m);
+                        const VFloat dc = vbroadcast(d[c]);
+                        const unsigned before = unsigned(vmask(vgt(tn, dc))) |
+                                                (unsigned(vmask(veq(tn, dc))) & ((1u << c) - 1));
+                        stack[sp + __builtin_popcount(before & hit)] = {n.child[c], d[c]};
+                    }
+                    sp += k - 1;
+                    ref = stack[sp].ref;  // the nearest, written one past the pushed entries
+                    continue;
+                }
+#endif
                 int idx[kWidth] = {i0, i1};
                 int k = 2;
                 while (mask) {
