@@ -781,7 +781,7 @@ std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry) {
 
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry, int width) {
     if (width == 8 && !bvh_avx2_available())
-        throw Error("an 8-wide BVH needs a processor with AVX2");
+        throw Error("an 8-wide BVH needs a processor with AVX2 and POPCNT");
     if (width != 4 && width != 8) throw Error("a BVH is 4 or 8 wide");
     return std::make_unique<BvhIntersector>(std::move(geometry), width);
 }

@@ -1,6 +1,6 @@
 // The default acceleration structure: a wide bounding volume hierarchy, 8 children per node
-// with AVX2 traversal where the processor has AVX2 (checked at run time: the project builds
-// without -march), else 4 with SSE2 (the x86-64 baseline).
+// with AVX2 traversal where the processor has AVX2 and POPCNT (checked at run time: the project
+// builds without -march), else 4 with SSE2 (the x86-64 baseline).
 //
 // Build: a binary tree by binned SAH (Wald, "On fast Construction of SAH-based Bounding Volume
 // Hierarchies", 2007: 4 + n/20 bins, at most 32, on each of the three axes as Embree's object
@@ -13,9 +13,11 @@
 // primitive kinds share one tree: a leaf holds up to sixteen primitives, its triangles packed in
 // up to four Triangle4 blocks (structure of arrays), the rest listed by id.
 //
-// Traversal (bvh_traverse.inc): W boxes at once, front to back, prefetching the hit children,
-// robust far distances (Ize 2013); leaves test W triangles at once (one block at width 4, two
-// consecutive blocks at width 8) with the watertight test (Woop et al. 2013). Both widths
+// Traversal (bvh_traverse.inc): W boxes at once, front to back (at W = 8 three or more hit
+// children are ordered by counting, without branches; the 8-wide path needs AVX2 and POPCNT),
+// prefetching the hit children, robust far distances (Ize 2013); leaves test W triangles at once
+// (one block at width 4, two consecutive blocks at width 8) with the watertight test (Woop et
+// al. 2013). Both widths
 // perform the same IEEE operations per box and triangle, so they find the same hits; where two
 // surfaces meet at exactly the same t (a shared edge) the one reported may differ between
 // widths, as between any two structures.
