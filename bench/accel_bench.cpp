@@ -7,6 +7,7 @@
 //   accel_bench [--bunny PATH] [--big-side N] [--repeat N] [--structures bvh,grid,octree]
 //               [--primary-side N] [--incoherent N] [--threads 1,2] [--json FILE]
 //               [--cases primary,incoherent,shadow] [--meshes bunny,procedural] [--no-embree]
+//               [--full-record]
 //
 // --cases, --meshes and --no-embree restrict a run to what is being profiled; --cases build
 // (no ray case) only builds.
@@ -14,8 +15,12 @@
 // The Candela rows also give the mean traversal cost per ray (inner nodes visited, primitives
 // tested: the --aov cost counters), measured in an untimed pass.
 //
-// Candela is timed through Intersector::intersect (which also completes the hit record: normal,
-// uv, ∂p/∂u…), Embree through rtcIntersect1/rtcOccluded1 alone, so the ratio is conservative.
+// What each side computes per ray, printed with the results: Embree rtcIntersect1 (t, u, v,
+// primID, geomID, the unnormalised Ng) and rtcOccluded1; the BVH PrimitiveQuery::intersect
+// (bvh_query.h: the same fields — t, barycentrics, primitive, mesh, unnormalised geometric
+// normal — and its cost counters) and Intersector::occluded. --full-record times the BVH through
+// Intersector::intersect instead, which completes the whole hit record (position, unit normals,
+// uv, ∂p/∂u, ∂p/∂v: more work than Embree's). The grid and octree always go through intersect.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -33,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "candela/accel/bvh_query.h"
 #include "candela/accel/intersector.h"
 
 #ifdef CANDELA_BENCH_EMBREE
@@ -56,6 +62,7 @@ struct Options {
     std::vector<std::string> cases = {"primary", "incoherent", "shadow"};
     std::vector<std::string> meshes = {"bunny", "procedural"};
     bool peer = true;  // --no-embree: Candela only (for profiling)
+    bool full_record = false;  // --full-record: the BVH through Intersector::intersect
 };
 
 bool contains(const std::vector<std::string>& v, const std::string& s) {
@@ -213,6 +220,7 @@ struct Record {
     double bytes_per_tri;
     double nodes_per_ray, prims_per_ray;  // Candela only (intersect's cost counters)
     double cpu_mrays, cpu_ratio;          // per CPU second of the process (all its threads)
+    const char* query = "";               // what was timed (see the header comment)
 };
 
 #ifdef CANDELA_BENCH_EMBREE
@@ -379,15 +387,23 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                             embree_cpu, "1.00", (unsigned long long)r.hits, mean_t);
                 records->push_back({name, "embree", c.name, threads, c.rays.size(), embree_mrays,
                                     embree_build[ti], mean_t, 1.0, r.hits, 0, 0, 0, embree_cpu,
-                                    1.0});
+                                    1.0, c.shadow ? "rtcOccluded1" : "rtcIntersect1"});
             }
 #endif
             for (const Built& bt : built) {
                 const Intersector& s = *bt.s;
+                const PrimitiveQuery query(s);
+                const bool light = query.valid() && !opt.full_record;
                 Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
                     if (c.shadow) {
                         *t = 1;
                         return s.occluded(c.rays[i], c.t_max[i]);
+                    }
+                    if (light) {
+                        PrimitiveHit h;
+                        bool ok = query.intersect(c.rays[i], &h);
+                        *t = h.t;
+                        return ok;
                     }
                     Hit h;
                     bool ok = s.intersect(c.rays[i], &h);
@@ -421,7 +437,10 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 records->push_back({name, bt.name, c.name, threads, c.rays.size(), mrays,
                                     bt.build_ms[ti], mean_t, ratio, r.hits,
                                     double(s.stats().memory_bytes) / double(mesh.triangle_count()),
-                                    nodes, prims, cpu, cpu_ratio});
+                                    nodes, prims, cpu, cpu_ratio,
+                                    c.shadow ? "occluded"
+                                    : light  ? "PrimitiveQuery::intersect"
+                                             : "intersect"});
             }
         }
     }
@@ -455,15 +474,23 @@ int main(int argc, char** argv) {
         else if (a == "--cases") opt.cases = split_list(next());
         else if (a == "--meshes") opt.meshes = split_list(next());
         else if (a == "--no-embree") opt.peer = false;
+        else if (a == "--full-record") opt.full_record = true;
         else {
             std::fprintf(stderr,
                          "usage: accel_bench [--bunny PATH] [--big-side N] [--repeat N] "
                          "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] "
                          "[--threads 1,2] [--json FILE] [--cases primary,incoherent,shadow] "
-                         "[--meshes bunny,procedural] [--no-embree]\n");
+                         "[--meshes bunny,procedural] [--no-embree] [--full-record]\n");
             return 2;
         }
     }
+    std::printf("accel_bench: nearest hits: %s; shadow rays: %s\n",
+                opt.full_record
+                    ? "every structure through Intersector::intersect (the full hit record)"
+                    : "bvh through PrimitiveQuery::intersect (t, u, v, primitive, mesh, "
+                      "unnormalised Ng: what rtcIntersect1 returns), grid and octree through "
+                      "Intersector::intersect (the full hit record)",
+                "Intersector::occluded against rtcOccluded1");
 #ifdef CANDELA_BENCH_EMBREE
     std::printf("accel_bench: Embree 3 peer enabled\n");
 #else
@@ -487,11 +514,12 @@ int main(int argc, char** argv) {
                           "\"ratio_to_embree\": %.4f, \"build_ms\": %.3f, \"hits\": %llu, "
                           "\"mean_t\": %.6f, \"bytes_per_triangle\": %.2f, "
                           "\"nodes_per_ray\": %.2f, \"prims_per_ray\": %.2f, "
-                          "\"cpu_mrays_per_s\": %.4f, \"cpu_ratio_to_embree\": %.4f}%s\n",
+                          "\"cpu_mrays_per_s\": %.4f, \"cpu_ratio_to_embree\": %.4f, "
+                          "\"query\": \"%s\"}%s\n",
                           r.mesh.c_str(), r.structure.c_str(), r.case_name.c_str(), r.threads,
                           r.rays, r.mrays, r.ratio, r.build_ms, (unsigned long long)r.hits,
                           r.mean_t, r.bytes_per_tri, r.nodes_per_ray, r.prims_per_ray,
-                          r.cpu_mrays, r.cpu_ratio, i + 1 < records.size() ? "," : "");
+                          r.cpu_mrays, r.cpu_ratio, r.query, i + 1 < records.size() ? "," : "");
             f << buf;
         }
         f << "]\n";

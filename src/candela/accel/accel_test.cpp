@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "candela/accel/bvh_query.h"
 #include "candela/accel/intersector.h"
 #include "candela/accel/structures.h"
 #include "candela/core/error.h"
@@ -546,6 +547,45 @@ TEST(Bvh, EveryWidthMatchesBruteForce) {
         expect_same(mixed_ref, *make_bvh(mixed, w), mixed_rays, true);
     }
     EXPECT_THROW(make_bvh(soup, 3), Error);
+}
+
+// PrimitiveQuery: intersect's hit (t, ids, kind, cost counters) with the unnormalised geometric
+// normal and the barycentrics, at both widths, on triangles and on every other shape kind; not
+// bound to what is not a BVH tree.
+TEST(Bvh, PrimitiveQueryFindsIntersectsHit) {
+    Geometry soup = random_soup(31, 1000), mixed = mixed_scene(8);
+    for (int w : bvh_widths()) {
+        SCOPED_TRACE("width " + std::to_string(w));
+        for (const Geometry* g : {&soup, &mixed}) {
+            std::unique_ptr<Intersector> bvh = make_bvh(*g, w);
+            PrimitiveQuery query(*bvh);
+            ASSERT_TRUE(query.valid());
+            int differ = 0, hits = 0;
+            for (const Ray& r : random_rays(*g, 37, 5000)) {
+                Hit a;
+                PrimitiveHit b;
+                const bool x = bvh->intersect(r, &a), y = query.intersect(r, &b);
+                if (x != y || a.nodes_visited != b.nodes_visited ||
+                    a.prims_tested != b.prims_tested) {
+                    ++differ;
+                    continue;
+                }
+                if (!x) continue;
+                ++hits;
+                const bool tri = a.kind == ShapeKind::kTriangle;
+                const Vec3f n = tri ? normalize(b.ng) : b.ng;
+                if (a.t != b.t || a.primitive != b.primitive || a.shape != b.shape ||
+                    a.mesh != b.mesh || a.kind != b.kind || n.x != a.ng.x || n.y != a.ng.y ||
+                    n.z != a.ng.z || (tri && (b.u != a.uv.x || b.v != a.uv.y)))
+                    ++differ;
+            }
+            EXPECT_GT(hits, 500);
+            EXPECT_EQ(differ, 0);
+        }
+    }
+    Geometry few = random_soup(1, 1);  // eight triangles with the adversarial ones: direct tests
+    EXPECT_FALSE(PrimitiveQuery(*make_intersector(Kind::kBvh, few)).valid());
+    EXPECT_FALSE(PrimitiveQuery(*make_intersector(Kind::kGrid, soup)).valid());
 }
 
 // Large enough for the parallel paths (subtrees above 4096 primitives, binning above 65536): the

@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "candela/accel/bvh_query.h"
 #include "candela/accel/primitives.h"
 #include "candela/accel/structures.h"
 #include "candela/core/error.h"
@@ -588,6 +589,56 @@ public:
                               blocks_.size() * sizeof(Triangle4) + others_.size() * 4;
     }
 
+    // PrimitiveQuery::intersect: intersect's traversal and plane test, then only the fields
+    // rtcIntersect1 reports.
+    bool intersect_primitive(const Ray& ray, PrimitiveHit* hit) const {
+        PrimHit best;
+        best.t = ray.t_max;
+        uint32_t nodes = 0, tested = 0;
+        traverse<false>(ray, &best, &nodes, &tested);
+        if (prims_.has_planes()) prims_.intersect_planes(ray, ray.t_min, &best);
+        hit->nodes_visited = nodes;
+        hit->prims_tested = tested;
+        if (best.prim == ~0u) return false;
+        const uint32_t p = best.prim;
+        hit->t = best.t;
+        if (!prims_.is_triangle(p)) {
+            Hit full;
+            prims_.finalize(ray, best, &full);
+            hit->u = full.kind == ShapeKind::kBezier ? best.u : 0;
+            hit->v = full.kind == ShapeKind::kBezier ? best.v : 0;
+            hit->ng = full.ng;
+            hit->primitive = full.primitive;
+            hit->shape = full.shape;
+            hit->mesh = full.mesh;
+            hit->kind = full.kind;
+            return true;
+        }
+        // The mesh: the last whose first triangle id is at most p (as PrimitiveSet::finalize).
+        const std::vector<TriangleMesh>& meshes = prims_.geometry().meshes;
+        size_t lo = 0, hi = meshes.size();
+        while (hi - lo > 1) {
+            const size_t mid = (lo + hi) / 2;
+            if (prims_.mesh_first(mid) <= p) lo = mid;
+            else hi = mid;
+        }
+        Vec3f v[3];
+        if (best.soa) {
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) v[k][a] = best.soa[4 * (3 * k + a) + best.lane];
+        } else {
+            for (int k = 0; k < 3; ++k) v[k] = prims_.triangle(p)[k];
+        }
+        hit->u = best.u;
+        hit->v = best.v;
+        hit->ng = cross(v[1] - v[0], v[2] - v[0]);
+        hit->primitive = p - prims_.mesh_first(lo);
+        hit->shape = meshes[lo].shape;
+        hit->mesh = int(lo);
+        hit->kind = ShapeKind::kTriangle;
+        return true;
+    }
+
 private:
     template <bool kAny>
     bool traverse(const Ray& ray, PrimHit* best, uint32_t* nodes_visited,
@@ -787,5 +838,12 @@ std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry, int width
 }
 
 bool bvh_avx2_available() { return default_width() == 8; }
+
+PrimitiveQuery::PrimitiveQuery(const Intersector& accel)
+    : impl_(dynamic_cast<const BvhIntersector*>(&accel)) {}
+
+bool PrimitiveQuery::intersect(const Ray& ray, PrimitiveHit* hit) const {
+    return static_cast<const BvhIntersector*>(impl_)->intersect_primitive(ray, hit);
+}
 
 }  // namespace candela::accel
