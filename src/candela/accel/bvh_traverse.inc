@@ -172,8 +172,11 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
         *fallback = true;
         return 0;
     }
-    const VFloat neg = vor(vor(vlt(U, zero), vlt(V, zero)), vlt(W, zero));
-    const VFloat pos = vor(vor(vgt(U, zero), vgt(V, zero)), vgt(W, zero));
+    // Past the zero test U, V and W of a used lane are nonzero, so "some negative and some
+    // positive" (a miss) is "their sign bits differ": the sign bit of (U ^ V) | (U ^ W). Only
+    // sign bits are read from here on (vmask), and a lane with a NaN fails the t tests below
+    // either way (its det and T are NaN).
+    const VFloat mixed = vor(vxor(U, V), vxor(U, W));
     const VFloat det = vadd(vadd(U, V), W);
     const VFloat az = vmul(r.sz, a_z);
     const VFloat bz = vmul(r.sz, b_z);
@@ -182,7 +185,7 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
     const VFloat sign = vand(det, vbroadcast(-0.0f));
     const VFloat ts = vxor(T, sign);
     const VFloat da = vxor(det, sign);
-    VFloat ok = vandnot(vand(neg, pos), vneq(det, zero));
+    VFloat ok = vandnot(mixed, vneq(det, zero));
     ok = vand(ok, vgt(ts, vmul(vbroadcast(t_min), da)));
     ok = vand(ok, vlt(ts, vmul(vbroadcast(t_best), da)));
     const int mask = vmask(ok) & used;
