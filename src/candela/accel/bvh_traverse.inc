@@ -30,10 +30,9 @@ inline VFloat vand(VFloat a, VFloat b) { return _mm256_and_ps(a, b); }
 inline VFloat vandnot(VFloat a, VFloat b) { return _mm256_andnot_ps(a, b); }
 inline VFloat vor(VFloat a, VFloat b) { return _mm256_or_ps(a, b); }
 inline VFloat vxor(VFloat a, VFloat b) { return _mm256_xor_ps(a, b); }
-// The predicates of SSE's cmpeqps, cmpneqps, cmpltps, cmpleps (and cmpltps with the operands
-// swapped for >), so that both widths decide alike, NaNs included.
+// The predicates of SSE's cmpeqps, cmpltps, cmpleps (and cmpltps with the operands swapped
+// for >), so that both widths decide alike, NaNs included.
 inline VFloat veq(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_EQ_OQ); }
-inline VFloat vneq(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ); }
 inline VFloat vlt(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
 inline VFloat vgt(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
 inline int vmask(VFloat a) { return _mm256_movemask_ps(a); }
@@ -54,7 +53,6 @@ inline VFloat vandnot(VFloat a, VFloat b) { return _mm_andnot_ps(a, b); }
 inline VFloat vor(VFloat a, VFloat b) { return _mm_or_ps(a, b); }
 inline VFloat vxor(VFloat a, VFloat b) { return _mm_xor_ps(a, b); }
 inline VFloat veq(VFloat a, VFloat b) { return _mm_cmpeq_ps(a, b); }
-inline VFloat vneq(VFloat a, VFloat b) { return _mm_cmpneq_ps(a, b); }
 inline VFloat vlt(VFloat a, VFloat b) { return _mm_cmplt_ps(a, b); }
 inline VFloat vgt(VFloat a, VFloat b) { return _mm_cmpgt_ps(a, b); }
 inline int vmask(VFloat a) { return _mm_movemask_ps(a); }
@@ -185,8 +183,8 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
     const VFloat sign = vand(det, vbroadcast(-0.0f));
     const VFloat ts = vxor(T, sign);
     const VFloat da = vxor(det, sign);
-    VFloat ok = vandnot(mixed, vneq(det, zero));
-    ok = vand(ok, vgt(ts, vmul(vbroadcast(t_min), da)));
+    // (No det ≠ 0 test: three nonzero terms of one sign cannot sum to zero.)
+    VFloat ok = vandnot(mixed, vgt(ts, vmul(vbroadcast(t_min), da)));
     ok = vand(ok, vlt(ts, vmul(vbroadcast(t_best), da)));
     const int mask = vmask(ok) & used;
     if (mask) {
