@@ -269,8 +269,12 @@ public:
     explicit Builder(const PrimitiveSet& prims) {
         const std::vector<uint32_t>& live = prims.live();
         n_ = uint32_t(live.size());
-        refs_.reserve(n_);
-        nodes_.reserve(2 * size_t(n_) + 1);
+        // The references and the binary nodes (at most 2n − 1, the first few touched) in one
+        // allocation: fewer huge pages to clear than two (a bunny build touches 3 MB, three
+        // huge pages apart, two together).
+        static_assert(sizeof(BinaryNode) == sizeof(PrimRef));
+        refs_.reserve(3 * size_t(n_) + 1);
+        nodes_ = reinterpret_cast<BinaryNode*>(refs_.data() + n_);
         PrimRef* refs = refs_.data();
         tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n_, 4096),
                           [&](const tbb::blocked_range<uint32_t>& r) {
@@ -294,7 +298,7 @@ public:
         return build(0, n_, b, cb, 0);
     }
 
-    const BinaryNode* nodes() const { return nodes_.data(); }
+    const BinaryNode* nodes() const { return nodes_; }
     const PrimRef* refs() const { return refs_.data(); }
     uint32_t leaf_count() const { return leaves_; }
     uint32_t node_count() const { return next_; }
@@ -497,8 +501,8 @@ private:
     }
 
     uint32_t n_ = 0;
-    LargeArray<PrimRef> refs_;  // indexed directly: sizes are not tracked
-    LargeArray<BinaryNode> nodes_;
+    LargeArray<PrimRef> refs_;  // n references, then the nodes; indexed directly
+    BinaryNode* nodes_ = nullptr;
     std::atomic<uint32_t> next_{0}, leaves_{0}, blocks_{0};
 };
 
