@@ -790,7 +790,11 @@ private:
     // of those before it (the same layout for any thread count).
     template <int W>
     int32_t collapse_tree(uint32_t root, LargeArray<bvh::Node<W>>* nodes) {
-        others_.resize(prims_.live().size());  // an upper bound, shrunk below
+        // An upper bound, shrunk below: the live primitives that are not triangles (ids are
+        // ascending, triangles first), none for a mesh.
+        const std::vector<uint32_t>& live = prims_.live();
+        others_.resize(size_t(live.end() - std::lower_bound(live.begin(), live.end(),
+                                                            prims_.triangle_count())));
         std::vector<Task> tasks;
         Cursor at;
         const int32_t top = collapse<W, true>(root, nodes, &at, 0, &tasks);
