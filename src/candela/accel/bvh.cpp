@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "candela/accel/bvh_query.h"
 #include "candela/accel/primitives.h"
 #include "candela/accel/structures.h"
 #include "candela/core/error.h"
@@ -224,10 +225,18 @@ inline __m128 load_lo(const PrimRef& r) { return _mm_load_ps(r.lo); }
 inline __m128 load_hi(const PrimRef& r) { return _mm_load_ps(r.hi); }
 inline __m128 doubled_centroid(const PrimRef& r) { return _mm_add_ps(load_lo(r), load_hi(r)); }
 
-inline int lane(__m128i v, int a) {
-    alignas(16) int32_t x[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(x), v);
-    return x[a];
+// A triangle's reference: the bounds PrimitiveSet::bounds gives (Bounds3f::extend's std::min
+// and std::max, as minps/maxps with the new vertex first), without its dispatch. The last vertex
+// is read as the 16 bytes ending with it, so that no load runs past the triangle list.
+inline void triangle_ref(const Vec3f* v, uint32_t id, PrimRef* out) {
+    const float* f = &v[0].x;
+    const __m128 v0 = _mm_loadu_ps(f), v1 = _mm_loadu_ps(f + 3);
+    const __m128 t = _mm_loadu_ps(f + 5);  // v1.z, v2.x, v2.y, v2.z
+    const __m128 v2 = _mm_shuffle_ps(t, t, _MM_SHUFFLE(0, 3, 2, 1));
+    _mm_store_ps(out->lo, _mm_min_ps(v2, _mm_min_ps(v1, v0)));
+    _mm_store_ps(out->hi, _mm_max_ps(v2, _mm_max_ps(v1, v0)));
+    out->id = id;
+    out->pad = 0;
 }
 
 // Plain data (the node array is allocated, not initialised), 32 bytes.
@@ -260,14 +269,23 @@ public:
     explicit Builder(const PrimitiveSet& prims) {
         const std::vector<uint32_t>& live = prims.live();
         n_ = uint32_t(live.size());
-        refs_.reserve(n_);
-        nodes_.reserve(2 * size_t(n_) + 1);
+        // The references and the binary nodes (at most 2n − 1, the first few touched) in one
+        // allocation: fewer huge pages to clear than two (a bunny build touches 3 MB, three
+        // huge pages apart, two together).
+        static_assert(sizeof(BinaryNode) == sizeof(PrimRef));
+        refs_.reserve(3 * size_t(n_) + 1);
+        nodes_ = reinterpret_cast<BinaryNode*>(refs_.data() + n_);
         PrimRef* refs = refs_.data();
         tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n_, 4096),
                           [&](const tbb::blocked_range<uint32_t>& r) {
                               for (uint32_t i = r.begin(); i != r.end(); ++i) {
-                                  const Bounds3f b = prims.bounds(live[i]);
-                                  refs[i] = {{b.lo.x, b.lo.y, b.lo.z}, live[i],
+                                  const uint32_t id = live[i];
+                                  if (prims.is_triangle(id)) {
+                                      triangle_ref(prims.triangle(id), id, &refs[i]);
+                                      continue;
+                                  }
+                                  const Bounds3f b = prims.bounds(id);
+                                  refs[i] = {{b.lo.x, b.lo.y, b.lo.z}, id,
                                              {b.hi.x, b.hi.y, b.hi.z}, 0};
                               }
                           });
@@ -280,7 +298,7 @@ public:
         return build(0, n_, b, cb, 0);
     }
 
-    const BinaryNode* nodes() const { return nodes_.data(); }
+    const BinaryNode* nodes() const { return nodes_; }
     const PrimRef* refs() const { return refs_.data(); }
     uint32_t leaf_count() const { return leaves_; }
     uint32_t node_count() const { return next_; }
@@ -395,9 +413,19 @@ private:
         PrimRef* refs = refs_.data();
         uint32_t l = begin, r = end;
         Box4 left, right;
+        // The bin test on one axis in scalar code: bin < split exactly when !(f >= split) for
+        // f = (c − origin)·scale, the same IEEE operations as Binner::index's lane (clamping and
+        // truncation do not move f across an integer split; a NaN f bins to 0, left, in both).
+        // It decides sooner than extracting the lane from the vector, which matters here: the
+        // branch is unpredictable, and a misprediction costs the whole chain of the decision.
+        alignas(16) float origin[4], scale[4];
+        _mm_store_ps(origin, binner.origin);
+        _mm_store_ps(scale, binner.scale);
+        const float o = origin[axis], k = scale[axis], s = float(split);
         while (l < r) {
-            const __m128 c = doubled_centroid(refs[l]);
-            if (lane(binner.index(c), axis) < split) {
+            const PrimRef& p = refs[l];
+            const __m128 c = doubled_centroid(p);
+            if (!((p.lo[axis] + p.hi[axis] - o) * k >= s)) {
                 left.extend(c, c);
                 ++l;
             } else {
@@ -473,8 +501,8 @@ private:
     }
 
     uint32_t n_ = 0;
-    LargeArray<PrimRef> refs_;  // indexed directly: sizes are not tracked
-    LargeArray<BinaryNode> nodes_;
+    LargeArray<PrimRef> refs_;  // n references, then the nodes; indexed directly
+    BinaryNode* nodes_ = nullptr;
     std::atomic<uint32_t> next_{0}, leaves_{0}, blocks_{0};
 };
 
@@ -504,13 +532,13 @@ namespace w4 {
 #undef CANDELA_BVH_WIDTH
 }  // namespace w4
 
-// The 8-wide traversal is compiled for AVX2 whatever the build flags, and only called where the
-// processor has it (default_width).
+// The 8-wide traversal is compiled for AVX2 and POPCNT whatever the build flags, and only called
+// where the processor has both (default_width).
 #if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#pragma clang attribute push(__attribute__((target("avx2,popcnt"))), apply_to = function)
 #else
 #pragma GCC push_options
-#pragma GCC target("avx2")
+#pragma GCC target("avx2,popcnt")
 #endif
 namespace w8 {
 #define CANDELA_BVH_WIDTH 8
@@ -523,7 +551,9 @@ namespace w8 {
 #pragma GCC pop_options
 #endif
 
-int default_width() { return __builtin_cpu_supports("avx2") ? 8 : 4; }
+int default_width() {
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") ? 8 : 4;
+}
 
 class BvhIntersector final : public PrimitiveSetIntersector<BvhIntersector, Kind::kBvh> {
     friend PrimitiveSetIntersector;
@@ -561,6 +591,56 @@ public:
         stats_.memory_bytes = nodes4_.size() * sizeof(bvh::Node<4>) +
                               nodes8_.size() * sizeof(bvh::Node<8>) +
                               blocks_.size() * sizeof(Triangle4) + others_.size() * 4;
+    }
+
+    // PrimitiveQuery::intersect: intersect's traversal and plane test, then only the fields
+    // rtcIntersect1 reports.
+    bool intersect_primitive(const Ray& ray, PrimitiveHit* hit) const {
+        PrimHit best;
+        best.t = ray.t_max;
+        uint32_t nodes = 0, tested = 0;
+        traverse<false>(ray, &best, &nodes, &tested);
+        if (prims_.has_planes()) prims_.intersect_planes(ray, ray.t_min, &best);
+        hit->nodes_visited = nodes;
+        hit->prims_tested = tested;
+        if (best.prim == ~0u) return false;
+        const uint32_t p = best.prim;
+        hit->t = best.t;
+        if (!prims_.is_triangle(p)) {
+            Hit full;
+            prims_.finalize(ray, best, &full);
+            hit->u = full.kind == ShapeKind::kBezier ? best.u : 0;
+            hit->v = full.kind == ShapeKind::kBezier ? best.v : 0;
+            hit->ng = full.ng;
+            hit->primitive = full.primitive;
+            hit->shape = full.shape;
+            hit->mesh = full.mesh;
+            hit->kind = full.kind;
+            return true;
+        }
+        // The mesh: the last whose first triangle id is at most p (as PrimitiveSet::finalize).
+        const std::vector<TriangleMesh>& meshes = prims_.geometry().meshes;
+        size_t lo = 0, hi = meshes.size();
+        while (hi - lo > 1) {
+            const size_t mid = (lo + hi) / 2;
+            if (prims_.mesh_first(mid) <= p) lo = mid;
+            else hi = mid;
+        }
+        Vec3f v[3];
+        if (best.soa) {
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) v[k][a] = best.soa[4 * (3 * k + a) + best.lane];
+        } else {
+            for (int k = 0; k < 3; ++k) v[k] = prims_.triangle(p)[k];
+        }
+        hit->u = best.u;
+        hit->v = best.v;
+        hit->ng = cross(v[1] - v[0], v[2] - v[0]);
+        hit->primitive = p - prims_.mesh_first(lo);
+        hit->shape = meshes[lo].shape;
+        hit->mesh = int(lo);
+        hit->kind = ShapeKind::kTriangle;
+        return true;
     }
 
 private:
@@ -710,7 +790,11 @@ private:
     // of those before it (the same layout for any thread count).
     template <int W>
     int32_t collapse_tree(uint32_t root, LargeArray<bvh::Node<W>>* nodes) {
-        others_.resize(prims_.live().size());  // an upper bound, shrunk below
+        // An upper bound, shrunk below: the live primitives that are not triangles (ids are
+        // ascending, triangles first), none for a mesh.
+        const std::vector<uint32_t>& live = prims_.live();
+        others_.resize(size_t(live.end() - std::lower_bound(live.begin(), live.end(),
+                                                            prims_.triangle_count())));
         std::vector<Task> tasks;
         Cursor at;
         const int32_t top = collapse<W, true>(root, nodes, &at, 0, &tasks);
@@ -756,11 +840,18 @@ std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry) {
 
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry, int width) {
     if (width == 8 && !bvh_avx2_available())
-        throw Error("an 8-wide BVH needs a processor with AVX2");
+        throw Error("an 8-wide BVH needs a processor with AVX2 and POPCNT");
     if (width != 4 && width != 8) throw Error("a BVH is 4 or 8 wide");
     return std::make_unique<BvhIntersector>(std::move(geometry), width);
 }
 
 bool bvh_avx2_available() { return default_width() == 8; }
+
+PrimitiveQuery::PrimitiveQuery(const Intersector& accel)
+    : impl_(dynamic_cast<const BvhIntersector*>(&accel)) {}
+
+bool PrimitiveQuery::intersect(const Ray& ray, PrimitiveHit* hit) const {
+    return static_cast<const BvhIntersector*>(impl_)->intersect_primitive(ray, hit);
+}
 
 }  // namespace candela::accel

@@ -30,10 +30,9 @@ inline VFloat vand(VFloat a, VFloat b) { return _mm256_and_ps(a, b); }
 inline VFloat vandnot(VFloat a, VFloat b) { return _mm256_andnot_ps(a, b); }
 inline VFloat vor(VFloat a, VFloat b) { return _mm256_or_ps(a, b); }
 inline VFloat vxor(VFloat a, VFloat b) { return _mm256_xor_ps(a, b); }
-// The predicates of SSE's cmpeqps, cmpneqps, cmpltps, cmpleps (and cmpltps with the operands
-// swapped for >), so that both widths decide alike, NaNs included.
+// The predicates of SSE's cmpeqps, cmpltps, cmpleps (and cmpltps with the operands swapped
+// for >), so that both widths decide alike, NaNs included.
 inline VFloat veq(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_EQ_OQ); }
-inline VFloat vneq(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ); }
 inline VFloat vlt(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
 inline VFloat vgt(VFloat a, VFloat b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
 inline int vmask(VFloat a) { return _mm256_movemask_ps(a); }
@@ -54,7 +53,6 @@ inline VFloat vandnot(VFloat a, VFloat b) { return _mm_andnot_ps(a, b); }
 inline VFloat vor(VFloat a, VFloat b) { return _mm_or_ps(a, b); }
 inline VFloat vxor(VFloat a, VFloat b) { return _mm_xor_ps(a, b); }
 inline VFloat veq(VFloat a, VFloat b) { return _mm_cmpeq_ps(a, b); }
-inline VFloat vneq(VFloat a, VFloat b) { return _mm_cmpneq_ps(a, b); }
 inline VFloat vlt(VFloat a, VFloat b) { return _mm_cmplt_ps(a, b); }
 inline VFloat vgt(VFloat a, VFloat b) { return _mm_cmpgt_ps(a, b); }
 inline int vmask(VFloat a) { return _mm_movemask_ps(a); }
@@ -84,7 +82,9 @@ inline VFloat load_row(const Triangle4* b, bool two, int row) {
 // makes the box test conservative.
 constexpr float kRobustFar = 1.0f + 2.0f * (3 * 0x1p-24f) / (1 - 3 * 0x1p-24f);
 // The deepest tree: kMaxSahDepth binned levels, then object medians (≤ 32 more levels).
-constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1;
+// (+ kWidth: the ordering of three or more children at width 8 writes one entry past those it
+// pushes.)
+constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1 + kWidth;
 
 struct TraversalRay {
     VFloat ox, oy, oz, ix, iy, iz;
@@ -170,8 +170,11 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
         *fallback = true;
         return 0;
     }
-    const VFloat neg = vor(vor(vlt(U, zero), vlt(V, zero)), vlt(W, zero));
-    const VFloat pos = vor(vor(vgt(U, zero), vgt(V, zero)), vgt(W, zero));
+    // Past the zero test U, V and W of a used lane are nonzero, so "some negative and some
+    // positive" (a miss) is "their sign bits differ": the sign bit of (U ^ V) | (U ^ W). Only
+    // sign bits are read from here on (vmask), and a lane with a NaN fails the t tests below
+    // either way (its det and T are NaN).
+    const VFloat mixed = vor(vxor(U, V), vxor(U, W));
     const VFloat det = vadd(vadd(U, V), W);
     const VFloat az = vmul(r.sz, a_z);
     const VFloat bz = vmul(r.sz, b_z);
@@ -180,8 +183,8 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
     const VFloat sign = vand(det, vbroadcast(-0.0f));
     const VFloat ts = vxor(T, sign);
     const VFloat da = vxor(det, sign);
-    VFloat ok = vandnot(vand(neg, pos), vneq(det, zero));
-    ok = vand(ok, vgt(ts, vmul(vbroadcast(t_min), da)));
+    // (No det ≠ 0 test: three nonzero terms of one sign cannot sum to zero.)
+    VFloat ok = vandnot(mixed, vgt(ts, vmul(vbroadcast(t_min), da)));
     ok = vand(ok, vlt(ts, vmul(vbroadcast(t_best), da)));
     const int mask = vmask(ok) & used;
     if (mask) {
@@ -319,6 +322,26 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                     continue;
                 }
                 // Three or more: push in order far to near, continue with the nearest.
+#if CANDELA_BVH_WIDTH == 8
+                // Each child's place in that order computed at once, without branches (an
+                // insertion sort mispredicts on every incoherent ray): the children farther than
+                // it, and those as far with a lower index — the order of a stable sort by
+                // descending distance, as the insertion sort below.
+                {
+                    const unsigned hit = mask | (1u << i0) | (1u << i1);
+                    const int k = __builtin_popcount(hit);
+                    for (unsigned m = hit; m; m &= m - 1) {
+                        const int c = ctz(m);
+                        const VFloat dc = vbroadcast(d[c]);
+                        const unsigned before = unsigned(vmask(vgt(tn, dc))) |
+                                                (unsigned(vmask(veq(tn, dc))) & ((1u << c) - 1));
+                        stack[sp + __builtin_popcount(before & hit)] = {n.child[c], d[c]};
+                    }
+                    sp += k - 1;
+                    ref = stack[sp].ref;  // the nearest, written one past the pushed entries
+                    continue;
+                }
+#endif
                 int idx[kWidth] = {i0, i1};
                 int k = 2;
                 while (mask) {
