@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "candela/accel/primitives.h"
+#include "candela/accel/small.h"
 #include "candela/accel/structures.h"
 #include "candela/core/error.h"
 
@@ -53,6 +54,9 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
                              geometry.planes.size() + geometry.polygons.size() +
                              geometry.patches.size();
             if (n <= kDirectPrimitives) return make_direct_intersector(std::move(geometry));
+            if (n <= kSmallScenePrimitives && geometry.patches.empty() &&
+                small_intersector_available())
+                return make_small_intersector(std::move(geometry));
             return make_bvh_intersector(std::move(geometry));
         }
         case Kind::kGrid: return make_grid_intersector(std::move(geometry));

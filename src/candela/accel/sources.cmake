@@ -6,7 +6,8 @@ set(CANDELA_ACCEL_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/intersector.cpp
   ${CMAKE_CURRENT_LIST_DIR}/octree.cpp
   ${CMAKE_CURRENT_LIST_DIR}/primitives.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/shapes.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/shapes.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/small.cpp)
 
 # Embree 3 is optional: the backend (and the benchmark peer) exist only when it is installed
 # (bench/setup-peers.sh installs libembree-dev; scripts/setup.sh does not).
@@ -42,4 +43,5 @@ set_source_files_properties(${CANDELA_ACCEL_SOURCES} PROPERTIES COMPILE_OPTIONS 
 list(APPEND CANDELA_SOURCES ${CANDELA_ACCEL_SOURCES})
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/accel_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/shapes_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/shapes_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/small_test.cpp)

@@ -1,0 +1,343 @@
+// The small-scene intersector (small.h). Brute force, reorganised for a few dozen triangles:
+//
+// - The live triangles, in ascending id order, are packed eight to a block as a structure of
+//   arrays (vertex k, axis a in row 3k + a), the last block padded with copies of its first
+//   triangle (finite, masked off).
+// - One block is eight watertight tests at once (Woop, Benthin & Wald, JCGT 2013) with the very
+//   IEEE operations of the scalar intersect_triangle (no fused multiply-add: accel/ is compiled
+//   with -ffp-contract=off), so each lane decides as the scalar test would. A block with an edge
+//   function exactly zero in a used lane is decided lane by lane by the scalar test, which
+//   resolves it in double, as the BVH's leaves do.
+// - Ties: the brute intersector takes a triangle when t·det beats the best t so far scaled by
+//   |det|, in ascending id order. A block's mask is computed against the best t at its start;
+//   the lanes it leaves are then taken in ascending order, each compared again against the best
+//   t as it stands — the same comparisons in the same order, so the same hit, ties included.
+// - The other primitives (the Cornell box's quad) and the planes are then tested through
+//   PrimitiveSet in id order, as brute force does.
+// - A triangle's hit record uses its unit normal and edges computed once at build time (the
+//   values surface_triangle computes per hit) where its mesh has neither normals nor uvs, and
+//   no search for its mesh (the mesh and the index in it are stored per triangle).
+#include "candela/accel/small.h"
+
+#include <immintrin.h>
+
+#include <vector>
+
+#include "candela/accel/primitives.h"
+#include "candela/core/error.h"
+
+namespace candela::accel {
+
+namespace {
+
+constexpr int kLanes = 8;
+
+struct alignas(32) Block8 {
+    float v[9][kLanes];
+};
+
+// Per triangle, what its hit record needs beyond the barycentrics.
+struct TriangleRecord {
+    Vec3f ng, e1, e2;      // unit normal, v1 − v0, v2 − v0
+    uint32_t mesh = 0;     // index in Geometry::meshes
+    uint32_t index = 0;    // triangle within the mesh
+    bool plain = false;    // the mesh has neither normals nor uvs: the record is ng, e1, e2 alone
+};
+
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+
+// The ray broadcast for the block tests, for blocks laid out for its dominant axis kz (rows
+// x' = kz + 1, y' = kz + 2 mod 3, z' = kz of each vertex). The watertight test swaps x and y where
+// d[kz] < 0 to keep the winding; unswapped, U, V, W, T and det come out negated — exactly, as
+// IEEE subtraction is antisymmetric — which leaves T·sign, |det|, T/det, V/det and W/det and
+// every decision the same.
+struct Ray8 {
+    int kz;
+    __m256 sx, sy, sz, ox, oy, oz;
+    explicit Ray8(const WatertightRay& w) : kz(w.kz) {
+        const bool swapped = w.kx != (kz == 2 ? 0 : kz + 1);
+        sx = _mm256_set1_ps(swapped ? w.sy : w.sx);
+        sy = _mm256_set1_ps(swapped ? w.sx : w.sy);
+        sz = _mm256_set1_ps(w.sz);
+        ox = _mm256_set1_ps(w.o[swapped ? w.ky : w.kx]);
+        oy = _mm256_set1_ps(w.o[swapped ? w.kx : w.ky]);
+        oz = _mm256_set1_ps(w.o[kz]);
+    }
+};
+
+// Eight watertight tests over (t_min, t_best): the mask of `used` lanes hit; T·sign, |det| and
+// T, det, V, W per lane into the arrays (when the mask is not zero); *fallback when an edge
+// function is exactly zero in a used lane (nothing else is then set).
+inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, float t_best,
+                      float* ts_out, float* da_out, float* T_out, float* det_out, float* V_out,
+                      float* W_out, bool* fallback) {
+    const __m256 a_x = _mm256_sub_ps(_mm256_load_ps(b.v[0]), r.ox);
+    const __m256 a_y = _mm256_sub_ps(_mm256_load_ps(b.v[1]), r.oy);
+    const __m256 a_z = _mm256_sub_ps(_mm256_load_ps(b.v[2]), r.oz);
+    const __m256 b_x = _mm256_sub_ps(_mm256_load_ps(b.v[3]), r.ox);
+    const __m256 b_y = _mm256_sub_ps(_mm256_load_ps(b.v[4]), r.oy);
+    const __m256 b_z = _mm256_sub_ps(_mm256_load_ps(b.v[5]), r.oz);
+    const __m256 c_x = _mm256_sub_ps(_mm256_load_ps(b.v[6]), r.ox);
+    const __m256 c_y = _mm256_sub_ps(_mm256_load_ps(b.v[7]), r.oy);
+    const __m256 c_z = _mm256_sub_ps(_mm256_load_ps(b.v[8]), r.oz);
+    const __m256 ax = _mm256_sub_ps(a_x, _mm256_mul_ps(r.sx, a_z));
+    const __m256 ay = _mm256_sub_ps(a_y, _mm256_mul_ps(r.sy, a_z));
+    const __m256 bx = _mm256_sub_ps(b_x, _mm256_mul_ps(r.sx, b_z));
+    const __m256 by = _mm256_sub_ps(b_y, _mm256_mul_ps(r.sy, b_z));
+    const __m256 cx = _mm256_sub_ps(c_x, _mm256_mul_ps(r.sx, c_z));
+    const __m256 cy = _mm256_sub_ps(c_y, _mm256_mul_ps(r.sy, c_z));
+    const __m256 U = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
+    const __m256 V = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
+    const __m256 W = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
+    const __m256 zero = _mm256_setzero_ps();
+    const __m256 any_zero =
+        _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_EQ_OQ),
+                                  _mm256_cmp_ps(V, zero, _CMP_EQ_OQ)),
+                     _mm256_cmp_ps(W, zero, _CMP_EQ_OQ));
+    if (_mm256_movemask_ps(any_zero) & used) {
+        *fallback = true;
+        return 0;
+    }
+    // Scalar: reject when some edge function is negative and some positive (NaNs compare false
+    // either way, as there).
+    const __m256 neg = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_LT_OS),
+                                                 _mm256_cmp_ps(V, zero, _CMP_LT_OS)),
+                                    _mm256_cmp_ps(W, zero, _CMP_LT_OS));
+    const __m256 pos = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_GT_OS),
+                                                 _mm256_cmp_ps(V, zero, _CMP_GT_OS)),
+                                    _mm256_cmp_ps(W, zero, _CMP_GT_OS));
+    const __m256 det = _mm256_add_ps(_mm256_add_ps(U, V), W);
+    const __m256 az = _mm256_mul_ps(r.sz, a_z);
+    const __m256 bz = _mm256_mul_ps(r.sz, b_z);
+    const __m256 cz = _mm256_mul_ps(r.sz, c_z);
+    const __m256 T = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(U, az), _mm256_mul_ps(V, bz)),
+                                   _mm256_mul_ps(W, cz));
+    // tt·sign and det·sign with sign = ±1 from det's sign (det = 0 is rejected below): the sign
+    // bit flipped, exactly the scalar products.
+    const __m256 sign = _mm256_and_ps(det, _mm256_set1_ps(-0.0f));
+    const __m256 ts = _mm256_xor_ps(T, sign);
+    const __m256 da = _mm256_xor_ps(det, sign);
+    __m256 ok = _mm256_andnot_ps(_mm256_and_ps(neg, pos), _mm256_cmp_ps(det, zero, _CMP_NEQ_UQ));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_min), da),
+                                         _CMP_GT_OS));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_best), da),
+                                         _CMP_LT_OS));
+    const int mask = _mm256_movemask_ps(ok) & used;
+    if (mask) {
+        _mm256_store_ps(ts_out, ts);
+        _mm256_store_ps(da_out, da);
+        _mm256_store_ps(T_out, T);
+        _mm256_store_ps(det_out, det);
+        _mm256_store_ps(V_out, V);
+        _mm256_store_ps(W_out, W);
+    }
+    return mask;
+}
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
+class SmallIntersector final : public Intersector {
+public:
+    explicit SmallIntersector(Geometry&& g) : prims_(std::move(g)) {
+        stats_.primitives = prims_.live().size();
+        const Geometry& geo = prims_.geometry();
+        first_polygon_ = prims_.triangle_count() + uint32_t(geo.spheres.size() +
+                                                            geo.quadrics.size() + geo.disks.size());
+        polygon_end_ = first_polygon_ + uint32_t(geo.polygons.size());
+        std::vector<uint32_t> tris;
+        for (uint32_t p : prims_.live()) (prims_.is_triangle(p) ? tris : others_).push_back(p);
+        const size_t nblocks = (tris.size() + kLanes - 1) / kLanes;
+        for (auto& blocks : blocks_) blocks.resize(nblocks);
+        block_prim_.resize(nblocks * kLanes);
+        block_used_.resize(nblocks);
+        for (size_t b = 0; b < nblocks; ++b) {
+            const size_t first = b * kLanes;
+            const size_t count = std::min<size_t>(kLanes, tris.size() - first);
+            block_used_[b] = (1 << count) - 1;
+            for (int l = 0; l < kLanes; ++l) {
+                const uint32_t p = tris[first + (size_t(l) < count ? size_t(l) : 0)];
+                block_prim_[b * kLanes + size_t(l)] = p;
+                const Vec3f* v = prims_.triangle(p);
+                for (int kz = 0; kz < 3; ++kz) {
+                    const int kx = kz == 2 ? 0 : kz + 1, ky = kx == 2 ? 0 : kx + 1;
+                    for (int k = 0; k < 3; ++k) {
+                        blocks_[kz][b].v[3 * k][l] = v[k][kx];
+                        blocks_[kz][b].v[3 * k + 1][l] = v[k][ky];
+                        blocks_[kz][b].v[3 * k + 2][l] = v[k][kz];
+                    }
+                }
+            }
+        }
+        records_.resize(prims_.triangle_count());
+        for (size_t m = 0; m < geo.meshes.size(); ++m) {
+            const TriangleMesh& mesh = geo.meshes[m];
+            const bool plain =
+                mesh.normals.size() != mesh.positions.size() && mesh.uvs.size() != mesh.positions.size();
+            for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
+                const uint32_t p = prims_.mesh_first(m) + i;
+                const Vec3f* v = prims_.triangle(p);
+                TriangleRecord& r = records_[p];
+                r.e1 = v[1] - v[0];
+                r.e2 = v[2] - v[0];
+                r.ng = normalize(cross(r.e1, r.e2));  // as surface_triangle computes it
+                r.mesh = uint32_t(m);
+                r.index = i;
+                r.plain = plain;
+            }
+        }
+        stats_.memory_bytes = prims_.memory_bytes() + 3 * nblocks * sizeof(Block8) +
+                              block_prim_.size() * 4 + records_.size() * sizeof(TriangleRecord);
+    }
+
+    bool intersect(const Ray& ray, Hit* hit) const override {
+        PrimHit best;
+        best.t = ray.t_max;
+        test<false>(ray, &best);
+        hit->nodes_visited = 0;
+        hit->prims_tested = uint32_t(prims_.live().size());
+        if (best.prim == ~0u) return false;
+        finalize(ray, best, hit);
+        return true;
+    }
+
+    bool occluded(const Ray& ray, float t_max) const override {
+        PrimHit best;
+        best.t = t_max;
+        return test<true>(ray, &best);
+    }
+
+    Kind kind() const override { return Kind::kBrute; }
+    BuildStats stats() const override { return stats_; }
+    const Geometry& geometry() const override { return prims_.geometry(); }
+
+private:
+    // Every primitive over (ray.t_min, best->t) in id order, then the planes; kAny: stop at the
+    // first hit.
+    template <bool kAny>
+    bool test(const Ray& ray, PrimHit* best) const {
+        const WatertightRay wr(ray);
+        const float t_min = ray.t_min;
+        bool any = triangles<kAny>(wr, t_min, best);
+        if (kAny && any) return true;
+        for (uint32_t p : others_) {
+            if (p >= first_polygon_ && p < polygon_end_ && !polygon_plane_hit(p, ray, t_min, best->t))
+                continue;
+            if (!prims_.intersect(p, ray, wr, t_min, best)) continue;
+            if (kAny) return true;
+            any = true;
+        }
+        if (prims_.has_planes() && prims_.intersect_planes(ray, t_min, best)) any = true;
+        return any;
+    }
+
+    // intersect_polygon's first steps, the same arithmetic: whether the ray meets the polygon's
+    // plane within (t_min, t_max). Most rays do not (the best hit so far is nearer), and these
+    // then skip the call and its dispatch.
+    bool polygon_plane_hit(uint32_t p, const Ray& ray, float t_min, float t_max) const {
+        const Polygon& pg = prims_.geometry().polygons[p - first_polygon_];
+        const float denom = dot(ray.d, pg.normal);
+        if (denom == 0) return false;
+        const float tt = dot(pg.origin - ray.o, pg.normal) / denom;
+        return tt > t_min && tt < t_max;
+    }
+
+    template <bool kAny>
+    __attribute__((target("avx2"))) bool triangles(const WatertightRay& wr, float t_min, PrimHit* best) const {
+        const Ray8 r(wr);
+        const std::vector<Block8>& blocks = blocks_[size_t(r.kz)];
+        if (blocks.empty()) return false;
+        bool any = false;
+        alignas(32) float ts[kLanes], da[kLanes], T[kLanes], det[kLanes], V[kLanes], W[kLanes];
+        for (size_t b = 0; b < blocks.size(); ++b) {
+            const int used = block_used_[b];
+            bool fallback = false;
+            unsigned mask = unsigned(block_mask(blocks[b], used, r, t_min, best->t, ts, da, T,
+                                                det, V, W, &fallback));
+            const uint32_t* prim = &block_prim_[b * kLanes];
+            if (fallback) {
+                for (int l = 0; l < kLanes; ++l) {
+                    if (!(used >> l & 1)) continue;
+                    const Vec3f* v = prims_.triangle(prim[l]);
+                    float t, b1, b2;
+                    if (!intersect_triangle(wr, v[0], v[1], v[2], t_min, best->t, &t, &b1, &b2))
+                        continue;
+                    *best = {t, prim[l], b1, b2};
+                    if (kAny) return true;
+                    any = true;
+                }
+                continue;
+            }
+            if (mask == 0) continue;
+            if (kAny) return true;
+            while (mask) {
+                const int l = __builtin_ctz(mask);
+                mask &= mask - 1;
+                if (!(ts[l] < best->t * da[l])) continue;  // beaten by a lane before it
+                const float inv = 1.0f / det[l];
+                *best = {T[l] * inv, prim[l], V[l] * inv, W[l] * inv};
+                any = true;
+            }
+        }
+        return any;
+    }
+
+    // PrimitiveSet::finalize, with a triangle's mesh and normal looked up instead of searched
+    // for and recomputed.
+    void finalize(const Ray& ray, const PrimHit& best, Hit* hit) const {
+        const uint32_t p = best.prim;
+        if (!prims_.is_triangle(p)) {
+            prims_.finalize(ray, best, hit);
+            return;
+        }
+        const TriangleRecord& r = records_[p];
+        const TriangleMesh& mesh = prims_.geometry().meshes[r.mesh];
+        hit->t = best.t;
+        hit->kind = ShapeKind::kTriangle;
+        hit->primitive = r.index;
+        hit->shape = mesh.shape;
+        hit->mesh = int(r.mesh);
+        const Vec3f* v = prims_.triangle(p);
+        if (!r.plain) {
+            surface_triangle(mesh, r.index, v, best.u, best.v, hit);
+            return;
+        }
+        // surface_triangle's arithmetic for a mesh without normals and uvs.
+        const float b1 = best.u, b2 = best.v, b0 = 1 - b1 - b2;
+        hit->p = v[0] * b0 + v[1] * b1 + v[2] * b2;
+        hit->ng = r.ng;
+        hit->ns = r.ng;
+        hit->uv = {b1, b2};
+        hit->dpdu = r.e1;
+        hit->dpdv = r.e2;
+    }
+
+    PrimitiveSet prims_;
+    BuildStats stats_;
+    std::vector<Block8> blocks_[3];     // the triangles laid out for each dominant axis kz
+    std::vector<uint32_t> block_prim_;  // kLanes per block: the lane's triangle id
+    std::vector<int> block_used_;       // per block: the mask of lanes holding triangles
+    std::vector<uint32_t> others_;      // live ids past the triangles, ascending
+    std::vector<TriangleRecord> records_;  // per triangle id
+    uint32_t first_polygon_ = 0, polygon_end_ = 0;  // PrimitiveSet's polygon ids
+};
+
+}  // namespace
+
+bool small_intersector_available() { return __builtin_cpu_supports("avx2"); }
+
+std::unique_ptr<Intersector> make_small_intersector(Geometry&& geometry) {
+    if (!small_intersector_available())
+        throw Error("the small-scene intersector needs a processor with AVX2");
+    return std::make_unique<SmallIntersector>(std::move(geometry));
+}
+
+}  // namespace candela::accel

@@ -1,0 +1,24 @@
+// An intersector for small scenes (internal to accel/): a few dozen triangles and a few other
+// primitives, where a hierarchy costs more in traversal than it saves in tests (McGuire's Cornell
+// box: 36 triangles and one quad). Every triangle is tested, eight at a time (AVX), one pass for
+// the nearest hit and an early-out pass for shadow rays; the other primitives and the planes
+// follow as the brute intersector tests them. The hits are the brute intersector's bit for bit,
+// ties included (see small.cpp).
+#pragma once
+
+#include <memory>
+
+#include "candela/accel/intersector.h"
+
+namespace candela::accel {
+
+// Scenes of at most this many bounded primitives (and more than the direct intersector's 8)
+// take the small-scene intersector in make_intersector(kBvh), where the processor has AVX2.
+constexpr size_t kSmallScenePrimitives = 64;
+
+// Whether this processor runs the small-scene intersector (AVX2).
+bool small_intersector_available();
+// Throws candela::Error without AVX2. Reports Kind::kBrute (it is brute force, vectorised).
+std::unique_ptr<Intersector> make_small_intersector(Geometry&& geometry);
+
+}  // namespace candela::accel

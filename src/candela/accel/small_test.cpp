@@ -1,0 +1,226 @@
+// The small-scene intersector against brute force, bit for bit: random small triangle soups with
+// adversarial triangles (duplicates, coplanar overlaps, zero area), closed meshes with shared
+// edges and vertices, other shapes beside the triangles; rays through vertices and edges,
+// axis-parallel, short and random ones.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "candela/accel/intersector.h"
+#include "candela/accel/small.h"
+#include "candela/accel/structures.h"
+
+namespace candela::accel {
+namespace {
+
+Vec3f unit(std::mt19937& rng) {
+    std::normal_distribution<float> n;
+    Vec3f v;
+    do v = {n(rng), n(rng), n(rng)};
+    while (dot(v, v) < 1e-6f);
+    return normalize(v);
+}
+
+// `count` random triangles plus duplicates, a coplanar overlapping pair, a zero-area one and a
+// shared-edge quad; with_others adds a rectangle, a sphere and a plane.
+Geometry small_soup(uint32_t seed, int count, bool with_others) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1, 1);
+    TriangleMesh m;
+    for (int i = 0; i < count; ++i) {
+        const Vec3f c{u(rng), u(rng), u(rng)};
+        const float s = (i % 4 == 0) ? 0.8f : 0.3f;
+        for (int k = 0; k < 3; ++k) m.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * s);
+    }
+    auto add = [&](Vec3f a, Vec3f b, Vec3f c) {
+        m.positions.push_back(a);
+        m.positions.push_back(b);
+        m.positions.push_back(c);
+    };
+    add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});
+    add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});     // duplicate
+    add({-0.3f, -0.6f, 0.3f}, {0.7f, -0.4f, 0.3f}, {0.1f, 0.6f, 0.3f});  // coplanar, overlapping
+    add({0, 0, 0}, {0.5f, 0.5f, 0.5f}, {1, 1, 1});                       // collinear
+    add({-1, -1, -0.9f}, {1, -1, -0.9f}, {1, 1, -0.9f});                 // a quad, shared edge
+    add({-1, -1, -0.9f}, {1, 1, -0.9f}, {-1, 1, -0.9f});
+    for (uint32_t i = 0; i < m.positions.size(); ++i) m.indices.push_back(i);
+    m.shape = 0;
+    Geometry g;
+    g.meshes.push_back(std::move(m));
+    if (with_others) {
+        append_rectangle(g, {-0.3f, 0.95f, -0.3f}, {0.6f, 0, 0}, {0, 0, 0.5f}, 1);
+        append_sphere(g, {0.2f, -0.2f, 0.1f}, 0.25f, {}, 2);
+        append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 3);
+    }
+    return g;
+}
+
+// A closed box, each face split into 2×2 quads: vertices shared within a face, duplicated
+// bit-exactly along the box's edges (48 triangles).
+Geometry closed_box(float offset) {
+    TriangleMesh m;
+    const int n = 2;
+    for (int axis = 0; axis < 3; ++axis)
+        for (float side : {-1.0f, 1.0f}) {
+            const uint32_t base = uint32_t(m.positions.size());
+            for (int i = 0; i <= n; ++i)
+                for (int j = 0; j <= n; ++j) {
+                    Vec3f p;
+                    p[axis] = side;
+                    p[(axis + 1) % 3] = -1 + 2.0f * float(i) / n;
+                    p[(axis + 2) % 3] = -1 + 2.0f * float(j) / n;
+                    m.positions.push_back(p + Vec3f(offset));
+                }
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    const uint32_t a = base + uint32_t(i * (n + 1) + j), b = a + n + 1,
+                                   c = b + 1, d = a + 1;
+                    m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+                }
+        }
+    m.shape = 0;
+    Geometry g;
+    g.meshes.push_back(std::move(m));
+    return g;
+}
+
+std::vector<Ray> rays_for(const Geometry& g, uint32_t seed, int count) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0, 1);
+    const Bounds3f b = g.bounds();
+    const Vec3f c = b.center(), e = b.diagonal();
+    auto in_box = [&] { return b.lo + Vec3f{u(rng), u(rng), u(rng)} * e; };
+    const TriangleMesh& m = g.meshes[0];
+    auto vertex = [&](uint32_t t, int k) { return m.positions[m.indices[3 * t + uint32_t(k)]]; };
+    std::vector<Ray> rays;
+    rays.reserve(size_t(count));
+    for (int i = 0; i < count; ++i) {
+        Ray r;
+        const uint32_t t = uint32_t(rng() % m.triangle_count());
+        switch (i % 8) {
+            case 0:  // from outside through a point inside
+                r.o = c + unit(rng) * (length(e) * 1.5f);
+                r.d = in_box() - r.o;
+                break;
+            case 1:  // from inside, any direction
+                r.o = in_box();
+                r.d = unit(rng);
+                break;
+            case 2:  // through a vertex
+                r.o = c + unit(rng) * length(e);
+                r.d = vertex(t, int(rng() % 3)) - r.o;
+                break;
+            case 3:  // along an edge
+                r.d = vertex(t, 1) - vertex(t, 0);
+                r.o = vertex(t, 0) - r.d * (0.5f + u(rng));
+                break;
+            case 4: {  // axis-parallel
+                r.o = in_box();
+                Vec3f d;
+                d[int(rng() % 3)] = u(rng) < 0.5f ? -1.0f : 1.0f;
+                r.d = d;
+                break;
+            }
+            case 5:  // through an edge's midpoint
+                r.o = c + unit(rng) * length(e);
+                r.d = (vertex(t, 1) + vertex(t, 2)) * 0.5f - r.o;
+                break;
+            case 6:  // in the plane of the coplanar triangles
+                r.o = {c.x - e.x, u(rng) - 0.5f, u(rng) < 0.5f ? -0.9f : 0.3f};
+                r.d = {1, u(rng) - 0.5f, 0};
+                break;
+            default:  // a short segment
+                r.o = in_box();
+                r.d = unit(rng);
+                r.t_min = 0.01f * u(rng);
+                r.t_max = 0.3f * u(rng);
+                break;
+        }
+        rays.push_back(r);
+    }
+    return rays;
+}
+
+bool same(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+// Every field of every hit equal, and occluded() equal to brute force's at several distances.
+void expect_bit_for_bit(const Geometry& g, const std::vector<Ray>& rays) {
+    auto brute = make_intersector(Kind::kBrute, g);
+    auto small = make_small_intersector(Geometry(g));
+    int mismatches = 0;
+    for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
+        const Ray& r = rays[i];
+        Hit a, b;
+        const bool ha = brute->intersect(r, &a), hb = small->intersect(r, &b);
+        bool ok = ha == hb && a.prims_tested == b.prims_tested;
+        if (ok && ha)
+            ok = a.t == b.t && a.kind == b.kind && a.primitive == b.primitive &&
+                 a.shape == b.shape && a.mesh == b.mesh && same(a.p, b.p) && same(a.ng, b.ng) &&
+                 same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&
+                 same(a.dpdu, b.dpdu) && same(a.dpdv, b.dpdv);
+        for (float t_max : {r.t_max, ha ? a.t : 1.0f, ha ? a.t * 0.5f : 2.0f,
+                            ha ? std::nextafter(a.t, INFINITY) : 0.5f})
+            ok = ok && brute->occluded(r, t_max) == small->occluded(r, t_max);
+        if (!ok) {
+            ++mismatches;
+            ADD_FAILURE() << "ray " << i << " o=(" << r.o.x << "," << r.o.y << "," << r.o.z
+                          << ") d=(" << r.d.x << "," << r.d.y << "," << r.d.z << "): brute " << ha
+                          << " t=" << a.t << " kind " << int(a.kind) << " prim " << a.primitive
+                          << " vs small " << hb << " t=" << b.t << " kind " << int(b.kind)
+                          << " prim " << b.primitive;
+        }
+    }
+    EXPECT_EQ(mismatches, 0);
+}
+
+TEST(Accel, SmallIntersectorIsBruteForceBitForBit) {
+    if (!small_intersector_available()) GTEST_SKIP() << "no AVX2";
+    // Block counts from one partial block to several full ones.
+    for (int count : {1, 10, 24, 50}) {
+        SCOPED_TRACE(count);
+        for (bool others : {false, true}) {
+            const Geometry g = small_soup(uint32_t(count) * 7 + others, count, others);
+            expect_bit_for_bit(g, rays_for(g, uint32_t(count) + 100, 40000));
+        }
+    }
+}
+
+TEST(Accel, SmallIntersectorIsWatertightAndBruteForceOnAClosedMesh) {
+    if (!small_intersector_available()) GTEST_SKIP() << "no AVX2";
+    for (float offset : {0.0f, 1000.0f}) {
+        SCOPED_TRACE(offset);
+        const Geometry g = closed_box(offset);
+        expect_bit_for_bit(g, rays_for(g, 3, 40000));
+        // From inside, through every vertex and edge midpoint: something is always hit.
+        auto small = make_small_intersector(Geometry(g));
+        const TriangleMesh& m = g.meshes[0];
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<float> u(-0.9f, 0.9f);
+        int misses = 0;
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+            const Vec3f v0 = m.positions[m.indices[3 * t]],
+                        v1 = m.positions[m.indices[3 * t + 1]],
+                        v2 = m.positions[m.indices[3 * t + 2]];
+            for (Vec3f target : {v0, v1, v2, (v0 + v1) * 0.5f, (v1 + v2) * 0.5f, (v0 + v2) * 0.5f}) {
+                const Vec3f o = Vec3f{u(rng), u(rng), u(rng)} + Vec3f(offset);
+                const Ray r(o, target - o);
+                Hit h;
+                if (!small->intersect(r, &h) || !small->occluded(r, 2.0f)) ++misses;
+            }
+        }
+        EXPECT_EQ(misses, 0);
+    }
+}
+
+// make_intersector(kBvh) picks it between the direct intersector's 8 primitives and
+// kSmallScenePrimitives; above, the BVH.
+TEST(Accel, SmallScenesTakeTheSmallIntersector) {
+    if (!small_intersector_available()) GTEST_SKIP() << "no AVX2";
+    EXPECT_EQ(make_intersector(Kind::kBvh, small_soup(1, 20, true))->kind(), Kind::kBrute);
+    EXPECT_EQ(make_intersector(Kind::kBvh, small_soup(1, 200, true))->kind(), Kind::kBvh);
+}
+
+}  // namespace
+}  // namespace candela::accel
