@@ -14,9 +14,9 @@
 //   t as it stands — the same comparisons in the same order, so the same hit, ties included.
 // - The other primitives (the Cornell box's quad) and the planes are then tested through
 //   PrimitiveSet in id order, as brute force does.
-// - A triangle's hit record uses its unit normal and edges computed once at build time (the
-//   values surface_triangle computes per hit) where its mesh has neither normals nor uvs, and
-//   no search for its mesh (the mesh and the index in it are stored per triangle).
+// - A triangle's hit record uses its unit normal, edges and vertex normals stored at build time
+//   (surface_triangle's values, its arithmetic per hit) where its mesh has no uvs, and no search
+//   for its mesh (the mesh and the index in it are stored per triangle).
 #include "candela/accel/small.h"
 
 #include <immintrin.h>
@@ -39,9 +39,11 @@ struct alignas(32) Block8 {
 // Per triangle, what its hit record needs beyond the barycentrics.
 struct TriangleRecord {
     Vec3f ng, e1, e2;      // unit normal, v1 − v0, v2 − v0
+    Vec3f n[3];            // the vertex normals, where the mesh has them
     uint32_t mesh = 0;     // index in Geometry::meshes
     uint32_t index = 0;    // triangle within the mesh
-    bool plain = false;    // the mesh has neither normals nor uvs: the record is ng, e1, e2 alone
+    bool normals = false;  // the mesh has vertex normals
+    bool uvs = false;      // the mesh has uvs: surface_triangle makes the record
 };
 
 #if defined(__clang__)
@@ -180,8 +182,8 @@ public:
         records_.resize(prims_.triangle_count());
         for (size_t m = 0; m < geo.meshes.size(); ++m) {
             const TriangleMesh& mesh = geo.meshes[m];
-            const bool plain =
-                mesh.normals.size() != mesh.positions.size() && mesh.uvs.size() != mesh.positions.size();
+            const bool normals = mesh.normals.size() == mesh.positions.size();
+            const bool uvs = mesh.uvs.size() == mesh.positions.size();
             for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
                 const uint32_t p = prims_.mesh_first(m) + i;
                 const Vec3f* v = prims_.triangle(p);
@@ -191,7 +193,10 @@ public:
                 r.ng = normalize(cross(r.e1, r.e2));  // as surface_triangle computes it
                 r.mesh = uint32_t(m);
                 r.index = i;
-                r.plain = plain;
+                r.normals = normals;
+                r.uvs = uvs;
+                if (normals)
+                    for (int k = 0; k < 3; ++k) r.n[k] = mesh.normals[mesh.indices[3 * i + uint32_t(k)]];
             }
         }
         stats_.memory_bytes = prims_.memory_bytes() + 3 * nblocks * sizeof(Block8) +
@@ -306,15 +311,20 @@ private:
         hit->shape = mesh.shape;
         hit->mesh = int(r.mesh);
         const Vec3f* v = prims_.triangle(p);
-        if (!r.plain) {
+        if (r.uvs) {
             surface_triangle(mesh, r.index, v, best.u, best.v, hit);
             return;
         }
-        // surface_triangle's arithmetic for a mesh without normals and uvs.
+        // surface_triangle's arithmetic for a mesh without uvs.
         const float b1 = best.u, b2 = best.v, b0 = 1 - b1 - b2;
         hit->p = v[0] * b0 + v[1] * b1 + v[2] * b2;
         hit->ng = r.ng;
-        hit->ns = r.ng;
+        if (r.normals) {
+            const Vec3f ns = normalize(r.n[0] * b0 + r.n[1] * b1 + r.n[2] * b2);
+            hit->ns = dot(ns, ns) > 0 ? ns : r.ng;
+        } else {
+            hit->ns = r.ng;
+        }
         hit->uv = {b1, b2};
         hit->dpdu = r.e1;
         hit->dpdv = r.e2;

@@ -24,7 +24,7 @@ Vec3f unit(std::mt19937& rng) {
 }
 
 // `count` random triangles plus duplicates, a coplanar overlapping pair, a zero-area one and a
-// shared-edge quad; with_others adds a rectangle, a sphere and a plane.
+// shared-edge quad; with_others adds vertex normals, a rectangle, a sphere and a plane.
 Geometry small_soup(uint32_t seed, int count, bool with_others) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1, 1);
@@ -46,6 +46,9 @@ Geometry small_soup(uint32_t seed, int count, bool with_others) {
     add({-1, -1, -0.9f}, {1, -1, -0.9f}, {1, 1, -0.9f});                 // a quad, shared edge
     add({-1, -1, -0.9f}, {1, 1, -0.9f}, {-1, 1, -0.9f});
     for (uint32_t i = 0; i < m.positions.size(); ++i) m.indices.push_back(i);
+    if (with_others)  // vertex normals too, a few of them zero
+        for (uint32_t i = 0; i < m.positions.size(); ++i)
+            m.normals.push_back(i % 7 == 0 ? Vec3f{} : unit(rng));
     m.shape = 0;
     Geometry g;
     g.meshes.push_back(std::move(m));
