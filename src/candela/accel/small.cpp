@@ -147,9 +147,104 @@ inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, flo
 #pragma GCC pop_options
 #endif
 
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#endif
+
+struct alignas(64) Block16 {
+    float v[9][16];
+};
+
+// Ray8 at sixteen lanes.
+struct Ray16 {
+    int kz;
+    __m512 sx, sy, sz, ox, oy, oz;
+    explicit Ray16(const WatertightRay& w) : kz(w.kz) {
+        const bool swapped = w.kx != (kz == 2 ? 0 : kz + 1);
+        sx = _mm512_set1_ps(swapped ? w.sy : w.sx);
+        sy = _mm512_set1_ps(swapped ? w.sx : w.sy);
+        sz = _mm512_set1_ps(w.sz);
+        ox = _mm512_set1_ps(w.o[swapped ? w.ky : w.kx]);
+        oy = _mm512_set1_ps(w.o[swapped ? w.kx : w.ky]);
+        oz = _mm512_set1_ps(w.o[kz]);
+    }
+};
+
+// block_mask at sixteen lanes (AVX-512F): the same operations, the same decisions.
+inline int block_mask16(const Block16& b, int used, const Ray16& r, float t_min, float t_best,
+                        float* ts_out, float* da_out, float* T_out, float* det_out, float* V_out,
+                        float* W_out, bool* fallback) {
+    const __m512 a_x = _mm512_sub_ps(_mm512_load_ps(b.v[0]), r.ox);
+    const __m512 a_y = _mm512_sub_ps(_mm512_load_ps(b.v[1]), r.oy);
+    const __m512 a_z = _mm512_sub_ps(_mm512_load_ps(b.v[2]), r.oz);
+    const __m512 b_x = _mm512_sub_ps(_mm512_load_ps(b.v[3]), r.ox);
+    const __m512 b_y = _mm512_sub_ps(_mm512_load_ps(b.v[4]), r.oy);
+    const __m512 b_z = _mm512_sub_ps(_mm512_load_ps(b.v[5]), r.oz);
+    const __m512 c_x = _mm512_sub_ps(_mm512_load_ps(b.v[6]), r.ox);
+    const __m512 c_y = _mm512_sub_ps(_mm512_load_ps(b.v[7]), r.oy);
+    const __m512 c_z = _mm512_sub_ps(_mm512_load_ps(b.v[8]), r.oz);
+    const __m512 ax = _mm512_sub_ps(a_x, _mm512_mul_ps(r.sx, a_z));
+    const __m512 ay = _mm512_sub_ps(a_y, _mm512_mul_ps(r.sy, a_z));
+    const __m512 bx = _mm512_sub_ps(b_x, _mm512_mul_ps(r.sx, b_z));
+    const __m512 by = _mm512_sub_ps(b_y, _mm512_mul_ps(r.sy, b_z));
+    const __m512 cx = _mm512_sub_ps(c_x, _mm512_mul_ps(r.sx, c_z));
+    const __m512 cy = _mm512_sub_ps(c_y, _mm512_mul_ps(r.sy, c_z));
+    const __m512 U = _mm512_sub_ps(_mm512_mul_ps(cx, by), _mm512_mul_ps(cy, bx));
+    const __m512 V = _mm512_sub_ps(_mm512_mul_ps(ax, cy), _mm512_mul_ps(ay, cx));
+    const __m512 W = _mm512_sub_ps(_mm512_mul_ps(bx, ay), _mm512_mul_ps(by, ax));
+    const __m512 zero = _mm512_setzero_ps();
+    const int any_zero = int(_mm512_cmp_ps_mask(U, zero, _CMP_EQ_OQ) |
+                             _mm512_cmp_ps_mask(V, zero, _CMP_EQ_OQ) |
+                             _mm512_cmp_ps_mask(W, zero, _CMP_EQ_OQ));
+    if (any_zero & used) {
+        *fallback = true;
+        return 0;
+    }
+    const int neg = int(_mm512_cmp_ps_mask(U, zero, _CMP_LT_OS) |
+                        _mm512_cmp_ps_mask(V, zero, _CMP_LT_OS) |
+                        _mm512_cmp_ps_mask(W, zero, _CMP_LT_OS));
+    const int pos = int(_mm512_cmp_ps_mask(U, zero, _CMP_GT_OS) |
+                        _mm512_cmp_ps_mask(V, zero, _CMP_GT_OS) |
+                        _mm512_cmp_ps_mask(W, zero, _CMP_GT_OS));
+    const __m512 det = _mm512_add_ps(_mm512_add_ps(U, V), W);
+    const __m512 az = _mm512_mul_ps(r.sz, a_z);
+    const __m512 bz = _mm512_mul_ps(r.sz, b_z);
+    const __m512 cz = _mm512_mul_ps(r.sz, c_z);
+    const __m512 T = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(U, az), _mm512_mul_ps(V, bz)),
+                                   _mm512_mul_ps(W, cz));
+    // The sign bit of det flipped into T and det (integer operations: AVX-512F has no float
+    // and/xor).
+    const __m512i sign =
+        _mm512_and_epi32(_mm512_castps_si512(det), _mm512_set1_epi32(int(0x80000000u)));
+    const __m512 ts = _mm512_castsi512_ps(_mm512_xor_epi32(_mm512_castps_si512(T), sign));
+    const __m512 da = _mm512_castsi512_ps(_mm512_xor_epi32(_mm512_castps_si512(det), sign));
+    int ok = ~(neg & pos) & int(_mm512_cmp_ps_mask(det, zero, _CMP_NEQ_UQ));
+    ok &= int(_mm512_cmp_ps_mask(ts, _mm512_mul_ps(_mm512_set1_ps(t_min), da), _CMP_GT_OS));
+    ok &= int(_mm512_cmp_ps_mask(ts, _mm512_mul_ps(_mm512_set1_ps(t_best), da), _CMP_LT_OS));
+    const int mask = ok & used;
+    if (mask) {
+        _mm512_store_ps(ts_out, ts);
+        _mm512_store_ps(da_out, da);
+        _mm512_store_ps(T_out, T);
+        _mm512_store_ps(det_out, det);
+        _mm512_store_ps(V_out, V);
+        _mm512_store_ps(W_out, W);
+    }
+    return mask;
+}
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
 class SmallIntersector final : public Intersector {
 public:
-    explicit SmallIntersector(Geometry&& g) : prims_(std::move(g)) {
+    SmallIntersector(Geometry&& g, int width) : prims_(std::move(g)), lanes_(width) {
         stats_.primitives = prims_.live().size();
         const Geometry& geo = prims_.geometry();
         first_polygon_ = prims_.triangle_count() + uint32_t(geo.spheres.size() +
@@ -157,24 +252,29 @@ public:
         polygon_end_ = first_polygon_ + uint32_t(geo.polygons.size());
         std::vector<uint32_t> tris;
         for (uint32_t p : prims_.live()) (prims_.is_triangle(p) ? tris : others_).push_back(p);
-        const size_t nblocks = (tris.size() + kLanes - 1) / kLanes;
-        for (auto& blocks : blocks_) blocks.resize(nblocks);
-        block_prim_.resize(nblocks * kLanes);
+        const size_t lanes = size_t(lanes_);  // 8 or 16
+        const size_t nblocks = (tris.size() + lanes - 1) / lanes;
+        for (int kz = 0; kz < 3; ++kz) (lanes == 16 ? blocks16_[kz].resize(nblocks) : blocks_[kz].resize(nblocks));
+        block_prim_.resize(nblocks * lanes);
         block_used_.resize(nblocks);
         for (size_t b = 0; b < nblocks; ++b) {
-            const size_t first = b * kLanes;
-            const size_t count = std::min<size_t>(kLanes, tris.size() - first);
-            block_used_[b] = (1 << count) - 1;
-            for (int l = 0; l < kLanes; ++l) {
-                const uint32_t p = tris[first + (size_t(l) < count ? size_t(l) : 0)];
-                block_prim_[b * kLanes + size_t(l)] = p;
+            const size_t first = b * lanes;
+            const size_t count = std::min(lanes, tris.size() - first);
+            block_used_[b] = int((1u << count) - 1);
+            for (size_t l = 0; l < lanes; ++l) {
+                const uint32_t p = tris[first + (l < count ? l : 0)];
+                block_prim_[b * lanes + l] = p;
                 const Vec3f* v = prims_.triangle(p);
                 for (int kz = 0; kz < 3; ++kz) {
                     const int kx = kz == 2 ? 0 : kz + 1, ky = kx == 2 ? 0 : kx + 1;
+                    float(*rows)[16] = nullptr;
+                    float(*rows8)[8] = nullptr;
+                    if (lanes == 16) rows = blocks16_[kz][b].v; else rows8 = blocks_[kz][b].v;
                     for (int k = 0; k < 3; ++k) {
-                        blocks_[kz][b].v[3 * k][l] = v[k][kx];
-                        blocks_[kz][b].v[3 * k + 1][l] = v[k][ky];
-                        blocks_[kz][b].v[3 * k + 2][l] = v[k][kz];
+                        const float xyz[3] = {v[k][kx], v[k][ky], v[k][kz]};
+                        for (int a = 0; a < 3; ++a) {
+                            if (rows) rows[3 * k + a][l] = xyz[a]; else rows8[3 * k + a][l] = xyz[a];
+                        }
                     }
                 }
             }
@@ -199,7 +299,7 @@ public:
                     for (int k = 0; k < 3; ++k) r.n[k] = mesh.normals[mesh.indices[3 * i + uint32_t(k)]];
             }
         }
-        stats_.memory_bytes = prims_.memory_bytes() + 3 * nblocks * sizeof(Block8) +
+        stats_.memory_bytes = prims_.memory_bytes() + 3 * nblocks * 9 * lanes * sizeof(float) +
                               block_prim_.size() * 4 + records_.size() * sizeof(TriangleRecord);
     }
 
@@ -231,7 +331,7 @@ private:
     bool test(const Ray& ray, PrimHit* best) const {
         const WatertightRay wr(ray);
         const float t_min = ray.t_min;
-        bool any = triangles<kAny>(wr, t_min, best);
+        bool any = lanes_ == 16 ? triangles16<kAny>(wr, t_min, best) : triangles<kAny>(wr, t_min, best);
         if (kAny && any) return true;
         for (uint32_t p : others_) {
             if (p >= first_polygon_ && p < polygon_end_ && !polygon_plane_hit(p, ray, t_min, best->t))
@@ -295,6 +395,46 @@ private:
         return any;
     }
 
+    template <bool kAny>
+    __attribute__((target("avx512f"))) bool triangles16(const WatertightRay& wr, float t_min, PrimHit* best) const {
+        const Ray16 r(wr);
+        const std::vector<Block16>& blocks = blocks16_[size_t(r.kz)];
+        if (blocks.empty()) return false;
+        bool any = false;
+        alignas(64) float ts[16], da[16], T[16], det[16], V[16], W[16];
+        for (size_t b = 0; b < blocks.size(); ++b) {
+            const int used = block_used_[b];
+            bool fallback = false;
+            unsigned mask = unsigned(block_mask16(blocks[b], used, r, t_min, best->t, ts, da, T,
+                                                det, V, W, &fallback));
+            const uint32_t* prim = &block_prim_[b * 16];
+            if (fallback) {
+                for (int l = 0; l < 16; ++l) {
+                    if (!(used >> l & 1)) continue;
+                    const Vec3f* v = prims_.triangle(prim[l]);
+                    float t, b1, b2;
+                    if (!intersect_triangle(wr, v[0], v[1], v[2], t_min, best->t, &t, &b1, &b2))
+                        continue;
+                    *best = {t, prim[l], b1, b2};
+                    if (kAny) return true;
+                    any = true;
+                }
+                continue;
+            }
+            if (mask == 0) continue;
+            if (kAny) return true;
+            while (mask) {
+                const int l = __builtin_ctz(mask);
+                mask &= mask - 1;
+                if (!(ts[l] < best->t * da[l])) continue;  // beaten by a lane before it
+                const float inv = 1.0f / det[l];
+                *best = {T[l] * inv, prim[l], V[l] * inv, W[l] * inv};
+                any = true;
+            }
+        }
+        return any;
+    }
+
     // PrimitiveSet::finalize, with a triangle's mesh and normal looked up instead of searched
     // for and recomputed.
     void finalize(const Ray& ray, const PrimHit& best, Hit* hit) const {
@@ -332,7 +472,9 @@ private:
 
     PrimitiveSet prims_;
     BuildStats stats_;
+    int lanes_;                         // 8 (AVX2) or 16 (AVX-512F)
     std::vector<Block8> blocks_[3];     // the triangles laid out for each dominant axis kz
+    std::vector<Block16> blocks16_[3];  // the same, sixteen lanes
     std::vector<uint32_t> block_prim_;  // kLanes per block: the lane's triangle id
     std::vector<int> block_used_;       // per block: the mask of lanes holding triangles
     std::vector<uint32_t> others_;      // live ids past the triangles, ascending
@@ -344,10 +486,15 @@ private:
 
 bool small_intersector_available() { return __builtin_cpu_supports("avx2"); }
 
-std::unique_ptr<Intersector> make_small_intersector(Geometry&& geometry) {
-    if (!small_intersector_available())
-        throw Error("the small-scene intersector needs a processor with AVX2");
-    return std::make_unique<SmallIntersector>(std::move(geometry));
+std::unique_ptr<Intersector> make_small_intersector(Geometry&& geometry, int lanes) {
+    if (lanes == 0) lanes = __builtin_cpu_supports("avx512f") ? 16 : 8;
+    if (lanes != 8 && lanes != 16) throw Error("the small-scene intersector tests 8 or 16 lanes");
+    const bool supported =
+        lanes == 16 ? __builtin_cpu_supports("avx512f") : __builtin_cpu_supports("avx2");
+    if (!supported)
+        throw Error(lanes == 16 ? "16 lanes need a processor with AVX-512F"
+                                : "the small-scene intersector needs a processor with AVX2");
+    return std::make_unique<SmallIntersector>(std::move(geometry), lanes);
 }
 
 }  // namespace candela::accel

@@ -149,9 +149,18 @@ std::vector<Ray> rays_for(const Geometry& g, uint32_t seed, int count) {
 bool same(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
 // Every field of every hit equal, and occluded() equal to brute force's at several distances.
+// Each lane width this processor has.
+std::vector<int> widths() {
+    std::vector<int> w{8};
+    if (__builtin_cpu_supports("avx512f")) w.push_back(16);
+    return w;
+}
+
 void expect_bit_for_bit(const Geometry& g, const std::vector<Ray>& rays) {
+  for (int lanes : widths()) {
+    SCOPED_TRACE(lanes);
     auto brute = make_intersector(Kind::kBrute, g);
-    auto small = make_small_intersector(Geometry(g));
+    auto small = make_small_intersector(Geometry(g), lanes);
     int mismatches = 0;
     for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
         const Ray& r = rays[i];
@@ -176,11 +185,12 @@ void expect_bit_for_bit(const Geometry& g, const std::vector<Ray>& rays) {
         }
     }
     EXPECT_EQ(mismatches, 0);
+  }
 }
 
 TEST(Accel, SmallIntersectorIsBruteForceBitForBit) {
     if (!small_intersector_available()) GTEST_SKIP() << "no AVX2";
-    // Block counts from one partial block to several full ones.
+    // Block counts from one partial block to several full ones, at either width.
     for (int count : {1, 10, 24, 50}) {
         SCOPED_TRACE(count);
         for (bool others : {false, true}) {
@@ -197,7 +207,8 @@ TEST(Accel, SmallIntersectorIsWatertightAndBruteForceOnAClosedMesh) {
         const Geometry g = closed_box(offset);
         expect_bit_for_bit(g, rays_for(g, 3, 40000));
         // From inside, through every vertex and edge midpoint: something is always hit.
-        auto small = make_small_intersector(Geometry(g));
+        for (int lanes : widths()) {
+        auto small = make_small_intersector(Geometry(g), lanes);
         const TriangleMesh& m = g.meshes[0];
         std::mt19937 rng(1);
         std::uniform_real_distribution<float> u(-0.9f, 0.9f);
@@ -213,7 +224,8 @@ TEST(Accel, SmallIntersectorIsWatertightAndBruteForceOnAClosedMesh) {
                 if (!small->intersect(r, &h) || !small->occluded(r, 2.0f)) ++misses;
             }
         }
-        EXPECT_EQ(misses, 0);
+        EXPECT_EQ(misses, 0) << lanes << " lanes";
+        }
     }
 }
 
