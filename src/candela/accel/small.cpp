@@ -13,13 +13,17 @@
 //   the lanes it leaves are then taken in ascending order, each compared again against the best
 //   t as it stands — the same comparisons in the same order, so the same hit, ties included.
 // - The other primitives (the Cornell box's quad) and the planes are then tested through
-//   PrimitiveSet in id order, as brute force does.
+//   PrimitiveSet in id order, as brute force does; a polygon only where a cheap exact pre-test
+//   (polygon_may_hit) leaves it possible.
 // - A triangle's hit record uses its unit normal, edges and vertex normals stored at build time
 //   (surface_triangle's values, its arithmetic per hit) where its mesh has no uvs, and no search
 //   for its mesh (the mesh and the index in it are stored per triangle).
 #include "candela/accel/small.h"
 
 #include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <vector>
 
@@ -250,6 +254,24 @@ public:
         first_polygon_ = prims_.triangle_count() + uint32_t(geo.spheres.size() +
                                                             geo.quadrics.size() + geo.disks.size());
         polygon_end_ = first_polygon_ + uint32_t(geo.polygons.size());
+        for (const Polygon& pg : geo.polygons) {
+            PolygonBounds b;
+            const int drop = polygon_drop_axis(pg.normal);  // as PrimitiveSet projects it
+            b.ax = drop == 0 ? 1 : 0;
+            b.ay = drop == 2 ? 1 : 2;
+            float x_lo = INFINITY, x_hi = -INFINITY;
+            for (uint32_t k = 0; k < pg.count; ++k) {
+                const Vec3f& v = geo.polygon_vertices[pg.first + k];
+                x_lo = std::min(x_lo, v[b.ax]);
+                x_hi = std::max(x_hi, v[b.ax]);
+                b.y_lo = std::min(b.y_lo, v[b.ay]);
+                b.y_hi = std::max(b.y_hi, v[b.ay]);
+            }
+            b.x_hi = x_hi + 1e-5f * (std::max(std::fabs(x_lo), std::fabs(x_hi)) + (x_hi - x_lo)) +
+                     1e-30f;
+            if (!std::isfinite(b.x_hi)) b.x_hi = INFINITY;
+            polygon_bounds_.push_back(b);
+        }
         std::vector<uint32_t> tris;
         for (uint32_t p : prims_.live()) (prims_.is_triangle(p) ? tris : others_).push_back(p);
         const size_t lanes = size_t(lanes_);  // 8 or 16
@@ -334,7 +356,7 @@ private:
         bool any = lanes_ == 16 ? triangles16<kAny>(wr, t_min, best) : triangles<kAny>(wr, t_min, best);
         if (kAny && any) return true;
         for (uint32_t p : others_) {
-            if (p >= first_polygon_ && p < polygon_end_ && !polygon_plane_hit(p, ray, t_min, best->t))
+            if (p >= first_polygon_ && p < polygon_end_ && !polygon_may_hit(p, ray, t_min, best->t))
                 continue;
             if (!prims_.intersect(p, ray, wr, t_min, best)) continue;
             if (kAny) return true;
@@ -344,15 +366,24 @@ private:
         return any;
     }
 
-    // intersect_polygon's first steps, the same arithmetic: whether the ray meets the polygon's
-    // plane within (t_min, t_max). Most rays do not (the best hit so far is nearer), and these
-    // then skip the call and its dispatch.
-    bool polygon_plane_hit(uint32_t p, const Ray& ray, float t_min, float t_max) const {
-        const Polygon& pg = prims_.geometry().polygons[p - first_polygon_];
+    // Whether intersect_polygon may find a hit: its first steps, the same arithmetic (the ray
+    // meets the polygon's plane within (t_min, t_max), at the same point p), then p's projection
+    // against the projected bounds. Its even–odd test counts an edge only where p's y lies in
+    // [lower end, upper end) and p's x is left of where the edge crosses that y, which is within
+    // rounding of the edge's own x range: a p outside [y_lo, y_hi) or right of x_hi (the largest
+    // x, padded for that rounding) crosses no edge. Most rays do not meet the plane before the
+    // nearest triangle, or meet it outside (the Cornell box's lid spans a fraction of the
+    // ceiling); they skip the call and its divisions.
+    bool polygon_may_hit(uint32_t p, const Ray& ray, float t_min, float t_max) const {
+        const uint32_t i = p - first_polygon_;
+        const Polygon& pg = prims_.geometry().polygons[i];
         const float denom = dot(ray.d, pg.normal);
         if (denom == 0) return false;
         const float tt = dot(pg.origin - ray.o, pg.normal) / denom;
-        return tt > t_min && tt < t_max;
+        if (!(tt > t_min && tt < t_max)) return false;
+        const Vec3f q = ray.at(tt);
+        const PolygonBounds& b = polygon_bounds_[i];
+        return q[b.ay] >= b.y_lo && q[b.ay] < b.y_hi && q[b.ax] < b.x_hi;
     }
 
     template <bool kAny>
@@ -480,6 +511,13 @@ private:
     std::vector<uint32_t> others_;      // live ids past the triangles, ascending
     std::vector<TriangleRecord> records_;  // per triangle id
     uint32_t first_polygon_ = 0, polygon_end_ = 0;  // PrimitiveSet's polygon ids
+    // Per polygon: the projection intersect_polygon uses (axes ax, ay), the projected vertices'
+    // y range and largest x (padded), for polygon_may_hit.
+    struct PolygonBounds {
+        int ax = 0, ay = 1;
+        float y_lo = INFINITY, y_hi = -INFINITY, x_hi = INFINITY;
+    };
+    std::vector<PolygonBounds> polygon_bounds_;
 };
 
 }  // namespace

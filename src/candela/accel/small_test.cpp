@@ -54,6 +54,9 @@ Geometry small_soup(uint32_t seed, int count, bool with_others) {
     g.meshes.push_back(std::move(m));
     if (with_others) {
         append_rectangle(g, {-0.3f, 0.95f, -0.3f}, {0.6f, 0, 0}, {0, 0, 0.5f}, 1);
+        append_rectangle(g, {0.1f, -0.9f, -0.8f}, {0.5f, 0, 0.1f}, {0, 0.4f, 0.05f}, 1);  // tilted
+        append_polygon(g, {{-0.8f, 0.6f, 0.1f}, {-0.2f, 0.6f, 0.1f}, {-0.5f, 0.7f, 0.1f},
+                           {-0.2f, 0.9f, 0.1f}, {-0.8f, 0.9f, 0.1f}}, 1);  // concave
         append_sphere(g, {0.2f, -0.2f, 0.1f}, 0.25f, {}, 2);
         append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 3);
     }
@@ -140,6 +143,23 @@ std::vector<Ray> rays_for(const Geometry& g, uint32_t seed, int count) {
                 r.t_min = 0.01f * u(rng);
                 r.t_max = 0.3f * u(rng);
                 break;
+        }
+        rays.push_back(r);
+    }
+    // Through the polygons' vertices and edge midpoints, and along their edges.
+    for (int i = 0; i < count / 4 && !g.polygon_vertices.empty(); ++i) {
+        const Polygon& pg = g.polygons[size_t(rng()) % g.polygons.size()];
+        const uint32_t k = uint32_t(rng()) % pg.count;
+        const Vec3f a = g.polygon_vertices[pg.first + k];
+        const Vec3f b = g.polygon_vertices[pg.first + (k + 1) % pg.count];
+        const Vec3f target = i % 3 == 0 ? a : i % 3 == 1 ? (a + b) * 0.5f : a + (b - a) * u(rng);
+        Ray r;
+        if (i % 5 == 4) {
+            r.d = b - a;
+            r.o = a - r.d * (0.5f + u(rng));
+        } else {
+            r.o = c + unit(rng) * length(e);
+            r.d = target - r.o;
         }
         rays.push_back(r);
     }
