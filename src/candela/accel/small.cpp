@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <vector>
 
@@ -272,8 +273,42 @@ public:
             if (!std::isfinite(b.x_hi)) b.x_hi = INFINITY;
             polygon_bounds_.push_back(b);
         }
+        records_.resize(prims_.triangle_count());
+        for (size_t m = 0; m < geo.meshes.size(); ++m) {
+            const TriangleMesh& mesh = geo.meshes[m];
+            const bool normals = mesh.normals.size() == mesh.positions.size();
+            const bool uvs = mesh.uvs.size() == mesh.positions.size();
+            for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
+                const uint32_t p = prims_.mesh_first(m) + i;
+                const Vec3f* v = prims_.triangle(p);
+                TriangleRecord& r = records_[p];
+                r.e1 = v[1] - v[0];
+                r.e2 = v[2] - v[0];
+                r.ng = normalize(cross(r.e1, r.e2));  // as surface_triangle computes it
+                r.mesh = uint32_t(m);
+                r.index = i;
+                r.normals = normals;
+                r.uvs = uvs;
+                if (normals)
+                    for (int k = 0; k < 3; ++k) r.n[k] = mesh.normals[mesh.indices[3 * i + uint32_t(k)]];
+            }
+        }
+        // The live triangles, less exact copies of an earlier one: the same vertices in the same
+        // order, the same mesh, the same vertex normals, no uvs. A copy's test gives bit for bit
+        // the values of its original's, so it could only tie with it (McGuire's boxes each list a
+        // face twice); the original, first in id order, is the hit brute force reports, unless
+        // the copy also passes the scaled comparison against its original's t, when brute force
+        // reports the copy: the same record but for Hit::primitive.
         std::vector<uint32_t> tris;
-        for (uint32_t p : prims_.live()) (prims_.is_triangle(p) ? tris : others_).push_back(p);
+        for (uint32_t p : prims_.live()) {
+            if (!prims_.is_triangle(p)) {
+                others_.push_back(p);
+                continue;
+            }
+            bool copy = false;
+            for (uint32_t q : tris) copy = copy || same_triangle(p, q);
+            if (!copy) tris.push_back(p);
+        }
         const size_t lanes = size_t(lanes_);  // 8 or 16
         const size_t nblocks = (tris.size() + lanes - 1) / lanes;
         for (int kz = 0; kz < 3; ++kz) (lanes == 16 ? blocks16_[kz].resize(nblocks) : blocks_[kz].resize(nblocks));
@@ -299,26 +334,6 @@ public:
                         }
                     }
                 }
-            }
-        }
-        records_.resize(prims_.triangle_count());
-        for (size_t m = 0; m < geo.meshes.size(); ++m) {
-            const TriangleMesh& mesh = geo.meshes[m];
-            const bool normals = mesh.normals.size() == mesh.positions.size();
-            const bool uvs = mesh.uvs.size() == mesh.positions.size();
-            for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
-                const uint32_t p = prims_.mesh_first(m) + i;
-                const Vec3f* v = prims_.triangle(p);
-                TriangleRecord& r = records_[p];
-                r.e1 = v[1] - v[0];
-                r.e2 = v[2] - v[0];
-                r.ng = normalize(cross(r.e1, r.e2));  // as surface_triangle computes it
-                r.mesh = uint32_t(m);
-                r.index = i;
-                r.normals = normals;
-                r.uvs = uvs;
-                if (normals)
-                    for (int k = 0; k < 3; ++k) r.n[k] = mesh.normals[mesh.indices[3 * i + uint32_t(k)]];
             }
         }
         stats_.memory_bytes = prims_.memory_bytes() + 3 * nblocks * 9 * lanes * sizeof(float) +
@@ -364,6 +379,16 @@ private:
         }
         if (prims_.has_planes() && prims_.intersect_planes(ray, t_min, best)) any = true;
         return any;
+    }
+
+    // Whether triangle p is an exact copy of triangle q (see the constructor).
+    bool same_triangle(uint32_t p, uint32_t q) const {
+        const TriangleRecord &a = records_[p], &b = records_[q];
+        if (a.mesh != b.mesh || a.uvs) return false;
+        // Bit for bit (−0 is not +0 to the tests).
+        if (std::memcmp(prims_.triangle(p), prims_.triangle(q), 3 * sizeof(Vec3f)) != 0)
+            return false;
+        return !a.normals || std::memcmp(a.n, b.n, sizeof(a.n)) == 0;
     }
 
     // Whether intersect_polygon may find a hit: its first steps, the same arithmetic (the ray

@@ -168,6 +168,19 @@ std::vector<Ray> rays_for(const Geometry& g, uint32_t seed, int count) {
 
 bool same(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
+// The same triangle, or an exact copy of it (the same vertices in the same order): the small
+// intersector keeps only the first of such copies, whose record is the others' but for the id.
+bool same_triangle(const Geometry& g, const Hit& a, const Hit& b) {
+    if (a.primitive == b.primitive) return true;
+    if (a.kind != ShapeKind::kTriangle || a.mesh != b.mesh || a.mesh < 0) return false;
+    const TriangleMesh& m = g.meshes[size_t(a.mesh)];
+    for (uint32_t k = 0; k < 3; ++k)
+        if (!same(m.positions[m.indices[3 * a.primitive + k]],
+                  m.positions[m.indices[3 * b.primitive + k]]))
+            return false;
+    return true;
+}
+
 // Every field of every hit equal, and occluded() equal to brute force's at several distances.
 // Each lane width this processor has.
 std::vector<int> widths() {
@@ -188,7 +201,7 @@ void expect_bit_for_bit(const Geometry& g, const std::vector<Ray>& rays) {
         const bool ha = brute->intersect(r, &a), hb = small->intersect(r, &b);
         bool ok = ha == hb && a.prims_tested == b.prims_tested;
         if (ok && ha)
-            ok = a.t == b.t && a.kind == b.kind && a.primitive == b.primitive &&
+            ok = a.t == b.t && a.kind == b.kind && same_triangle(g, a, b) &&
                  a.shape == b.shape && a.mesh == b.mesh && same(a.p, b.p) && same(a.ng, b.ng) &&
                  same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&
                  same(a.dpdu, b.dpdu) && same(a.dpdv, b.dpdv);
