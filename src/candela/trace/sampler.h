@@ -52,6 +52,24 @@ constexpr uint32_t reverse_bits(uint32_t x) {
     return ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
 }
 
+// reverse_bits(x) >> 8 — the 24 bits of a reversal a float in [0, 1) keeps — as two lookups of a
+// 12-bit reversal (8 KB), instead of the full reversal's shifts and masks: x's low 12 bits
+// reversed go to the top 12 of the 24, its next 12 reversed to the bottom 12.
+class Reverse12Table {
+public:
+    constexpr Reverse12Table() {
+        for (uint32_t i = 0; i < 4096; ++i) table_[i] = uint16_t(reverse_bits(i) >> 20);
+    }
+    constexpr uint32_t top24(uint32_t x) const {
+        return uint32_t(table_[x & 0xFFF]) << 12 | table_[(x >> 12) & 0xFFF];
+    }
+
+private:
+    uint16_t table_[4096] = {};
+};
+
+inline constexpr Reverse12Table kReverse12Table{};  // built at compile time
+
 inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
     return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
 }
@@ -126,8 +144,8 @@ public:
         if (sobol_) {
             const uint64_t h = mix64(pixel_key_ ^ d.sobol_1d);
             // nested_uniform_scramble(sobol_dim0(i), s) with the reversals that cancel taken out.
-            return to_float(reverse_bits(laine_karras_permutation(index(uint32_t(h)),
-                                                                  uint32_t(h >> 32))));
+            return reversed_to_float(
+                laine_karras_permutation(index(uint32_t(h)), uint32_t(h >> 32)));
         }
         return hashed(d.independent);
     }
@@ -136,15 +154,18 @@ public:
             const uint64_t h = mix64(pixel_key_ ^ d.sobol_2d);
             const uint32_t i = index(uint32_t(h));
             const uint64_t s = mix64(h);
-            return {to_float(reverse_bits(laine_karras_permutation(i, uint32_t(s)))),
-                    to_float(reverse_bits(laine_karras_permutation(
-                        kSobolDim1Tables.reversed(i), uint32_t(s >> 32))))};
+            return {reversed_to_float(laine_karras_permutation(i, uint32_t(s))),
+                    reversed_to_float(laine_karras_permutation(kSobolDim1Tables.reversed(i),
+                                                               uint32_t(s >> 32)))};
         }
         return {hashed(d.independent_x), hashed(d.independent_y)};
     }
 
 private:
-    static float to_float(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
+    // to_float(reverse_bits(x)), to_float being float(x >> 8) · 2⁻²⁴.
+    static float reversed_to_float(uint32_t x) {
+        return float(kReverse12Table.top24(x)) * 0x1p-24f;
+    }
     // The shuffled sample index: nested_uniform_scramble(sample, seed).
     uint32_t index(uint32_t seed) const {
         return reverse_bits(laine_karras_permutation(index_reversed_, seed));

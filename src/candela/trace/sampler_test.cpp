@@ -42,6 +42,18 @@ TEST(Sampler, SobolDim1TablesAgreeWithTheLoop) {
 // uniform scramble, then Owen-scramble each Sobol coordinate; the independent hash of the key and
 // the dimension) — the shortcuts it takes (cancelled reversals, the dimension-1 tables, hashes
 // per dimension computed once in a SampleDimension) change no bit.
+// The 12-bit table's 24-bit reversal is the full reversal's top 24 bits.
+TEST(Sampler, Reverse12TableGivesTheTop24BitsOfTheReversal) {
+    for (uint32_t b = 0; b < 32; ++b) EXPECT_EQ(kReverse12Table.top24(1u << b), reverse_bits(1u << b) >> 8);
+    uint64_t z = 1;
+    for (int i = 0; i < 200000; ++i) {
+        z = mix64(z + 0x9E3779B97F4A7C15ull);
+        const uint32_t x = uint32_t(z);
+        ASSERT_EQ(kReverse12Table.top24(x), reverse_bits(x) >> 8) << x;
+    }
+    EXPECT_EQ(kReverse12Table.top24(~0u), reverse_bits(~0u) >> 8);
+}
+
 TEST(Sampler, ShortcutsGiveTheReferenceNumbers) {
     auto to_float = [](uint32_t x) { return float(x >> 8) * 0x1p-24f; };
     uint64_t z = 7;
