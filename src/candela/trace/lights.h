@@ -73,6 +73,8 @@ public:
     const std::vector<Emitter>& emitters() const { return emitters_; }
     const std::vector<DeltaLight>& deltas() const { return deltas_; }
     bool has_emitters() const { return !emitters_.empty(); }
+    // With one emitter sample() chooses it whatever u_select is: a caller need not draw it.
+    size_t emitter_count() const { return emitters_.size(); }
 
     // The probability that sample() picks emitter i.
     float pdf_select(size_t i) const { return select_.probability(i); }

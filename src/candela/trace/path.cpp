@@ -210,8 +210,10 @@ private:
             c += f * e * std::fabs(cos_s);
         }
         if (!nee_ || !lights_.has_emitters()) return c;
-        const LightSample ls =
-            lights_.sample(p, rng.uniform(dims.light_select), rng.uniform2(dims.light_sample));
+        // The emitter's choice is not drawn where there is only one (the Cornell box's lamp).
+        const float u_select =
+            lights_.emitter_count() > 1 ? rng.uniform(dims.light_select) : 0.0f;
+        const LightSample ls = lights_.sample(p, u_select, rng.uniform2(dims.light_sample));
         if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
         const float cos_s = dot(n, ls.wi);
         if (!(cos_s * dot(ng, ls.wi) > 0)) return c;  // both normals agree on wi's side
