@@ -1,9 +1,10 @@
 // The small-scene intersector (small.h). Brute force, reorganised for a few dozen triangles:
 //
-// - The live triangles, in ascending id order, are packed eight to a block as a structure of
-//   arrays (vertex k, axis a in row 3k + a), the last block padded with copies of its first
-//   triangle (finite, masked off).
-// - One block is eight watertight tests at once (Woop, Benthin & Wald, JCGT 2013) with the very
+// - The live triangles, in ascending id order and less exact copies, are packed 16 (AVX-512F) or
+//   8 (AVX2) to a block as a structure of arrays, one copy of the blocks per dominant ray axis kz
+//   (vertex k's x', y', z' = kz in rows 3k, 3k + 1, 3k + 2), the last block padded with copies of
+//   its first triangle (finite, masked off).
+// - One block is 16 or 8 watertight tests at once (Woop, Benthin & Wald, JCGT 2013) with the very
 //   IEEE operations of the scalar intersect_triangle (no fused multiply-add: accel/ is compiled
 //   with -ffp-contract=off), so each lane decides as the scalar test would. A block with an edge
 //   function exactly zero in a used lane is decided lane by lane by the scalar test, which
@@ -25,7 +26,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-
 #include <vector>
 
 #include "candela/accel/primitives.h"
@@ -102,22 +102,21 @@ inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, flo
     const __m256 V = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
     const __m256 W = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
     const __m256 zero = _mm256_setzero_ps();
-    const __m256 any_zero =
-        _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_EQ_OQ),
-                                  _mm256_cmp_ps(V, zero, _CMP_EQ_OQ)),
-                     _mm256_cmp_ps(W, zero, _CMP_EQ_OQ));
+    const __m256 any_zero = _mm256_or_ps(
+        _mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_EQ_OQ), _mm256_cmp_ps(V, zero, _CMP_EQ_OQ)),
+        _mm256_cmp_ps(W, zero, _CMP_EQ_OQ));
     if (_mm256_movemask_ps(any_zero) & used) {
         *fallback = true;
         return 0;
     }
     // Scalar: reject when some edge function is negative and some positive (NaNs compare false
     // either way, as there).
-    const __m256 neg = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_LT_OS),
-                                                 _mm256_cmp_ps(V, zero, _CMP_LT_OS)),
-                                    _mm256_cmp_ps(W, zero, _CMP_LT_OS));
-    const __m256 pos = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_GT_OS),
-                                                 _mm256_cmp_ps(V, zero, _CMP_GT_OS)),
-                                    _mm256_cmp_ps(W, zero, _CMP_GT_OS));
+    const __m256 neg = _mm256_or_ps(
+        _mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_LT_OS), _mm256_cmp_ps(V, zero, _CMP_LT_OS)),
+        _mm256_cmp_ps(W, zero, _CMP_LT_OS));
+    const __m256 pos = _mm256_or_ps(
+        _mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_GT_OS), _mm256_cmp_ps(V, zero, _CMP_GT_OS)),
+        _mm256_cmp_ps(W, zero, _CMP_GT_OS));
     const __m256 det = _mm256_add_ps(_mm256_add_ps(U, V), W);
     const __m256 az = _mm256_mul_ps(r.sz, a_z);
     const __m256 bz = _mm256_mul_ps(r.sz, b_z);
@@ -130,10 +129,9 @@ inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, flo
     const __m256 ts = _mm256_xor_ps(T, sign);
     const __m256 da = _mm256_xor_ps(det, sign);
     __m256 ok = _mm256_andnot_ps(_mm256_and_ps(neg, pos), _mm256_cmp_ps(det, zero, _CMP_NEQ_UQ));
-    ok = _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_min), da),
-                                         _CMP_GT_OS));
-    ok = _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_best), da),
-                                         _CMP_LT_OS));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_min), da), _CMP_GT_OS));
+    ok =
+        _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_best), da), _CMP_LT_OS));
     const int mask = _mm256_movemask_ps(ok) & used;
     if (mask) {
         _mm256_store_ps(ts_out, ts);
@@ -201,19 +199,19 @@ inline int block_mask16(const Block16& b, int used, const Ray16& r, float t_min,
     const __m512 V = _mm512_sub_ps(_mm512_mul_ps(ax, cy), _mm512_mul_ps(ay, cx));
     const __m512 W = _mm512_sub_ps(_mm512_mul_ps(bx, ay), _mm512_mul_ps(by, ax));
     const __m512 zero = _mm512_setzero_ps();
-    const int any_zero = int(_mm512_cmp_ps_mask(U, zero, _CMP_EQ_OQ) |
-                             _mm512_cmp_ps_mask(V, zero, _CMP_EQ_OQ) |
-                             _mm512_cmp_ps_mask(W, zero, _CMP_EQ_OQ));
+    const int any_zero =
+        int(_mm512_cmp_ps_mask(U, zero, _CMP_EQ_OQ) | _mm512_cmp_ps_mask(V, zero, _CMP_EQ_OQ) |
+            _mm512_cmp_ps_mask(W, zero, _CMP_EQ_OQ));
     if (any_zero & used) {
         *fallback = true;
         return 0;
     }
-    const int neg = int(_mm512_cmp_ps_mask(U, zero, _CMP_LT_OS) |
-                        _mm512_cmp_ps_mask(V, zero, _CMP_LT_OS) |
-                        _mm512_cmp_ps_mask(W, zero, _CMP_LT_OS));
-    const int pos = int(_mm512_cmp_ps_mask(U, zero, _CMP_GT_OS) |
-                        _mm512_cmp_ps_mask(V, zero, _CMP_GT_OS) |
-                        _mm512_cmp_ps_mask(W, zero, _CMP_GT_OS));
+    const int neg =
+        int(_mm512_cmp_ps_mask(U, zero, _CMP_LT_OS) | _mm512_cmp_ps_mask(V, zero, _CMP_LT_OS) |
+            _mm512_cmp_ps_mask(W, zero, _CMP_LT_OS));
+    const int pos =
+        int(_mm512_cmp_ps_mask(U, zero, _CMP_GT_OS) | _mm512_cmp_ps_mask(V, zero, _CMP_GT_OS) |
+            _mm512_cmp_ps_mask(W, zero, _CMP_GT_OS));
     const __m512 det = _mm512_add_ps(_mm512_add_ps(U, V), W);
     const __m512 az = _mm512_mul_ps(r.sz, a_z);
     const __m512 bz = _mm512_mul_ps(r.sz, b_z);
@@ -252,8 +250,8 @@ public:
     SmallIntersector(Geometry&& g, int width) : prims_(std::move(g)), lanes_(width) {
         stats_.primitives = prims_.live().size();
         const Geometry& geo = prims_.geometry();
-        first_polygon_ = prims_.triangle_count() + uint32_t(geo.spheres.size() +
-                                                            geo.quadrics.size() + geo.disks.size());
+        first_polygon_ = prims_.triangle_count() +
+                         uint32_t(geo.spheres.size() + geo.quadrics.size() + geo.disks.size());
         polygon_end_ = first_polygon_ + uint32_t(geo.polygons.size());
         for (const Polygon& pg : geo.polygons) {
             PolygonBounds b;
@@ -290,7 +288,8 @@ public:
                 r.normals = normals;
                 r.uvs = uvs;
                 if (normals)
-                    for (int k = 0; k < 3; ++k) r.n[k] = mesh.normals[mesh.indices[3 * i + uint32_t(k)]];
+                    for (int k = 0; k < 3; ++k)
+                        r.n[k] = mesh.normals[mesh.indices[3 * i + uint32_t(k)]];
             }
         }
         // The live triangles, less exact copies of an earlier one: the same vertices in the same
@@ -311,7 +310,8 @@ public:
         }
         const size_t lanes = size_t(lanes_);  // 8 or 16
         const size_t nblocks = (tris.size() + lanes - 1) / lanes;
-        for (int kz = 0; kz < 3; ++kz) (lanes == 16 ? blocks16_[kz].resize(nblocks) : blocks_[kz].resize(nblocks));
+        for (int kz = 0; kz < 3; ++kz)
+            (lanes == 16 ? blocks16_[kz].resize(nblocks) : blocks_[kz].resize(nblocks));
         block_prim_.resize(nblocks * lanes);
         block_used_.resize(nblocks);
         for (size_t b = 0; b < nblocks; ++b) {
@@ -326,11 +326,17 @@ public:
                     const int kx = kz == 2 ? 0 : kz + 1, ky = kx == 2 ? 0 : kx + 1;
                     float(*rows)[16] = nullptr;
                     float(*rows8)[8] = nullptr;
-                    if (lanes == 16) rows = blocks16_[kz][b].v; else rows8 = blocks_[kz][b].v;
+                    if (lanes == 16)
+                        rows = blocks16_[kz][b].v;
+                    else
+                        rows8 = blocks_[kz][b].v;
                     for (int k = 0; k < 3; ++k) {
                         const float xyz[3] = {v[k][kx], v[k][ky], v[k][kz]};
                         for (int a = 0; a < 3; ++a) {
-                            if (rows) rows[3 * k + a][l] = xyz[a]; else rows8[3 * k + a][l] = xyz[a];
+                            if (rows)
+                                rows[3 * k + a][l] = xyz[a];
+                            else
+                                rows8[3 * k + a][l] = xyz[a];
                         }
                     }
                 }
@@ -368,7 +374,8 @@ private:
     bool test(const Ray& ray, PrimHit* best) const {
         const WatertightRay wr(ray);
         const float t_min = ray.t_min;
-        bool any = lanes_ == 16 ? triangles16<kAny>(wr, t_min, best) : triangles<kAny>(wr, t_min, best);
+        bool any =
+            lanes_ == 16 ? triangles16<kAny>(wr, t_min, best) : triangles<kAny>(wr, t_min, best);
         if (kAny && any) return true;
         for (uint32_t p : others_) {
             if (p >= first_polygon_ && p < polygon_end_ && !polygon_may_hit(p, ray, t_min, best->t))
@@ -412,7 +419,8 @@ private:
     }
 
     template <bool kAny>
-    __attribute__((target("avx2"))) bool triangles(const WatertightRay& wr, float t_min, PrimHit* best) const {
+    __attribute__((target("avx2"))) bool triangles(const WatertightRay& wr, float t_min,
+                                                   PrimHit* best) const {
         const Ray8 r(wr);
         const std::vector<Block8>& blocks = blocks_[size_t(r.kz)];
         if (blocks.empty()) return false;
@@ -421,8 +429,8 @@ private:
         for (size_t b = 0; b < blocks.size(); ++b) {
             const int used = block_used_[b];
             bool fallback = false;
-            unsigned mask = unsigned(block_mask(blocks[b], used, r, t_min, best->t, ts, da, T,
-                                                det, V, W, &fallback));
+            unsigned mask = unsigned(
+                block_mask(blocks[b], used, r, t_min, best->t, ts, da, T, det, V, W, &fallback));
             const uint32_t* prim = &block_prim_[b * kLanes];
             if (fallback) {
                 for (int l = 0; l < kLanes; ++l) {
@@ -452,7 +460,8 @@ private:
     }
 
     template <bool kAny>
-    __attribute__((target("avx512f"))) bool triangles16(const WatertightRay& wr, float t_min, PrimHit* best) const {
+    __attribute__((target("avx512f"))) bool triangles16(const WatertightRay& wr, float t_min,
+                                                        PrimHit* best) const {
         const Ray16 r(wr);
         const std::vector<Block16>& blocks = blocks16_[size_t(r.kz)];
         if (blocks.empty()) return false;
@@ -461,8 +470,8 @@ private:
         for (size_t b = 0; b < blocks.size(); ++b) {
             const int used = block_used_[b];
             bool fallback = false;
-            unsigned mask = unsigned(block_mask16(blocks[b], used, r, t_min, best->t, ts, da, T,
-                                                det, V, W, &fallback));
+            unsigned mask = unsigned(
+                block_mask16(blocks[b], used, r, t_min, best->t, ts, da, T, det, V, W, &fallback));
             const uint32_t* prim = &block_prim_[b * 16];
             if (fallback) {
                 for (int l = 0; l < 16; ++l) {
@@ -528,12 +537,12 @@ private:
 
     PrimitiveSet prims_;
     BuildStats stats_;
-    int lanes_;                         // 8 (AVX2) or 16 (AVX-512F)
-    std::vector<Block8> blocks_[3];     // the triangles laid out for each dominant axis kz
-    std::vector<Block16> blocks16_[3];  // the same, sixteen lanes
-    std::vector<uint32_t> block_prim_;  // kLanes per block: the lane's triangle id
-    std::vector<int> block_used_;       // per block: the mask of lanes holding triangles
-    std::vector<uint32_t> others_;      // live ids past the triangles, ascending
+    int lanes_;                            // 8 (AVX2) or 16 (AVX-512F)
+    std::vector<Block8> blocks_[3];        // the triangles laid out for each dominant axis kz
+    std::vector<Block16> blocks16_[3];     // the same, sixteen lanes
+    std::vector<uint32_t> block_prim_;     // kLanes per block: the lane's triangle id
+    std::vector<int> block_used_;          // per block: the mask of lanes holding triangles
+    std::vector<uint32_t> others_;         // live ids past the triangles, ascending
     std::vector<TriangleRecord> records_;  // per triangle id
     uint32_t first_polygon_ = 0, polygon_end_ = 0;  // PrimitiveSet's polygon ids
     // Per polygon: the projection intersect_polygon uses (axes ax, ay), the projected vertices'

@@ -2,6 +2,8 @@
 // adversarial triangles (duplicates, coplanar overlaps, zero area), closed meshes with shared
 // edges and vertices, other shapes beside the triangles; rays through vertices and edges,
 // axis-parallel, short and random ones.
+#include "candela/accel/small.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "candela/accel/intersector.h"
-#include "candela/accel/small.h"
 #include "candela/accel/structures.h"
 
 namespace candela::accel {
@@ -55,8 +56,13 @@ Geometry small_soup(uint32_t seed, int count, bool with_others) {
     if (with_others) {
         append_rectangle(g, {-0.3f, 0.95f, -0.3f}, {0.6f, 0, 0}, {0, 0, 0.5f}, 1);
         append_rectangle(g, {0.1f, -0.9f, -0.8f}, {0.5f, 0, 0.1f}, {0, 0.4f, 0.05f}, 1);  // tilted
-        append_polygon(g, {{-0.8f, 0.6f, 0.1f}, {-0.2f, 0.6f, 0.1f}, {-0.5f, 0.7f, 0.1f},
-                           {-0.2f, 0.9f, 0.1f}, {-0.8f, 0.9f, 0.1f}}, 1);  // concave
+        append_polygon(g,
+                       {{-0.8f, 0.6f, 0.1f},
+                        {-0.2f, 0.6f, 0.1f},
+                        {-0.5f, 0.7f, 0.1f},
+                        {-0.2f, 0.9f, 0.1f},
+                        {-0.8f, 0.9f, 0.1f}},
+                       1);  // concave
         append_sphere(g, {0.2f, -0.2f, 0.1f}, 0.25f, {}, 2);
         append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 3);
     }
@@ -81,8 +87,8 @@ Geometry closed_box(float offset) {
                 }
             for (int i = 0; i < n; ++i)
                 for (int j = 0; j < n; ++j) {
-                    const uint32_t a = base + uint32_t(i * (n + 1) + j), b = a + n + 1,
-                                   c = b + 1, d = a + 1;
+                    const uint32_t a = base + uint32_t(i * (n + 1) + j), b = a + n + 1, c = b + 1,
+                                   d = a + 1;
                     m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
                 }
         }
@@ -190,35 +196,35 @@ std::vector<int> widths() {
 }
 
 void expect_bit_for_bit(const Geometry& g, const std::vector<Ray>& rays) {
-  for (int lanes : widths()) {
-    SCOPED_TRACE(lanes);
-    auto brute = make_intersector(Kind::kBrute, g);
-    auto small = make_small_intersector(Geometry(g), lanes);
-    int mismatches = 0;
-    for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
-        const Ray& r = rays[i];
-        Hit a, b;
-        const bool ha = brute->intersect(r, &a), hb = small->intersect(r, &b);
-        bool ok = ha == hb && a.prims_tested == b.prims_tested;
-        if (ok && ha)
-            ok = a.t == b.t && a.kind == b.kind && same_triangle(g, a, b) &&
-                 a.shape == b.shape && a.mesh == b.mesh && same(a.p, b.p) && same(a.ng, b.ng) &&
-                 same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&
-                 same(a.dpdu, b.dpdu) && same(a.dpdv, b.dpdv);
-        for (float t_max : {r.t_max, ha ? a.t : 1.0f, ha ? a.t * 0.5f : 2.0f,
-                            ha ? std::nextafter(a.t, INFINITY) : 0.5f})
-            ok = ok && brute->occluded(r, t_max) == small->occluded(r, t_max);
-        if (!ok) {
-            ++mismatches;
-            ADD_FAILURE() << "ray " << i << " o=(" << r.o.x << "," << r.o.y << "," << r.o.z
-                          << ") d=(" << r.d.x << "," << r.d.y << "," << r.d.z << "): brute " << ha
-                          << " t=" << a.t << " kind " << int(a.kind) << " prim " << a.primitive
-                          << " vs small " << hb << " t=" << b.t << " kind " << int(b.kind)
-                          << " prim " << b.primitive;
+    for (int lanes : widths()) {
+        SCOPED_TRACE(lanes);
+        auto brute = make_intersector(Kind::kBrute, g);
+        auto small = make_small_intersector(Geometry(g), lanes);
+        int mismatches = 0;
+        for (size_t i = 0; i < rays.size() && mismatches < 10; ++i) {
+            const Ray& r = rays[i];
+            Hit a, b;
+            const bool ha = brute->intersect(r, &a), hb = small->intersect(r, &b);
+            bool ok = ha == hb && a.prims_tested == b.prims_tested;
+            if (ok && ha)
+                ok = a.t == b.t && a.kind == b.kind && same_triangle(g, a, b) &&
+                     a.shape == b.shape && a.mesh == b.mesh && same(a.p, b.p) && same(a.ng, b.ng) &&
+                     same(a.ns, b.ns) && a.uv.x == b.uv.x && a.uv.y == b.uv.y &&
+                     same(a.dpdu, b.dpdu) && same(a.dpdv, b.dpdv);
+            for (float t_max : {r.t_max, ha ? a.t : 1.0f, ha ? a.t * 0.5f : 2.0f,
+                                ha ? std::nextafter(a.t, INFINITY) : 0.5f})
+                ok = ok && brute->occluded(r, t_max) == small->occluded(r, t_max);
+            if (!ok) {
+                ++mismatches;
+                ADD_FAILURE() << "ray " << i << " o=(" << r.o.x << "," << r.o.y << "," << r.o.z
+                              << ") d=(" << r.d.x << "," << r.d.y << "," << r.d.z << "): brute "
+                              << ha << " t=" << a.t << " kind " << int(a.kind) << " prim "
+                              << a.primitive << " vs small " << hb << " t=" << b.t << " kind "
+                              << int(b.kind) << " prim " << b.primitive;
+            }
         }
+        EXPECT_EQ(mismatches, 0);
     }
-    EXPECT_EQ(mismatches, 0);
-  }
 }
 
 TEST(Accel, SmallIntersectorIsBruteForceBitForBit) {
@@ -241,23 +247,24 @@ TEST(Accel, SmallIntersectorIsWatertightAndBruteForceOnAClosedMesh) {
         expect_bit_for_bit(g, rays_for(g, 3, 40000));
         // From inside, through every vertex and edge midpoint: something is always hit.
         for (int lanes : widths()) {
-        auto small = make_small_intersector(Geometry(g), lanes);
-        const TriangleMesh& m = g.meshes[0];
-        std::mt19937 rng(1);
-        std::uniform_real_distribution<float> u(-0.9f, 0.9f);
-        int misses = 0;
-        for (size_t t = 0; t < m.triangle_count(); ++t) {
-            const Vec3f v0 = m.positions[m.indices[3 * t]],
-                        v1 = m.positions[m.indices[3 * t + 1]],
-                        v2 = m.positions[m.indices[3 * t + 2]];
-            for (Vec3f target : {v0, v1, v2, (v0 + v1) * 0.5f, (v1 + v2) * 0.5f, (v0 + v2) * 0.5f}) {
-                const Vec3f o = Vec3f{u(rng), u(rng), u(rng)} + Vec3f(offset);
-                const Ray r(o, target - o);
-                Hit h;
-                if (!small->intersect(r, &h) || !small->occluded(r, 2.0f)) ++misses;
+            auto small = make_small_intersector(Geometry(g), lanes);
+            const TriangleMesh& m = g.meshes[0];
+            std::mt19937 rng(1);
+            std::uniform_real_distribution<float> u(-0.9f, 0.9f);
+            int misses = 0;
+            for (size_t t = 0; t < m.triangle_count(); ++t) {
+                const Vec3f v0 = m.positions[m.indices[3 * t]],
+                            v1 = m.positions[m.indices[3 * t + 1]],
+                            v2 = m.positions[m.indices[3 * t + 2]];
+                for (Vec3f target :
+                     {v0, v1, v2, (v0 + v1) * 0.5f, (v1 + v2) * 0.5f, (v0 + v2) * 0.5f}) {
+                    const Vec3f o = Vec3f{u(rng), u(rng), u(rng)} + Vec3f(offset);
+                    const Ray r(o, target - o);
+                    Hit h;
+                    if (!small->intersect(r, &h) || !small->occluded(r, 2.0f)) ++misses;
+                }
             }
-        }
-        EXPECT_EQ(misses, 0) << lanes << " lanes";
+            EXPECT_EQ(misses, 0) << lanes << " lanes";
         }
     }
 }
