@@ -54,8 +54,8 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
                              geometry.planes.size() + geometry.polygons.size() +
                              geometry.patches.size();
             if (n <= kDirectPrimitives) return make_direct_intersector(std::move(geometry));
-            if (n <= kSmallScenePrimitives && geometry.patches.empty() &&
-                small_intersector_available())
+            if (n <= kSmallScenePrimitives && n - geometry.triangle_count() <= kDirectPrimitives &&
+                geometry.patches.empty() && small_intersector_available())
                 return make_small_intersector(std::move(geometry));
             return make_bvh_intersector(std::move(geometry));
         }

@@ -12,8 +12,9 @@
 
 namespace candela::accel {
 
-// Scenes of at most this many bounded primitives (and more than the direct intersector's 8)
-// take the small-scene intersector in make_intersector(kBvh), where the processor has AVX2.
+// Scenes of at most this many bounded primitives (and more than the direct intersector's 8), at
+// most 8 of them not triangles (those are tested one by one) and no Bézier patches, take the
+// small-scene intersector in make_intersector(kBvh), where the processor has AVX2.
 constexpr size_t kSmallScenePrimitives = 64;
 
 // Whether this processor runs the small-scene intersector (AVX2).

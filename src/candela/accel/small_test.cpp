@@ -270,11 +270,14 @@ TEST(Accel, SmallIntersectorIsWatertightAndBruteForceOnAClosedMesh) {
 }
 
 // make_intersector(kBvh) picks it between the direct intersector's 8 primitives and
-// kSmallScenePrimitives; above, the BVH.
+// kSmallScenePrimitives, where at most 8 are not triangles; otherwise the BVH.
 TEST(Accel, SmallScenesTakeTheSmallIntersector) {
     if (!small_intersector_available()) GTEST_SKIP() << "no AVX2";
     EXPECT_EQ(make_intersector(Kind::kBvh, small_soup(1, 20, true))->kind(), Kind::kBrute);
     EXPECT_EQ(make_intersector(Kind::kBvh, small_soup(1, 200, true))->kind(), Kind::kBvh);
+    Geometry spheres;  // few primitives, but not triangles: the BVH
+    for (int i = 0; i < 20; ++i) append_sphere(spheres, {float(i), 0, 0}, 0.4f, {}, 0);
+    EXPECT_EQ(make_intersector(Kind::kBvh, spheres)->kind(), Kind::kBvh);
 }
 
 }  // namespace
