@@ -30,8 +30,9 @@ struct PrimitiveHit {
 };
 
 // Bound once (per render or tile) to an intersector; valid() where that is a BVH tree —
-// make_intersector(Kind::kBvh, …) over more than 8 primitives (fewer are tested directly, not
-// through a tree). Thread-safe like the intersector; plain calls, no allocation.
+// make_intersector(Kind::kBvh, …) over more than 64 primitives, or more than 8 that are not
+// triangles, or any patch (smaller scenes are tested directly or by accel/small.h, not through a
+// tree). Thread-safe like the intersector; plain calls, no allocation.
 class PrimitiveQuery {
 public:
     explicit PrimitiveQuery(const Intersector& accel);
