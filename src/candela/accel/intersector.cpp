@@ -139,6 +139,11 @@ public:
                 const Vec3f& v = geo.polygon_vertices[pg.first + i];
                 polygon_2d_[pg.first + i] = {v[ax], v[ay]};
             }
+            PolygonTest pt;
+            pt.ax = ax;
+            pt.ay = ay;
+            pt.rect = projected_rectangle(&polygon_2d_[pg.first], pg.count, &pt.bounds);
+            polygon_test_.push_back(pt);
         }
     }
 
@@ -182,10 +187,11 @@ public:
         return test<true>(ray, &best);
     }
 
-    // Each analytic primitive's crossings counted by asking for its next root after the last one
-    // on the same ray (a deterministic function of the ray, so the root found is never found
-    // again); planar ones cross once at most. Triangles would need their mesh's shape id, and
-    // Bézier pieces may cross many times: those scenes take the caller's walk.
+    // Each analytic primitive's crossings: a sphere's roots on the feeler from one solution of
+    // its quadratic, other closed shapes' by asking for the next root after the last one (a
+    // deterministic function of the ray, so the root found is never found again); planar ones
+    // cross once at most. Triangles would need their mesh's shape id, and Bézier pieces may
+    // cross many times: those scenes take the caller's walk.
     bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
                        Vec3f* out) const override {
         if (!triangles_.empty() || !pieces_.empty()) return false;
@@ -209,11 +215,16 @@ public:
         const float a = dot(ray.d, ray.d);
         for (uint32_t i = 0; i < counts_.spheres; ++i) {
             const Sphere& sp = geo.spheres[i];
-            const bool through = closed(sp.shape, [&](float from, float* t) {
-                return sp.similarity ? intersect_sphere_at(sp.world_center, sp.world_radius, ray.o,
-                                                           ray.d, a, from, t_max, t)
-                                     : intersect_sphere(sp, ray, from, t_max, t);
-            });
+            bool through;
+            if (sp.similarity) {
+                const int n = sphere_crossings_at(sp.world_center, sp.world_radius, ray.o, ray.d,
+                                                  a, t_min, t_max);
+                through = n == 0 || (cross(sp.shape) && (n == 1 || cross(sp.shape)));
+            } else {
+                through = closed(sp.shape, [&](float from, float* t) {
+                    return intersect_sphere(sp, ray, from, t_max, t);
+                });
+            }
             if (!through) return *out = Vec3f(0), true;
         }
         for (uint32_t i = 0; i < counts_.quadrics; ++i) {
@@ -227,13 +238,9 @@ public:
         for (uint32_t i = 0; i < counts_.disks; ++i)
             if (intersect_disk(geo.disks[i], ray, t_min, t_max, &t) && !cross(geo.disks[i].shape))
                 return *out = Vec3f(0), true;
-        for (uint32_t i = 0; i < counts_.polygons; ++i) {
-            const Polygon& pg = geo.polygons[i];
-            if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max,
-                                  &t) &&
-                !cross(pg.shape))
+        for (uint32_t i = 0; i < counts_.polygons; ++i)
+            if (polygon(i, ray, t_min, t_max, &t) && !cross(geo.polygons[i].shape))
                 return *out = Vec3f(0), true;
-        }
         for (const Plane& pl : geo.planes)
             if (intersect_plane(pl, ray, t_min, t_max, &t) && !cross(pl.shape))
                 return *out = Vec3f(0), true;
@@ -253,6 +260,15 @@ private:
         hit->nodes_visited = 0;
         hit->prims_tested = uint32_t(prims_.live().size());
         return best->prim != ~0u;
+    }
+
+    // Polygon i's test: two interval checks for an axis-aligned rectangle (the same answers as
+    // the even–odd test, shapes.h), the even–odd test otherwise.
+    bool polygon(uint32_t i, const Ray& ray, float t_min, float t_max, float* t) const {
+        const Polygon& pg = prims_.geometry().polygons[i];
+        const PolygonTest& pt = polygon_test_[i];
+        if (pt.rect) return intersect_polygon_rect(pg, pt.bounds, pt.ax, pt.ay, ray, t_min, t_max, t);
+        return intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max, t);
     }
 
     // Every primitive over (t_min, best->t), then the planes; kAny: stop at the first hit.
@@ -303,10 +319,8 @@ private:
             }
         }
         for (uint32_t i = 0; i < counts_.polygons; ++i) {
-            const Polygon& pg = geo.polygons[i];
             float t;
-            if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min,
-                                  best->t, &t)) {
+            if (polygon(i, ray, t_min, best->t, &t)) {
                 found(t, first_polygon_ + i);
                 if (kAny) return true;
             }
@@ -328,6 +342,12 @@ private:
     std::vector<uint32_t> triangles_, pieces_;  // their live ids
     std::vector<Vec2f> polygon_2d_;             // polygon vertices with the drop axis removed
     std::vector<int> polygon_drop_;
+    struct PolygonTest {
+        int ax = 0, ay = 1;  // the kept axes of the projection
+        bool rect = false;   // an axis-aligned rectangle in it (shapes.h: projected_rectangle)
+        ProjectedRect bounds{};
+    };
+    std::vector<PolygonTest> polygon_test_;
     std::vector<char> untransformed_;           // per sphere: world_from_object is the identity
     struct {
         uint32_t spheres = 0, quadrics = 0, disks = 0, polygons = 0;

@@ -259,6 +259,26 @@ bool intersect_polygon(const Polygon& pg, const Vec2f* pv, int drop, const Ray& 
     return true;
 }
 
+bool projected_rectangle(const Vec2f* pv, uint32_t count, ProjectedRect* rect) {
+    if (count != 4) return false;
+    float lo[2] = {pv[0].x, pv[0].y}, hi[2] = {pv[0].x, pv[0].y};
+    for (uint32_t i = 0, j = count - 1; i < count; j = i++) {
+        const Vec2f a = pv[i], b = pv[j];
+        // Each edge along exactly one axis, and consecutive edges along different ones.
+        const bool vertical = a.x == b.x && a.y != b.y, horizontal = a.y == b.y && a.x != b.x;
+        if (!vertical && !horizontal) return false;
+        const Vec2f c = pv[(i + 1) % count];
+        if (vertical ? !(c.y == a.y) : !(c.x == a.x)) return false;
+        lo[0] = std::min(lo[0], a.x);
+        hi[0] = std::max(hi[0], a.x);
+        lo[1] = std::min(lo[1], a.y);
+        hi[1] = std::max(hi[1], a.y);
+    }
+    if (!(lo[0] < hi[0] && lo[1] < hi[1])) return false;
+    *rect = {{lo[0], lo[1]}, {hi[0], hi[1]}};
+    return true;
+}
+
 void surface_polygon(const Polygon& pg, const Ray& ray, float t, Hit* hit) {
     Vec3f q = ray.at(t) - pg.origin;
     q = q - pg.normal * dot(q, pg.normal);

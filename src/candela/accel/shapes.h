@@ -81,9 +81,10 @@ bool intersect_sphere(const Sphere& s, const Ray& ray, float t_min, float t_max,
 // caller testing several spheres computes it once per ray). Haines et al., "Precision
 // Improvements for Ray/Sphere Intersection", Ray Tracing Gems ch. 7: the discriminant from the
 // distance of the line to the centre (no b² − ac cancellation), the near root from the stable
-// quadratic formula.
-inline bool intersect_sphere_at(Vec3f center, float radius, Vec3f o, Vec3f d, float a,
-                                float t_min, float t_max, float* t) {
+// quadratic formula. sphere_roots_at gives both roots in ascending order (false where the line
+// misses): the very t0 and t1 that intersect_sphere_at chooses from.
+inline bool sphere_roots_at(Vec3f center, float radius, Vec3f o, Vec3f d, float a, float* t0_out,
+                            float* t1_out) {
     if (!(a > 0)) return false;
     const Vec3f f = o - center;
     const float b = -dot(f, d);
@@ -101,6 +102,14 @@ inline bool intersect_sphere_at(Vec3f center, float radius, Vec3f o, Vec3f d, fl
         t1 = q / a;
     }
     if (t0 > t1) std::swap(t0, t1);
+    *t0_out = t0;
+    *t1_out = t1;
+    return true;
+}
+inline bool intersect_sphere_at(Vec3f center, float radius, Vec3f o, Vec3f d, float a,
+                                float t_min, float t_max, float* t) {
+    float t0, t1;
+    if (!sphere_roots_at(center, radius, o, d, a, &t0, &t1)) return false;
     if (t0 > t_min && t0 < t_max) {
         *t = t0;
         return true;
@@ -111,11 +120,46 @@ inline bool intersect_sphere_at(Vec3f center, float radius, Vec3f o, Vec3f d, fl
     }
     return false;
 }
+// How many times the segment (t_min, t_max) of the ray crosses that sphere (0, 1 or 2): what
+// intersect_sphere_at from t_min, then again from the root it found, counts — from one solution.
+inline int sphere_crossings_at(Vec3f center, float radius, Vec3f o, Vec3f d, float a, float t_min,
+                               float t_max) {
+    float t0, t1;
+    if (!sphere_roots_at(center, radius, o, d, a, &t0, &t1)) return 0;
+    if (t0 > t_min && t0 < t_max) return t1 > t0 && t1 < t_max ? 2 : 1;
+    return t1 > t_min && t1 < t_max ? 1 : 0;
+}
 bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t);
 bool intersect_disk(const Disk& d, const Ray& ray, float t_min, float t_max, float* t);
 bool intersect_plane(const Plane& p, const Ray& ray, float t_min, float t_max, float* t);
 bool intersect_polygon(const Polygon& p, const Vec2f* projected, int drop_axis, const Ray& ray,
                        float t_min, float t_max, float* t);
+// A polygon whose projection (its drop axis removed, as intersect_polygon sees it) is a rectangle
+// with sides along the two remaining axes: an axis-aligned quad such as a sized "plane" or a
+// "quad" in a coordinate plane. For it the even–odd test reduces to lo ≤ p < hi on each axis —
+// exactly PNPOLY's answer, not an approximation: a vertical edge's crossing abscissa
+// (b.x − a.x)·(…) + a.x is a.x to the bit, a horizontal edge never counts, and the half-open
+// rule (a.y > py) != (b.y > py) is lo ≤ py < hi — so no point changes side, not even on an edge.
+struct ProjectedRect {
+    float lo[2], hi[2];  // the projected bounds: [0] the first kept axis, [1] the second
+};
+// Whether the `count` projected vertices form such a rectangle (four, each edge along one axis,
+// of positive extent on both); *rect receives its bounds.
+bool projected_rectangle(const Vec2f* projected, uint32_t count, ProjectedRect* rect);
+// intersect_polygon for a polygon of which projected_rectangle holds: the same t, the same
+// answer. ax and ay are the kept axes (drop 0: 1, 2; drop 1: 0, 2; drop 2: 0, 1).
+inline bool intersect_polygon_rect(const Polygon& pg, const ProjectedRect& r, int ax, int ay,
+                                   const Ray& ray, float t_min, float t_max, float* t) {
+    const float denom = dot(ray.d, pg.normal);
+    if (denom == 0) return false;
+    const float tt = dot(pg.origin - ray.o, pg.normal) / denom;
+    if (!(tt > t_min && tt < t_max)) return false;
+    // ray.at(tt) on the two kept axes only, term for term.
+    const float px = ray.o[ax] + ray.d[ax] * tt, py = ray.o[ay] + ray.d[ay] * tt;
+    if (!(r.lo[0] <= px && px < r.hi[0] && r.lo[1] <= py && py < r.hi[1])) return false;
+    *t = tt;
+    return true;
+}
 // Subdivision of the piece in a ray-aligned frame until it is small, then Newton iteration
 // (Martin et al., "Practical Ray Tracing of Trimmed NURBS Surfaces", JGT 2000; Benthin et al.
 // 2004). *u, *v are the patch's own parameters.

@@ -186,6 +186,59 @@ TEST(Shape, ConcavePolygonEvenOdd) {
     EXPECT_FALSE(s->intersect(Ray({3.5f, 2, 1}, {0, 0, -1}), &h));
 }
 
+TEST(Shape, AxisAlignedRectangleTestIsTheEvenOddTest) {
+    // The interval test of an axis-aligned rectangle gives the even–odd test's answers and t to
+    // the bit: random rays, and rays aimed exactly at edges, corners and just beside them.
+    Geometry g;
+    append_rectangle(g, {-8, 0, -10}, {16, 0, 0}, {0, 0, 16});     // a floor, normal −y
+    append_rectangle(g, {0.5f, -1, 2}, {0, 3, 0}, {0, 0, 0.75f});  // a wall in x = 0.5
+    append_rectangle(g, {0, 0, 2}, {0, 3, 0}, {1, 0, 0.5f});  // tilted about y: projects to one
+    append_polygon(g, {{0, 0, 0}, {1, 0.25f, 0}, {1, 1.25f, 0.5f}, {0, 1, 0.5f}});  // not one
+    Vec2f pv[4];
+    int rects = 0;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-12, 12);
+    for (const Polygon& pg : g.polygons) {
+        const int drop = polygon_drop_axis(pg.normal);
+        const int ax = drop == 0 ? 1 : 0, ay = drop == 2 ? 1 : 2;
+        for (uint32_t i = 0; i < pg.count; ++i) {
+            const Vec3f& v = g.polygon_vertices[pg.first + i];
+            pv[i] = {v[ax], v[ay]};
+        }
+        ProjectedRect r;
+        if (!projected_rectangle(pv, pg.count, &r)) continue;
+        ++rects;
+        auto check = [&](const Ray& ray) {
+            float t0 = -1, t1 = -1;
+            const bool a = intersect_polygon(pg, pv, drop, ray, 0, INFINITY, &t0);
+            const bool b = intersect_polygon_rect(pg, r, ax, ay, ray, 0, INFINITY, &t1);
+            ASSERT_EQ(a, b) << ray.o.x << " " << ray.o.y << " " << ray.o.z;
+            if (a) {
+                EXPECT_EQ(t0, t1);
+            }
+        };
+        for (int k = 0; k < 20000; ++k)
+            check(Ray({u(rng), u(rng), u(rng)}, random_unit(rng)));
+        // Straight down the plane normal through edge and corner coordinates and their
+        // neighbours one ulp away.
+        const float xs[] = {r.lo[0], r.hi[0], std::nextafter(r.lo[0], -INFINITY),
+                            std::nextafter(r.lo[0], INFINITY), std::nextafter(r.hi[0], -INFINITY),
+                            std::nextafter(r.hi[0], INFINITY), 0.5f * (r.lo[0] + r.hi[0])};
+        const float ys[] = {r.lo[1], r.hi[1], std::nextafter(r.lo[1], -INFINITY),
+                            std::nextafter(r.lo[1], INFINITY), std::nextafter(r.hi[1], -INFINITY),
+                            std::nextafter(r.hi[1], INFINITY), 0.5f * (r.lo[1] + r.hi[1])};
+        for (float x : xs)
+            for (float y : ys) {
+                Vec3f o = pg.origin + pg.normal * 2.0f, d = -pg.normal;
+                o[ax] = x;
+                o[ay] = y;
+                d[ax] = d[ay] = 0;
+                check(Ray(o, d));
+            }
+    }
+    EXPECT_EQ(rects, 3);
+}
+
 TEST(Shape, RectangleUvAndCoplanarNeighbours) {
     Geometry g;
     append_rectangle(g, {0, 0, 0}, {2, 0, 0}, {0, 1, 0});
