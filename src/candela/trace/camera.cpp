@@ -14,14 +14,32 @@ CameraRays::CameraRays(const scene::Camera& cam, int width, int height)
     if (!invert(eye_from_world_, &world_from_eye_)) throw Error("camera: singular view matrix");
     if (!invert(cam.clip_from_eye(aspect) * eye_from_world_, &world_from_clip_))
         throw Error("camera: singular projection");
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 2; ++c) column_[c][r] = world_from_clip_.m[c][r];
+        near_[r] = world_from_clip_.m[2][r] * -1.0f;
+        far_[r] = world_from_clip_.m[2][r] * 1.0f;
+        w_[r] = world_from_clip_.m[3][r] * 1.0f;
+    }
 }
 
 accel::Ray CameraRays::ray(float x, float y) const {
     const float nx = 2 * x / float(width_) - 1;
     const float ny = 1 - 2 * y / float(height_);
-    const Vec3f a = transform_point(world_from_clip_, {nx, ny, -1});
-    const Vec3f b = transform_point(world_from_clip_, {nx, ny, 1});
-    return accel::Ray(a, b - a, 0, 1);
+    // transform_point(world_from_clip_, (nx, ny, ∓1)) for both ends, term for term as it sums a
+    // row, ((m0·nx + m1·ny) + m2·z) + m3·1, with the products of the constant z and w precomputed
+    // and the first two terms shared: the same bits in fewer operations.
+    float a[4], b[4];
+    for (int r = 0; r < 4; ++r) {
+        const float xy = column_[0][r] * nx + column_[1][r] * ny;
+        a[r] = xy + near_[r] + w_[r];
+        b[r] = xy + far_[r] + w_[r];
+    }
+    auto point = [](const float* h) {
+        const Vec3f p{h[0], h[1], h[2]};
+        return h[3] != 1.0f && h[3] != 0.0f ? p / h[3] : p;
+    };
+    const Vec3f pa = point(a), pb = point(b);
+    return accel::Ray(pa, pb - pa, 0, 1);
 }
 
 accel::Ray CameraRays::lens_ray(float x, float y, Vec2f lens, float aperture, float focus) const {

@@ -27,6 +27,9 @@ public:
 
 private:
     Mat4 eye_from_world_, world_from_eye_, world_from_clip_;
+    // world_from_clip_'s first two columns and the products of its last two with the near
+    // (z = −1) and far (z = 1) plane and w = 1, per row: ray() sums them as transform_point does.
+    float column_[2][4], near_[4], far_[4], w_[4];
     int width_, height_;
     float z_near_, z_far_;
     bool perspective_;
