@@ -45,34 +45,18 @@ LocalShading::LocalShading(const scene::Scene& s, const Mat4& efw)
     }
     for (const scene::Material& m : s.materials)
         materials.push_back(shading::to_gl_material(m, s.textures));
-}
-
-SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d) {
-    const scene::Scene& scene = *ls.scene;
-    SurfacePoint sp;
-    if (ls.world_frame) {
-        sp.p = hit.p;
-        sp.n = hit.ns;
-    } else {
-        sp.p = transform_point(ls.eye_from_world, hit.p);
-        sp.n = normalize(transform_normal(ls.world_from_eye, hit.ns));
+    const int n_materials = int(s.materials.size());
+    no_shape.turn_back = s.settings.two_sided_lighting;
+    for (const scene::Shape& sh : s.shapes) {
+        ShapeMaterial sm;
+        const int mi = sh.material >= 0 && sh.material < n_materials ? sh.material : -1;
+        const scene::Material* m = mi >= 0 ? &s.materials[size_t(mi)] : nullptr;
+        sm.front = sm.back = mi;
+        sm.turn_back = s.settings.two_sided_lighting || (m && m->two_sided) ||
+                       (m && max_component(m->kt) > 0);
+        if (m && m->back >= 0 && m->back < n_materials) sm.back = m->back;
+        shape_materials.push_back(sm);
     }
-    const int mi = hit.shape >= 0 && hit.shape < int(scene.shapes.size())
-                       ? scene.shapes[hit.shape].material
-                       : -1;
-    sp.material = mi >= 0 && mi < int(scene.materials.size()) ? &scene.materials[mi] : nullptr;
-    sp.gl = sp.material ? &ls.materials[mi] : &ls.default_material;
-    sp.back = dot(hit.ng, ray_d) > 0;
-    const scene::Material* m = sp.material;
-    const bool transmissive = m && max_component(m->kt) > 0;
-    if (sp.back && (scene.settings.two_sided_lighting || (m && m->two_sided) || transmissive)) {
-        sp.n = -sp.n;
-        if (m && m->back >= 0 && m->back < int(ls.materials.size())) {
-            sp.gl = &ls.materials[m->back];
-            sp.material = &scene.materials[m->back];
-        }
-    }
-    return sp;
 }
 
 Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp) {

@@ -38,6 +38,16 @@ struct LocalShading {
     std::vector<shading::GLLight> ambient;     // only their ambient terms
     std::vector<shading::GLMaterial> materials;
     shading::GLMaterial default_material;
+    // Per scene shape, what surface_point decides from its material (indices into
+    // scene.materials and materials, −1: the GL default): the front material, whether a hit on
+    // the back turns round (two-sided lighting or a transmissive material), and the material
+    // there (its `back` material, else the front one). `no_shape` for hits outside the table.
+    struct ShapeMaterial {
+        int front = -1, back = -1;
+        bool turn_back = false;
+    };
+    std::vector<ShapeMaterial> shape_materials;
+    ShapeMaterial no_shape;
 
     LocalShading(const scene::Scene& scene, const Mat4& eye_from_world);
 };
@@ -53,7 +63,29 @@ struct SurfacePoint {
     bool back = false;  // the ray arrived at the back of the geometric normal
 };
 
-SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d);
+inline SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit, Vec3f ray_d) {
+    SurfacePoint sp;
+    if (ls.world_frame) {
+        sp.p = hit.p;
+        sp.n = hit.ns;
+    } else {
+        sp.p = transform_point(ls.eye_from_world, hit.p);
+        sp.n = normalize(transform_normal(ls.world_from_eye, hit.ns));
+    }
+    const LocalShading::ShapeMaterial& sm =
+        hit.shape >= 0 && size_t(hit.shape) < ls.shape_materials.size()
+            ? ls.shape_materials[size_t(hit.shape)]
+            : ls.no_shape;
+    sp.back = dot(hit.ng, ray_d) > 0;
+    int mi = sm.front;
+    if (sp.back && sm.turn_back) {
+        sp.n = -sp.n;
+        mi = sm.back;
+    }
+    sp.material = mi >= 0 ? &ls.scene->materials[size_t(mi)] : nullptr;
+    sp.gl = mi >= 0 ? &ls.materials[size_t(mi)] : &ls.default_material;
+    return sp;
+}
 
 // The local term with no shadows at all (exactly shading::light_point).
 Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp);
