@@ -355,6 +355,51 @@ TEST(Accel, DirectTransmittanceIsTheProductOverEveryCrossing) {
     EXPECT_GT(through, n / 20);
 }
 
+// Only similarity spheres and axis-aligned rectangles (Whitted's scene): the direct intersector's
+// compact loops give the brute intersector's hits and occlusion bit for bit, and the general
+// loops' transmittance (forced by a disk that no ray reaches) bit for bit.
+TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
+    Geometry g;
+    append_rectangle(g, {-8, 0, -10}, {16, 0, 0}, {0, 0, 16}, 0);
+    append_sphere(g, {1.2f, 1.2f, -1.2f}, 1.2f, {}, 1);
+    append_sphere(g, {-0.5f, 1, 1.2f}, 0.9f, {}, 2);
+    append_rectangle(g, {-3, 0, -3}, {0, 3, 0}, {6, 0, 0}, 3);  // a wall in z = −3
+    append_sphere(g, {0, 0, 0}, 1, translate({0.5f, 2.5f, 0}) * scale({0.5f, 0.5f, 0.5f}), 4);
+    Geometry general = g;
+    append_disk(general, {900, 900, 900}, {0, 1, 0}, 1e-3f, 0, 5);
+    const std::vector<Vec3f> kt = {Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f},
+                                   {0.8f, 0.9f, 1}};
+    auto brute = make_intersector(Kind::kBrute, g);
+    auto direct = make_direct_intersector(Geometry(g));
+    auto slow = make_direct_intersector(std::move(general));
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-4, 4);
+    int hits = 0, through = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3f o{u(rng), u(rng) + 2, u(rng)}, target{u(rng) / 2, u(rng) / 2 + 1, u(rng) / 2};
+        const Ray r(o, target - o, 0, i % 2 ? 1.0f : INFINITY);
+        Hit a, b;
+        const bool ha = brute->intersect(r, &a), hb = direct->intersect_surface(r, &b);
+        ASSERT_EQ(ha, hb) << i;
+        if (ha) {
+            ++hits;
+            ASSERT_EQ(a.t, b.t) << i;
+            EXPECT_EQ(a.shape, b.shape);
+            EXPECT_TRUE(same_vec(a.p, b.p));
+        }
+        EXPECT_EQ(brute->occluded(r, r.t_max), direct->occluded(r, r.t_max)) << i;
+        for (int ignore : {-1, 2}) {
+            Vec3f x, y;
+            ASSERT_TRUE(direct->transmittance(r, kt, ignore, &x));
+            ASSERT_TRUE(slow->transmittance(r, kt, ignore, &y));
+            EXPECT_TRUE(same_vec(x, y)) << i;
+            if (max_component(x) > 0 && max_component(x) < 1) ++through;
+        }
+    }
+    EXPECT_GT(hits, 5000);
+    EXPECT_GT(through, 500);
+}
+
 TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
     Geometry g = mixed_scene(9);
     auto brute = make_intersector(Kind::kBrute, g);

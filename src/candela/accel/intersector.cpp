@@ -145,6 +145,25 @@ public:
             pt.rect = projected_rectangle(&polygon_2d_[pg.first], pg.count, &pt.bounds);
             polygon_test_.push_back(pt);
         }
+        // Only similarity spheres and axis-aligned rectangles (Whitted's scene): the compact
+        // lists that test() and transmittance() then walk instead of the general loops.
+        simple_ = triangles_.empty() && pieces_.empty() && geo.quadrics.empty() &&
+                  geo.disks.empty() && geo.planes.empty();
+        for (const Sphere& sp : geo.spheres) simple_ = simple_ && sp.similarity;
+        for (const PolygonTest& pt : polygon_test_) simple_ = simple_ && pt.rect;
+        if (simple_) {
+            for (uint32_t i = 0; i < counts_.spheres; ++i) {
+                const Sphere& sp = geo.spheres[i];
+                simple_spheres_.push_back({sp.world_center, sp.world_radius, first_sphere_ + i,
+                                           sp.shape});
+            }
+            for (uint32_t i = 0; i < counts_.polygons; ++i) {
+                const Polygon& pg = geo.polygons[i];
+                const PolygonTest& pt = polygon_test_[i];
+                simple_rects_.push_back({pg.normal, pg.origin, pt.bounds, pt.ax, pt.ay,
+                                         first_polygon_ + i, pg.shape});
+            }
+        }
     }
 
     bool intersect(const Ray& ray, Hit* hit) const override {
@@ -194,6 +213,7 @@ public:
     // cross many times: those scenes take the caller's walk.
     bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
                        Vec3f* out) const override {
+        if (simple_) return *out = transmittance_simple(ray, transmission, ignore), true;
         if (!triangles_.empty() || !pieces_.empty()) return false;
         const Geometry& geo = prims_.geometry();
         const float t_min = ray.t_min, t_max = ray.t_max;
@@ -267,13 +287,16 @@ private:
     bool polygon(uint32_t i, const Ray& ray, float t_min, float t_max, float* t) const {
         const Polygon& pg = prims_.geometry().polygons[i];
         const PolygonTest& pt = polygon_test_[i];
-        if (pt.rect) return intersect_polygon_rect(pg, pt.bounds, pt.ax, pt.ay, ray, t_min, t_max, t);
+        if (pt.rect)
+            return intersect_polygon_rect(pg.normal, pg.origin, pt.bounds, pt.ax, pt.ay, ray, t_min,
+                                          t_max, t);
         return intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max, t);
     }
 
     // Every primitive over (t_min, best->t), then the planes; kAny: stop at the first hit.
     template <bool kAny>
     bool test(const Ray& ray, PrimHit* best) const {
+        if (simple_) return test_simple<kAny>(ray, best);
         const Geometry& geo = prims_.geometry();
         const float t_min = ray.t_min;
         bool any = false;
@@ -333,8 +356,80 @@ private:
         return any;
     }
 
+    // test() over the compact lists: the same tests in the same order, the nearest hit kept in
+    // a local until the end.
+    template <bool kAny>
+    bool test_simple(const Ray& ray, PrimHit* best) const {
+        const float t_min = ray.t_min, a = dot(ray.d, ray.d);
+        float t_best = best->t;
+        uint32_t prim = ~0u;
+        for (const SimpleSphere& s : simple_spheres_) {
+            float t;
+            if (intersect_sphere_at(s.center, s.radius, ray.o, ray.d, a, t_min, t_best, &t)) {
+                t_best = t;
+                prim = s.prim;
+                if (kAny) break;
+            }
+        }
+        if (!kAny || prim == ~0u) {
+            for (const SimpleRect& r : simple_rects_) {
+                float t;
+                if (intersect_polygon_rect(r.normal, r.origin, r.bounds, r.ax, r.ay, ray, t_min,
+                                           t_best, &t)) {
+                    t_best = t;
+                    prim = r.prim;
+                    if (kAny) break;
+                }
+            }
+        }
+        if (prim == ~0u) return false;
+        *best = {t_best, prim, 0, 0};
+        return true;
+    }
+
+    // transmittance() over the compact lists, the same crossings in the same order.
+    Vec3f transmittance_simple(const Ray& ray, std::span<const Vec3f> transmission,
+                               int ignore) const {
+        const float t_min = ray.t_min, t_max = ray.t_max, a = dot(ray.d, ray.d);
+        Vec3f s(1);
+        auto cross = [&](int shape) {
+            if (ignore >= 0 && shape == ignore) return true;
+            if (shape < 0 || size_t(shape) >= transmission.size()) return false;
+            s = s * transmission[size_t(shape)];
+            return max_component(s) > 0;
+        };
+        for (const SimpleSphere& sp : simple_spheres_) {
+            const int n = sphere_crossings_at(sp.center, sp.radius, ray.o, ray.d, a, t_min, t_max);
+            if (n > 0 && !(cross(sp.shape) && (n == 1 || cross(sp.shape)))) return Vec3f(0);
+        }
+        for (const SimpleRect& r : simple_rects_) {
+            float t;
+            if (intersect_polygon_rect(r.normal, r.origin, r.bounds, r.ax, r.ay, ray, t_min, t_max,
+                                       &t) &&
+                !cross(r.shape))
+                return Vec3f(0);
+        }
+        return s;
+    }
+
     PrimitiveSet prims_;
     BuildStats stats_;
+    bool simple_ = false;
+    struct SimpleSphere {
+        Vec3f center;
+        float radius;
+        uint32_t prim;
+        int shape;
+    };
+    struct SimpleRect {
+        Vec3f normal, origin;
+        ProjectedRect bounds;
+        int ax, ay;
+        uint32_t prim;
+        int shape;
+    };
+    std::vector<SimpleSphere> simple_spheres_;
+    std::vector<SimpleRect> simple_rects_;
     // PrimitiveSet's id ranges (primitives.h): triangles, spheres, quadrics, disks, polygons,
     // Bézier pieces.
     uint32_t first_sphere_ = 0, first_quadric_ = 0, first_disk_ = 0, first_polygon_ = 0,

@@ -146,13 +146,13 @@ struct ProjectedRect {
 // Whether the `count` projected vertices form such a rectangle (four, each edge along one axis,
 // of positive extent on both); *rect receives its bounds.
 bool projected_rectangle(const Vec2f* projected, uint32_t count, ProjectedRect* rect);
-// intersect_polygon for a polygon of which projected_rectangle holds: the same t, the same
-// answer. ax and ay are the kept axes (drop 0: 1, 2; drop 1: 0, 2; drop 2: 0, 1).
-inline bool intersect_polygon_rect(const Polygon& pg, const ProjectedRect& r, int ax, int ay,
-                                   const Ray& ray, float t_min, float t_max, float* t) {
-    const float denom = dot(ray.d, pg.normal);
+// intersect_polygon for a polygon of which projected_rectangle holds (its normal and origin
+// passed): the same t, the same answer. ax and ay are the kept axes (drop 0: 1, 2; drop 1: 0, 2; drop 2: 0, 1).
+inline bool intersect_polygon_rect(Vec3f normal, Vec3f origin, const ProjectedRect& r, int ax,
+                                   int ay, const Ray& ray, float t_min, float t_max, float* t) {
+    const float denom = dot(ray.d, normal);
     if (denom == 0) return false;
-    const float tt = dot(pg.origin - ray.o, pg.normal) / denom;
+    const float tt = dot(origin - ray.o, normal) / denom;
     if (!(tt > t_min && tt < t_max)) return false;
     // ray.at(tt) on the two kept axes only, term for term.
     const float px = ray.o[ax] + ray.d[ax] * tt, py = ray.o[ay] + ray.d[ay] * tt;

@@ -211,7 +211,7 @@ TEST(Shape, AxisAlignedRectangleTestIsTheEvenOddTest) {
         auto check = [&](const Ray& ray) {
             float t0 = -1, t1 = -1;
             const bool a = intersect_polygon(pg, pv, drop, ray, 0, INFINITY, &t0);
-            const bool b = intersect_polygon_rect(pg, r, ax, ay, ray, 0, INFINITY, &t1);
+            const bool b = intersect_polygon_rect(pg.normal, pg.origin, r, ax, ay, ray, 0, INFINITY, &t1);
             ASSERT_EQ(a, b) << ray.o.x << " " << ray.o.y << " " << ray.o.z;
             if (a) {
                 EXPECT_EQ(t0, t1);
