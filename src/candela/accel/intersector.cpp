@@ -161,7 +161,7 @@ public:
                 const Polygon& pg = geo.polygons[i];
                 const PolygonTest& pt = polygon_test_[i];
                 simple_rects_.push_back({pg.normal, pg.origin, pt.bounds, pt.ax, pt.ay,
-                                         first_polygon_ + i, pg.shape});
+                                         first_polygon_ + i, pg.shape, polygon_frame(pg)});
             }
         }
     }
@@ -176,6 +176,17 @@ public:
     bool intersect_surface(const Ray& ray, Hit* hit) const override {
         PrimHit best;
         if (!nearest(ray, &best, hit)) return false;
+        if (simple_ && best.prim >= first_polygon_) {  // finalize's record, its frame kept
+            const uint32_t i = best.prim - first_polygon_;
+            const Polygon& pg = prims_.geometry().polygons[i];
+            hit->t = best.t;
+            hit->mesh = -1;
+            hit->kind = ShapeKind::kPolygon;
+            hit->primitive = i;
+            hit->shape = pg.shape;
+            surface_polygon(pg, simple_rects_[i].frame, ray, best.t, hit);
+            return true;
+        }
         if (best.prim < first_sphere_ || best.prim >= first_quadric_) {
             prims_.finalize(ray, best, hit);  // complete at once
             return true;
@@ -427,6 +438,7 @@ private:
         int ax, ay;
         uint32_t prim;
         int shape;
+        PolygonFrame frame;  // for its hit record
     };
     std::vector<SimpleSphere> simple_spheres_;
     std::vector<SimpleRect> simple_rects_;

@@ -279,20 +279,17 @@ bool projected_rectangle(const Vec2f* pv, uint32_t count, ProjectedRect* rect) {
     return true;
 }
 
+PolygonFrame polygon_frame(const Polygon& pg) {
+    PolygonFrame f;
+    f.uu = dot(pg.u_edge, pg.u_edge);
+    f.uv = dot(pg.u_edge, pg.v_edge);
+    f.vv = dot(pg.v_edge, pg.v_edge);
+    f.det = f.uu * f.vv - f.uv * f.uv;
+    return f;
+}
+
 void surface_polygon(const Polygon& pg, const Ray& ray, float t, Hit* hit) {
-    Vec3f q = ray.at(t) - pg.origin;
-    q = q - pg.normal * dot(q, pg.normal);
-    // Solve q = a·u_edge + b·v_edge by the 2×2 normal equations.
-    float uu = dot(pg.u_edge, pg.u_edge), uv = dot(pg.u_edge, pg.v_edge),
-          vv = dot(pg.v_edge, pg.v_edge);
-    float qu = dot(q, pg.u_edge), qv = dot(q, pg.v_edge);
-    float det = uu * vv - uv * uv;
-    hit->p = pg.origin + q;
-    hit->ng = pg.normal;
-    hit->ns = pg.normal;
-    hit->uv = det != 0 ? Vec2f{(qu * vv - qv * uv) / det, (qv * uu - qu * uv) / det} : Vec2f{};
-    hit->dpdu = pg.u_edge;
-    hit->dpdv = pg.v_edge;
+    surface_polygon(pg, polygon_frame(pg), ray, t, hit);
 }
 
 void surface_triangle(const TriangleMesh& m, uint32_t tri, const Vec3f v[3], float b1, float b2,

@@ -182,6 +182,26 @@ void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit);
 void surface_disk(const Disk& d, const Ray& ray, float t, Hit* hit);
 void surface_plane(const Plane& p, const Ray& ray, float t, Hit* hit);
 void surface_polygon(const Polygon& p, const Ray& ray, float t, Hit* hit);
+// surface_polygon with the polygon's constants given (polygon_frame: the Gram matrix of its uv
+// edges and its determinant), for a caller that keeps them: the same values.
+struct PolygonFrame {
+    float uu = 1, uv = 0, vv = 1, det = 1;
+};
+PolygonFrame polygon_frame(const Polygon& p);
+inline void surface_polygon(const Polygon& pg, const PolygonFrame& f, const Ray& ray, float t,
+                            Hit* hit) {
+    Vec3f q = ray.at(t) - pg.origin;
+    q = q - pg.normal * dot(q, pg.normal);
+    // Solve q = a·u_edge + b·v_edge by the 2×2 normal equations.
+    const float qu = dot(q, pg.u_edge), qv = dot(q, pg.v_edge);
+    hit->p = pg.origin + q;
+    hit->ng = pg.normal;
+    hit->ns = pg.normal;
+    hit->uv = f.det != 0 ? Vec2f{(qu * f.vv - qv * f.uv) / f.det, (qv * f.uu - qu * f.uv) / f.det}
+                         : Vec2f{};
+    hit->dpdu = pg.u_edge;
+    hit->dpdv = pg.v_edge;
+}
 void surface_bezier(const BezierPatch& patch, float u, float v, Hit* hit);
 
 // World-space bounds.
