@@ -400,6 +400,25 @@ TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
     EXPECT_GT(through, 500);
 }
 
+// A feeler sees through at most kMaxFeelerCrossings surfaces, in the compact and the general
+// loops alike: a stack of that many clear panes lets kt^n through, one more blocks it.
+TEST(Accel, TransmittanceSeesThroughAtMostTheCrossingLimit) {
+    for (int extra : {0, 1}) {
+        for (bool general : {false, true}) {
+            Geometry g;
+            const int n = kMaxFeelerCrossings + extra;
+            for (int i = 0; i < n; ++i)
+                append_rectangle(g, {-1, float(i) * 0.1f, -1}, {2, 0, 0}, {0, 0, 2}, i);
+            if (general) append_disk(g, {900, 900, 900}, {0, 1, 0}, 1e-3f, 0, n);
+            const std::vector<Vec3f> kt(size_t(n) + 1, Vec3f(0.5f));
+            auto direct = make_direct_intersector(std::move(g));
+            Vec3f got;
+            ASSERT_TRUE(direct->transmittance(Ray({0, -1, 0}, {0, 1, 0}), kt, -1, &got));
+            EXPECT_EQ(got.x, extra ? 0.0f : std::pow(0.5f, float(n))) << general;
+        }
+    }
+}
+
 TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
     Geometry g = mixed_scene(9);
     auto brute = make_intersector(Kind::kBrute, g);

@@ -229,12 +229,13 @@ public:
         const Geometry& geo = prims_.geometry();
         const float t_min = ray.t_min, t_max = ray.t_max;
         Vec3f s(1);
+        int crossings = 0;
         // Multiplies in one crossing of `shape`; false once nothing gets through.
         auto cross = [&](int shape) {
             if (ignore >= 0 && shape == ignore) return true;
             if (shape < 0 || size_t(shape) >= transmission.size()) return false;
             s = s * transmission[size_t(shape)];
-            return max_component(s) > 0;
+            return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
         };
         // Up to two crossings of a closed shape whose test(t_from, &t) finds the first root.
         auto closed = [&](int shape, auto&& test) {
@@ -403,11 +404,12 @@ private:
                                int ignore) const {
         const float t_min = ray.t_min, t_max = ray.t_max, a = dot(ray.d, ray.d);
         Vec3f s(1);
+        int crossings = 0;
         auto cross = [&](int shape) {
             if (ignore >= 0 && shape == ignore) return true;
             if (shape < 0 || size_t(shape) >= transmission.size()) return false;
             s = s * transmission[size_t(shape)];
-            return max_component(s) > 0;
+            return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
         };
         for (const SimpleSphere& sp : simple_spheres_) {
             const int n = sphere_crossings_at(sp.center, sp.radius, ray.o, ray.d, a, t_min, t_max);

@@ -31,6 +31,11 @@ struct BuildStats {
     size_t primitives = 0;      // bounded primitives indexed (Bézier patches count per piece)
 };
 
+// The most surfaces a transmissive shadow feeler sees through: one that crosses more is blocked
+// (0), whether it is taken in one pass (Intersector::transmittance) or walked from surface to
+// surface. It bounds the walk; no feeler in a scene of a few closed shapes comes near it.
+constexpr int kMaxFeelerCrossings = 15;
+
 class Intersector {
 public:
     virtual ~Intersector() = default;
@@ -53,8 +58,10 @@ public:
     // *out the product, over every crossing of a surface by the ray with t in (ray.t_min,
     // ray.t_max), of transmission[shape] — a closed shape's entry and exit are two crossings, an
     // opaque shape has transmission 0, shapes outside the table count as opaque, and `ignore`
-    // (say an area light's own quad, or −1) as fully transparent. Returns false where the
-    // structure does not offer it (the default); the caller then walks the feeler from hit to hit.
+    // (say an area light's own quad, or −1) as fully transparent — and 0 where there are more
+    // than kMaxFeelerCrossings crossings (not counting `ignore`'s). Returns false where the
+    // structure does not offer it (the default); the caller then walks the feeler from hit to
+    // hit, by the same rule.
     virtual bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
                                Vec3f* out) const {
         (void)ray;

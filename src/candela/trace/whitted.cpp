@@ -18,7 +18,6 @@ namespace candela::trace {
 namespace {
 
 constexpr int kTile = 16;
-constexpr int kMaxShadowCrossings = 16;  // transparent surfaces a shadow feeler may pass
 
 // What the random numbers at a ray-tree node are for (sampler.h's node_dimension).
 enum Purpose : uint64_t { kGlossReflect = 1, kGlossRefract = 2, kAreaLight = 16 };
@@ -197,12 +196,13 @@ private:
         if (!ws_.transmissive_shadows) return accel_.occluded(ray, ray.t_max) ? Vec3f(0) : Vec3f(1);
         Vec3f s(1);
         // In one pass where the structure can (the product of kt over the crossings is the same
-        // in any order), else surface by surface, each feeler starting afresh on the far side.
+        // in any order), else surface by surface, each feeler starting afresh on the far side;
+        // either way one that crosses more than accel::kMaxFeelerCrossings surfaces is blocked.
         if (accel_.transmittance(ray, shape_kt_, L.shape, &s)) {
             counters->cost += feeler_cost_;
             return s;
         }
-        for (int k = 0; k < kMaxShadowCrossings; ++k) {
+        for (int k = 0; k <= accel::kMaxFeelerCrossings; ++k) {
             accel::Hit h;
             const bool blocked = accel_.intersect_surface(ray, &h);
             counters->cost += h.nodes_visited + h.prims_tested;
