@@ -214,7 +214,7 @@ public:
     bool occluded(const Ray& ray, float t_max) const override {
         PrimHit best;
         best.t = t_max;
-        return test<true>(ray, &best);
+        return simple_ ? test_simple<true>(ray, &best) : test<true>(ray, &best);
     }
 
     // Each analytic primitive's crossings: a sphere's roots on the feeler from one solution of
@@ -288,7 +288,11 @@ private:
     // The nearest hit into *best, the cost counters into *hit (as the brute intersector counts).
     bool nearest(const Ray& ray, PrimHit* best, Hit* hit) const {
         best->t = ray.t_max;
-        test<false>(ray, best);
+        if (simple_) {
+            test_simple<false>(ray, best);  // small enough to inline here, unlike test()
+        } else {
+            test<false>(ray, best);
+        }
         hit->nodes_visited = 0;
         hit->prims_tested = uint32_t(prims_.live().size());
         return best->prim != ~0u;
