@@ -123,18 +123,6 @@ void surface_sphere_point(const Sphere& s, const Ray& ray, float t, Hit* hit) {
     sphere_point(s, sphere_offset(s, ray, t), hit);
 }
 
-void surface_sphere_point_untransformed(const Sphere& s, const Ray& ray, float t, Hit* hit) {
-    // sphere_offset and sphere_point with every transform the identity, which maps each
-    // coordinate to itself exactly (x·1 + 0 = x; only a −0 may come out +0).
-    Vec3f q = ray.o + ray.d * t - s.world_center;
-    float len = length(q);
-    if (len > 0) q = q * (s.radius / len);
-    const Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
-    hit->p = s.center + q;
-    hit->ng = normalize(n);
-    hit->ns = hit->ng;
-}
-
 bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t) {
     Vec3f of = transform_point(q.object_from_world, ray.o);
     Vec3f df = transform_vector(q.object_from_world, ray.d);

@@ -177,7 +177,19 @@ void surface_sphere(const Sphere& s, const Ray& ray, float t, Hit* hit);
 void surface_sphere_point(const Sphere& s, const Ray& ray, float t, Hit* hit);
 // surface_sphere_point for a sphere whose world_from_object is the identity (a sphere given by
 // its centre and radius, the common case): the same values without the three transforms.
-void surface_sphere_point_untransformed(const Sphere& s, const Ray& ray, float t, Hit* hit);
+inline void surface_sphere_point_untransformed(const Sphere& s, const Ray& ray, float t,
+                                               Hit* hit) {
+    // sphere_offset and sphere_point with every transform the identity, which maps each
+    // coordinate to itself exactly (x·1 + 0 = x; only a −0 may come out +0).
+    Vec3f q = ray.o + ray.d * t - s.world_center;
+    float len = length(q);
+    if (len > 0) q = q * (s.radius / len);
+    const Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
+    hit->p = s.center + q;
+    hit->ng = normalize(n);
+    hit->ns = hit->ng;
+}
+
 void surface_quadric(const Quadric& q, const Ray& ray, float t, Hit* hit);
 void surface_disk(const Disk& d, const Ray& ray, float t, Hit* hit);
 void surface_plane(const Plane& p, const Ray& ray, float t, Hit* hit);

@@ -9,6 +9,8 @@
 // The result is not clamped; GL clamps per vertex (clamp_color) before interpolation.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -52,8 +54,59 @@ Vec4f light_point(const LightModel& model, std::span<const GLLight> lights, cons
 
 // The contribution of one light alone, without emission and global ambient (for tests, and for
 // the ray tracers which multiply each light by its shadow factor).
-Vec3f light_contribution(const LightModel& model, const GLLight& light, const GLMaterial& m, Vec3f p,
-                         Vec3f n);
+// Inline: the ray tracers call it once per light at every hit.
+inline Vec3f light_contribution(const LightModel& model, const GLLight& L, const GLMaterial& m,
+                                Vec3f p, Vec3f n) {
+    Vec3f vp;
+    float att = 1;
+    if (L.position.w != 0) {
+        Vec3f lp = L.position.xyz() / L.position.w;
+        Vec3f d = lp - p;
+        float dist = length(d);
+        vp = dist > 0 ? d / dist : Vec3f{};
+        float denom = L.kc + L.kl * dist + L.kq * dist * dist;
+        att = denom > 0 ? 1.0f / denom : 0.0f;
+    } else {
+        vp = normalize(L.position.xyz());
+    }
+
+    float spot = 1;
+    if (L.spot_cutoff_deg != 180) {
+        // GL 2.1 eq. 2.4: (-VP · ŝ)₊^e inside the cone, 0 outside.
+        float c = dot(-vp, normalize(L.spot_direction));
+        float cos_cutoff = std::cos(radians(L.spot_cutoff_deg));
+        if (c < cos_cutoff) {
+            spot = 0;
+        } else {
+            spot = L.spot_exponent == 0 ? 1.0f : std::pow(std::max(c, 0.0f), L.spot_exponent);
+        }
+    }
+    float k = att * spot;
+    if (k == 0) return Vec3f{};
+
+    Vec3f color = m.ambient * L.ambient;
+    float ndotl = dot(n, vp);
+    if (ndotl > 0) {
+        color += m.diffuse * L.diffuse * ndotl;
+        // No highlight to add (a matte material or a light without specular colour): the term
+        // below would be 0 · spec, with spec in [0, 1], so skipping it changes no bit.
+        const Vec3f ks = m.specular * L.specular;
+        if (ks == Vec3f(0)) return color * k;
+        Vec3f v = model.local_viewer ? normalize(model.eye - p) : model.view_axis;
+        float s;
+        if (model.highlight == scene::Highlight::kBlinnPhong) {
+            s = dot(n, normalize(vp + v));
+        } else {
+            // Phong 1975: R = 2(n·l)n − l, the mirror of the light direction about n.
+            Vec3f r = n * (2 * ndotl) - vp;
+            s = dot(r, v);
+        }
+        // GL defines 0^0 = 1 (a shininess of 0 gives a constant highlight on the lit side).
+        float spec = m.shininess == 0 ? 1.0f : (s > 0 ? std::pow(s, m.shininess) : 0.0f);
+        color += ks * spec;
+    }
+    return color * k;
+}
 
 // Emission plus the global ambient term: e_m + a_m·a_s.
 inline Vec3f emission_and_ambient(const LightModel& model, const GLMaterial& m) {

@@ -107,13 +107,6 @@ Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f 
     return m->ke * texture_lookup(scene, m->emissive_texture, uv);
 }
 
-Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit) {
-    Vec3f c = clamp01(lit);
-    if (textured(sp.material))
-        c = c * texture_color(scene, sp.material, uv);
-    return c;
-}
-
 Vec3f apply_fog(const scene::Fog& fog, Vec3f rgb, float eye_distance) {
     if (fog.mode == scene::Fog::Mode::kNone) return rgb;
     const float f = shading::fog_factor(fog, eye_distance);

@@ -108,7 +108,11 @@ Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f u
 Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv);
 // The emitted radiance at uv: ke, modulated by the emissive texture (glTF) where there is one.
 Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
-Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit);
+inline Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit) {
+    Vec3f c = clamp01(lit);
+    if (textured(sp.material)) c = c * texture_color(scene, sp.material, uv);
+    return c;
+}
 
 // GL fog over the eye-space distance |z_eye|, as the rasterizer applies it per fragment.
 Vec3f apply_fog(const scene::Fog& fog, Vec3f rgb, float eye_distance);
