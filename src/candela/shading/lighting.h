@@ -60,12 +60,16 @@ inline Vec3f light_contribution(const LightModel& model, const GLLight& L, const
     Vec3f vp;
     float att = 1;
     if (L.position.w != 0) {
-        Vec3f lp = L.position.xyz() / L.position.w;
+        // w = 1 (every point light) and GL's default attenuation (1, 0, 0) at a finite distance
+        // skip a division each: x·(1/1) = x, and 1 + 0·dist + 0·dist² = 1 exactly.
+        Vec3f lp = L.position.w == 1 ? L.position.xyz() : L.position.xyz() / L.position.w;
         Vec3f d = lp - p;
         float dist = length(d);
         vp = dist > 0 ? d / dist : Vec3f{};
-        float denom = L.kc + L.kl * dist + L.kq * dist * dist;
-        att = denom > 0 ? 1.0f / denom : 0.0f;
+        if (!(L.kc == 1 && L.kl == 0 && L.kq == 0 && std::isfinite(dist))) {
+            float denom = L.kc + L.kl * dist + L.kq * dist * dist;
+            att = denom > 0 ? 1.0f / denom : 0.0f;
+        }
     } else {
         vp = normalize(L.position.xyz());
     }
