@@ -143,6 +143,30 @@ public:
                 const Vec3f& v = geo.polygon_vertices[pg.first + i];
                 polygon_2d_[pg.first + i] = {v[ax], v[ay]};
             }
+            PolygonTest pt;
+            pt.ax = ax;
+            pt.ay = ay;
+            pt.rect = projected_rectangle(&polygon_2d_[pg.first], pg.count, &pt.bounds);
+            polygon_test_.push_back(pt);
+        }
+        // Only similarity spheres and axis-aligned rectangles (Whitted's scene): the compact
+        // lists that test() and transmittance() then walk instead of the general loops.
+        simple_ = triangles_.empty() && pieces_.empty() && geo.quadrics.empty() &&
+                  geo.disks.empty() && geo.planes.empty();
+        for (const Sphere& sp : geo.spheres) simple_ = simple_ && sp.similarity;
+        for (const PolygonTest& pt : polygon_test_) simple_ = simple_ && pt.rect;
+        if (simple_) {
+            for (uint32_t i = 0; i < counts_.spheres; ++i) {
+                const Sphere& sp = geo.spheres[i];
+                simple_spheres_.push_back({sp.world_center, sp.world_radius, first_sphere_ + i,
+                                           sp.shape});
+            }
+            for (uint32_t i = 0; i < counts_.polygons; ++i) {
+                const Polygon& pg = geo.polygons[i];
+                const PolygonTest& pt = polygon_test_[i];
+                simple_rects_.push_back({pg.normal, pg.origin, pt.bounds, pt.ax, pt.ay,
+                                         first_polygon_ + i, pg.shape, polygon_frame(pg)});
+            }
         }
     }
 
@@ -156,6 +180,17 @@ public:
     bool intersect_surface(const Ray& ray, Hit* hit) const override {
         PrimHit best;
         if (!nearest(ray, &best, hit)) return false;
+        if (simple_ && best.prim >= first_polygon_) {  // finalize's record, its frame kept
+            const uint32_t i = best.prim - first_polygon_;
+            const Polygon& pg = prims_.geometry().polygons[i];
+            hit->t = best.t;
+            hit->mesh = -1;
+            hit->kind = ShapeKind::kPolygon;
+            hit->primitive = i;
+            hit->shape = pg.shape;
+            surface_polygon(pg, simple_rects_[i].frame, ray, best.t, hit);
+            return true;
+        }
         if (best.prim < first_sphere_ || best.prim >= first_quadric_) {
             prims_.finalize(ray, best, hit);  // complete at once
             return true;
@@ -183,25 +218,28 @@ public:
     bool occluded(const Ray& ray, float t_max) const override {
         PrimHit best;
         best.t = t_max;
-        return test<true>(ray, &best);
+        return simple_ ? test_simple<true>(ray, &best) : test<true>(ray, &best);
     }
 
-    // Each analytic primitive's crossings counted by asking for its next root after the last one
-    // on the same ray (a deterministic function of the ray, so the root found is never found
-    // again); planar ones cross once at most. Triangles would need their mesh's shape id, and
-    // Bézier pieces may cross many times: those scenes take the caller's walk.
+    // Each analytic primitive's crossings: a sphere's roots on the feeler from one solution of
+    // its quadratic, other closed shapes' by asking for the next root after the last one (a
+    // deterministic function of the ray, so the root found is never found again); planar ones
+    // cross once at most. Triangles would need their mesh's shape id, and Bézier pieces may
+    // cross many times: those scenes take the caller's walk.
     bool transmittance(const Ray& ray, std::span<const Vec3f> transmission, int ignore,
                        Vec3f* out) const override {
+        if (simple_) return *out = transmittance_simple(ray, transmission, ignore), true;
         if (!triangles_.empty() || !pieces_.empty()) return false;
         const Geometry& geo = prims_.geometry();
         const float t_min = ray.t_min, t_max = ray.t_max;
         Vec3f s(1);
+        int crossings = 0;
         // Multiplies in one crossing of `shape`; false once nothing gets through.
         auto cross = [&](int shape) {
             if (ignore >= 0 && shape == ignore) return true;
             if (shape < 0 || size_t(shape) >= transmission.size()) return false;
             s = s * transmission[size_t(shape)];
-            return max_component(s) > 0;
+            return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
         };
         // Up to two crossings of a closed shape whose test(t_from, &t) finds the first root.
         auto closed = [&](int shape, auto&& test) {
@@ -213,11 +251,16 @@ public:
         const float a = dot(ray.d, ray.d);
         for (uint32_t i = 0; i < counts_.spheres; ++i) {
             const Sphere& sp = geo.spheres[i];
-            const bool through = closed(sp.shape, [&](float from, float* t) {
-                return sp.similarity ? intersect_sphere_at(sp.world_center, sp.world_radius, ray.o,
-                                                           ray.d, a, from, t_max, t)
-                                     : intersect_sphere(sp, ray, from, t_max, t);
-            });
+            bool through;
+            if (sp.similarity) {
+                const int n = sphere_crossings_at(sp.world_center, sp.world_radius, ray.o, ray.d,
+                                                  a, t_min, t_max);
+                through = n == 0 || (cross(sp.shape) && (n == 1 || cross(sp.shape)));
+            } else {
+                through = closed(sp.shape, [&](float from, float* t) {
+                    return intersect_sphere(sp, ray, from, t_max, t);
+                });
+            }
             if (!through) return *out = Vec3f(0), true;
         }
         for (uint32_t i = 0; i < counts_.quadrics; ++i) {
@@ -231,13 +274,9 @@ public:
         for (uint32_t i = 0; i < counts_.disks; ++i)
             if (intersect_disk(geo.disks[i], ray, t_min, t_max, &t) && !cross(geo.disks[i].shape))
                 return *out = Vec3f(0), true;
-        for (uint32_t i = 0; i < counts_.polygons; ++i) {
-            const Polygon& pg = geo.polygons[i];
-            if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max,
-                                  &t) &&
-                !cross(pg.shape))
+        for (uint32_t i = 0; i < counts_.polygons; ++i)
+            if (polygon(i, ray, t_min, t_max, &t) && !cross(geo.polygons[i].shape))
                 return *out = Vec3f(0), true;
-        }
         for (const Plane& pl : geo.planes)
             if (intersect_plane(pl, ray, t_min, t_max, &t) && !cross(pl.shape))
                 return *out = Vec3f(0), true;
@@ -253,15 +292,31 @@ private:
     // The nearest hit into *best, the cost counters into *hit (as the brute intersector counts).
     bool nearest(const Ray& ray, PrimHit* best, Hit* hit) const {
         best->t = ray.t_max;
-        test<false>(ray, best);
+        if (simple_) {
+            test_simple<false>(ray, best);  // small enough to inline here, unlike test()
+        } else {
+            test<false>(ray, best);
+        }
         hit->nodes_visited = 0;
         hit->prims_tested = uint32_t(prims_.live().size());
         return best->prim != ~0u;
     }
 
+    // Polygon i's test: two interval checks for an axis-aligned rectangle (the same answers as
+    // the even–odd test, shapes.h), the even–odd test otherwise.
+    bool polygon(uint32_t i, const Ray& ray, float t_min, float t_max, float* t) const {
+        const Polygon& pg = prims_.geometry().polygons[i];
+        const PolygonTest& pt = polygon_test_[i];
+        if (pt.rect)
+            return intersect_polygon_rect(pg.normal, pg.origin, pt.bounds, pt.ax, pt.ay, ray, t_min,
+                                          t_max, t);
+        return intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max, t);
+    }
+
     // Every primitive over (t_min, best->t), then the planes; kAny: stop at the first hit.
     template <bool kAny>
     bool test(const Ray& ray, PrimHit* best) const {
+        if (simple_) return test_simple<kAny>(ray, best);
         const Geometry& geo = prims_.geometry();
         const float t_min = ray.t_min;
         bool any = false;
@@ -307,10 +362,8 @@ private:
             }
         }
         for (uint32_t i = 0; i < counts_.polygons; ++i) {
-            const Polygon& pg = geo.polygons[i];
             float t;
-            if (intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min,
-                                  best->t, &t)) {
+            if (polygon(i, ray, t_min, best->t, &t)) {
                 found(t, first_polygon_ + i);
                 if (kAny) return true;
             }
@@ -323,8 +376,82 @@ private:
         return any;
     }
 
+    // test() over the compact lists: the same tests in the same order, the nearest hit kept in
+    // a local until the end.
+    template <bool kAny>
+    bool test_simple(const Ray& ray, PrimHit* best) const {
+        const float t_min = ray.t_min, a = dot(ray.d, ray.d);
+        float t_best = best->t;
+        uint32_t prim = ~0u;
+        for (const SimpleSphere& s : simple_spheres_) {
+            float t;
+            if (intersect_sphere_at(s.center, s.radius, ray.o, ray.d, a, t_min, t_best, &t)) {
+                t_best = t;
+                prim = s.prim;
+                if (kAny) break;
+            }
+        }
+        if (!kAny || prim == ~0u) {
+            for (const SimpleRect& r : simple_rects_) {
+                float t;
+                if (intersect_polygon_rect(r.normal, r.origin, r.bounds, r.ax, r.ay, ray, t_min,
+                                           t_best, &t)) {
+                    t_best = t;
+                    prim = r.prim;
+                    if (kAny) break;
+                }
+            }
+        }
+        if (prim == ~0u) return false;
+        *best = {t_best, prim, 0, 0};
+        return true;
+    }
+
+    // transmittance() over the compact lists, the same crossings in the same order.
+    Vec3f transmittance_simple(const Ray& ray, std::span<const Vec3f> transmission,
+                               int ignore) const {
+        const float t_min = ray.t_min, t_max = ray.t_max, a = dot(ray.d, ray.d);
+        Vec3f s(1);
+        int crossings = 0;
+        auto cross = [&](int shape) {
+            if (ignore >= 0 && shape == ignore) return true;
+            if (shape < 0 || size_t(shape) >= transmission.size()) return false;
+            s = s * transmission[size_t(shape)];
+            return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
+        };
+        for (const SimpleSphere& sp : simple_spheres_) {
+            const int n = sphere_crossings_at(sp.center, sp.radius, ray.o, ray.d, a, t_min, t_max);
+            if (n > 0 && !(cross(sp.shape) && (n == 1 || cross(sp.shape)))) return Vec3f(0);
+        }
+        for (const SimpleRect& r : simple_rects_) {
+            float t;
+            if (intersect_polygon_rect(r.normal, r.origin, r.bounds, r.ax, r.ay, ray, t_min, t_max,
+                                       &t) &&
+                !cross(r.shape))
+                return Vec3f(0);
+        }
+        return s;
+    }
+
     PrimitiveSet prims_;
     BuildStats stats_;
+    bool simple_ = false;
+    struct SimpleSphere {
+        Vec3f center;
+        float radius;
+        uint32_t prim;
+        int shape;
+    };
+    struct SimpleRect {
+        Vec3f normal, origin;
+        ProjectedRect bounds;
+        int ax, ay;
+        uint32_t prim;
+        int shape;
+        PolygonFrame frame;  // for its hit record
+    };
+    std::vector<SimpleSphere> simple_spheres_;
+    std::vector<SimpleRect> simple_rects_;
     // PrimitiveSet's id ranges (primitives.h): triangles, spheres, quadrics, disks, polygons,
     // Bézier pieces.
     uint32_t first_sphere_ = 0, first_quadric_ = 0, first_disk_ = 0, first_polygon_ = 0,
@@ -332,6 +459,12 @@ private:
     std::vector<uint32_t> triangles_, pieces_;  // their live ids
     std::vector<Vec2f> polygon_2d_;             // polygon vertices with the drop axis removed
     std::vector<int> polygon_drop_;
+    struct PolygonTest {
+        int ax = 0, ay = 1;  // the kept axes of the projection
+        bool rect = false;   // an axis-aligned rectangle in it (shapes.h: projected_rectangle)
+        ProjectedRect bounds{};
+    };
+    std::vector<PolygonTest> polygon_test_;
     std::vector<char> untransformed_;           // per sphere: world_from_object is the identity
     struct {
         uint32_t spheres = 0, quadrics = 0, disks = 0, polygons = 0;

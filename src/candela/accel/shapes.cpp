@@ -123,18 +123,6 @@ void surface_sphere_point(const Sphere& s, const Ray& ray, float t, Hit* hit) {
     sphere_point(s, sphere_offset(s, ray, t), hit);
 }
 
-void surface_sphere_point_untransformed(const Sphere& s, const Ray& ray, float t, Hit* hit) {
-    // sphere_offset and sphere_point with every transform the identity, which maps each
-    // coordinate to itself exactly (x·1 + 0 = x; only a −0 may come out +0).
-    Vec3f q = ray.o + ray.d * t - s.world_center;
-    float len = length(q);
-    if (len > 0) q = q * (s.radius / len);
-    const Vec3f n = s.radius > 0 ? q / s.radius : Vec3f{0, 1, 0};
-    hit->p = s.center + q;
-    hit->ng = normalize(n);
-    hit->ns = hit->ng;
-}
-
 bool intersect_quadric(const Quadric& q, const Ray& ray, float t_min, float t_max, float* t) {
     Vec3f of = transform_point(q.object_from_world, ray.o);
     Vec3f df = transform_vector(q.object_from_world, ray.d);
@@ -259,20 +247,37 @@ bool intersect_polygon(const Polygon& pg, const Vec2f* pv, int drop, const Ray& 
     return true;
 }
 
+bool projected_rectangle(const Vec2f* pv, uint32_t count, ProjectedRect* rect) {
+    if (count != 4) return false;
+    float lo[2] = {pv[0].x, pv[0].y}, hi[2] = {pv[0].x, pv[0].y};
+    for (uint32_t i = 0, j = count - 1; i < count; j = i++) {
+        const Vec2f a = pv[i], b = pv[j];
+        // Each edge along exactly one axis, and consecutive edges along different ones.
+        const bool vertical = a.x == b.x && a.y != b.y, horizontal = a.y == b.y && a.x != b.x;
+        if (!vertical && !horizontal) return false;
+        const Vec2f c = pv[(i + 1) % count];
+        if (vertical ? !(c.y == a.y) : !(c.x == a.x)) return false;
+        lo[0] = std::min(lo[0], a.x);
+        hi[0] = std::max(hi[0], a.x);
+        lo[1] = std::min(lo[1], a.y);
+        hi[1] = std::max(hi[1], a.y);
+    }
+    if (!(lo[0] < hi[0] && lo[1] < hi[1])) return false;
+    *rect = {{lo[0], lo[1]}, {hi[0], hi[1]}};
+    return true;
+}
+
+PolygonFrame polygon_frame(const Polygon& pg) {
+    PolygonFrame f;
+    f.uu = dot(pg.u_edge, pg.u_edge);
+    f.uv = dot(pg.u_edge, pg.v_edge);
+    f.vv = dot(pg.v_edge, pg.v_edge);
+    f.det = f.uu * f.vv - f.uv * f.uv;
+    return f;
+}
+
 void surface_polygon(const Polygon& pg, const Ray& ray, float t, Hit* hit) {
-    Vec3f q = ray.at(t) - pg.origin;
-    q = q - pg.normal * dot(q, pg.normal);
-    // Solve q = a·u_edge + b·v_edge by the 2×2 normal equations.
-    float uu = dot(pg.u_edge, pg.u_edge), uv = dot(pg.u_edge, pg.v_edge),
-          vv = dot(pg.v_edge, pg.v_edge);
-    float qu = dot(q, pg.u_edge), qv = dot(q, pg.v_edge);
-    float det = uu * vv - uv * uv;
-    hit->p = pg.origin + q;
-    hit->ng = pg.normal;
-    hit->ns = pg.normal;
-    hit->uv = det != 0 ? Vec2f{(qu * vv - qv * uv) / det, (qv * uu - qu * uv) / det} : Vec2f{};
-    hit->dpdu = pg.u_edge;
-    hit->dpdv = pg.v_edge;
+    surface_polygon(pg, polygon_frame(pg), ray, t, hit);
 }
 
 void surface_triangle(const TriangleMesh& m, uint32_t tri, const Vec3f v[3], float b1, float b2,
