@@ -12,8 +12,8 @@ std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry);
 // make_brute_intersector, lazy records for spheres (Intersector::intersect_surface).
 std::unique_ptr<Intersector> make_direct_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry);
-// The BVH at a given node width, 4 (SSE2) or 8 (AVX2; throws candela::Error without it). The
-// default picks 8 where the processor has AVX2. For the tests, which check both.
+// The BVH at a given node width, 4 (SSE2) or 8 (AVX2 and POPCNT; throws candela::Error without
+// them). The default picks 8 where the processor has both. For the tests, which check both widths.
 std::unique_ptr<Intersector> make_bvh_intersector(Geometry&& geometry, int width);
 bool bvh_avx2_available();
 std::unique_ptr<Intersector> make_grid_intersector(Geometry&& geometry);
