@@ -109,30 +109,30 @@ inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, flo
         *fallback = true;
         return 0;
     }
-    // Scalar: reject when some edge function is negative and some positive (NaNs compare false
-    // either way, as there).
-    const __m256 neg = _mm256_or_ps(
-        _mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_LT_OS), _mm256_cmp_ps(V, zero, _CMP_LT_OS)),
-        _mm256_cmp_ps(W, zero, _CMP_LT_OS));
-    const __m256 pos = _mm256_or_ps(
-        _mm256_or_ps(_mm256_cmp_ps(U, zero, _CMP_GT_OS), _mm256_cmp_ps(V, zero, _CMP_GT_OS)),
-        _mm256_cmp_ps(W, zero, _CMP_GT_OS));
+    // Scalar: reject when some edge function is negative and some positive. No used lane has a
+    // zero left, so there a sign bit is "< 0" and its absence "> 0"; the edge functions' signs
+    // are mixed where the OR of the three has the sign bit and the AND has not. A NaN (whatever
+    // its sign bit) makes det and T NaN, which the t comparisons below reject as the scalar
+    // test's do.
+    const __m256 mixed =
+        _mm256_andnot_ps(_mm256_and_ps(_mm256_and_ps(U, V), W), _mm256_or_ps(_mm256_or_ps(U, V), W));
     const __m256 det = _mm256_add_ps(_mm256_add_ps(U, V), W);
     const __m256 az = _mm256_mul_ps(r.sz, a_z);
     const __m256 bz = _mm256_mul_ps(r.sz, b_z);
     const __m256 cz = _mm256_mul_ps(r.sz, c_z);
     const __m256 T = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(U, az), _mm256_mul_ps(V, bz)),
                                    _mm256_mul_ps(W, cz));
-    // tt·sign and det·sign with sign = ±1 from det's sign (det = 0 is rejected below): the sign
+    // tt·sign and det·sign with sign = ±1 from det's sign (det = 0 fails the t comparisons below): the sign
     // bit flipped, exactly the scalar products.
     const __m256 sign = _mm256_and_ps(det, _mm256_set1_ps(-0.0f));
     const __m256 ts = _mm256_xor_ps(T, sign);
     const __m256 da = _mm256_xor_ps(det, sign);
-    __m256 ok = _mm256_andnot_ps(_mm256_and_ps(neg, pos), _mm256_cmp_ps(det, zero, _CMP_NEQ_UQ));
-    ok = _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_min), da), _CMP_GT_OS));
-    ok =
-        _mm256_and_ps(ok, _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_best), da), _CMP_LT_OS));
-    const int mask = _mm256_movemask_ps(ok) & used;
+    // det = 0 needs no test of its own: |det| = 0 scales both ends of the interval to 0 (or NaN),
+    // and no T·sign is both above and below 0.
+    const __m256 ok =
+        _mm256_and_ps(_mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_min), da), _CMP_GT_OS),
+                      _mm256_cmp_ps(ts, _mm256_mul_ps(_mm256_set1_ps(t_best), da), _CMP_LT_OS));
+    const int mask = _mm256_movemask_ps(ok) & ~_mm256_movemask_ps(mixed) & used;
     if (mask) {
         _mm256_store_ps(ts_out, ts);
         _mm256_store_ps(da_out, da);
@@ -206,12 +206,13 @@ inline int block_mask16(const Block16& b, int used, const Ray16& r, float t_min,
         *fallback = true;
         return 0;
     }
-    const int neg =
-        int(_mm512_cmp_ps_mask(U, zero, _CMP_LT_OS) | _mm512_cmp_ps_mask(V, zero, _CMP_LT_OS) |
-            _mm512_cmp_ps_mask(W, zero, _CMP_LT_OS));
-    const int pos =
-        int(_mm512_cmp_ps_mask(U, zero, _CMP_GT_OS) | _mm512_cmp_ps_mask(V, zero, _CMP_GT_OS) |
-            _mm512_cmp_ps_mask(W, zero, _CMP_GT_OS));
+    // Mixed signs of the edge functions from their sign bits, as block_mask.
+    const __m512i ui = _mm512_castps_si512(U), vi = _mm512_castps_si512(V),
+                  wi = _mm512_castps_si512(W);
+    const __m512i sign_bit = _mm512_set1_epi32(int(0x80000000u));
+    const int mixed =
+        int(_mm512_test_epi32_mask(_mm512_or_si512(_mm512_or_si512(ui, vi), wi), sign_bit)) &
+        ~int(_mm512_test_epi32_mask(_mm512_and_si512(_mm512_and_si512(ui, vi), wi), sign_bit));
     const __m512 det = _mm512_add_ps(_mm512_add_ps(U, V), W);
     const __m512 az = _mm512_mul_ps(r.sz, a_z);
     const __m512 bz = _mm512_mul_ps(r.sz, b_z);
@@ -220,11 +221,10 @@ inline int block_mask16(const Block16& b, int used, const Ray16& r, float t_min,
                                    _mm512_mul_ps(W, cz));
     // The sign bit of det flipped into T and det (integer operations: AVX-512F has no float
     // and/xor).
-    const __m512i sign =
-        _mm512_and_epi32(_mm512_castps_si512(det), _mm512_set1_epi32(int(0x80000000u)));
+    const __m512i sign = _mm512_and_epi32(_mm512_castps_si512(det), sign_bit);
     const __m512 ts = _mm512_castsi512_ps(_mm512_xor_epi32(_mm512_castps_si512(T), sign));
     const __m512 da = _mm512_castsi512_ps(_mm512_xor_epi32(_mm512_castps_si512(det), sign));
-    int ok = ~(neg & pos) & int(_mm512_cmp_ps_mask(det, zero, _CMP_NEQ_UQ));
+    int ok = ~mixed;  // det = 0 fails the t comparisons, as in block_mask
     ok &= int(_mm512_cmp_ps_mask(ts, _mm512_mul_ps(_mm512_set1_ps(t_min), da), _CMP_GT_OS));
     ok &= int(_mm512_cmp_ps_mask(ts, _mm512_mul_ps(_mm512_set1_ps(t_best), da), _CMP_LT_OS));
     const int mask = ok & used;
