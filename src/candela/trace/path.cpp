@@ -98,6 +98,7 @@ private:
                 int first_depth) const {
         Vec3f L;
         std::optional<VertexDimensions> scratch;
+        Bsdf built;  // a textured material's BSDF at the hit
         for (int depth = first_depth;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
@@ -127,7 +128,10 @@ private:
             const bool front = dot(hit.ng, d) < 0;
             const Vec3f n_out = bsdfs_.shading_normal(m, hit, front ? n : -n);  // normal map
             n = front ? n_out : -n_out;
-            const SurfaceBsdf bsdf(n_out, -d, bsdfs_.make(m, hit.uv));
+            // An untextured material's BSDF is copied once, from the one built with the scene.
+            const Bsdf* uniform = bsdfs_.uniform(m);
+            const SurfaceBsdf bsdf(n_out, -d,
+                                   uniform ? *uniform : (built = bsdfs_.make(m, hit.uv)));
             const VertexDimensions& dims = dimensions(uint64_t(depth) + 1, &scratch);
 
             if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, dims, rng);

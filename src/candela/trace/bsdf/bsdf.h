@@ -94,8 +94,8 @@ struct SurfaceBsdf {
     Vec3f wo;  // local
     Bsdf bsdf;
 
-    SurfaceBsdf(Vec3f n, Vec3f wo_world, Bsdf b)
-        : frame(n), wo(frame.to_local(wo_world)), bsdf(std::move(b)) {}
+    SurfaceBsdf(Vec3f n, Vec3f wo_world, const Bsdf& b)
+        : frame(n), wo(frame.to_local(wo_world)), bsdf(b) {}
 
     Vec3f f(Vec3f wi) const { return bsdf.eval(wo, frame.to_local(wi)); }
     float pdf(Vec3f wi) const { return bsdf.pdf(wo, frame.to_local(wi)); }

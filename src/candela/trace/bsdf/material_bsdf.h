@@ -46,12 +46,18 @@ public:
     // The BSDF of material m (null: the GL default material, Lambert 0.8) at texture coordinate
     // uv. A material without textures has one BSDF everywhere, built once with the scene.
     Bsdf make(const scene::Material* m, Vec2f uv) const {
+        if (const Bsdf* b = uniform(m)) return *b;
+        return build(m, uv);
+    }
+    // The BSDF built once for an untextured material m (what make() returns everywhere on it),
+    // or null: the caller builds it with make().
+    const Bsdf* uniform(const scene::Material* m) const {
         const scene::Material* first = scene_.materials.data();
         if (m && !std::less<>()(m, first) && std::less<>()(m, first + uniform_.size())) {
             const std::optional<Bsdf>& b = uniform_[size_t(m - first)];
-            if (b) return *b;
+            if (b) return &*b;
         }
-        return build(m, uv);
+        return nullptr;
     }
 
     // The shading normal after m's normal map, for the unit shading normal n on the geometric
