@@ -166,7 +166,8 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
 
 LightSample LightSet::sample(Vec3f ref, float u_select, Vec2f u) const {
     if (emitters_.empty()) return {};
-    const size_t i = select_.sample(u_select);
+    // One emitter (the Cornell box's lamp) is always bin 0 of the table: no draw.
+    const size_t i = emitters_.size() == 1 ? 0 : select_.sample(u_select);
     LightSample s = sample_emitter(i, ref, u);
     s.pdf *= select_.probability(i);
     s.light = int(i);
