@@ -182,8 +182,10 @@ private:
 
     // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
     // MIS-weighted against the BSDF's pdf.
-    Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
-                 const VertexDimensions& dims, const PixelSampler& rng) const {
+    // Inlined into the path loop: its arguments by value cost more to pass than to use.
+    [[gnu::always_inline]] Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
+                                        const VertexDimensions& dims,
+                                        const PixelSampler& rng) const {
         Vec3f c;
         for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
