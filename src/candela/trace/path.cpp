@@ -98,6 +98,7 @@ private:
                 int first_depth) const {
         Vec3f L;
         std::optional<VertexDimensions> scratch;
+        Bsdf built;  // a textured material's BSDF at the hit
         for (int depth = first_depth;; ++depth) {
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
@@ -127,7 +128,10 @@ private:
             const bool front = dot(hit.ng, d) < 0;
             const Vec3f n_out = bsdfs_.shading_normal(m, hit, front ? n : -n);  // normal map
             n = front ? n_out : -n_out;
-            const SurfaceBsdf bsdf(n_out, -d, bsdfs_.make(m, hit.uv));
+            // An untextured material's BSDF is copied once, from the one built with the scene.
+            const Bsdf* uniform = bsdfs_.uniform(m);
+            const SurfaceBsdf bsdf(n_out, -d,
+                                   uniform ? *uniform : (built = bsdfs_.make(m, hit.uv)));
             const VertexDimensions& dims = dimensions(uint64_t(depth) + 1, &scratch);
 
             if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, dims, rng);
@@ -178,8 +182,10 @@ private:
 
     // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
     // MIS-weighted against the BSDF's pdf.
-    Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
-                 const VertexDimensions& dims, const PixelSampler& rng) const {
+    // Inlined into the path loop: its arguments by value cost more to pass than to use.
+    [[gnu::always_inline]] Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
+                                        const VertexDimensions& dims,
+                                        const PixelSampler& rng) const {
         Vec3f c;
         for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
