@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "candela/core/math.h"
+#include "candela/trace/bsdf/sampling.h"
 
 namespace candela::trace {
 
@@ -33,6 +34,20 @@ struct BsdfSample {
 
 inline float abs_cos_theta(Vec3f w) { return std::fabs(w.z); }
 inline bool same_hemisphere(Vec3f a, Vec3f b) { return a.z * b.z > 0; }
+// The cosine-weighted lobe on wo's side of the shading frame (z the normal), shared by the BxDFs
+// sampled that way (Lambert, measured): pdf |cos θi|/π where wi is on wo's side, else 0; and a
+// direction drawn from it, false (wi untouched) where none results (u on the rim, or wo in the
+// tangent plane).
+inline float cosine_lobe_pdf(Vec3f wo, Vec3f wi) {
+    return same_hemisphere(wo, wi) ? abs_cos_theta(wi) / kPi : 0.0f;
+}
+inline bool sample_cosine_lobe(Vec3f wo, Vec2f u, Vec3f* wi) {
+    Vec3f w = sample_cosine_hemisphere(u);
+    if (!(w.z > 0) || wo.z == 0) return false;
+    if (wo.z < 0) w.z = -w.z;
+    *wi = w;
+    return true;
+}
 inline float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 // The mirror direction of w about the unit normal n (PBRT eq. 9.1): -w + 2(w·n)n.

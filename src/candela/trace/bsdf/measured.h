@@ -22,17 +22,12 @@ struct MeasuredBxdf {
         }
         return merl->eval(wo, wi);
     }
-    float pdf(Vec3f wo, Vec3f wi) const {
-        return same_hemisphere(wo, wi) ? abs_cos_theta(wi) / kPi : 0.0f;
-    }
+    float pdf(Vec3f wo, Vec3f wi) const { return cosine_lobe_pdf(wo, wi); }
     BsdfSample sample(Vec3f wo, float /*u1*/, Vec2f u2) const {
         BsdfSample s;
-        Vec3f wi = sample_cosine_hemisphere(u2);
-        if (!(wi.z > 0) || wo.z == 0) return s;
-        if (wo.z < 0) wi.z = -wi.z;
-        s.wi = wi;
-        s.f = eval(wo, wi);
-        s.pdf = abs_cos_theta(wi) / kPi;
+        if (!sample_cosine_lobe(wo, u2, &s.wi)) return s;
+        s.f = eval(wo, s.wi);
+        s.pdf = abs_cos_theta(s.wi) / kPi;
         s.flags = kBsdfReflection;
         return s;
     }
