@@ -114,6 +114,24 @@ private:
 // per ray — and triangles and Bézier pieces through PrimitiveSet, the watertight shear computed
 // only when there are any. intersect_surface leaves out a sphere's uv and derivatives (an atan2,
 // an acos, sines and cosines), which complete_hit adds when a texture needs them.
+// The product of the transmissions along a one-pass feeler (DirectIntersector::transmittance):
+// each crossing of a shape multiplies in its kt; cross() is false once nothing gets through — an
+// opaque shape, one without a transmission, or more than kMaxFeelerCrossings crossings. The
+// shape `ignore` (≥ 0) is seen through at no cost.
+struct FeelerProduct {
+    std::span<const Vec3f> transmission;
+    int ignore;
+    Vec3f s = Vec3f(1);
+    int crossings = 0;
+
+    bool cross(int shape) {
+        if (ignore >= 0 && shape == ignore) return true;
+        if (shape < 0 || size_t(shape) >= transmission.size()) return false;
+        s = s * transmission[size_t(shape)];
+        return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
+    }
+};
+
 class DirectIntersector final : public Intersector {
 public:
     explicit DirectIntersector(Geometry&& g) : prims_(std::move(g)) {
@@ -232,21 +250,13 @@ public:
         if (!triangles_.empty() || !pieces_.empty()) return false;
         const Geometry& geo = prims_.geometry();
         const float t_min = ray.t_min, t_max = ray.t_max;
-        Vec3f s(1);
-        int crossings = 0;
-        // Multiplies in one crossing of `shape`; false once nothing gets through.
-        auto cross = [&](int shape) {
-            if (ignore >= 0 && shape == ignore) return true;
-            if (shape < 0 || size_t(shape) >= transmission.size()) return false;
-            s = s * transmission[size_t(shape)];
-            return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
-        };
+        FeelerProduct f{transmission, ignore};
         // Up to two crossings of a closed shape whose test(t_from, &t) finds the first root.
         auto closed = [&](int shape, auto&& test) {
             float t0, t1;
             if (!test(t_min, &t0)) return true;
-            if (!cross(shape)) return false;
-            return !test(t0, &t1) || cross(shape);
+            if (!f.cross(shape)) return false;
+            return !test(t0, &t1) || f.cross(shape);
         };
         const float a = dot(ray.d, ray.d);
         for (uint32_t i = 0; i < counts_.spheres; ++i) {
@@ -255,7 +265,7 @@ public:
             if (sp.similarity) {
                 const int n = sphere_crossings_at(sp.world_center, sp.world_radius, ray.o, ray.d,
                                                   a, t_min, t_max);
-                through = n == 0 || (cross(sp.shape) && (n == 1 || cross(sp.shape)));
+                through = n == 0 || (f.cross(sp.shape) && (n == 1 || f.cross(sp.shape)));
             } else {
                 through = closed(sp.shape, [&](float from, float* t) {
                     return intersect_sphere(sp, ray, from, t_max, t);
@@ -272,15 +282,15 @@ public:
         }
         float t;
         for (uint32_t i = 0; i < counts_.disks; ++i)
-            if (intersect_disk(geo.disks[i], ray, t_min, t_max, &t) && !cross(geo.disks[i].shape))
+            if (intersect_disk(geo.disks[i], ray, t_min, t_max, &t) && !f.cross(geo.disks[i].shape))
                 return *out = Vec3f(0), true;
         for (uint32_t i = 0; i < counts_.polygons; ++i)
-            if (polygon(i, ray, t_min, t_max, &t) && !cross(geo.polygons[i].shape))
+            if (polygon(i, ray, t_min, t_max, &t) && !f.cross(geo.polygons[i].shape))
                 return *out = Vec3f(0), true;
         for (const Plane& pl : geo.planes)
-            if (intersect_plane(pl, ray, t_min, t_max, &t) && !cross(pl.shape))
+            if (intersect_plane(pl, ray, t_min, t_max, &t) && !f.cross(pl.shape))
                 return *out = Vec3f(0), true;
-        *out = s;
+        *out = f.s;
         return true;
     }
 
@@ -411,26 +421,19 @@ private:
     Vec3f transmittance_simple(const Ray& ray, std::span<const Vec3f> transmission,
                                int ignore) const {
         const float t_min = ray.t_min, t_max = ray.t_max, a = dot(ray.d, ray.d);
-        Vec3f s(1);
-        int crossings = 0;
-        auto cross = [&](int shape) {
-            if (ignore >= 0 && shape == ignore) return true;
-            if (shape < 0 || size_t(shape) >= transmission.size()) return false;
-            s = s * transmission[size_t(shape)];
-            return max_component(s) > 0 && ++crossings <= kMaxFeelerCrossings;
-        };
+        FeelerProduct f{transmission, ignore};
         for (const SimpleSphere& sp : simple_spheres_) {
             const int n = sphere_crossings_at(sp.center, sp.radius, ray.o, ray.d, a, t_min, t_max);
-            if (n > 0 && !(cross(sp.shape) && (n == 1 || cross(sp.shape)))) return Vec3f(0);
+            if (n > 0 && !(f.cross(sp.shape) && (n == 1 || f.cross(sp.shape)))) return Vec3f(0);
         }
         for (const SimpleRect& r : simple_rects_) {
             float t;
             if (intersect_polygon_rect(r.normal, r.origin, r.bounds, r.ax, r.ay, ray, t_min, t_max,
                                        &t) &&
-                !cross(r.shape))
+                !f.cross(r.shape))
                 return Vec3f(0);
         }
-        return s;
+        return f.s;
     }
 
     PrimitiveSet prims_;
