@@ -87,7 +87,11 @@ constexpr float kRobustFar = 1.0f + 2.0f * (3 * 0x1p-24f) / (1 - 3 * 0x1p-24f);
 constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1 + kWidth;
 
 struct TraversalRay {
-    VFloat ox, oy, oz, ix, iy, iz;
+    // ix, iy, iz: 1/d for the near planes; jx, jy, jz: 1/d scaled by kRobustFar for the far
+    // planes (Ize's scaling of the far distance moved into the reciprocal: the same number of
+    // roundings, so the same bound, and one multiplication fewer on the path from a node's load
+    // to its children's).
+    VFloat ox, oy, oz, ix, iy, iz, jx, jy, jz;
     int near_x, near_y, near_z, far_x, far_y, far_z;
     // Watertight triangle test (see shapes.h), broadcast to the lanes of a leaf pass.
     int kx, ky, kz;
@@ -104,6 +108,9 @@ struct TraversalRay {
         ix = vbroadcast(inv(r.d.x));
         iy = vbroadcast(inv(r.d.y));
         iz = vbroadcast(inv(r.d.z));
+        jx = vbroadcast(inv(r.d.x) * kRobustFar);
+        jy = vbroadcast(inv(r.d.y) * kRobustFar);
+        jz = vbroadcast(inv(r.d.z) * kRobustFar);
         near_x = std::signbit(r.d.x) ? 1 : 0;
         near_y = std::signbit(r.d.y) ? 3 : 2;
         near_z = std::signbit(r.d.z) ? 5 : 4;
@@ -127,11 +134,11 @@ inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t
     const VFloat nx = vmul(vsub(vload(n.bounds[r.near_x]), r.ox), r.ix);
     const VFloat ny = vmul(vsub(vload(n.bounds[r.near_y]), r.oy), r.iy);
     const VFloat nz = vmul(vsub(vload(n.bounds[r.near_z]), r.oz), r.iz);
-    const VFloat fx = vmul(vsub(vload(n.bounds[r.far_x]), r.ox), r.ix);
-    const VFloat fy = vmul(vsub(vload(n.bounds[r.far_y]), r.oy), r.iy);
-    const VFloat fz = vmul(vsub(vload(n.bounds[r.far_z]), r.oz), r.iz);
+    const VFloat fx = vmul(vsub(vload(n.bounds[r.far_x]), r.ox), r.jx);
+    const VFloat fy = vmul(vsub(vload(n.bounds[r.far_y]), r.oy), r.jy);
+    const VFloat fz = vmul(vsub(vload(n.bounds[r.far_z]), r.oz), r.jz);
     const VFloat tn = vmax(vmax(nx, ny), vmax(nz, t_min));
-    const VFloat tf = vmin(vmul(vmin(vmin(fx, fy), fz), vbroadcast(kRobustFar)), t_max);
+    const VFloat tf = vmin(vmin(fx, fy), vmin(fz, t_max));
     *t_near = tn;
     return vle_mask(tn, tf);
 }
