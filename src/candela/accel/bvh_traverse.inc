@@ -97,35 +97,52 @@ struct TraversalRay {
     int kx, ky, kz;
     VFloat sx, sy, sz, okx, oky, okz;
 
-    TraversalRay(const Ray& r, const WatertightRay& w) {
-        auto inv = [](float d) {
-            constexpr float kTiny = 1e-20f;
-            return 1.0f / (std::fabs(d) < kTiny ? std::copysign(kTiny, d) : d);
-        };
+    // The reciprocals and the watertight test's axes and shear (the values WatertightRay
+    // computes, by the same comparisons and divisions), without branches — the dominant axis
+    // and the signs of an incoherent ray are coin tosses — and with each group of divisions in
+    // one vector division (the same IEEE quotients).
+    explicit TraversalRay(const Ray& r) {
+        const float d[3] = {r.d.x, r.d.y, r.d.z};
+        constexpr float kTiny = 1e-20f;
+        const __m128 dv = _mm_set_ps(0.0f, r.d.z, r.d.y, r.d.x);
+        const __m128 sign = _mm_and_ps(dv, _mm_set1_ps(-0.0f));
+        const __m128 tiny = _mm_cmplt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dv), _mm_set1_ps(kTiny));
+        const __m128 safe = _mm_or_ps(_mm_andnot_ps(tiny, dv),
+                                      _mm_and_ps(tiny, _mm_or_ps(sign, _mm_set1_ps(kTiny))));
+        alignas(16) float inv[4];
+        _mm_store_ps(inv, _mm_div_ps(_mm_set1_ps(1.0f), safe));
         ox = vbroadcast(r.o.x);
         oy = vbroadcast(r.o.y);
         oz = vbroadcast(r.o.z);
-        ix = vbroadcast(inv(r.d.x));
-        iy = vbroadcast(inv(r.d.y));
-        iz = vbroadcast(inv(r.d.z));
-        jx = vbroadcast(inv(r.d.x) * kRobustFar);
-        jy = vbroadcast(inv(r.d.y) * kRobustFar);
-        jz = vbroadcast(inv(r.d.z) * kRobustFar);
+        ix = vbroadcast(inv[0]);
+        iy = vbroadcast(inv[1]);
+        iz = vbroadcast(inv[2]);
+        jx = vbroadcast(inv[0] * kRobustFar);
+        jy = vbroadcast(inv[1] * kRobustFar);
+        jz = vbroadcast(inv[2] * kRobustFar);
         near_x = std::signbit(r.d.x) ? 1 : 0;
         near_y = std::signbit(r.d.y) ? 3 : 2;
         near_z = std::signbit(r.d.z) ? 5 : 4;
         far_x = near_x ^ 1;
         far_y = near_y ^ 1;
         far_z = near_z ^ 1;
-        kx = w.kx;
-        ky = w.ky;
-        kz = w.kz;
-        sx = vbroadcast(w.sx);
-        sy = vbroadcast(w.sy);
-        sz = vbroadcast(w.sz);
-        okx = vbroadcast(r.o[kx]);
-        oky = vbroadcast(r.o[ky]);
-        okz = vbroadcast(r.o[kz]);
+        const float ax = std::fabs(r.d.x), ay = std::fabs(r.d.y), az = std::fabs(r.d.z);
+        const int z = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+        const int x0 = z == 2 ? 0 : z + 1;
+        const int y0 = x0 == 2 ? 0 : x0 + 1;
+        const bool flip = d[z] < 0;
+        kx = flip ? y0 : x0;
+        ky = flip ? x0 : y0;
+        kz = z;
+        alignas(16) float shear[4];
+        _mm_store_ps(shear, _mm_div_ps(_mm_set_ps(1.0f, 1.0f, d[ky], d[kx]), _mm_set1_ps(d[kz])));
+        sx = vbroadcast(shear[0]);
+        sy = vbroadcast(shear[1]);
+        sz = vbroadcast(shear[2]);
+        const float o[3] = {r.o.x, r.o.y, r.o.z};
+        okx = vbroadcast(o[kx]);
+        oky = vbroadcast(o[ky]);
+        okz = vbroadcast(o[kz]);
     }
 };
 
@@ -144,6 +161,25 @@ inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t
 }
 
 inline int ctz(unsigned m) { return __builtin_ctz(m); }
+
+// The scalar watertight ray, made only where a traversal needs it: for the exact-zero fallback
+// and for primitives other than triangles (rare on meshes).
+class LazyWatertightRay {
+public:
+    explicit LazyWatertightRay(const Ray& ray) : ray_(ray) {}
+    const WatertightRay& get() {
+        if (!made_) {
+            new (storage_) WatertightRay(ray_);
+            made_ = true;
+        }
+        return *std::launder(reinterpret_cast<const WatertightRay*>(storage_));
+    }
+
+private:
+    const Ray& ray_;
+    bool made_ = false;
+    alignas(WatertightRay) unsigned char storage_[sizeof(WatertightRay)];
+};
 
 // kWidth watertight tests at once over the blocks of one pass (`used`: the lanes holding
 // triangles). Returns the mask of used lanes hit in (t_min, t_best) and T, det, V, W per lane;
@@ -207,7 +243,7 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
 // (nearest hit) and returns whether anything was hit. kAny: stops at the first hit, *best is
 // then only meaningful as "hit".
 template <bool kAny>
-bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const WatertightRay& wr,
+bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, LazyWatertightRay& wr,
                float t_min, PrimHit* best) {
     const int used =
         ((1 << blk[0].tri_count) - 1) | (two ? ((1 << blk[1].tri_count) - 1) << 4 : 0);
@@ -224,7 +260,7 @@ bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const Wat
                 Vec3f v1{b.v[3][l], b.v[4][l], b.v[5][l]};
                 Vec3f v2{b.v[6][l], b.v[7][l], b.v[8][l]};
                 float t, b1, b2;
-                if (intersect_triangle(wr, v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
+                if (intersect_triangle(wr.get(), v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
                     *best = {t, b.prim[l], b1, b2, &b.v[0][0], l};
                     if (kAny) return true;
                     any = true;
@@ -272,8 +308,8 @@ template <bool kAny>
 bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
               uint32_t* nodes_visited, uint32_t* prims_tested) {
     if (tree.root == bvh::kEmpty) return false;
-    const WatertightRay wr(ray);
-    const TraversalRay tr(ray, wr);
+    LazyWatertightRay wr(ray);
+    const TraversalRay tr(ray);
     const float t_min = ray.t_min;
     const VFloat t_min_v = vbroadcast(t_min);
     struct Entry {
@@ -383,7 +419,7 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             if (!(kAny && hit)) {
                 for (uint32_t i = 0; i < first->other_count; ++i) {
                     ++tested;
-                    if (tree.prims->intersect(tree.others[first->other_first + i], ray, wr, t_min,
+                    if (tree.prims->intersect(tree.others[first->other_first + i], ray, wr.get(), t_min,
                                               best)) {
                         hit = true;
                         if (kAny) break;
