@@ -127,12 +127,16 @@ struct TraversalRay {
         far_y = near_y ^ 1;
         far_z = near_z ^ 1;
         const float ax = std::fabs(r.d.x), ay = std::fabs(r.d.y), az = std::fabs(r.d.z);
-        const int z = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
-        const int x0 = z == 2 ? 0 : z + 1;
-        const int y0 = x0 == 2 ? 0 : x0 + 1;
-        const bool flip = d[z] < 0;
-        kx = flip ? y0 : x0;
-        ky = flip ? x0 : y0;
+        // WatertightRay's choice, ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2), the next
+        // two axes cyclically, swapped where d[kz] < 0 — as arithmetic, which the compiler
+        // does not turn back into branches.
+        const int xy = ax > ay, xz = ax > az, yz = ay > az;
+        const int z = 2 - 2 * (xy & xz) - ((xy ^ 1) & yz);
+        constexpr int kNext[3] = {1, 2, 0};
+        const int x0 = kNext[z], y0 = kNext[x0];
+        const int flip = -int(d[z] < 0);
+        kx = x0 ^ ((x0 ^ y0) & flip);
+        ky = y0 ^ ((x0 ^ y0) & flip);
         kz = z;
         alignas(16) float shear[4];
         _mm_store_ps(shear, _mm_div_ps(_mm_set_ps(1.0f, 1.0f, d[ky], d[kx]), _mm_set1_ps(d[kz])));
