@@ -730,8 +730,14 @@ TEST(Bvh, MultiBlockLeavesMatchBruteForce) {
         SCOPED_TRACE("width " + std::to_string(w));
         auto bvh = make_bvh(g, w);
         // One leaf per fan: two or four blocks (the last with two lanes unused where the fan
-        // shares its leaf with two spheres).
-        EXPECT_EQ(bvh->stats().leaves, centres.size());
+        // shares its leaf with two spheres). At width 8 a leaf costs its passes of eight, so a
+        // few neighbouring fans may share one leaf of up to four blocks.
+        if (w == 8) {
+            EXPECT_LE(bvh->stats().leaves, centres.size());
+            EXPECT_GE(bvh->stats().leaves, centres.size() * 9 / 10);
+        } else {
+            EXPECT_EQ(bvh->stats().leaves, centres.size());
+        }
         expect_same(ref, *bvh, rays, true);
     }
 }

@@ -40,6 +40,12 @@ constexpr int kMaxSahDepth = 48;            // beyond: object median, which boun
 // primitives, 12 % less memory), faster on incoherent and shadow rays, where a node visit is a
 // dependent cache miss and a leaf's consecutive blocks are fetched together.
 constexpr float kTraversalCost = 2.0f;
+// At width 8 a leaf's triangles are tested eight at a time, two blocks per pass, so a leaf costs
+// its passes, each kPassCost blocks' worth (an 8-lane pass costs more than a 4-lane one, less
+// than two): larger leaves where they fill a pass. Measured against counting blocks (best of 10
+// alternated runs, CPU Mrays/s): bunny shadow rays 6.32 -> 7.21, the 1M mesh's 5.53 -> 6.00,
+// incoherent rays unchanged; 58.0 instead of 59.3 bytes per bunny triangle.
+constexpr float kPassCost = 1.5f;
 
 float half_area(const Bounds3f& b) {
     if (b.empty()) return 0;
@@ -47,7 +53,11 @@ float half_area(const Bounds3f& b) {
     return d.x * d.y + d.y * d.z + d.z * d.x;
 }
 
-float blocks(uint32_t n) { return float((n + 3) / 4); }
+// A leaf of n triangles, relative to testing one Triangle4 block: its blocks (width 4) or its
+// passes of two blocks (width 8).
+float leaf_cost(uint32_t n, int width) {
+    return width == 8 ? kPassCost * float((n + 7) / 8) : float((n + 3) / 4);
+}
 
 // --- memory ---------------------------------------------------------------------------------
 
@@ -266,7 +276,8 @@ struct Split {
 
 class Builder {
 public:
-    explicit Builder(const PrimitiveSet& prims) {
+    // width: the wide tree's, which prices the leaves (leaf_cost).
+    Builder(const PrimitiveSet& prims, int width) : width_(width) {
         const std::vector<uint32_t>& live = prims.live();
         n_ = uint32_t(live.size());
         // The references and the binary nodes (at most 2n − 1, the first few touched) in one
@@ -388,7 +399,8 @@ private:
                 cnt += row[i - 1].count;
                 if (cnt == 0 || right_count[i] == 0) continue;
                 const float cost =
-                    half_area(acc) * blocks(cnt) + right_area[i] * blocks(right_count[i]);
+                    half_area(acc) * leaf_cost(cnt, width_) +
+                    right_area[i] * leaf_cost(right_count[i], width_);
                 if (cost < best.cost) {
                     best.cost = cost;
                     best.axis = a;
@@ -455,14 +467,14 @@ private:
             nodes_[index].hi[a] = bb.hi[a];
         }
         const uint32_t n = end - begin;
-        // One block: a leaf costs blocks(n)·A = A < kTraversalCost·A + any split's cost: a leaf.
+        // One block: a leaf costs at most kPassCost·A < kTraversalCost·A + any split's cost.
         if (n <= 4) return make_leaf(index, begin, end);
 
         Split split;
         if (depth < kMaxSahDepth) split = find_split(begin, end, cb);
         const float area = half_area(b);
         if (n <= kMaxLeaf &&
-            (split.axis < 0 || blocks(n) * area <= kTraversalCost * area + split.cost))
+            (split.axis < 0 || leaf_cost(n, width_) * area <= kTraversalCost * area + split.cost))
             return make_leaf(index, begin, end);
 
         uint32_t mid;
@@ -504,6 +516,7 @@ private:
     LargeArray<PrimRef> refs_;  // n references, then the nodes; indexed directly
     BinaryNode* nodes_ = nullptr;
     std::atomic<uint32_t> next_{0}, leaves_{0}, blocks_{0};
+    int width_;
 };
 
 // Pads a box outwards by a few ulps so that rays grazing a face still enter it.
@@ -563,7 +576,7 @@ public:
         : PrimitiveSetIntersector(std::move(g)), width_(width == 8 ? 8 : 4) {
         auto start = std::chrono::steady_clock::now();
         if (!prims_.live().empty()) {
-            Builder builder(prims_);
+            Builder builder(prims_, width_);
             uint32_t root = builder.build();
             binary_ = builder.nodes();
             refs_in_ = builder.refs();
