@@ -289,18 +289,25 @@ bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, LazyWater
     return true;
 }
 
+// One cache line towards L1. Inline assembly because GCC 12 dropped every _mm_prefetch (and
+// __builtin_prefetch) of this file: the binaries held no prefetch instruction at all, so the
+// "prefetched" children of earlier versions never were.
+inline void prefetch_line(const void* p) {
+    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+}
+
 inline void prefetch_block(const Triangle4* b) {
     const char* p = reinterpret_cast<const char*>(b);
-    _mm_prefetch(p, _MM_HINT_T0);
-    _mm_prefetch(p + 64, _MM_HINT_T0);
-    _mm_prefetch(p + 128, _MM_HINT_T0);
+    prefetch_line(p);
+    prefetch_line(p + 64);
+    prefetch_line(p + 128);
 }
 
 inline void prefetch_child(const TreeView<kWidth>& tree, const Node& n, int c) {
     const int32_t ref = n.child[c];
     if (ref >= 0) {
         const char* p = reinterpret_cast<const char*>(&tree.nodes[ref]);
-        for (size_t o = 0; o < sizeof(Node); o += 64) _mm_prefetch(p + o, _MM_HINT_T0);
+        for (size_t o = 0; o < sizeof(Node); o += 64) prefetch_line(p + o);
     } else {
         prefetch_block(&tree.blocks[~ref]);
         if (n.blocks[c] > 1) prefetch_block(&tree.blocks[~ref + 1]);
