@@ -343,8 +343,11 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 pop = true;
             } else {
                 // Fetch every child that will be visited now: incoherent rays are bound by
-                // memory latency, and this overlaps the children's misses.
-                for (unsigned m = mask; m; m &= m - 1) prefetch_child(tree, n, ctz(m));
+                // memory latency, and this overlaps the children's misses. Not for any-hit
+                // queries, which stop at their first hit before visiting most of what they would
+                // fetch (bunny shadow rays 3-4 % faster without, the 1M mesh's no slower).
+                if (!kAny)
+                    for (unsigned m = mask; m; m &= m - 1) prefetch_child(tree, n, ctz(m));
                 alignas(32) float d[kWidth];
                 vstore(d, tn);
                 const int i0 = ctz(mask);
