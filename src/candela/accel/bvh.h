@@ -4,23 +4,23 @@
 //
 // Build: a binary tree by binned SAH (Wald, "On fast Construction of SAH-based Bounding Volume
 // Hierarchies", 2007: 4 + n/20 bins, at most 32, on each of the three axes as Embree's object
-// binning; leaf cost counted in blocks of four triangles, a node visit as two blocks), over
-// contiguous primitive references, in parallel over subtrees and, for large nodes, in the binning
-// too (oneTBB); then collapsed to W children per node by repeatedly opening the child of largest
-// surface area (Dammertz et al., "Shallow Bounding Volume Hierarchies for Fast SIMD Ray Tracing
-// of Incoherent Rays", 2008; Wald et al. 2008), the subtrees below the top levels in parallel.
+// binning; leaf cost counted in blocks of four triangles — at W = 8 in passes of eight, 1.5
+// blocks each — a node visit as two blocks), over contiguous primitive references, in parallel
+// over subtrees and, for large nodes, in the binning too (oneTBB); then collapsed to W children
+// per node by repeatedly opening the child of largest surface area (Dammertz et al., "Shallow
+// Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", 2008; Wald et al.
+// 2008), the subtrees below the top levels in parallel.
 // The tree's shape and layout depend only on the input and W, never on the thread count. Mixed
 // primitive kinds share one tree: a leaf holds up to sixteen primitives, its triangles packed in
 // up to four Triangle4 blocks (structure of arrays), the rest listed by id.
 //
 // Traversal (bvh_traverse.inc): W boxes at once, front to back (at W = 8 three or more hit
 // children are ordered by counting, without branches; the 8-wide path needs AVX2 and POPCNT),
-// prefetching the hit children, robust far distances (Ize 2013); leaves test W triangles at once
-// (one block at width 4, two consecutive blocks at width 8) with the watertight test (Woop et
-// al. 2013). Both widths
-// perform the same IEEE operations per box and triangle, so they find the same hits; where two
-// surfaces meet at exactly the same t (a shared edge) the one reported may differ between
-// widths, as between any two structures.
+// prefetching the hit children (nearest-hit queries), robust far distances (Ize 2013); leaves
+// test W triangles at once (one block at width 4, two consecutive blocks at width 8) with the
+// watertight test (Woop et al. 2013). Both widths perform the same IEEE operations per box and
+// triangle, so they find the same hits; where two surfaces meet at exactly the same t (a shared
+// edge) the one reported may differ between widths, as between any two structures.
 #pragma once
 
 #include <cstdint>

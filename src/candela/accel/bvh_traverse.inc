@@ -433,8 +433,8 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             if (!(kAny && hit)) {
                 for (uint32_t i = 0; i < first->other_count; ++i) {
                     ++tested;
-                    if (tree.prims->intersect(tree.others[first->other_first + i], ray, wr.get(), t_min,
-                                              best)) {
+                    if (tree.prims->intersect(tree.others[first->other_first + i], ray,
+                                              wr.get(), t_min, best)) {
                         hit = true;
                         if (kAny) break;
                     }
