@@ -87,38 +87,66 @@ constexpr float kRobustFar = 1.0f + 2.0f * (3 * 0x1p-24f) / (1 - 3 * 0x1p-24f);
 constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1 + kWidth;
 
 struct TraversalRay {
-    VFloat ox, oy, oz, ix, iy, iz;
+    // ix, iy, iz: 1/d for the near planes; jx, jy, jz: 1/d scaled by kRobustFar for the far
+    // planes (Ize's scaling of the far distance moved into the reciprocal: the same number of
+    // roundings, so the same bound, and one multiplication fewer on the path from a node's load
+    // to its children's).
+    VFloat ox, oy, oz, ix, iy, iz, jx, jy, jz;
     int near_x, near_y, near_z, far_x, far_y, far_z;
     // Watertight triangle test (see shapes.h), broadcast to the lanes of a leaf pass.
     int kx, ky, kz;
     VFloat sx, sy, sz, okx, oky, okz;
 
-    TraversalRay(const Ray& r, const WatertightRay& w) {
-        auto inv = [](float d) {
-            constexpr float kTiny = 1e-20f;
-            return 1.0f / (std::fabs(d) < kTiny ? std::copysign(kTiny, d) : d);
-        };
+    // The reciprocals and the watertight test's axes and shear (the values WatertightRay
+    // computes, by the same comparisons and divisions), without branches — the dominant axis
+    // and the signs of an incoherent ray are coin tosses — and with each group of divisions in
+    // one vector division (the same IEEE quotients).
+    explicit TraversalRay(const Ray& r) {
+        const float d[3] = {r.d.x, r.d.y, r.d.z};
+        constexpr float kTiny = 1e-20f;
+        const __m128 dv = _mm_set_ps(0.0f, r.d.z, r.d.y, r.d.x);
+        const __m128 sign = _mm_and_ps(dv, _mm_set1_ps(-0.0f));
+        const __m128 tiny = _mm_cmplt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dv), _mm_set1_ps(kTiny));
+        const __m128 safe = _mm_or_ps(_mm_andnot_ps(tiny, dv),
+                                      _mm_and_ps(tiny, _mm_or_ps(sign, _mm_set1_ps(kTiny))));
+        alignas(16) float inv[4];
+        _mm_store_ps(inv, _mm_div_ps(_mm_set1_ps(1.0f), safe));
         ox = vbroadcast(r.o.x);
         oy = vbroadcast(r.o.y);
         oz = vbroadcast(r.o.z);
-        ix = vbroadcast(inv(r.d.x));
-        iy = vbroadcast(inv(r.d.y));
-        iz = vbroadcast(inv(r.d.z));
+        ix = vbroadcast(inv[0]);
+        iy = vbroadcast(inv[1]);
+        iz = vbroadcast(inv[2]);
+        jx = vbroadcast(inv[0] * kRobustFar);
+        jy = vbroadcast(inv[1] * kRobustFar);
+        jz = vbroadcast(inv[2] * kRobustFar);
         near_x = std::signbit(r.d.x) ? 1 : 0;
         near_y = std::signbit(r.d.y) ? 3 : 2;
         near_z = std::signbit(r.d.z) ? 5 : 4;
         far_x = near_x ^ 1;
         far_y = near_y ^ 1;
         far_z = near_z ^ 1;
-        kx = w.kx;
-        ky = w.ky;
-        kz = w.kz;
-        sx = vbroadcast(w.sx);
-        sy = vbroadcast(w.sy);
-        sz = vbroadcast(w.sz);
-        okx = vbroadcast(r.o[kx]);
-        oky = vbroadcast(r.o[ky]);
-        okz = vbroadcast(r.o[kz]);
+        const float ax = std::fabs(r.d.x), ay = std::fabs(r.d.y), az = std::fabs(r.d.z);
+        // WatertightRay's choice, ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2), the next
+        // two axes cyclically, swapped where d[kz] < 0 — as arithmetic, which the compiler
+        // does not turn back into branches.
+        const int xy = ax > ay, xz = ax > az, yz = ay > az;
+        const int z = 2 - 2 * (xy & xz) - ((xy ^ 1) & yz);
+        constexpr int kNext[3] = {1, 2, 0};
+        const int x0 = kNext[z], y0 = kNext[x0];
+        const int flip = -int(d[z] < 0);
+        kx = x0 ^ ((x0 ^ y0) & flip);
+        ky = y0 ^ ((x0 ^ y0) & flip);
+        kz = z;
+        alignas(16) float shear[4];
+        _mm_store_ps(shear, _mm_div_ps(_mm_set_ps(1.0f, 1.0f, d[ky], d[kx]), _mm_set1_ps(d[kz])));
+        sx = vbroadcast(shear[0]);
+        sy = vbroadcast(shear[1]);
+        sz = vbroadcast(shear[2]);
+        const float o[3] = {r.o.x, r.o.y, r.o.z};
+        okx = vbroadcast(o[kx]);
+        oky = vbroadcast(o[ky]);
+        okz = vbroadcast(o[kz]);
     }
 };
 
@@ -127,16 +155,35 @@ inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t
     const VFloat nx = vmul(vsub(vload(n.bounds[r.near_x]), r.ox), r.ix);
     const VFloat ny = vmul(vsub(vload(n.bounds[r.near_y]), r.oy), r.iy);
     const VFloat nz = vmul(vsub(vload(n.bounds[r.near_z]), r.oz), r.iz);
-    const VFloat fx = vmul(vsub(vload(n.bounds[r.far_x]), r.ox), r.ix);
-    const VFloat fy = vmul(vsub(vload(n.bounds[r.far_y]), r.oy), r.iy);
-    const VFloat fz = vmul(vsub(vload(n.bounds[r.far_z]), r.oz), r.iz);
+    const VFloat fx = vmul(vsub(vload(n.bounds[r.far_x]), r.ox), r.jx);
+    const VFloat fy = vmul(vsub(vload(n.bounds[r.far_y]), r.oy), r.jy);
+    const VFloat fz = vmul(vsub(vload(n.bounds[r.far_z]), r.oz), r.jz);
     const VFloat tn = vmax(vmax(nx, ny), vmax(nz, t_min));
-    const VFloat tf = vmin(vmul(vmin(vmin(fx, fy), fz), vbroadcast(kRobustFar)), t_max);
+    const VFloat tf = vmin(vmin(fx, fy), vmin(fz, t_max));
     *t_near = tn;
     return vle_mask(tn, tf);
 }
 
 inline int ctz(unsigned m) { return __builtin_ctz(m); }
+
+// The scalar watertight ray, made only where a traversal needs it: for the exact-zero fallback
+// and for primitives other than triangles (rare on meshes).
+class LazyWatertightRay {
+public:
+    explicit LazyWatertightRay(const Ray& ray) : ray_(ray) {}
+    const WatertightRay& get() {
+        if (!made_) {
+            new (storage_) WatertightRay(ray_);
+            made_ = true;
+        }
+        return *std::launder(reinterpret_cast<const WatertightRay*>(storage_));
+    }
+
+private:
+    const Ray& ray_;
+    bool made_ = false;
+    alignas(WatertightRay) unsigned char storage_[sizeof(WatertightRay)];
+};
 
 // kWidth watertight tests at once over the blocks of one pass (`used`: the lanes holding
 // triangles). Returns the mask of used lanes hit in (t_min, t_best) and T, det, V, W per lane;
@@ -200,7 +247,7 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
 // (nearest hit) and returns whether anything was hit. kAny: stops at the first hit, *best is
 // then only meaningful as "hit".
 template <bool kAny>
-bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const WatertightRay& wr,
+bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, LazyWatertightRay& wr,
                float t_min, PrimHit* best) {
     const int used =
         ((1 << blk[0].tri_count) - 1) | (two ? ((1 << blk[1].tri_count) - 1) << 4 : 0);
@@ -217,7 +264,7 @@ bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const Wat
                 Vec3f v1{b.v[3][l], b.v[4][l], b.v[5][l]};
                 Vec3f v2{b.v[6][l], b.v[7][l], b.v[8][l]};
                 float t, b1, b2;
-                if (intersect_triangle(wr, v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
+                if (intersect_triangle(wr.get(), v0, v1, v2, t_min, best->t, &t, &b1, &b2)) {
                     *best = {t, b.prim[l], b1, b2, &b.v[0][0], l};
                     if (kAny) return true;
                     any = true;
@@ -242,18 +289,25 @@ bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, const Wat
     return true;
 }
 
+// One cache line towards L1. Inline assembly because GCC 12 dropped every _mm_prefetch (and
+// __builtin_prefetch) of this file: the binaries held no prefetch instruction at all, so the
+// "prefetched" children of earlier versions never were.
+inline void prefetch_line(const void* p) {
+    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+}
+
 inline void prefetch_block(const Triangle4* b) {
     const char* p = reinterpret_cast<const char*>(b);
-    _mm_prefetch(p, _MM_HINT_T0);
-    _mm_prefetch(p + 64, _MM_HINT_T0);
-    _mm_prefetch(p + 128, _MM_HINT_T0);
+    prefetch_line(p);
+    prefetch_line(p + 64);
+    prefetch_line(p + 128);
 }
 
 inline void prefetch_child(const TreeView<kWidth>& tree, const Node& n, int c) {
     const int32_t ref = n.child[c];
     if (ref >= 0) {
         const char* p = reinterpret_cast<const char*>(&tree.nodes[ref]);
-        for (size_t o = 0; o < sizeof(Node); o += 64) _mm_prefetch(p + o, _MM_HINT_T0);
+        for (size_t o = 0; o < sizeof(Node); o += 64) prefetch_line(p + o);
     } else {
         prefetch_block(&tree.blocks[~ref]);
         if (n.blocks[c] > 1) prefetch_block(&tree.blocks[~ref + 1]);
@@ -265,8 +319,8 @@ template <bool kAny>
 bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
               uint32_t* nodes_visited, uint32_t* prims_tested) {
     if (tree.root == bvh::kEmpty) return false;
-    const WatertightRay wr(ray);
-    const TraversalRay tr(ray, wr);
+    LazyWatertightRay wr(ray);
+    const TraversalRay tr(ray);
     const float t_min = ray.t_min;
     const VFloat t_min_v = vbroadcast(t_min);
     struct Entry {
@@ -289,8 +343,11 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 pop = true;
             } else {
                 // Fetch every child that will be visited now: incoherent rays are bound by
-                // memory latency, and this overlaps the children's misses.
-                for (unsigned m = mask; m; m &= m - 1) prefetch_child(tree, n, ctz(m));
+                // memory latency, and this overlaps the children's misses. Not for any-hit
+                // queries, which stop at their first hit before visiting most of what they would
+                // fetch (bunny shadow rays 3-4 % faster without, the 1M mesh's no slower).
+                if (!kAny)
+                    for (unsigned m = mask; m; m &= m - 1) prefetch_child(tree, n, ctz(m));
                 alignas(32) float d[kWidth];
                 vstore(d, tn);
                 const int i0 = ctz(mask);
@@ -376,8 +433,8 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             if (!(kAny && hit)) {
                 for (uint32_t i = 0; i < first->other_count; ++i) {
                     ++tested;
-                    if (tree.prims->intersect(tree.others[first->other_first + i], ray, wr, t_min,
-                                              best)) {
+                    if (tree.prims->intersect(tree.others[first->other_first + i], ray,
+                                              wr.get(), t_min, best)) {
                         hit = true;
                         if (kAny) break;
                     }
