@@ -1,5 +1,7 @@
 #include "candela/accel/intersector.h"
 
+#include <immintrin.h>
+
 #include <chrono>
 
 #include "candela/accel/primitives.h"
@@ -132,6 +134,132 @@ struct FeelerProduct {
     }
 };
 
+// The direct intersector's compact lists: similarity spheres and axis-aligned rectangles.
+struct SimpleSphere {
+    Vec3f center;
+    float radius;
+    uint32_t prim;
+    int shape;
+};
+struct SimpleRect {
+    Vec3f normal, origin;
+    ProjectedRect bounds;
+    int ax, ay;
+    uint32_t prim;
+    int shape;
+    PolygonFrame frame;  // for its hit record
+};
+
+// Up to 16 rays as a structure of arrays, one ray per lane.
+struct PacketRays {
+    alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16], t_min[16], t_max[16];
+};
+
+// test_simple<false> on 16 rays at once, lane i the ray in lane i of `r`: each sphere's
+// sphere_roots_at and intersect_sphere_at choice, then each rectangle's intersect_polygon_rect,
+// in the same order and with the same operations (AVX-512 division and square root are
+// correctly rounded as the scalar ones are, and this file is compiled without contraction into
+// fused multiply-adds), the nearest t so far narrowing each later test. Writes each lane's t and
+// primitive id and returns the lanes that hit.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#endif
+inline __m512 mul(__m512 a, __m512 b) { return _mm512_mul_ps(a, b); }
+inline __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
+inline __m512 sub(__m512 a, __m512 b) { return _mm512_sub_ps(a, b); }
+// dot(a, b) as math.h sums it: (a.x·b.x + a.y·b.y) + a.z·b.z.
+inline __m512 dot3(__m512 ax, __m512 ay, __m512 az, __m512 bx, __m512 by, __m512 bz) {
+    return add(add(mul(ax, bx), mul(ay, by)), mul(az, bz));
+}
+// Bitwise operations on floats with AVX-512F alone (the _ps forms need AVX-512DQ).
+inline __m512 bits_xor(__m512 a, __m512 b) {
+    return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(a), _mm512_castps_si512(b)));
+}
+// The magnitude of a with the sign of b (std::copysign): per bit, sign ? b : a (table 0xAC).
+inline __m512 copysign16(__m512 a, __m512 b) {
+    const __m512i sign = _mm512_set1_epi32(int32_t(0x80000000u));
+    return _mm512_castsi512_ps(_mm512_ternarylogic_epi32(sign, _mm512_castps_si512(a),
+                                                         _mm512_castps_si512(b), 0xAC));
+}
+
+uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
+                   std::span<const SimpleRect> rects, float* t_out, uint32_t* prim_out) {
+    const __m512 ox = _mm512_load_ps(r.ox), oy = _mm512_load_ps(r.oy), oz = _mm512_load_ps(r.oz);
+    const __m512 dx = _mm512_load_ps(r.dx), dy = _mm512_load_ps(r.dy), dz = _mm512_load_ps(r.dz);
+    const __m512 t_min = _mm512_load_ps(r.t_min);
+    __m512 t_best = _mm512_load_ps(r.t_max);
+    __m512i prim = _mm512_set1_epi32(-1);
+    __mmask16 any = 0;
+    const __m512 zero = _mm512_setzero_ps();
+    const __m512 sign = _mm512_castsi512_ps(_mm512_set1_epi32(int32_t(0x80000000u)));
+    const __m512 a = dot3(dx, dy, dz, dx, dy, dz);
+    const __mmask16 a_pos = _mm512_cmp_ps_mask(a, zero, _CMP_GT_OQ);
+    for (const SimpleSphere& s : spheres) {
+        const __m512 fx = sub(ox, _mm512_set1_ps(s.center.x));
+        const __m512 fy = sub(oy, _mm512_set1_ps(s.center.y));
+        const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
+        const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
+        const __m512 ba = _mm512_div_ps(b, a);
+        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)), lz = add(fz, mul(dz, ba));
+        const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
+        const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
+        // Past `if (disc < 0) return false`: NaN goes on, as there.
+        __mmask16 m = a_pos & _mm512_cmp_ps_mask(disc, zero, _CMP_NLT_UQ);
+        if (!m) continue;
+        const __m512 c = sub(dot3(fx, fy, fz, fx, fy, fz), r2);
+        // (maskz: the plain form trips GCC 12's -Wmaybe-uninitialized on _mm512_undefined_ps.)
+        const __m512 root = _mm512_maskz_sqrt_ps(0xFFFF, mul(a, disc));
+        const __m512 q = add(b, copysign16(root, b));
+        const __mmask16 q0 = _mm512_cmp_ps_mask(q, zero, _CMP_EQ_OQ);
+        __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
+        __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
+        const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
+        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1), hi = _mm512_mask_blend_ps(swap, t1, t0);
+        const __mmask16 in0 = _mm512_cmp_ps_mask(lo, t_min, _CMP_GT_OQ) &
+                              _mm512_cmp_ps_mask(lo, t_best, _CMP_LT_OQ);
+        const __mmask16 in1 = _mm512_cmp_ps_mask(hi, t_min, _CMP_GT_OQ) &
+                              _mm512_cmp_ps_mask(hi, t_best, _CMP_LT_OQ);
+        m &= in0 | in1;
+        const __m512 t = _mm512_mask_blend_ps(in0, hi, lo);
+        t_best = _mm512_mask_blend_ps(m, t_best, t);
+        prim = _mm512_mask_blend_epi32(m, prim, _mm512_set1_epi32(int32_t(s.prim)));
+        any |= m;
+    }
+    const __m512 o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
+    for (const SimpleRect& re : rects) {
+        const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
+                     nz = _mm512_set1_ps(re.normal.z);
+        const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
+        const __m512 num = dot3(sub(_mm512_set1_ps(re.origin.x), ox),
+                                sub(_mm512_set1_ps(re.origin.y), oy),
+                                sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
+        const __m512 tt = _mm512_div_ps(num, denom);
+        __mmask16 m = _mm512_cmp_ps_mask(denom, zero, _CMP_NEQ_UQ) &
+                      _mm512_cmp_ps_mask(tt, t_min, _CMP_GT_OQ) &
+                      _mm512_cmp_ps_mask(tt, t_best, _CMP_LT_OQ);
+        if (!m) continue;
+        const __m512 px = add(o[re.ax], mul(d[re.ax], tt)), py = add(o[re.ay], mul(d[re.ay], tt));
+        m &= _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[0]), px, _CMP_LE_OQ) &
+             _mm512_cmp_ps_mask(px, _mm512_set1_ps(re.bounds.hi[0]), _CMP_LT_OQ) &
+             _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[1]), py, _CMP_LE_OQ) &
+             _mm512_cmp_ps_mask(py, _mm512_set1_ps(re.bounds.hi[1]), _CMP_LT_OQ);
+        t_best = _mm512_mask_blend_ps(m, t_best, tt);
+        prim = _mm512_mask_blend_epi32(m, prim, _mm512_set1_epi32(int32_t(re.prim)));
+        any |= m;
+    }
+    _mm512_store_ps(t_out, t_best);
+    _mm512_store_si512(prim_out, prim);
+    return any;
+}
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
 class DirectIntersector final : public Intersector {
 public:
     explicit DirectIntersector(Geometry&& g) : prims_(std::move(g)) {
@@ -198,6 +326,39 @@ public:
     bool intersect_surface(const Ray& ray, Hit* hit) const override {
         PrimHit best;
         if (!nearest(ray, &best, hit)) return false;
+        surface_record(ray, best, hit);
+        return true;
+    }
+
+    // The compact lists' nearest hits for up to 16 rays in the lanes of AVX-512 registers
+    // (nearest16: test_simple's operations in its order, lane by lane, so the same t and
+    // primitive), then each hit's record as intersect_surface makes it.
+    uint32_t intersect_surface_packet(std::span<const Ray> rays, Hit* hit) const override {
+        if (!simple_ || !packet_simd_ || rays.size() > kMaxPacket)
+            return Intersector::intersect_surface_packet(rays, hit);
+        const size_t n = rays.size();
+        PacketRays soa;
+        for (size_t i = 0; i < kMaxPacket; ++i) {
+            const Ray& r = rays[i < n ? i : 0];
+            soa.ox[i] = r.o.x, soa.oy[i] = r.o.y, soa.oz[i] = r.o.z;
+            soa.dx[i] = r.d.x, soa.dy[i] = r.d.y, soa.dz[i] = r.d.z;
+            soa.t_min[i] = r.t_min, soa.t_max[i] = r.t_max;
+        }
+        alignas(64) float t[kMaxPacket];
+        alignas(64) uint32_t prim[kMaxPacket];
+        uint32_t mask = nearest16(soa, simple_spheres_, simple_rects_, t, prim);
+        mask &= n >= 32 ? ~0u : (1u << n) - 1;
+        const uint32_t tested = uint32_t(prims_.live().size());
+        for (size_t i = 0; i < n; ++i) {
+            hit[i].nodes_visited = 0;
+            hit[i].prims_tested = tested;
+            if (mask >> i & 1) surface_record(rays[i], PrimHit{t[i], prim[i], 0, 0}, &hit[i]);
+        }
+        return mask;
+    }
+
+    // intersect_surface's record of the nearest hit `best`.
+    void surface_record(const Ray& ray, const PrimHit& best, Hit* hit) const {
         if (simple_ && best.prim >= first_polygon_) {  // finalize's record, its frame kept
             const uint32_t i = best.prim - first_polygon_;
             const Polygon& pg = prims_.geometry().polygons[i];
@@ -207,11 +368,11 @@ public:
             hit->primitive = i;
             hit->shape = pg.shape;
             surface_polygon(pg, simple_rects_[i].frame, ray, best.t, hit);
-            return true;
+            return;
         }
         if (best.prim < first_sphere_ || best.prim >= first_quadric_) {
             prims_.finalize(ray, best, hit);  // complete at once
-            return true;
+            return;
         }
         const uint32_t i = best.prim - first_sphere_;
         const Sphere& s = prims_.geometry().spheres[i];
@@ -225,7 +386,6 @@ public:
         } else {
             surface_sphere_point(s, ray, best.t, hit);
         }
-        return true;
     }
 
     void complete_hit(const Ray& ray, Hit* hit) const override {
@@ -439,20 +599,7 @@ private:
     PrimitiveSet prims_;
     BuildStats stats_;
     bool simple_ = false;
-    struct SimpleSphere {
-        Vec3f center;
-        float radius;
-        uint32_t prim;
-        int shape;
-    };
-    struct SimpleRect {
-        Vec3f normal, origin;
-        ProjectedRect bounds;
-        int ax, ay;
-        uint32_t prim;
-        int shape;
-        PolygonFrame frame;  // for its hit record
-    };
+    bool packet_simd_ = __builtin_cpu_supports("avx512f");  // nearest16 may run
     std::vector<SimpleSphere> simple_spheres_;
     std::vector<SimpleRect> simple_rects_;
     // PrimitiveSet's id ranges (primitives.h): triangles, spheres, quadrics, disks, polygons,

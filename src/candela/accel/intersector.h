@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -53,6 +54,17 @@ public:
     virtual void complete_hit(const Ray& ray, Hit* hit) const {
         (void)ray;
         (void)hit;
+    }
+    // A packet of at most kMaxPacket rays traced side by side (a pixel's primary rays):
+    // intersect_surface on each ray into hit[i], bit i of the result set where ray i hits —
+    // the very hits and records of the one-ray calls. A structure may test the rays together in
+    // SIMD lanes; by default they are taken one by one.
+    static constexpr size_t kMaxPacket = 16;
+    virtual uint32_t intersect_surface_packet(std::span<const Ray> rays, Hit* hit) const {
+        uint32_t mask = 0;
+        for (size_t i = 0; i < rays.size() && i < kMaxPacket; ++i)
+            if (intersect_surface(rays[i], &hit[i])) mask |= 1u << i;
+        return mask;
     }
     // Shadow feelers through transparent surfaces in one pass, where a structure offers it: into
     // *out the product, over every crossing of a surface by the ray with t in (ray.t_min,

@@ -69,6 +69,14 @@ public:
                 uint64_t node, const PixelSampler& rng, Counters* counters) const {
         accel::Hit hit;
         const bool found = accel_.intersect_surface(ray, &hit);
+        return trace_hit(ray, found, hit, level, weight, media, node, rng, counters);
+    }
+
+    // trace() from the ray's intersection, found by the caller (intersect_surface's answer and
+    // record): the primary rays of a pixel are intersected together.
+    Vec3f trace_hit(const accel::Ray& ray, bool found, accel::Hit& hit, int level, Vec3f weight,
+                    const MediumStack& media, uint64_t node, const PixelSampler& rng,
+                    Counters* counters) const {
         counters->cost += hit.nodes_visited + hit.prims_tested;
         if (!found) return environment_radiance(scene_, ray.d);
         counters->tree_depth = std::max(counters->tree_depth, level + 1);
@@ -270,25 +278,37 @@ public:
                                 ? ws.focus_distance
                                 : length(scene.camera.look_at - scene.camera.position);
 
-        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
-        // sample) key; returns the colour with fog.
-        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
-                          Counters* counters) {
-            const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
+        // One sample from its primary ray's intersection (intersect_surface's answer and record);
+        // returns the colour with fog.
+        auto sample_hit = [&](const accel::Ray& ray, bool found, accel::Hit& hit,
+                              const PixelSampler& rng, Counters* counters) {
             int depth_before = counters->tree_depth;
             counters->tree_depth = 0;
-            Vec3f c = tracer.trace(ray, 0, Vec3f(1), MediumStack{}, 1, rng, counters);
+            Vec3f c = tracer.trace_hit(ray, found, hit, 0, Vec3f(1), MediumStack{}, 1, rng,
+                                       counters);
             if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
-                accel::Hit hit;
-                if (accel->intersect_surface(ray, &hit)) {
-                    const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
+                accel::Hit fog_hit;
+                if (accel->intersect_surface(ray, &fog_hit)) {
+                    const Vec3f pe = transform_point(camera.eye_from_world(), fog_hit.p);
                     c = apply_fog(scene.fog, c, std::fabs(pe.z));
                 }
             }
             counters->tree_depth = std::max(depth_before, counters->tree_depth);
             return c;
         };
+        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
+        // sample) key.
+        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
+                          Counters* counters) {
+            const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
+            accel::Hit hit;
+            const bool found = accel->intersect_surface(ray, &hit);
+            return sample_hit(ray, found, hit, rng, counters);
+        };
 
+        // A pinhole camera's primary rays of one pixel go to the intersector as a packet.
+        const bool packet = !ws.adaptive && !(ws.aperture > 0) &&
+                            size_t(spp) <= accel::Intersector::kMaxPacket;
         const int nx = std::max(1, int(std::sqrt(double(spp))));
         const int ny = (spp + nx - 1) / nx;
         const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
@@ -352,6 +372,27 @@ public:
                         const Vec3f* row1 = row0 + cw;
                         const Vec3f q[4] = {row0[0], row0[1], row1[0], row1[1]};
                         c = square(square, x * grid, y * grid, grid, q, &counters);
+                    } else if (packet) {
+                        // The pixel's primary rays intersected together, then each traced on.
+                        accel::Ray rays[accel::Intersector::kMaxPacket];
+                        for (int k = 0; k < spp; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k));
+                            Vec2f j{0.5f, 0.5f};
+                            if (spp > 1) {
+                                const Vec2f u = rng.uniform2(kDimPixel);
+                                j = {(float(k % nx) + u.x) / float(nx),
+                                     (float(k / nx) + u.y) / float(ny)};
+                            }
+                            rays[k] = camera.ray(float(x) + j.x, float(y) + j.y);
+                        }
+                        accel::Hit hits[accel::Intersector::kMaxPacket];
+                        const uint32_t found =
+                            accel->intersect_surface_packet({rays, size_t(spp)}, hits);
+                        for (int k = 0; k < spp; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k));
+                            c += sample_hit(rays[k], found >> k & 1, hits[k], rng, &counters);
+                        }
+                        c = c / float(spp);
                     } else {
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
