@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -232,6 +233,7 @@ TEST(Accel, EveryStructureMatchesBruteForceOnMixedShapes) {
 }
 
 bool same_vec(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+bool same_bits(Vec3f a, Vec3f b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // The few-primitive path of make_intersector(kBvh) (make_direct_intersector, any count here):
 // bit for bit the brute intersector's hits, occluded() agreeing, and its lazy records — the hit
@@ -399,6 +401,57 @@ TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
     }
     EXPECT_GT(hits, 5000);
     EXPECT_GT(through, 500);
+}
+
+// A packet of up to 16 rays (the direct intersector's AVX-512 lanes over its compact lists) finds
+// what intersect_surface finds ray by ray, bit for bit: t, the surface, its point and normals —
+// also for rays that start on a surface, a zero direction, empty intervals, partial packets.
+TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
+    Geometry g;
+    append_rectangle(g, {-8, 0, -10}, {16, 0, 0}, {0, 0, 16}, 0);
+    append_sphere(g, {1.2f, 1.2f, -1.2f}, 1.2f, {}, 1);
+    append_sphere(g, {-0.5f, 1, 1.2f}, 0.9f, {}, 2);
+    append_rectangle(g, {-3, 0, -3}, {0, 3, 0}, {6, 0, 0}, 3);  // a wall in z = −3
+    append_sphere(g, {0, 0, 0}, 1, translate({0.5f, 2.5f, 0}) * scale({0.5f, 0.5f, 0.5f}), 4);
+    auto direct = make_direct_intersector(Geometry(g));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-4, 4);
+    int hits = 0;
+    for (int round = 0; round < 3000; ++round) {
+        const size_t n = 1 + size_t(round) % Intersector::kMaxPacket;
+        Ray rays[Intersector::kMaxPacket];
+        for (size_t i = 0; i < n; ++i) {
+            const Vec3f o{u(rng), u(rng) + 2, u(rng)}, target{u(rng) / 2, u(rng) / 2 + 1, u(rng) / 2};
+            rays[i] = Ray(o, target - o, 0, (round + int(i)) % 3 ? INFINITY : 1.0f);
+            switch ((round * 7 + int(i)) % 23) {
+                case 0: rays[i].d = Vec3f(0); break;                     // no direction
+                case 1: rays[i].t_min = rays[i].t_max = 0.5f; break;     // empty interval
+                case 2: rays[i].o = {0.3f, 0, 0.2f}; break;              // on the floor
+                case 3: rays[i].o = {1.2f, 2.4f, -1.2f}; break;          // on a sphere
+                case 4: rays[i].d = {u(rng), 0, u(rng)}; break;          // parallel to the floor
+                default: break;
+            }
+        }
+        Hit packet[Intersector::kMaxPacket];
+        const uint32_t found = direct->intersect_surface_packet({rays, n}, packet);
+        ASSERT_EQ(found >> n, 0u);
+        for (size_t i = 0; i < n; ++i) {
+            Hit one;
+            const bool h = direct->intersect_surface(rays[i], &one);
+            ASSERT_EQ(h, bool(found >> i & 1)) << round << " " << i;
+            EXPECT_EQ(one.prims_tested, packet[i].prims_tested);
+            if (!h) continue;
+            ++hits;
+            ASSERT_TRUE(same_bits(Vec3f(one.t), Vec3f(packet[i].t))) << round << " " << i;
+            EXPECT_EQ(one.shape, packet[i].shape);
+            EXPECT_EQ(one.primitive, packet[i].primitive);
+            EXPECT_EQ(one.kind, packet[i].kind);
+            EXPECT_TRUE(same_bits(one.p, packet[i].p));
+            EXPECT_TRUE(same_bits(one.ng, packet[i].ng));
+            EXPECT_TRUE(same_bits(one.ns, packet[i].ns));
+        }
+    }
+    EXPECT_GT(hits, 10000);
 }
 
 // A feeler sees through at most kMaxFeelerCrossings surfaces, in the compact and the general

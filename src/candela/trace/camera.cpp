@@ -1,5 +1,7 @@
 #include "candela/trace/camera.h"
 
+#include <immintrin.h>
+
 #include <cmath>
 
 #include "candela/core/error.h"
@@ -8,7 +10,8 @@ namespace candela::trace {
 
 CameraRays::CameraRays(const scene::Camera& cam, int width, int height)
     : width_(width), height_(height), z_near_(cam.z_near), z_far_(cam.z_far),
-      perspective_(cam.projection == scene::Camera::Projection::kPerspective) {
+      perspective_(cam.projection == scene::Camera::Projection::kPerspective),
+      simd_(__builtin_cpu_supports("avx512f")) {
     const float aspect = cam.aspect > 0 ? cam.aspect : float(width) / float(height);
     eye_from_world_ = cam.eye_from_world();
     if (!invert(eye_from_world_, &world_from_eye_)) throw Error("camera: singular view matrix");
@@ -40,6 +43,68 @@ accel::Ray CameraRays::ray(float x, float y) const {
     };
     const Vec3f pa = point(a), pb = point(b);
     return accel::Ray(pa, pb - pa, 0, 1);
+}
+
+namespace {
+
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#endif
+// p / h[3], as operator/ takes it (p · (1/h[3])), where h[3] is neither 1 nor 0.
+inline void homogeneous_divide(__m512* h) {
+    const __m512 one = _mm512_set1_ps(1);
+    const __mmask16 m = _mm512_cmp_ps_mask(h[3], one, _CMP_NEQ_UQ) &
+                        _mm512_cmp_ps_mask(h[3], _mm512_setzero_ps(), _CMP_NEQ_UQ);
+    const __m512 inv = _mm512_div_ps(one, h[3]);
+    for (int k = 0; k < 3; ++k) h[k] = _mm512_mask_mul_ps(h[k], m, h[k], inv);
+}
+
+// CameraRays::ray on 16 lanes: x, y in, origins and directions out as arrays of 16; the
+// constants as ray() has them (column, near, far, w per row).
+void rays16(const float* xs, const float* ys, float width, float height, const float (*column)[4],
+            const float* near, const float* far, const float* w, float (*o)[16],
+            float (*d)[16]) {
+    const __m512 one = _mm512_set1_ps(1), two = _mm512_set1_ps(2);
+    const __m512 nx = _mm512_sub_ps(
+        _mm512_div_ps(_mm512_mul_ps(two, _mm512_loadu_ps(xs)), _mm512_set1_ps(width)), one);
+    const __m512 ny = _mm512_sub_ps(
+        one, _mm512_div_ps(_mm512_mul_ps(two, _mm512_loadu_ps(ys)), _mm512_set1_ps(height)));
+    __m512 a[4], b[4];
+    for (int r = 0; r < 4; ++r) {
+        const __m512 xy = _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(column[0][r]), nx),
+                                        _mm512_mul_ps(_mm512_set1_ps(column[1][r]), ny));
+        a[r] = _mm512_add_ps(_mm512_add_ps(xy, _mm512_set1_ps(near[r])), _mm512_set1_ps(w[r]));
+        b[r] = _mm512_add_ps(_mm512_add_ps(xy, _mm512_set1_ps(far[r])), _mm512_set1_ps(w[r]));
+    }
+    homogeneous_divide(a);
+    homogeneous_divide(b);
+    for (int k = 0; k < 3; ++k) {
+        _mm512_store_ps(o[k], a[k]);
+        _mm512_store_ps(d[k], _mm512_sub_ps(b[k], a[k]));
+    }
+}
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
+}  // namespace
+
+void CameraRays::rays(const float* x, const float* y, size_t n, accel::Ray* out) const {
+    if (!simd_ || n > 16) {
+        for (size_t i = 0; i < n; ++i) out[i] = ray(x[i], y[i]);
+        return;
+    }
+    float xs[16] = {}, ys[16] = {};
+    for (size_t i = 0; i < n; ++i) xs[i] = x[i], ys[i] = y[i];
+    alignas(64) float o[3][16], d[3][16];
+    rays16(xs, ys, float(width_), float(height_), column_, near_, far_, w_, o, d);
+    for (size_t i = 0; i < n; ++i)
+        out[i] = accel::Ray({o[0][i], o[1][i], o[2][i]}, {d[0][i], d[1][i], d[2][i]}, 0, 1);
 }
 
 accel::Ray CameraRays::lens_ray(float x, float y, Vec2f lens, float aperture, float focus) const {

@@ -7,6 +7,8 @@
 // point of the pinhole ray at eye-space depth `focus`; perspective cameras only.
 #pragma once
 
+#include <cstddef>
+
 #include "candela/accel/ray.h"
 #include "candela/scene/scene.h"
 
@@ -18,6 +20,9 @@ public:
     CameraRays(const scene::Camera& camera, int width, int height);
 
     accel::Ray ray(float x, float y) const;
+    // ray(x[i], y[i]) into out[i] for i < n ≤ 16: the same rays, computed side by side in
+    // AVX-512 lanes where the CPU has them (the same operations, correctly rounded alike).
+    void rays(const float* x, const float* y, size_t n, accel::Ray* out) const;
     // lens in [0,1)² (stratified or random); maps concentrically onto the lens disk.
     accel::Ray lens_ray(float x, float y, Vec2f lens, float aperture, float focus) const;
 
@@ -33,6 +38,7 @@ private:
     int width_, height_;
     float z_near_, z_far_;
     bool perspective_;
+    bool simd_;  // rays() may use AVX-512
 };
 
 // Shirley & Chiu's concentric map of the unit square onto the unit disk ("A Low Distortion Map

@@ -30,3 +30,7 @@ list(APPEND CANDELA_TEST_SOURCES
 # The independent and Owen-scrambled Sobol samplers (trace/sampler.h).
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/sampler_test.cpp)
+# The AVX-512 lanes of camera.cpp (CameraRays::rays) must round as the scalar code does: no
+# contraction of a product and a sum into one fused multiply-add, which AVX-512F offers.
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/camera.cpp PROPERTIES
+                            COMPILE_OPTIONS -ffp-contract=off)

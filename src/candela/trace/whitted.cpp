@@ -374,7 +374,7 @@ public:
                         c = square(square, x * grid, y * grid, grid, q, &counters);
                     } else if (packet) {
                         // The pixel's primary rays intersected together, then each traced on.
-                        accel::Ray rays[accel::Intersector::kMaxPacket];
+                        float fx[accel::Intersector::kMaxPacket], fy[accel::Intersector::kMaxPacket];
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
                             Vec2f j{0.5f, 0.5f};
@@ -383,8 +383,11 @@ public:
                                 j = {(float(k % nx) + u.x) / float(nx),
                                      (float(k / nx) + u.y) / float(ny)};
                             }
-                            rays[k] = camera.ray(float(x) + j.x, float(y) + j.y);
+                            fx[k] = float(x) + j.x;
+                            fy[k] = float(y) + j.y;
                         }
+                        accel::Ray rays[accel::Intersector::kMaxPacket];
+                        camera.rays(fx, fy, size_t(spp), rays);
                         accel::Hit hits[accel::Intersector::kMaxPacket];
                         const uint32_t found =
                             accel->intersect_surface_packet({rays, size_t(spp)}, hits);

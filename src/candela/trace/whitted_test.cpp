@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "candela/core/parallel.h"
 #include "candela/io/load.h"
 #include "candela/raster/renderer.h"
+#include "candela/trace/camera.h"
 #include "candela/trace/optics.h"
 #include "candela/trace/sampler.h"
 #include "candela/trace/whitted.h"
@@ -71,6 +74,40 @@ TEST(Optics, ReflectRefractFresnel) {
     EXPECT_EQ(fresnel_exact(std::cos(radians(60)), 1.5f, 1), 1.0f);
     EXPECT_EQ(fresnel_schlick(std::cos(radians(60)), 1.5f, 1), 1.0f);
     EXPECT_NEAR(fresnel_exact(0, 1, 1.5f), 1.0f, 1e-5f);  // grazing
+}
+
+// The same bits, float for float.
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// CameraRays::rays (AVX-512 lanes where the CPU has them) gives ray()'s very rays: the packet
+// path of the Whitted renderer relies on it for byte-identical images.
+TEST(CameraRays, PacketEqualsOneByOne) {
+    scene::Camera cam;
+    cam.position = {0, 1.6f, 6.5f};
+    cam.look_at = {0.3f, 1.0f, 0};
+    cam.fov_y_deg = 40;
+    const CameraRays camera(cam, 1920, 1080);
+    std::mt19937 gen(7);
+    std::uniform_real_distribution<float> ux(0, 1920), uy(0, 1080);
+    for (size_t n : {1, 5, 16}) {
+        for (int round = 0; round < 200; ++round) {
+            float x[16], y[16];
+            for (size_t i = 0; i < n; ++i) x[i] = ux(gen), y[i] = uy(gen);
+            if (round == 0) x[0] = 0, y[0] = 0, x[n - 1] = 1920, y[n - 1] = 1080;
+            accel::Ray out[16];
+            camera.rays(x, y, n, out);
+            for (size_t i = 0; i < n; ++i) {
+                const accel::Ray r = camera.ray(x[i], y[i]);
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_TRUE(same_bits(out[i].o[k], r.o[k])) << x[i] << " " << y[i] << " " << k;
+                    ASSERT_TRUE(same_bits(out[i].d[k], r.d[k]))
+                        << x[i] << " " << y[i] << " " << k << " " << out[i].d[k] << " " << r.d[k] << " n " << n << " i " << i;
+                }
+                EXPECT_EQ(out[i].t_min, r.t_min);
+                EXPECT_EQ(out[i].t_max, r.t_max);
+            }
+        }
+    }
 }
 
 TEST(Optics, MediumStack) {
