@@ -363,6 +363,19 @@ public:
             }
 
             for (int y = y0; y < y1; ++y) {
+                // The row's centre rays (the film's depth and normal and the geometric AOVs),
+                // intersected as one packet.
+                static_assert(kTile <= int(accel::Intersector::kMaxPacket));
+                float cx[kTile], cy[kTile];
+                for (int x = x0; x < x1; ++x) {
+                    cx[x - x0] = float(x) + 0.5f;
+                    cy[x - x0] = float(y) + 0.5f;
+                }
+                accel::Ray centre[kTile];
+                camera.rays(cx, cy, size_t(x1 - x0), centre);
+                accel::Hit centre_hit[kTile];
+                const uint32_t centre_found =
+                    accel->intersect_surface_packet({centre, size_t(x1 - x0)}, centre_hit);
                 for (int x = x0; x < x1; ++x) {
                     const size_t i = size_t(y) * w + x;
                     Counters counters;
@@ -416,9 +429,9 @@ public:
                     if (!cost.empty()) cost[i] = counters.cost;
 
                     // The film's depth and normal and the geometric AOVs: the centre ray.
-                    const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
-                    accel::Hit hit;
-                    if (!accel->intersect_surface(ray, &hit)) continue;
+                    if (!(centre_found >> (x - x0) & 1)) continue;
+                    const accel::Ray& ray = centre[x - x0];
+                    accel::Hit& hit = centre_hit[x - x0];
                     if (aov == Aov::kUv) accel->complete_hit(ray, &hit);
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
