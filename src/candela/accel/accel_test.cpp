@@ -405,7 +405,8 @@ TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
 
 // A packet of up to 16 rays (the direct intersector's AVX-512 lanes over its compact lists) finds
 // what intersect_surface finds ray by ray, bit for bit: t, the surface, its point and normals —
-// also for rays that start on a surface, a zero direction, empty intervals, partial packets.
+// also for rays that start on a surface, a zero direction, empty intervals, partial packets; and
+// as shadow feelers, transmittance's products.
 TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
     Geometry g;
     append_rectangle(g, {-8, 0, -10}, {16, 0, 0}, {0, 0, 16}, 0);
@@ -414,9 +415,11 @@ TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
     append_rectangle(g, {-3, 0, -3}, {0, 3, 0}, {6, 0, 0}, 3);  // a wall in z = −3
     append_sphere(g, {0, 0, 0}, 1, translate({0.5f, 2.5f, 0}) * scale({0.5f, 0.5f, 0.5f}), 4);
     auto direct = make_direct_intersector(Geometry(g));
+    const std::vector<Vec3f> kt = {Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f},
+                                   {0.8f, 0.9f, 1}};
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-4, 4);
-    int hits = 0;
+    int hits = 0, through = 0, blocked = 0;
     for (int round = 0; round < 3000; ++round) {
         const size_t n = 1 + size_t(round) % Intersector::kMaxPacket;
         Ray rays[Intersector::kMaxPacket];
@@ -450,8 +453,22 @@ TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
             EXPECT_TRUE(same_bits(one.ng, packet[i].ng));
             EXPECT_TRUE(same_bits(one.ns, packet[i].ns));
         }
+        // The same rays as shadow feelers: transmittance_packet's products are transmittance's.
+        for (int ignore : {-1, 2}) {
+            Vec3f out[Intersector::kMaxPacket];
+            ASSERT_TRUE(direct->transmittance_packet({rays, n}, kt, ignore, out));
+            for (size_t i = 0; i < n; ++i) {
+                Vec3f one;
+                ASSERT_TRUE(direct->transmittance(rays[i], kt, ignore, &one));
+                ASSERT_TRUE(same_bits(one, out[i])) << round << " " << i << " " << ignore;
+                if (max_component(one) > 0 && max_component(one) < 1) ++through;
+                if (max_component(one) == 0) ++blocked;
+            }
+        }
     }
     EXPECT_GT(hits, 10000);
+    EXPECT_GT(through, 2000);
+    EXPECT_GT(blocked, 2000);
 }
 
 // A feeler sees through at most kMaxFeelerCrossings surfaces, in the compact and the general

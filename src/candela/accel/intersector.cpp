@@ -47,6 +47,8 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, const Geometry& geometr
 // Below this many primitives a tree only adds traversal to the tests it cannot avoid (Whitted's
 // three-primitive scene: 13 % fewer instructions tested directly, the same image).
 constexpr size_t kDirectPrimitives = 8;
+// The most spheres (or rectangles) the packet feelers' lane masks are kept for.
+constexpr size_t kMaxDirect = kDirectPrimitives;
 
 std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
     switch (kind) {
@@ -254,6 +256,71 @@ uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
     _mm512_store_si512(prim_out, prim);
     return any;
 }
+
+// The lanes with t in (t_min, t_max).
+inline __mmask16 inside(__m512 t, __m512 t_min, __m512 t_max) {
+    return _mm512_cmp_ps_mask(t, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(t, t_max, _CMP_LT_OQ);
+}
+
+// The crossings of 16 feelers with the compact lists, lane by lane as transmittance_simple
+// counts them over (t_min, t_max): for sphere j, the lanes that cross it at least once into
+// once[j] and twice into twice[j] (sphere_crossings_at's answer: 0, 1 or 2); for rectangle j,
+// the lanes that cross it into rect[j] (intersect_polygon_rect). Operations as in nearest16.
+void crossings16(const PacketRays& r, std::span<const SimpleSphere> spheres,
+                 std::span<const SimpleRect> rects, uint16_t* once, uint16_t* twice,
+                 uint16_t* rect) {
+    const __m512 ox = _mm512_load_ps(r.ox), oy = _mm512_load_ps(r.oy), oz = _mm512_load_ps(r.oz);
+    const __m512 dx = _mm512_load_ps(r.dx), dy = _mm512_load_ps(r.dy), dz = _mm512_load_ps(r.dz);
+    const __m512 t_min = _mm512_load_ps(r.t_min), t_max = _mm512_load_ps(r.t_max);
+    const __m512 zero = _mm512_setzero_ps();
+    const __m512 sign = _mm512_castsi512_ps(_mm512_set1_epi32(int32_t(0x80000000u)));
+    const __m512 a = dot3(dx, dy, dz, dx, dy, dz);
+    const __mmask16 a_pos = _mm512_cmp_ps_mask(a, zero, _CMP_GT_OQ);
+    for (size_t j = 0; j < spheres.size(); ++j) {
+        const SimpleSphere& s = spheres[j];
+        once[j] = twice[j] = 0;
+        const __m512 fx = sub(ox, _mm512_set1_ps(s.center.x));
+        const __m512 fy = sub(oy, _mm512_set1_ps(s.center.y));
+        const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
+        const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
+        const __m512 ba = _mm512_div_ps(b, a);
+        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)), lz = add(fz, mul(dz, ba));
+        const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
+        const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
+        const __mmask16 m = a_pos & _mm512_cmp_ps_mask(disc, zero, _CMP_NLT_UQ);
+        if (!m) continue;
+        const __m512 c = sub(dot3(fx, fy, fz, fx, fy, fz), r2);
+        const __m512 root = _mm512_maskz_sqrt_ps(0xFFFF, mul(a, disc));
+        const __m512 q = add(b, copysign16(root, b));
+        const __mmask16 q0 = _mm512_cmp_ps_mask(q, zero, _CMP_EQ_OQ);
+        const __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
+        const __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
+        const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
+        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1), hi = _mm512_mask_blend_ps(swap, t1, t0);
+        const __mmask16 in0 = inside(lo, t_min, t_max), in1 = inside(hi, t_min, t_max);
+        once[j] = m & (in0 | in1);
+        twice[j] = m & in0 & _mm512_cmp_ps_mask(hi, lo, _CMP_GT_OQ) &
+                   _mm512_cmp_ps_mask(hi, t_max, _CMP_LT_OQ);
+    }
+    const __m512 o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
+    for (size_t j = 0; j < rects.size(); ++j) {
+        const SimpleRect& re = rects[j];
+        const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
+                     nz = _mm512_set1_ps(re.normal.z);
+        const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
+        const __m512 num = dot3(sub(_mm512_set1_ps(re.origin.x), ox),
+                                sub(_mm512_set1_ps(re.origin.y), oy),
+                                sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
+        const __m512 tt = _mm512_div_ps(num, denom);
+        __mmask16 m = _mm512_cmp_ps_mask(denom, zero, _CMP_NEQ_UQ) & inside(tt, t_min, t_max);
+        const __m512 px = add(o[re.ax], mul(d[re.ax], tt)), py = add(o[re.ay], mul(d[re.ay], tt));
+        m &= _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[0]), px, _CMP_LE_OQ) &
+             _mm512_cmp_ps_mask(px, _mm512_set1_ps(re.bounds.hi[0]), _CMP_LT_OQ) &
+             _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[1]), py, _CMP_LE_OQ) &
+             _mm512_cmp_ps_mask(py, _mm512_set1_ps(re.bounds.hi[1]), _CMP_LT_OQ);
+        rect[j] = m;
+    }
+}
 #if defined(__clang__)
 #pragma clang attribute pop
 #else
@@ -338,12 +405,7 @@ public:
             return Intersector::intersect_surface_packet(rays, hit);
         const size_t n = rays.size();
         PacketRays soa;
-        for (size_t i = 0; i < kMaxPacket; ++i) {
-            const Ray& r = rays[i < n ? i : 0];
-            soa.ox[i] = r.o.x, soa.oy[i] = r.o.y, soa.oz[i] = r.o.z;
-            soa.dx[i] = r.d.x, soa.dy[i] = r.d.y, soa.dz[i] = r.d.z;
-            soa.t_min[i] = r.t_min, soa.t_max[i] = r.t_max;
-        }
+        to_lanes(rays, &soa);
         alignas(64) float t[kMaxPacket];
         alignas(64) uint32_t prim[kMaxPacket];
         uint32_t mask = nearest16(soa, simple_spheres_, simple_rects_, t, prim);
@@ -355,6 +417,16 @@ public:
             if (mask >> i & 1) surface_record(rays[i], PrimHit{t[i], prim[i], 0, 0}, &hit[i]);
         }
         return mask;
+    }
+
+    // Rays into lanes, the unused lanes filled with the first ray (their answers ignored).
+    static void to_lanes(std::span<const Ray> rays, PacketRays* soa) {
+        for (size_t i = 0; i < kMaxPacket; ++i) {
+            const Ray& r = rays[i < rays.size() ? i : 0];
+            soa->ox[i] = r.o.x, soa->oy[i] = r.o.y, soa->oz[i] = r.o.z;
+            soa->dx[i] = r.d.x, soa->dy[i] = r.d.y, soa->dz[i] = r.d.z;
+            soa->t_min[i] = r.t_min, soa->t_max[i] = r.t_max;
+        }
     }
 
     // intersect_surface's record of the nearest hit `best`.
@@ -451,6 +523,32 @@ public:
             if (intersect_plane(pl, ray, t_min, t_max, &t) && !f.cross(pl.shape))
                 return *out = Vec3f(0), true;
         *out = f.s;
+        return true;
+    }
+
+    // transmittance_simple for up to 16 feelers: their crossings counted side by side
+    // (crossings16), then each lane's product taken over them in transmittance_simple's order.
+    bool transmittance_packet(std::span<const Ray> rays, std::span<const Vec3f> transmission,
+                              int ignore, Vec3f* out) const override {
+        if (!simple_ || !packet_simd_ || rays.size() > kMaxPacket ||
+            simple_spheres_.size() > kMaxDirect || simple_rects_.size() > kMaxDirect)
+            return Intersector::transmittance_packet(rays, transmission, ignore, out);
+        PacketRays soa;
+        to_lanes(rays, &soa);
+        uint16_t once[kMaxDirect], twice[kMaxDirect], rect[kMaxDirect];
+        crossings16(soa, simple_spheres_, simple_rects_, once, twice, rect);
+        for (size_t i = 0; i < rays.size(); ++i) {
+            FeelerProduct f{transmission, ignore};
+            bool through = true;
+            for (size_t j = 0; j < simple_spheres_.size() && through; ++j) {
+                const int shape = simple_spheres_[j].shape;
+                if (once[j] >> i & 1)
+                    through = f.cross(shape) && (!(twice[j] >> i & 1) || f.cross(shape));
+            }
+            for (size_t j = 0; j < simple_rects_.size() && through; ++j)
+                if (rect[j] >> i & 1) through = f.cross(simple_rects_[j].shape);
+            out[i] = through ? f.s : Vec3f(0);
+        }
         return true;
     }
 

@@ -82,6 +82,16 @@ public:
         (void)out;
         return false;
     }
+    // transmittance() for a packet of at most kMaxPacket feelers, into out[i] for rays[i] (the
+    // same products); false where the structure does not offer it. A structure may take the
+    // feelers together in SIMD lanes; by default they are taken one by one.
+    virtual bool transmittance_packet(std::span<const Ray> rays,
+                                      std::span<const Vec3f> transmission, int ignore,
+                                      Vec3f* out) const {
+        for (size_t i = 0; i < rays.size(); ++i)
+            if (!transmittance(rays[i], transmission, ignore, &out[i])) return false;
+        return true;
+    }
     virtual Kind kind() const = 0;
     virtual BuildStats stats() const = 0;
     // The geometry this structure was built over (its own copy).

@@ -74,9 +74,11 @@ public:
 
     // trace() from the ray's intersection, found by the caller (intersect_surface's answer and
     // record): the primary rays of a pixel are intersected together.
+    // `shadows`, where not null: the hit's shadow factors, light by light, as shadow() gives them
+    // (primary_shadows).
     Vec3f trace_hit(const accel::Ray& ray, bool found, accel::Hit& hit, int level, Vec3f weight,
                     const MediumStack& media, uint64_t node, const PixelSampler& rng,
-                    Counters* counters) const {
+                    Counters* counters, const Vec3f* shadows = nullptr) const {
         counters->cost += hit.nodes_visited + hit.prims_tested;
         if (!found) return environment_radiance(scene_, ray.d);
         counters->tree_depth = std::max(counters->tree_depth, level + 1);
@@ -84,7 +86,7 @@ public:
         const Vec3f d = normalize(ray.d);
         const SurfacePoint sp = surface_point(ls_, hit, d);
         if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
-        const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters));
+        const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters, shadows));
         const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
                               emitter_[size_t(hit.shape)];
         const scene::Material* m = sp.material;
@@ -155,11 +157,45 @@ public:
         return c;
     }
 
+    // The most lights whose shadow factors primary_shadows takes for a packet.
+    static constexpr size_t kPacketLights = 4;
+
+    // The shadow factors of a packet's hits (bit k of `found`: hits[k] is one), out[i][k] for
+    // light i: what shadow() gives each hit, its feelers taken as a packet by the intersector
+    // (Intersector::transmittance_packet). False where that does not apply: shadows off, opaque
+    // shadows, an area light of several samples, more than kPacketLights lights, or a structure
+    // without packet feelers.
+    bool primary_shadows(const accel::Hit* hits, uint32_t found, size_t n,
+                         Vec3f (*out)[accel::Intersector::kMaxPacket]) const {
+        if (!ws_.shadows || !ws_.transmissive_shadows || lights_.size() > kPacketLights)
+            return false;
+        for (const ShadowLight& L : lights_)
+            if (L.type == scene::LightType::kArea && ws_.area_light_samples > 1) return false;
+        size_t lane[accel::Intersector::kMaxPacket], m = 0;
+        for (size_t k = 0; k < n; ++k)
+            if (found >> k & 1) lane[m++] = k;
+        if (m == 0) return true;
+        for (size_t i = 0; i < lights_.size(); ++i) {
+            const ShadowLight& L = lights_[i];
+            accel::Ray rays[accel::Intersector::kMaxPacket];
+            for (size_t j = 0; j < m; ++j) {
+                const accel::Hit& h = hits[lane[j]];
+                rays[j] = L.type == scene::LightType::kDirectional
+                              ? accel::spawn_ray(h.p, h.ng, -L.direction)
+                              : accel::spawn_ray_to(h.p, h.ng, L.position);
+            }
+            Vec3f s[accel::Intersector::kMaxPacket];
+            if (!accel_.transmittance_packet({rays, m}, shape_kt_, L.shape, s)) return false;
+            for (size_t j = 0; j < m; ++j) out[i][lane[j]] = s[j];
+        }
+        return true;
+    }
+
 private:
     // The local term: emission, ambient, and each light times its shadow factor; area lights
     // with n > 1 as n×n stratified point lights over the quad (Cook 1984's soft shadows).
     Vec3f direct(const accel::Hit& hit, const SurfacePoint& sp, uint64_t node,
-                 const PixelSampler& rng, Counters* counters) const {
+                 const PixelSampler& rng, Counters* counters, const Vec3f* shadows) const {
         if (!ws_.shadows) return local_unshadowed(ls_, sp);
         Vec3f c = shading::emission_and_ambient(ls_.model, *sp.gl);
         for (size_t i = 0; i < lights_.size(); ++i) {
@@ -171,7 +207,12 @@ private:
                 const Vec3f lc =
                     shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
-                c += lc * shadow(hit, L, L.position, counters);
+                if (shadows) {
+                    counters->cost += feeler_cost_;
+                    c += lc * shadows[i];
+                } else {
+                    c += lc * shadow(hit, L, L.position, counters);
+                }
                 continue;
             }
             Vec3f sum;
@@ -281,11 +322,12 @@ public:
         // One sample from its primary ray's intersection (intersect_surface's answer and record);
         // returns the colour with fog.
         auto sample_hit = [&](const accel::Ray& ray, bool found, accel::Hit& hit,
-                              const PixelSampler& rng, Counters* counters) {
+                              const PixelSampler& rng, Counters* counters,
+                              const Vec3f* shadows = nullptr) {
             int depth_before = counters->tree_depth;
             counters->tree_depth = 0;
             Vec3f c = tracer.trace_hit(ray, found, hit, 0, Vec3f(1), MediumStack{}, 1, rng,
-                                       counters);
+                                       counters, shadows);
             if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
                 accel::Hit fog_hit;
                 if (accel->intersect_surface(ray, &fog_hit)) {
@@ -404,9 +446,16 @@ public:
                         accel::Hit hits[accel::Intersector::kMaxPacket];
                         const uint32_t found =
                             accel->intersect_surface_packet({rays, size_t(spp)}, hits);
+                        // Their shadow feelers too, where the tracer can take them so.
+                        Vec3f shadows[Tracer::kPacketLights][accel::Intersector::kMaxPacket];
+                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp), shadows);
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
-                            c += sample_hit(rays[k], found >> k & 1, hits[k], rng, &counters);
+                            Vec3f s[Tracer::kPacketLights];
+                            if (packed)
+                                for (size_t l = 0; l < scene.lights.size(); ++l) s[l] = shadows[l][k];
+                            c += sample_hit(rays[k], found >> k & 1, hits[k], rng, &counters,
+                                            packed ? s : nullptr);
                         }
                         c = c / float(spp);
                     } else {
