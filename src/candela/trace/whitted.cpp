@@ -165,8 +165,11 @@ public:
     // (Intersector::transmittance_packet). False where that does not apply: shadows off, opaque
     // shadows, an area light of several samples, more than kPacketLights lights, or a structure
     // without packet feelers.
+    // `rays` and `s`: room for kMaxPacket feelers and their factors (the caller's, so that they
+    // are not constructed afresh for every pixel).
     bool primary_shadows(const accel::Hit* hits, uint32_t found, size_t n,
-                         Vec3f (*out)[accel::Intersector::kMaxPacket]) const {
+                         Vec3f (*out)[accel::Intersector::kMaxPacket], accel::Ray* rays,
+                         Vec3f* s) const {
         if (!ws_.shadows || !ws_.transmissive_shadows || lights_.size() > kPacketLights)
             return false;
         for (const ShadowLight& L : lights_)
@@ -177,14 +180,12 @@ public:
         if (m == 0) return true;
         for (size_t i = 0; i < lights_.size(); ++i) {
             const ShadowLight& L = lights_[i];
-            accel::Ray rays[accel::Intersector::kMaxPacket];
             for (size_t j = 0; j < m; ++j) {
                 const accel::Hit& h = hits[lane[j]];
                 rays[j] = L.type == scene::LightType::kDirectional
                               ? accel::spawn_ray(h.p, h.ng, -L.direction)
                               : accel::spawn_ray_to(h.p, h.ng, L.position);
             }
-            Vec3f s[accel::Intersector::kMaxPacket];
             if (!accel_.transmittance_packet({rays, m}, shape_kt_, L.shape, s)) return false;
             for (size_t j = 0; j < m; ++j) out[i][lane[j]] = s[j];
         }
@@ -394,6 +395,19 @@ public:
                         self(self, X + hs, Y + hs, hs, q3, counters)) *
                        0.25f;
             };
+            // The packets' rays, hits and shadow factors, made once per tile (a Hit and a Ray
+            // initialise their members). A lazy record may leave a sphere hit's uv and
+            // derivatives as an earlier pixel had them: they are read only after complete_hit.
+            struct Packet {
+                accel::Ray rays[accel::Intersector::kMaxPacket];
+                accel::Hit hits[accel::Intersector::kMaxPacket];
+                Vec3f shadows[Tracer::kPacketLights][accel::Intersector::kMaxPacket];
+                accel::Ray feelers[accel::Intersector::kMaxPacket];
+                Vec3f factors[accel::Intersector::kMaxPacket];
+                accel::Ray centre[kTile];
+                accel::Hit centre_hit[kTile];
+            };
+            Packet pk;
             std::vector<Vec3f> corners;
             const int cw = x1 - x0 + 1;
             if (ws.adaptive) {
@@ -413,9 +427,9 @@ public:
                     cx[x - x0] = float(x) + 0.5f;
                     cy[x - x0] = float(y) + 0.5f;
                 }
-                accel::Ray centre[kTile];
+                accel::Ray* centre = pk.centre;
                 camera.rays(cx, cy, size_t(x1 - x0), centre);
-                accel::Hit centre_hit[kTile];
+                accel::Hit* centre_hit = pk.centre_hit;
                 const uint32_t centre_found =
                     accel->intersect_surface_packet({centre, size_t(x1 - x0)}, centre_hit);
                 for (int x = x0; x < x1; ++x) {
@@ -441,14 +455,15 @@ public:
                             fx[k] = float(x) + j.x;
                             fy[k] = float(y) + j.y;
                         }
-                        accel::Ray rays[accel::Intersector::kMaxPacket];
+                        accel::Ray* rays = pk.rays;
                         camera.rays(fx, fy, size_t(spp), rays);
-                        accel::Hit hits[accel::Intersector::kMaxPacket];
+                        accel::Hit* hits = pk.hits;
                         const uint32_t found =
                             accel->intersect_surface_packet({rays, size_t(spp)}, hits);
                         // Their shadow feelers too, where the tracer can take them so.
-                        Vec3f shadows[Tracer::kPacketLights][accel::Intersector::kMaxPacket];
-                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp), shadows);
+                        auto& shadows = pk.shadows;
+                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp), shadows,
+                                                                   pk.feelers, pk.factors);
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
                             Vec3f s[Tracer::kPacketLights];
