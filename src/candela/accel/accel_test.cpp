@@ -415,8 +415,8 @@ TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
     append_rectangle(g, {-3, 0, -3}, {0, 3, 0}, {6, 0, 0}, 3);  // a wall in z = −3
     append_sphere(g, {0, 0, 0}, 1, translate({0.5f, 2.5f, 0}) * scale({0.5f, 0.5f, 0.5f}), 4);
     auto direct = make_direct_intersector(Geometry(g));
-    const std::vector<Vec3f> kt = {Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f},
-                                   {0.8f, 0.9f, 1}};
+    const std::vector<Vec3f> kt = {
+        Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f}, {0.8f, 0.9f, 1}};
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-4, 4);
     int hits = 0, through = 0, blocked = 0;
@@ -424,16 +424,17 @@ TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
         const size_t n = 1 + size_t(round) % Intersector::kMaxPacket;
         Ray rays[Intersector::kMaxPacket];
         for (size_t i = 0; i < n; ++i) {
-            const Vec3f o{u(rng), u(rng) + 2, u(rng)}, target{u(rng) / 2, u(rng) / 2 + 1, u(rng) / 2};
+            const Vec3f o{u(rng), u(rng) + 2, u(rng)},
+                target{u(rng) / 2, u(rng) / 2 + 1, u(rng) / 2};
             rays[i] = Ray(o, target - o, 0, (round + int(i)) % 3 ? INFINITY : 1.0f);
-            switch ((round * 7 + int(i)) % 23) {
-                case 0: rays[i].d = Vec3f(0); break;                     // no direction
-                case 1: rays[i].t_min = rays[i].t_max = 0.5f; break;     // empty interval
-                case 2: rays[i].o = {0.3f, 0, 0.2f}; break;              // on the floor
-                case 3: rays[i].o = {1.2f, 2.4f, -1.2f}; break;          // on a sphere
-                case 4: rays[i].d = {u(rng), 0, u(rng)}; break;          // parallel to the floor
-                default: break;
-            }
+            // Every 23rd ray of each kind: no direction, an empty interval, an origin on the
+            // floor, an origin on a sphere, a direction parallel to the floor.
+            const int special = (round * 7 + int(i)) % 23;
+            if (special == 0) rays[i].d = Vec3f(0);
+            if (special == 1) rays[i].t_min = rays[i].t_max = 0.5f;
+            if (special == 2) rays[i].o = {0.3f, 0, 0.2f};
+            if (special == 3) rays[i].o = {1.2f, 2.4f, -1.2f};
+            if (special == 4) rays[i].d = {u(rng), 0, u(rng)};
         }
         Hit packet[Intersector::kMaxPacket];
         const uint32_t found = direct->intersect_surface_packet({rays, n}, packet);

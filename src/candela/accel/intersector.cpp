@@ -183,8 +183,8 @@ inline __m512 bits_xor(__m512 a, __m512 b) {
 // The magnitude of a with the sign of b (std::copysign): per bit, sign ? b : a (table 0xAC).
 inline __m512 copysign16(__m512 a, __m512 b) {
     const __m512i sign = _mm512_set1_epi32(int32_t(0x80000000u));
-    return _mm512_castsi512_ps(_mm512_ternarylogic_epi32(sign, _mm512_castps_si512(a),
-                                                         _mm512_castps_si512(b), 0xAC));
+    return _mm512_castsi512_ps(
+        _mm512_ternarylogic_epi32(sign, _mm512_castps_si512(a), _mm512_castps_si512(b), 0xAC));
 }
 
 uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
@@ -205,7 +205,8 @@ uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
         const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
         const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
         const __m512 ba = _mm512_div_ps(b, a);
-        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)), lz = add(fz, mul(dz, ba));
+        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)),
+                     lz = add(fz, mul(dz, ba));
         const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
         const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
         // Past `if (disc < 0) return false`: NaN goes on, as there.
@@ -219,11 +220,12 @@ uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
         __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
         __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
         const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
-        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1), hi = _mm512_mask_blend_ps(swap, t1, t0);
-        const __mmask16 in0 = _mm512_cmp_ps_mask(lo, t_min, _CMP_GT_OQ) &
-                              _mm512_cmp_ps_mask(lo, t_best, _CMP_LT_OQ);
-        const __mmask16 in1 = _mm512_cmp_ps_mask(hi, t_min, _CMP_GT_OQ) &
-                              _mm512_cmp_ps_mask(hi, t_best, _CMP_LT_OQ);
+        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1),
+                     hi = _mm512_mask_blend_ps(swap, t1, t0);
+        const __mmask16 in0 =
+            _mm512_cmp_ps_mask(lo, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(lo, t_best, _CMP_LT_OQ);
+        const __mmask16 in1 =
+            _mm512_cmp_ps_mask(hi, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(hi, t_best, _CMP_LT_OQ);
         m &= in0 | in1;
         const __m512 t = _mm512_mask_blend_ps(in0, hi, lo);
         t_best = _mm512_mask_blend_ps(m, t_best, t);
@@ -235,9 +237,9 @@ uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
         const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
                      nz = _mm512_set1_ps(re.normal.z);
         const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
-        const __m512 num = dot3(sub(_mm512_set1_ps(re.origin.x), ox),
-                                sub(_mm512_set1_ps(re.origin.y), oy),
-                                sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
+        const __m512 num =
+            dot3(sub(_mm512_set1_ps(re.origin.x), ox), sub(_mm512_set1_ps(re.origin.y), oy),
+                 sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
         const __m512 tt = _mm512_div_ps(num, denom);
         __mmask16 m = _mm512_cmp_ps_mask(denom, zero, _CMP_NEQ_UQ) &
                       _mm512_cmp_ps_mask(tt, t_min, _CMP_GT_OQ) &
@@ -284,7 +286,8 @@ void crossings16(const PacketRays& r, std::span<const SimpleSphere> spheres,
         const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
         const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
         const __m512 ba = _mm512_div_ps(b, a);
-        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)), lz = add(fz, mul(dz, ba));
+        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)),
+                     lz = add(fz, mul(dz, ba));
         const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
         const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
         const __mmask16 m = a_pos & _mm512_cmp_ps_mask(disc, zero, _CMP_NLT_UQ);
@@ -296,7 +299,8 @@ void crossings16(const PacketRays& r, std::span<const SimpleSphere> spheres,
         const __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
         const __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
         const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
-        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1), hi = _mm512_mask_blend_ps(swap, t1, t0);
+        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1),
+                     hi = _mm512_mask_blend_ps(swap, t1, t0);
         const __mmask16 in0 = inside(lo, t_min, t_max), in1 = inside(hi, t_min, t_max);
         once[j] = m & (in0 | in1);
         twice[j] = m & in0 & _mm512_cmp_ps_mask(hi, lo, _CMP_GT_OQ) &
@@ -308,9 +312,9 @@ void crossings16(const PacketRays& r, std::span<const SimpleSphere> spheres,
         const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
                      nz = _mm512_set1_ps(re.normal.z);
         const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
-        const __m512 num = dot3(sub(_mm512_set1_ps(re.origin.x), ox),
-                                sub(_mm512_set1_ps(re.origin.y), oy),
-                                sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
+        const __m512 num =
+            dot3(sub(_mm512_set1_ps(re.origin.x), ox), sub(_mm512_set1_ps(re.origin.y), oy),
+                 sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
         const __m512 tt = _mm512_div_ps(num, denom);
         __mmask16 m = _mm512_cmp_ps_mask(denom, zero, _CMP_NEQ_UQ) & inside(tt, t_min, t_max);
         const __m512 px = add(o[re.ax], mul(d[re.ax], tt)), py = add(o[re.ay], mul(d[re.ay], tt));

@@ -9,7 +9,10 @@
 namespace candela::trace {
 
 CameraRays::CameraRays(const scene::Camera& cam, int width, int height)
-    : width_(width), height_(height), z_near_(cam.z_near), z_far_(cam.z_far),
+    : width_(width),
+      height_(height),
+      z_near_(cam.z_near),
+      z_far_(cam.z_far),
       perspective_(cam.projection == scene::Camera::Projection::kPerspective),
       simd_(__builtin_cpu_supports("avx512f")) {
     const float aspect = cam.aspect > 0 ? cam.aspect : float(width) / float(height);
@@ -65,8 +68,7 @@ inline void homogeneous_divide(__m512* h) {
 // CameraRays::ray on 16 lanes: x, y in, origins and directions out as arrays of 16; the
 // constants as ray() has them (column, near, far, w per row).
 void rays16(const float* xs, const float* ys, float width, float height, const float (*column)[4],
-            const float* near, const float* far, const float* w, float (*o)[16],
-            float (*d)[16]) {
+            const float* near, const float* far, const float* w, float (*o)[16], float (*d)[16]) {
     const __m512 one = _mm512_set1_ps(1), two = _mm512_set1_ps(2);
     const __m512 nx = _mm512_sub_ps(
         _mm512_div_ps(_mm512_mul_ps(two, _mm512_loadu_ps(xs)), _mm512_set1_ps(width)), one);

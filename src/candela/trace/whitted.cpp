@@ -86,7 +86,8 @@ public:
         const Vec3f d = normalize(ray.d);
         const SurfacePoint sp = surface_point(ls_, hit, d);
         if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
-        const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters, shadows));
+        const Vec3f local =
+            finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters, shadows));
         const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
                               emitter_[size_t(hit.shape)];
         const scene::Material* m = sp.material;
@@ -350,8 +351,8 @@ public:
         };
 
         // A pinhole camera's primary rays of one pixel go to the intersector as a packet.
-        const bool packet = !ws.adaptive && !(ws.aperture > 0) &&
-                            size_t(spp) <= accel::Intersector::kMaxPacket;
+        const bool packet =
+            !ws.adaptive && !(ws.aperture > 0) && size_t(spp) <= accel::Intersector::kMaxPacket;
         const int nx = std::max(1, int(std::sqrt(double(spp))));
         const int ny = (spp + nx - 1) / nx;
         const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
@@ -443,7 +444,8 @@ public:
                         c = square(square, x * grid, y * grid, grid, q, &counters);
                     } else if (packet) {
                         // The pixel's primary rays intersected together, then each traced on.
-                        float fx[accel::Intersector::kMaxPacket], fy[accel::Intersector::kMaxPacket];
+                        float fx[accel::Intersector::kMaxPacket],
+                            fy[accel::Intersector::kMaxPacket];
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
                             Vec2f j{0.5f, 0.5f};
@@ -462,13 +464,14 @@ public:
                             accel->intersect_surface_packet({rays, size_t(spp)}, hits);
                         // Their shadow feelers too, where the tracer can take them so.
                         auto& shadows = pk.shadows;
-                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp), shadows,
-                                                                   pk.feelers, pk.factors);
+                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp),
+                                                                   shadows, pk.feelers, pk.factors);
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
                             Vec3f s[Tracer::kPacketLights];
                             if (packed)
-                                for (size_t l = 0; l < scene.lights.size(); ++l) s[l] = shadows[l][k];
+                                for (size_t l = 0; l < scene.lights.size(); ++l)
+                                    s[l] = shadows[l][k];
                             c += sample_hit(rays[k], found >> k & 1, hits[k], rng, &counters,
                                             packed ? s : nullptr);
                         }

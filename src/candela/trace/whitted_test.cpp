@@ -1,5 +1,7 @@
 // Whitted ray tracing against closed-form answers: mirror, Snell offset through a slab, total
 // internal reflection, shadows, nested media, agreement with the rasterizer, thread independence.
+#include "candela/trace/whitted.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 #include "candela/trace/camera.h"
 #include "candela/trace/optics.h"
 #include "candela/trace/sampler.h"
-#include "candela/trace/whitted.h"
 
 namespace candela::trace {
 namespace {
@@ -101,7 +102,8 @@ TEST(CameraRays, PacketEqualsOneByOne) {
                 for (int k = 0; k < 3; ++k) {
                     ASSERT_TRUE(same_bits(out[i].o[k], r.o[k])) << x[i] << " " << y[i] << " " << k;
                     ASSERT_TRUE(same_bits(out[i].d[k], r.d[k]))
-                        << x[i] << " " << y[i] << " " << k << " " << out[i].d[k] << " " << r.d[k] << " n " << n << " i " << i;
+                        << x[i] << " " << y[i] << " " << k << " " << out[i].d[k] << " " << r.d[k]
+                        << " n " << n << " i " << i;
                 }
                 EXPECT_EQ(out[i].t_min, r.t_min);
                 EXPECT_EQ(out[i].t_max, r.t_max);
