@@ -69,6 +69,16 @@ public:
                 uint64_t node, const PixelSampler& rng, Counters* counters) const {
         accel::Hit hit;
         const bool found = accel_.intersect_surface(ray, &hit);
+        return trace_hit(ray, found, hit, level, weight, media, node, rng, counters);
+    }
+
+    // trace() from the ray's intersection, found by the caller (intersect_surface's answer and
+    // record): the primary rays of a pixel are intersected together.
+    // `shadows`, where not null: the hit's shadow factors, light by light, as shadow() gives them
+    // (primary_shadows).
+    Vec3f trace_hit(const accel::Ray& ray, bool found, accel::Hit& hit, int level, Vec3f weight,
+                    const MediumStack& media, uint64_t node, const PixelSampler& rng,
+                    Counters* counters, const Vec3f* shadows = nullptr) const {
         counters->cost += hit.nodes_visited + hit.prims_tested;
         if (!found) return environment_radiance(scene_, ray.d);
         counters->tree_depth = std::max(counters->tree_depth, level + 1);
@@ -76,7 +86,8 @@ public:
         const Vec3f d = normalize(ray.d);
         const SurfacePoint sp = surface_point(ls_, hit, d);
         if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
-        const Vec3f local = finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters));
+        const Vec3f local =
+            finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters, shadows));
         const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
                               emitter_[size_t(hit.shape)];
         const scene::Material* m = sp.material;
@@ -147,11 +158,46 @@ public:
         return c;
     }
 
+    // The most lights whose shadow factors primary_shadows takes for a packet.
+    static constexpr size_t kPacketLights = 4;
+
+    // The shadow factors of a packet's hits (bit k of `found`: hits[k] is one), out[i][k] for
+    // light i: what shadow() gives each hit, its feelers taken as a packet by the intersector
+    // (Intersector::transmittance_packet). False where that does not apply: shadows off, opaque
+    // shadows, an area light of several samples, more than kPacketLights lights, or a structure
+    // without packet feelers.
+    // `rays` and `s`: room for kMaxPacket feelers and their factors (the caller's, so that they
+    // are not constructed afresh for every pixel).
+    bool primary_shadows(const accel::Hit* hits, uint32_t found, size_t n,
+                         Vec3f (*out)[accel::Intersector::kMaxPacket], accel::Ray* rays,
+                         Vec3f* s) const {
+        if (!ws_.shadows || !ws_.transmissive_shadows || lights_.size() > kPacketLights)
+            return false;
+        for (const ShadowLight& L : lights_)
+            if (L.type == scene::LightType::kArea && ws_.area_light_samples > 1) return false;
+        size_t lane[accel::Intersector::kMaxPacket], m = 0;
+        for (size_t k = 0; k < n; ++k)
+            if (found >> k & 1) lane[m++] = k;
+        if (m == 0) return true;
+        for (size_t i = 0; i < lights_.size(); ++i) {
+            const ShadowLight& L = lights_[i];
+            for (size_t j = 0; j < m; ++j) {
+                const accel::Hit& h = hits[lane[j]];
+                rays[j] = L.type == scene::LightType::kDirectional
+                              ? accel::spawn_ray(h.p, h.ng, -L.direction)
+                              : accel::spawn_ray_to(h.p, h.ng, L.position);
+            }
+            if (!accel_.transmittance_packet({rays, m}, shape_kt_, L.shape, s)) return false;
+            for (size_t j = 0; j < m; ++j) out[i][lane[j]] = s[j];
+        }
+        return true;
+    }
+
 private:
     // The local term: emission, ambient, and each light times its shadow factor; area lights
     // with n > 1 as n×n stratified point lights over the quad (Cook 1984's soft shadows).
     Vec3f direct(const accel::Hit& hit, const SurfacePoint& sp, uint64_t node,
-                 const PixelSampler& rng, Counters* counters) const {
+                 const PixelSampler& rng, Counters* counters, const Vec3f* shadows) const {
         if (!ws_.shadows) return local_unshadowed(ls_, sp);
         Vec3f c = shading::emission_and_ambient(ls_.model, *sp.gl);
         for (size_t i = 0; i < lights_.size(); ++i) {
@@ -163,7 +209,12 @@ private:
                 const Vec3f lc =
                     shading::light_contribution(ls_.model, ls_.lit[i], *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
-                c += lc * shadow(hit, L, L.position, counters);
+                if (shadows) {
+                    counters->cost += feeler_cost_;
+                    c += lc * shadows[i];
+                } else {
+                    c += lc * shadow(hit, L, L.position, counters);
+                }
                 continue;
             }
             Vec3f sum;
@@ -270,25 +321,38 @@ public:
                                 ? ws.focus_distance
                                 : length(scene.camera.look_at - scene.camera.position);
 
-        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
-        // sample) key; returns the colour with fog.
-        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
-                          Counters* counters) {
-            const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
+        // One sample from its primary ray's intersection (intersect_surface's answer and record);
+        // returns the colour with fog.
+        auto sample_hit = [&](const accel::Ray& ray, bool found, accel::Hit& hit,
+                              const PixelSampler& rng, Counters* counters,
+                              const Vec3f* shadows = nullptr) {
             int depth_before = counters->tree_depth;
             counters->tree_depth = 0;
-            Vec3f c = tracer.trace(ray, 0, Vec3f(1), MediumStack{}, 1, rng, counters);
+            Vec3f c = tracer.trace_hit(ray, found, hit, 0, Vec3f(1), MediumStack{}, 1, rng,
+                                       counters, shadows);
             if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
-                accel::Hit hit;
-                if (accel->intersect_surface(ray, &hit)) {
-                    const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
+                accel::Hit fog_hit;
+                if (accel->intersect_surface(ray, &fog_hit)) {
+                    const Vec3f pe = transform_point(camera.eye_from_world(), fog_hit.p);
                     c = apply_fog(scene.fog, c, std::fabs(pe.z));
                 }
             }
             counters->tree_depth = std::max(depth_before, counters->tree_depth);
             return c;
         };
+        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
+        // sample) key.
+        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
+                          Counters* counters) {
+            const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
+            accel::Hit hit;
+            const bool found = accel->intersect_surface(ray, &hit);
+            return sample_hit(ray, found, hit, rng, counters);
+        };
 
+        // A pinhole camera's primary rays of one pixel go to the intersector as a packet.
+        const bool packet =
+            !ws.adaptive && !(ws.aperture > 0) && size_t(spp) <= accel::Intersector::kMaxPacket;
         const int nx = std::max(1, int(std::sqrt(double(spp))));
         const int ny = (spp + nx - 1) / nx;
         const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
@@ -332,6 +396,19 @@ public:
                         self(self, X + hs, Y + hs, hs, q3, counters)) *
                        0.25f;
             };
+            // The packets' rays, hits and shadow factors, made once per tile (a Hit and a Ray
+            // initialise their members). A lazy record may leave a sphere hit's uv and
+            // derivatives as an earlier pixel had them: they are read only after complete_hit.
+            struct Packet {
+                accel::Ray rays[accel::Intersector::kMaxPacket];
+                accel::Hit hits[accel::Intersector::kMaxPacket];
+                Vec3f shadows[Tracer::kPacketLights][accel::Intersector::kMaxPacket];
+                accel::Ray feelers[accel::Intersector::kMaxPacket];
+                Vec3f factors[accel::Intersector::kMaxPacket];
+                accel::Ray centre[kTile];
+                accel::Hit centre_hit[kTile];
+            };
+            Packet pk;
             std::vector<Vec3f> corners;
             const int cw = x1 - x0 + 1;
             if (ws.adaptive) {
@@ -343,6 +420,19 @@ public:
             }
 
             for (int y = y0; y < y1; ++y) {
+                // The row's centre rays (the film's depth and normal and the geometric AOVs),
+                // intersected as one packet.
+                static_assert(kTile <= int(accel::Intersector::kMaxPacket));
+                float cx[kTile], cy[kTile];
+                for (int x = x0; x < x1; ++x) {
+                    cx[x - x0] = float(x) + 0.5f;
+                    cy[x - x0] = float(y) + 0.5f;
+                }
+                accel::Ray* centre = pk.centre;
+                camera.rays(cx, cy, size_t(x1 - x0), centre);
+                accel::Hit* centre_hit = pk.centre_hit;
+                const uint32_t centre_found =
+                    accel->intersect_surface_packet({centre, size_t(x1 - x0)}, centre_hit);
                 for (int x = x0; x < x1; ++x) {
                     const size_t i = size_t(y) * w + x;
                     Counters counters;
@@ -352,6 +442,40 @@ public:
                         const Vec3f* row1 = row0 + cw;
                         const Vec3f q[4] = {row0[0], row0[1], row1[0], row1[1]};
                         c = square(square, x * grid, y * grid, grid, q, &counters);
+                    } else if (packet) {
+                        // The pixel's primary rays intersected together, then each traced on.
+                        float fx[accel::Intersector::kMaxPacket],
+                            fy[accel::Intersector::kMaxPacket];
+                        for (int k = 0; k < spp; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k));
+                            Vec2f j{0.5f, 0.5f};
+                            if (spp > 1) {
+                                const Vec2f u = rng.uniform2(kDimPixel);
+                                j = {(float(k % nx) + u.x) / float(nx),
+                                     (float(k / nx) + u.y) / float(ny)};
+                            }
+                            fx[k] = float(x) + j.x;
+                            fy[k] = float(y) + j.y;
+                        }
+                        accel::Ray* rays = pk.rays;
+                        camera.rays(fx, fy, size_t(spp), rays);
+                        accel::Hit* hits = pk.hits;
+                        const uint32_t found =
+                            accel->intersect_surface_packet({rays, size_t(spp)}, hits);
+                        // Their shadow feelers too, where the tracer can take them so.
+                        auto& shadows = pk.shadows;
+                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp),
+                                                                   shadows, pk.feelers, pk.factors);
+                        for (int k = 0; k < spp; ++k) {
+                            const PixelSampler rng(seed, i, uint64_t(k));
+                            Vec3f s[Tracer::kPacketLights];
+                            if (packed)
+                                for (size_t l = 0; l < scene.lights.size(); ++l)
+                                    s[l] = shadows[l][k];
+                            c += sample_hit(rays[k], found >> k & 1, hits[k], rng, &counters,
+                                            packed ? s : nullptr);
+                        }
+                        c = c / float(spp);
                     } else {
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
@@ -372,9 +496,9 @@ public:
                     if (!cost.empty()) cost[i] = counters.cost;
 
                     // The film's depth and normal and the geometric AOVs: the centre ray.
-                    const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
-                    accel::Hit hit;
-                    if (!accel->intersect_surface(ray, &hit)) continue;
+                    if (!(centre_found >> (x - x0) & 1)) continue;
+                    const accel::Ray& ray = centre[x - x0];
+                    accel::Hit& hit = centre_hit[x - x0];
                     if (aov == Aov::kUv) accel->complete_hit(ray, &hit);
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
