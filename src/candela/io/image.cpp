@@ -6,6 +6,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfThreading.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
@@ -15,6 +16,7 @@
 #include <map>
 
 #include "candela/core/error.h"
+#include "candela/core/parallel.h"
 
 namespace candela::io {
 
@@ -45,9 +47,18 @@ void write_png(const std::string& path, int w, int h, const std::vector<uint8_t>
         throw Error(path + ": cannot write PNG (does the folder exist and is it writable?)");
 }
 
+// ZIP (lossless, 16 rows a block) at zlib level 1, the blocks compressed by OpenEXR's thread
+// pool at the render's thread count: the default level 6 on one thread took 0.15 s of CPU for a
+// 512 × 512 film with its AOVs — serial time after a parallel render, as long as a whole 1-spp
+// pass of the Cornell box — level 1 takes 0.095 s, split over the threads, for a file 3 % larger.
+// The blocks are written in order, so the file is the same bytes for any thread count.
 void write_exr(const std::string& path, const film::Film& film) {
     try {
         Imf::Header header(film.width, film.height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        header.zipCompressionLevel() = 1;
+        const int threads = thread_count() > 1 ? thread_count() : 0;  // 0: this thread alone
+        if (Imf::globalThreadCount() != threads) Imf::setGlobalThreadCount(threads);
         Imf::FrameBuffer fb;
         const size_t n = film.rgb.size();
         // A channel per float of a strided array of `n` pixels (Vec3f or float).

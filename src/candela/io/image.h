@@ -16,7 +16,8 @@ namespace candela::io {
 // 8-bit RGB, row 0 at the top.
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb8);
 // R, G, B and, where the film has them, the AOVs as named channels: Z (depth), albedo.R/G/B,
-// N.X/Y/Z (shading normal), spp (samples per pixel). float32, uncompressed default (ZIP).
+// N.X/Y/Z (shading normal), spp (samples per pixel). float32, ZIP (lossless) at zlib level 1,
+// compressed on thread_count() threads; the same bytes for any thread count.
 void write_exr(const std::string& path, const film::Film& film);
 // Every channel of an EXR file by name, row 0 at the top (tests, tools).
 std::map<std::string, std::vector<float>> read_exr_channels(const std::string& path,

@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "candela/core/error.h"
+#include "candela/core/parallel.h"
 #include "support/file_fixture.h"
 
 namespace candela::io {
@@ -56,6 +60,46 @@ TEST_F(Image, ExrAovChannelsRoundTrip) {
     film::Film plain(2, 2, Vec3f(1));
     write_image(path, plain);
     EXPECT_EQ(read_exr_channels(path).size(), 3u);
+}
+
+// The EXR is ZIP-compressed (lossless) and, its blocks compressed on the render's threads, the same
+// bytes for any thread count; a noisy film of many 16-row blocks reads back exactly.
+TEST_F(Image, ExrIsZipAndTheSameBytesForAnyThreadCount) {
+    film::Film f(97, 131);
+    f.depth.resize(f.rgb.size());
+    f.spp.assign(f.rgb.size(), 16.0f);
+    uint32_t x = 7;
+    auto next = [&] { return float((x = x * 1664525u + 1013904223u) >> 8) * 0x1p-24f; };
+    for (size_t i = 0; i < f.rgb.size(); ++i) {
+        f.rgb[i] = {next(), next() * 3, next() * 1e-3f};
+        f.depth[i] = 1 + next();
+    }
+    auto bytes = [](const std::string& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    std::vector<std::string> files;
+    for (int threads : {1, 2, 3}) {
+        set_thread_count(threads);
+        const std::string path = (dir_ / ("t" + std::to_string(threads) + ".exr")).string();
+        write_image(path, f);
+        files.push_back(bytes(path));
+        // The header's attribute: name, type, size 1, value 3 (ZIP_COMPRESSION).
+        const std::string zip("compression\0compression\0\1\0\0\0\3", 29);
+        EXPECT_NE(files.back().find(zip), std::string::npos);
+        const auto ch = read_exr_channels(path);
+        for (size_t i = 0; i < f.rgb.size(); ++i) {
+            ASSERT_EQ(ch.at("R")[i], f.rgb[i].x);
+            ASSERT_EQ(ch.at("G")[i], f.rgb[i].y);
+            ASSERT_EQ(ch.at("B")[i], f.rgb[i].z);
+            ASSERT_EQ(ch.at("Z")[i], f.depth[i]);
+            ASSERT_EQ(ch.at("spp")[i], 16.0f);
+        }
+    }
+    set_thread_count(0);
+    EXPECT_EQ(files[0], files[1]);
+    EXPECT_EQ(files[0], files[2]);
+    EXPECT_LT(files[0].size(), f.rgb.size() * 5 * sizeof(float));  // compressed
 }
 
 // The PNG writer (stb_image_write, Up filter) reads back byte for byte with stb_image, at sizes with one row
