@@ -308,6 +308,26 @@ TEST(BsdfSampling, SampleAgreesWithEvalAndPdf) {
 
 // A model that says it ignores u1 (so the path tracer does not draw it) samples the same
 // direction, value and pdf whatever u1 is; the models with lobes to choose say so.
+// The hemisphere's concentric map with polynomial sine and cosine (sampling.h) is Shirley & Chiu's
+// map up to rounding: within 3e-7 of concentric_disk (libm's sincosf) over a 1024² grid of u
+// and its edges, never outside the unit disk by more than that, the centre exactly 0.
+TEST(BsdfSampling, PolynomialConcentricDiskIsTheConcentricMap) {
+    double worst = 0, worst_radius = 0;
+    for (int i = 0; i <= 1024; ++i)
+        for (int j = 0; j <= 1024; ++j) {
+            const Vec2f u{std::min(float(i) / 1024.0f, 0.99999994f),
+                          std::min(float(j) / 1024.0f + 0.3e-3f * float(i % 3), 0.99999994f)};
+            const Vec2f p = concentric_disk_polynomial(u), e = concentric_disk(u);
+            worst = std::max({worst, double(std::fabs(p.x - e.x)), double(std::fabs(p.y - e.y))});
+            worst_radius = std::max(worst_radius, double(p.x * p.x + p.y * p.y) - 1);
+        }
+    EXPECT_LT(worst, 3e-7);
+    EXPECT_LT(worst_radius, 6e-7);
+    const Vec2f c = concentric_disk_polynomial({0.5f, 0.5f});
+    EXPECT_EQ(c.x, 0.0f);
+    EXPECT_EQ(c.y, 0.0f);
+}
+
 TEST(BsdfSampling, OneLobeModelsIgnoreU1) {
     const std::vector<std::pair<std::string, Bsdf>> one_lobe = {
         {"lambert", Bsdf{LambertBxdf{Vec3f(0.6f)}}},

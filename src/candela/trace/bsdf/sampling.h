@@ -14,9 +14,33 @@
 
 namespace candela::trace {
 
+// Shirley & Chiu's concentric map (camera.h's concentric_disk) with its sine and cosine as
+// polynomials instead of libm's sincosf, which was a tenth of the path tracer's time with the call
+// around it: the angle is φ = x or π/2 − x for x = (π/4)·(b/a) or (π/4)·(a/b) in [−π/4, π/4], so
+// (cos φ, sin φ) is (cos x, sin x) or (sin x, cos x), and on [−π/4, π/4] sin and cos are Cephes'
+// sinf/cosf polynomials (Moshier, "Methods and Programs for Mathematical Functions", 1989; the
+// coefficients of its sinf.c), within 2 ulps of the true values. The same map up to that rounding,
+// so the same distribution (the χ² tests of bsdf_test.cpp; sampling_test.cpp bounds the
+// difference from concentric_disk).
+inline Vec2f concentric_disk_polynomial(Vec2f u) {
+    const float a = 2 * u.x - 1, b = 2 * u.y - 1;
+    if (a == 0 && b == 0) return {0, 0};
+    const bool wide = std::fabs(a) > std::fabs(b);
+    const float r = wide ? a : b;
+    const float x = (kPi / 4) * (wide ? b / a : a / b);
+    const float z = x * x;
+    const float sin_x =
+        x + x * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
+    const float cos_x = 1 - 0.5f * z +
+                        z * z *
+                            (4.166664568298827e-2f +
+                             z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
+    return wide ? Vec2f{r * cos_x, r * sin_x} : Vec2f{r * sin_x, r * cos_x};
+}
+
 // A direction about +z (local frame) with pdf cosθ/π over solid angle, from u in [0,1)².
 inline Vec3f sample_cosine_hemisphere(Vec2f u) {
-    const Vec2f d = concentric_disk(u);
+    const Vec2f d = concentric_disk_polynomial(u);
     const float z = std::sqrt(std::max(0.0f, 1.0f - d.x * d.x - d.y * d.y));
     return {d.x, d.y, z};
 }
