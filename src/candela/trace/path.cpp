@@ -306,7 +306,9 @@ public:
         // additions in the same order for any thread count.
         const int apron = std::max(0, int(std::ceil(filter.radius - 0.5f)));
         const int bw = kTile + 2 * apron;
-        std::vector<Vec3f> sum(n);
+        // The running sums live in film.rgb (zero from its construction), divided by the
+        // weights in place at the end: no second colour buffer to allocate and fault in.
+        std::vector<Vec3f>& sum = film.rgb;
         std::vector<float> weight(n, 0.0f);
         std::vector<std::vector<Vec3f>> tile_sum(static_cast<size_t>(tiles));
         std::vector<std::vector<float>> tile_weight(static_cast<size_t>(tiles));
