@@ -405,13 +405,18 @@ private:
     // rounding of the edge's own x range: a p outside [y_lo, y_hi) or right of x_hi (the largest
     // x, padded for that rounding) crosses no edge. Most rays do not meet the plane before the
     // nearest triangle, or meet it outside (the Cornell box's lid spans a fraction of the
-    // ceiling); they skip the call and its divisions.
+    // ceiling); they skip the call and its divisions. Rays that leave the plane skip the
+    // division here too.
     bool polygon_may_hit(uint32_t p, const Ray& ray, float t_min, float t_max) const {
         const uint32_t i = p - first_polygon_;
         const Polygon& pg = prims_.geometry().polygons[i];
         const float denom = dot(ray.d, pg.normal);
         if (denom == 0) return false;
-        const float tt = dot(pg.origin - ray.o, pg.normal) / denom;
+        const float num = dot(pg.origin - ray.o, pg.normal);
+        // Signs that differ make the quotient negative or −0, which no t_min ≥ 0 lies below:
+        // rays leaving the plane (half the Cornell box's, away from its lid) skip the division.
+        if (t_min >= 0 && ((num < 0 && denom > 0) || (num > 0 && denom < 0))) return false;
+        const float tt = num / denom;
         if (!(tt > t_min && tt < t_max)) return false;
         const Vec3f q = ray.at(tt);
         const PolygonBounds& b = polygon_bounds_[i];

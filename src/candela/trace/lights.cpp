@@ -99,8 +99,16 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
             }
             e.count = uint32_t(tri_v0_.size()) - e.first;
             if (e.count == 0 || !(e.area > 0)) continue;
-            e.cdf = uint32_t(mesh_triangles_.size());
-            mesh_triangles_.emplace_back(areas);
+            if (e.count == 2 && as_parallelogram(e.first, &e)) {
+                // Sampled as a quad: uniform over the same area, one linear map of u (no
+                // triangle choice, no square root), which keeps a stratified u stratified.
+                e.kind = EmitterKind::kQuad;
+                tri_v0_.resize(e.first), tri_e1_.resize(e.first), tri_e2_.resize(e.first);
+                tri_n_.resize(e.first);
+            } else {
+                e.cdf = uint32_t(mesh_triangles_.size());
+                mesh_triangles_.emplace_back(areas);
+            }
         } else {
             continue;
         }
@@ -162,6 +170,51 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
         d.spot_exponent = l.spot_exponent;
         deltas_.push_back(d);
     }
+}
+
+// Whether triangles first and first + 1 of the triangle arrays make a parallelogram — two
+// triangles with one edge in common (the same two vertices, bit for bit) whose other vertices
+// mirror each other about its midpoint, within rounding (a quad of an OBJ split along a
+// diagonal, the Cornell box's lamp) — and if so its corner (the first triangle's vertex off the
+// shared edge), edge vectors u, v and unit normal n into *e. Uniform points over the
+// parallelogram are uniform points over the two triangles, the area (their sum) unchanged.
+bool LightSet::as_parallelogram(uint32_t first, Emitter* e) const {
+    Vec3f a[3], b[3];
+    for (int t = 0; t < 2; ++t) {
+        Vec3f* v = t == 0 ? a : b;
+        const uint32_t k = first + uint32_t(t);
+        v[0] = tri_v0_[k];
+        v[1] = tri_v0_[k] + tri_e1_[k];
+        v[2] = tri_v0_[k] + tri_e2_[k];
+    }
+    int shared = 0, a_off = -1, b_off = 3;  // b_off: 0 + 1 + 2 less the shared ones
+    for (int i = 0; i < 3; ++i) {
+        bool in_b = false;
+        for (int j = 0; j < 3; ++j)
+            if (a[i] == b[j]) {
+                in_b = true;
+                b_off -= j;
+            }
+        if (in_b) {
+            ++shared;
+        } else {
+            a_off = i;
+        }
+    }
+    if (shared != 2 || a_off < 0 || b_off < 0 || b_off > 2) return false;
+    const Vec3f corner = a[a_off], s1 = a[(a_off + 1) % 3], s2 = a[(a_off + 2) % 3];
+    const Vec3f u = s1 - corner, v = s2 - corner;
+    // The far vertex at corner + u + v: the diagonals' midpoints coincide, to rounding.
+    const Vec3f miss = (corner + b[b_off]) - (s1 + s2);
+    const float scale = std::max({length(u), length(v), length(corner)});
+    if (!(length(miss) <= 1e-5f * scale)) return false;
+    const Vec3f uv = cross(u, v);
+    if (!(length(uv) > 0)) return false;
+    e->corner = corner;
+    e->u = u;
+    e->v = v;
+    e->n = normalize(uv);
+    return true;
 }
 
 LightSample LightSet::sample(Vec3f ref, float u_select, Vec2f u) const {

@@ -4,7 +4,8 @@
 //     already counted). Emission is two-sided (trace/path.h). A quad is sampled uniformly by area;
 //     a mesh by area over all its triangles (an alias table over the triangle areas, then a
 //     uniform point in the triangle, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th
-//     ed., §6.5.4);
+//     ed., §6.5.4) — or, where its two triangles make a parallelogram (a quad split along a
+//     diagonal), as that quad: uniform by area, one linear map of the 2D sample;
 //     a sphere by the solid angle it subtends, uniformly within its cone of directions (pbrt-v4
 //     §6.2.4 "Sphere sampling"; by area from inside). A sphere under a non-uniform scale, and the
 //     other analytic shapes (box, disk, quadrics, polygons, Bézier patches), are emitters found by
@@ -97,6 +98,8 @@ public:
     Vec3f environment(Vec3f wi) const;
 
 private:
+    bool as_parallelogram(uint32_t first, Emitter* e) const;
+
     const scene::Scene& scene_;
     std::vector<Emitter> emitters_;
     std::vector<DeltaLight> deltas_;

@@ -4,6 +4,7 @@
 // samples, and the selection of emitters in proportion to their power.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -267,6 +268,65 @@ TEST(Lights, SelectionProportionalToPower) {
     // Big triangle: 2 of 2.5 of the area (binomial, 5 sigma).
     const double p = 0.8, sd = std::sqrt(mesh * p * (1 - p));
     EXPECT_NEAR(big_triangle, mesh * p, 5 * sd);
+}
+
+// A mesh light of two triangles that make a parallelogram (a quad split along its diagonal, in
+// either winding) is sampled as that quad: its points on the plane and inside, uniform over the
+// area by a chi-square test on 8 × 4 cells, with the area pdf of both triangles; two triangles
+// that share an edge but make a kite stay a mesh light, as one that shares a vertex only.
+TEST(Lights, ParallelogramMeshIsSampledAsItsQuad) {
+    const std::vector<std::vector<uint32_t>> windings{{0, 1, 2, 0, 2, 3}, {1, 2, 3, 3, 0, 1},
+                                                      {0, 1, 2, 2, 3, 0}};
+    for (const auto& indices : windings) {
+        scene::Scene s = emitter_scene();
+        scene::Mesh m;
+        m.positions = {{0, 0, 0}, {2, 0, 0}, {2.5f, 0, 1}, {0.5f, 0, 1}};  // a slanted quad
+        m.indices = indices;
+        s.meshes.push_back(m);
+        scene::Shape ms;
+        ms.type = scene::ShapeType::kMesh;
+        ms.mesh = 0;
+        ms.world_from_object = translate({1, 3, -2});
+        s.shapes.push_back(ms);
+        const LightSet lights(s);
+        ASSERT_EQ(lights.emitters().size(), 1u);
+        EXPECT_EQ(lights.emitters()[0].kind, EmitterKind::kQuad);
+        EXPECT_NEAR(lights.emitters()[0].area, 2.0f, 1e-6f);
+        constexpr int kN = 64000, kX = 8, kZ = 4;
+        std::vector<double> observed(kX * kZ, 0.0), expected(kX * kZ, double(kN) / (kX * kZ));
+        const Vec3f ref{0.3f, 5, -1};
+        for (int i = 0; i < kN; ++i) {
+            const PixelSampler rng(3, 7, uint64_t(i));
+            const LightSample ls = lights.sample(ref, 0, rng.uniform2(1));
+            ASSERT_GT(ls.pdf, 0);
+            const Vec3f o = ls.p - Vec3f{1, 3, -2};
+            ASSERT_NEAR(o.y, 0, 1e-6f);
+            const float z = o.z, x = o.x - 0.5f * z;  // parallelogram coordinates
+            ASSERT_GE(z, -1e-6f);
+            ASSERT_LE(z, 1 + 1e-6f);
+            ASSERT_GE(x, -1e-5f);
+            ASSERT_LE(x, 2 + 1e-5f);
+            const int cx = std::clamp(int(x / 2 * kX), 0, kX - 1);
+            const int cz = std::clamp(int(z * kZ), 0, kZ - 1);
+            observed[size_t(cz * kX + cx)] += 1;
+            const float d = length(ls.p - ref);
+            EXPECT_NEAR(ls.pdf, d * d / (std::fabs(ls.wi.y) * 2.0f), 1e-4f * ls.pdf);
+            EXPECT_NEAR(ls.pdf, lights.pdf(0, ref, ls.wi, ls.p, {0, 1, 0}, d), 1e-4f * ls.pdf);
+        }
+        EXPECT_GT(chi2_upper_tail(chi2(observed, expected), kX * kZ - 1), 1e-4);
+    }
+    for (const Vec3f far : {Vec3f{0.7f, 0, 1.4f}, Vec3f{0.5f, 0, 1.001f}}) {
+        scene::Scene s = emitter_scene();
+        scene::Mesh m;
+        m.positions = {{0, 0, 0}, {2, 0, 0}, {2.5f, 0, 1}, far};  // a kite, or nearly the quad
+        m.indices = {0, 1, 2, 0, 2, 3};
+        s.meshes.push_back(m);
+        scene::Shape ms;
+        ms.type = scene::ShapeType::kMesh;
+        ms.mesh = 0;
+        s.shapes.push_back(ms);
+        EXPECT_EQ(LightSet(s).emitters()[0].kind, EmitterKind::kMesh);
+    }
 }
 
 }  // namespace

@@ -338,8 +338,9 @@ public:
                 for (int y = y0; y < y1; ++y) {
                     for (int x = x0; x < x1; ++x) {
                         const size_t i = size_t(y) * w + x;
+                        const PixelSampler::PixelKey pixel_key(seed, i);
                         for (int k = k0; k < k1; ++k) {
-                            const PixelSampler rng(seed, i, uint64_t(k), sampler);
+                            const PixelSampler rng(pixel_key, uint64_t(k), sampler);
                             Vec2f j{0.5f, 0.5f};
                             if (sampler == scene::SamplerKind::kSobol) {
                                 j = rng.uniform2(pixel_dimension);

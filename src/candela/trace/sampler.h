@@ -132,8 +132,20 @@ class PixelSampler {
 public:
     PixelSampler(uint64_t seed, uint64_t pixel, uint64_t sample,
                  scene::SamplerKind kind = scene::SamplerKind::kIndependent)
-        : pixel_key_(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ pixel)),
-          key_(mix64(pixel_key_ ^ sample)),
+        : PixelSampler(PixelKey(seed, pixel), sample, kind) {}
+
+    // The hash of (seed, pixel) alone, for a renderer that takes many samples of one pixel:
+    // PixelSampler(PixelKey(seed, pixel), sample, kind) is PixelSampler(seed, pixel, sample, kind).
+    struct PixelKey {
+        uint64_t key;
+        PixelKey(uint64_t seed, uint64_t pixel)
+            : key(mix64(mix64(seed + 0x9E3779B97F4A7C15ull) ^ pixel)) {}
+    };
+    // The per-sample hash key_ only where the independent sampler reads it.
+    PixelSampler(PixelKey pixel, uint64_t sample,
+                 scene::SamplerKind kind = scene::SamplerKind::kIndependent)
+        : pixel_key_(pixel.key),
+          key_(kind == scene::SamplerKind::kSobol ? 0 : mix64(pixel_key_ ^ sample)),
           index_reversed_(reverse_bits(uint32_t(sample))),
           sobol_(kind == scene::SamplerKind::kSobol) {}
 

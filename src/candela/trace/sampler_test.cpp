@@ -85,6 +85,11 @@ TEST(Sampler, ShortcutsGiveTheReferenceNumbers) {
             ASSERT_EQ(s.uniform2(dim).y, want.y);
             ASSERT_EQ(s.uniform2(d).x, want.x);
             ASSERT_EQ(s.uniform2(d).y, want.y);
+            // The pixel's hash computed once for its samples gives the same numbers.
+            const PixelSampler k(PixelSampler::PixelKey(seed, pixel), sample,
+                                 scene::SamplerKind::kSobol);
+            ASSERT_EQ(k.uniform2(d).x, want.x);
+            ASSERT_EQ(k.uniform2(d).y, want.y);
         }
         // Independent.
         {
@@ -92,6 +97,9 @@ TEST(Sampler, ShortcutsGiveTheReferenceNumbers) {
                 return float(mix64(key ^ mix64(x + 0x632BE59BD9B4E019ull)) >> 40) * 0x1p-24f;
             };
             const PixelSampler s(seed, pixel, sample);
+            const PixelSampler k(PixelSampler::PixelKey(seed, pixel), sample);
+            ASSERT_EQ(k.uniform(d), u(dim));
+            ASSERT_EQ(k.uniform2(d).y, u(2 * dim + 1));
             ASSERT_EQ(s.uniform(dim), u(dim));
             ASSERT_EQ(s.uniform(d), u(dim));
             ASSERT_EQ(s.uniform2(d).x, u(2 * dim));
