@@ -46,6 +46,19 @@ struct VertexDimensions {
           light_sample(node_dimension(node, kLightSample)) {}
 };
 
+// The numbers a path vertex draws for next-event estimation and for its bounce. They depend on
+// (pixel, sample, dimension) alone, never on the path, so the path loop draws them before it
+// traces the ray that reaches the vertex: each draw is a chain of some sixty cycles of
+// multiplications and table lookups (sampler.h), and drawn there it runs while the intersection
+// test does, instead of stalling the light sample and the BSDF sample that wait for it. The same
+// numbers, drawn earlier; the roulette's only where the vertex plays it.
+struct VertexDraws {
+    float light_select = 0;  // the emitter's choice, where there is more than one
+    Vec2f light;             // the point on the emitter
+    Vec2f bsdf;              // the bounce's direction
+    float roulette = 0;
+};
+
 // Vertices past this many are rare enough (max_depth is 8 by default) to hash their dimensions
 // when they are reached.
 constexpr int kTabulatedNodes = 64;
@@ -82,12 +95,13 @@ public:
         constexpr uint64_t kNode = 1;
         std::optional<VertexDimensions> scratch;
         const VertexDimensions& dims = dimensions(kNode, &scratch);
-        Vec3f L = direct(p, n, n, bsdf, dims, rng);
+        const VertexDraws draws = draw(0, dims, rng);
+        Vec3f L = direct(p, n, n, bsdf, draws);
         const BsdfSample s = bsdf.sample(0, u);
         const float cos_i = dot(s.wi, n);
         if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i > 0)) return L;
         Vec3f beta = s.f * (cos_i / s.pdf);
-        if (!roulette(0, dims, rng, &beta)) return L;
+        if (!roulette(0, draws, &beta)) return L;
         return L + trace(accel::spawn_ray(p, n, s.wi), rng, beta, s.pdf, 1);
     }
 
@@ -100,6 +114,12 @@ private:
         std::optional<VertexDimensions> scratch;
         Bsdf built;  // a textured material's BSDF at the hit
         for (int depth = first_depth;; ++depth) {
+            const VertexDimensions* dims = nullptr;
+            VertexDraws draws;
+            if (depth < max_depth_) {  // the last vertex gathers emission only
+                dims = &dimensions(uint64_t(depth) + 1, &scratch);
+                draws = draw(depth, *dims, rng);
+            }
             accel::Hit hit;
             if (!accel_.intersect(ray, &hit)) {
                 L += beta * lights_.environment(normalize(ray.d)) *
@@ -132,20 +152,19 @@ private:
             const Bsdf* uniform = bsdfs_.uniform(m);
             const SurfaceBsdf bsdf(n_out, -d,
                                    uniform ? *uniform : (built = bsdfs_.make(m, hit.uv)));
-            const VertexDimensions& dims = dimensions(uint64_t(depth) + 1, &scratch);
 
-            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, dims, rng);
+            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, draws);
 
             // u1 chooses a lobe; a one-lobe model ignores it, so it is not drawn.
-            const float u1 = bsdf.uses_lobe_sample() ? rng.uniform(dims.bsdf_lobe) : 0.0f;
-            const BsdfSample s = bsdf.sample(u1, rng.uniform2(dims.bsdf));
+            const float u1 = bsdf.uses_lobe_sample() ? rng.uniform(dims->bsdf_lobe) : 0.0f;
+            const BsdfSample s = bsdf.sample(u1, draws.bsdf);
             // A reflected wi must leave on the arriving side of both normals, a transmitted one
             // on the other side of both.
             const float cos_i = dot(s.wi, n);
             if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, ng) > 0)) break;
             beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
             bsdf_pdf = s.delta() ? 0 : s.pdf;  // after a delta bounce an emitter counts fully
-            if (!roulette(depth, dims, rng, &beta)) break;
+            if (!roulette(depth, draws, &beta)) break;
             ray = accel::spawn_ray(hit.p, ng, s.wi);
         }
         return L;
@@ -153,16 +172,30 @@ private:
 
     // Russian roulette after the bounce at `depth`: false ends the path; a survivor's
     // throughput is divided by its survival probability.
-    bool roulette(int depth, const VertexDimensions& dims, const PixelSampler& rng,
-                  Vec3f* beta) const {
-        if (depth + 1 < roulette_depth_) return true;
+    bool roulette(int depth, const VertexDraws& draws, Vec3f* beta) const {
+        if (!plays_roulette(depth)) return true;
         const float survive = std::min(1.0f, max_component(*beta));
         if (!(survive > 0)) return false;
         if (survive < 1) {
-            if (rng.uniform(dims.roulette) >= survive) return false;
+            if (draws.roulette >= survive) return false;
             *beta = *beta / survive;
         }
         return true;
+    }
+
+    bool plays_roulette(int depth) const { return depth + 1 >= roulette_depth_; }
+
+    // The draws of the vertex at `depth` (VertexDraws).
+    VertexDraws draw(int depth, const VertexDimensions& dims, const PixelSampler& rng) const {
+        VertexDraws d;
+        if (nee_ && lights_.has_emitters()) {
+            // The emitter's choice is not drawn where there is only one (the Cornell box's lamp).
+            if (lights_.emitter_count() > 1) d.light_select = rng.uniform(dims.light_select);
+            d.light = rng.uniform2(dims.light_sample);
+        }
+        d.bsdf = rng.uniform2(dims.bsdf);
+        if (plays_roulette(depth)) d.roulette = rng.uniform(dims.roulette);
+        return d;
     }
 
     const scene::Material* material(int shape) const {
@@ -184,8 +217,7 @@ private:
     // MIS-weighted against the BSDF's pdf.
     // Inlined into the path loop: its arguments by value cost more to pass than to use.
     [[gnu::always_inline]] Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
-                                        const VertexDimensions& dims,
-                                        const PixelSampler& rng) const {
+                                        const VertexDraws& draws) const {
         Vec3f c;
         for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
@@ -216,10 +248,7 @@ private:
             c += f * e * std::fabs(cos_s);
         }
         if (!nee_ || !lights_.has_emitters()) return c;
-        // The emitter's choice is not drawn where there is only one (the Cornell box's lamp).
-        const float u_select =
-            lights_.emitter_count() > 1 ? rng.uniform(dims.light_select) : 0.0f;
-        const LightSample ls = lights_.sample(p, u_select, rng.uniform2(dims.light_sample));
+        const LightSample ls = lights_.sample(p, draws.light_select, draws.light);
         if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
         const float cos_s = dot(n, ls.wi);
         if (!(cos_s * dot(ng, ls.wi) > 0)) return c;  // both normals agree on wi's side
