@@ -368,16 +368,22 @@ public:
                     for (int x = x0; x < x1; ++x) {
                         const size_t i = size_t(y) * w + x;
                         const PixelSampler::PixelKey pixel_key(seed, i);
+                        // The position in the pixel of sample k; the next sample's is drawn
+                        // before this one is traced, so that its hashes run alongside.
+                        auto jitter = [&](int k) {
+                            const PixelSampler rng(pixel_key, uint64_t(k), sampler);
+                            if (sampler == scene::SamplerKind::kSobol)
+                                return rng.uniform2(pixel_dimension);
+                            if (spp <= 1) return Vec2f{0.5f, 0.5f};
+                            const Vec2f u = rng.uniform2(pixel_dimension);
+                            return Vec2f{(float(k % nx) + u.x) / float(nx),
+                                         (float(k / nx) + u.y) / float(ny)};
+                        };
+                        Vec2f j_next = jitter(k0);
                         for (int k = k0; k < k1; ++k) {
                             const PixelSampler rng(pixel_key, uint64_t(k), sampler);
-                            Vec2f j{0.5f, 0.5f};
-                            if (sampler == scene::SamplerKind::kSobol) {
-                                j = rng.uniform2(pixel_dimension);
-                            } else if (spp > 1) {
-                                const Vec2f u = rng.uniform2(pixel_dimension);
-                                j = {(float(k % nx) + u.x) / float(nx),
-                                     (float(k / nx) + u.y) / float(ny)};
-                            }
+                            const Vec2f j = j_next;
+                            if (k + 1 < k1) j_next = jitter(k + 1);
                             const float sx = float(x) + j.x, sy = float(y) + j.y;
                             const Vec3f c = tracer.radiance(camera.ray(sx, sy), rng);
                             // The pixels whose centres lie in (s − r, s + r], clipped to the
