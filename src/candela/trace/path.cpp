@@ -153,11 +153,13 @@ private:
             const SurfaceBsdf bsdf(n_out, -d,
                                    uniform ? *uniform : (built = bsdfs_.make(m, hit.uv)));
 
-            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, draws);
-
+            // The bounce is sampled before next-event estimation, whose shadow ray it does not
+            // need: the path's own chain (sample, next ray, next hit) starts first.
             // u1 chooses a lobe; a one-lobe model ignores it, so it is not drawn.
             const float u1 = bsdf.uses_lobe_sample() ? rng.uniform(dims->bsdf_lobe) : 0.0f;
             const BsdfSample s = bsdf.sample(u1, draws.bsdf);
+
+            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, draws);
             // A reflected wi must leave on the arriving side of both normals, a transmitted one
             // on the other side of both.
             const float cos_i = dot(s.wi, n);
