@@ -16,7 +16,7 @@ float mitchell_1d(float x, float b, float c) {
     return 0;
 }
 
-float Filter::eval_1d(float x) const {
+float Filter::eval_1d_shaped(float x) const {
     const float r = radius;
     if (!(std::fabs(x) <= r)) return 0;
     switch (kind) {

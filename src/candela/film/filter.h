@@ -9,6 +9,8 @@
 //             with B = C = ⅓, its support [−2, 2] scaled to [−r, r] (negative lobes included).
 #pragma once
 
+#include <cmath>
+
 #include "candela/scene/scene.h"
 
 namespace candela::film {
@@ -20,8 +22,15 @@ struct Filter {
     scene::FilterKind kind = scene::FilterKind::kBox;
     float radius = 0.5f;
 
-    float eval_1d(float x) const;
+    // The box, the default, inline: the path tracer weighs every sample with it twice.
+    float eval_1d(float x) const {
+        if (kind == scene::FilterKind::kBox) return std::fabs(x) <= radius ? 1.0f : 0.0f;
+        return eval_1d_shaped(x);
+    }
     float eval(float dx, float dy) const { return eval_1d(dx) * eval_1d(dy); }
+
+private:
+    float eval_1d_shaped(float x) const;  // every kind, the box included
 };
 
 }  // namespace candela::film
