@@ -44,12 +44,12 @@ Geometry random_soup(uint32_t seed, int count) {
         m.positions.push_back(b);
         m.positions.push_back(c);
     };
-    add({0, 0, 0}, {0.5f, 0.5f, 0.5f}, {1, 1, 1});         // collinear
+    add({0, 0, 0}, {0.5f, 0.5f, 0.5f}, {1, 1, 1});        // collinear
     add({0.2f, 0.1f, 0}, {0.2f, 0.1f, 0}, {0.4f, 0, 0});  // repeated vertex
     add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});
-    add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});  // duplicate
+    add({-0.5f, -0.5f, 0.3f}, {0.5f, -0.5f, 0.3f}, {0, 0.5f, 0.3f});     // duplicate
     add({-0.3f, -0.6f, 0.3f}, {0.7f, -0.4f, 0.3f}, {0.1f, 0.6f, 0.3f});  // coplanar, overlapping
-    add({-1, -1, -0.9f}, {1, -1, -0.9f}, {1, 1, -0.9f});  // axis-aligned
+    add({-1, -1, -0.9f}, {1, -1, -0.9f}, {1, 1, -0.9f});                 // axis-aligned
     add({-1, -1, -0.9f}, {1, 1, -0.9f}, {-1, 1, -0.9f});
     for (uint32_t i = 0; i < m.positions.size(); ++i) m.indices.push_back(i);
     m.shape = 0;
@@ -63,7 +63,8 @@ Geometry mixed_scene(uint32_t seed) {
     Geometry g = random_soup(seed, 300);
     std::mt19937 rng(seed + 1);
     std::uniform_real_distribution<float> u(-1, 1);
-    for (int i = 0; i < 20; ++i) append_sphere(g, {u(rng), u(rng), u(rng)}, 0.05f + 0.1f * std::fabs(u(rng)), {}, 1);
+    for (int i = 0; i < 20; ++i)
+        append_sphere(g, {u(rng), u(rng), u(rng)}, 0.05f + 0.1f * std::fabs(u(rng)), {}, 1);
     append_sphere(g, {0, 0, 0}, 1, scale({0.3f, 0.1f, 0.2f}) * translate({2, 1, 0}), 1);
     Quadric q = make_cylinder(0.2f, -0.3f, 0.3f);
     set_transform(q, translate({0.5f, 0.5f, -0.5f}) * rotate(0.7f, {1, 0, 0}));
@@ -80,8 +81,13 @@ Geometry mixed_scene(uint32_t seed) {
     append_quadric(g, make_ellipsoid({0.2f, 0.1f, 0.3f}), 2);
     for (int i = 0; i < 10; ++i)
         append_disk(g, {u(rng), u(rng), u(rng)}, random_unit(rng), 0.2f, i % 2 ? 0.05f : 0, 3);
-    append_polygon(g, {{-0.8f, 0.6f, 0.1f}, {-0.2f, 0.6f, 0.1f}, {-0.5f, 0.7f, 0.1f},
-                       {-0.2f, 0.9f, 0.1f}, {-0.8f, 0.9f, 0.1f}}, 4);  // concave
+    append_polygon(g,
+                   {{-0.8f, 0.6f, 0.1f},
+                    {-0.2f, 0.6f, 0.1f},
+                    {-0.5f, 0.7f, 0.1f},
+                    {-0.2f, 0.9f, 0.1f},
+                    {-0.8f, 0.9f, 0.1f}},
+                   4);  // concave
     append_rectangle(g, {0.1f, -0.9f, -0.8f}, {0.5f, 0, 0.1f}, {0, 0.4f, 0}, 4);
     append_teapot(g, translate({0.3f, 0.3f, 0.2f}) * scale(Vec3f(0.12f)), 5);
     append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 6);
@@ -293,8 +299,7 @@ TEST(Accel, FewPrimitivesAreTestedDirectly) {
         Ray r(o, target - o);
         Hit a, b;
         const bool ha = brute->intersect(r, &a), hb = bvh->intersect_surface(r, &b);
-        if (ha == hb && (!ha || (a.t == b.t && a.shape == b.shape && same_vec(a.p, b.p))))
-            ++agree;
+        if (ha == hb && (!ha || (a.t == b.t && a.shape == b.shape && same_vec(a.p, b.p)))) ++agree;
         EXPECT_EQ(brute->occluded(r, 1.0f), bvh->occluded(r, 1.0f));
     }
     EXPECT_EQ(agree, n);
@@ -350,28 +355,37 @@ TEST(Accel, DirectTransmittanceIsTheProductOverEveryCrossing) {
         ASSERT_TRUE(direct->transmittance(r, kt, ignore, &got));
         const Vec3f e = expect - got;
         if (std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}) <= 1e-5f) ++agree;
-        if (max_component(expect) == 0) ++blocked;
-        else if (max_component(expect) < 1) ++through;
+        if (max_component(expect) == 0)
+            ++blocked;
+        else if (max_component(expect) < 1)
+            ++through;
     }
     EXPECT_GE(agree, n * 999 / 1000);
     EXPECT_GT(blocked, n / 20);
     EXPECT_GT(through, n / 20);
 }
 
-// Only similarity spheres and axis-aligned rectangles (Whitted's scene): the direct intersector's
-// compact loops give the brute intersector's hits and occlusion bit for bit, and the general
-// loops' transmittance (forced by a disk that no ray reaches) bit for bit.
-TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
+// Whitted's kind of scene: a floor and a wall (axis-aligned rectangles), two similarity spheres
+// and a sphere under a uniform scale — only the direct intersector's compact lists.
+Geometry whitted_like_geometry() {
     Geometry g;
     append_rectangle(g, {-8, 0, -10}, {16, 0, 0}, {0, 0, 16}, 0);
     append_sphere(g, {1.2f, 1.2f, -1.2f}, 1.2f, {}, 1);
     append_sphere(g, {-0.5f, 1, 1.2f}, 0.9f, {}, 2);
     append_rectangle(g, {-3, 0, -3}, {0, 3, 0}, {6, 0, 0}, 3);  // a wall in z = −3
     append_sphere(g, {0, 0, 0}, 1, translate({0.5f, 2.5f, 0}) * scale({0.5f, 0.5f, 0.5f}), 4);
+    return g;
+}
+
+// Only similarity spheres and axis-aligned rectangles (Whitted's scene): the direct intersector's
+// compact loops give the brute intersector's hits and occlusion bit for bit, and the general
+// loops' transmittance (forced by a disk that no ray reaches) bit for bit.
+TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
+    Geometry g = whitted_like_geometry();
     Geometry general = g;
     append_disk(general, {900, 900, 900}, {0, 1, 0}, 1e-3f, 0, 5);
-    const std::vector<Vec3f> kt = {Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f},
-                                   {0.8f, 0.9f, 1}};
+    const std::vector<Vec3f> kt = {
+        Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f}, {0.8f, 0.9f, 1}};
     auto brute = make_intersector(Kind::kBrute, g);
     auto direct = make_direct_intersector(Geometry(g));
     auto slow = make_direct_intersector(std::move(general));
@@ -408,12 +422,7 @@ TEST(Accel, DirectSpheresAndRectanglesAreTheGeneralPath) {
 // also for rays that start on a surface, a zero direction, empty intervals, partial packets; and
 // as shadow feelers, transmittance's products.
 TEST(Accel, DirectPacketIsOneRayAtATimeBitForBit) {
-    Geometry g;
-    append_rectangle(g, {-8, 0, -10}, {16, 0, 0}, {0, 0, 16}, 0);
-    append_sphere(g, {1.2f, 1.2f, -1.2f}, 1.2f, {}, 1);
-    append_sphere(g, {-0.5f, 1, 1.2f}, 0.9f, {}, 2);
-    append_rectangle(g, {-3, 0, -3}, {0, 3, 0}, {6, 0, 0}, 3);  // a wall in z = −3
-    append_sphere(g, {0, 0, 0}, 1, translate({0.5f, 2.5f, 0}) * scale({0.5f, 0.5f, 0.5f}), 4);
+    Geometry g = whitted_like_geometry();
     auto direct = make_direct_intersector(Geometry(g));
     const std::vector<Vec3f> kt = {
         Vec3f(0), Vec3f(0), {0.9f, 0.8f, 0.7f}, {0.5f, 0.5f, 0.5f}, {0.8f, 0.9f, 1}};
@@ -539,7 +548,8 @@ TEST(Accel, WatertightOnSharedEdgesAndVertices) {
         for (size_t t = 0; t < m.triangle_count(); ++t) {
             Vec3f v0 = m.positions[m.indices[3 * t]], v1 = m.positions[m.indices[3 * t + 1]];
             Vec3f v2 = m.positions[m.indices[3 * t + 2]];
-            for (Vec3f target : {v0, v1, v2, (v0 + v1) * 0.5f, (v1 + v2) * 0.5f, (v0 + v2) * 0.5f}) {
+            for (Vec3f target :
+                 {v0, v1, v2, (v0 + v1) * 0.5f, (v1 + v2) * 0.5f, (v0 + v2) * 0.5f}) {
                 Vec3f o = Vec3f{u(rng), u(rng), u(rng)} + Vec3f(offset);
                 Ray r(o, target - o);
                 for (const auto& s : all) {
@@ -547,8 +557,8 @@ TEST(Accel, WatertightOnSharedEdgesAndVertices) {
                     if (!s->intersect(r, &h)) {
                         ++misses;
                         ADD_FAILURE() << kind_name(s->kind()) << " missed o=(" << o.x << "," << o.y
-                                      << "," << o.z << ") target=(" << target.x << ","
-                                      << target.y << "," << target.z << ")";
+                                      << "," << o.z << ") target=(" << target.x << "," << target.y
+                                      << "," << target.z << ")";
                     } else {
                         EXPECT_NEAR(h.t, 1.0f, 1e-3f) << kind_name(s->kind());
                     }
@@ -582,7 +592,8 @@ TEST(Accel, EmbreeBackendAgreesOnGenericRays) {
 
 TEST(Accel, ZeroAreaTrianglesAreNeverHit) {
     TriangleMesh m;
-    m.positions = {{0, 0, 0}, {1, 1, 0}, {2, 2, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 1}, {3, 3, 3}, {3, 3, 3}, {3, 3, 3}};
+    m.positions = {{0, 0, 0}, {1, 1, 0}, {2, 2, 0}, {0, 0, 1}, {0, 0, 1},
+                   {1, 0, 1}, {3, 3, 3}, {3, 3, 3}, {3, 3, 3}};
     m.indices = {0, 1, 2, 3, 4, 5, 6, 7, 8};
     Geometry g;
     g.meshes.push_back(m);
@@ -591,7 +602,8 @@ TEST(Accel, ZeroAreaTrianglesAreNeverHit) {
     for (Kind k : {Kind::kBrute, Kind::kBvh, Kind::kGrid, Kind::kOctree}) {
         auto s = make_intersector(k, g);
         for (int i = 0; i < 2000; ++i) {
-            Vec3f target = i % 3 == 0 ? Vec3f{1, 1, 0} : (i % 3 == 1 ? Vec3f{0, 0, 1} : Vec3f{3, 3, 3});
+            Vec3f target =
+                i % 3 == 0 ? Vec3f{1, 1, 0} : (i % 3 == 1 ? Vec3f{0, 0, 1} : Vec3f{3, 3, 3});
             Vec3f o{u(rng), u(rng), u(rng)};
             Hit h;
             EXPECT_FALSE(s->intersect(Ray(o, target - o), &h)) << kind_name(k);
@@ -925,7 +937,8 @@ TEST(Octree, AdaptsToClusteredPrimitives) {
     for (int i = 0; i < 3000; ++i) {
         uint32_t b = uint32_t(m.positions.size());
         Vec3f c = Vec3f{u(rng), u(rng), u(rng)} * 0.01f;
-        for (int k = 0; k < 3; ++k) m.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * 0.002f);
+        for (int k = 0; k < 3; ++k)
+            m.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * 0.002f);
         m.indices.insert(m.indices.end(), {b, b + 1, b + 2});
     }
     auto brute = make_intersector(Kind::kBrute, g);

@@ -8,6 +8,7 @@
 #include "candela/accel/small.h"
 #include "candela/accel/structures.h"
 #include "candela/core/error.h"
+#include "candela/core/target.h"
 
 namespace candela::accel {
 
@@ -23,11 +24,16 @@ Kind parse_kind(const std::string& name) {
 
 const char* kind_name(Kind kind) {
     switch (kind) {
-        case Kind::kBvh: return "bvh";
-        case Kind::kGrid: return "grid";
-        case Kind::kOctree: return "octree";
-        case Kind::kEmbree: return "embree";
-        case Kind::kBrute: return "brute";
+        case Kind::kBvh:
+            return "bvh";
+        case Kind::kGrid:
+            return "grid";
+        case Kind::kOctree:
+            return "octree";
+        case Kind::kEmbree:
+            return "embree";
+        case Kind::kBrute:
+            return "brute";
     }
     return "?";
 }
@@ -63,10 +69,14 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
                 return make_small_intersector(std::move(geometry));
             return make_bvh_intersector(std::move(geometry));
         }
-        case Kind::kGrid: return make_grid_intersector(std::move(geometry));
-        case Kind::kOctree: return make_octree_intersector(std::move(geometry));
-        case Kind::kEmbree: return make_embree_intersector(std::move(geometry));
-        case Kind::kBrute: return make_brute_intersector(std::move(geometry));
+        case Kind::kGrid:
+            return make_grid_intersector(std::move(geometry));
+        case Kind::kOctree:
+            return make_octree_intersector(std::move(geometry));
+        case Kind::kEmbree:
+            return make_embree_intersector(std::move(geometry));
+        case Kind::kBrute:
+            return make_brute_intersector(std::move(geometry));
     }
     throw Error("unknown acceleration structure");
 }
@@ -157,18 +167,7 @@ struct PacketRays {
     alignas(64) float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16], t_min[16], t_max[16];
 };
 
-// test_simple<false> on 16 rays at once, lane i the ray in lane i of `r`: each sphere's
-// sphere_roots_at and intersect_sphere_at choice, then each rectangle's intersect_polygon_rect,
-// in the same order and with the same operations (AVX-512 division and square root are
-// correctly rounded as the scalar ones are, and this file is compiled without contraction into
-// fused multiply-adds), the nearest t so far narrowing each later test. Writes each lane's t and
-// primitive id and returns the lanes that hit.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-#endif
+CANDELA_TARGET_BEGIN("avx512f")
 inline __m512 mul(__m512 a, __m512 b) { return _mm512_mul_ps(a, b); }
 inline __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
 inline __m512 sub(__m512 a, __m512 b) { return _mm512_sub_ps(a, b); }
@@ -187,6 +186,69 @@ inline __m512 copysign16(__m512 a, __m512 b) {
         _mm512_ternarylogic_epi32(sign, _mm512_castps_si512(a), _mm512_castps_si512(b), 0xAC));
 }
 
+// sphere_roots_at for 16 rays (a = d·d per lane, a_pos its lanes with a > 0): the lanes past
+// its `if (disc < 0) return false` (NaN goes on, as there), their roots in *lo ≤ *hi.
+inline __mmask16 sphere_roots16(const SimpleSphere& s, __m512 ox, __m512 oy, __m512 oz, __m512 dx,
+                                __m512 dy, __m512 dz, __m512 a, __mmask16 a_pos, __m512* lo,
+                                __m512* hi) {
+    const __m512 zero = _mm512_setzero_ps();
+    const __m512 sign = _mm512_castsi512_ps(_mm512_set1_epi32(int32_t(0x80000000u)));
+    const __m512 fx = sub(ox, _mm512_set1_ps(s.center.x));
+    const __m512 fy = sub(oy, _mm512_set1_ps(s.center.y));
+    const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
+    const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
+    const __m512 ba = _mm512_div_ps(b, a);
+    const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)), lz = add(fz, mul(dz, ba));
+    const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
+    const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
+    const __mmask16 m = a_pos & _mm512_cmp_ps_mask(disc, zero, _CMP_NLT_UQ);
+    if (!m) return 0;
+    const __m512 c = sub(dot3(fx, fy, fz, fx, fy, fz), r2);
+    // (maskz: the plain form trips GCC 12's -Wmaybe-uninitialized on _mm512_undefined_ps.)
+    const __m512 root = _mm512_maskz_sqrt_ps(0xFFFF, mul(a, disc));
+    const __m512 q = add(b, copysign16(root, b));
+    const __mmask16 q0 = _mm512_cmp_ps_mask(q, zero, _CMP_EQ_OQ);
+    const __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
+    const __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
+    const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
+    *lo = _mm512_mask_blend_ps(swap, t0, t1);
+    *hi = _mm512_mask_blend_ps(swap, t1, t0);
+    return m;
+}
+
+// The lanes with t in (t_min, t_max).
+inline __mmask16 inside(__m512 t, __m512 t_min, __m512 t_max) {
+    return _mm512_cmp_ps_mask(t, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(t, t_max, _CMP_LT_OQ);
+}
+
+// intersect_polygon_rect for 16 rays: the lanes that meet rectangle re at *t in (t_min, t_max).
+inline __mmask16 rect_hits16(const SimpleRect& re, __m512 ox, __m512 oy, __m512 oz, __m512 dx,
+                             __m512 dy, __m512 dz, __m512 t_min, __m512 t_max, __m512* t) {
+    const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
+                 nz = _mm512_set1_ps(re.normal.z);
+    const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
+    const __m512 num =
+        dot3(sub(_mm512_set1_ps(re.origin.x), ox), sub(_mm512_set1_ps(re.origin.y), oy),
+             sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
+    const __m512 tt = _mm512_div_ps(num, denom);
+    *t = tt;
+    __mmask16 m =
+        _mm512_cmp_ps_mask(denom, _mm512_setzero_ps(), _CMP_NEQ_UQ) & inside(tt, t_min, t_max);
+    if (!m) return 0;
+    const __m512 o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
+    const __m512 px = add(o[re.ax], mul(d[re.ax], tt)), py = add(o[re.ay], mul(d[re.ay], tt));
+    return m & _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[0]), px, _CMP_LE_OQ) &
+           _mm512_cmp_ps_mask(px, _mm512_set1_ps(re.bounds.hi[0]), _CMP_LT_OQ) &
+           _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[1]), py, _CMP_LE_OQ) &
+           _mm512_cmp_ps_mask(py, _mm512_set1_ps(re.bounds.hi[1]), _CMP_LT_OQ);
+}
+
+// test_simple<false> on 16 rays at once, lane i the ray in lane i of `r`: each sphere's
+// sphere_roots_at and intersect_sphere_at choice, then each rectangle's intersect_polygon_rect,
+// in the same order and with the same operations (AVX-512 division and square root are
+// correctly rounded as the scalar ones are, and this file is compiled without contraction into
+// fused multiply-adds), the nearest t so far narrowing each later test. Writes each lane's t and
+// primitive id and returns the lanes that hit.
 uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
                    std::span<const SimpleRect> rects, float* t_out, uint32_t* prim_out) {
     const __m512 ox = _mm512_load_ps(r.ox), oy = _mm512_load_ps(r.oy), oz = _mm512_load_ps(r.oz);
@@ -196,60 +258,22 @@ uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
     __m512i prim = _mm512_set1_epi32(-1);
     __mmask16 any = 0;
     const __m512 zero = _mm512_setzero_ps();
-    const __m512 sign = _mm512_castsi512_ps(_mm512_set1_epi32(int32_t(0x80000000u)));
     const __m512 a = dot3(dx, dy, dz, dx, dy, dz);
     const __mmask16 a_pos = _mm512_cmp_ps_mask(a, zero, _CMP_GT_OQ);
     for (const SimpleSphere& s : spheres) {
-        const __m512 fx = sub(ox, _mm512_set1_ps(s.center.x));
-        const __m512 fy = sub(oy, _mm512_set1_ps(s.center.y));
-        const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
-        const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
-        const __m512 ba = _mm512_div_ps(b, a);
-        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)),
-                     lz = add(fz, mul(dz, ba));
-        const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
-        const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
-        // Past `if (disc < 0) return false`: NaN goes on, as there.
-        __mmask16 m = a_pos & _mm512_cmp_ps_mask(disc, zero, _CMP_NLT_UQ);
+        __m512 lo, hi;
+        __mmask16 m = sphere_roots16(s, ox, oy, oz, dx, dy, dz, a, a_pos, &lo, &hi);
         if (!m) continue;
-        const __m512 c = sub(dot3(fx, fy, fz, fx, fy, fz), r2);
-        // (maskz: the plain form trips GCC 12's -Wmaybe-uninitialized on _mm512_undefined_ps.)
-        const __m512 root = _mm512_maskz_sqrt_ps(0xFFFF, mul(a, disc));
-        const __m512 q = add(b, copysign16(root, b));
-        const __mmask16 q0 = _mm512_cmp_ps_mask(q, zero, _CMP_EQ_OQ);
-        __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
-        __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
-        const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
-        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1),
-                     hi = _mm512_mask_blend_ps(swap, t1, t0);
-        const __mmask16 in0 =
-            _mm512_cmp_ps_mask(lo, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(lo, t_best, _CMP_LT_OQ);
-        const __mmask16 in1 =
-            _mm512_cmp_ps_mask(hi, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(hi, t_best, _CMP_LT_OQ);
+        const __mmask16 in0 = inside(lo, t_min, t_best), in1 = inside(hi, t_min, t_best);
         m &= in0 | in1;
         const __m512 t = _mm512_mask_blend_ps(in0, hi, lo);
         t_best = _mm512_mask_blend_ps(m, t_best, t);
         prim = _mm512_mask_blend_epi32(m, prim, _mm512_set1_epi32(int32_t(s.prim)));
         any |= m;
     }
-    const __m512 o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
     for (const SimpleRect& re : rects) {
-        const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
-                     nz = _mm512_set1_ps(re.normal.z);
-        const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
-        const __m512 num =
-            dot3(sub(_mm512_set1_ps(re.origin.x), ox), sub(_mm512_set1_ps(re.origin.y), oy),
-                 sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
-        const __m512 tt = _mm512_div_ps(num, denom);
-        __mmask16 m = _mm512_cmp_ps_mask(denom, zero, _CMP_NEQ_UQ) &
-                      _mm512_cmp_ps_mask(tt, t_min, _CMP_GT_OQ) &
-                      _mm512_cmp_ps_mask(tt, t_best, _CMP_LT_OQ);
-        if (!m) continue;
-        const __m512 px = add(o[re.ax], mul(d[re.ax], tt)), py = add(o[re.ay], mul(d[re.ay], tt));
-        m &= _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[0]), px, _CMP_LE_OQ) &
-             _mm512_cmp_ps_mask(px, _mm512_set1_ps(re.bounds.hi[0]), _CMP_LT_OQ) &
-             _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[1]), py, _CMP_LE_OQ) &
-             _mm512_cmp_ps_mask(py, _mm512_set1_ps(re.bounds.hi[1]), _CMP_LT_OQ);
+        __m512 tt;
+        const __mmask16 m = rect_hits16(re, ox, oy, oz, dx, dy, dz, t_min, t_best, &tt);
         t_best = _mm512_mask_blend_ps(m, t_best, tt);
         prim = _mm512_mask_blend_epi32(m, prim, _mm512_set1_epi32(int32_t(re.prim)));
         any |= m;
@@ -257,11 +281,6 @@ uint32_t nearest16(const PacketRays& r, std::span<const SimpleSphere> spheres,
     _mm512_store_ps(t_out, t_best);
     _mm512_store_si512(prim_out, prim);
     return any;
-}
-
-// The lanes with t in (t_min, t_max).
-inline __mmask16 inside(__m512 t, __m512 t_min, __m512 t_max) {
-    return _mm512_cmp_ps_mask(t, t_min, _CMP_GT_OQ) & _mm512_cmp_ps_mask(t, t_max, _CMP_LT_OQ);
 }
 
 // The crossings of 16 feelers with the compact lists, lane by lane as transmittance_simple
@@ -275,61 +294,25 @@ void crossings16(const PacketRays& r, std::span<const SimpleSphere> spheres,
     const __m512 dx = _mm512_load_ps(r.dx), dy = _mm512_load_ps(r.dy), dz = _mm512_load_ps(r.dz);
     const __m512 t_min = _mm512_load_ps(r.t_min), t_max = _mm512_load_ps(r.t_max);
     const __m512 zero = _mm512_setzero_ps();
-    const __m512 sign = _mm512_castsi512_ps(_mm512_set1_epi32(int32_t(0x80000000u)));
     const __m512 a = dot3(dx, dy, dz, dx, dy, dz);
     const __mmask16 a_pos = _mm512_cmp_ps_mask(a, zero, _CMP_GT_OQ);
     for (size_t j = 0; j < spheres.size(); ++j) {
         const SimpleSphere& s = spheres[j];
         once[j] = twice[j] = 0;
-        const __m512 fx = sub(ox, _mm512_set1_ps(s.center.x));
-        const __m512 fy = sub(oy, _mm512_set1_ps(s.center.y));
-        const __m512 fz = sub(oz, _mm512_set1_ps(s.center.z));
-        const __m512 b = bits_xor(dot3(fx, fy, fz, dx, dy, dz), sign);
-        const __m512 ba = _mm512_div_ps(b, a);
-        const __m512 lx = add(fx, mul(dx, ba)), ly = add(fy, mul(dy, ba)),
-                     lz = add(fz, mul(dz, ba));
-        const __m512 r2 = _mm512_set1_ps(s.radius * s.radius);
-        const __m512 disc = sub(r2, dot3(lx, ly, lz, lx, ly, lz));
-        const __mmask16 m = a_pos & _mm512_cmp_ps_mask(disc, zero, _CMP_NLT_UQ);
+        __m512 lo, hi;
+        const __mmask16 m = sphere_roots16(s, ox, oy, oz, dx, dy, dz, a, a_pos, &lo, &hi);
         if (!m) continue;
-        const __m512 c = sub(dot3(fx, fy, fz, fx, fy, fz), r2);
-        const __m512 root = _mm512_maskz_sqrt_ps(0xFFFF, mul(a, disc));
-        const __m512 q = add(b, copysign16(root, b));
-        const __mmask16 q0 = _mm512_cmp_ps_mask(q, zero, _CMP_EQ_OQ);
-        const __m512 t0 = _mm512_mask_blend_ps(q0, _mm512_div_ps(c, q), zero);
-        const __m512 t1 = _mm512_mask_blend_ps(q0, _mm512_div_ps(q, a), zero);
-        const __mmask16 swap = _mm512_cmp_ps_mask(t0, t1, _CMP_GT_OQ);
-        const __m512 lo = _mm512_mask_blend_ps(swap, t0, t1),
-                     hi = _mm512_mask_blend_ps(swap, t1, t0);
         const __mmask16 in0 = inside(lo, t_min, t_max), in1 = inside(hi, t_min, t_max);
         once[j] = m & (in0 | in1);
         twice[j] = m & in0 & _mm512_cmp_ps_mask(hi, lo, _CMP_GT_OQ) &
                    _mm512_cmp_ps_mask(hi, t_max, _CMP_LT_OQ);
     }
-    const __m512 o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
     for (size_t j = 0; j < rects.size(); ++j) {
-        const SimpleRect& re = rects[j];
-        const __m512 nx = _mm512_set1_ps(re.normal.x), ny = _mm512_set1_ps(re.normal.y),
-                     nz = _mm512_set1_ps(re.normal.z);
-        const __m512 denom = dot3(dx, dy, dz, nx, ny, nz);
-        const __m512 num =
-            dot3(sub(_mm512_set1_ps(re.origin.x), ox), sub(_mm512_set1_ps(re.origin.y), oy),
-                 sub(_mm512_set1_ps(re.origin.z), oz), nx, ny, nz);
-        const __m512 tt = _mm512_div_ps(num, denom);
-        __mmask16 m = _mm512_cmp_ps_mask(denom, zero, _CMP_NEQ_UQ) & inside(tt, t_min, t_max);
-        const __m512 px = add(o[re.ax], mul(d[re.ax], tt)), py = add(o[re.ay], mul(d[re.ay], tt));
-        m &= _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[0]), px, _CMP_LE_OQ) &
-             _mm512_cmp_ps_mask(px, _mm512_set1_ps(re.bounds.hi[0]), _CMP_LT_OQ) &
-             _mm512_cmp_ps_mask(_mm512_set1_ps(re.bounds.lo[1]), py, _CMP_LE_OQ) &
-             _mm512_cmp_ps_mask(py, _mm512_set1_ps(re.bounds.hi[1]), _CMP_LT_OQ);
-        rect[j] = m;
+        __m512 tt;
+        rect[j] = rect_hits16(rects[j], ox, oy, oz, dx, dy, dz, t_min, t_max, &tt);
     }
 }
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+CANDELA_TARGET_END
 
 class DirectIntersector final : public Intersector {
 public:
@@ -375,8 +358,8 @@ public:
         if (simple_) {
             for (uint32_t i = 0; i < counts_.spheres; ++i) {
                 const Sphere& sp = geo.spheres[i];
-                simple_spheres_.push_back({sp.world_center, sp.world_radius, first_sphere_ + i,
-                                           sp.shape});
+                simple_spheres_.push_back(
+                    {sp.world_center, sp.world_radius, first_sphere_ + i, sp.shape});
             }
             for (uint32_t i = 0; i < counts_.polygons; ++i) {
                 const Polygon& pg = geo.polygons[i];
@@ -499,8 +482,8 @@ public:
             const Sphere& sp = geo.spheres[i];
             bool through;
             if (sp.similarity) {
-                const int n = sphere_crossings_at(sp.world_center, sp.world_radius, ray.o, ray.d,
-                                                  a, t_min, t_max);
+                const int n = sphere_crossings_at(sp.world_center, sp.world_radius, ray.o, ray.d, a,
+                                                  t_min, t_max);
                 through = n == 0 || (f.cross(sp.shape) && (n == 1 || f.cross(sp.shape)));
             } else {
                 through = closed(sp.shape, [&](float from, float* t) {
@@ -582,7 +565,8 @@ private:
         if (pt.rect)
             return intersect_polygon_rect(pg.normal, pg.origin, pt.bounds, pt.ax, pt.ay, ray, t_min,
                                           t_max, t);
-        return intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max, t);
+        return intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, t_max,
+                                 t);
     }
 
     // Every primitive over (t_min, best->t), then the planes; kAny: stop at the first hit.
@@ -717,7 +701,7 @@ private:
         ProjectedRect bounds{};
     };
     std::vector<PolygonTest> polygon_test_;
-    std::vector<char> untransformed_;           // per sphere: world_from_object is the identity
+    std::vector<char> untransformed_;  // per sphere: world_from_object is the identity
     struct {
         uint32_t spheres = 0, quadrics = 0, disks = 0, polygons = 0;
     } counts_;
@@ -735,8 +719,9 @@ std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry) {
 
 #ifndef CANDELA_HAVE_EMBREE
 std::unique_ptr<Intersector> make_embree_intersector(Geometry&&) {
-    throw Error("built without Embree (install libembree-dev, e.g. with bench/setup-peers.sh, "
-                "and reconfigure)");
+    throw Error(
+        "built without Embree (install libembree-dev, e.g. with bench/setup-peers.sh, "
+        "and reconfigure)");
 }
 #endif
 

@@ -30,6 +30,7 @@
 
 #include "candela/accel/primitives.h"
 #include "candela/core/error.h"
+#include "candela/core/target.h"
 
 namespace candela::accel {
 
@@ -51,12 +52,7 @@ struct TriangleRecord {
     bool uvs = false;      // the mesh has uvs: surface_triangle makes the record
 };
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+CANDELA_TARGET_BEGIN("avx2")
 
 // The ray broadcast for the block tests, for blocks laid out for its dominant axis kz (rows
 // x' = kz + 1, y' = kz + 2 mod 3, z' = kz of each vertex). The watertight test swaps x and y where
@@ -114,16 +110,16 @@ inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, flo
     // are mixed where the OR of the three has the sign bit and the AND has not. A NaN (whatever
     // its sign bit) makes det and T NaN, which the t comparisons below reject as the scalar
     // test's do.
-    const __m256 mixed =
-        _mm256_andnot_ps(_mm256_and_ps(_mm256_and_ps(U, V), W), _mm256_or_ps(_mm256_or_ps(U, V), W));
+    const __m256 mixed = _mm256_andnot_ps(_mm256_and_ps(_mm256_and_ps(U, V), W),
+                                          _mm256_or_ps(_mm256_or_ps(U, V), W));
     const __m256 det = _mm256_add_ps(_mm256_add_ps(U, V), W);
     const __m256 az = _mm256_mul_ps(r.sz, a_z);
     const __m256 bz = _mm256_mul_ps(r.sz, b_z);
     const __m256 cz = _mm256_mul_ps(r.sz, c_z);
     const __m256 T = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(U, az), _mm256_mul_ps(V, bz)),
                                    _mm256_mul_ps(W, cz));
-    // tt·sign and det·sign with sign = ±1 from det's sign (det = 0 fails the t comparisons below): the sign
-    // bit flipped, exactly the scalar products.
+    // tt·sign and det·sign with sign = ±1 from det's sign (det = 0 fails the t comparisons below):
+    // the sign bit flipped, exactly the scalar products.
     const __m256 sign = _mm256_and_ps(det, _mm256_set1_ps(-0.0f));
     const __m256 ts = _mm256_xor_ps(T, sign);
     const __m256 da = _mm256_xor_ps(det, sign);
@@ -144,18 +140,9 @@ inline int block_mask(const Block8& b, int used, const Ray8& r, float t_min, flo
     return mask;
 }
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+CANDELA_TARGET_END
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-#endif
+CANDELA_TARGET_BEGIN("avx512f")
 
 struct alignas(64) Block16 {
     float v[9][16];
@@ -239,11 +226,7 @@ inline int block_mask16(const Block16& b, int used, const Ray16& r, float t_min,
     return mask;
 }
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+CANDELA_TARGET_END
 
 class SmallIntersector final : public Intersector {
 public:

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "candela/core/error.h"
+#include "candela/core/target.h"
 
 namespace candela::trace {
 
@@ -50,12 +51,7 @@ accel::Ray CameraRays::ray(float x, float y) const {
 
 namespace {
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-#endif
+CANDELA_TARGET_BEGIN("avx512f")
 // p / h[3], as operator/ takes it (p · (1/h[3])), where h[3] is neither 1 nor 0.
 inline void homogeneous_divide(__m512* h) {
     const __m512 one = _mm512_set1_ps(1);
@@ -88,11 +84,7 @@ void rays16(const float* xs, const float* ys, float width, float height, const f
         _mm512_store_ps(d[k], _mm512_sub_ps(b[k], a[k]));
     }
 }
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+CANDELA_TARGET_END
 
 }  // namespace
 

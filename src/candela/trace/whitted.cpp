@@ -88,8 +88,8 @@ public:
         if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
         const Vec3f local =
             finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters, shadows));
-        const bool on_light = hit.shape >= 0 && hit.shape < int(emitter_.size()) &&
-                              emitter_[size_t(hit.shape)];
+        const bool on_light =
+            hit.shape >= 0 && hit.shape < int(emitter_.size()) && emitter_[size_t(hit.shape)];
         const scene::Material* m = sp.material;
         if (on_light || !m || level >= ws_.max_depth) return local;
         const bool mirror = max_component(m->kr) > 0, clear = max_component(m->kt) > 0;
@@ -141,16 +141,16 @@ public:
         const bool glossy = ws_.glossy && m->gloss > 0;
         const Vec3f cw = weight * wr;
         if (max_component(wr) > 0 && max_component(cw) >= ws_.min_contribution) {
-            Vec3f dir = glossy ? perturb(r, ngf, m->gloss, rng.uniform2(node_dimension(
-                                                               node, kGlossReflect)))
+            Vec3f dir = glossy ? perturb(r, ngf, m->gloss,
+                                         rng.uniform2(node_dimension(node, kGlossReflect)))
                                : r;
             const accel::Ray rr = accel::spawn_ray(hit.p, hit.ng, dir);
             c += wr * trace(rr, level + 1, cw, media, 2 * node, rng, counters);
         }
         const Vec3f tw = weight * wt;
         if (max_component(wt) > 0 && max_component(tw) >= ws_.min_contribution) {
-            Vec3f dir = glossy ? perturb(t, -ngf, m->gloss, rng.uniform2(node_dimension(
-                                                                node, kGlossRefract)))
+            Vec3f dir = glossy ? perturb(t, -ngf, m->gloss,
+                                         rng.uniform2(node_dimension(node, kGlossRefract)))
                                : t;
             const accel::Ray tr = accel::spawn_ray(hit.p, hit.ng, dir);
             c += wt * trace(tr, level + 1, tw, inner, 2 * node + 1, rng, counters);
@@ -221,11 +221,11 @@ private:
             shading::GLLight g = ls_.lit[i];
             for (int k = 0; k < n * n; ++k) {
                 const Vec2f j = rng.uniform2(node_dimension(node, kAreaLight + i * 4096 + k));
-                const float a = (float(k % n) + j.x) / float(n), b = (float(k / n) + j.y) / float(n);
+                const float a = (float(k % n) + j.x) / float(n),
+                            b = (float(k / n) + j.y) / float(n);
                 const Vec3f q = L.corner + L.u * a + L.v * b;
                 g.position = Vec4f(transform_point(ls_.frame_from_world, q), 1.0f);
-                const Vec3f lc =
-                    shading::light_contribution(ls_.model, g, *sp.gl, sp.p, sp.n);
+                const Vec3f lc = shading::light_contribution(ls_.model, g, *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
                 sum += lc * shadow(hit, L, q, counters);
             }
@@ -276,8 +276,8 @@ private:
         const float phi = 2 * kPi * u.y;
         const Vec3f a = std::fabs(axis.x) < 0.9f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
         const Vec3f tx = normalize(cross(a, axis)), ty = cross(axis, tx);
-        Vec3f w = normalize(tx * (sin_t * std::cos(phi)) + ty * (sin_t * std::sin(phi)) +
-                            axis * cos_t);
+        Vec3f w =
+            normalize(tx * (sin_t * std::cos(phi)) + ty * (sin_t * std::sin(phi)) + axis * cos_t);
         if (!(dot(w, side) > 0)) w = w - side * (2 * dot(w, side));
         return w;
     }
@@ -355,6 +355,13 @@ public:
             !ws.adaptive && !(ws.aperture > 0) && size_t(spp) <= accel::Intersector::kMaxPacket;
         const int nx = std::max(1, int(std::sqrt(double(spp))));
         const int ny = (spp + nx - 1) / nx;
+        // Sample k's position in its pixel: the centre for one sample, else jittered in cell k of
+        // the nx × ny strata.
+        auto jitter = [&](int k, const PixelSampler& rng) {
+            if (spp <= 1) return Vec2f{0.5f, 0.5f};
+            const Vec2f u = rng.uniform2(kDimPixel);
+            return Vec2f{(float(k % nx) + u.x) / float(nx), (float(k / nx) + u.y) / float(ny)};
+        };
         const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
         const uint64_t lattice_w = uint64_t(w) * grid + 1;
 
@@ -381,7 +388,8 @@ public:
                 float diff = 0;
                 for (int k = 0; k < 4; ++k) {
                     const Vec3f e = clamp01(c[k]) - clamp01(mean);
-                    diff = std::max(diff, std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}));
+                    diff =
+                        std::max(diff, std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}));
                 }
                 if (s == 1 || diff <= ws.adaptive_threshold) return mean;
                 const int hs = s / 2;
@@ -391,7 +399,8 @@ public:
                 const Vec3f bottom = lattice(X + hs, Y + s, counters);
                 const Vec3f q0[4] = {c[0], top, left, mid}, q1[4] = {top, c[1], mid, right};
                 const Vec3f q2[4] = {left, mid, c[2], bottom}, q3[4] = {mid, right, bottom, c[3]};
-                return (self(self, X, Y, hs, q0, counters) + self(self, X + hs, Y, hs, q1, counters) +
+                return (self(self, X, Y, hs, q0, counters) +
+                        self(self, X + hs, Y, hs, q1, counters) +
                         self(self, X, Y + hs, hs, q2, counters) +
                         self(self, X + hs, Y + hs, hs, q3, counters)) *
                        0.25f;
@@ -416,7 +425,8 @@ public:
                 Counters scratch;
                 for (int y = y0; y <= y1; ++y)
                     for (int x = x0; x <= x1; ++x)
-                        corners[size_t(y - y0) * cw + (x - x0)] = lattice(x * grid, y * grid, &scratch);
+                        corners[size_t(y - y0) * cw + (x - x0)] =
+                            lattice(x * grid, y * grid, &scratch);
             }
 
             for (int y = y0; y < y1; ++y) {
@@ -447,13 +457,7 @@ public:
                         float fx[accel::Intersector::kMaxPacket],
                             fy[accel::Intersector::kMaxPacket];
                         for (int k = 0; k < spp; ++k) {
-                            const PixelSampler rng(seed, i, uint64_t(k));
-                            Vec2f j{0.5f, 0.5f};
-                            if (spp > 1) {
-                                const Vec2f u = rng.uniform2(kDimPixel);
-                                j = {(float(k % nx) + u.x) / float(nx),
-                                     (float(k / nx) + u.y) / float(ny)};
-                            }
+                            const Vec2f j = jitter(k, PixelSampler(seed, i, uint64_t(k)));
                             fx[k] = float(x) + j.x;
                             fy[k] = float(y) + j.y;
                         }
@@ -479,12 +483,7 @@ public:
                     } else {
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
-                            Vec2f j{0.5f, 0.5f};
-                            if (spp > 1) {
-                                const Vec2f u = rng.uniform2(kDimPixel);
-                                j = {(float(k % nx) + u.x) / float(nx),
-                                     (float(k / nx) + u.y) / float(ny)};
-                            }
+                            const Vec2f j = jitter(k, rng);
                             // The lens position only matters for a thin lens.
                             const Vec2f lens = ws.aperture > 0 ? rng.uniform2(kDimLens) : Vec2f{};
                             c += sample(float(x) + j.x, float(y) + j.y, rng, lens, &counters);
@@ -503,7 +502,9 @@ public:
                     film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
                     film.normal[i] = hit.ns;
                     switch (aov) {
-                        case Aov::kNormal: film.rgb[i] = hit.ns * 0.5f + Vec3f(0.5f); break;
+                        case Aov::kNormal:
+                            film.rgb[i] = hit.ns * 0.5f + Vec3f(0.5f);
+                            break;
                         case Aov::kPrimitive:
                             film.rgb[i] = id_color(uint32_t(hit.shape + 1), hit.primitive);
                             break;
@@ -511,7 +512,8 @@ public:
                             film.rgb[i] = {hit.uv.x - std::floor(hit.uv.x),
                                            hit.uv.y - std::floor(hit.uv.y), 0};
                             break;
-                        default: break;
+                        default:
+                            break;
                     }
                 }
             }
@@ -533,7 +535,9 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Renderer> make_whitted_renderer() { return make_whitted_renderer(WhittedOptions{}); }
+std::unique_ptr<Renderer> make_whitted_renderer() {
+    return make_whitted_renderer(WhittedOptions{});
+}
 
 std::unique_ptr<Renderer> make_whitted_renderer(const WhittedOptions& options) {
     return std::make_unique<WhittedRenderer>(options);
