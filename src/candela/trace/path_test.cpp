@@ -2,6 +2,8 @@
 // (chi-square), pbrt's sphere with a point light at its centre, a white furnace, and thread
 // independence (Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §2.1 and §B.3
 // for the test cases; Veach 1997 for the MIS the renderer uses).
+#include "candela/trace/path.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 #include "candela/io/load.h"
 #include "candela/trace/bsdf/lambert.h"
 #include "candela/trace/bsdf/sampling.h"
-#include "candela/trace/path.h"
 #include "candela/trace/sampler.h"
 #include "candela/trace/whitted.h"
 
@@ -426,12 +427,8 @@ TEST(PathTracer, AreaLightMisWithGlossyAndTransmissiveBsdfs) {
     }
 }
 
-TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
-    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
-    RenderOptions opt;
-    opt.width = 24;
-    opt.height = 20;
-    opt.spp = 4;
+// The path tracer's image of s at 1 and at 2 threads is the same bit for bit, and lit.
+void expect_same_at_one_and_two_threads(const scene::Scene& s, const RenderOptions& opt) {
     set_thread_count(1);
     const film::Film a = make_path_renderer()->render(s, opt);
     set_thread_count(2);
@@ -446,11 +443,14 @@ TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
     EXPECT_GT(sum, 0);  // the box is lit
 }
 
-}  // namespace
-}  // namespace candela::trace
-
-namespace candela::trace {
-namespace {
+TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
+    scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
+    RenderOptions opt;
+    opt.width = 24;
+    opt.height = 20;
+    opt.spp = 4;
+    expect_same_at_one_and_two_threads(s, opt);
+}
 
 // Splatting normalises by the weight sum (pbrt's weighted average): inside a closed sphere that
 // only emits (kd = 0) every sample is exactly ke, so every pixel — borders included, and with
@@ -458,11 +458,11 @@ namespace {
 TEST(PathFilm, FiltersNormaliseByTheirWeights) {
     scene::Scene s = sphere_scene(0, Vec3f(0.25f, 0.5f, 1));
     s.materials[0].kd = Vec3f(0);
-    for (const auto& [kind, radius] : std::vector<std::pair<scene::FilterKind, float>>{
-             {scene::FilterKind::kBox, 0.5f},
-             {scene::FilterKind::kBox, 1.0f},
-             {scene::FilterKind::kGaussian, 1.5f},
-             {scene::FilterKind::kMitchell, 2.0f}}) {
+    for (const auto& [kind, radius] :
+         std::vector<std::pair<scene::FilterKind, float>>{{scene::FilterKind::kBox, 0.5f},
+                                                          {scene::FilterKind::kBox, 1.0f},
+                                                          {scene::FilterKind::kGaussian, 1.5f},
+                                                          {scene::FilterKind::kMitchell, 2.0f}}) {
         s.settings.path.filter = kind;
         s.settings.path.filter_radius = radius;
         RenderOptions opt;
@@ -490,18 +490,8 @@ TEST(PathFilm, SobolGaussianBitIdenticalAtOneAndTwoThreads) {
         opt.width = 40;  // 3 × 2 tiles
         opt.height = 20;
         opt.spp = 4;
-        set_thread_count(1);
-        const film::Film a = make_path_renderer()->render(s, opt);
-        set_thread_count(2);
-        const film::Film b = make_path_renderer()->render(s, opt);
-        set_thread_count(0);
-        ASSERT_EQ(a.rgb.size(), b.rgb.size());
-        float sum = 0;
-        for (size_t i = 0; i < a.rgb.size(); ++i) {
-            ASSERT_EQ(a.rgb[i], b.rgb[i]) << i;
-            sum += max_component(a.rgb[i]);
-        }
-        EXPECT_GT(sum, 0);
+        SCOPED_TRACE(int(kind));
+        expect_same_at_one_and_two_threads(s, opt);
     }
 }
 
@@ -584,7 +574,8 @@ TEST(PathDiffuseRadiance, DeltaLightsAreExactAndMaxDepthZeroIsEmission) {
     const auto accel = accel::make_intersector(accel::Kind::kBvh, accel::build_geometry(s));
     const Vec3f p{0.1f, 0, 0.2f}, n{0, 1, 0}, kd{0.7f, 0.5f, 0.3f}, ke{0.05f, 0, 0.01f};
     const Vec3f to = point.position - p;
-    const float d2 = dot(to, to), cos_p = dot(n, to) / std::sqrt(d2), cos_s = dot(n, -sun.direction);
+    const float d2 = dot(to, to), cos_p = dot(n, to) / std::sqrt(d2),
+                cos_s = dot(n, -sun.direction);
     const Vec3f want = ke + kd * (point.diffuse * (cos_p / d2) + sun.diffuse * cos_s);
     const DiffuseRadiance estimator(s, *accel);
     for (uint64_t key : {0u, 17u}) {
