@@ -47,12 +47,6 @@ constexpr float kTraversalCost = 2.0f;
 // incoherent rays unchanged; 58.0 instead of 59.3 bytes per bunny triangle.
 constexpr float kPassCost = 1.5f;
 
-float half_area(const Bounds3f& b) {
-    if (b.empty()) return 0;
-    Vec3f d = b.diagonal();
-    return d.x * d.y + d.y * d.z + d.z * d.x;
-}
-
 // A leaf of n triangles, relative to testing one Triangle4 block: its blocks (width 4) or its
 // passes of two blocks (width 8).
 float leaf_cost(uint32_t n, int width) {
@@ -268,6 +262,23 @@ Bounds3f node_bounds(const BinaryNode& n) {
     return b;
 }
 
+// The SAH-optimal collapse of the binary tree to W-wide nodes (Ylitie, Karras & Laine 2017,
+// §4), computed bottom-up with the binary build. cost[j − 1]: the least SAH cost of the node's
+// subtree spread over at most j child slots of a wide node (j = 1: one child, a leaf or a wide
+// node of its own); pick[j − 1]: 0 where the node takes one slot itself, else the slots given to
+// its left child (the rest go to the right one); wide: the left child's slots where the node is
+// a wide node of its own. The node's primitives are refs [begin, begin + count); kAsLeaf in
+// count: as one slot the node is a leaf (of all its primitives), not a wide node.
+struct Collapse {
+    static constexpr uint32_t kAsLeaf = 0x80000000u;
+    float cost[8];
+    uint8_t pick[8];
+    uint32_t begin, count;
+    uint8_t wide;
+    bool as_leaf() const { return count & kAsLeaf; }
+    uint32_t size() const { return count & ~kAsLeaf; }
+};
+
 struct Split {
     int axis = -1, bin = 0;
     float cost = INFINITY;
@@ -286,6 +297,7 @@ public:
         static_assert(sizeof(BinaryNode) == sizeof(PrimRef));
         refs_.reserve(3 * size_t(n_) + 1);
         nodes_ = reinterpret_cast<BinaryNode*>(refs_.data() + n_);
+        dp_.reserve(2 * size_t(n_));
         PrimRef* refs = refs_.data();
         tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n_, 4096),
                           [&](const tbb::blocked_range<uint32_t>& r) {
@@ -310,6 +322,7 @@ public:
     }
 
     const BinaryNode* nodes() const { return nodes_; }
+    const Collapse* collapse() const { return dp_.data(); }
     const PrimRef* refs() const { return refs_.data(); }
     uint32_t leaf_count() const { return leaves_; }
     uint32_t node_count() const { return next_; }
@@ -450,10 +463,19 @@ private:
         return l;
     }
 
-    uint32_t make_leaf(uint32_t index, uint32_t begin, uint32_t end) {
+    uint32_t make_leaf(uint32_t index, uint32_t begin, uint32_t end, float area) {
         BinaryNode& node = nodes_[index];
         node.a = begin;
         node.b = (end - begin) | BinaryNode::kLeaf;
+        Collapse& c = dp_[index];
+        const float cost = area * leaf_cost(end - begin, width_);
+        for (int j = 0; j < 8; ++j) {
+            c.cost[j] = cost;
+            c.pick[j] = 0;
+        }
+        c.begin = begin;
+        c.count = (end - begin) | Collapse::kAsLeaf;
+        c.wide = 0;
         leaves_.fetch_add(1, std::memory_order_relaxed);
         blocks_.fetch_add((end - begin + 3) / 4, std::memory_order_relaxed);
         return index;
@@ -468,14 +490,14 @@ private:
         }
         const uint32_t n = end - begin;
         // One block: a leaf costs at most kPassCost·A < kTraversalCost·A + any split's cost.
-        if (n <= 4) return make_leaf(index, begin, end);
+        const float area = half_area(b);
+        if (n <= 4) return make_leaf(index, begin, end, area);
 
         Split split;
         if (depth < kMaxSahDepth) split = find_split(begin, end, cb);
-        const float area = half_area(b);
         if (n <= kMaxLeaf &&
             (split.axis < 0 || leaf_cost(n, width_) * area <= kTraversalCost * area + split.cost))
-            return make_leaf(index, begin, end);
+            return make_leaf(index, begin, end, area);
 
         uint32_t mid;
         Box4 cb_l, cb_r, b_l, b_r;
@@ -509,12 +531,52 @@ private:
         }
         nodes_[index].a = left;
         nodes_[index].b = right;
+        plan(index, left, right, begin, n, area);
         return index;
+    }
+
+    // The node's Collapse from its children's.
+    void plan(uint32_t index, uint32_t left, uint32_t right, uint32_t begin, uint32_t n,
+              float area) {
+        const Collapse &l = dp_[left], &r = dp_[right];
+        const int w = width_;
+        float split[9];
+        uint8_t k_of[9];
+        for (int j = 2; j <= w; ++j) {
+            split[j] = INFINITY;
+            k_of[j] = 1;
+            for (int k = 1; k < j; ++k) {
+                const float c = l.cost[k - 1] + r.cost[j - k - 1];
+                if (c < split[j]) {
+                    split[j] = c;
+                    k_of[j] = uint8_t(k);
+                }
+            }
+        }
+        Collapse& c = dp_[index];
+        const float as_node = kTraversalCost * area + split[w];
+        const float as_leaf = n <= kMaxLeaf ? leaf_cost(n, w) * area : INFINITY;
+        const float one = std::min(as_leaf, as_node);
+        c.cost[0] = one;
+        c.pick[0] = 0;
+        for (int j = 2; j <= 8; ++j) {
+            if (j > w || one <= split[j]) {
+                c.cost[j - 1] = one;
+                c.pick[j - 1] = 0;
+            } else {
+                c.cost[j - 1] = split[j];
+                c.pick[j - 1] = k_of[j];
+            }
+        }
+        c.begin = begin;
+        c.count = n | (as_leaf <= as_node ? Collapse::kAsLeaf : 0);
+        c.wide = k_of[w];
     }
 
     uint32_t n_ = 0;
     LargeArray<PrimRef> refs_;  // n references, then the nodes; indexed directly
     BinaryNode* nodes_ = nullptr;
+    LargeArray<Collapse> dp_;  // by node index
     std::atomic<uint32_t> next_{0}, leaves_{0}, blocks_{0};
     int width_;
 };
@@ -579,6 +641,7 @@ public:
             Builder builder(prims_, width_);
             uint32_t root = builder.build();
             binary_ = builder.nodes();
+            plan_ = builder.collapse();
             refs_in_ = builder.refs();
             // Upper bounds (each wide node takes at least one binary inner node), so that the
             // arrays never move; the untouched rest of a reservation costs no memory.
@@ -592,6 +655,7 @@ public:
                 root_ = collapse_tree(root, &nodes4_);
             }
             binary_ = nullptr;
+            plan_ = nullptr;
             refs_in_ = nullptr;
         }
         others_.shrink_to_fit();
@@ -735,6 +799,14 @@ private:
         return ~int32_t(first);
     }
 
+    // The binary node's primitives as one leaf.
+    BinaryNode leaf_of(uint32_t index) const {
+        BinaryNode leaf = binary_[index];
+        leaf.a = plan_[index].begin;
+        leaf.b = plan_[index].size() | BinaryNode::kLeaf;
+        return leaf;
+    }
+
     // Collapses the binary subtree at `index` into W-wide nodes written at the cursor, in
     // depth-first order (kWrite; otherwise counts what it would write). With `tasks`, inner
     // children of nodes at kTaskDepth are left to tasks (their slots are filled later).
@@ -742,27 +814,30 @@ private:
     int32_t collapse(uint32_t index, LargeArray<bvh::Node<W>>* nodes, Cursor* at, int depth,
                      std::vector<Task>* tasks) {
         const BinaryNode* bin = binary_;
-        if (bin[index].leaf()) {
+        const Collapse* plan = plan_;
+        if (bin[index].leaf() || plan[index].as_leaf()) {
             uint32_t blocks;
-            return make_leaf<kWrite>(bin[index], at, &blocks);
+            return make_leaf<kWrite>(leaf_of(index), at, &blocks);
         }
-        uint32_t kids[W] = {bin[index].left(), bin[index].right()};
-        int k = 2;
-        while (k < W) {
-            int open = -1;
-            float best_area = -1;
-            for (int i = 0; i < k; ++i) {
-                if (bin[kids[i]].leaf()) continue;
-                float a = half_area(node_bounds(bin[kids[i]]));
-                if (a > best_area) {
-                    best_area = a;
-                    open = i;
-                }
+        // The children the plan chose: the binary nodes that take one slot each.
+        uint32_t kids[W];
+        int k = 0;
+        struct Item {
+            uint32_t node, slots;
+        };
+        Item stack[2 * W];
+        int top = 0;
+        stack[top++] = {bin[index].right(), uint32_t(W - plan[index].wide)};
+        stack[top++] = {bin[index].left(), plan[index].wide};
+        while (top > 0) {
+            const Item it = stack[--top];
+            const uint32_t pk = bin[it.node].leaf() ? 0 : plan[it.node].pick[it.slots - 1];
+            if (pk == 0) {
+                kids[k++] = it.node;
+                continue;
             }
-            if (open < 0) break;
-            const uint32_t o = kids[open];
-            kids[open] = bin[o].left();
-            kids[k++] = bin[o].right();
+            stack[top++] = {bin[it.node].right(), it.slots - pk};
+            stack[top++] = {bin[it.node].left(), pk};
         }
         const int32_t me = int32_t(at->node++);
         for (int i = 0; i < W; ++i) {
@@ -780,7 +855,8 @@ private:
             }
             uint32_t blocks = 0;
             int32_t c = 0;
-            if (bin[kids[i]].leaf()) c = make_leaf<kWrite>(bin[kids[i]], at, &blocks);
+            if (bin[kids[i]].leaf() || plan[kids[i]].as_leaf())
+                c = make_leaf<kWrite>(leaf_of(kids[i]), at, &blocks);
             else if (tasks && depth == kTaskDepth) tasks->push_back({kids[i], me, i, {}, {}});
             else c = collapse<W, kWrite>(kids[i], nodes, at, depth + 1, tasks);
             if (kWrite) {
@@ -842,6 +918,7 @@ private:
     int32_t root_ = kEmpty;
     uint32_t leaves_ = 0;
     const BinaryNode* binary_ = nullptr;  // during the build only
+    const Collapse* plan_ = nullptr;
     const PrimRef* refs_in_ = nullptr;
 };
 

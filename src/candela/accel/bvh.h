@@ -7,9 +7,10 @@
 // binning; leaf cost counted in blocks of four triangles — at W = 8 in passes of eight, 1.5
 // blocks each — a node visit as two blocks), over contiguous primitive references, in parallel
 // over subtrees and, for large nodes, in the binning too (oneTBB); then collapsed to W children
-// per node by repeatedly opening the child of largest surface area (Dammertz et al., "Shallow
-// Bounding Volume Hierarchies for Fast SIMD Ray Tracing of Incoherent Rays", 2008; Wald et al.
-// 2008), the subtrees below the top levels in parallel.
+// per node by the SAH-optimal choice of each wide node's children and leaves (Ylitie, Karras &
+// Laine, "Efficient Incoherent Ray Traversal on GPUs Through Compressed Wide BVHs", 2017, §4: a
+// dynamic program over the binary tree, computed bottom-up within the parallel build, with the
+// build's own node and leaf prices), the subtrees below the top levels in parallel.
 // The tree's shape and layout depend only on the input and W, never on the thread count. Mixed
 // primitive kinds share one tree: a leaf holds up to sixteen primitives, its triangles packed in
 // up to four Triangle4 blocks (structure of arrays), the rest listed by id.
