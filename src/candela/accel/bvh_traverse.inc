@@ -7,11 +7,11 @@
 // selection; far distances scaled by 1 + 2γ₃, Ize, "Robust BVH Ray Traversal", JCGT 2013, with
 // boxes padded outwards by a few ulps at build time), the hit children prefetched, visited front
 // to back from a stack whose popped entries are culled against the best hit; any-hit queries
-// (occluded) take the children in node order and stop at the first hit, as Embree's
-// traverseAnyHit. Leaves test four triangles at once with the watertight test (Woop, Benthin &
-// Wald, JCGT 2013) in SSE, falling back to the scalar test (which decides in double) when an
-// edge function is exactly zero. Every float operation is the same IEEE operation at either
-// width (no fused multiply-add), so both widths find the same hits.
+// (occluded) take leaf children first (at width 8), otherwise node order, and stop at the first
+// hit, as Embree's traverseAnyHit. Leaves test four triangles at once with the watertight test
+// (Woop, Benthin & Wald, JCGT 2013) in SSE, falling back to the scalar test (which decides in
+// double) when an edge function is exactly zero. Every float operation is the same IEEE operation
+// at either width (no fused multiply-add), so both widths find the same hits.
 
 constexpr int kWidth = CANDELA_BVH_WIDTH;
 using Node = bvh::Node<kWidth>;
@@ -357,6 +357,23 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                     continue;
                 }
                 if (kAny) {
+#if CANDELA_BVH_WIDTH == 8
+                    // Leaves first (a leaf can end the search, a node only leads to more), in
+                    // node order otherwise: push the inner children, then the leaves, and go on
+                    // with the top.
+                    // (A leaf's reference is negative: the sign bits of child[] mark them.)
+                    const unsigned all = mask | (1u << i0);
+                    const __m256i refs =
+                        _mm256_load_si256(reinterpret_cast<const __m256i*>(n.child));
+                    const unsigned leaves =
+                        all & unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(refs)));
+                    for (unsigned m = all & ~leaves; m; m &= m - 1)
+                        stack[sp++] = {n.child[ctz(m)], d[ctz(m)]};
+                    for (unsigned m = leaves; m; m &= m - 1)
+                        stack[sp++] = {n.child[ctz(m)], d[ctz(m)]};
+                    ref = stack[--sp].ref;
+                    continue;
+#else
                     // Any hit ends the search, so order does not pay (Embree's traverseAnyHit):
                     // go on with the first, push the others.
                     ref = n.child[i0];
@@ -365,6 +382,7 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                         stack[sp++] = {n.child[c], d[c]};
                     }
                     continue;
+#endif
                 }
                 const int i1 = ctz(mask);
                 mask &= mask - 1;
