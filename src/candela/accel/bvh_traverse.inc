@@ -188,7 +188,8 @@ private:
 // kWidth watertight tests at once over the blocks of one pass (`used`: the lanes holding
 // triangles). Returns the mask of used lanes hit in (t_min, t_best) and T, det, V, W per lane;
 // *fallback is set when an edge function is exactly zero in a used lane (the caller then decides
-// those triangles with the scalar test, which resolves it in double).
+// those triangles with the scalar test, which resolves it in double). kAny: the mask only.
+template <bool kAny>
 inline int triangle_mask(const Triangle4* blk, bool two, int used, const TraversalRay& r,
                          float t_min, float t_best, float* T_out, float* det_out, float* V_out,
                          float* W_out, bool* fallback) {
@@ -234,7 +235,7 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
     VFloat ok = vandnot(mixed, vgt(ts, vmul(vbroadcast(t_min), da)));
     ok = vand(ok, vlt(ts, vmul(vbroadcast(t_best), da)));
     const int mask = vmask(ok) & used;
-    if (mask) {
+    if (!kAny && mask) {
         vstore(T_out, T);
         vstore(det_out, det);
         vstore(V_out, V);
@@ -254,7 +255,7 @@ bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, LazyWater
     alignas(32) float T[kWidth], det[kWidth], V[kWidth], W[kWidth];
     bool fallback = false;
     unsigned mask =
-        unsigned(triangle_mask(blk, two, used, tr, t_min, best->t, T, det, V, W, &fallback));
+        unsigned(triangle_mask<kAny>(blk, two, used, tr, t_min, best->t, T, det, V, W, &fallback));
     if (fallback) {
         bool any = false;
         for (int k = 0; k < (two ? 2 : 1); ++k) {
@@ -327,8 +328,13 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
         int32_t ref;
         float t;
     };
-    Entry stack[kStackSize];
+    // Any-hit: best->t stays the ray's t_max until the first hit, which ends the search, so its
+    // stack holds references only and nothing popped is culled.
+    Entry stack[kAny ? 1 : kStackSize];
+    int32_t rstack[kAny ? kStackSize : 1];
     int sp = 0;
+    const float t_max = best->t;
+    const VFloat t_max_v = vbroadcast(t_max);
     int32_t ref = tree.root;
     bool any = false;
     uint32_t visited = 0, tested = 0;
@@ -338,7 +344,8 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             const Node& n = tree.nodes[ref];
             ++visited;
             VFloat tn;
-            unsigned mask = unsigned(box_mask(n, tr, t_min_v, vbroadcast(best->t), &tn));
+            unsigned mask =
+                unsigned(box_mask(n, tr, t_min_v, kAny ? t_max_v : vbroadcast(best->t), &tn));
             if (mask == 0) {
                 pop = true;
             } else {
@@ -349,7 +356,7 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 if (!kAny)
                     for (unsigned m = mask; m; m &= m - 1) prefetch_child(tree, n, ctz(m));
                 alignas(32) float d[kWidth];
-                vstore(d, tn);
+                if (!kAny) vstore(d, tn);
                 const int i0 = ctz(mask);
                 mask &= mask - 1;
                 if (mask == 0) {
@@ -367,20 +374,15 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                         _mm256_load_si256(reinterpret_cast<const __m256i*>(n.child));
                     const unsigned leaves =
                         all & unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(refs)));
-                    for (unsigned m = all & ~leaves; m; m &= m - 1)
-                        stack[sp++] = {n.child[ctz(m)], d[ctz(m)]};
-                    for (unsigned m = leaves; m; m &= m - 1)
-                        stack[sp++] = {n.child[ctz(m)], d[ctz(m)]};
-                    ref = stack[--sp].ref;
+                    for (unsigned m = all & ~leaves; m; m &= m - 1) rstack[sp++] = n.child[ctz(m)];
+                    for (unsigned m = leaves; m; m &= m - 1) rstack[sp++] = n.child[ctz(m)];
+                    ref = rstack[--sp];
                     continue;
 #else
                     // Any hit ends the search, so order does not pay (Embree's traverseAnyHit):
                     // go on with the first, push the others.
                     ref = n.child[i0];
-                    for (; mask; mask &= mask - 1) {
-                        const int c = ctz(mask);
-                        stack[sp++] = {n.child[c], d[c]};
-                    }
+                    for (; mask; mask &= mask - 1) rstack[sp++] = n.child[ctz(mask)];
                     continue;
 #endif
                 }
@@ -462,7 +464,10 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             if (kAny && hit) break;
             pop = true;
         }
-        if (pop) {
+        if (pop && kAny) {
+            if (sp == 0) break;
+            ref = rstack[--sp];
+        } else if (pop) {
             bool found = false;
             while (sp > 0) {
                 const Entry& e = stack[--sp];
