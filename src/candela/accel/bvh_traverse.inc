@@ -166,6 +166,29 @@ inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t
 
 inline int ctz(unsigned m) { return __builtin_ctz(m); }
 
+#if CANDELA_BVH_WIDTH == 8
+// For each 8-bit mask, the indices of its set bits in ascending order, three bits each.
+struct PackTable {
+    uint32_t v[256];
+    constexpr PackTable() : v() {
+        for (unsigned m = 0; m < 256; ++m) {
+            uint32_t packed = 0;
+            int k = 0;
+            for (unsigned c = 0; c < 8; ++c)
+                if (m >> c & 1) packed |= c << (3 * k++);
+            v[m] = packed;
+        }
+    }
+};
+constexpr PackTable kPackTable;
+
+// The vpermd index that moves the lanes set in `mask` (< 256) to the front, in order.
+inline __m256i pack_index(unsigned mask) {
+    const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+    return _mm256_srlv_epi32(_mm256_set1_epi32(int(kPackTable.v[mask])), shifts);
+}
+#endif
+
 // The scalar watertight ray, made only where a traversal needs it: for the exact-zero fallback
 // and for primitives other than triangles (rare on meshes).
 class LazyWatertightRay {
@@ -331,7 +354,7 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
     // Any-hit: best->t stays the ray's t_max until the first hit, which ends the search, so its
     // stack holds references only and nothing popped is culled.
     Entry stack[kAny ? 1 : kStackSize];
-    int32_t rstack[kAny ? kStackSize : 1];
+    int32_t rstack[kAny ? kStackSize + kWidth : 1];  // + kWidth: the vector stores' tails
     int sp = 0;
     const float t_max = best->t;
     const VFloat t_max_v = vbroadcast(t_max);
@@ -363,22 +386,35 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                     ref = n.child[i0];
                     continue;
                 }
-                if (kAny) {
 #if CANDELA_BVH_WIDTH == 8
+                if (kAny) {
                     // Leaves first (a leaf can end the search, a node only leads to more), in
-                    // node order otherwise: push the inner children, then the leaves, and go on
-                    // with the top.
+                    // node order otherwise: the inner children pushed, then the leaves, and the
+                    // search goes on with the last of them — without a branch on how many were
+                    // hit: the one to go on with picked directly (the highest leaf hit, else the
+                    // highest inner child), the others packed by a table permutation and stored
+                    // in two vector stores that nothing reads soon.
                     // (A leaf's reference is negative: the sign bits of child[] mark them.)
                     const unsigned all = mask | (1u << i0);
                     const __m256i refs =
                         _mm256_load_si256(reinterpret_cast<const __m256i*>(n.child));
-                    const unsigned leaves =
-                        all & unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(refs)));
-                    for (unsigned m = all & ~leaves; m; m &= m - 1) rstack[sp++] = n.child[ctz(m)];
-                    for (unsigned m = leaves; m; m &= m - 1) rstack[sp++] = n.child[ctz(m)];
-                    ref = rstack[--sp];
+                    unsigned leaves = all & unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(refs)));
+                    unsigned inner = all & ~leaves;
+                    const int top = 31 - __builtin_clz(leaves ? leaves : inner);
+                    ref = n.child[top];
+                    leaves &= ~(1u << top);
+                    inner &= ~(1u << top);
+                    _mm256_storeu_si256(reinterpret_cast<__m256i*>(rstack + sp),
+                                        _mm256_permutevar8x32_epi32(refs, pack_index(inner)));
+                    sp += __builtin_popcount(inner);
+                    _mm256_storeu_si256(reinterpret_cast<__m256i*>(rstack + sp),
+                                        _mm256_permutevar8x32_epi32(refs, pack_index(leaves)));
+                    sp += __builtin_popcount(leaves);
                     continue;
-#else
+                }
+#endif
+                if (kAny) {
+#if CANDELA_BVH_WIDTH != 8
                     // Any hit ends the search, so order does not pay (Embree's traverseAnyHit):
                     // go on with the first, push the others.
                     ref = n.child[i0];
