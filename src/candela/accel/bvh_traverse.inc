@@ -365,6 +365,9 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
         bool pop = false;
         if (ref >= 0) {
             const Node& n = tree.nodes[ref];
+            // Any-hit (no children prefetched): the line of child[] requested with the bounds'
+            // lines, not only once the box test is done.
+            if (kAny) prefetch_line(n.child);
             ++visited;
             VFloat tn;
             unsigned mask =
