@@ -7,11 +7,11 @@
 // selection; far distances scaled by 1 + 2γ₃, Ize, "Robust BVH Ray Traversal", JCGT 2013, with
 // boxes padded outwards by a few ulps at build time), the hit children prefetched, visited front
 // to back from a stack whose popped entries are culled against the best hit; any-hit queries
-// (occluded) take the children in node order and stop at the first hit, as Embree's
-// traverseAnyHit. Leaves test four triangles at once with the watertight test (Woop, Benthin &
-// Wald, JCGT 2013) in SSE, falling back to the scalar test (which decides in double) when an
-// edge function is exactly zero. Every float operation is the same IEEE operation at either
-// width (no fused multiply-add), so both widths find the same hits.
+// (occluded) take leaf children first (at width 8), otherwise node order, and stop at the first
+// hit, as Embree's traverseAnyHit. Leaves test four triangles at once with the watertight test
+// (Woop, Benthin & Wald, JCGT 2013) in SSE, falling back to the scalar test (which decides in
+// double) when an edge function is exactly zero. Every float operation is the same IEEE operation
+// at either width (no fused multiply-add), so both widths find the same hits.
 
 constexpr int kWidth = CANDELA_BVH_WIDTH;
 using Node = bvh::Node<kWidth>;
@@ -166,6 +166,29 @@ inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t
 
 inline int ctz(unsigned m) { return __builtin_ctz(m); }
 
+#if CANDELA_BVH_WIDTH == 8
+// For each 8-bit mask, the indices of its set bits in ascending order, three bits each.
+struct PackTable {
+    uint32_t v[256];
+    constexpr PackTable() : v() {
+        for (unsigned m = 0; m < 256; ++m) {
+            uint32_t packed = 0;
+            int k = 0;
+            for (unsigned c = 0; c < 8; ++c)
+                if (m >> c & 1) packed |= c << (3 * k++);
+            v[m] = packed;
+        }
+    }
+};
+constexpr PackTable kPackTable;
+
+// The vpermd index that moves the lanes set in `mask` (< 256) to the front, in order.
+inline __m256i pack_index(unsigned mask) {
+    const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+    return _mm256_srlv_epi32(_mm256_set1_epi32(int(kPackTable.v[mask])), shifts);
+}
+#endif
+
 // The scalar watertight ray, made only where a traversal needs it: for the exact-zero fallback
 // and for primitives other than triangles (rare on meshes).
 class LazyWatertightRay {
@@ -188,7 +211,8 @@ private:
 // kWidth watertight tests at once over the blocks of one pass (`used`: the lanes holding
 // triangles). Returns the mask of used lanes hit in (t_min, t_best) and T, det, V, W per lane;
 // *fallback is set when an edge function is exactly zero in a used lane (the caller then decides
-// those triangles with the scalar test, which resolves it in double).
+// those triangles with the scalar test, which resolves it in double). kAny: the mask only.
+template <bool kAny>
 inline int triangle_mask(const Triangle4* blk, bool two, int used, const TraversalRay& r,
                          float t_min, float t_best, float* T_out, float* det_out, float* V_out,
                          float* W_out, bool* fallback) {
@@ -234,7 +258,7 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
     VFloat ok = vandnot(mixed, vgt(ts, vmul(vbroadcast(t_min), da)));
     ok = vand(ok, vlt(ts, vmul(vbroadcast(t_best), da)));
     const int mask = vmask(ok) & used;
-    if (mask) {
+    if (!kAny && mask) {
         vstore(T_out, T);
         vstore(det_out, det);
         vstore(V_out, V);
@@ -254,7 +278,7 @@ bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, LazyWater
     alignas(32) float T[kWidth], det[kWidth], V[kWidth], W[kWidth];
     bool fallback = false;
     unsigned mask =
-        unsigned(triangle_mask(blk, two, used, tr, t_min, best->t, T, det, V, W, &fallback));
+        unsigned(triangle_mask<kAny>(blk, two, used, tr, t_min, best->t, T, det, V, W, &fallback));
     if (fallback) {
         bool any = false;
         for (int k = 0; k < (two ? 2 : 1); ++k) {
@@ -327,8 +351,13 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
         int32_t ref;
         float t;
     };
-    Entry stack[kStackSize];
+    // Any-hit: best->t stays the ray's t_max until the first hit, which ends the search, so its
+    // stack holds references only and nothing popped is culled.
+    Entry stack[kAny ? 1 : kStackSize];
+    int32_t rstack[kAny ? kStackSize + kWidth : 1];  // + kWidth: the vector stores' tails
     int sp = 0;
+    const float t_max = best->t;
+    const VFloat t_max_v = vbroadcast(t_max);
     int32_t ref = tree.root;
     bool any = false;
     uint32_t visited = 0, tested = 0;
@@ -336,9 +365,13 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
         bool pop = false;
         if (ref >= 0) {
             const Node& n = tree.nodes[ref];
+            // Any-hit (no children prefetched): the line of child[] requested with the bounds'
+            // lines, not only once the box test is done.
+            if (kAny) prefetch_line(n.child);
             ++visited;
             VFloat tn;
-            unsigned mask = unsigned(box_mask(n, tr, t_min_v, vbroadcast(best->t), &tn));
+            unsigned mask =
+                unsigned(box_mask(n, tr, t_min_v, kAny ? t_max_v : vbroadcast(best->t), &tn));
             if (mask == 0) {
                 pop = true;
             } else {
@@ -349,22 +382,48 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 if (!kAny)
                     for (unsigned m = mask; m; m &= m - 1) prefetch_child(tree, n, ctz(m));
                 alignas(32) float d[kWidth];
-                vstore(d, tn);
+                if (!kAny) vstore(d, tn);
                 const int i0 = ctz(mask);
                 mask &= mask - 1;
                 if (mask == 0) {
                     ref = n.child[i0];
                     continue;
                 }
+#if CANDELA_BVH_WIDTH == 8
                 if (kAny) {
+                    // Leaves first (a leaf can end the search, a node only leads to more), in
+                    // node order otherwise: the inner children pushed, then the leaves, and the
+                    // search goes on with the last of them — without a branch on how many were
+                    // hit: the one to go on with picked directly (the highest leaf hit, else the
+                    // highest inner child), the others packed by a table permutation and stored
+                    // in two vector stores that nothing reads soon.
+                    // (A leaf's reference is negative: the sign bits of child[] mark them.)
+                    const unsigned all = mask | (1u << i0);
+                    const __m256i refs =
+                        _mm256_load_si256(reinterpret_cast<const __m256i*>(n.child));
+                    unsigned leaves = all & unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(refs)));
+                    unsigned inner = all & ~leaves;
+                    const int top = 31 - __builtin_clz(leaves ? leaves : inner);
+                    ref = n.child[top];
+                    leaves &= ~(1u << top);
+                    inner &= ~(1u << top);
+                    _mm256_storeu_si256(reinterpret_cast<__m256i*>(rstack + sp),
+                                        _mm256_permutevar8x32_epi32(refs, pack_index(inner)));
+                    sp += __builtin_popcount(inner);
+                    _mm256_storeu_si256(reinterpret_cast<__m256i*>(rstack + sp),
+                                        _mm256_permutevar8x32_epi32(refs, pack_index(leaves)));
+                    sp += __builtin_popcount(leaves);
+                    continue;
+                }
+#endif
+                if (kAny) {
+#if CANDELA_BVH_WIDTH != 8
                     // Any hit ends the search, so order does not pay (Embree's traverseAnyHit):
                     // go on with the first, push the others.
                     ref = n.child[i0];
-                    for (; mask; mask &= mask - 1) {
-                        const int c = ctz(mask);
-                        stack[sp++] = {n.child[c], d[c]};
-                    }
+                    for (; mask; mask &= mask - 1) rstack[sp++] = n.child[ctz(mask)];
                     continue;
+#endif
                 }
                 const int i1 = ctz(mask);
                 mask &= mask - 1;
@@ -444,7 +503,10 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             if (kAny && hit) break;
             pop = true;
         }
-        if (pop) {
+        if (pop && kAny) {
+            if (sp == 0) break;
+            ref = rstack[--sp];
+        } else if (pop) {
             bool found = false;
             while (sp > 0) {
                 const Entry& e = stack[--sp];
