@@ -427,6 +427,21 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 }
                 const int i1 = ctz(mask);
                 mask &= mask - 1;
+#if CANDELA_BVH_WIDTH == 8
+                if (mask == 0) {
+                    // Two hit children ordered without a branch (it mispredicts on half the
+                    // incoherent rays' nodes), the distances taken from the register, not the
+                    // stored d[]: the farther pushed (i0 first where d[i0] <= d[i1]).
+                    const VFloat v0 = _mm256_permutevar8x32_ps(tn, _mm256_set1_epi32(i0));
+                    const VFloat v1 = _mm256_permutevar8x32_ps(tn, _mm256_set1_epi32(i1));
+                    const int swap = vmask(_mm256_cmp_ps(v0, v1, _CMP_NLE_US)) & 1;
+                    const int nearc = i0 ^ ((i0 ^ i1) & -swap);
+                    const int farc = i0 ^ i1 ^ nearc;
+                    stack[sp++] = {n.child[farc], d[farc]};
+                    ref = n.child[nearc];
+                    continue;
+                }
+#endif
                 if (mask == 0) {
                     if (d[i0] <= d[i1]) {
                         stack[sp++] = {n.child[i1], d[i1]};
