@@ -236,16 +236,18 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
     const VFloat V = vsub(vmul(ax, cy), vmul(ay, cx));
     const VFloat W = vsub(vmul(bx, ay), vmul(by, ax));
     const VFloat zero = vzero();
-    const VFloat any_zero = vor(vor(veq(U, zero), veq(V, zero)), veq(W, zero));
-    if (vmask(any_zero) & used) {
+    const int zero_mask = vmask(vor(vor(veq(U, zero), veq(V, zero)), veq(W, zero))) & used;
+    // Where U, V and W of a used lane are nonzero, "some negative and some positive" (a miss) is
+    // "their sign bits differ": the sign bit of (U ^ V) | (U ^ W). Only sign bits are read from
+    // here on (vmask), and a lane with a NaN fails the t tests below either way (its det and T
+    // are NaN). Nearest-hit passes missing every triangle by these signs alone return before
+    // det and T (not any-hit's: there the branch mispredicts more than it saves).
+    const VFloat mixed = vor(vxor(U, V), vxor(U, W));
+    if (!kAny && ((~vmask(mixed) & used) | zero_mask) == 0) return 0;
+    if (zero_mask) {
         *fallback = true;
         return 0;
     }
-    // Past the zero test U, V and W of a used lane are nonzero, so "some negative and some
-    // positive" (a miss) is "their sign bits differ": the sign bit of (U ^ V) | (U ^ W). Only
-    // sign bits are read from here on (vmask), and a lane with a NaN fails the t tests below
-    // either way (its det and T are NaN).
-    const VFloat mixed = vor(vxor(U, V), vxor(U, W));
     const VFloat det = vadd(vadd(U, V), W);
     const VFloat az = vmul(r.sz, a_z);
     const VFloat bz = vmul(r.sz, b_z);
