@@ -396,7 +396,7 @@ public:
         alignas(64) float t[kMaxPacket];
         alignas(64) uint32_t prim[kMaxPacket];
         uint32_t mask = nearest16(soa, simple_spheres_, simple_rects_, t, prim);
-        mask &= n >= 32 ? ~0u : (1u << n) - 1;
+        mask &= (1u << n) - 1;  // n ≤ kMaxPacket = 16
         const uint32_t tested = uint32_t(prims_.live().size());
         for (size_t i = 0; i < n; ++i) {
             hit[i].nodes_visited = 0;

@@ -377,9 +377,7 @@ public:
                             if (sampler == scene::SamplerKind::kSobol)
                                 return rng.uniform2(pixel_dimension);
                             if (spp <= 1) return Vec2f{0.5f, 0.5f};
-                            const Vec2f u = rng.uniform2(pixel_dimension);
-                            return Vec2f{(float(k % nx) + u.x) / float(nx),
-                                         (float(k / nx) + u.y) / float(ny)};
+                            return stratum_point(k, nx, ny, rng.uniform2(pixel_dimension));
                         };
                         Vec2f j_next = jitter(k0);
                         for (int k = k0; k < k1; ++k) {
@@ -495,8 +493,7 @@ Vec3f DiffuseRadiance::estimate(Vec3f p, Vec3f n, Vec3f kd, Vec3f ke, int sample
     for (int k = 0; k < spp; ++k) {
         const PixelSampler rng(seed, key, uint64_t(k), impl_->sampler);
         Vec2f u = rng.uniform2(node_dimension(1, kBsdf));
-        if (!sobol && spp > 1)
-            u = {(float(k % nx) + u.x) / float(nx), (float(k / nx) + u.y) / float(ny)};
+        if (!sobol && spp > 1) u = stratum_point(k, nx, ny, u);
         sum += impl_->tracer.reflected(p, n, kd, u, rng);
     }
     return max(ke, Vec3f(0)) + sum / float(spp);

@@ -196,6 +196,12 @@ private:
 // refracted children of node n) and what for, hashed so that no two collide in practice.
 enum Dimension : uint64_t { kDimPixel = 0, kDimLens = 1, kDimFirstFree = 2 };
 
+// The point u ∈ [0,1)² of stratum k of an nx × ny grid over [0,1)², strata numbered row by row:
+// k = 0 … nx·ny − 1 with a fresh u each gives a stratified set of points.
+inline Vec2f stratum_point(int k, int nx, int ny, Vec2f u) {
+    return {(float(k % nx) + u.x) / float(nx), (float(k / nx) + u.y) / float(ny)};
+}
+
 inline uint64_t node_dimension(uint64_t node, uint64_t purpose) {
     return kDimFirstFree + (mix64(node * 0x2545F4914F6CDD1Dull + purpose) >> 4);
 }

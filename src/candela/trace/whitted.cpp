@@ -221,9 +221,8 @@ private:
             shading::GLLight g = ls_.lit[i];
             for (int k = 0; k < n * n; ++k) {
                 const Vec2f j = rng.uniform2(node_dimension(node, kAreaLight + i * 4096 + k));
-                const float a = (float(k % n) + j.x) / float(n),
-                            b = (float(k / n) + j.y) / float(n);
-                const Vec3f q = L.corner + L.u * a + L.v * b;
+                const Vec2f ab = stratum_point(k, n, n, j);
+                const Vec3f q = L.corner + L.u * ab.x + L.v * ab.y;
                 g.position = Vec4f(transform_point(ls_.frame_from_world, q), 1.0f);
                 const Vec3f lc = shading::light_contribution(ls_.model, g, *sp.gl, sp.p, sp.n);
                 if (max_component(lc) <= 0) continue;
@@ -330,12 +329,10 @@ public:
             counters->tree_depth = 0;
             Vec3f c = tracer.trace_hit(ray, found, hit, 0, Vec3f(1), MediumStack{}, 1, rng,
                                        counters, shadows);
-            if (scene.fog.mode != scene::Fog::Mode::kNone && counters->tree_depth > 0) {
-                accel::Hit fog_hit;
-                if (accel->intersect_surface(ray, &fog_hit)) {
-                    const Vec3f pe = transform_point(camera.eye_from_world(), fog_hit.p);
-                    c = apply_fog(scene.fog, c, std::fabs(pe.z));
-                }
+            // Fog by the eye-space depth of the primary hit (the caller's record).
+            if (scene.fog.mode != scene::Fog::Mode::kNone && found) {
+                const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
+                c = apply_fog(scene.fog, c, std::fabs(pe.z));
             }
             counters->tree_depth = std::max(depth_before, counters->tree_depth);
             return c;
@@ -360,7 +357,7 @@ public:
         auto jitter = [&](int k, const PixelSampler& rng) {
             if (spp <= 1) return Vec2f{0.5f, 0.5f};
             const Vec2f u = rng.uniform2(kDimPixel);
-            return Vec2f{(float(k % nx) + u.x) / float(nx), (float(k / nx) + u.y) / float(ny)};
+            return stratum_point(k, nx, ny, u);
         };
         const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
         const uint64_t lattice_w = uint64_t(w) * grid + 1;
