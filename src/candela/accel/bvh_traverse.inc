@@ -64,17 +64,18 @@ inline void vstore(float* p, VFloat a) { _mm_store_ps(p, a); }
 // consecutive blocks per pass at width 8 (a leaf is up to kMaxLeaf / 4 blocks).
 constexpr int kBlocksPerPass = kWidth / 4;
 
-// Row `row` of v[9][4] over the pass's blocks: at width 8 block 0 in lanes 0–3 and block 1 (or,
-// for a one-block pass — a leaf's odd last block — block 0 again: finite values, masked off) in
-// lanes 4–7.
-inline VFloat load_row(const Triangle4* b, bool two, int row) {
+// The row of v[9][4] at `p` in the pass's first block, over the pass's blocks: at width 8 block
+// 0 in lanes 0–3 and block 1 (or, for a one-block pass — a leaf's odd last block — block 0
+// again, so that every lane holds one of the pass's triangles) in lanes 4–7.
+inline VFloat load_row(const char* p, bool two) {
 #if CANDELA_BVH_WIDTH == 8
-    const __m128 lo = _mm_load_ps(b[0].v[row]);
-    return _mm256_insertf128_ps(_mm256_castps128_ps256(lo),
-                                two ? _mm_load_ps(b[1].v[row]) : lo, 1);
+    const __m128 lo = _mm_load_ps(reinterpret_cast<const float*>(p));
+    return _mm256_insertf128_ps(
+        _mm256_castps128_ps256(lo),
+        two ? _mm_load_ps(reinterpret_cast<const float*>(p + sizeof(Triangle4))) : lo, 1);
 #else
     (void)two;
-    return _mm_load_ps(b->v[row]);
+    return _mm_load_ps(reinterpret_cast<const float*>(p));
 #endif
 }
 
@@ -86,22 +87,113 @@ constexpr float kRobustFar = 1.0f + 2.0f * (3 * 0x1p-24f) / (1 - 3 * 0x1p-24f);
 // pushes.)
 constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1 + kWidth;
 
+#if CANDELA_BVH_WIDTH == 8
+// Lane i (< 4) of v in every lane.
+inline __m256 lane(__m128 v, int i) {
+    return _mm256_permutevar8x32_ps(_mm256_castps128_ps256(v), _mm256_set1_epi32(i));
+}
+#endif
+
+// The watertight test's axes for each outcome of the comparisons ax > ay (bit 0), ay > az
+// (bit 1), ax > az (bit 2) and the signs d < 0 (bits 3-5): WatertightRay's kz = ax > ay ? (ax > az
+// ? 0 : 2) : (ay > az ? 1 : 2), kx and ky the next two axes cyclically, swapped where d[kz] < 0;
+// as a vpermilps order (kx, ky, kz, kz) and as the byte offsets of their rows in a Triangle4.
+struct Axes {
+    alignas(16) int32_t order[4];
+    int32_t row[4];
+};
+struct AxesTable {
+    Axes v[64];
+    constexpr AxesTable() : v() {
+        for (int i = 0; i < 64; ++i) {
+            const bool xy = i & 1, yz = i >> 1 & 1, xz = i >> 2 & 1;
+            const int z = xy ? (xz ? 0 : 2) : (yz ? 1 : 2);
+            int x = z == 2 ? 0 : z + 1;
+            int y = x == 2 ? 0 : x + 1;
+            if (i >> (3 + z) & 1) {
+                const int t = x;
+                x = y;
+                y = t;
+            }
+            const int kRows = int(offsetof(Triangle4, v));
+            v[i] = {{x, y, z, z}, {kRows + 16 * x, kRows + 16 * y, kRows + 16 * z, 0}};
+        }
+    }
+};
+constexpr AxesTable kAxes;
+
 struct TraversalRay {
     // ix, iy, iz: 1/d for the near planes; jx, jy, jz: 1/d scaled by kRobustFar for the far
     // planes (Ize's scaling of the far distance moved into the reciprocal: the same number of
     // roundings, so the same bound, and one multiplication fewer on the path from a node's load
     // to its children's).
     VFloat ox, oy, oz, ix, iy, iz, jx, jy, jz;
-    int near_x, near_y, near_z, far_x, far_y, far_z;
-    // Watertight triangle test (see shapes.h), broadcast to the lanes of a leaf pass.
-    int kx, ky, kz;
+    // Byte offsets in a node of the bounds rows of the near and far planes on each axis.
+    // (Pointer-sized, so that an offset and a constant fold into one addressing mode.)
+    intptr_t near_x, near_y, near_z, far_x, far_y, far_z;
+    // Watertight triangle test (see shapes.h), broadcast to the lanes of a leaf pass; row_x,
+    // row_y, row_z: the byte offsets in a Triangle4 of the first vertex's rows kx, ky, kz (the
+    // others' are 48 and 96 bytes further).
+    intptr_t row_x, row_y, row_z;
     VFloat sx, sy, sz, okx, oky, okz;
 
     // The reciprocals and the watertight test's axes and shear (the values WatertightRay
     // computes, by the same comparisons and divisions), without branches — the dominant axis
     // and the signs of an incoherent ray are coin tosses — and with each group of divisions in
     // one vector division (the same IEEE quotients).
-    explicit TraversalRay(const Ray& r) {
+    __attribute__((always_inline)) explicit TraversalRay(const Ray& r) {
+#if CANDELA_BVH_WIDTH == 8
+        // In vectors: d and o loaded whole, the axes from one table lookup on the comparisons
+        // and signs, d[kx], d[ky], d[kz] and o[kx], o[ky], o[kz] by one permutation each.
+        constexpr float kTiny = 1e-20f;
+        const __m128 zero = _mm_setzero_ps(), minus0 = _mm_set1_ps(-0.0f);
+        // (d, 0) and (o, d.x): the 16 bytes from each (a Ray goes on past d with t_min).
+        const __m128 dv = _mm_blend_ps(_mm_loadu_ps(&r.d.x), zero, 0b1000);
+        const __m128 ov = _mm_loadu_ps(&r.o.x);
+        const __m128 sign = _mm_and_ps(dv, minus0);
+        const __m128 abs = _mm_andnot_ps(minus0, dv);
+        const __m128 tiny = _mm_cmplt_ps(abs, _mm_set1_ps(kTiny));
+        const __m128 safe = _mm_blendv_ps(dv, _mm_or_ps(sign, _mm_set1_ps(kTiny)), tiny);
+        const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), safe);
+        const __m128 far = _mm_mul_ps(inv, _mm_set1_ps(kRobustFar));
+        ox = lane(ov, 0);
+        oy = lane(ov, 1);
+        oz = lane(ov, 2);
+        ix = lane(inv, 0);
+        iy = lane(inv, 1);
+        iz = lane(inv, 2);
+        jx = lane(far, 0);
+        jy = lane(far, 1);
+        jz = lane(far, 2);
+        constexpr int kRow = int(sizeof(float)) * kWidth;  // one row of Node::bounds
+        const int signs = _mm_movemask_ps(dv);                // std::signbit of each
+        near_x = (signs & 1) * kRow;
+        near_y = (2 + (signs >> 1 & 1)) * kRow;
+        near_z = (4 + (signs >> 2 & 1)) * kRow;
+        far_x = near_x ^ kRow;
+        far_y = near_y ^ kRow;
+        far_z = near_z ^ kRow;
+        // Lanes ax > ay, ay > az and ax > az; and d < 0 (not the sign bit: -0 is not < 0).
+        const int gt = _mm_movemask_ps(
+            _mm_cmpgt_ps(_mm_shuffle_ps(abs, abs, _MM_SHUFFLE(3, 0, 1, 0)),
+                         _mm_shuffle_ps(abs, abs, _MM_SHUFFLE(3, 2, 2, 1))));
+        const int negative = _mm_movemask_ps(_mm_cmplt_ps(dv, zero)) & 7;
+        const Axes& k = kAxes.v[(gt & 7) | negative << 3];
+        row_x = k.row[0];
+        row_y = k.row[1];
+        row_z = k.row[2];
+        const __m128i order = _mm_load_si128(reinterpret_cast<const __m128i*>(k.order));
+        const __m128 dk = _mm_permutevar_ps(dv, order);  // d[kx], d[ky], d[kz], d[kz]
+        const __m128 ok = _mm_permutevar_ps(ov, order);
+        const __m128 shear = _mm_div_ps(_mm_blend_ps(dk, _mm_set1_ps(1.0f), 0b1100),
+                                        _mm_shuffle_ps(dk, dk, _MM_SHUFFLE(2, 2, 2, 2)));
+        sx = lane(shear, 0);
+        sy = lane(shear, 1);
+        sz = lane(shear, 2);
+        okx = lane(ok, 0);
+        oky = lane(ok, 1);
+        okz = lane(ok, 2);
+#else
         const float d[3] = {r.d.x, r.d.y, r.d.z};
         constexpr float kTiny = 1e-20f;
         const __m128 dv = _mm_set_ps(0.0f, r.d.z, r.d.y, r.d.x);
@@ -120,12 +212,13 @@ struct TraversalRay {
         jx = vbroadcast(inv[0] * kRobustFar);
         jy = vbroadcast(inv[1] * kRobustFar);
         jz = vbroadcast(inv[2] * kRobustFar);
-        near_x = std::signbit(r.d.x) ? 1 : 0;
-        near_y = std::signbit(r.d.y) ? 3 : 2;
-        near_z = std::signbit(r.d.z) ? 5 : 4;
-        far_x = near_x ^ 1;
-        far_y = near_y ^ 1;
-        far_z = near_z ^ 1;
+        constexpr int kRow = int(sizeof(float)) * kWidth;  // one row of Node::bounds
+        near_x = (std::signbit(r.d.x) ? 1 : 0) * kRow;
+        near_y = (std::signbit(r.d.y) ? 3 : 2) * kRow;
+        near_z = (std::signbit(r.d.z) ? 5 : 4) * kRow;
+        far_x = near_x ^ kRow;
+        far_y = near_y ^ kRow;
+        far_z = near_z ^ kRow;
         const float ax = std::fabs(r.d.x), ay = std::fabs(r.d.y), az = std::fabs(r.d.z);
         // WatertightRay's choice, ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2), the next
         // two axes cyclically, swapped where d[kz] < 0 — as arithmetic, which the compiler
@@ -135,9 +228,13 @@ struct TraversalRay {
         constexpr int kNext[3] = {1, 2, 0};
         const int x0 = kNext[z], y0 = kNext[x0];
         const int flip = -int(d[z] < 0);
-        kx = x0 ^ ((x0 ^ y0) & flip);
-        ky = y0 ^ ((x0 ^ y0) & flip);
-        kz = z;
+        const int kx = x0 ^ ((x0 ^ y0) & flip);
+        const int ky = y0 ^ ((x0 ^ y0) & flip);
+        const int kz = z;
+        constexpr int kRows = int(offsetof(Triangle4, v));
+        row_x = kRows + 16 * kx;
+        row_y = kRows + 16 * ky;
+        row_z = kRows + 16 * kz;
         alignas(16) float shear[4];
         _mm_store_ps(shear, _mm_div_ps(_mm_set_ps(1.0f, 1.0f, d[ky], d[kx]), _mm_set1_ps(d[kz])));
         sx = vbroadcast(shear[0]);
@@ -147,17 +244,20 @@ struct TraversalRay {
         okx = vbroadcast(o[kx]);
         oky = vbroadcast(o[ky]);
         okz = vbroadcast(o[kz]);
+#endif
     }
 };
 
 inline int box_mask(const Node& n, const TraversalRay& r, VFloat t_min, VFloat t_max,
                     VFloat* t_near) {
-    const VFloat nx = vmul(vsub(vload(n.bounds[r.near_x]), r.ox), r.ix);
-    const VFloat ny = vmul(vsub(vload(n.bounds[r.near_y]), r.oy), r.iy);
-    const VFloat nz = vmul(vsub(vload(n.bounds[r.near_z]), r.oz), r.iz);
-    const VFloat fx = vmul(vsub(vload(n.bounds[r.far_x]), r.ox), r.jx);
-    const VFloat fy = vmul(vsub(vload(n.bounds[r.far_y]), r.oy), r.jy);
-    const VFloat fz = vmul(vsub(vload(n.bounds[r.far_z]), r.oz), r.jz);
+    const char* b = reinterpret_cast<const char*>(n.bounds);
+    auto row = [b](intptr_t offset) { return vload(reinterpret_cast<const float*>(b + offset)); };
+    const VFloat nx = vmul(vsub(row(r.near_x), r.ox), r.ix);
+    const VFloat ny = vmul(vsub(row(r.near_y), r.oy), r.iy);
+    const VFloat nz = vmul(vsub(row(r.near_z), r.oz), r.iz);
+    const VFloat fx = vmul(vsub(row(r.far_x), r.ox), r.jx);
+    const VFloat fy = vmul(vsub(row(r.far_y), r.oy), r.jy);
+    const VFloat fz = vmul(vsub(row(r.far_z), r.oz), r.jz);
     const VFloat tn = vmax(vmax(nx, ny), vmax(nz, t_min));
     const VFloat tf = vmin(vmin(fx, fy), vmin(fz, t_max));
     *t_near = tn;
@@ -216,16 +316,21 @@ template <bool kAny>
 inline int triangle_mask(const Triangle4* blk, bool two, int used, const TraversalRay& r,
                          float t_min, float t_best, float* T_out, float* det_out, float* V_out,
                          float* W_out, bool* fallback) {
-    const int kx = r.kx, ky = r.ky, kz = r.kz;
-    const VFloat a_x = vsub(load_row(blk, two, kx), r.okx);
-    const VFloat a_y = vsub(load_row(blk, two, ky), r.oky);
-    const VFloat a_z = vsub(load_row(blk, two, kz), r.okz);
-    const VFloat b_x = vsub(load_row(blk, two, 3 + kx), r.okx);
-    const VFloat b_y = vsub(load_row(blk, two, 3 + ky), r.oky);
-    const VFloat b_z = vsub(load_row(blk, two, 3 + kz), r.okz);
-    const VFloat c_x = vsub(load_row(blk, two, 6 + kx), r.okx);
-    const VFloat c_y = vsub(load_row(blk, two, 6 + ky), r.oky);
-    const VFloat c_z = vsub(load_row(blk, two, 6 + kz), r.okz);
+    // The first vertex's rows kx, ky, kz; each next vertex's 48 bytes further (constant
+    // displacements of one addressing mode).
+    constexpr int kVertex = 3 * 16;
+    const char* px = reinterpret_cast<const char*>(blk) + r.row_x;
+    const char* py = reinterpret_cast<const char*>(blk) + r.row_y;
+    const char* pz = reinterpret_cast<const char*>(blk) + r.row_z;
+    const VFloat a_x = vsub(load_row(px, two), r.okx);
+    const VFloat a_y = vsub(load_row(py, two), r.oky);
+    const VFloat a_z = vsub(load_row(pz, two), r.okz);
+    const VFloat b_x = vsub(load_row(px + kVertex, two), r.okx);
+    const VFloat b_y = vsub(load_row(py + kVertex, two), r.oky);
+    const VFloat b_z = vsub(load_row(pz + kVertex, two), r.okz);
+    const VFloat c_x = vsub(load_row(px + 2 * kVertex, two), r.okx);
+    const VFloat c_y = vsub(load_row(py + 2 * kVertex, two), r.oky);
+    const VFloat c_z = vsub(load_row(pz + 2 * kVertex, two), r.okz);
     const VFloat ax = vsub(a_x, vmul(r.sx, a_z));
     const VFloat ay = vsub(a_y, vmul(r.sy, a_z));
     const VFloat bx = vsub(b_x, vmul(r.sx, b_z));
@@ -271,16 +376,21 @@ inline int triangle_mask(const Triangle4* blk, bool two, int used, const Travers
 
 // The triangles of one pass (one block, or two at width 8) over (t_min, best->t); updates *best
 // (nearest hit) and returns whether anything was hit. kAny: stops at the first hit, *best is
-// then only meaningful as "hit".
+// then only meaningful as "hit", and best->t is the ray's t_max, passed as t_max (not reloaded
+// through the pointer each pass).
 template <bool kAny>
 bool test_pass(const Triangle4* blk, bool two, const TraversalRay& tr, LazyWatertightRay& wr,
-               float t_min, PrimHit* best) {
-    const int used =
-        ((1 << blk[0].tri_count) - 1) | (two ? ((1 << blk[1].tri_count) - 1) << 4 : 0);
+               float t_min, float t_max, PrimHit* best) {
+    // Every lane holds one of the pass's triangles (a block's unused lanes repeat its lane 0, a
+    // one-block pass repeats the block in lanes 4–7), so any lane may be tested: a hit in a
+    // repeated lane is also one in the lane it repeats. The nearest hit takes the lowest lane of
+    // equal t, so never a repeat, and at width 8 only the lanes of the blocks in the pass.
+    const int used = kWidth == 8 && !two && !kAny ? 0x0F : (1 << kWidth) - 1;
     alignas(32) float T[kWidth], det[kWidth], V[kWidth], W[kWidth];
     bool fallback = false;
     unsigned mask =
-        unsigned(triangle_mask<kAny>(blk, two, used, tr, t_min, best->t, T, det, V, W, &fallback));
+        unsigned(triangle_mask<kAny>(blk, two, used, tr, t_min, kAny ? t_max : best->t, T, det, V,
+                                     W, &fallback));
     if (fallback) {
         bool any = false;
         for (int k = 0; k < (two ? 2 : 1); ++k) {
@@ -370,7 +480,7 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             // Any-hit (no children prefetched): the line of child[] requested with the bounds'
             // lines, not only once the box test is done.
             if (kAny) prefetch_line(n.child);
-            ++visited;
+            if (!kAny) ++visited;  // (occluded() reports no cost)
             VFloat tn;
             unsigned mask =
                 unsigned(box_mask(n, tr, t_min_v, kAny ? t_max_v : vbroadcast(best->t), &tn));
@@ -497,8 +607,8 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
                 const bool two = kBlocksPerPass == 2 && bp->more;
                 const Triangle4* last = two ? bp + 1 : bp;
                 if (bp->tri_count) {
-                    tested += bp->tri_count + (two ? last->tri_count : 0);
-                    if (test_pass<kAny>(bp, two, tr, wr, t_min, best)) {
+                    if (!kAny) tested += bp->tri_count + (two ? last->tri_count : 0);
+                    if (test_pass<kAny>(bp, two, tr, wr, t_min, t_max, best)) {
                         hit = true;
                         if (kAny) break;
                     }
@@ -508,7 +618,7 @@ bool traverse(const TreeView<kWidth>& tree, const Ray& ray, PrimHit* best,
             }
             if (!(kAny && hit)) {
                 for (uint32_t i = 0; i < first->other_count; ++i) {
-                    ++tested;
+                    if (!kAny) ++tested;
                     if (tree.prims->intersect(tree.others[first->other_first + i], ray,
                                               wr.get(), t_min, best)) {
                         hit = true;
