@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -694,6 +695,55 @@ TEST(Bvh, EveryWidthMatchesBruteForce) {
         expect_same(mixed_ref, *make_bvh(mixed, w), mixed_rays, true);
     }
     EXPECT_THROW(make_bvh(soup, 3), Error);
+}
+
+// Both widths perform the same IEEE operations per triangle — the 8-wide traversal sets its ray
+// up in vectors (a table lookup for the watertight axes, permutations for d[k] and o[k]), the
+// 4-wide one in scalars as WatertightRay — so every hit has the same t to the bit, and occluded()
+// the same answer; also for directions whose axis choice is a tie or whose components are ±0.
+// (Except through an edge two triangles share, where either may be reported.)
+TEST(Bvh, BothWidthsFindTheSameTBitForBit) {
+    if (!bvh_avx2_available()) GTEST_SKIP() << "the processor lacks AVX2";
+    for (const Geometry& g : {random_soup(53, 4000), mixed_scene(11)}) {
+        auto w4 = make_bvh(g, 4), w8 = make_bvh(g, 8);
+        std::vector<Ray> rays = random_rays(g, 59, 20000);
+        const Vec3f c = g.bounds().center();
+        const float r = length(g.bounds().diagonal());
+        std::mt19937 rng(61);
+        const float z = 0.0f, m0 = -0.0f;
+        const Vec3f dirs[] = {{1, 0, 0},   {-1, 0, 0},  {0, 1, 0},    {0, -1, 0},  {0, 0, 1},
+                              {0, 0, -1},  {m0, z, 1},  {z, m0, -1},  {1, 1, 1},   {-1, 1, -1},
+                              {1, -1, z},  {z, 1, -1},  {-1, m0, 1},  {m0, m0, -1}, {2, 2, -1}};
+        for (const Vec3f& d : dirs)
+            for (int i = 0; i < 300; ++i) {
+                // From points spread over a disc around the centre, back along d.
+                const Vec3f o = c + random_unit(rng) * (0.4f * r) - normalize(d) * r;
+                rays.push_back(Ray(o, d));
+            }
+        int differ = 0, hits = 0, occluded = 0, shared_edge = 0;
+        for (const Ray& ray : rays) {
+            Hit a, b;
+            const bool x = w4->intersect(ray, &a), y = w8->intersect(ray, &b);
+            const float t_max = x ? 1.5f * a.t : 10.0f * r;
+            const bool oa = w4->occluded(ray, t_max), ob = w8->occluded(ray, t_max);
+            occluded += oa;
+            differ += oa != ob;
+            hits += x;
+            const int32_t ulps = std::abs(std::bit_cast<int32_t>(a.t) - std::bit_cast<int32_t>(b.t));
+            if (x && y && ulps != 0 && ulps <= 2 && a.primitive != b.primitive) {
+                // Two triangles sharing the edge the ray passes through, their t an ulp apart:
+                // which is found first (the trees differ) decides which one the division-free
+                // test t·det < t_best·det keeps.
+                ++shared_edge;
+                continue;
+            }
+            if (x != y || (x && ulps != 0)) ++differ;
+        }
+        EXPECT_GT(hits, 4000);
+        EXPECT_GT(occluded, 4000);
+        EXPECT_EQ(differ, 0);
+        EXPECT_LE(shared_edge, 10);
+    }
 }
 
 // PrimitiveQuery: intersect's hit (t, ids, kind, cost counters) with the unnormalised geometric
