@@ -95,7 +95,7 @@ public:
         constexpr uint64_t kNode = 1;
         std::optional<VertexDimensions> scratch;
         const VertexDimensions& dims = dimensions(kNode, &scratch);
-        const VertexDraws draws = draw(0, dims, rng);
+        const VertexDraws draws = draw(0, dims, rng, /*with_bsdf=*/false);  // the bounce is u
         Vec3f L = direct(p, n, n, bsdf, draws);
         const BsdfSample s = bsdf.sample(0, u);
         const float cos_i = dot(s.wi, n);
@@ -188,14 +188,16 @@ private:
     bool plays_roulette(int depth) const { return depth + 1 >= roulette_depth_; }
 
     // The draws of the vertex at `depth` (VertexDraws).
-    VertexDraws draw(int depth, const VertexDimensions& dims, const PixelSampler& rng) const {
+    // with_bsdf false: not the bounce's direction (the caller has its own).
+    VertexDraws draw(int depth, const VertexDimensions& dims, const PixelSampler& rng,
+                     bool with_bsdf = true) const {
         VertexDraws d;
         if (nee_ && lights_.has_emitters()) {
             // The emitter's choice is not drawn where there is only one (the Cornell box's lamp).
             if (lights_.emitter_count() > 1) d.light_select = rng.uniform(dims.light_select);
             d.light = rng.uniform2(dims.light_sample);
         }
-        d.bsdf = rng.uniform2(dims.bsdf);
+        if (with_bsdf) d.bsdf = rng.uniform2(dims.bsdf);
         if (plays_roulette(depth)) d.roulette = rng.uniform(dims.roulette);
         return d;
     }
