@@ -148,6 +148,7 @@ struct TraversalRay {
         constexpr float kTiny = 1e-20f;
         const __m128 zero = _mm_setzero_ps(), minus0 = _mm_set1_ps(-0.0f);
         // (d, 0) and (o, d.x): the 16 bytes from each (a Ray goes on past d with t_min).
+        static_assert(offsetof(Ray, o) + 16 <= sizeof(Ray) && offsetof(Ray, d) + 16 <= sizeof(Ray));
         const __m128 dv = _mm_blend_ps(_mm_loadu_ps(&r.d.x), zero, 0b1000);
         const __m128 ov = _mm_loadu_ps(&r.o.x);
         const __m128 sign = _mm_and_ps(dv, minus0);
