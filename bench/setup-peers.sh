@@ -3,6 +3,7 @@
 #   libembree-dev  Embree 3 — the rays/s peer for accel/ (and Candela's optional Embree backend)
 #   povray         POV-Ray 3.7 — the Whitted ray-tracing time peer
 #   blender        Blender 3.4 (Cycles) — the path-tracing time/error peer
+#   valgrind       callgrind, for bench/accel_instructions.sh (instructions per ray, BVH and Embree)
 # Mesa (libosmesa6-dev), the rasterizer peer, is a test dependency and comes with scripts/setup.sh.
 # Idempotent: apt-get runs only for what is missing. Several hundred MB; not run by the build.
 set -euo pipefail
@@ -11,6 +12,7 @@ packages=(
   libembree-dev
   povray
   blender
+  valgrind
 )
 
 missing=()
