@@ -8,9 +8,9 @@
 #     CASE       shadow (default), incoherent or primary
 #     MESH       bunny (default) or procedural (the 1M-triangle mesh: minutes under valgrind)
 #
-# Prints, per ray: the BVH's 8-wide traversal (any-hit for shadow rays, nearest-hit otherwise,
-# which for nearest-hit cases includes accel_bench's untimed cost-counting pass, so twice the
-# timed work) and, when accel_bench was built with Embree, the Embree entry point (inclusive).
+# Prints, per ray, inclusive of everything they call: the BVH's entry point that accel_bench
+# times (Intersector::occluded for shadow rays, PrimitiveQuery::intersect otherwise) and, when
+# accel_bench was built with Embree, Embree's (rtcOccluded1, rtcIntersect1).
 # Needs valgrind (bench/setup-peers.sh installs it).
 set -euo pipefail
 
@@ -28,10 +28,12 @@ valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bench" --structures b
 rays=$(awk -v c="$case" '$1 == c && $2 == "bvh" { print $4 }' "$out/log")
 [ -n "$rays" ] || { echo "accel_instructions: accel_bench printed no $case row" >&2; cat "$out/log" >&2; exit 1; }
 
-if [ "$case" = shadow ]; then bvh='w8::traverse<true>'; peer=rtcOccluded1; else bvh='w8::traverse<false>'; peer=rtcIntersect1; fi
+# The timed calls: Intersector::occluded for shadow rays, PrimitiveQuery::intersect otherwise (not
+# the untimed Intersector::intersect pass that counts nodes and primitives for the table).
+if [ "$case" = shadow ]; then bvh='::occluded(candela::accel::Ray'; peer=rtcOccluded1; else bvh='PrimitiveQuery::intersect('; peer=rtcIntersect1; fi
 callgrind_annotate --inclusive=yes "$out/cg" 2>/dev/null | awk -v rays="$rays" -v bvh="$bvh" -v peer="$peer" '
     index($0, bvh) || $0 ~ ":" peer " " {
         n = $1; gsub(",", "", n)
-        who = index($0, bvh) ? "bvh " bvh : "embree " peer
+        who = index($0, bvh) ? "bvh " (peer == "rtcOccluded1" ? "Intersector::occluded" : "PrimitiveQuery::intersect") : "embree " peer
         if (!(who in seen)) { seen[who] = 1; printf "%-32s %8.1f instructions per ray (%s rays)\n", who, n / rays, rays }
     }'
