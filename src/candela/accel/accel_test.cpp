@@ -12,6 +12,7 @@
 #include "candela/accel/bvh_query.h"
 #include "candela/accel/intersector.h"
 #include "candela/accel/structures.h"
+#include "support/test_geometry.h"
 #include "candela/core/error.h"
 
 namespace candela::accel {
@@ -82,13 +83,7 @@ Geometry mixed_scene(uint32_t seed) {
     append_quadric(g, make_ellipsoid({0.2f, 0.1f, 0.3f}), 2);
     for (int i = 0; i < 10; ++i)
         append_disk(g, {u(rng), u(rng), u(rng)}, random_unit(rng), 0.2f, i % 2 ? 0.05f : 0, 3);
-    append_polygon(g,
-                   {{-0.8f, 0.6f, 0.1f},
-                    {-0.2f, 0.6f, 0.1f},
-                    {-0.5f, 0.7f, 0.1f},
-                    {-0.2f, 0.9f, 0.1f},
-                    {-0.8f, 0.9f, 0.1f}},
-                   4);  // concave
+    testing::append_concave_pentagon(g, 4);
     append_rectangle(g, {0.1f, -0.9f, -0.8f}, {0.5f, 0, 0.1f}, {0, 0.4f, 0}, 4);
     append_teapot(g, translate({0.3f, 0.3f, 0.2f}) * scale(Vec3f(0.12f)), 5);
     append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 6);

@@ -12,6 +12,7 @@
 
 #include "candela/accel/intersector.h"
 #include "candela/accel/structures.h"
+#include "support/test_geometry.h"
 
 namespace candela::accel {
 namespace {
@@ -56,13 +57,7 @@ Geometry small_soup(uint32_t seed, int count, bool with_others) {
     if (with_others) {
         append_rectangle(g, {-0.3f, 0.95f, -0.3f}, {0.6f, 0, 0}, {0, 0, 0.5f}, 1);
         append_rectangle(g, {0.1f, -0.9f, -0.8f}, {0.5f, 0, 0.1f}, {0, 0.4f, 0.05f}, 1);  // tilted
-        append_polygon(g,
-                       {{-0.8f, 0.6f, 0.1f},
-                        {-0.2f, 0.6f, 0.1f},
-                        {-0.5f, 0.7f, 0.1f},
-                        {-0.2f, 0.9f, 0.1f},
-                        {-0.8f, 0.9f, 0.1f}},
-                       1);  // concave
+        testing::append_concave_pentagon(g, 1);
         append_sphere(g, {0.2f, -0.2f, 0.1f}, 0.25f, {}, 2);
         append_plane(g, {0, -1.5f, 0}, {0.1f, 1, 0}, 3);
     }
