@@ -92,7 +92,6 @@ constexpr int kStackSize = (kWidth - 1) * (kMaxSahDepth + 33) + 1 + kWidth;
 inline __m256 lane(__m128 v, int i) {
     return _mm256_permutevar8x32_ps(_mm256_castps128_ps256(v), _mm256_set1_epi32(i));
 }
-#endif
 
 // The watertight test's axes for each outcome of the comparisons ax > ay (bit 0), ay > az
 // (bit 1), ax > az (bit 2) and the signs d < 0 (bits 3-5): WatertightRay's kz = ax > ay ? (ax > az
@@ -121,6 +120,7 @@ struct AxesTable {
     }
 };
 constexpr AxesTable kAxes;
+#endif  // (the 4-wide setup chooses its axes in scalars)
 
 struct TraversalRay {
     // ix, iy, iz: 1/d for the near planes; jx, jy, jz: 1/d scaled by kRobustFar for the far
