@@ -502,10 +502,23 @@ TEST(Accel, BruteForceAgreesWithItselfOnOccluded) {
     expect_same(*brute, *brute, random_rays(g, 2, 2000), true);
 }
 
+// The node widths the processor can run: 4 (SSE2) always, 8 where it has AVX2.
+std::vector<int> bvh_widths() {
+    std::vector<int> w = {4};
+    if (bvh_avx2_available()) w.push_back(8);
+    return w;
+}
+
+std::unique_ptr<Intersector> make_bvh(const Geometry& g, int width) {
+    return make_bvh_intersector(Geometry(g), width);
+}
+
 // A closed mesh (a subdivided cube with shared vertices, far from the origin): rays from inside
-// through every vertex and every edge midpoint must hit — a gap would let them escape.
+// through every vertex and every edge midpoint must hit — a gap would let them escape. Also
+// 10⁵ from the origin, where a float's ulp is 2⁻⁷; the BVH at both widths among the structures.
+// (Without both the boxes' padding and Ize's far scaling the BVH misses such rays.)
 TEST(Accel, WatertightOnSharedEdgesAndVertices) {
-    for (float offset : {0.0f, 1000.0f}) {
+    for (float offset : {0.0f, 1000.0f, 1e5f}) {
         TriangleMesh m;
         const int n = 8;
         auto idx = [&](Vec3f p) {
@@ -538,6 +551,7 @@ TEST(Accel, WatertightOnSharedEdgesAndVertices) {
         std::vector<std::unique_ptr<Intersector>> all;
         all.push_back(make_intersector(Kind::kBrute, g));
         for (Kind k : structures()) all.push_back(make_intersector(k, g));
+        for (int w : bvh_widths()) all.push_back(make_bvh(g, w));
         std::mt19937 rng(1);
         std::uniform_real_distribution<float> u(-0.9f, 0.9f);
         int misses = 0;
@@ -663,17 +677,6 @@ TEST(Bvh, BuildIsIndependentOfThreadsAndReportsStats) {
             EXPECT_EQ(ha.nodes_visited, hb.nodes_visited);
         }
     }
-}
-
-// The node widths the processor can run: 4 (SSE2) always, 8 where it has AVX2.
-std::vector<int> bvh_widths() {
-    std::vector<int> w = {4};
-    if (bvh_avx2_available()) w.push_back(8);
-    return w;
-}
-
-std::unique_ptr<Intersector> make_bvh(const Geometry& g, int width) {
-    return make_bvh_intersector(Geometry(g), width);
 }
 
 // The default (widest) BVH is covered by the tests above; this runs the same comparison with brute
