@@ -5,9 +5,15 @@
 // the ratio to Embree, and a hit checksum (hit count, mean t) that shows both found the same hits.
 //
 //   accel_bench [--bunny PATH] [--big-side N] [--repeat N] [--structures bvh,grid,octree]
-//               [--primary-side N] [--incoherent N] [--threads 1,2] [--json FILE]
-//               [--cases primary,incoherent,shadow] [--meshes bunny,procedural] [--no-embree]
-//               [--full-record]
+//               [--primary-side N] [--incoherent N] [--min-rays N] [--threads 1,2]
+//               [--json FILE] [--cases primary,incoherent,shadow] [--meshes bunny,procedural]
+//               [--no-embree] [--full-record]
+//
+// Timing: the repeats are interleaved — each repeat times Embree and every structure once,
+// Embree first in even repeats and last in odd ones — so that the machine's drift over a case's
+// seconds falls on both sides alike; and a timed run traces a case's rays as many times over as
+// make about --min-rays rays (default 2²⁰: the bunny's 208 703 shadow rays five times), so that
+// thread start-up does not weigh on the short cases.
 //
 // --cases, --meshes and --no-embree restrict a run to what is being profiled; --cases build
 // (no ray case) only builds.
@@ -58,6 +64,7 @@ struct Options {
     std::string json;
     int primary_side = 1024;
     int incoherent = 1 << 19;
+    size_t min_rays = 1 << 20;  // traced per timed run: a case's rays as many times over
     std::vector<int> threads = {1, 2};
     std::vector<std::string> cases = {"primary", "incoherent", "shadow"};
     std::vector<std::string> meshes = {"bunny", "procedural"};
@@ -168,8 +175,10 @@ struct Result {
     double sum_t = 0;
 };
 
+// One timed run: every ray traced `passes` times over (seconds per pass reported), so that a
+// run is long enough for the threads' start and the clock's resolution not to matter.
 template <typename Trace>
-Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
+Result run(const std::vector<Ray>& rays, int threads, int passes, Trace trace) {
     tbb::task_arena arena(threads);
     const size_t n = rays.size();
     std::vector<uint8_t> hit(n);
@@ -177,18 +186,20 @@ Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
     const double cpu_start = cpu_now();
     auto start = std::chrono::steady_clock::now();
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t i = r.begin(); i != r.end(); ++i) {
-                                  float t;
-                                  hit[i] = trace(i, &t);
-                                  ts[i] = hit[i] ? t : 0;
-                              }
-                          });
+        for (int pass = 0; pass < passes; ++pass)
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024),
+                              [&](const tbb::blocked_range<size_t>& r) {
+                                  for (size_t i = r.begin(); i != r.end(); ++i) {
+                                      float t;
+                                      hit[i] = trace(i, &t);
+                                      ts[i] = hit[i] ? t : 0;
+                                  }
+                              });
     });
     Result res;
-    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    res.cpu_seconds = cpu_now() - cpu_start;
+    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+                  passes;
+    res.cpu_seconds = (cpu_now() - cpu_start) / passes;
     for (size_t i = 0; i < n; ++i)
         if (hit[i]) {
             ++res.hits;
@@ -198,10 +209,7 @@ Result run(const std::vector<Ray>& rays, int threads, Trace trace) {
 }
 
 // Medians of wall and of CPU time, each over the runs.
-template <typename Trace>
-Result median_run(const std::vector<Ray>& rays, int threads, int repeat, Trace trace) {
-    std::vector<Result> rs;
-    for (int i = 0; i < repeat; ++i) rs.push_back(run(rays, threads, trace));
+Result median(std::vector<Result> rs) {
     std::vector<double> cpu;
     for (const Result& r : rs) cpu.push_back(r.cpu_seconds);
     std::sort(rs.begin(), rs.end(), [](const Result& a, const Result& b) { return a.seconds < b.seconds; });
@@ -358,43 +366,31 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
         for (size_t ti = 0; ti < opt.threads.size(); ++ti) {
             const int threads = opt.threads[ti];
             double embree_mrays = 0, embree_cpu = 0;
+            // Each side's trace of ray i: Embree's, and each Candela structure's.
 #ifdef CANDELA_BENCH_EMBREE
-            if (opt.peer) {
-                Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
-                    const Ray& ray = c.rays[i];
-                    RTCIntersectContext ctx;
-                    rtcInitIntersectContext(&ctx);
-                    if (c.shadow) {
-                        RTCRay er{ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
-                                  0, c.t_max[i], 0xFFFFFFFFu, 0, 0};
-                        rtcOccluded1(es->scene, &ctx, &er);
-                        *t = 1;
-                        return er.tfar == -INFINITY;
-                    }
-                    RTCRayHit rh;
-                    rh.ray = {ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
-                              0, ray.t_max, 0xFFFFFFFFu, 0, 0};
-                    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                    rtcIntersect1(es->scene, &ctx, &rh);
-                    *t = rh.ray.tfar;
-                    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-                });
-                embree_mrays = double(c.rays.size()) / r.seconds * 1e-6;
-                embree_cpu = double(c.rays.size()) / r.cpu_seconds * 1e-6;
-                double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
-                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10.2f %8s %10llu %10.5f\n",
-                            c.name.c_str(), "embree", threads, c.rays.size(), embree_mrays, "1.00",
-                            embree_cpu, "1.00", (unsigned long long)r.hits, mean_t);
-                records->push_back({name, "embree", c.name, threads, c.rays.size(), embree_mrays,
-                                    embree_build[ti], mean_t, 1.0, r.hits, 0, 0, 0, embree_cpu,
-                                    1.0, c.shadow ? "rtcOccluded1" : "rtcIntersect1"});
-            }
+            const auto embree_trace = [&](size_t i, float* t) {
+                const Ray& ray = c.rays[i];
+                RTCIntersectContext ctx;
+                rtcInitIntersectContext(&ctx);
+                if (c.shadow) {
+                    RTCRay er{ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
+                              0, c.t_max[i], 0xFFFFFFFFu, 0, 0};
+                    rtcOccluded1(es->scene, &ctx, &er);
+                    *t = 1;
+                    return er.tfar == -INFINITY;
+                }
+                RTCRayHit rh;
+                rh.ray = {ray.o.x, ray.o.y, ray.o.z, ray.t_min, ray.d.x, ray.d.y, ray.d.z,
+                          0, ray.t_max, 0xFFFFFFFFu, 0, 0};
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(es->scene, &ctx, &rh);
+                *t = rh.ray.tfar;
+                return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+            };
 #endif
-            for (const Built& bt : built) {
-                const Intersector& s = *bt.s;
-                const PrimitiveQuery query(s);
+            const auto structure_trace = [&](const Intersector& s, const PrimitiveQuery& query) {
                 const bool light = query.valid() && !opt.full_record;
-                Result r = median_run(c.rays, threads, opt.repeat, [&](size_t i, float* t) {
+                return [&c, &s, &query, light](size_t i, float* t) {
                     if (c.shadow) {
                         *t = 1;
                         return s.occluded(c.rays[i], c.t_max[i]);
@@ -409,7 +405,48 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                     bool ok = s.intersect(c.rays[i], &h);
                     *t = h.t;
                     return ok;
-                });
+                };
+            };
+            std::vector<PrimitiveQuery> queries;
+            for (const Built& bt : built) queries.emplace_back(*bt.s);
+            // The repeats interleaved: each runs every side once, Embree first in even repeats
+            // and last in odd ones, so that a drift of the machine's speed over the seconds of
+            // a case (this machine is shared) falls on both sides alike rather than on whichever
+            // went second.
+            std::vector<Result> embree_runs;
+            std::vector<std::vector<Result>> runs(built.size());
+            const int passes = int(std::max<size_t>(1, (opt.min_rays + c.rays.size() / 2) / c.rays.size()));
+            for (int rep = 0; rep < opt.repeat; ++rep) {
+                const auto peer = [&] {
+#ifdef CANDELA_BENCH_EMBREE
+                    if (opt.peer) embree_runs.push_back(run(c.rays, threads, passes, embree_trace));
+#endif
+                };
+                if (rep % 2 == 0) peer();
+                for (size_t b = 0; b < built.size(); ++b)
+                    runs[b].push_back(
+                        run(c.rays, threads, passes, structure_trace(*built[b].s, queries[b])));
+                if (rep % 2 == 1) peer();
+            }
+#ifdef CANDELA_BENCH_EMBREE
+            if (opt.peer) {
+                const Result r = median(embree_runs);
+                embree_mrays = double(c.rays.size()) / r.seconds * 1e-6;
+                embree_cpu = double(c.rays.size()) / r.cpu_seconds * 1e-6;
+                double mean_t = r.hits ? r.sum_t / double(r.hits) : 0;
+                std::printf("  %-10s %-7s %3d %9zu %10.2f %8s %10.2f %8s %10llu %10.5f\n",
+                            c.name.c_str(), "embree", threads, c.rays.size(), embree_mrays, "1.00",
+                            embree_cpu, "1.00", (unsigned long long)r.hits, mean_t);
+                records->push_back({name, "embree", c.name, threads, c.rays.size(), embree_mrays,
+                                    embree_build[ti], mean_t, 1.0, r.hits, 0, 0, 0, embree_cpu,
+                                    1.0, c.shadow ? "rtcOccluded1" : "rtcIntersect1"});
+            }
+#endif
+            for (size_t b = 0; b < built.size(); ++b) {
+                const Built& bt = built[b];
+                const Intersector& s = *bt.s;
+                const bool light = queries[b].valid() && !opt.full_record;
+                const Result r = median(runs[b]);
                 double mrays = double(c.rays.size()) / r.seconds * 1e-6;
                 double ratio = embree_mrays > 0 ? mrays / embree_mrays : 0;
                 double cpu = double(c.rays.size()) / r.cpu_seconds * 1e-6;
@@ -465,6 +502,7 @@ int main(int argc, char** argv) {
         else if (a == "--json") opt.json = next();
         else if (a == "--primary-side") opt.primary_side = std::stoi(next());
         else if (a == "--incoherent") opt.incoherent = std::stoi(next());
+        else if (a == "--min-rays") opt.min_rays = std::stoul(next());
         else if (a == "--threads") {
             opt.threads.clear();
             for (const std::string& t : split_list(next())) opt.threads.push_back(std::max(1, std::stoi(t)));
@@ -478,7 +516,7 @@ int main(int argc, char** argv) {
         else {
             std::fprintf(stderr,
                          "usage: accel_bench [--bunny PATH] [--big-side N] [--repeat N] "
-                         "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] "
+                         "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] [--min-rays N] "
                          "[--threads 1,2] [--json FILE] [--cases primary,incoherent,shadow] "
                          "[--meshes bunny,procedural] [--no-embree] [--full-record]\n");
             return 2;
