@@ -21,9 +21,10 @@ bench="$build/bench/accel_bench"
 [ -x "$bench" ] || { echo "accel_instructions: no $bench (build the accel_bench target)" >&2; exit 2; }
 command -v valgrind >/dev/null || { echo "accel_instructions: valgrind is missing (bench/setup-peers.sh)" >&2; exit 2; }
 
+# (--min-rays 1: every ray traced once per timed run, so that the counts divide by the rays.)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bench" --structures bvh --repeat 1 \
+valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bench" --structures bvh --repeat 1 --min-rays 1 \
     --threads 1 --meshes "$mesh" --cases "$case" > "$out/log" 2>&1
 rays=$(awk -v c="$case" '$1 == c && $2 == "bvh" { print $4 }' "$out/log")
 [ -n "$rays" ] || { echo "accel_instructions: accel_bench printed no $case row" >&2; cat "$out/log" >&2; exit 1; }
