@@ -4,6 +4,7 @@
 #   povray         POV-Ray 3.7 — the Whitted ray-tracing time peer
 #   blender        Blender 3.4 (Cycles) — the path-tracing time/error peer
 #   valgrind       callgrind, for bench/accel_instructions.sh (instructions per ray, BVH and Embree)
+#   python3        bench/accel_compare.sh's summary of alternated runs
 # Mesa (libosmesa6-dev), the rasterizer peer, is a test dependency and comes with scripts/setup.sh.
 # Idempotent: apt-get runs only for what is missing. Several hundred MB; not run by the build.
 set -euo pipefail
@@ -13,6 +14,7 @@ packages=(
   povray
   blender
   valgrind
+  python3
 )
 
 missing=()
