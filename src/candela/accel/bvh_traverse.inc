@@ -166,14 +166,7 @@ struct TraversalRay {
         jx = lane(far, 0);
         jy = lane(far, 1);
         jz = lane(far, 2);
-        constexpr int kRow = int(sizeof(float)) * kWidth;  // one row of Node::bounds
-        const int signs = _mm_movemask_ps(dv);                // std::signbit of each
-        near_x = (signs & 1) * kRow;
-        near_y = (2 + (signs >> 1 & 1)) * kRow;
-        near_z = (4 + (signs >> 2 & 1)) * kRow;
-        far_x = near_x ^ kRow;
-        far_y = near_y ^ kRow;
-        far_z = near_z ^ kRow;
+        set_plane_rows(_mm_movemask_ps(dv));
         // Lanes ax > ay, ay > az and ax > az; and d < 0 (not the sign bit: -0 is not < 0).
         const int gt = _mm_movemask_ps(
             _mm_cmpgt_ps(_mm_shuffle_ps(abs, abs, _MM_SHUFFLE(3, 0, 1, 0)),
@@ -213,13 +206,7 @@ struct TraversalRay {
         jx = vbroadcast(inv[0] * kRobustFar);
         jy = vbroadcast(inv[1] * kRobustFar);
         jz = vbroadcast(inv[2] * kRobustFar);
-        constexpr int kRow = int(sizeof(float)) * kWidth;  // one row of Node::bounds
-        near_x = (std::signbit(r.d.x) ? 1 : 0) * kRow;
-        near_y = (std::signbit(r.d.y) ? 3 : 2) * kRow;
-        near_z = (std::signbit(r.d.z) ? 5 : 4) * kRow;
-        far_x = near_x ^ kRow;
-        far_y = near_y ^ kRow;
-        far_z = near_z ^ kRow;
+        set_plane_rows(_mm_movemask_ps(dv));
         const float ax = std::fabs(r.d.x), ay = std::fabs(r.d.y), az = std::fabs(r.d.z);
         // WatertightRay's choice, ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2), the next
         // two axes cyclically, swapped where d[kz] < 0 — as arithmetic, which the compiler
@@ -246,6 +233,19 @@ struct TraversalRay {
         oky = vbroadcast(o[ky]);
         okz = vbroadcast(o[kz]);
 #endif
+    }
+
+private:
+    // near_x … far_z from the sign bits of d (bit a: std::signbit(d[a]), as movmskps gives
+    // them): a negative direction enters a box through its upper bound.
+    void set_plane_rows(int signs) {
+        constexpr int kRow = int(sizeof(float)) * kWidth;  // one row of Node::bounds
+        near_x = (signs & 1) * kRow;
+        near_y = (2 + (signs >> 1 & 1)) * kRow;
+        near_z = (4 + (signs >> 2 & 1)) * kRow;
+        far_x = near_x ^ kRow;
+        far_y = near_y ^ kRow;
+        far_z = near_z ^ kRow;
     }
 };
 
