@@ -388,8 +388,13 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
                 return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
             };
 #endif
+            // The BVH's nearest hits through PrimitiveQuery (what rtcIntersect1 reports) unless
+            // --full-record; other structures through intersect.
+            const auto light_query = [&](const PrimitiveQuery& q) {
+                return q.valid() && !opt.full_record;
+            };
             const auto structure_trace = [&](const Intersector& s, const PrimitiveQuery& query) {
-                const bool light = query.valid() && !opt.full_record;
+                const bool light = light_query(query);
                 return [&c, &s, &query, light](size_t i, float* t) {
                     if (c.shadow) {
                         *t = 1;
@@ -415,13 +420,14 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
             // went second.
             std::vector<Result> embree_runs;
             std::vector<std::vector<Result>> runs(built.size());
-            const int passes = int(std::max<size_t>(1, (opt.min_rays + c.rays.size() / 2) / c.rays.size()));
-            for (int rep = 0; rep < opt.repeat; ++rep) {
-                const auto peer = [&] {
+            const size_t n = std::max<size_t>(1, c.rays.size());  // (an empty case: one pass)
+            const int passes = int(std::max<size_t>(1, (opt.min_rays + n / 2) / n));
+            const auto peer = [&] {
 #ifdef CANDELA_BENCH_EMBREE
-                    if (opt.peer) embree_runs.push_back(run(c.rays, threads, passes, embree_trace));
+                if (opt.peer) embree_runs.push_back(run(c.rays, threads, passes, embree_trace));
 #endif
-                };
+            };
+            for (int rep = 0; rep < opt.repeat; ++rep) {
                 if (rep % 2 == 0) peer();
                 for (size_t b = 0; b < built.size(); ++b)
                     runs[b].push_back(
@@ -445,7 +451,7 @@ void bench_mesh(const std::string& name, TriangleMesh mesh, const Options& opt,
             for (size_t b = 0; b < built.size(); ++b) {
                 const Built& bt = built[b];
                 const Intersector& s = *bt.s;
-                const bool light = queries[b].valid() && !opt.full_record;
+                const bool light = light_query(queries[b]);
                 const Result r = median(runs[b]);
                 double mrays = double(c.rays.size()) / r.seconds * 1e-6;
                 double ratio = embree_mrays > 0 ? mrays / embree_mrays : 0;
@@ -516,8 +522,9 @@ int main(int argc, char** argv) {
         else {
             std::fprintf(stderr,
                          "usage: accel_bench [--bunny PATH] [--big-side N] [--repeat N] "
-                         "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] [--min-rays N] "
-                         "[--threads 1,2] [--json FILE] [--cases primary,incoherent,shadow] "
+                         "[--structures bvh,grid,octree] [--primary-side N] [--incoherent N] "
+                         "[--min-rays N] [--threads 1,2] [--json FILE] "
+                         "[--cases primary,incoherent,shadow] "
                          "[--meshes bunny,procedural] [--no-embree] [--full-record]\n");
             return 2;
         }
