@@ -22,9 +22,7 @@ include(cmake/CandelaDependencies.cmake)
 
 add_subdirectory(src/candela)
 
-if(CANDELA_BUILD_APP)
-  add_subdirectory(src/candela/app)
-endif()
+add_subdirectory(src/candela/app)  # the registry library always; the executable on request
 if(CANDELA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -5,8 +5,11 @@
 //                                                   once (raster::PreparedScene), buffers kept
 //                                                   between frames: vertex stage, binning,
 //                                                   rasterization, the film
+//   candela/session/gouraud                       — the next frame of a render session
+//                                                   (render/session.h) prepared once
 //   candela/render_scene/gouraud                  — raster::render_scene, everything from the
-//                                                   scene: tessellation copy, new buffers, film
+//                                                   scene: prepare (tessellation copy), new
+//                                                   buffers, the film
 //   mesa/flat, mesa/smooth                        — glClear + glDrawElements + glFinish; the
 //                                                   geometry sits in buffer objects and the arrays
 //                                                   and state are bound once, outside the loop
@@ -110,17 +113,36 @@ void set_cpu_counter(benchmark::State& state, double cpu_ms) {
 // Rasterizer and the Film keep from frame to frame. One untimed frame first warms them.
 void candela_frame(benchmark::State& state, raster::Shading shading) {
     const scene::Scene& s = bench_scene();
-    RenderOptions options;
-    options.width = kWidth;
-    options.height = kHeight;
     static const raster::PreparedScene prepared(s);
     raster::Rasterizer rasterizer;
     film::Film film;
-    rasterizer.render(prepared, shading, options, film);
+    rasterizer.render(prepared, s.camera, shading, kWidth, kHeight, 1, film);
     double cpu0 = process_cpu_ms();
     for (auto _ : state) {
-        rasterizer.render(prepared, shading, options, film);
+        rasterizer.render(prepared, s.camera, shading, kWidth, kHeight, 1, film);
         benchmark::DoNotOptimize(film.rgb.data());
+        benchmark::ClobberMemory();
+    }
+    set_cpu_counter(state, process_cpu_ms() - cpu0);
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(s.meshes[0].triangle_count()));
+}
+
+// The next frame of a render session (render/session.h) of the method: what a viewer pays per
+// frame. The session was prepared once; one untimed frame warms its buffers.
+void candela_session(benchmark::State& state, raster::Shading shading) {
+    const scene::Scene& s = bench_scene();
+    render::Settings options;
+    options.width = kWidth;
+    options.height = kHeight;
+    std::unique_ptr<render::Session> session =
+        raster::make_raster_method(shading)->prepare(s, options);
+    const render::View view = render::scene_view(s, options);
+    film::Frame frame;
+    session->render(view, 0, 1, frame, nullptr);
+    double cpu0 = process_cpu_ms();
+    for (auto _ : state) {
+        session->render(view, 0, 1, frame, nullptr);
+        benchmark::DoNotOptimize(frame.film.rgb.data());
         benchmark::ClobberMemory();
     }
     set_cpu_counter(state, process_cpu_ms() - cpu0);
@@ -131,7 +153,7 @@ void candela_frame(benchmark::State& state, raster::Shading shading) {
 // of the mesh, new buffers, the film.
 void candela_render_scene(benchmark::State& state, raster::Shading shading) {
     const scene::Scene& s = bench_scene();
-    RenderOptions options;
+    render::Settings options;
     options.width = kWidth;
     options.height = kHeight;
     double cpu0 = process_cpu_ms();
@@ -210,6 +232,7 @@ public:
             {"candela/flat", "mesa/flat"},
             {"candela/gouraud", "mesa/smooth"},
             {"candela/phong", "mesa/smooth"},
+            {"candela/session/gouraud", "mesa/smooth"},
             {"candela/render_scene/gouraud", "mesa/smooth"},
             {"candela/phong", "candela/gouraud"}};
         for (const auto& [c, m] : pairs) {
@@ -241,6 +264,8 @@ void register_benchmarks() {
     reg("candela/gouraud",
         [](benchmark::State& s) { candela_frame(s, raster::Shading::kGouraud); });
     reg("candela/phong", [](benchmark::State& s) { candela_frame(s, raster::Shading::kPhong); });
+    reg("candela/session/gouraud",
+        [](benchmark::State& s) { candela_session(s, raster::Shading::kGouraud); });
     reg("candela/render_scene/gouraud",
         [](benchmark::State& s) { candela_render_scene(s, raster::Shading::kGouraud); });
     reg("mesa/flat", [](benchmark::State& s) { mesa_frame(s, mesa::ShadeModel::kFlat); });

@@ -10,7 +10,7 @@
 #include "candela/radiosity/display.h"
 #include "candela/radiosity/form_factor.h"
 #include "candela/radiosity/radiosity_renderer.h"
-#include "candela/renderer.h"
+#include "candela/app/methods.h"
 #include "support/test_scenes.h"
 
 namespace candela {
@@ -55,11 +55,10 @@ const scene::Scene& cornell_box() {
 // The path-traced reference, rendered once for both tests.
 const film::Film& path_traced() {
     static const film::Film film = [] {
-        RenderOptions ro;
-        ro.method = "path";
+        render::Settings ro;
         ro.width = ro.height = kSize;
         ro.spp = 512;
-        return make_renderer("path")->render(cornell_box(), ro);
+        return app::make_method("path")->render(cornell_box(), ro);
     }();
     return film;
 }

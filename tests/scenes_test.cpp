@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "candela/io/load.h"
-#include "candela/renderer.h"
+#include "candela/app/methods.h"
 
 namespace {
 
@@ -25,14 +25,13 @@ TEST(ExampleScenes, EveryOneRendersWithEveryLocalMethod) {
     for (const std::string& path : scenes) {
         SCOPED_TRACE(path);
         candela::scene::Scene s = candela::io::load_scene(path);
-        candela::RenderOptions opt;
+        candela::render::Settings opt;
         opt.width = 96;
         opt.height = 72;
         opt.spp = 1;
         std::vector<candela::film::Film> films;
         for (const char* m : {"flat", "gouraud", "phong"}) {
-            opt.method = m;
-            films.push_back(candela::make_renderer(m)->render(s, opt));
+            films.push_back(candela::app::make_method(m)->render(s, opt));
         }
         // Something is drawn: a good part of the frame differs from the background (fog scenes
         // included: their geometry is fogged, not gone).

@@ -1,10 +1,9 @@
 # The candela library: one target, sources listed per module in each folder's sources.cmake.
 set(CANDELA_SOURCES)
 set(CANDELA_TEST_SOURCES)
-foreach(module core scene io shading raster film accel trace radiosity)
+foreach(module core scene film accel render shading raster trace radiosity io)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
 endforeach()
-list(APPEND CANDELA_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/renderer.cpp)
 set(CANDELA_TEST_SOURCES ${CANDELA_TEST_SOURCES} PARENT_SCOPE)
 
 add_library(candela STATIC ${CANDELA_SOURCES})

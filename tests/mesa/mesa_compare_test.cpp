@@ -183,7 +183,7 @@ TEST_P(MesaCompare, MatchesMesaPixelByPixel) {
     s.settings.width = kWidth;
     s.settings.height = kHeight;
 
-    RenderOptions options;
+    render::Settings options;
     options.width = kWidth;
     options.height = kHeight;
     film::Film film = raster::render_scene(s, c.shading, options);

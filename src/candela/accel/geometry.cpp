@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "candela/accel/shapes.h"
-#include "candela/accel/teapot_data.h"
+#include "candela/scene/teapot_data.h"
 #include "candela/scene/tessellate.h"
 
 namespace candela::accel {
@@ -211,10 +211,10 @@ void append_bezier_patch(Geometry& g, const Vec3f cp[16], int shape) {
 }
 
 void append_teapot(Geometry& g, const Mat4& world_from_object, int shape) {
-    for (int i = 0; i < teapot::kPatchCount; ++i) {
+    for (int i = 0; i < scene::teapot::kPatchCount; ++i) {
         Vec3f cp[16];
         for (int j = 0; j < 16; ++j) {
-            const float* v = teapot::kVertices[teapot::kPatches[i][j] - 1];
+            const float* v = scene::teapot::kVertices[scene::teapot::kPatches[i][j] - 1];
             cp[j] = transform_point(world_from_object, {v[0], v[1], v[2]});
         }
         append_bezier_patch(g, cp, shape);

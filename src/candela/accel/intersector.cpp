@@ -2,6 +2,7 @@
 
 #include <immintrin.h>
 
+#include <atomic>
 #include <chrono>
 
 #include "candela/accel/primitives.h"
@@ -56,7 +57,14 @@ constexpr size_t kDirectPrimitives = 8;
 // The most spheres (or rectangles) the packet feelers' lane masks are kept for.
 constexpr size_t kMaxDirect = kDirectPrimitives;
 
+namespace {
+std::atomic<int64_t> g_builds{0};
+}  // namespace
+
+int64_t build_count() { return g_builds.load(std::memory_order_relaxed); }
+
 std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
+    g_builds.fetch_add(1, std::memory_order_relaxed);
     switch (kind) {
         case Kind::kBvh: {
             const size_t n = geometry.triangle_count() + geometry.spheres.size() +

@@ -18,6 +18,10 @@ namespace candela::accel {
 
 enum class Kind { kBvh, kGrid, kOctree, kEmbree, kBrute };
 
+// How many acceleration structures make_intersector has built in this process (all threads):
+// render sessions are checked against it, a prepared scene's later frames building none.
+int64_t build_count();
+
 // "bvh", "grid", "octree", "embree", "brute"; parse_kind throws candela::Error naming them.
 Kind parse_kind(const std::string& name);
 const char* kind_name(Kind kind);

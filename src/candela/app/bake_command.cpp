@@ -12,11 +12,13 @@
 #include <string>
 
 #include "candela/app/commands.h"
+#include "candela/app/methods.h"
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/io/lightmap_files.h"
 #include "candela/io/load.h"
+#include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/lightmap.h"
 #include "candela/radiosity/radiosity_renderer.h"
 
@@ -29,7 +31,7 @@ extern "C" void on_bake_interrupt(int) { request_cancel(); }
 }  // namespace
 
 int bake_command(const BakeArgs& args) {
-    scene::Scene scene = io::load_scene(args.scene);
+    scene::Scene scene = io::load_scene(args.scene, method_names());
     radiosity::BakeOptions o;
     if (!args.solver.empty()) o.solve.solver = radiosity::parse_solver(args.solver);
     if (!args.form_factors.empty())

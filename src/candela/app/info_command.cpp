@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "candela/app/commands.h"
+#include "candela/app/methods.h"
 #include "candela/io/load.h"
 
 namespace candela::app {
@@ -31,7 +32,7 @@ const char* shape_type_name(scene::ShapeType t) {
 }  // namespace
 
 int info_command(const std::string& path) {
-    scene::Scene s = io::load_scene(path);
+    scene::Scene s = io::load_scene(path, method_names());
     size_t triangles = 0, vertices = 0;
     for (const scene::Mesh& m : s.meshes) {
         triangles += m.triangle_count();

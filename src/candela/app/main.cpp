@@ -6,7 +6,7 @@
 
 #include "candela/app/commands.h"
 #include "candela/core/error.h"
-#include "candela/renderer.h"
+#include "candela/app/methods.h"
 
 namespace {
 
@@ -16,7 +16,7 @@ void print_warning(const std::string& message) {
 
 std::string method_list() {
     std::string s;
-    for (const candela::RendererInfo& r : candela::renderers())
+    for (const candela::app::MethodInfo& r : candela::app::methods())
         s += "\n  " + r.name + std::string(10 - std::min<size_t>(9, r.name.size()), ' ') + r.description;
     return s;
 }

@@ -10,7 +10,9 @@
 #include "candela/core/progress.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
-#include "candela/renderer.h"
+#include "candela/app/methods.h"
+#include "candela/io/radiosity_solution.h"
+#include "candela/radiosity/radiosity_renderer.h"
 
 namespace candela::app {
 
@@ -47,29 +49,30 @@ void write_atomically(const fs::path& out, const film::Film& film, float exposur
 }  // namespace
 
 int render_command(const RenderArgs& args) {
-    scene::Scene scene = io::load_scene(args.scene);
-    RenderOptions opt;
-    opt.method = args.method.empty() ? scene.settings.method : args.method;
-    std::unique_ptr<Renderer> renderer = make_renderer(opt.method);  // unknown names fail here
-    if (!args.resolution.empty()) parse_resolution(args.resolution, &opt.width, &opt.height);
-    opt.spp = args.spp;
-    if (!args.sampler.empty()) {
-        if (args.sampler != "independent" && args.sampler != "sobol")
-            throw Error("--sampler \"" + args.sampler + "\": expected independent or sobol");
-        scene.settings.path.sampler = args.sampler == "sobol" ? scene::SamplerKind::kSobol
-                                                              : scene::SamplerKind::kIndependent;
-    }
-    if (args.time_limit >= 0) scene.settings.path.time_limit_s = args.time_limit;
-    if (args.seed) scene.settings.seed = *args.seed;
-    opt.accel = args.accel;
-    opt.aov = args.aov;
-    opt.progress = Progress::stderr_is_terminal();
-    float exposure = args.exposure > 0 ? args.exposure : scene.settings.exposure;
-    film::ToneMap tm = film::parse_tonemap(args.tonemap.empty() ? scene.settings.tonemap : args.tonemap);
+    const scene::Scene scene = io::load_scene(args.scene, method_names());
+    const std::string method_name = args.method.empty() ? scene.settings.method : args.method;
+    std::unique_ptr<render::Method> method = make_method(method_name);  // unknown names fail here
+
+    // The command line's overrides, typed: they go into the settings, never into the scene.
+    render::Settings settings;
+    if (!args.resolution.empty()) parse_resolution(args.resolution, &settings.width, &settings.height);
+    settings.spp = args.spp;
+    if (!args.sampler.empty()) settings.sampler = parse_sampler(args.sampler);
+    if (args.time_limit >= 0) settings.time_limit_s = args.time_limit;
+    if (args.seed) settings.seed = *args.seed;
+    if (!args.accel.empty()) settings.accel = parse_accel(args.accel);
+    settings.aov = parse_aov(args.aov);
+    settings.progress = Progress::stderr_is_terminal();
+    settings.radiosity.adaptive_levels = args.adaptive;
+    settings.radiosity.adaptive_threshold = args.adaptive_threshold;
+    const std::vector<int> counts = parse_iterations(args.iterations);
+    const float exposure = args.exposure > 0 ? args.exposure : scene.settings.exposure;
+    const film::ToneMap tm =
+        film::parse_tonemap(args.tonemap.empty() ? scene.settings.tonemap : args.tonemap);
 
     fs::path out = args.output;
     if (out.empty()) {
-        out = fs::path("out") / (fs::path(args.scene).stem().string() + "-" + opt.method + ".png");
+        out = fs::path("out") / (fs::path(args.scene).stem().string() + "-" + method_name + ".png");
         fs::create_directories(out.parent_path());
     }
     std::string ext = out.extension().string();
@@ -81,36 +84,37 @@ int render_command(const RenderArgs& args) {
     if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
         throw Error(out.string() + ": the folder " + out.parent_path().string() + " does not exist");
 
+    if (!args.solution.empty()) {
+        if (method_name != "radiosity")
+            throw Error("--solution: only the radiosity method displays a baked solution");
+        if (args.adaptive > 0)
+            throw Error("--adaptive: a baked --solution is displayed as it is (bake it with --adaptive)");
+        // The file is read here, in app/, and handed to the method as data.
+        method = radiosity::make_radiosity_method(
+            std::make_shared<const radiosity::SolutionFile>(radiosity::read_solution(args.solution)));
+    }
+
     set_thread_count(args.threads);
     clear_cancel();
     auto previous = std::signal(SIGINT, on_interrupt);
-    opt.solution = args.solution;
-    if (!args.solution.empty() && args.adaptive > 0)
-        throw Error("--adaptive: a baked --solution is displayed as it is (bake it with --adaptive)");
-    opt.adaptive_levels = args.adaptive;
-    opt.adaptive_threshold = args.adaptive_threshold;
-    // --iterations 1,2,24,100: one image per count, OUT-iter-N.ext (radiosity's classic sequence).
-    std::vector<int> counts;
-    for (size_t i = 0; i < args.iterations.size();) {
-        size_t j = args.iterations.find(',', i);
-        std::string item = args.iterations.substr(i, j == std::string::npos ? j : j - i);
-        char* end = nullptr;
-        long n = std::strtol(item.c_str(), &end, 10);
-        if (item.empty() || *end != 0 || n < 1 || n > (1 << 30))
-            throw Error("--iterations \"" + args.iterations + "\": expected counts like 1,2,24,100");
-        counts.push_back(static_cast<int>(n));
-        i = j == std::string::npos ? args.iterations.size() : j + 1;
-    }
-    film::Film film;
+    const render::View view = render::scene_view(scene, settings);
+    const float time_limit = render::resolve(scene, settings).path.time_limit_s;
+    // A session with one view (and, for --iterations, one solve per count).
+    auto render_once = [&](const render::Settings& s) {
+        std::unique_ptr<render::Session> session = method->prepare(scene, s);
+        film::Frame frame;
+        render::render_frame(*session, view, frame, s.progress, time_limit, method_name);
+        return frame.image();
+    };
     if (counts.empty()) {
-        film = renderer->render(scene, opt);
-        write_atomically(out, film, exposure, tm);
+        write_atomically(out, render_once(settings), exposure, tm);
         std::printf("%s\n", out.string().c_str());
     }
     for (int n : counts) {
         if (cancelled()) break;
-        opt.iterations = n;
-        film = renderer->render(scene, opt);
+        render::Settings each_settings = settings;
+        each_settings.radiosity.iterations = n;
+        const film::Film film = render_once(each_settings);
         fs::path each = out.parent_path() /
                         (out.stem().string() + "-iter-" + std::to_string(n) + out.extension().string());
         write_atomically(each, film, exposure, tm);

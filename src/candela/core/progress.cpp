@@ -25,7 +25,8 @@ Progress::Progress(std::string label, int64_t total, bool enabled)
 Progress::~Progress() { finish(); }
 
 void Progress::advance(int64_t n) {
-    done_.fetch_add(n);
+    const int64_t done = done_.fetch_add(n) + n;
+    if (observer_) observer_(done);
     if (!enabled_) return;
     auto now = std::chrono::steady_clock::now();
     std::unique_lock lock(mutex_, std::try_to_lock);

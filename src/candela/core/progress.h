@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 
@@ -20,6 +21,9 @@ public:
     void advance(int64_t n = 1);
     void finish();
     int64_t done() const { return done_.load(); }
+    // Called with the new count after every advance, from the advancing thread (e.g. a test that
+    // cancels a render part-way through a pass). Set it before the work starts.
+    void set_observer(std::function<void(int64_t done)> observer) { observer_ = std::move(observer); }
 
     static bool stderr_is_terminal();
 
@@ -31,6 +35,7 @@ private:
     bool enabled_;
     bool finished_ = false;
     std::atomic<int64_t> done_{0};
+    std::function<void(int64_t)> observer_;
     std::chrono::steady_clock::time_point start_;
     std::chrono::steady_clock::time_point last_draw_;
     std::mutex mutex_;

@@ -14,7 +14,7 @@
 namespace candela::io {
 
 scene::Scene load_scene(const std::string& path,
-                        const std::vector<std::string>& methods = scene_methods());
+                        const std::vector<std::string>& methods = {});
 
 // The light a bare OBJ gets: directional, white diffuse and specular, travelling from behind and
 // above the camera's right shoulder towards what it looks at.

@@ -1,6 +1,7 @@
 // The baked radiosity solution on disk (`candela bake` writes it, `candela render -m radiosity
 // --solution FILE` reads it): a line-oriented text file, documented in docs/radiosity.md.
-// It lives in io/ because only io/ touches the file system; its types are radiosity's.
+// It lives in io/ because only io/ touches the file system; its type is radiosity's plain data
+// (radiosity/solution.h), which app/ hands to the radiosity method.
 //
 //   candela-radiosity 1
 //   # comment lines anywhere
@@ -20,17 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "candela/radiosity/display.h"
-#include "candela/radiosity/mesh.h"
+#include "candela/radiosity/solution.h"
 
 namespace candela::radiosity {
-
-struct SolutionFile {
-    std::vector<std::string> info;  // "key value…" lines, without the leading "info "
-    DisplayMesh display;
-    std::vector<Element> elements;  // poly, normal, centroid, area filled in; patch = -1
-    std::vector<Vec3f> element_radiance;
-};
 
 // Throw candela::Error naming the path (and line) on failure.
 void write_solution(const std::string& path, const SolutionFile& solution);

@@ -13,9 +13,10 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "candela/accel/teapot_data.h"
+#include "candela/scene/teapot_data.h"
 #include "candela/core/error.h"
 #include "candela/io/gltf.h"
+#include "candela/io/merl.h"
 #include "candela/io/obj.h"
 #include "candela/scene/conductors.h"
 #include "candela/scene/mesh_ops.h"
@@ -24,12 +25,6 @@ namespace candela::io {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-const std::vector<std::string>& scene_methods() {
-    static const std::vector<std::string> kMethods = {
-        "flat", "gouraud", "phong", "raycast", "whitted", "path", "radiosity", "photon"};
-    return kMethods;
-}
 
 size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -511,7 +506,8 @@ private:
                     "glossy", "aperture", "focus_distance", "path"});
         scene::RenderSettings& s = scene_.settings;
         if (const json* v = get(j, "method"))
-            s.method = one_of(*v, member(path, "method"), methods_);
+            s.method = methods_.empty() ? string(*v, member(path, "method"))
+                                        : one_of(*v, member(path, "method"), methods_);
         if (const json* v = get(j, "width"))
             s.width = static_cast<int>(integer_in(*v, member(path, "width"), 1, kMaxResolution));
         if (const json* v = get(j, "height"))
@@ -783,6 +779,13 @@ private:
             const std::string full = resolve(string(*v, mp));
             if (!is_file(full)) fail(mp, mp + ": measured BRDF file \"" + full + "\" not found");
             mat->measured = full;
+            mat->measured_brdf = -1;
+            for (size_t t = 0; t < scene_.measured_brdfs.size(); ++t)
+                if (scene_.measured_brdfs[t].path == full) mat->measured_brdf = int(t);
+            if (mat->measured_brdf < 0) {
+                mat->measured_brdf = int(scene_.measured_brdfs.size());
+                scene_.measured_brdfs.push_back(read_merl(full));
+            }
             if (!get(m, "model")) mat->model = scene::BsdfModel::kMeasured;
         }
         if (mat->model == scene::BsdfModel::kMeasured && mat->measured.empty())
@@ -1043,11 +1046,11 @@ private:
                 }
             }
         } else if (type == "teapot") {
-            // Newell's teapot, z up, about 3 units across (accel/teapot_data.h).
+            // Newell's teapot, z up, about 3 units across (scene/teapot_data.h).
             s.type = scene::ShapeType::kBezier;
-            for (int i = 0; i < accel::teapot::kPatchCount; ++i)
+            for (int i = 0; i < scene::teapot::kPatchCount; ++i)
                 for (int k = 0; k < 16; ++k) {
-                    const float* v = accel::teapot::kVertices[accel::teapot::kPatches[i][k] - 1];
+                    const float* v = scene::teapot::kVertices[scene::teapot::kPatches[i][k] - 1];
                     s.points.push_back({v[0], v[1], v[2]});
                 }
         } else {

@@ -15,16 +15,14 @@
 
 namespace candela::io {
 
-// The rendering methods a scene may name in render.method. The CLI rejects the ones not built.
-const std::vector<std::string>& scene_methods();
-
-// Reads a JSON scene file. `methods` is the set render.method is checked against.
+// Reads a JSON scene file. `methods` is the set render.method is checked against: the registry's
+// names (app/methods.h), which the app hands in; empty = any name (checked when it renders).
 scene::Scene read_scene_json(const std::string& path,
-                             const std::vector<std::string>& methods = scene_methods());
+                             const std::vector<std::string>& methods = {});
 
 // Parses JSON scene text; `path` names it in messages and anchors relative paths.
 scene::Scene parse_scene_json(const std::string& text, const std::string& path,
-                              const std::vector<std::string>& methods = scene_methods());
+                              const std::vector<std::string>& methods = {});
 
 // The Levenshtein edit distance, for did-you-mean suggestions.
 size_t edit_distance(const std::string& a, const std::string& b);

@@ -4,12 +4,15 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "candela/core/error.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
+#include "candela/app/methods.h"
 #include "support/file_fixture.h"
 
 #include <stb/stb_image_write.h>
@@ -24,7 +27,7 @@ protected:
     // `marked` is a scene with one '@' where the error must point; the '@' is removed, the scene
     // written to scene.json and loaded, and the Error checked for file:line:col and `needle`.
     void expect_error(const std::string& marked, const std::string& needle,
-                      const std::vector<std::string>& methods = scene_methods()) {
+                      const std::vector<std::string>& methods = app::method_names()) {
         size_t at = marked.find('@');
         ASSERT_NE(at, std::string::npos);
         int line = 1, col = 1;
@@ -148,7 +151,7 @@ TEST_F(SceneJson, ResolutionOutOfRange) {
 TEST_F(SceneJson, UnknownMethodSuggests) {
     expect_error("{\"version\": 1, \"render\": {\"method\": @\"phomg\"}}",
                  "render.method must be one of flat, gouraud, phong, raycast, whitted, path, "
-                 "radiosity, photon, got \"phomg\" (did you mean \"phong\"?)");
+                 "radiosity, got \"phomg\" (did you mean \"phong\"?)");
 }
 
 TEST_F(SceneJson, MethodListComesFromCaller) {
@@ -379,7 +382,11 @@ TEST_F(SceneJson, FogNegativeDensity) {
 
 // The physical face of materials (trace/bsdf/): every key read back, presets, defaults.
 TEST_F(SceneJson, RoundTripOfPhysicalMaterials) {
-    write("brdf/alum.binary", "not checked until render");
+    // A MERL table of zeros, 90 × 90 × 180 × 3 doubles after its three dimensions.
+    std::string merl(12 + size_t(90 * 90 * 180) * 3 * sizeof(double), '\0');
+    const int32_t dims[3] = {90, 90, 180};
+    std::memcpy(merl.data(), dims, sizeof dims);
+    write("brdf/alum.binary", merl);
     std::string path = write("scene.json", R"({
   "version": 1,
   "materials": [
@@ -417,6 +424,10 @@ TEST_F(SceneJson, RoundTripOfPhysicalMaterials) {
     EXPECT_EQ(s.materials[3].ior, 1.5f);
     EXPECT_EQ(s.materials[4].model, scene::BsdfModel::kMeasured);
     EXPECT_EQ(s.materials[4].measured, (dir_ / "brdf/alum.binary").string());
+    // The loader read the table into the scene (no renderer opens files).
+    ASSERT_EQ(s.measured_brdfs.size(), 1u);
+    EXPECT_EQ(s.materials[4].measured_brdf, 0);
+    EXPECT_EQ(s.measured_brdfs[0].raw.size(), size_t(90 * 90 * 180) * 3);
     EXPECT_EQ(s.materials[5].model, scene::BsdfModel::kBlinnPhong);
     EXPECT_EQ(s.materials[6].model, scene::BsdfModel::kAuto);
     EXPECT_EQ(s.materials[6].roughness, 0.5f);  // scene.h's defaults

@@ -4,6 +4,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tiny_gltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/merl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/load.cpp
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_solution.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_files.cpp)

@@ -164,17 +164,17 @@ struct Drawn {
     Mat4 clip_from_world;
 };
 
-Drawn draw_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
-                   int spp) {
+Drawn draw_display(const DisplayMesh& mesh, const scene::Camera& camera, Vec3f background,
+                   int width, int height, int spp) {
     width = std::max(width, 1);
     height = std::max(height, 1);
     // The rasterizer clamps colours to [0,1]: scale the HDR radiance into range and back.
-    float top = max_component(scene.background);
+    float top = max_component(background);
     for (const Vec3f& r : mesh.radiance) top = std::max(top, max_component(r));
     const float scale = top > 0 && std::isfinite(top) ? top : 1.0f;
-    Drawn d{raster::Framebuffer(width, height, spp, Vec4f(scene.background / scale, 1.0f)), scale, {}};
-    const Mat4 eye_from_world = scene.camera.eye_from_world();
-    const Mat4 clip_from_eye = scene.camera.clip_from_eye(float(width) / float(height));
+    Drawn d{raster::Framebuffer(width, height, spp, Vec4f(background / scale, 1.0f)), scale, {}};
+    const Mat4 eye_from_world = camera.eye_from_world();
+    const Mat4 clip_from_eye = camera.clip_from_eye(float(width) / float(height));
     const Mat4 clip_from_world = clip_from_eye * eye_from_world;
     d.clip_from_world = clip_from_world;
     std::vector<raster::Vertex> verts(mesh.positions.size());
@@ -201,16 +201,21 @@ Drawn draw_display(const DisplayMesh& mesh, const scene::Scene& scene, int width
 
 film::Film render_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
                           int spp) {
-    Drawn d = draw_display(mesh, scene, width, height, spp);
+    return render_display(mesh, scene.camera, scene.background, width, height, spp);
+}
+
+film::Film render_display(const DisplayMesh& mesh, const scene::Camera& camera, Vec3f background,
+                          int width, int height, int spp) {
+    Drawn d = draw_display(mesh, camera, background, width, height, spp);
     film::Film film = raster::resolve(d.fb);
     for (Vec3f& c : film.rgb) c *= d.scale;
     return film;
 }
 
 film::Film render_display_wireframe(const DisplayMesh& mesh, std::span<const Element> elements,
-                                    const scene::Scene& scene, int width, int height, int spp,
-                                    Vec3f line) {
-    Drawn d = draw_display(mesh, scene, width, height, spp);
+                                    const scene::Camera& camera, Vec3f background, int width,
+                                    int height, int spp, Vec3f line) {
+    Drawn d = draw_display(mesh, camera, background, width, height, spp);
     film::Film shaded = raster::resolve(d.fb);
     for (Vec3f& c : shaded.rgb) c *= d.scale;
     const int W = d.fb.width, H = d.fb.height;

@@ -38,13 +38,16 @@ DisplayMesh make_display_mesh(std::span<const Element> elements, std::span<const
 // the eye-space distance as the raster renderers write it.
 film::Film render_display(const DisplayMesh& mesh, const scene::Scene& scene, int width, int height,
                           int spp);
+// The same from any camera, onto `background`.
+film::Film render_display(const DisplayMesh& mesh, const scene::Camera& camera, Vec3f background,
+                          int width, int height, int spp);
 
 // The element mesh beside the shaded result (`candela render -m radiosity --aov wireframe`): an
 // image twice as wide, the shaded display on the left and on the right the same with every
 // element's edges drawn over it in `line` colour — only where the edge is visible (depth-tested
 // against the display's own depth buffer, with a small bias so edges on a surface win).
 film::Film render_display_wireframe(const DisplayMesh& mesh, std::span<const Element> elements,
-                                    const scene::Scene& scene, int width, int height, int spp,
-                                    Vec3f line = Vec3f(0.0f));
+                                    const scene::Camera& camera, Vec3f background, int width,
+                                    int height, int spp, Vec3f line = Vec3f(0.0f));
 
 }  // namespace candela::radiosity

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "candela/core/error.h"
+#include "candela/core/progress.h"
 #include "candela/radiosity/adaptive.h"
 #include "candela/radiosity/display.h"
 #include "candela/radiosity/hierarchical.h"
@@ -17,31 +18,60 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-class RadiosityRenderer : public Renderer {
+class RadiositySession final : public render::Session {
 public:
-    film::Film render(const scene::Scene& scene, const RenderOptions& options) override {
-        const scene::RenderSettings& set = scene.settings;
-        int width = options.width > 0 ? options.width : set.width;
-        int height = options.height > 0 ? options.height : set.height;
-        int spp = options.spp > 0 ? options.spp : set.spp;
-        if (!options.aov.empty() && options.aov != "wireframe")
-            throw Error("--aov \"" + options.aov + "\": the radiosity method shows only \"wireframe\"");
-        SolutionFile file;
-        if (!options.solution.empty()) {
-            file = read_solution(options.solution);
-        } else {
-            BakeOptions bo;
-            bo.solve.max_iterations = options.iterations;
-            bo.mesh.adaptive_levels = options.adaptive_levels;
-            if (options.adaptive_threshold > 0)
-                bo.mesh.adaptive_threshold = options.adaptive_threshold;
-            bo.solve.progress = options.progress;
-            file = std::move(bake(scene, bo).file);
-        }
-        if (options.aov == "wireframe")
-            return render_display_wireframe(file.display, file.elements, scene, width, height, spp);
-        return render_display(file.display, scene, width, height, spp);
+    RadiositySession(const scene::Scene& scene, std::shared_ptr<const SolutionFile> solution,
+                     render::Aov aov)
+        : scene_(scene), solution_(std::move(solution)), aov_(aov) {}
+
+    int64_t work(const render::View&, int) const override { return 1; }
+
+    void render(const render::View& view, int first, int, film::Frame& frame,
+                Progress* progress) override {
+        if (first != 0) return;
+        frame.reset(view.width, view.height);
+        const SolutionFile& file = *solution_;
+        frame.film = aov_ == render::Aov::kWireframe
+                         ? render_display_wireframe(file.display, file.elements, view.camera,
+                                                    scene_.background, view.width, view.height,
+                                                    view.spp)
+                         : render_display(file.display, view.camera, scene_.background,
+                                          view.width, view.height, view.spp);
+        frame.width = frame.film.width;  // the wireframe view is twice as wide
+        frame.height = frame.film.height;
+        frame.samples = std::max(1, view.spp);
+        if (progress) progress->advance();
     }
+
+private:
+    const scene::Scene& scene_;
+    std::shared_ptr<const SolutionFile> solution_;
+    render::Aov aov_;
+};
+
+class RadiosityMethod final : public render::Method {
+public:
+    explicit RadiosityMethod(std::shared_ptr<const SolutionFile> baked) : baked_(std::move(baked)) {}
+
+    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
+                                             const render::Settings& settings) const override {
+        if (settings.aov != render::Aov::kNone && settings.aov != render::Aov::kWireframe)
+            throw Error("--aov: the radiosity method shows only \"wireframe\"");
+        std::shared_ptr<const SolutionFile> solution = baked_;
+        if (!solution) {
+            BakeOptions bo;
+            bo.solve.max_iterations = settings.radiosity.iterations;
+            bo.mesh.adaptive_levels = settings.radiosity.adaptive_levels;
+            if (settings.radiosity.adaptive_threshold > 0)
+                bo.mesh.adaptive_threshold = settings.radiosity.adaptive_threshold;
+            bo.solve.progress = settings.progress;
+            solution = std::make_shared<const SolutionFile>(std::move(bake(scene, bo).file));
+        }
+        return std::make_unique<RadiositySession>(scene, std::move(solution), settings.aov);
+    }
+
+private:
+    std::shared_ptr<const SolutionFile> baked_;
 };
 
 }  // namespace
@@ -110,6 +140,12 @@ BakeResult bake(const scene::Scene& scene, const BakeOptions& options) {
     return r;
 }
 
-std::unique_ptr<Renderer> make_radiosity_renderer() { return std::make_unique<RadiosityRenderer>(); }
+std::unique_ptr<render::Method> make_radiosity_method() {
+    return std::make_unique<RadiosityMethod>(nullptr);
+}
+
+std::unique_ptr<render::Method> make_radiosity_method(std::shared_ptr<const SolutionFile> baked) {
+    return std::make_unique<RadiosityMethod>(std::move(baked));
+}
 
 }  // namespace candela::radiosity

@@ -1,8 +1,10 @@
-// The `radiosity` method: mesh the scene, solve (progressive refinement by default), and draw the
-// view-independent solution with the rasterizer — or, given RenderOptions::solution, draw a
-// solution baked earlier (`candela bake`) without solving again. RenderOptions::iterations > 0
-// stops progressive refinement after that many shots (for the classic 1, 2, 24, 100 sequence);
-// RenderOptions::adaptive_levels > 0 refines the elements adaptively (adaptive.h) before drawing.
+// The `radiosity` method (render/session.h): prepare meshes the scene and solves it (progressive
+// refinement by default) — or takes a solution baked earlier (`candela bake`, read by io/ and
+// handed in) without solving again; every view is then the view-independent solution drawn by
+// the rasterizer, one pass per frame. render::Settings::radiosity: iterations > 0 stops
+// progressive refinement after that many shots (for the classic 1, 2, 24, 100 sequence);
+// adaptive_levels > 0 refines the elements adaptively (adaptive.h) before drawing. The AOV
+// wireframe shows the element mesh beside the shaded result.
 #pragma once
 
 #include <memory>
@@ -10,9 +12,9 @@
 #include <vector>
 
 #include "candela/radiosity/mesh.h"
-#include "candela/io/radiosity_solution.h"
+#include "candela/radiosity/solution.h"
 #include "candela/radiosity/solver.h"
-#include "candela/renderer.h"
+#include "candela/render/session.h"
 #include "candela/scene/scene.h"
 
 namespace candela::radiosity {
@@ -33,6 +35,8 @@ struct BakeResult {
 // Meshes and solves the scene (any solver, hierarchical included) and builds the display mesh.
 BakeResult bake(const scene::Scene& scene, const BakeOptions& options);
 
-std::unique_ptr<Renderer> make_radiosity_renderer();
+std::unique_ptr<render::Method> make_radiosity_method();
+// Displays `baked` (not null) instead of solving.
+std::unique_ptr<render::Method> make_radiosity_method(std::shared_ptr<const SolutionFile> baked);
 
 }  // namespace candela::radiosity

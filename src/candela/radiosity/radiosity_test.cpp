@@ -14,7 +14,7 @@
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/solver.h"
-#include "candela/renderer.h"
+#include "candela/app/methods.h"
 
 namespace candela::radiosity {
 namespace {

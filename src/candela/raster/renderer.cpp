@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/raster/framebuffer.h"
@@ -53,13 +54,8 @@ void for_row_bands(int height, const F& body) {
 }  // namespace
 
 PreparedScene::PreparedScene(const scene::Scene& scene)
-    : camera(scene.camera), settings(scene.settings), fog(scene.fog),
+    : lights(scene.lights), settings(scene.settings), fog(scene.fog),
       background(scene.background) {
-    eye_from_world = scene.camera.eye_from_world();
-    if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
-    lights.reserve(scene.lights.size());
-    for (const scene::Light& l : scene.lights)
-        lights.push_back(shading::to_gl_light(l, eye_from_world));
     model.global_ambient = scene.global_ambient;
     model.local_viewer = settings.local_viewer;
     model.eye = Vec3f{0, 0, 0};
@@ -103,6 +99,7 @@ PreparedScene::PreparedScene(const scene::Scene& scene)
 }
 
 struct Rasterizer::Buffers {
+    std::vector<shading::GLLight> lights;  // the frame's, in eye space
     std::vector<Vertex> verts;
     std::vector<Vec4f> face_front, face_back;
     std::vector<float> depth;  // the film target's depth buffer (spp = 1), window depth, y up
@@ -113,16 +110,27 @@ struct Rasterizer::Buffers {
 Rasterizer::Rasterizer() : buffers_(std::make_unique<Buffers>()) {}
 Rasterizer::~Rasterizer() = default;
 
-void Rasterizer::render(const PreparedScene& ps, Shading shading, const RenderOptions& options,
-                        film::Film& film) {
+int64_t Rasterizer::work(const PreparedScene& ps, int width, int height) {
+    RasterState state;
+    state.cull = ps.settings.cull_back_faces ? CullFace::kBack : CullFace::kNone;
+    return tile_count(std::max(width, 1), std::max(height, 1), state) *
+           (static_cast<int64_t>(ps.shapes.size()) + ps.skipped_shapes);
+}
+
+void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Shading shading,
+                        int width, int height, int spp, film::Film& film, Progress* progress) {
     const scene::RenderSettings& set = ps.settings;
-    int width = options.width > 0 ? options.width : set.width;
-    int height = options.height > 0 ? options.height : set.height;
-    int spp = options.spp > 0 ? options.spp : set.spp;
     width = std::max(width, 1);
     height = std::max(height, 1);
     spp = std::clamp(spp, 1, kMaxSamples);
     Buffers& buf = *buffers_;
+    // The frame's lights, moved into eye space by its camera (as glLightfv after gluLookAt).
+    const Mat4 eye_from_world = camera.eye_from_world();
+    Mat4 world_from_eye;
+    if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
+    buf.lights.clear();
+    for (const scene::Light& l : ps.lights)
+        buf.lights.push_back(shading::to_gl_light(l, eye_from_world));
     const size_t npix = size_t(width) * height;
     const Vec3f bg = ps.background;
 
@@ -158,11 +166,9 @@ void Rasterizer::render(const PreparedScene& ps, Shading shading, const RenderOp
         target = render_target(buf.fb);
     }
 
-    const Mat4& eye_from_world = ps.eye_from_world;
-    const Mat4& world_from_eye = ps.world_from_eye;
     const Mat4 clip_from_eye =
-        ps.camera.clip_from_eye(static_cast<float>(width) / static_cast<float>(height));
-    const std::span<const shading::GLLight> lights = ps.lights;
+        camera.clip_from_eye(static_cast<float>(width) / static_cast<float>(height));
+    const std::span<const shading::GLLight> lights = buf.lights;
     const shading::LightModel& model = ps.model;
 
     RasterState state;
@@ -175,9 +181,7 @@ void Rasterizer::render(const PreparedScene& ps, Shading shading, const RenderOp
     const bool fogged = ps.fog.mode != scene::Fog::Mode::kNone;
 
     const int64_t tiles = tile_count(width, height, state);
-    const int64_t nshapes = static_cast<int64_t>(ps.shapes.size()) + ps.skipped_shapes;
-    Progress progress("raster", tiles * nshapes, options.progress);
-    progress.advance(tiles * ps.skipped_shapes);
+    if (progress) progress->advance(tiles * ps.skipped_shapes);
 
     for (const PreparedShape& shape : ps.shapes) {
         if (cancelled()) break;
@@ -263,9 +267,8 @@ void Rasterizer::render(const PreparedScene& ps, Shading shading, const RenderOp
             draw.face_color[0] = std::span<const Vec4f>(face_front, nt);
             draw.face_color[1] = std::span<const Vec4f>(face_back, nt);
         }
-        draw_triangles(target, draw, state, buf.scratch, &progress);
+        draw_triangles(target, draw, state, buf.scratch, progress);
     }
-    progress.finish();
 
     // Depth: eye-space distance of the nearest sample, +inf where nothing was drawn; the film's
     // rows run top down. With more samples, colour is box-filtered into the film too.
@@ -284,22 +287,56 @@ void Rasterizer::render(const PreparedScene& ps, Shading shading, const RenderOp
     });
 }
 
-film::Film render_scene(const scene::Scene& scene, Shading shading, const RenderOptions& options) {
-    PreparedScene prepared(scene);
-    Rasterizer rasterizer;
-    film::Film film;
-    rasterizer.render(prepared, shading, options, film);
-    return film;
+namespace {
+
+// A prepared scene and the rasterizer that keeps its buffers from frame to frame.
+class RasterSession final : public render::Session {
+public:
+    RasterSession(const scene::Scene& scene, Shading shading)
+        : prepared_(scene), shading_(shading) {}
+
+    int64_t work(const render::View& view, int) const override {
+        return Rasterizer::work(prepared_, view.width, view.height);
+    }
+
+    void render(const render::View& view, int first, int, film::Frame& frame,
+                Progress* progress) override {
+        if (first != 0) return;  // the multisample pattern takes every sample at once
+        frame.reset(view.width, view.height);
+        rasterizer_.render(prepared_, view.camera, shading_, view.width, view.height, view.spp,
+                           frame.film, progress);
+        if (!cancelled()) frame.samples = std::max(1, view.spp);
+    }
+
+private:
+    PreparedScene prepared_;
+    Rasterizer rasterizer_;
+    Shading shading_;
+};
+
+class RasterMethod final : public render::Method {
+public:
+    explicit RasterMethod(Shading shading) : shading_(shading) {}
+    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
+                                             const render::Settings& settings) const override {
+        if (settings.aov != render::Aov::kNone)
+            throw Error("--aov: the rasterizing methods show no AOVs (the ray-traced ones do)");
+        return std::make_unique<RasterSession>(scene, shading_);
+    }
+
+private:
+    Shading shading_;
+};
+
+}  // namespace
+
+film::Film render_scene(const scene::Scene& scene, Shading shading,
+                        const render::Settings& settings) {
+    return RasterMethod(shading).render(scene, settings);
 }
 
-std::unique_ptr<Renderer> make_flat_renderer() {
-    return std::make_unique<RasterRenderer>(Shading::kFlat);
-}
-std::unique_ptr<Renderer> make_gouraud_renderer() {
-    return std::make_unique<RasterRenderer>(Shading::kGouraud);
-}
-std::unique_ptr<Renderer> make_phong_renderer() {
-    return std::make_unique<RasterRenderer>(Shading::kPhong);
+std::unique_ptr<render::Method> make_raster_method(Shading shading) {
+    return std::make_unique<RasterMethod>(shading);
 }
 
 }  // namespace candela::raster

@@ -21,7 +21,7 @@
 
 #include "candela/film/film.h"
 #include "candela/raster/texture.h"
-#include "candela/renderer.h"
+#include "candela/render/session.h"
 #include "candela/scene/scene.h"
 #include "candela/shading/lighting.h"
 
@@ -30,10 +30,10 @@ namespace candela::raster {
 enum class Shading { kFlat, kGouraud, kPhong };
 
 // A scene made ready to draw, once, the way an OpenGL program keeps its buffer objects: each
-// shape's world-space triangle mesh (scene::tessellate), its GL materials and texture, the lights
-// moved into eye space by the camera, the light model. Frames drawn from it (Rasterizer) redo
-// only the per-frame work: the vertex stage, rasterization and the film. It copies what it needs;
-// the scene may go away.
+// shape's world-space triangle mesh (scene::tessellate), its GL materials and texture, the world-
+// space lights, the light model. Frames drawn from it (Rasterizer) redo only the per-frame work:
+// the lights moved into eye space by the frame's camera, the vertex stage, rasterization and the
+// film. It copies what it needs; the scene may go away.
 struct PreparedShape {
     scene::Mesh mesh;                      // world space; triangles with out-of-range indices skip
     shading::GLMaterial material[2];       // [0] front, [1] back (= front unless two-sided)
@@ -48,10 +48,8 @@ struct PreparedScene {
     std::vector<PreparedShape> shapes;     // only those with triangles
     int64_t skipped_shapes = 0;            // shapes without triangles (they count for progress)
     std::vector<MipTexture> textures;
-    std::vector<shading::GLLight> lights;  // eye space
+    std::vector<scene::Light> lights;      // world space
     shading::LightModel model;
-    scene::Camera camera;
-    Mat4 eye_from_world, world_from_eye;
     scene::RenderSettings settings;
     scene::Fog fog;
     Vec3f background{0, 0, 0};
@@ -67,33 +65,24 @@ public:
     Rasterizer(const Rasterizer&) = delete;
     Rasterizer& operator=(const Rasterizer&) = delete;
 
-    // Renders into `film`, reusing its storage when the size matches. options.width/height/spp
-    // override the scene's settings when > 0. The result is render_scene's, bit for bit.
-    void render(const PreparedScene& scene, Shading shading, const RenderOptions& options,
-                film::Film& film);
+    // Renders the view of `camera`, width × height with spp samples per pixel, into `film`,
+    // reusing its storage when the size matches. The result is render_scene's, bit for bit.
+    // `progress` (may be null) advances by work() over the frame.
+    void render(const PreparedScene& scene, const scene::Camera& camera, Shading shading,
+                int width, int height, int spp, film::Film& film, Progress* progress = nullptr);
+    static int64_t work(const PreparedScene& scene, int width, int height);
 
 private:
     struct Buffers;
     std::unique_ptr<Buffers> buffers_;
 };
 
-// One frame from scratch: PreparedScene, then Rasterizer::render.
-film::Film render_scene(const scene::Scene& scene, Shading shading, const RenderOptions& options);
+// The `flat`, `gouraud` and `phong` methods (render/session.h): prepare tessellates the scene
+// into a PreparedScene once; a session's frames are Rasterizer::render, one pass each.
+std::unique_ptr<render::Method> make_raster_method(Shading shading);
 
-class RasterRenderer : public Renderer {
-public:
-    explicit RasterRenderer(Shading shading) : shading_(shading) {}
-    film::Film render(const scene::Scene& scene, const RenderOptions& options) override {
-        return render_scene(scene, shading_, options);
-    }
-    Shading shading() const { return shading_; }
-
-private:
-    Shading shading_;
-};
-
-std::unique_ptr<Renderer> make_flat_renderer();
-std::unique_ptr<Renderer> make_gouraud_renderer();
-std::unique_ptr<Renderer> make_phong_renderer();
+// One frame from scratch: the method's prepare, then one frame of the scene's view.
+film::Film render_scene(const scene::Scene& scene, Shading shading,
+                        const render::Settings& settings = {});
 
 }  // namespace candela::raster

@@ -306,20 +306,20 @@ TEST(RasterRenderer, SphereBitIdenticalAcrossThreadsAndFactories) {
     s.shapes.push_back(sphere);
     s.settings.width = 150;
     s.settings.height = 100;
-    RenderOptions o;
+    render::Settings o;
     o.spp = 4;
     set_thread_count(1);
     film::Film a = render_scene(s, Shading::kPhong, o);
     set_thread_count(2);
-    film::Film b = make_phong_renderer()->render(s, o);
+    film::Film b = make_raster_method(Shading::kPhong)->render(s, o);
     set_thread_count(0);
     ASSERT_EQ(a.rgb.size(), size_t(150 * 100));
     EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(Vec3f)), 0);
     // The sphere is there: the centre pixel is lit and nearer than the far plane.
     EXPECT_NE(a.at(78, 52), s.background);
     EXPECT_NEAR(a.depth[52 * 150 + 78], 3 - 1.2f, 0.05f);
-    EXPECT_NE(make_flat_renderer()->render(s, o).at(78, 52), a.at(78, 52));
-    EXPECT_NE(make_gouraud_renderer(), nullptr);
+    EXPECT_NE(make_raster_method(Shading::kFlat)->render(s, o).at(78, 52), a.at(78, 52));
+    EXPECT_NE(make_raster_method(Shading::kGouraud), nullptr);
 }
 
 // A prepared scene drawn by one Rasterizer over and over (other methods, sizes and sample counts
@@ -365,12 +365,12 @@ TEST(RasterRenderer, PreparedFramesMatchRenderScene) {
         for (const Frame& f : frames) {
             SCOPED_TRACE(testing::Message() << int(f.shading) << " " << f.w << "x" << f.h << " spp "
                                             << f.spp << " threads " << threads);
-            RenderOptions o;
+            render::Settings o;
             o.width = f.w;
             o.height = f.h;
             o.spp = f.spp;
             film::Film ref = render_scene(s, f.shading, o);
-            rasterizer.render(prepared, f.shading, o, film);
+            rasterizer.render(prepared, s.camera, f.shading, f.w, f.h, f.spp, film);
             ASSERT_EQ(film.width, f.w);
             ASSERT_EQ(film.height, f.h);
             ASSERT_EQ(film.rgb.size(), ref.rgb.size());

@@ -85,6 +85,14 @@ enum class BsdfModel {
     kMeasured,           // a MERL measured isotropic BRDF (Matusik et al. 2003)
 };
 
+// A measured BRDF table as its file holds it: MERL's three channels of 90·90·180 raw (unscaled)
+// doubles, in file order (trace/bsdf/measured/merl.h reads it). Loaded by io/ (io/merl.h), as
+// textures are, so that no renderer touches the file system.
+struct MeasuredBrdf {
+    std::string path;          // where it came from, for messages
+    std::vector<double> raw;
+};
+
 struct Material {
     std::string name;
     Vec3f ka{0.2f, 0.2f, 0.2f};  // GL defaults
@@ -120,6 +128,7 @@ struct Material {
     Vec3f k{3.9f, 2.45f, 2.14f};
     float transmission = 0;              // kMetallicRoughness: KHR_materials_transmission
     std::string measured;                // kMeasured: path of a MERL .binary file (resolved)
+    int measured_brdf = -1;              // kMeasured: its table, into Scene::measured_brdfs
     int base_color_texture = -1;         // glTF: modulates base_color (diffuse_texture for kd)
     int metallic_roughness_texture = -1; // glTF: G = roughness, B = metallic (linear)
     int normal_texture = -1;             // tangent-space normal map (linear, [0,1] → [-1,1])
@@ -255,6 +264,7 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Material> materials;
     std::vector<Texture> textures;
+    std::vector<MeasuredBrdf> measured_brdfs;  // tables loaded by io/ (io/merl.h)
     std::vector<Mesh> meshes;
     std::vector<Shape> shapes;
     Fog fog;

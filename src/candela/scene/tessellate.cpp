@@ -1,6 +1,7 @@
 #include "candela/scene/tessellate.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "candela/scene/mesh_ops.h"
@@ -290,7 +291,14 @@ Mesh bezier_mesh(const Shape& s, const TessellationOptions& o) {
 
 }  // namespace
 
+namespace {
+std::atomic<int64_t> g_tessellations{0};
+}  // namespace
+
+int64_t tessellation_count() { return g_tessellations.load(std::memory_order_relaxed); }
+
 Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOptions& options) {
+    g_tessellations.fetch_add(1, std::memory_order_relaxed);
     Mesh m;
     switch (shape.type) {
         case ShapeType::kMesh:

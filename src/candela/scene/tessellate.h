@@ -25,4 +25,8 @@ struct TessellationOptions {
 // computed by the scene's normal mode — see mesh_ops.h).
 Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOptions& options = {});
 
+// How many times tessellate() has run in this process (all threads): render sessions are checked
+// against it, a prepared scene's later frames tessellating nothing.
+int64_t tessellation_count();
+
 }  // namespace candela::scene

@@ -7,18 +7,6 @@
 
 namespace candela::trace {
 
-Aov parse_aov(const std::string& name) {
-    if (name == "none" || name.empty()) return Aov::kNone;
-    if (name == "normal") return Aov::kNormal;
-    if (name == "depth") return Aov::kDepth;
-    if (name == "primitive") return Aov::kPrimitive;
-    if (name == "uv") return Aov::kUv;
-    if (name == "cost") return Aov::kCost;
-    if (name == "depth-tree") return Aov::kDepthTree;
-    throw Error("unknown AOV \"" + name +
-                "\" (available: normal, depth, primitive, uv, cost, depth-tree)");
-}
-
 Vec3f id_color(uint32_t a, uint32_t b) {
     // Wang's integer hash.
     uint32_t h = a * 0x9E3779B9u ^ (b + 0x7F4A7C15u);

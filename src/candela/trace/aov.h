@@ -12,14 +12,11 @@
 
 #include "candela/core/math.h"
 #include "candela/film/film.h"
+#include "candela/render/settings.h"
 
 namespace candela::trace {
 
-enum class Aov { kNone, kNormal, kDepth, kPrimitive, kUv, kCost, kDepthTree };
-
-// "none", "normal", "depth", "primitive", "uv", "cost", "depth-tree"; throws candela::Error
-// naming them.
-Aov parse_aov(const std::string& name);
+using render::Aov;
 
 // A bright-ish colour per (a, b), stable across runs.
 Vec3f id_color(uint32_t a, uint32_t b);

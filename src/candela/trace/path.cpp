@@ -1,14 +1,14 @@
 #include "candela/trace/path.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <vector>
 
-#include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/film/filter.h"
+#include "candela/film/splat.h"
+#include "candela/film/tiles.h"
 #include "candela/trace/bsdf/bsdf.h"
 #include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/bsdf/sampling.h"
@@ -20,8 +20,6 @@
 namespace candela::trace {
 
 namespace {
-
-constexpr int kTile = 16;
 
 const scene::Material* material_of(const scene::Scene& scene, int shape) {
     if (shape < 0 || shape >= int(scene.shapes.size())) return nullptr;
@@ -283,177 +281,105 @@ private:
     bool nee_, bsdf_hits_;  // the estimators PathStrategy enables
 };
 
-class PathRenderer final : public Renderer {
+// A prepared scene: the acceleration structure, the light set and the BSDFs, built once; each
+// view's passes go through film::splat_pass.
+class PathSession final : public render::Session {
 public:
-    explicit PathRenderer(const PathOptions& o) : options_(o) {}
+    PathSession(const scene::Scene& scene, const render::Settings& settings, accel::Kind kind,
+                PathStrategy strategy)
+        : scene_(scene),
+          settings_(render::resolve(scene, settings)),
+          accel_(accel::make_intersector(settings.accel.value_or(kind),
+                                         accel::build_geometry(scene))),
+          tracer_(scene, *accel_, strategy) {}
 
-    film::Film render(const scene::Scene& scene, const RenderOptions& ro) override {
-        const int w = ro.width > 0 ? ro.width : scene.settings.width;
-        const int h = ro.height > 0 ? ro.height : scene.settings.height;
-        film::Film film(std::max(w, 0), std::max(h, 0), Vec3f{});
-        if (w <= 0 || h <= 0) return film;
-        const size_t n = size_t(w) * h;
-        film.depth.assign(n, INFINITY);
-        film.normal.assign(n, Vec3f{});
-        film.albedo.assign(n, Vec3f{});
-        film.spp.assign(n, 0.0f);
+    bool progressive() const override { return true; }
 
-        const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
-        const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
-        const uint64_t seed = scene.settings.seed;
-        const scene::PathSettings& ps = scene.settings.path;
+    int64_t work(const render::View& view, int samples) const override {
+        return film::TileGrid(view.width, view.height).count() * samples;
+    }
+
+    void render(const render::View& view, int first, int end, film::Frame& frame,
+                Progress* progress) override {
+        const int w = view.width, h = view.height;
+        const CameraRays camera(view.camera, w, h);
+        if (first == 0) {
+            frame.reset(w, h);
+            first_hits(camera, frame);
+        }
+        const int spp = std::max(1, view.spp);
+        const uint64_t seed = settings_.seed;
+        const scene::PathSettings& ps = settings_.path;
         const scene::SamplerKind sampler = ps.sampler;
         const film::Filter filter{ps.filter, ps.filter_radius > 0 ? ps.filter_radius : 0.5f};
-        auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
-        const CameraRays camera(scene.camera, w, h);
-        const Tracer tracer(scene, *accel, options_.strategy);
-        const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-        const int64_t tiles = int64_t(tiles_x) * tiles_y;
-
-        // AOVs of the first surface along each pixel's centre ray.
-        parallel_for(tiles, [&](int64_t tile) {
-            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-            for (int y = y0; y < std::min(y0 + kTile, h); ++y)
-                for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
-                    const size_t i = size_t(y) * w + x;
-                    const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
-                    accel::Hit hit;
-                    if (!accel->intersect(ray, &hit)) continue;
-                    film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
-                    film.normal[i] = hit.ns;
-                    const scene::Material* m = material_of(scene, hit.shape);
-                    film.albedo[i] = (m ? m->kd : Vec3f(0.8f)) * texture_color(scene, m, hit.uv);
-                }
-        });
-
         // The independent sampler keeps the stratified jitter over an nx × ny grid of the
-        // pixel (one stratum per sample of the spp asked for); Sobol's pixel pair is stratified
+        // pixel (one stratum per sample of the frame's spp); Sobol's pixel pair is stratified
         // by construction at every power of two.
         const int nx = std::max(1, int(std::sqrt(double(spp))));
         const int ny = (spp + nx - 1) / nx;
         const SampleDimension pixel_dimension(kDimPixel);
-        // Splatting (film/filter.h) without races: a tile owns its pixels and accumulates into
-        // a private buffer that covers its pixels and an apron of `apron` pixels around them.
-        // The buffer starts from the film's running sums of its own pixels; after the pass
-        // they are copied back, and then the aprons are added in tile order — the same
-        // additions in the same order for any thread count.
-        const int apron = std::max(0, int(std::ceil(filter.radius - 0.5f)));
-        const int bw = kTile + 2 * apron;
-        // The running sums live in film.rgb (zero from its construction), divided by the
-        // weights in place at the end: no second colour buffer to allocate and fault in.
-        std::vector<Vec3f>& sum = film.rgb;
-        std::vector<float> weight(n, 0.0f);
-        std::vector<std::vector<Vec3f>> tile_sum(static_cast<size_t>(tiles));
-        std::vector<std::vector<float>> tile_weight(static_cast<size_t>(tiles));
+        film::splat_pass(
+            frame, filter, first, end,
+            [&](int x, int y, int k0, int k1, const film::Splatter& splat) {
+                const PixelSampler::PixelKey pixel_key(seed, size_t(y) * w + x);
+                // The position in the pixel of sample k; the next sample's is drawn before this
+                // one is traced, so that its hashes run alongside.
+                auto jitter = [&](int k) {
+                    const PixelSampler rng(pixel_key, uint64_t(k), sampler);
+                    if (sampler == scene::SamplerKind::kSobol)
+                        return rng.uniform2(pixel_dimension);
+                    if (spp <= 1) return Vec2f{0.5f, 0.5f};
+                    return stratum_point(k, nx, ny, rng.uniform2(pixel_dimension));
+                };
+                Vec2f j_next = jitter(k0);
+                for (int k = k0; k < k1; ++k) {
+                    const PixelSampler rng(pixel_key, uint64_t(k), sampler);
+                    const Vec2f j = j_next;
+                    if (k + 1 < k1) j_next = jitter(k + 1);
+                    const float sx = float(x) + j.x, sy = float(y) + j.y;
+                    splat(sx, sy, tracer_.radiance(camera.ray(sx, sy), rng));
+                }
+            },
+            progress);
+    }
 
-        Progress progress("path", tiles * spp, ro.progress);
-        const auto start = std::chrono::steady_clock::now();
-        int done = 0;  // samples per pixel in the film
-        while (done < spp && !cancelled()) {
-            // Passes of 1, 1, 2, 4, ... samples: the image after a pass is the image of
-            // exactly that many spp.
-            const int k0 = done, k1 = std::min(spp, done + std::max(1, done));
-            parallel_for(tiles, [&](int64_t tile) {
-                if (cancelled()) return;
-                const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-                const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
-                std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
-                std::vector<float>& bwt = tile_weight[size_t(tile)];
-                bs.assign(size_t(bw) * bw, Vec3f{});
-                bwt.assign(size_t(bw) * bw, 0.0f);
-                const int ox = x0 - apron, oy = y0 - apron;  // buffer origin in pixels
-                for (int y = y0; y < y1; ++y)
-                    for (int x = x0; x < x1; ++x) {
-                        const size_t b = size_t(y - oy) * bw + size_t(x - ox);
-                        bs[b] = sum[size_t(y) * w + x];
-                        bwt[b] = weight[size_t(y) * w + x];
-                    }
-                for (int y = y0; y < y1; ++y) {
-                    for (int x = x0; x < x1; ++x) {
-                        const size_t i = size_t(y) * w + x;
-                        const PixelSampler::PixelKey pixel_key(seed, i);
-                        // The position in the pixel of sample k; the next sample's is drawn
-                        // before this one is traced, so that its hashes run alongside.
-                        auto jitter = [&](int k) {
-                            const PixelSampler rng(pixel_key, uint64_t(k), sampler);
-                            if (sampler == scene::SamplerKind::kSobol)
-                                return rng.uniform2(pixel_dimension);
-                            if (spp <= 1) return Vec2f{0.5f, 0.5f};
-                            return stratum_point(k, nx, ny, rng.uniform2(pixel_dimension));
-                        };
-                        Vec2f j_next = jitter(k0);
-                        for (int k = k0; k < k1; ++k) {
-                            const PixelSampler rng(pixel_key, uint64_t(k), sampler);
-                            const Vec2f j = j_next;
-                            if (k + 1 < k1) j_next = jitter(k + 1);
-                            const float sx = float(x) + j.x, sy = float(y) + j.y;
-                            const Vec3f c = tracer.radiance(camera.ray(sx, sy), rng);
-                            // The pixels whose centres lie in (s − r, s + r], clipped to the
-                            // image and the buffer.
-                            const int px0 = std::max({int(std::floor(sx - 0.5f - filter.radius)) + 1, 0, ox});
-                            const int px1 = std::min({int(std::floor(sx - 0.5f + filter.radius)), w - 1, ox + bw - 1});
-                            const int py0 = std::max({int(std::floor(sy - 0.5f - filter.radius)) + 1, 0, oy});
-                            const int py1 = std::min({int(std::floor(sy - 0.5f + filter.radius)), h - 1, oy + bw - 1});
-                            for (int py = py0; py <= py1; ++py) {
-                                const float fy = filter.eval_1d(sy - (float(py) + 0.5f));
-                                for (int px = px0; px <= px1; ++px) {
-                                    const float f = filter.eval_1d(sx - (float(px) + 0.5f)) * fy;
-                                    if (f == 0) continue;
-                                    const size_t b = size_t(py - oy) * bw + size_t(px - ox);
-                                    bs[b] += c * f;
-                                    bwt[b] += f;
-                                }
-                            }
-                        }
-                    }
+private:
+    // The AOVs of the first surface along each pixel's centre ray.
+    void first_hits(const CameraRays& camera, film::Frame& frame) const {
+        const int w = frame.width;
+        const size_t n = size_t(w) * size_t(frame.height);
+        frame.film.depth.assign(n, INFINITY);
+        frame.film.normal.assign(n, Vec3f{});
+        frame.film.albedo.assign(n, Vec3f{});
+        film::for_each_tile(w, frame.height, [&](const film::Tile& t) {
+            for (int y = t.y0; y < t.y1; ++y)
+                for (int x = t.x0; x < t.x1; ++x) {
+                    const size_t i = size_t(y) * w + x;
+                    const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
+                    accel::Hit hit;
+                    if (!accel_->intersect(ray, &hit)) continue;
+                    frame.film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
+                    frame.film.normal[i] = hit.ns;
+                    const scene::Material* m = material_of(scene_, hit.shape);
+                    frame.film.albedo[i] =
+                        (m ? m->kd : Vec3f(0.8f)) * texture_color(scene_, m, hit.uv);
                 }
-                progress.advance(k1 - k0);
-            });
-            if (cancelled()) break;  // keep the passes finished before
-            for (int64_t tile = 0; tile < tiles; ++tile) {  // own pixels first
-                const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-                const std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
-                const std::vector<float>& bwt = tile_weight[size_t(tile)];
-                for (int y = y0; y < std::min(y0 + kTile, h); ++y)
-                    for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
-                        const size_t b = size_t(y - y0 + apron) * bw + size_t(x - x0 + apron);
-                        sum[size_t(y) * w + x] = bs[b];
-                        weight[size_t(y) * w + x] = bwt[b];
-                    }
-            }
-            if (apron > 0) {
-                for (int64_t tile = 0; tile < tiles; ++tile) {  // then the aprons, in tile order
-                    const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-                    const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
-                    const std::vector<Vec3f>& bs = tile_sum[size_t(tile)];
-                    const std::vector<float>& bwt = tile_weight[size_t(tile)];
-                    for (int by = 0; by < bw; ++by) {
-                        const int y = y0 - apron + by;
-                        if (y < 0 || y >= h) continue;
-                        for (int bx = 0; bx < bw; ++bx) {
-                            const int x = x0 - apron + bx;
-                            if (x < 0 || x >= w || (x >= x0 && x < x1 && y >= y0 && y < y1))
-                                continue;
-                            const size_t b = size_t(by) * bw + size_t(bx);
-                            if (bwt[b] == 0 && bs[b] == Vec3f{}) continue;
-                            sum[size_t(y) * w + x] += bs[b];
-                            weight[size_t(y) * w + x] += bwt[b];
-                        }
-                    }
-                }
-            }
-            done = k1;
-            const double elapsed =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (ps.time_limit_s > 0 && elapsed >= double(ps.time_limit_s)) break;
-        }
-        progress.finish();
-        for (size_t i = 0; i < n; ++i) {
-            // The weighted average (pbrt-v4 §5.4.2); a pixel whose weights cancel stays black.
-            film.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
-            film.spp[i] = float(done);
-        }
-        return film;
+        });
+    }
+
+    const scene::Scene& scene_;
+    scene::RenderSettings settings_;
+    std::unique_ptr<accel::Intersector> accel_;
+    Tracer tracer_;
+};
+
+class PathMethod final : public render::Method {
+public:
+    explicit PathMethod(const PathOptions& o) : options_(o) {}
+
+    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
+                                             const render::Settings& settings) const override {
+        return std::make_unique<PathSession>(scene, settings, options_.accel, options_.strategy);
     }
 
 private:
@@ -462,10 +388,10 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Renderer> make_path_renderer() { return make_path_renderer(PathOptions{}); }
+std::unique_ptr<render::Method> make_path_method() { return make_path_method(PathOptions{}); }
 
-std::unique_ptr<Renderer> make_path_renderer(const PathOptions& options) {
-    return std::make_unique<PathRenderer>(options);
+std::unique_ptr<render::Method> make_path_method(const PathOptions& options) {
+    return std::make_unique<PathMethod>(options);
 }
 
 struct DiffuseRadiance::Impl {

@@ -22,12 +22,11 @@
 // most 1, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th ed., §14.5.1 ff.).
 // Every random number is keyed by (seed, pixel, sample, dimension) (trace/sampler.h; the
 // independent hash or Owen-scrambled Sobol, settings.path.sampler) and tiles run in parallel.
-// Samples are splatted with settings.path.filter (film/filter.h) into per-tile buffers with an
-// apron; a tile starts from the film's sums for its own pixels, and after each pass the tiles'
-// own pixels are copied back and their aprons added in tile order, so images are bit-identical
-// for any thread count (and a box filter of radius ½ gives each pixel the plain mean of its
-// samples, summed in sample order as before filters existed). Rendering goes in passes of 1, 1,
-// 2, 4, ... samples per pixel up to spp, so the image after k passes is the image of that many
+// Samples are splatted with settings.path.filter (film/filter.h) by film::splat_pass, so images
+// are bit-identical for any thread count and for any split of a frame's samples into passes (a
+// box filter of radius ½ gives each pixel the plain mean of its samples, in sample order). A
+// session's passes are render::Session passes; `candela render` runs 1, 1, 2, 4, ... samples per
+// pixel up to spp (render::render_frame), so the image after k passes is the image of that many
 // spp; settings.path.time_limit_s stops after the pass that crosses it, and cancelled() discards
 // only the pass in flight. The film carries the AOVs depth, normal and albedo (kd × texture) of
 // the first hit along each pixel centre, and spp, the samples each pixel got.
@@ -40,7 +39,7 @@
 
 #include "candela/accel/intersector.h"
 #include "candela/core/math.h"
-#include "candela/renderer.h"
+#include "candela/render/session.h"
 #include "candela/scene/scene.h"
 
 namespace candela::trace {
@@ -55,8 +54,11 @@ struct PathOptions {
     PathStrategy strategy = PathStrategy::kMis;
 };
 
-std::unique_ptr<Renderer> make_path_renderer();
-std::unique_ptr<Renderer> make_path_renderer(const PathOptions& options);
+// The `path` method (render/session.h): prepare builds the acceleration structure (options.accel
+// unless render::Settings::accel says otherwise), the light set and the BSDFs once; its sessions
+// are progressive.
+std::unique_ptr<render::Method> make_path_method();
+std::unique_ptr<render::Method> make_path_method(const PathOptions& options);
 
 // The outgoing radiance of a Lambertian surface point as this path tracer sees it — what a light
 // map baked by path tracing stores (radiosity/lightmap.h): the point (p, unit normal n on the

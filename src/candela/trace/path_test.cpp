@@ -110,9 +110,9 @@ TEST(PathTracer, PointLightInsideSphere) {
     l.position = {0, 0, 0};
     l.diffuse = Vec3f(1);
     s.lights.push_back(l);
-    RenderOptions opt;
+    render::Settings opt;
     opt.spp = 128;
-    const film::Film f = make_path_renderer()->render(s, opt);
+    const film::Film f = make_path_method()->render(s, opt);
     const Vec3f m = mean(f);
     EXPECT_NEAR(m.x, 1.0f, 0.02f);
     EXPECT_NEAR(m.y, 1.0f, 0.02f);
@@ -143,9 +143,9 @@ TEST(PathTracer, EmissiveTextureModulatesEmission) {
     s.shapes.push_back(q);
     s.settings.width = 16;
     s.settings.height = 16;
-    RenderOptions opt;
+    render::Settings opt;
     opt.spp = 4;
-    const film::Film f = make_path_renderer()->render(s, opt);
+    const film::Film f = make_path_method()->render(s, opt);
     // The view covers the quad's middle (u in about [0.4, 0.6]): left of centre the texture's
     // first texel dominates, right of it the second (bilinear between the two texel centres).
     const float left = f.at(2, 8).x, right = f.at(13, 8).x;
@@ -159,9 +159,9 @@ TEST(PathTracer, EmissiveTextureModulatesEmission) {
 // White furnace: inside a closed sphere of albedo ½ emitting E, L = E + ½·L, so L = 2E.
 TEST(PathTracer, WhiteFurnace) {
     const scene::Scene s = sphere_scene(0.5f, Vec3f(0.25f, 0.5f, 1.0f));
-    RenderOptions opt;
+    render::Settings opt;
     opt.spp = 128;
-    const film::Film f = make_path_renderer()->render(s, opt);
+    const film::Film f = make_path_method()->render(s, opt);
     const Vec3f m = mean(f);
     EXPECT_NEAR(m.x, 0.5f, 0.005f);
     EXPECT_NEAR(m.y, 1.0f, 0.01f);
@@ -217,10 +217,10 @@ TEST(PathTracer, DeltaLightsMatchTheLocalModel) {
     // The independent sampler puts a lone sample at the pixel centre, as Whitted does (Sobol's
     // first sample is scrambled within the pixel).
     s.settings.path.sampler = scene::SamplerKind::kIndependent;
-    RenderOptions opt;
+    render::Settings opt;
     opt.spp = 1;
-    const film::Film p = make_path_renderer()->render(s, opt);
-    const film::Film w = make_whitted_renderer()->render(s, opt);
+    const film::Film p = make_path_method()->render(s, opt);
+    const film::Film w = make_whitted_method()->render(s, opt);
     ASSERT_EQ(p.rgb.size(), w.rgb.size());
     int lit = 0, off = 0;
     for (size_t i = 0; i < p.rgb.size(); ++i) {
@@ -279,16 +279,16 @@ TEST(PathTracer, EmitterEstimatorsAgree) {
         s.camera.position = {0, 0.4f, 2.5f};  // the emitter itself is out of view
         s.camera.look_at = {0, 0, 0};
         s.camera.fov_y_deg = 30;
-        RenderOptions opt;
+        render::Settings opt;
         opt.spp = 1024;
         PathOptions po;
         po.strategy = PathStrategy::kBsdf;
-        const Vec3f bsdf = mean(make_path_renderer(po)->render(s, opt));
+        const Vec3f bsdf = mean(make_path_method(po)->render(s, opt));
         opt.spp = 64;
         po.strategy = PathStrategy::kLight;
-        const Vec3f nee = mean(make_path_renderer(po)->render(s, opt));
+        const Vec3f nee = mean(make_path_method(po)->render(s, opt));
         po.strategy = PathStrategy::kMis;
-        const Vec3f mis = mean(make_path_renderer(po)->render(s, opt));
+        const Vec3f mis = mean(make_path_method(po)->render(s, opt));
         EXPECT_GT(mis.x, 0.02f) << kind;
         EXPECT_NEAR(bsdf.x, mis.x, 0.02f * mis.x) << kind;
         EXPECT_NEAR(nee.x, mis.x, 0.02f * mis.x) << kind;
@@ -317,9 +317,9 @@ TEST(PathTracer, UniformEnvironmentAroundDiffuseSphere) {
         } else {
             s.background = Vec3f(1, 0.5f, 2);
         }
-        RenderOptions opt;
+        render::Settings opt;
         opt.spp = 64;
-        const Vec3f m = mean(make_path_renderer()->render(s, opt));
+        const Vec3f m = mean(make_path_method()->render(s, opt));
         const Vec3f want = map ? Vec3f(0.9f) : Vec3f(0.6f, 0.3f, 1.2f);
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c], want[c], 0.01f * want[c]) << map;
     }
@@ -361,10 +361,10 @@ TEST(PathTracer, FurnaceThroughGlassAndPerfectConductor) {
     mirror.roughness = 0;
     mirror.eta = Vec3f(1);
     mirror.k = Vec3f(1e4f);
-    RenderOptions opt;
+    render::Settings opt;
     opt.spp = 64;
     for (const scene::Material& m : {glass, classic, mirror}) {
-        const film::Film f = make_path_renderer()->render(furnace_scene(m, bg), opt);
+        const film::Film f = make_path_method()->render(furnace_scene(m, bg), opt);
         const Vec3f a = mean(f);
         EXPECT_NEAR(a.x, bg.x, 0.01f * bg.x) << int(m.model);
         EXPECT_NEAR(a.y, bg.y, 0.01f * bg.y) << int(m.model);
@@ -377,7 +377,7 @@ TEST(PathTracer, FurnaceThroughGlassAndPerfectConductor) {
     // A rough conductor of F = 1 loses what single-scattering GGX leaves out (0.914 of the
     // background over this image at roughness 0.5, measured), never gains.
     mirror.roughness = 0.5f;
-    const Vec3f a = mean(make_path_renderer()->render(furnace_scene(mirror, bg), opt));
+    const Vec3f a = mean(make_path_method()->render(furnace_scene(mirror, bg), opt));
     EXPECT_LE(a.z, bg.z * 1.005f);
     EXPECT_GT(a.z, bg.z * 0.85f);
 }
@@ -408,9 +408,9 @@ TEST(PathTracer, AreaLightMisWithGlossyAndTransmissiveBsdfs) {
         s.camera.position = {0, below ? -1.5f : 0.4f, 2.5f};
         s.camera.look_at = {0, 0, 0};
         s.camera.fov_y_deg = 30;
-        RenderOptions opt;
+        render::Settings opt;
         opt.spp = 1024;
-        const film::Film bsdf_only = make_path_renderer()->render(s, opt);
+        const film::Film bsdf_only = make_path_method()->render(s, opt);
         scene::Light l;
         l.type = scene::LightType::kArea;
         l.position = q.center;
@@ -420,7 +420,7 @@ TEST(PathTracer, AreaLightMisWithGlossyAndTransmissiveBsdfs) {
         l.shape = 1;
         s.lights.push_back(l);
         opt.spp = 256;
-        const film::Film mis = make_path_renderer()->render(s, opt);
+        const film::Film mis = make_path_method()->render(s, opt);
         const Vec3f a = mean(bsdf_only), b = mean(mis);
         EXPECT_GT(b.x, 0.02f) << below;
         EXPECT_NEAR(a.x, b.x, 0.03f * b.x) << below;
@@ -428,11 +428,11 @@ TEST(PathTracer, AreaLightMisWithGlossyAndTransmissiveBsdfs) {
 }
 
 // The path tracer's image of s at 1 and at 2 threads is the same bit for bit, and lit.
-void expect_same_at_one_and_two_threads(const scene::Scene& s, const RenderOptions& opt) {
+void expect_same_at_one_and_two_threads(const scene::Scene& s, const render::Settings& opt) {
     set_thread_count(1);
-    const film::Film a = make_path_renderer()->render(s, opt);
+    const film::Film a = make_path_method()->render(s, opt);
     set_thread_count(2);
-    const film::Film b = make_path_renderer()->render(s, opt);
+    const film::Film b = make_path_method()->render(s, opt);
     set_thread_count(0);
     ASSERT_EQ(a.rgb.size(), b.rgb.size());
     float sum = 0;
@@ -445,7 +445,7 @@ void expect_same_at_one_and_two_threads(const scene::Scene& s, const RenderOptio
 
 TEST(PathTracer, BitIdenticalAtOneAndTwoThreads) {
     scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
-    RenderOptions opt;
+    render::Settings opt;
     opt.width = 24;
     opt.height = 20;
     opt.spp = 4;
@@ -465,11 +465,11 @@ TEST(PathFilm, FiltersNormaliseByTheirWeights) {
                                                           {scene::FilterKind::kMitchell, 2.0f}}) {
         s.settings.path.filter = kind;
         s.settings.path.filter_radius = radius;
-        RenderOptions opt;
+        render::Settings opt;
         opt.width = 19;  // not a multiple of the tile size
         opt.height = 17;
         opt.spp = 8;
-        const film::Film f = make_path_renderer()->render(s, opt);
+        const film::Film f = make_path_method()->render(s, opt);
         for (size_t i = 0; i < f.rgb.size(); ++i)
             for (int c = 0; c < 3; ++c)
                 ASSERT_NEAR(f.rgb[i][c], s.materials[0].ke[c], 1e-5f * s.materials[0].ke[c])
@@ -486,7 +486,7 @@ TEST(PathFilm, SobolGaussianBitIdenticalAtOneAndTwoThreads) {
              {scene::FilterKind::kGaussian, 1.5f}, {scene::FilterKind::kMitchell, 2.0f}}) {
         s.settings.path.filter = kind;
         s.settings.path.filter_radius = radius;
-        RenderOptions opt;
+        render::Settings opt;
         opt.width = 40;  // 3 × 2 tiles
         opt.height = 20;
         opt.spp = 4;
@@ -503,14 +503,14 @@ TEST(PathFilm, TimeLimitKeepsWholePasses) {
     scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json");
     s.settings.path.filter = scene::FilterKind::kGaussian;
     s.settings.path.filter_radius = 1.5f;
-    RenderOptions opt;
+    render::Settings opt;
     opt.width = 24;
     opt.height = 20;
     opt.spp = 1;
-    const film::Film one = make_path_renderer()->render(s, opt);
+    const film::Film one = make_path_method()->render(s, opt);
     s.settings.path.time_limit_s = 1e-9f;
     opt.spp = 64;
-    const film::Film limited = make_path_renderer()->render(s, opt);
+    const film::Film limited = make_path_method()->render(s, opt);
     ASSERT_EQ(limited.spp.size(), one.rgb.size());
     for (size_t i = 0; i < one.rgb.size(); ++i) {
         ASSERT_EQ(limited.spp[i], 1.0f);
@@ -518,9 +518,9 @@ TEST(PathFilm, TimeLimitKeepsWholePasses) {
     }
     s.settings.path.time_limit_s = 1e6f;
     opt.spp = 4;
-    const film::Film four = make_path_renderer()->render(s, opt);
+    const film::Film four = make_path_method()->render(s, opt);
     s.settings.path.time_limit_s = 0;
-    const film::Film four_again = make_path_renderer()->render(s, opt);
+    const film::Film four_again = make_path_method()->render(s, opt);
     for (size_t i = 0; i < four.rgb.size(); ++i) {
         ASSERT_EQ(four.spp[i], 4.0f);
         ASSERT_EQ(four.rgb[i], four_again.rgb[i]);
@@ -535,9 +535,9 @@ TEST(PathFilm, AovsOfTheFirstHit) {
     s.camera.look_at = {0, 0, 0};
     s.camera.fov_y_deg = 20;
     s.background = Vec3f(1);
-    RenderOptions opt;
+    render::Settings opt;
     opt.spp = 2;
-    const film::Film f = make_path_renderer()->render(s, opt);
+    const film::Film f = make_path_method()->render(s, opt);
     ASSERT_EQ(f.albedo.size(), f.rgb.size());
     for (size_t i = 0; i < f.rgb.size(); ++i) {
         EXPECT_EQ(f.albedo[i], s.materials[0].kd);

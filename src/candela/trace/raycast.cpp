@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "candela/core/error.h"
-#include "candela/core/parallel.h"
 #include "candela/core/progress.h"
+#include "candela/film/tiles.h"
 #include "candela/trace/camera.h"
 #include "candela/trace/environment.h"
 #include "candela/trace/local.h"
@@ -15,35 +15,45 @@ namespace candela::trace {
 
 namespace {
 
-constexpr int kTile = 16;
-
-class RaycastRenderer final : public Renderer {
+class RaycastSession final : public render::Session {
 public:
-    explicit RaycastRenderer(const RaycastOptions& o) : options_(o) {}
+    RaycastSession(const scene::Scene& scene, const render::Settings& settings,
+                   const RaycastOptions& options)
+        : scene_(scene),
+          aov_(settings.aov != Aov::kNone ? settings.aov : options.aov),
+          accel_(accel::make_intersector(settings.accel.value_or(options.accel),
+                                         accel::build_geometry(scene))) {
+        if (aov_ == Aov::kWireframe || aov_ == Aov::kDepthTree)
+            throw Error(std::string("--aov ") +
+                        (aov_ == Aov::kWireframe ? "wireframe: only the radiosity method"
+                                                 : "depth-tree: only the whitted method") +
+                        " shows it");
+    }
 
-    film::Film render(const scene::Scene& scene, const RenderOptions& ro) override {
-        const int w = ro.width > 0 ? ro.width : scene.settings.width;
-        const int h = ro.height > 0 ? ro.height : scene.settings.height;
-        film::Film film(w, h, scene.background);
+    int64_t work(const render::View& view, int) const override {
+        return film::TileGrid(view.width, view.height).count();
+    }
+
+    void render(const render::View& view, int first, int, film::Frame& frame,
+                Progress* progress) override {
+        if (first != 0) return;  // one ray per pixel: one pass
+        const scene::Scene& scene = scene_;
+        const int w = view.width, h = view.height;
+        frame.reset(w, h);
+        film::Film& film = frame.film;
+        film.rgb.assign(size_t(w) * h, scene.background);
         film.depth.assign(size_t(w) * h, INFINITY);
         film.normal.assign(size_t(w) * h, Vec3f{});
-        if (w <= 0 || h <= 0) return film;
         std::vector<uint32_t> cost(size_t(w) * h, 0);
+        const Aov aov = aov_;
+        const accel::Intersector* accel = accel_.get();
 
-        const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
-        const Aov aov = ro.aov.empty() ? options_.aov : parse_aov(ro.aov);
-        auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
-
-        const CameraRays camera(scene.camera, w, h);
+        const CameraRays camera(view.camera, w, h);
         const LocalShading ls(scene, camera.eye_from_world());
 
-        const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-        Progress progress("raycast", int64_t(tiles_x) * tiles_y, ro.progress);
-        parallel_for(int64_t(tiles_x) * tiles_y, [&](int64_t tile) {
-            if (cancelled()) return;
-            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-            for (int y = y0; y < std::min(y0 + kTile, h); ++y) {
-                for (int x = x0; x < std::min(x0 + kTile, w); ++x) {
+        film::for_each_tile(w, h, [&](const film::Tile& t) {
+            for (int y = t.y0; y < t.y1; ++y) {
+                for (int x = t.x0; x < t.x1; ++x) {
                     const size_t i = size_t(y) * w + x;
                     const accel::Ray ray = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
                     accel::Hit hit;
@@ -71,16 +81,31 @@ public:
                             break;
                         case Aov::kDepth:
                         case Aov::kCost:
-                        case Aov::kDepthTree: break;  // after the loop, over the whole image
+                        case Aov::kDepthTree:
+                        case Aov::kWireframe: break;  // after the loop, over the whole image
                     }
                 }
             }
-            progress.advance();
+            if (progress) progress->advance();
         });
-        progress.finish();
+        if (cancelled()) return;
 
         finish_image_aov(aov, cost, film);
-        return film;
+        frame.samples = std::max(1, view.spp);
+    }
+
+private:
+    const scene::Scene& scene_;
+    Aov aov_;
+    std::unique_ptr<accel::Intersector> accel_;
+};
+
+class RaycastMethod final : public render::Method {
+public:
+    explicit RaycastMethod(const RaycastOptions& o) : options_(o) {}
+    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
+                                             const render::Settings& settings) const override {
+        return std::make_unique<RaycastSession>(scene, settings, options_);
     }
 
 private:
@@ -89,10 +114,10 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Renderer> make_raycast_renderer() { return make_raycast_renderer(RaycastOptions{}); }
+std::unique_ptr<render::Method> make_raycast_method() { return make_raycast_method(RaycastOptions{}); }
 
-std::unique_ptr<Renderer> make_raycast_renderer(const RaycastOptions& options) {
-    return std::make_unique<RaycastRenderer>(options);
+std::unique_ptr<render::Method> make_raycast_method(const RaycastOptions& options) {
+    return std::make_unique<RaycastMethod>(options);
 }
 
 }  // namespace candela::trace

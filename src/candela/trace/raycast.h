@@ -14,7 +14,7 @@
 #include <string>
 
 #include "candela/accel/intersector.h"
-#include "candela/renderer.h"
+#include "candela/render/session.h"
 #include "candela/trace/aov.h"
 
 namespace candela::trace {
@@ -24,7 +24,9 @@ struct RaycastOptions {
     Aov aov = Aov::kNone;
 };
 
-std::unique_ptr<Renderer> make_raycast_renderer();
-std::unique_ptr<Renderer> make_raycast_renderer(const RaycastOptions& options);
+// The `raycast` method (render/session.h): prepare builds the acceleration structure; one pass per
+// view. render::Settings::accel and ::aov, where set, replace options'.
+std::unique_ptr<render::Method> make_raycast_method();
+std::unique_ptr<render::Method> make_raycast_method(const RaycastOptions& options);
 
 }  // namespace candela::trace

@@ -9,6 +9,7 @@
 #include "candela/shading/lighting.h"
 #include "candela/trace/local.h"
 #include "candela/trace/raycast.h"
+#include "candela/app/methods.h"
 
 namespace candela::trace {
 namespace {
@@ -100,7 +101,7 @@ TEST(Raycast, CentrePixelMatchesTheLightingEquation) {
     scene::Scene s = sphere_scene();
     s.settings.width = 63;  // an odd size puts a pixel centre on the optical axis
     s.settings.height = 47;
-    film::Film f = make_raycast_renderer()->render(s, {});
+    film::Film f = make_raycast_method()->render(s, {});
     ASSERT_EQ(f.width, 63);
     const Vec3f c = f.at(31, 23);
     // The hit is (0, 0, 1) with normal +z; in eye space (0, 0, −4), normal +z.
@@ -125,9 +126,9 @@ TEST(Raycast, EveryStructureRendersTheSameImage) {
     box.type = scene::ShapeType::kBox;
     box.world_from_object = translate({1.5f, -0.5f, -1}) * scale(Vec3f(0.5f));
     s.shapes.push_back(box);
-    film::Film ref = make_raycast_renderer({accel::Kind::kBrute, Aov::kNone})->render(s, {});
+    film::Film ref = make_raycast_method({accel::Kind::kBrute, Aov::kNone})->render(s, {});
     for (accel::Kind k : {accel::Kind::kBvh, accel::Kind::kGrid, accel::Kind::kOctree}) {
-        film::Film f = make_raycast_renderer({k, Aov::kNone})->render(s, {});
+        film::Film f = make_raycast_method({k, Aov::kNone})->render(s, {});
         ASSERT_EQ(f.rgb.size(), ref.rgb.size());
         for (size_t i = 0; i < f.rgb.size(); ++i) ASSERT_EQ(f.rgb[i], ref.rgb[i]) << i;
     }
@@ -136,7 +137,7 @@ TEST(Raycast, EveryStructureRendersTheSameImage) {
 TEST(Raycast, Aovs) {
     scene::Scene s = sphere_scene();
     for (Aov a : {Aov::kNormal, Aov::kDepth, Aov::kPrimitive, Aov::kUv, Aov::kCost}) {
-        film::Film f = make_raycast_renderer({accel::Kind::kBvh, a})->render(s, {});
+        film::Film f = make_raycast_method({accel::Kind::kBvh, a})->render(s, {});
         ASSERT_EQ(f.rgb.size(), size_t(64 * 48));
         const Vec3f c = f.at(32, 24);
         EXPECT_TRUE(is_finite(c));
@@ -145,8 +146,8 @@ TEST(Raycast, Aovs) {
             EXPECT_NEAR(c.z, 1.0f, 0.05f);
         }
     }
-    EXPECT_EQ(parse_aov("cost"), Aov::kCost);
-    EXPECT_THROW(parse_aov("albedo"), Error);
+    EXPECT_EQ(app::parse_aov("cost"), Aov::kCost);
+    EXPECT_THROW(app::parse_aov("albedo"), Error);
 }
 
 // With no shadows, ray casting a mesh is the rasterizer's Phong shading by another route: both
@@ -155,11 +156,11 @@ TEST(Raycast, MatchesRasterizedPhongShadingOfTheSameMeshes) {
     for (const char* name : {"bunny.json", "shading.json", "cornell-box.json"}) {
         SCOPED_TRACE(name);
         scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/" + name);
-        RenderOptions opt;
+        render::Settings opt;
         opt.width = 160;
         opt.height = 120;
         opt.spp = 1;
-        film::Film ray = make_raycast_renderer()->render(s, opt);
+        film::Film ray = make_raycast_method()->render(s, opt);
         film::Film ras = raster::render_scene(s, raster::Shading::kPhong, opt);
         EXPECT_GE(film::fraction_within(film::to_linear8(ray), film::to_linear8(ras), 1), 0.99);
     }

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "candela/core/error.h"
-#include "candela/core/parallel.h"
 #include "candela/core/progress.h"
+#include "candela/film/tiles.h"
 #include "candela/trace/camera.h"
 #include "candela/trace/environment.h"
 #include "candela/trace/local.h"
@@ -17,7 +17,7 @@ namespace candela::trace {
 
 namespace {
 
-constexpr int kTile = 16;
+using film::kTile;
 
 // What the random numbers at a ray-tree node are for (sampler.h's node_dimension).
 enum Purpose : uint64_t { kGlossReflect = 1, kGlossRefract = 2, kAreaLight = 16 };
@@ -291,34 +291,49 @@ private:
     std::vector<bool> emitter_;
 };
 
-class WhittedRenderer final : public Renderer {
+class WhittedSession final : public render::Session {
 public:
-    explicit WhittedRenderer(const WhittedOptions& o) : options_(o) {}
+    WhittedSession(const scene::Scene& scene, const render::Settings& settings,
+                   const WhittedOptions& options)
+        : scene_(scene),
+          settings_(render::resolve(scene, settings)),
+          aov_(settings.aov != Aov::kNone ? settings.aov : options.aov),
+          accel_(accel::make_intersector(settings.accel.value_or(options.accel),
+                                         accel::build_geometry(scene))) {
+        if (aov_ == Aov::kWireframe)
+            throw Error("--aov wireframe: only the radiosity method shows its element mesh");
+    }
 
-    film::Film render(const scene::Scene& scene, const RenderOptions& ro) override {
-        const int w = ro.width > 0 ? ro.width : scene.settings.width;
-        const int h = ro.height > 0 ? ro.height : scene.settings.height;
-        film::Film film(std::max(w, 0), std::max(h, 0), scene.background);
-        if (w <= 0 || h <= 0) return film;
+    int64_t work(const render::View& view, int) const override {
+        return film::TileGrid(view.width, view.height).count();
+    }
+
+    void render(const render::View& view, int first, int, film::Frame& frame,
+                Progress* progress) override {
+        if (first != 0) return;  // one pass renders every sample
+        const scene::Scene& scene = scene_;
+        const int w = view.width, h = view.height;
+        frame.reset(w, h);
+        film::Film& film = frame.film;
+        film.rgb.assign(size_t(w) * h, scene.background);
         film.depth.assign(size_t(w) * h, INFINITY);
         film.normal.assign(size_t(w) * h, Vec3f{});
-        const accel::Kind kind = ro.accel.empty() ? options_.accel : accel::parse_kind(ro.accel);
-        const Aov aov = ro.aov.empty() ? options_.aov : parse_aov(ro.aov);
+        const Aov aov = aov_;
         // The per-pixel counters only where an AOV shows them (at 1080p they would be 16 MB
         // filled by one thread before the parallel loop).
         std::vector<uint32_t> cost(aov == Aov::kCost ? size_t(w) * h : 0, 0);
         std::vector<int> tree(aov == Aov::kDepthTree ? size_t(w) * h : 0, 0);
-        const int spp = std::max(1, ro.spp > 0 ? ro.spp : scene.settings.spp);
+        const int spp = std::max(1, view.spp);
         const scene::WhittedSettings& ws = scene.settings.whitted;
-        const uint64_t seed = scene.settings.seed;
-        auto accel = accel::make_intersector(kind, accel::build_geometry(scene));
+        const uint64_t seed = settings_.seed;
+        const accel::Intersector* accel = accel_.get();
 
-        const CameraRays camera(scene.camera, w, h);
+        const CameraRays camera(view.camera, w, h);
         const LocalShading ls(scene, camera.eye_from_world());
         const Tracer tracer(scene, *accel, ls, ws);
         const float focus = ws.focus_distance > 0
                                 ? ws.focus_distance
-                                : length(scene.camera.look_at - scene.camera.position);
+                                : length(view.camera.look_at - view.camera.position);
 
         // One sample from its primary ray's intersection (intersect_surface's answer and record);
         // returns the colour with fog.
@@ -362,12 +377,8 @@ public:
         const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
         const uint64_t lattice_w = uint64_t(w) * grid + 1;
 
-        const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-        Progress progress("whitted", int64_t(tiles_x) * tiles_y, ro.progress);
-        parallel_for(int64_t(tiles_x) * tiles_y, [&](int64_t tile) {
-            if (cancelled()) return;
-            const int x0 = int(tile % tiles_x) * kTile, y0 = int(tile / tiles_x) * kTile;
-            const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
+        film::for_each_tile(w, h, [&](const film::Tile& t) {
+            const int x0 = t.x0, y0 = t.y0, x1 = t.x1, y1 = t.y1;
 
             // Adaptive supersampling: one ray per lattice point, keyed by its lattice position
             // so that tiles sharing an edge trace the very same rays.
@@ -514,16 +525,31 @@ public:
                     }
                 }
             }
-            progress.advance();
+            if (progress) progress->advance();
         });
-        progress.finish();
+        if (cancelled()) return;  // the frame stays without samples
 
         finish_image_aov(aov, cost, film);
         if (aov == Aov::kDepthTree) {
             for (size_t i = 0; i < film.rgb.size(); ++i)
                 film.rgb[i] = heat(float(tree[i]) / float(ws.max_depth + 1));
         }
-        return film;
+        frame.samples = spp;
+    }
+
+private:
+    const scene::Scene& scene_;
+    scene::RenderSettings settings_;
+    Aov aov_;
+    std::unique_ptr<accel::Intersector> accel_;
+};
+
+class WhittedMethod final : public render::Method {
+public:
+    explicit WhittedMethod(const WhittedOptions& o) : options_(o) {}
+    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
+                                             const render::Settings& settings) const override {
+        return std::make_unique<WhittedSession>(scene, settings, options_);
     }
 
 private:
@@ -532,12 +558,12 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Renderer> make_whitted_renderer() {
-    return make_whitted_renderer(WhittedOptions{});
+std::unique_ptr<render::Method> make_whitted_method() {
+    return make_whitted_method(WhittedOptions{});
 }
 
-std::unique_ptr<Renderer> make_whitted_renderer(const WhittedOptions& options) {
-    return std::make_unique<WhittedRenderer>(options);
+std::unique_ptr<render::Method> make_whitted_method(const WhittedOptions& options) {
+    return std::make_unique<WhittedMethod>(options);
 }
 
 }  // namespace candela::trace

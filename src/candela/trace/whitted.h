@@ -29,7 +29,7 @@
 #include <memory>
 
 #include "candela/accel/intersector.h"
-#include "candela/renderer.h"
+#include "candela/render/session.h"
 #include "candela/trace/aov.h"
 
 namespace candela::trace {
@@ -39,7 +39,10 @@ struct WhittedOptions {
     Aov aov = Aov::kNone;
 };
 
-std::unique_ptr<Renderer> make_whitted_renderer();
-std::unique_ptr<Renderer> make_whitted_renderer(const WhittedOptions& options);
+// The `whitted` method (render/session.h): prepare builds the acceleration structure; a session
+// renders each view in one pass of all its samples. render::Settings::accel and ::aov, where set,
+// replace options'.
+std::unique_ptr<render::Method> make_whitted_method();
+std::unique_ptr<render::Method> make_whitted_method(const WhittedOptions& options);
 
 }  // namespace candela::trace

@@ -155,7 +155,7 @@ TEST(Whitted, MirrorReflectsTheExpectedColourAtTheExpectedPixel) {
     s.shapes.push_back(quad({0, 0, 0}, Vec3f{1, 0, -1} * 3, {0, 3, 0}, 0));
     s.shapes.push_back(quad({3, 1, 0}, {0, 0, 6}, {0, 2, 0}, 1));   // top half, facing −x
     s.shapes.push_back(quad({3, -1, 0}, {0, 0, 6}, {0, 2, 0}, 2));  // bottom half
-    film::Film f = make_whitted_renderer()->render(s, {});
+    film::Film f = make_whitted_method()->render(s, {});
     const Vec3f top = f.at(32, 20), bottom = f.at(32, 44);
     EXPECT_NEAR(top.x, 0.8f, 1e-5f);
     EXPECT_NEAR(top.z, 0.0f, 1e-5f);
@@ -187,7 +187,7 @@ TEST(Whitted, GlassSlabShiftsAnEdgeByTheSnellOffset) {
             b.material = 1;
             s.shapes.push_back(b);
         }
-        film::Film f = make_whitted_renderer()->render(s, {});
+        film::Film f = make_whitted_method()->render(s, {});
         int first = -1;
         for (int x = 0; x < w; ++x)
             if (f.at(x, 10).x > 0.5f) {
@@ -224,7 +224,7 @@ TEST(Whitted, TotalInternalReflectionBeyondTheCriticalAngle) {
         s.shapes.push_back(quad({0, 0, -2}, u * 10, v * 10, 0));
         s.shapes.push_back(quad({-20, 0, 0}, {0, 0, 100}, {0, 100, 0}, 1));   // x = −20
         s.shapes.push_back(quad({0, 0, -30}, {100, 0, 0}, {0, 100, 0}, 2));   // z = −30
-        return make_whitted_renderer()->render(s, {}).at(4, 4);
+        return make_whitted_method()->render(s, {}).at(4, 4);
     };
     const Vec3f beyond = look(60);  // critical angle asin(1/1.5) = 41.8°
     EXPECT_NEAR(beyond.y, 1.0f, 1e-5f);
@@ -260,11 +260,11 @@ TEST(Whitted, PointInShadowGetsOnlyTheAmbientTerm) {
     // Looking straight down from above the sphere would show the sphere; look past it.
     s.camera.position = {3, 6, 0};
     s.camera.look_at = {0, 0, 0};
-    film::Film f = make_whitted_renderer()->render(s, {});
+    film::Film f = make_whitted_method()->render(s, {});
     film::Film lit = [&] {
         scene::Scene t = s;
         t.settings.whitted.shadows = false;
-        return make_whitted_renderer()->render(t, {});
+        return make_whitted_method()->render(t, {});
     }();
     // Find the floor point (0, 0, 0) in the image: project it.
     Mat4 clip = s.camera.clip_from_eye(1) * s.camera.eye_from_world();
@@ -308,7 +308,7 @@ TEST(Whitted, NestedMediaUseTheIndexStack) {
             b.material = 2;
             s.shapes.push_back(b);
         }
-        return make_whitted_renderer()->render(s, {});
+        return make_whitted_method()->render(s, {});
     };
     film::Film one = render(false), two = render(true);
     size_t same = 0;
@@ -325,11 +325,11 @@ TEST(Whitted, WithoutShadowsAndSecondaryRaysMatchesRasterizedPhong) {
         scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/" + name);
         s.settings.whitted.shadows = false;
         for (scene::Material& m : s.materials) m.kr = m.kt = Vec3f(0);
-        RenderOptions opt;
+        render::Settings opt;
         opt.width = 160;
         opt.height = 120;
         opt.spp = 1;
-        film::Film ray = make_whitted_renderer()->render(s, opt);
+        film::Film ray = make_whitted_method()->render(s, opt);
         film::Film ras = raster::render_scene(s, raster::Shading::kPhong, opt);
         EXPECT_GE(film::fraction_within(film::to_linear8(ray), film::to_linear8(ras), 1), 0.99);
     }
@@ -339,18 +339,18 @@ TEST(Whitted, BitIdenticalAtOneAndTwoThreads) {
     scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/whitted.json");
     s.settings.whitted.area_light_samples = 2;
     s.settings.whitted.aperture = 0.05f;
-    RenderOptions opt;
+    render::Settings opt;
     opt.width = 64;
     opt.height = 48;
     opt.spp = 4;
     set_thread_count(1);
-    film::Film a = make_whitted_renderer()->render(s, opt);
+    film::Film a = make_whitted_method()->render(s, opt);
     set_thread_count(2);
-    film::Film b = make_whitted_renderer()->render(s, opt);
+    film::Film b = make_whitted_method()->render(s, opt);
     s.settings.whitted.adaptive = true;
-    film::Film c = make_whitted_renderer()->render(s, opt);
+    film::Film c = make_whitted_method()->render(s, opt);
     set_thread_count(1);
-    film::Film d = make_whitted_renderer()->render(s, opt);
+    film::Film d = make_whitted_method()->render(s, opt);
     set_thread_count(0);
     ASSERT_EQ(a.rgb.size(), b.rgb.size());
     for (size_t i = 0; i < a.rgb.size(); ++i) {
@@ -361,21 +361,21 @@ TEST(Whitted, BitIdenticalAtOneAndTwoThreads) {
 
 TEST(Whitted, DepthTreeAovAndTreeLimits) {
     scene::Scene s = io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/whitted.json");
-    RenderOptions opt;
+    render::Settings opt;
     opt.width = 64;
     opt.height = 48;
     opt.spp = 1;
-    opt.aov = "depth-tree";
-    film::Film f = make_whitted_renderer()->render(s, opt);
+    opt.aov = Aov::kDepthTree;
+    film::Film f = make_whitted_method()->render(s, opt);
     float most = 0;
     for (const Vec3f& c : f.rgb) most = std::max(most, max_component(c));
     EXPECT_GT(most, 0.0f);
     // max_depth 0 is ray casting with shadows: no reflections, so no colour from the spheres'
     // kr/kt — rendering must still work and differ from the full tree.
-    opt.aov.clear();
-    film::Film full = make_whitted_renderer()->render(s, opt);
+    opt.aov = Aov::kNone;
+    film::Film full = make_whitted_method()->render(s, opt);
     s.settings.whitted.max_depth = 0;
-    film::Film flat = make_whitted_renderer()->render(s, opt);
+    film::Film flat = make_whitted_method()->render(s, opt);
     EXPECT_GT(film::rmse(full, flat), 0.0);
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "candela/core/error.h"
+#include "candela/io/merl.h"
 #include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/optics.h"
 #include "candela/trace/sampler.h"
@@ -618,7 +619,7 @@ class BsdfMerl : public candela::testing::FileFixture {};
 
 TEST_F(BsdfMerl, ReadsConstantTableWithChannelScales) {
     const std::string path = write("const.binary", merl_bytes(merl_table(3, 2, 1)));
-    const Merl merl = Merl::load(path);
+    const Merl merl(io::read_merl(path).raw);
     for (float a : {5.0f, 30.0f, 70.0f}) {
         const Vec3f f = merl.eval(direction(a, 10), direction(20, 200));
         EXPECT_NEAR(f.x, 3.0f / 1500, 1e-7f);
@@ -668,17 +669,18 @@ TEST_F(BsdfMerl, TruncatedOrMalformedFilesThrow) {
     std::string bytes = merl_bytes(merl_table(1, 1, 1));
     const std::string path = write("short.binary", bytes.substr(0, 12 + 1000 * 8 + 3));
     try {
-        Merl::load(path);
+        io::read_merl(path);
         FAIL() << "no error";
     } catch (const Error& e) {
         EXPECT_EQ(e.file(), path);
         EXPECT_NE(std::string(e.what()).find("offset 8012"), std::string::npos) << e.what();
     }
     const std::string dims = write("dims.binary", merl_bytes({}, 90, 90, 360));
-    EXPECT_THROW(Merl::load(dims), Error);
-    EXPECT_THROW(Merl::load(write("empty.binary", "abc")), Error);
-    EXPECT_THROW(Merl::load((dir_ / "missing.binary").string()), Error);
-    // A measured material with a broken file fails when the render's BSDFs are built.
+    EXPECT_THROW(io::read_merl(dims), Error);
+    EXPECT_THROW(io::read_merl(write("empty.binary", "abc")), Error);
+    EXPECT_THROW(io::read_merl((dir_ / "missing.binary").string()), Error);
+    // A measured material without its table (io/ loads it with the scene) fails when the
+    // render's BSDFs are built.
     scene::Scene s;
     scene::Material m;
     m.model = scene::BsdfModel::kMeasured;
@@ -693,6 +695,8 @@ TEST_F(BsdfMerl, MeasuredModelSamplesCosine) {
     scene::Material m;
     m.model = scene::BsdfModel::kMeasured;
     m.measured = path;
+    m.measured_brdf = 0;
+    s.measured_brdfs.push_back(io::read_merl(path));
     s.materials.push_back(m);
     const MaterialBsdfs bsdfs(s);
     const Bsdf b = bsdfs.make(&s.materials[0], {});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "candela/core/error.h"
 #include "candela/trace/local.h"
 
 namespace candela::trace {
@@ -33,12 +34,16 @@ MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
     merl_.resize(scene.materials.size());
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         const scene::Material& m = scene.materials[i];
-        if (m.model != scene::BsdfModel::kMeasured || m.measured.empty()) continue;
-        // Materials sharing a file share its table.
+        if (m.model != scene::BsdfModel::kMeasured) continue;
+        const int t = m.measured_brdf;
+        if (t < 0 || t >= int(scene.measured_brdfs.size()))
+            throw Error("material \"" + m.name + "\": model \"measured\" without its table");
+        // Materials sharing a table share its conversion.
         for (size_t j = 0; j < i; ++j) {
-            if (merl_[j] && scene.materials[j].measured == m.measured) merl_[i] = merl_[j];
+            if (merl_[j] && scene.materials[j].measured_brdf == t) merl_[i] = merl_[j];
         }
-        if (!merl_[i]) merl_[i] = std::make_shared<const Merl>(Merl::load(m.measured));
+        if (!merl_[i])
+            merl_[i] = std::make_shared<const Merl>(scene.measured_brdfs[size_t(t)].raw);
     }
     uniform_.resize(scene.materials.size());
     for (size_t i = 0; i < scene.materials.size(); ++i) {

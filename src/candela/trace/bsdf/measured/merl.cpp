@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <fstream>
 
 #include "candela/core/error.h"
 
@@ -14,47 +12,9 @@ namespace {
 
 constexpr double kRedScale = 1.0 / 1500.0, kGreenScale = 1.15 / 1500.0, kBlueScale = 1.66 / 1500.0;
 
-[[noreturn]] void malformed(const std::string& path, size_t offset, const std::string& what) {
-    throw Error(path, 0, 0, "MERL BRDF: " + what + " at byte offset " + std::to_string(offset));
-}
-
 int clamp_index(int i, int n) { return std::clamp(i, 0, n - 1); }
 
 }  // namespace
-
-Merl Merl::load(const std::string& path) {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw Error(path, 0, 0, "MERL BRDF: cannot open the file");
-    const std::streamoff size = in.tellg();
-    if (size < 0) throw Error(path, 0, 0, "MERL BRDF: cannot read the file");
-    std::vector<char> bytes(static_cast<size_t>(size));
-    in.seekg(0);
-    if (!in.read(bytes.data(), size)) throw Error(path, 0, 0, "MERL BRDF: cannot read the file");
-    if (bytes.size() < 12) malformed(path, bytes.size(), "the header (3 int32) is truncated");
-    int32_t dims[3];
-    std::memcpy(dims, bytes.data(), 12);
-    const int64_t n = int64_t(dims[0]) * dims[1] * dims[2];
-    if (dims[0] != kThetaH || dims[1] != kThetaD || dims[2] != kPhiD) {
-        malformed(path, 0,
-                  "dimensions " + std::to_string(dims[0]) + "×" + std::to_string(dims[1]) + "×" +
-                      std::to_string(dims[2]) + " are not 90×90×180");
-    }
-    const size_t need = 12 + size_t(n) * 3 * sizeof(double);
-    if (bytes.size() < need) {
-        // The first double that is missing or incomplete.
-        const size_t have = (bytes.size() - 12) / sizeof(double);
-        malformed(path, 12 + have * sizeof(double),
-                  "truncated: " + std::to_string(bytes.size()) + " bytes, expected " +
-                      std::to_string(need) + "; the data ends");
-    }
-    if (bytes.size() > need) malformed(path, need, "unexpected data after the table");
-    std::vector<double> raw(size_t(n) * 3);
-    std::memcpy(raw.data(), bytes.data() + 12, raw.size() * sizeof(double));
-    for (size_t i = 0; i < raw.size(); ++i) {
-        if (!std::isfinite(raw[i])) malformed(path, 12 + i * sizeof(double), "a non-finite value");
-    }
-    return Merl(std::move(raw));
-}
 
 Merl::Merl(std::vector<double> raw) : rgb_(size_t(kSize) * 3, 0.0f) {
     if (raw.size() != size_t(kSize) * 3) throw Error("MERL BRDF: the table has the wrong size");

@@ -21,10 +21,6 @@ public:
     static constexpr int kThetaH = 90, kThetaD = 90, kPhiD = 180;
     static constexpr int kSize = kThetaH * kThetaD * kPhiD;
 
-    // Reads a .binary file; a missing, malformed or truncated file throws candela::Error naming
-    // the file and the byte offset where the data ran out or went wrong.
-    static Merl load(const std::string& path);
-
     // From the three channels' raw (unscaled) values, kSize each, in file order.
     explicit Merl(std::vector<double> raw);
 

@@ -1,8 +1,9 @@
 // Newell's Utah teapot (1975, as rescaled by Blinn): 306 control points and 32 bicubic Bézier
-// patches of 16 1-based indices, z up. Test and benchmark data for accel/ (not a scene asset).
+// patches of 16 1-based indices, z up. Scene data: the JSON "teapot" shape (io/) and test and benchmark
+// geometry (accel/).
 #pragma once
 
-namespace candela::accel::teapot {
+namespace candela::scene::teapot {
 
 constexpr int kVertexCount = 306;
 constexpr int kPatchCount = 32;
@@ -147,4 +148,4 @@ constexpr int kPatches[kPatchCount][16] = {
     {270, 270, 270, 270, 300, 305, 306, 279, 297, 303, 304, 275, 294, 301, 302, 271},
 };
 
-}  // namespace candela::accel::teapot
+}  // namespace candela::scene::teapot

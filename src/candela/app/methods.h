@@ -1,0 +1,31 @@
+// The one registry of methods: every name `candela render -m` and a scene's render.method accept,
+// with its description. Adding a method is one line in methods.cpp.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "candela/render/session.h"
+
+namespace candela::app {
+
+struct MethodInfo {
+    std::string name;
+    std::string description;
+};
+
+const std::vector<MethodInfo>& methods();
+std::vector<std::string> method_names();
+
+// Throws candela::Error listing the known names when `name` is unknown.
+std::unique_ptr<render::Method> make_method(const std::string& name);
+
+// The typed options of render::Settings from their command-line spellings; each throws
+// candela::Error naming the option and the accepted values.
+render::Aov parse_aov(const std::string& name);                 // --aov
+scene::SamplerKind parse_sampler(const std::string& name);      // --sampler
+accel::Kind parse_accel(const std::string& name);               // --accel
+std::vector<int> parse_iterations(const std::string& list);     // --iterations 1,2,24,100
+
+}  // namespace candela::app

@@ -1,0 +1,35 @@
+#include "candela/film/frame.h"
+
+namespace candela::film {
+
+void Frame::reset(int w, int h) {
+    width = w;
+    height = h;
+    samples = 0;
+    film.width = w;
+    film.height = h;
+    film.rgb.clear();
+    film.depth.clear();
+    film.normal.clear();
+    film.albedo.clear();
+    film.spp.clear();
+    sum.clear();
+    weight.clear();
+}
+
+Film Frame::image() const {
+    Film out = film;
+    const size_t n = size_t(width) * size_t(height);
+    out.width = width;
+    out.height = height;
+    if (sum.size() != n) {  // a one-pass method's colours, or black where none were written
+        if (out.rgb.size() != n) out.rgb.assign(n, Vec3f{});
+        return out;
+    }
+    out.rgb.resize(n);
+    out.spp.assign(n, float(samples));
+    for (size_t i = 0; i < n; ++i) out.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
+    return out;
+}
+
+}  // namespace candela::film

@@ -1,0 +1,51 @@
+// The image's tiles: the unit of parallel work, of progress and of cancellation for every method
+// that renders pixel by pixel (the ray tracers, the path tracer's passes). Tiles are kTile²
+// pixels in row-major order of tiles; the last row and column are cut at the image's edge.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include "candela/core/parallel.h"
+#include "candela/core/progress.h"
+
+namespace candela::film {
+
+constexpr int kTile = 16;
+
+struct Tile {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // pixels [x0, x1) × [y0, y1)
+};
+
+struct TileGrid {
+    TileGrid(int width, int height)
+        : width(width), height(height),
+          tiles_x((std::max(width, 0) + kTile - 1) / kTile),
+          tiles_y((std::max(height, 0) + kTile - 1) / kTile) {}
+
+    int64_t count() const { return int64_t(tiles_x) * tiles_y; }
+    Tile tile(int64_t i) const {
+        Tile t;
+        t.x0 = int(i % tiles_x) * kTile;
+        t.y0 = int(i / tiles_x) * kTile;
+        t.x1 = std::min(t.x0 + kTile, width);
+        t.y1 = std::min(t.y0 + kTile, height);
+        return t;
+    }
+
+    int width, height, tiles_x, tiles_y;
+};
+
+// body(tile) for every tile of a width × height image, in parallel (core/parallel.h), each once.
+// Tiles that start after cancelled() (core/progress.h) turns true are skipped: the caller checks
+// cancelled() afterwards and throws away what the tiles wrote if it must.
+template <class Body>
+void for_each_tile(int width, int height, const Body& body) {
+    const TileGrid grid(width, height);
+    parallel_for(grid.count(), [&](int64_t i) {
+        if (cancelled()) return;
+        body(grid.tile(i));
+    });
+}
+
+}  // namespace candela::film
