@@ -6,7 +6,6 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
-#include <sys/mman.h>
 
 #include <algorithm>
 #include <cassert>
@@ -22,6 +21,7 @@
 #include "candela/accel/primitives.h"
 #include "candela/accel/structures.h"
 #include "candela/core/error.h"
+#include "candela/core/huge_pages.h"
 
 namespace candela::accel {
 
@@ -62,8 +62,6 @@ float leaf_cost(uint32_t n, int width) {
 template <typename T>
 class LargeArray {
 public:
-    static constexpr size_t kHuge = size_t(2) << 20;
-
     LargeArray() = default;
     explicit LargeArray(size_t capacity) { reserve(capacity); }
     LargeArray(const LargeArray&) = delete;
@@ -76,14 +74,8 @@ public:
         size_ = 0;
         capacity_ = capacity;
         if (capacity == 0) return;
-        size_t bytes = capacity * sizeof(T);
-        const size_t align = bytes >= kHuge ? kHuge : std::max<size_t>(64, alignof(T));
-        bytes = (bytes + align - 1) / align * align;
-        data_ = static_cast<T*>(std::aligned_alloc(align, bytes));
-        if (!data_) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-        if (align == kHuge) madvise(data_, bytes, MADV_HUGEPAGE);
-#endif
+        static_assert(alignof(T) <= 64);
+        data_ = static_cast<T*>(allocate_large(capacity * sizeof(T)));  // core/huge_pages.h
     }
     T* data() { return data_; }
     const T* data() const { return data_; }

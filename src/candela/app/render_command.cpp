@@ -104,7 +104,7 @@ int render_command(const RenderArgs& args) {
         std::unique_ptr<render::Session> session = method->prepare(scene, s);
         film::Frame frame;
         render::render_frame(*session, view, frame, s.progress, time_limit, method_name);
-        return frame.image();
+        return frame.take_image();
     };
     if (counts.empty()) {
         write_atomically(out, render_once(settings), exposure, tm);

@@ -6,14 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "candela/core/huge_pages.h"
 #include "candela/core/math.h"
 
 namespace candela::film {
 
 struct Film {
     int width = 0, height = 0;
-    std::vector<Vec3f> rgb;       // width·height
-    std::vector<float> depth;     // eye-space distance along -z, +inf where nothing was hit
+    LargeVector<Vec3f> rgb;       // width·height (large buffers on huge pages, core/huge_pages.h)
+    LargeVector<float> depth;     // eye-space distance along -z, +inf where nothing was hit
     std::vector<Vec3f> normal;    // world-space shading normal
     std::vector<Vec3f> albedo;    // first-hit reflectance (kd × texture)
     std::vector<float> spp;       // samples taken per pixel (the path tracer)

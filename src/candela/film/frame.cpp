@@ -32,4 +32,21 @@ Film Frame::image() const {
     return out;
 }
 
+Film Frame::take_image() {
+    const size_t n = size_t(width) * size_t(height);
+    film.width = width;
+    film.height = height;
+    if (sum.size() == n) {
+        film.rgb.resize(n);
+        film.spp.assign(n, float(samples));
+        for (size_t i = 0; i < n; ++i)
+            film.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
+    } else if (film.rgb.size() != n) {
+        film.rgb.assign(n, Vec3f{});
+    }
+    Film out = std::move(film);
+    reset(width, height);
+    return out;
+}
+
 }  // namespace candela::film

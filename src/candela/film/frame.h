@@ -26,6 +26,8 @@ struct Frame {
     // The image: film with rgb = sum / weight where sums are kept (the weighted average, pbrt-v4
     // §5.4.2; a pixel whose weights cancel is black) and spp = samples where they are.
     Film image() const;
+    // The same, moved out of the frame (which is left empty): no copy of a large film.
+    Film take_image();
 };
 
 }  // namespace candela::film

@@ -11,6 +11,7 @@
 #include <stb/stb_image_write.h>
 
 #include <algorithm>
+#include <span>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -67,7 +68,7 @@ void write_exr(const std::string& path, const film::Film& film) {
             char* base = const_cast<char*>(static_cast<const char*>(data)) + offset;
             fb.insert(name, Imf::Slice(Imf::FLOAT, base, stride, stride * size_t(film.width)));
         };
-        auto add3 = [&](const std::vector<Vec3f>& v, const char* x, const char* y, const char* z) {
+        auto add3 = [&](std::span<const Vec3f> v, const char* x, const char* y, const char* z) {
             if (v.size() != n) return;
             add(x, v.data(), 0, sizeof(Vec3f));
             add(y, v.data(), sizeof(float), sizeof(Vec3f));

@@ -486,7 +486,7 @@ void bin_chunk(const Context& ctx, const DrawCall& draw, const ScreenVertex* sv,
 }  // namespace
 
 struct DrawScratch::Impl {
-    std::vector<ScreenVertex> sv;
+    LargeVector<ScreenVertex> sv;
     std::vector<Chunk> chunks;  // grows to the largest draw's chunk count, never shrinks
 };
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "candela/core/error.h"
+#include "candela/core/huge_pages.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/raster/framebuffer.h"
@@ -67,8 +68,12 @@ PreparedScene::PreparedScene(const scene::Scene& scene)
     const int nmat = static_cast<int>(scene.materials.size());
     for (const scene::Shape& shape : scene.shapes) {
         PreparedShape ps;
-        ps.mesh = scene::tessellate(scene, shape);
-        if (ps.mesh.indices.empty() || ps.mesh.positions.empty()) {
+        if (scene::tessellation_is_copy(scene, shape))
+            ps.mesh = &scene.meshes[size_t(shape.mesh)];
+        else
+            ps.owned = scene::tessellate(scene, shape);
+        const scene::Mesh& mesh = ps.mesh ? *ps.mesh : ps.owned;
+        if (mesh.indices.empty() || mesh.positions.empty()) {
             ++skipped_shapes;
             continue;
         }
@@ -96,13 +101,15 @@ PreparedScene::PreparedScene(const scene::Scene& scene)
         }
         shapes.push_back(std::move(ps));
     }
+    for (PreparedShape& ps : shapes)
+        if (!ps.mesh) ps.mesh = &ps.owned;
 }
 
 struct Rasterizer::Buffers {
     std::vector<shading::GLLight> lights;  // the frame's, in eye space
-    std::vector<Vertex> verts;
+    LargeVector<Vertex> verts;
     std::vector<Vec4f> face_front, face_back;
-    std::vector<float> depth;  // the film target's depth buffer (spp = 1), window depth, y up
+    LargeVector<float> depth;  // the film target's depth buffer (spp = 1), window depth, y up
     Framebuffer fb;            // the multisample target (spp > 1)
     DrawScratch scratch;
 };
@@ -185,7 +192,7 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
 
     for (const PreparedShape& shape : ps.shapes) {
         if (cancelled()) break;
-        const scene::Mesh& mesh = shape.mesh;
+        const scene::Mesh& mesh = *shape.mesh;
         const bool two_sided = shape.two_sided;
         PixelLighting lighting;
         lighting.model = model;
@@ -292,8 +299,11 @@ namespace {
 // A prepared scene and the rasterizer that keeps its buffers from frame to frame.
 class RasterSession final : public render::Session {
 public:
-    RasterSession(const scene::Scene& scene, Shading shading)
-        : prepared_(scene), shading_(shading) {}
+    RasterSession(const scene::Scene& scene, const render::Settings& settings, Shading shading)
+        : prepared_(scene), shading_(shading) {
+        if (settings.aov != render::Aov::kNone)
+            throw Error("--aov: the rasterizing methods show no AOVs (the ray-traced ones do)");
+    }
 
     int64_t work(const render::View& view, int) const override {
         return Rasterizer::work(prepared_, view.width, view.height);
@@ -314,19 +324,7 @@ private:
     Shading shading_;
 };
 
-class RasterMethod final : public render::Method {
-public:
-    explicit RasterMethod(Shading shading) : shading_(shading) {}
-    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
-                                             const render::Settings& settings) const override {
-        if (settings.aov != render::Aov::kNone)
-            throw Error("--aov: the rasterizing methods show no AOVs (the ray-traced ones do)");
-        return std::make_unique<RasterSession>(scene, shading_);
-    }
-
-private:
-    Shading shading_;
-};
+using RasterMethod = render::SessionMethod<RasterSession, Shading>;
 
 }  // namespace
 

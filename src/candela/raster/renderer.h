@@ -33,9 +33,12 @@ enum class Shading { kFlat, kGouraud, kPhong };
 // shape's world-space triangle mesh (scene::tessellate), its GL materials and texture, the world-
 // space lights, the light model. Frames drawn from it (Rasterizer) redo only the per-frame work:
 // the lights moved into eye space by the frame's camera, the vertex stage, rasterization and the
-// film. It copies what it needs; the scene may go away.
+// film. A mesh the tessellation would only copy is used in place: the scene must outlive it.
 struct PreparedShape {
-    scene::Mesh mesh;                      // world space; triangles with out-of-range indices skip
+    // World space; triangles with out-of-range indices skip. The scene's own mesh where its
+    // tessellation would be an unchanged copy (scene::tessellation_is_copy), else `owned`.
+    const scene::Mesh* mesh = nullptr;
+    scene::Mesh owned;
     shading::GLMaterial material[2];       // [0] front, [1] back (= front unless two-sided)
     bool two_sided = false;
     int texture = -1;                      // index into PreparedScene::textures, −1 = none
@@ -44,6 +47,10 @@ struct PreparedShape {
 struct PreparedScene {
     PreparedScene() = default;
     explicit PreparedScene(const scene::Scene& scene);
+    PreparedScene(const PreparedScene&) = delete;  // shapes point at their own meshes
+    PreparedScene& operator=(const PreparedScene&) = delete;
+    PreparedScene(PreparedScene&&) = default;
+    PreparedScene& operator=(PreparedScene&&) = default;
 
     std::vector<PreparedShape> shapes;     // only those with triangles
     int64_t skipped_shapes = 0;            // shapes without triangles (they count for progress)

@@ -23,7 +23,7 @@ film::Film Method::render(const scene::Scene& scene, const Settings& settings) c
     const scene::RenderSettings r = resolve(scene, settings);
     render_frame(*session, scene_view(scene, settings), frame, settings.progress,
                  r.path.time_limit_s);
-    return frame.image();
+    return frame.take_image();
 }
 
 void render_frame(Session& session, const View& view, film::Frame& frame, bool progress,

@@ -74,6 +74,21 @@ public:
     film::Film render(const scene::Scene& scene, const Settings& settings = {}) const;
 };
 
+// The method of a session type whose constructor does the preparing: prepare() is
+// std::make_unique<S>(scene, settings, options).
+template <class S, class Options>
+class SessionMethod final : public Method {
+public:
+    explicit SessionMethod(Options options) : options_(std::move(options)) {}
+    std::unique_ptr<Session> prepare(const scene::Scene& scene,
+                                     const Settings& settings) const override {
+        return std::make_unique<S>(scene, settings, options_);
+    }
+
+private:
+    Options options_;
+};
+
 // Renders `view` into `frame` in passes of 1, 1, 2, 4, ... samples up to view.spp (one pass for
 // a one-pass session), so that the frame after k passes is the image of that many spp; stops
 // after the pass that crosses time_limit_s (> 0), or when cancelled, keeping the finished passes.

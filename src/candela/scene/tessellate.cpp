@@ -297,6 +297,14 @@ std::atomic<int64_t> g_tessellations{0};
 
 int64_t tessellation_count() { return g_tessellations.load(std::memory_order_relaxed); }
 
+bool tessellation_is_copy(const Scene& scene, const Shape& shape) {
+    if (shape.type != ShapeType::kMesh || shape.mesh < 0 || shape.mesh >= int(scene.meshes.size()))
+        return false;
+    const Mesh& m = scene.meshes[size_t(shape.mesh)];
+    return scene.settings.normals == NormalMode::kFromFile &&
+           m.normals.size() == m.positions.size() && shape.world_from_object == Mat4::identity();
+}
+
 Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOptions& options) {
     g_tessellations.fetch_add(1, std::memory_order_relaxed);
     Mesh m;

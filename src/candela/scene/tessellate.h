@@ -25,6 +25,11 @@ struct TessellationOptions {
 // computed by the scene's normal mode — see mesh_ops.h).
 Mesh tessellate(const Scene& scene, const Shape& shape, const TessellationOptions& options = {});
 
+// Whether tessellate(scene, shape) would return the scene's own mesh unchanged (a mesh shape with
+// the identity transform whose file normals are kept): a caller may then use the scene's mesh in
+// place of a copy.
+bool tessellation_is_copy(const Scene& scene, const Shape& shape);
+
 // How many times tessellate() has run in this process (all threads): render sessions are checked
 // against it, a prepared scene's later frames tessellating nothing.
 int64_t tessellation_count();

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "candela/core/error.h"
 #include "candela/core/progress.h"
 #include "candela/film/filter.h"
 #include "candela/film/splat.h"
@@ -285,13 +286,17 @@ private:
 // view's passes go through film::splat_pass.
 class PathSession final : public render::Session {
 public:
-    PathSession(const scene::Scene& scene, const render::Settings& settings, accel::Kind kind,
-                PathStrategy strategy)
+    PathSession(const scene::Scene& scene, const render::Settings& settings,
+                const PathOptions& options)
         : scene_(scene),
           settings_(render::resolve(scene, settings)),
-          accel_(accel::make_intersector(settings.accel.value_or(kind),
+          accel_(accel::make_intersector(settings.accel.value_or(options.accel),
                                          accel::build_geometry(scene))),
-          tracer_(scene, *accel_, strategy) {}
+          tracer_(scene, *accel_, options.strategy) {
+        if (settings.aov != render::Aov::kNone)
+            throw Error("--aov: the path tracer writes its AOVs (depth, normal, albedo, spp) as "
+                        "EXR channels; the AOV pictures are the raycast and whitted methods'");
+    }
 
     bool progressive() const override { return true; }
 
@@ -373,25 +378,12 @@ private:
     Tracer tracer_;
 };
 
-class PathMethod final : public render::Method {
-public:
-    explicit PathMethod(const PathOptions& o) : options_(o) {}
-
-    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
-                                             const render::Settings& settings) const override {
-        return std::make_unique<PathSession>(scene, settings, options_.accel, options_.strategy);
-    }
-
-private:
-    PathOptions options_;
-};
-
 }  // namespace
 
 std::unique_ptr<render::Method> make_path_method() { return make_path_method(PathOptions{}); }
 
 std::unique_ptr<render::Method> make_path_method(const PathOptions& options) {
-    return std::make_unique<PathMethod>(options);
+    return std::make_unique<render::SessionMethod<PathSession, PathOptions>>(options);
 }
 
 struct DiffuseRadiance::Impl {

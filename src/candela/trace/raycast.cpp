@@ -100,24 +100,12 @@ private:
     std::unique_ptr<accel::Intersector> accel_;
 };
 
-class RaycastMethod final : public render::Method {
-public:
-    explicit RaycastMethod(const RaycastOptions& o) : options_(o) {}
-    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
-                                             const render::Settings& settings) const override {
-        return std::make_unique<RaycastSession>(scene, settings, options_);
-    }
-
-private:
-    RaycastOptions options_;
-};
-
 }  // namespace
 
 std::unique_ptr<render::Method> make_raycast_method() { return make_raycast_method(RaycastOptions{}); }
 
 std::unique_ptr<render::Method> make_raycast_method(const RaycastOptions& options) {
-    return std::make_unique<RaycastMethod>(options);
+    return std::make_unique<render::SessionMethod<RaycastSession, RaycastOptions>>(options);
 }
 
 }  // namespace candela::trace

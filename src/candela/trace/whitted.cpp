@@ -544,18 +544,6 @@ private:
     std::unique_ptr<accel::Intersector> accel_;
 };
 
-class WhittedMethod final : public render::Method {
-public:
-    explicit WhittedMethod(const WhittedOptions& o) : options_(o) {}
-    std::unique_ptr<render::Session> prepare(const scene::Scene& scene,
-                                             const render::Settings& settings) const override {
-        return std::make_unique<WhittedSession>(scene, settings, options_);
-    }
-
-private:
-    WhittedOptions options_;
-};
-
 }  // namespace
 
 std::unique_ptr<render::Method> make_whitted_method() {
@@ -563,7 +551,7 @@ std::unique_ptr<render::Method> make_whitted_method() {
 }
 
 std::unique_ptr<render::Method> make_whitted_method(const WhittedOptions& options) {
-    return std::make_unique<WhittedMethod>(options);
+    return std::make_unique<render::SessionMethod<WhittedSession, WhittedOptions>>(options);
 }
 
 }  // namespace candela::trace
