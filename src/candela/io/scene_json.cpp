@@ -1,3 +1,6 @@
+// The JSON scene reader: nlohmann::json parses the text, PositionIndex (json_positions.h) locates
+// its keys and values for messages, and SceneReader checks and converts each part of the format.
+
 #include "candela/io/scene_json.h"
 
 #include <algorithm>
@@ -11,34 +14,23 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unordered_map>
 
-#include "candela/scene/teapot_data.h"
 #include "candela/core/error.h"
+#include "candela/io/checker_bake.h"
 #include "candela/io/gltf.h"
+#include "candela/io/json_positions.h"
 #include "candela/io/merl.h"
 #include "candela/io/obj.h"
+#include "candela/io/patch_file.h"
+#include "candela/io/suggest.h"
 #include "candela/scene/conductors.h"
 #include "candela/scene/mesh_ops.h"
+#include "candela/scene/teapot_data.h"
 
 namespace candela::io {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        cur[0] = i;
-        for (size_t j = 1; j <= b.size(); ++j) {
-            size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-        }
-        std::swap(prev, cur);
-    }
-    return prev[b.size()];
-}
 
 namespace {
 
@@ -52,202 +44,13 @@ constexpr int kMaxResolution = 32768;
 constexpr int kMaxSpp = 1 << 20;
 constexpr size_t kNpos = std::string::npos;
 
-// Words users reach for from other formats, mapped to this format's key (for suggestions only).
-const std::map<std::string, std::string>& synonyms() {
-    static const std::map<std::string, std::string> kSynonyms = {
-        {"ambient", "ka"},         {"diffuse", "kd"},    {"specular", "ks"},
-        {"emission", "ke"},        {"emissive", "ke"},   {"reflection", "kr"},
-        {"transmission", "kt"},    {"opacity", "alpha"}, {"texture", "diffuse_texture"},
-        {"exponent", "shininess"}, {"fovy", "fov"},      {"target", "look_at"},
-        {"lookat", "look_at"},     {"eye", "position"},  {"from", "position"},
-        {"to", "look_at"},         {"samples", "spp"},   {"resolution", "width"}};
-    return kSynonyms;
-}
-
-std::string did_you_mean(const std::string& word, const std::vector<std::string>& options) {
-    std::string best, via;
-    size_t best_d = kNpos;
-    for (const std::string& o : options) {
-        size_t d = edit_distance(word, o);
-        if (d < best_d) {
-            best_d = d;
-            best = o;
-            via.clear();
-        }
-    }
-    for (const auto& [alias, key] : synonyms()) {
-        if (std::find(options.begin(), options.end(), key) == options.end()) continue;
-        if (std::find(options.begin(), options.end(), alias) != options.end()) continue;
-        size_t d = edit_distance(word, alias);
-        if (d < best_d) {
-            best_d = d;
-            best = key;
-            via = alias;
-        }
-    }
-    size_t limit = std::max<size_t>(1, std::min<size_t>(3, word.size() / 2));
-    if (best_d > limit) return "";
-    if (!via.empty()) return " (did you mean \"" + via + "\"? that is \"" + best + "\" here)";
-    return " (did you mean \"" + best + "\"?)";
-}
-
 std::string join(const std::vector<std::string>& v) {
     std::string s;
     for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
     return s;
 }
 
-// Line starts of a text, to turn a byte offset into a 1-based line and (UTF-8 character) column.
-class LineMap {
-public:
-    explicit LineMap(const std::string& text) : text_(text) {
-        starts_.push_back(0);
-        for (size_t i = 0; i < text.size(); ++i)
-            if (text[i] == '\n') starts_.push_back(i + 1);
-    }
-    void locate(size_t offset, int* line, int* col) const {
-        offset = std::min(offset, text_.size());
-        auto it = std::upper_bound(starts_.begin(), starts_.end(), offset);
-        size_t l = static_cast<size_t>(it - starts_.begin()) - 1;
-        int c = 1;
-        for (size_t i = starts_[l]; i < offset; ++i)
-            if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++c;
-        *line = static_cast<int>(l) + 1;
-        *col = c;
-    }
-
-private:
-    const std::string& text_;
-    std::vector<size_t> starts_;
-};
-
-// Byte offsets of every key and value in a (syntactically valid) JSON text, keyed by the path
-// used in messages: `camera.fov`, `shapes[2].transform[0].rotate.axis`. nlohmann::json keeps no
-// positions, so this small scanner walks the text once more after nlohmann has validated it.
-class PositionIndex {
-public:
-    struct Pos {
-        size_t key = kNpos;
-        size_t value = kNpos;
-    };
-
-    PositionIndex(const std::string& text, const std::string& file, const LineMap& lines)
-        : text_(text), file_(file), lines_(lines) {
-        skip_ws();
-        value("");
-    }
-    // The first number in the text that overflows a double (nlohmann refuses those unlocated).
-    bool overflow(std::string* path, size_t* offset) const {
-        if (overflow_offset_ == kNpos) return false;
-        *path = overflow_path_;
-        *offset = overflow_offset_;
-        return true;
-    }
-    Pos find(const std::string& path) const {
-        auto it = index_.find(path);
-        return it == index_.end() ? Pos{} : it->second;
-    }
-
-private:
-    void skip_ws() {
-        while (i_ < text_.size() &&
-               (text_[i_] == ' ' || text_[i_] == '\t' || text_[i_] == '\n' || text_[i_] == '\r'))
-            ++i_;
-    }
-    size_t skip_string() {  // at the opening quote; returns its offset
-        size_t start = i_++;
-        while (i_ < text_.size() && text_[i_] != '"') i_ += text_[i_] == '\\' ? 2 : 1;
-        ++i_;
-        return start;
-    }
-    void value(const std::string& path) {
-        index_[path].value = i_;
-        // Scenes nest a few levels; a limit keeps hostile input from exhausting the stack.
-        if (++depth_ > kMaxDepth) {
-            int line, col;
-            lines_.locate(i_, &line, &col);
-            throw Error(file_, line, col,
-                        "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
-        }
-        struct Leave {
-            int& d;
-            ~Leave() { --d; }
-        } leave{depth_};
-        if (i_ >= text_.size()) return;
-        char c = text_[i_];
-        if (c == '{') {
-            object(path);
-        } else if (c == '[') {
-            array(path);
-        } else if (c == '"') {
-            skip_string();
-        } else {
-            size_t start = i_;
-            while (i_ < text_.size() && !std::strchr(",]} \t\r\n", text_[i_])) ++i_;
-            if (overflow_offset_ == kNpos && (c == '-' || (c >= '0' && c <= '9'))) {
-                std::string num = text_.substr(start, i_ - start);
-                if (!std::isfinite(std::strtod(num.c_str(), nullptr))) {
-                    overflow_offset_ = start;
-                    overflow_path_ = path;
-                }
-            }
-        }
-    }
-    void object(const std::string& path) {
-        ++i_;
-        skip_ws();
-        if (i_ < text_.size() && text_[i_] == '}') {
-            ++i_;
-            return;
-        }
-        while (i_ < text_.size()) {
-            skip_ws();
-            size_t k = skip_string();
-            std::string key = json::parse(text_.substr(k, i_ - k)).get<std::string>();
-            std::string child = path.empty() ? key : path + "." + key;
-            auto [it, inserted] = index_.try_emplace(child);
-            if (!inserted && it->second.key != kNpos) {
-                int line, col;
-                lines_.locate(k, &line, &col);
-                throw Error(file_, line, col,
-                            "duplicate key \"" + key + "\"" +
-                                (path.empty() ? std::string(" at the top level") : " in " + path));
-            }
-            it->second.key = k;
-            skip_ws();
-            ++i_;  // ':'
-            skip_ws();
-            value(child);
-            skip_ws();
-            if (i_ < text_.size() && text_[i_++] == '}') return;
-        }
-    }
-    void array(const std::string& path) {
-        ++i_;
-        skip_ws();
-        if (i_ < text_.size() && text_[i_] == ']') {
-            ++i_;
-            return;
-        }
-        for (size_t n = 0; i_ < text_.size(); ++n) {
-            skip_ws();
-            value(path + "[" + std::to_string(n) + "]");
-            skip_ws();
-            if (i_ < text_.size() && text_[i_++] == ']') return;
-        }
-    }
-
-    const std::string& text_;
-    const std::string& file_;
-    const LineMap& lines_;
-    static constexpr int kMaxDepth = 256;
-    size_t i_ = 0;
-    int depth_ = 0;
-    std::unordered_map<std::string, Pos> index_;
-    size_t overflow_offset_ = kNpos;
-    std::string overflow_path_;
-};
-
+// Key paths as messages name them: `camera.fov`, `shapes[2]`.
 std::string member(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
 }
@@ -255,6 +58,30 @@ std::string element(const std::string& path, size_t i) {
     return path + "[" + std::to_string(i) + "]";
 }
 
+// Every kind of shape, in the order messages list them, with the keys it takes besides "type",
+// "material" and "transform".
+const std::vector<std::pair<std::string, std::vector<std::string>>>& shape_kinds() {
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> kKinds = {
+        {"mesh", {"file", "positions", "indices", "normals", "uvs"}},
+        {"sphere", {"center", "radius"}},
+        {"quad", {"center", "u", "v"}},
+        {"plane", {"point", "normal", "size"}},
+        {"box", {"min", "max"}},
+        {"cylinder", {"radius", "height"}},
+        {"cone", {"radius", "height"}},
+        {"paraboloid", {"radius", "height"}},
+        {"hyperboloid", {"radius", "waist", "height"}},
+        {"ellipsoid", {"radii"}},
+        {"disk", {"center", "normal", "radius", "inner_radius"}},
+        {"polygon", {"vertices"}},
+        {"bezier", {"file", "patches"}},
+        {"teapot", {}},
+        {"gltf", {"file"}}};
+    return kKinds;
+}
+
+// One scene text to a scene::Scene: typed accessors that check a value and fail with its
+// file:line:col, then one function per part of the format (render, materials, shapes, lights…).
 class SceneReader {
 public:
     SceneReader(const std::string& text, const std::string& file,
@@ -517,6 +344,15 @@ private:
         if (const json* v = get(j, "seed"))
             s.seed = static_cast<uint64_t>(
                 integer_in(*v, member(path, "seed"), 0, std::numeric_limits<int64_t>::max()));
+        read_local_settings(j, path);
+        read_whitted_settings(j, path);
+        if (const json* v = get(j, "path")) read_path_settings(*v, member(path, "path"));
+    }
+
+    // The keys of "render" for the local methods (OpenGL's state) and for the film's exposure
+    // and tone mapping.
+    void read_local_settings(const json& j, const std::string& path) {
+        scene::RenderSettings& s = scene_.settings;
         if (const json* v = get(j, "highlight"))
             s.highlight = one_of(*v, member(path, "highlight"), {"blinn-phong", "phong"}) == "phong"
                               ? scene::Highlight::kPhong
@@ -552,7 +388,11 @@ private:
         if (const json* v = get(j, "tonemap"))
             s.tonemap =
                 one_of(*v, member(path, "tonemap"), {"clamp", "reinhard", "aces", "filmic"});
-        scene::WhittedSettings& w = s.whitted;
+    }
+
+    // The keys of "render" for Whitted ray tracing.
+    void read_whitted_settings(const json& j, const std::string& path) {
+        scene::WhittedSettings& w = scene_.settings.whitted;
         if (const json* v = get(j, "max_depth"))
             w.max_depth = static_cast<int>(integer_in(*v, member(path, "max_depth"), 0, 64));
         if (const json* v = get(j, "min_contribution"))
@@ -582,7 +422,6 @@ private:
             w.aperture = non_negative(*v, member(path, "aperture"));
         if (const json* v = get(j, "focus_distance"))
             w.focus_distance = positive(*v, member(path, "focus_distance"));
-        if (const json* v = get(j, "path")) read_path_settings(*v, member(path, "path"));
     }
 
     void read_path_settings(const json& j, const std::string& path) {
@@ -637,79 +476,8 @@ private:
         const json& a = array(j, path);
         std::vector<std::pair<size_t, int>> backs;  // (array index, material), resolved at the end
         for (size_t i = 0; i < a.size(); ++i) {
-            const std::string p = element(path, i);
-            const json& m = a[i];
-            check_keys(m, p,
-                       {"name", "ka", "kd", "ks", "ke", "shininess", "alpha", "kr", "kt", "ior",
-                        "illum", "two_sided", "back", "diffuse_texture", "checker", "gloss",
-                        "model", "base_color", "metallic", "roughness", "eta", "k", "conductor",
-                        "transmission", "measured"});
-            scene::Material mat;
-            mat.name = string(require(m, p, "name"), member(p, "name"));
-            if (material_by_name_.count(mat.name)) {
-                fail(member(p, "name"), member(p, "name") + ": a material named \"" + mat.name +
-                                            "\" is already defined");
-            }
-            if (const json* v = get(m, "ka")) mat.ka = color(*v, member(p, "ka"));
-            if (const json* v = get(m, "kd")) mat.kd = color(*v, member(p, "kd"));
-            if (const json* v = get(m, "ks")) mat.ks = color(*v, member(p, "ks"));
-            if (const json* v = get(m, "ke")) mat.ke = color(*v, member(p, "ke"));
-            if (const json* v = get(m, "kr")) mat.kr = color(*v, member(p, "kr"));
-            if (const json* v = get(m, "kt")) mat.kt = color(*v, member(p, "kt"));
-            if (const json* v = get(m, "shininess"))
-                mat.shininess =
-                    number_in(*v, member(p, "shininess"), 0, 128, false, false, "[0, 128]");
-            if (const json* v = get(m, "alpha"))
-                mat.alpha = number_in(*v, member(p, "alpha"), 0, 1, false, false, "[0, 1]");
-            if (const json* v = get(m, "ior")) mat.ior = positive(*v, member(p, "ior"));
-            if (const json* v = get(m, "illum"))
-                mat.illum = static_cast<int>(integer_in(*v, member(p, "illum"), 0, 10));
-            if (const json* v = get(m, "two_sided"))
-                mat.two_sided = boolean(*v, member(p, "two_sided"));
-            if (get(m, "back")) backs.emplace_back(i, static_cast<int>(scene_.materials.size()));
-            if (const json* v = get(m, "diffuse_texture")) {
-                std::string tp = member(p, "diffuse_texture");
-                std::string rel = string(*v, tp);
-                std::string full = resolve(rel);
-                if (!is_file(full)) fail(tp, tp + ": texture file \"" + full + "\" not found");
-                try {
-                    mat.diffuse_texture = add_texture(scene_, full);
-                } catch (const std::exception& e) {
-                    fail(tp, tp + ": cannot read texture \"" + full + "\": " + e.what());
-                }
-            }
-            if (const json* v = get(m, "gloss"))
-                mat.gloss = number_in(*v, member(p, "gloss"), 0, 1e6, false, false, "[0, 1e6]");
-            read_physical_material(m, p, &mat);
-            if (const json* v = get(m, "checker")) {
-                std::string cp = member(p, "checker");
-                if (get(m, "diffuse_texture"))
-                    fail_key(cp, cp + ": give either checker or diffuse_texture, not both");
-                check_keys(*v, cp, {"colors", "scale"});
-                mat.has_checker = true;
-                if (const json* c = get(*v, "colors")) {
-                    std::string colp = member(cp, "colors");
-                    if (!c->is_array() || c->size() != 2)
-                        fail(colp, colp + " must be an array of 2 colours, got " + source(colp, *c));
-                    mat.checker.a = color((*c)[0], element(colp, 0));
-                    mat.checker.b = color((*c)[1], element(colp, 1));
-                }
-                if (const json* sc = get(*v, "scale")) {
-                    std::string sp = member(cp, "scale");
-                    if (sc->is_number()) {
-                        float f = positive(*sc, sp);
-                        mat.checker.scale = {f, f};
-                    } else {
-                        if (!sc->is_array() || sc->size() != 2)
-                            fail(sp, sp + " must be a number or [su, sv], got " + source(sp, *sc));
-                        mat.checker.scale = {positive((*sc)[0], element(sp, 0)),
-                                             positive((*sc)[1], element(sp, 1))};
-                    }
-                    if (mat.checker.scale.x > 1024 || mat.checker.scale.y > 1024)
-                        fail(sp, sp + " must be at most 1024 squares per texture unit");
-                }
-                mat.diffuse_texture = bake_checker(mat.checker);
-            }
+            scene::Material mat = read_material(a[i], element(path, i));
+            if (get(a[i], "back")) backs.emplace_back(i, static_cast<int>(scene_.materials.size()));
             material_by_name_[mat.name] = static_cast<int>(scene_.materials.size());
             scene_.materials.push_back(std::move(mat));
         }
@@ -717,6 +485,89 @@ private:
             scene_.materials[index].back =
                 material_ref(a[i][std::string("back")], member(element(path, i), "back"));
         }
+    }
+
+    // One element of "materials" (its "back" is resolved once all are read).
+    scene::Material read_material(const json& m, const std::string& p) {
+        check_keys(m, p,
+                   {"name", "ka", "kd", "ks", "ke", "shininess", "alpha", "kr", "kt", "ior",
+                    "illum", "two_sided", "back", "diffuse_texture", "checker", "gloss", "model",
+                    "base_color", "metallic", "roughness", "eta", "k", "conductor",
+                    "transmission", "measured"});
+        scene::Material mat;
+        mat.name = string(require(m, p, "name"), member(p, "name"));
+        if (material_by_name_.count(mat.name)) {
+            fail(member(p, "name"), member(p, "name") + ": a material named \"" + mat.name +
+                                        "\" is already defined");
+        }
+        if (const json* v = get(m, "ka")) mat.ka = color(*v, member(p, "ka"));
+        if (const json* v = get(m, "kd")) mat.kd = color(*v, member(p, "kd"));
+        if (const json* v = get(m, "ks")) mat.ks = color(*v, member(p, "ks"));
+        if (const json* v = get(m, "ke")) mat.ke = color(*v, member(p, "ke"));
+        if (const json* v = get(m, "kr")) mat.kr = color(*v, member(p, "kr"));
+        if (const json* v = get(m, "kt")) mat.kt = color(*v, member(p, "kt"));
+        if (const json* v = get(m, "shininess"))
+            mat.shininess = number_in(*v, member(p, "shininess"), 0, 128, false, false, "[0, 128]");
+        if (const json* v = get(m, "alpha"))
+            mat.alpha = number_in(*v, member(p, "alpha"), 0, 1, false, false, "[0, 1]");
+        if (const json* v = get(m, "ior")) mat.ior = positive(*v, member(p, "ior"));
+        if (const json* v = get(m, "illum"))
+            mat.illum = static_cast<int>(integer_in(*v, member(p, "illum"), 0, 10));
+        if (const json* v = get(m, "two_sided")) mat.two_sided = boolean(*v, member(p, "two_sided"));
+        if (const json* v = get(m, "diffuse_texture"))
+            mat.diffuse_texture = read_texture(*v, member(p, "diffuse_texture"));
+        if (const json* v = get(m, "gloss"))
+            mat.gloss = number_in(*v, member(p, "gloss"), 0, 1e6, false, false, "[0, 1e6]");
+        read_physical_material(m, p, &mat);
+        if (const json* v = get(m, "checker")) {
+            std::string cp = member(p, "checker");
+            if (get(m, "diffuse_texture"))
+                fail_key(cp, cp + ": give either checker or diffuse_texture, not both");
+            mat.has_checker = true;
+            mat.checker = read_checker(*v, cp);
+            scene_.textures.push_back(bake_checker(mat.checker));
+            mat.diffuse_texture = static_cast<int>(scene_.textures.size()) - 1;
+        }
+        return mat;
+    }
+
+    // A texture file named relative to the scene file, added to the scene; returns its index.
+    int read_texture(const json& v, const std::string& tp) {
+        std::string full = resolve(string(v, tp));
+        if (!is_file(full)) fail(tp, tp + ": texture file \"" + full + "\" not found");
+        try {
+            return add_texture(scene_, full);
+        } catch (const std::exception& e) {
+            fail(tp, tp + ": cannot read texture \"" + full + "\": " + e.what());
+        }
+    }
+
+    // "checker": {"colors": [a, b], "scale": s or [su, sv]} (scene::Checker).
+    scene::Checker read_checker(const json& j, const std::string& cp) {
+        check_keys(j, cp, {"colors", "scale"});
+        scene::Checker checker;
+        if (const json* c = get(j, "colors")) {
+            std::string colp = member(cp, "colors");
+            if (!c->is_array() || c->size() != 2)
+                fail(colp, colp + " must be an array of 2 colours, got " + source(colp, *c));
+            checker.a = color((*c)[0], element(colp, 0));
+            checker.b = color((*c)[1], element(colp, 1));
+        }
+        if (const json* sc = get(j, "scale")) {
+            std::string sp = member(cp, "scale");
+            if (sc->is_number()) {
+                float f = positive(*sc, sp);
+                checker.scale = {f, f};
+            } else {
+                if (!sc->is_array() || sc->size() != 2)
+                    fail(sp, sp + " must be a number or [su, sv], got " + source(sp, *sc));
+                checker.scale = {positive((*sc)[0], element(sp, 0)),
+                                 positive((*sc)[1], element(sp, 1))};
+            }
+            if (checker.scale.x > 1024 || checker.scale.y > 1024)
+                fail(sp, sp + " must be at most 1024 squares per texture unit");
+        }
+        return checker;
     }
 
     // The physical face of a material (scene.h, BsdfModel; the path tracer's trace/bsdf/).
@@ -747,21 +598,7 @@ private:
             mat->transmission =
                 number_in(*v, member(p, "transmission"), 0, 1, false, false, "[0, 1]");
         }
-        if (const json* v = get(m, "conductor")) {
-            const std::string cp = member(p, "conductor");
-            if (get(m, "eta") || get(m, "k"))
-                fail_key(cp, cp + ": give either a conductor preset or eta and k, not both");
-            const std::string name = string(*v, cp);
-            const scene::ConductorPreset* preset = scene::conductor_preset(name);
-            if (!preset) {
-                const std::vector<std::string> names = {"gold", "copper", "silver", "aluminium"};
-                fail(cp, cp + " must be one of " + join(names) + ", got \"" + name + "\"" +
-                             did_you_mean(name, names));
-            }
-            mat->eta = preset->eta;
-            mat->k = preset->k;
-            if (!get(m, "model")) mat->model = scene::BsdfModel::kConductor;
-        }
+        if (const json* v = get(m, "conductor")) read_conductor(m, *v, member(p, "conductor"), mat);
         if (const json* v = get(m, "eta")) {
             const std::string ep = member(p, "eta");
             if (v->is_number()) {
@@ -774,46 +611,42 @@ private:
             }
         }
         if (const json* v = get(m, "k")) mat->k = color(*v, member(p, "k"));
-        if (const json* v = get(m, "measured")) {
-            const std::string mp = member(p, "measured");
-            const std::string full = resolve(string(*v, mp));
-            if (!is_file(full)) fail(mp, mp + ": measured BRDF file \"" + full + "\" not found");
-            mat->measured = full;
-            mat->measured_brdf = -1;
-            for (size_t t = 0; t < scene_.measured_brdfs.size(); ++t)
-                if (scene_.measured_brdfs[t].path == full) mat->measured_brdf = int(t);
-            if (mat->measured_brdf < 0) {
-                mat->measured_brdf = int(scene_.measured_brdfs.size());
-                scene_.measured_brdfs.push_back(read_merl(full));
-            }
-            if (!get(m, "model")) mat->model = scene::BsdfModel::kMeasured;
-        }
+        if (const json* v = get(m, "measured")) read_measured(m, *v, member(p, "measured"), mat);
         if (mat->model == scene::BsdfModel::kMeasured && mat->measured.empty())
             fail_key(member(p, "model"), p + ": model \"measured\" needs a \"measured\" file");
     }
 
-    // The checkerboard as an image over uv [0,1]² for the rasterizer (16 texels per square, at
-    // most 4096 a side); the ray tracers evaluate scene::checker_color exactly instead.
-    int bake_checker(const scene::Checker& c) {
-        scene::Texture t;
-        t.path = "<checker>";
-        t.width = std::clamp(int(std::ceil(c.scale.x * 16)), 16, 4096);
-        t.height = std::clamp(int(std::ceil(c.scale.y * 16)), 16, 4096);
-        t.rgba.resize(size_t(t.width) * t.height * 4);
-        for (int y = 0; y < t.height; ++y) {
-            for (int x = 0; x < t.width; ++x) {
-                // Row 0 is the top of the image: v = 1 there.
-                Vec2f uv{(float(x) + 0.5f) / float(t.width), 1 - (float(y) + 0.5f) / float(t.height)};
-                Vec3f col = scene::checker_color(c, uv);
-                float* px = &t.rgba[(size_t(y) * t.width + x) * 4];
-                px[0] = col.x;
-                px[1] = col.y;
-                px[2] = col.z;
-                px[3] = 1;
-            }
+    // "conductor": a preset name (scene/conductors.h) for eta and k; implies model "conductor".
+    void read_conductor(const json& m, const json& v, const std::string& cp,
+                        scene::Material* mat) const {
+        if (get(m, "eta") || get(m, "k"))
+            fail_key(cp, cp + ": give either a conductor preset or eta and k, not both");
+        const std::string name = string(v, cp);
+        const scene::ConductorPreset* preset = scene::conductor_preset(name);
+        if (!preset) {
+            const std::vector<std::string> names = {"gold", "copper", "silver", "aluminium"};
+            fail(cp, cp + " must be one of " + join(names) + ", got \"" + name + "\"" +
+                         did_you_mean(name, names));
         }
-        scene_.textures.push_back(std::move(t));
-        return static_cast<int>(scene_.textures.size()) - 1;
+        mat->eta = preset->eta;
+        mat->k = preset->k;
+        if (!get(m, "model")) mat->model = scene::BsdfModel::kConductor;
+    }
+
+    // "measured": a MERL file, read once per scene however many materials name it; implies model
+    // "measured".
+    void read_measured(const json& m, const json& v, const std::string& mp, scene::Material* mat) {
+        const std::string full = resolve(string(v, mp));
+        if (!is_file(full)) fail(mp, mp + ": measured BRDF file \"" + full + "\" not found");
+        mat->measured = full;
+        mat->measured_brdf = -1;
+        for (size_t t = 0; t < scene_.measured_brdfs.size(); ++t)
+            if (scene_.measured_brdfs[t].path == full) mat->measured_brdf = int(t);
+        if (mat->measured_brdf < 0) {
+            mat->measured_brdf = int(scene_.measured_brdfs.size());
+            scene_.measured_brdfs.push_back(read_merl(full));
+        }
+        if (!get(m, "model")) mat->model = scene::BsdfModel::kMeasured;
     }
 
     int material_ref(const json& v, const std::string& path) {
@@ -885,28 +718,12 @@ private:
 
     void read_shape(const json& j, const std::string& path) {
         if (!j.is_object()) fail(path, path + " must be an object");
-        const std::string type = one_of(require(j, path, "type"), member(path, "type"),
-                                        {"mesh", "sphere", "quad", "plane", "box", "cylinder",
-                                         "cone", "paraboloid", "hyperboloid", "ellipsoid", "disk",
-                                         "polygon", "bezier", "teapot", "gltf"});
+        std::vector<std::string> kinds;
+        for (const auto& [kind, keys] : shape_kinds()) kinds.push_back(kind);
+        const std::string type = one_of(require(j, path, "type"), member(path, "type"), kinds);
         std::vector<std::string> keys = {"type", "material", "transform"};
-        const std::map<std::string, std::vector<std::string>> extra = {
-            {"mesh", {"file", "positions", "indices", "normals", "uvs"}},
-            {"sphere", {"center", "radius"}},
-            {"quad", {"center", "u", "v"}},
-            {"plane", {"point", "normal", "size"}},
-            {"box", {"min", "max"}},
-            {"cylinder", {"radius", "height"}},
-            {"cone", {"radius", "height"}},
-            {"paraboloid", {"radius", "height"}},
-            {"hyperboloid", {"radius", "waist", "height"}},
-            {"ellipsoid", {"radii"}},
-            {"disk", {"center", "normal", "radius", "inner_radius"}},
-            {"polygon", {"vertices"}},
-            {"bezier", {"file", "patches"}},
-            {"teapot", {}},
-            {"gltf", {"file"}}};
-        for (const std::string& k : extra.at(type)) keys.push_back(k);
+        for (const auto& [kind, extra] : shape_kinds())
+            if (kind == type) keys.insert(keys.end(), extra.begin(), extra.end());
         check_keys(j, path, keys);
 
         scene::Shape s;
@@ -921,148 +738,194 @@ private:
             return;
         }
         if (type == "gltf") {
-            // The model's default scene under this transform; its lights come along, its
-            // cameras do not (the scene has its own).
-            std::string fp = member(path, "file");
-            std::string full = resolve(string(require(j, path, "file"), fp));
-            if (!is_file(full)) fail(fp, fp + ": glTF file \"" + full + "\" not found");
-            add_gltf(scene_, full, s.world_from_object, material);
+            read_gltf_shape(j, path, s, material);
             return;
         }
         s.material = material >= 0 ? material : default_material();
         if (type == "sphere") {
-            s.type = scene::ShapeType::kSphere;
-            if (const json* v = get(j, "center")) s.center = vec3(*v, member(path, "center"));
-            if (const json* v = get(j, "radius")) s.radius = positive(*v, member(path, "radius"));
+            read_sphere(j, path, &s);
         } else if (type == "quad") {
-            s.type = scene::ShapeType::kQuad;
-            if (const json* v = get(j, "center")) s.center = vec3(*v, member(path, "center"));
-            if (const json* v = get(j, "u")) s.u = direction(*v, member(path, "u"));
-            if (const json* v = get(j, "v")) s.v = direction(*v, member(path, "v"));
-            if (!(length(cross(s.u, s.v)) > 0)) fail(path, path + ": u and v must not be parallel");
+            read_quad(j, path, &s);
         } else if (type == "plane") {
-            s.type = scene::ShapeType::kQuad;
-            Vec3f point{0, 0, 0}, n{0, 1, 0};
-            float w = 1, h = 1;
-            if (const json* v = get(j, "point")) point = vec3(*v, member(path, "point"));
-            if (const json* v = get(j, "normal"))
-                n = normalize(direction(*v, member(path, "normal")));
-            if (const json* v = get(j, "size")) {
-                std::string sp = member(path, "size");
-                if (v->is_number()) {
-                    w = h = positive(*v, sp);
-                } else {
-                    if (!v->is_array() || v->size() != 2)
-                        fail(sp,
-                             sp + " must be a number or [width, height], got " + source(sp, *v));
-                    w = positive((*v)[0], element(sp, 0));
-                    h = positive((*v)[1], element(sp, 1));
-                }
-            }
-            // u ⊥ n with v = n × u, so u × v = n: the quad faces along the normal.
-            Vec3f u = std::abs(n.y) < 0.999f ? normalize(cross(Vec3f{0, 1, 0}, n))
-                                             : normalize(cross(n, Vec3f{0, 0, 1}));
-            Vec3f v = cross(n, u);
-            s.center = point;
-            s.u = u * w;
-            s.v = v * h;
-        } else if (type == "cylinder" || type == "cone" || type == "paraboloid" ||
-                   type == "hyperboloid") {
-            s.type = scene::ShapeType::kQuadric;
-            s.quadric = type == "cylinder"     ? scene::QuadricType::kCylinder
-                        : type == "cone"       ? scene::QuadricType::kCone
-                        : type == "paraboloid" ? scene::QuadricType::kParaboloid
-                                               : scene::QuadricType::kHyperboloid;
-            if (const json* v = get(j, "radius")) s.radius = positive(*v, member(path, "radius"));
-            if (const json* v = get(j, "height")) s.height = positive(*v, member(path, "height"));
-            if (s.quadric == scene::QuadricType::kHyperboloid) {
-                s.waist = s.radius * 0.5f;
-                if (const json* v = get(j, "waist")) {
-                    std::string wp = member(path, "waist");
-                    s.waist = positive(*v, wp);
-                    if (!(s.waist < s.radius))
-                        fail(wp, wp + " must be less than radius (" + std::to_string(s.radius) +
-                                     "), got " + source(wp, *v));
-                }
-            }
+            read_plane(j, path, &s);
+        } else if (type == "box") {
+            read_box(j, path, &s);
         } else if (type == "ellipsoid") {
-            s.type = scene::ShapeType::kQuadric;
-            s.quadric = scene::QuadricType::kEllipsoid;
-            if (const json* v = get(j, "radii")) {
-                std::string rp = member(path, "radii");
-                if (v->is_number()) {
-                    s.radii = Vec3f(positive(*v, rp));
-                } else {
-                    s.radii = vec3(*v, rp);
-                    for (int k = 0; k < 3; ++k)
-                        if (!(s.radii[k] > 0))
-                            fail(element(rp, k), element(rp, k) + " must be a number > 0, got " +
-                                                     source(element(rp, k), (*v)[k]));
-                }
-            }
+            read_ellipsoid(j, path, &s);
         } else if (type == "disk") {
-            s.type = scene::ShapeType::kDisk;
-            if (const json* v = get(j, "center")) s.center = vec3(*v, member(path, "center"));
-            if (const json* v = get(j, "normal"))
-                s.normal = normalize(direction(*v, member(path, "normal")));
-            if (const json* v = get(j, "radius")) s.radius = positive(*v, member(path, "radius"));
-            if (const json* v = get(j, "inner_radius")) {
-                std::string ip = member(path, "inner_radius");
-                s.inner_radius = non_negative(*v, ip);
-                if (!(s.inner_radius < s.radius))
-                    fail(ip, ip + " must be less than radius, got " + source(ip, *v));
-            }
+            read_disk(j, path, &s);
         } else if (type == "polygon") {
-            s.type = scene::ShapeType::kPolygon;
-            const std::string vp = member(path, "vertices");
-            const json& va = array(require(j, path, "vertices"), vp);
-            if (va.size() < 3)
-                fail(vp, vp + " must hold at least 3 vertices, got " + std::to_string(va.size()));
-            for (size_t i = 0; i < va.size(); ++i) s.points.push_back(vec3(va[i], element(vp, i)));
-            check_polygon(s.points, vp);
+            read_polygon(j, path, &s);
         } else if (type == "bezier") {
-            s.type = scene::ShapeType::kBezier;
-            const json* file = get(j, "file");
-            const json* patches = get(j, "patches");
-            if ((file != nullptr) == (patches != nullptr))
-                fail(path, path + ": a bezier shape needs either \"file\" or \"patches\" (and not "
-                                  "both)");
-            if (file) {
-                std::string fp = member(path, "file");
-                std::string full = resolve(string(*file, fp));
-                if (!is_file(full)) fail(fp, fp + ": patch file \"" + full + "\" not found");
-                s.points = read_newell_patches(full);
-            } else {
-                const std::string pp = member(path, "patches");
-                const json& pa = array(*patches, pp);
-                if (pa.empty()) fail(pp, pp + " must hold at least one patch");
-                for (size_t i = 0; i < pa.size(); ++i) {
-                    const std::string ep = element(pp, i);
-                    const json& cp = array(pa[i], ep);
-                    if (cp.size() != 16)
-                        fail(ep, ep + " must hold 16 control points (4 rows of 4), got " +
-                                     std::to_string(cp.size()));
-                    for (size_t k = 0; k < 16; ++k) s.points.push_back(vec3(cp[k], element(ep, k)));
-                }
-            }
+            read_bezier(j, path, &s);
         } else if (type == "teapot") {
-            // Newell's teapot, z up, about 3 units across (scene/teapot_data.h).
-            s.type = scene::ShapeType::kBezier;
-            for (int i = 0; i < scene::teapot::kPatchCount; ++i)
-                for (int k = 0; k < 16; ++k) {
-                    const float* v = scene::teapot::kVertices[scene::teapot::kPatches[i][k] - 1];
-                    s.points.push_back({v[0], v[1], v[2]});
-                }
+            read_teapot(&s);
         } else {
-            s.type = scene::ShapeType::kBox;
-            if (const json* v = get(j, "min")) s.box_min = vec3(*v, member(path, "min"));
-            if (const json* v = get(j, "max")) s.box_max = vec3(*v, member(path, "max"));
-            for (int k = 0; k < 3; ++k)
-                if (!(s.box_min[k] < s.box_max[k]))
-                    fail(member(path, "max"),
-                         member(path, "max") + " must be greater than min in every coordinate");
+            read_quadric(j, path, type, &s);
         }
         scene_.shapes.push_back(s);
+    }
+
+    // The model's default scene under this transform; its lights come along, its cameras do not
+    // (the scene has its own).
+    void read_gltf_shape(const json& j, const std::string& path, const scene::Shape& s,
+                         int material) {
+        std::string fp = member(path, "file");
+        std::string full = resolve(string(require(j, path, "file"), fp));
+        if (!is_file(full)) fail(fp, fp + ": glTF file \"" + full + "\" not found");
+        add_gltf(scene_, full, s.world_from_object, material);
+    }
+
+    void read_sphere(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kSphere;
+        if (const json* v = get(j, "center")) s->center = vec3(*v, member(path, "center"));
+        if (const json* v = get(j, "radius")) s->radius = positive(*v, member(path, "radius"));
+    }
+
+    void read_quad(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kQuad;
+        if (const json* v = get(j, "center")) s->center = vec3(*v, member(path, "center"));
+        if (const json* v = get(j, "u")) s->u = direction(*v, member(path, "u"));
+        if (const json* v = get(j, "v")) s->v = direction(*v, member(path, "v"));
+        if (!(length(cross(s->u, s->v)) > 0)) fail(path, path + ": u and v must not be parallel");
+    }
+
+    // A plane is a quad given by a point, a normal and a size.
+    void read_plane(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kQuad;
+        Vec3f point{0, 0, 0}, n{0, 1, 0};
+        float w = 1, h = 1;
+        if (const json* v = get(j, "point")) point = vec3(*v, member(path, "point"));
+        if (const json* v = get(j, "normal")) n = normalize(direction(*v, member(path, "normal")));
+        if (const json* v = get(j, "size")) {
+            std::string sp = member(path, "size");
+            if (v->is_number()) {
+                w = h = positive(*v, sp);
+            } else {
+                if (!v->is_array() || v->size() != 2)
+                    fail(sp, sp + " must be a number or [width, height], got " + source(sp, *v));
+                w = positive((*v)[0], element(sp, 0));
+                h = positive((*v)[1], element(sp, 1));
+            }
+        }
+        // u ⊥ n with v = n × u, so u × v = n: the quad faces along the normal.
+        Vec3f u = std::abs(n.y) < 0.999f ? normalize(cross(Vec3f{0, 1, 0}, n))
+                                         : normalize(cross(n, Vec3f{0, 0, 1}));
+        Vec3f v = cross(n, u);
+        s->center = point;
+        s->u = u * w;
+        s->v = v * h;
+    }
+
+    // Cylinder, cone, paraboloid and hyperboloid.
+    void read_quadric(const json& j, const std::string& path, const std::string& type,
+                      scene::Shape* s) {
+        s->type = scene::ShapeType::kQuadric;
+        s->quadric = type == "cylinder"     ? scene::QuadricType::kCylinder
+                     : type == "cone"       ? scene::QuadricType::kCone
+                     : type == "paraboloid" ? scene::QuadricType::kParaboloid
+                                            : scene::QuadricType::kHyperboloid;
+        if (const json* v = get(j, "radius")) s->radius = positive(*v, member(path, "radius"));
+        if (const json* v = get(j, "height")) s->height = positive(*v, member(path, "height"));
+        if (s->quadric == scene::QuadricType::kHyperboloid) {
+            s->waist = s->radius * 0.5f;
+            if (const json* v = get(j, "waist")) {
+                std::string wp = member(path, "waist");
+                s->waist = positive(*v, wp);
+                if (!(s->waist < s->radius))
+                    fail(wp, wp + " must be less than radius (" + std::to_string(s->radius) +
+                                 "), got " + source(wp, *v));
+            }
+        }
+    }
+
+    void read_ellipsoid(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kQuadric;
+        s->quadric = scene::QuadricType::kEllipsoid;
+        if (const json* v = get(j, "radii")) {
+            std::string rp = member(path, "radii");
+            if (v->is_number()) {
+                s->radii = Vec3f(positive(*v, rp));
+            } else {
+                s->radii = vec3(*v, rp);
+                for (int k = 0; k < 3; ++k)
+                    if (!(s->radii[k] > 0))
+                        fail(element(rp, k), element(rp, k) + " must be a number > 0, got " +
+                                                 source(element(rp, k), (*v)[k]));
+            }
+        }
+    }
+
+    void read_disk(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kDisk;
+        if (const json* v = get(j, "center")) s->center = vec3(*v, member(path, "center"));
+        if (const json* v = get(j, "normal"))
+            s->normal = normalize(direction(*v, member(path, "normal")));
+        if (const json* v = get(j, "radius")) s->radius = positive(*v, member(path, "radius"));
+        if (const json* v = get(j, "inner_radius")) {
+            std::string ip = member(path, "inner_radius");
+            s->inner_radius = non_negative(*v, ip);
+            if (!(s->inner_radius < s->radius))
+                fail(ip, ip + " must be less than radius, got " + source(ip, *v));
+        }
+    }
+
+    void read_polygon(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kPolygon;
+        const std::string vp = member(path, "vertices");
+        const json& va = array(require(j, path, "vertices"), vp);
+        if (va.size() < 3)
+            fail(vp, vp + " must hold at least 3 vertices, got " + std::to_string(va.size()));
+        for (size_t i = 0; i < va.size(); ++i) s->points.push_back(vec3(va[i], element(vp, i)));
+        check_polygon(s->points, vp);
+    }
+
+    // Bézier patches from a Newell patch file (io/patch_file.h) or inline, 16 points per patch.
+    void read_bezier(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kBezier;
+        const json* file = get(j, "file");
+        const json* patches = get(j, "patches");
+        if ((file != nullptr) == (patches != nullptr))
+            fail(path, path + ": a bezier shape needs either \"file\" or \"patches\" (and not "
+                              "both)");
+        if (file) {
+            std::string fp = member(path, "file");
+            std::string full = resolve(string(*file, fp));
+            if (!is_file(full)) fail(fp, fp + ": patch file \"" + full + "\" not found");
+            s->points = read_newell_patches(full);
+            return;
+        }
+        const std::string pp = member(path, "patches");
+        const json& pa = array(*patches, pp);
+        if (pa.empty()) fail(pp, pp + " must hold at least one patch");
+        for (size_t i = 0; i < pa.size(); ++i) {
+            const std::string ep = element(pp, i);
+            const json& cp = array(pa[i], ep);
+            if (cp.size() != 16)
+                fail(ep, ep + " must hold 16 control points (4 rows of 4), got " +
+                             std::to_string(cp.size()));
+            for (size_t k = 0; k < 16; ++k) s->points.push_back(vec3(cp[k], element(ep, k)));
+        }
+    }
+
+    // Newell's teapot, z up, about 3 units across (scene/teapot_data.h).
+    static void read_teapot(scene::Shape* s) {
+        s->type = scene::ShapeType::kBezier;
+        for (int i = 0; i < scene::teapot::kPatchCount; ++i)
+            for (int k = 0; k < 16; ++k) {
+                const float* v = scene::teapot::kVertices[scene::teapot::kPatches[i][k] - 1];
+                s->points.push_back({v[0], v[1], v[2]});
+            }
+    }
+
+    void read_box(const json& j, const std::string& path, scene::Shape* s) {
+        s->type = scene::ShapeType::kBox;
+        if (const json* v = get(j, "min")) s->box_min = vec3(*v, member(path, "min"));
+        if (const json* v = get(j, "max")) s->box_max = vec3(*v, member(path, "max"));
+        for (int k = 0; k < 3; ++k)
+            if (!(s->box_min[k] < s->box_max[k]))
+                fail(member(path, "max"),
+                     member(path, "max") + " must be greater than min in every coordinate");
     }
 
     // Planar within a small tolerance of the polygon's size, and not of zero area.
@@ -1096,96 +959,52 @@ private:
                  element(path, worst) + " is not in the plane of the polygon");
     }
 
-    // Newell's patch format (the Utah teapot's): the patch count, then per patch 16 1-based
-    // control-point indices, then the vertex count, then x, y, z per vertex; numbers separated
-    // by commas and/or white space.
-    std::vector<Vec3f> read_newell_patches(const std::string& full) const {
-        std::ifstream in(full, std::ios::binary);
-        if (!in) throw Error(full, 0, 0, "cannot open patch file");
-        struct Token {
-            double v;
-            int line;
-        };
-        std::vector<Token> tok;
-        std::string line;
-        for (int ln = 1; std::getline(in, line); ++ln) {
-            for (char& c : line)
-                if (c == ',') c = ' ';
-            std::istringstream ls(line);
-            std::string w;
-            while (ls >> w) {
-                char* end = nullptr;
-                double d = std::strtod(w.c_str(), &end);
-                if (end == w.c_str() || *end != 0 || !std::isfinite(d))
-                    throw Error(full, ln, 0, "expected a number, got \"" + w + "\"");
-                tok.push_back({d, ln});
-            }
-        }
-        size_t i = 0;
-        auto next = [&](const char* what) -> const Token& {
-            if (i >= tok.size())
-                throw Error(full, tok.empty() ? 0 : tok.back().line, 0,
-                            std::string("unexpected end of file, expected ") + what);
-            return tok[i++];
-        };
-        auto count = [&](const char* what, double hi) {
-            const Token& t = next(what);
-            if (t.v != std::floor(t.v) || t.v < 1 || t.v > hi)
-                throw Error(full, t.line, 0, std::string(what) + " must be an integer in [1, " +
-                                                 std::to_string(int64_t(hi)) + "]");
-            return int64_t(t.v);
-        };
-        const int64_t np = count("a patch count", 1e6);
-        std::vector<std::pair<int64_t, int>> idx;
-        for (int64_t k = 0; k < np * 16; ++k) {
-            const Token& t = next("a control-point index");
-            if (t.v != std::floor(t.v) || t.v < 1)
-                throw Error(full, t.line, 0, "control-point indices must be integers >= 1");
-            idx.emplace_back(int64_t(t.v), t.line);
-        }
-        const int64_t nv = count("a vertex count", 1e7);
-        std::vector<Vec3f> verts;
-        for (int64_t k = 0; k < nv; ++k) {
-            Vec3f p;
-            for (int c = 0; c < 3; ++c) p[c] = float(next("a vertex coordinate").v);
-            verts.push_back(p);
-        }
-        std::vector<Vec3f> points;
-        for (auto [k, ln] : idx) {
-            if (k > nv)
-                throw Error(full, ln, 0, "control-point index " + std::to_string(k) +
-                                             " is out of range (" + std::to_string(nv) +
-                                             " vertices)");
-            points.push_back(verts[size_t(k - 1)]);
-        }
-        return points;
-    }
-
     void read_mesh_shape(const json& j, const std::string& path, scene::Shape s, int material) {
         const json* file = get(j, "file");
         const json* positions = get(j, "positions");
         if ((file != nullptr) == (positions != nullptr))
             fail(path, path + ": a mesh needs either \"file\" or \"positions\" (and not both)");
         if (file) {
-            for (const char* k : {"indices", "normals", "uvs"})
-                if (get(j, k))
-                    fail_key(member(path, k),
-                             member(path, k) + " is only for inline meshes (with \"positions\")");
-            std::string fp = member(path, "file");
-            std::string full = resolve(string(*file, fp));
-            if (!is_file(full)) fail(fp, fp + ": OBJ file \"" + full + "\" not found");
-            std::string ext = fs::path(full).extension().string();
-            std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-            if (ext != ".obj")
-                fail(fp, fp + ": only .obj meshes are supported, got \"" + full + "\"");
-            ObjModel model = read_obj(full);
-            add_obj(scene_, model, s.world_from_object, material);
+            read_obj_shape(j, *file, path, s, material);
             return;
         }
+        scene::Mesh mesh = read_inline_mesh(j, *positions, path);
+        scene::RepairReport r = scene::repair_mesh(mesh);
+        if (r.degenerate_triangles > 0 || r.bad_normals > 0) {
+            warn(where(path) + path + ": removed " + std::to_string(r.degenerate_triangles) +
+                 " degenerate triangle(s), replaced " + std::to_string(r.bad_normals) +
+                 " bad normal(s)");
+        }
+        s.type = scene::ShapeType::kMesh;
+        s.mesh = static_cast<int>(scene_.meshes.size());
+        s.material = material >= 0 ? material : default_material();
+        scene_.meshes.push_back(std::move(mesh));
+        scene_.shapes.push_back(s);
+    }
+
+    // A mesh from an OBJ file (io/obj.h), under the shape's transform.
+    void read_obj_shape(const json& j, const json& file, const std::string& path,
+                        const scene::Shape& s, int material) {
+        for (const char* k : {"indices", "normals", "uvs"})
+            if (get(j, k))
+                fail_key(member(path, k),
+                         member(path, k) + " is only for inline meshes (with \"positions\")");
+        std::string fp = member(path, "file");
+        std::string full = resolve(string(file, fp));
+        if (!is_file(full)) fail(fp, fp + ": OBJ file \"" + full + "\" not found");
+        std::string ext = fs::path(full).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+        if (ext != ".obj") fail(fp, fp + ": only .obj meshes are supported, got \"" + full + "\"");
+        ObjModel model = read_obj(full);
+        add_obj(scene_, model, s.world_from_object, material);
+    }
+
+    // "positions", "indices" and the optional "normals" and "uvs" of an inline mesh, unrepaired.
+    scene::Mesh read_inline_mesh(const json& j, const json& positions, const std::string& path) {
         scene::Mesh mesh;
         mesh.name = path;
         const std::string pp = member(path, "positions");
-        const json& pa = array(*positions, pp);
+        const json& pa = array(positions, pp);
         for (size_t i = 0; i < pa.size(); ++i)
             mesh.positions.push_back(vec3(pa[i], element(pp, i)));
         const std::string ip = member(path, "indices");
@@ -1217,17 +1036,7 @@ private:
                              std::to_string(ua.size()));
             for (size_t i = 0; i < ua.size(); ++i) mesh.uvs.push_back(vec2(ua[i], element(up, i)));
         }
-        scene::RepairReport r = scene::repair_mesh(mesh);
-        if (r.degenerate_triangles > 0 || r.bad_normals > 0) {
-            warn(where(path) + path + ": removed " + std::to_string(r.degenerate_triangles) +
-                 " degenerate triangle(s), replaced " + std::to_string(r.bad_normals) +
-                 " bad normal(s)");
-        }
-        s.type = scene::ShapeType::kMesh;
-        s.mesh = static_cast<int>(scene_.meshes.size());
-        s.material = material >= 0 ? material : default_material();
-        scene_.meshes.push_back(std::move(mesh));
-        scene_.shapes.push_back(s);
+        return mesh;
     }
 
     void read_light(const json& j, const std::string& path, size_t index) {
@@ -1250,19 +1059,7 @@ private:
                  : type == "spot"        ? scene::LightType::kSpot
                                          : scene::LightType::kArea;
         if (const json* v = get(j, "ambient")) l.ambient = color(*v, member(path, "ambient"));
-        const json* c = get(j, "color");
-        const json* in = get(j, "intensity");
-        if (c || in) {
-            for (const char* k : {"diffuse", "specular"})
-                if (get(j, k))
-                    fail_key(member(path, k),
-                             member(path, k) + ": give either color/intensity or diffuse/specular");
-            Vec3f col = c ? color(*c, member(path, "color")) : Vec3f(1);
-            float inten = in ? non_negative(*in, member(path, "intensity")) : 1.0f;
-            l.diffuse = l.specular = col * inten;
-        }
-        if (const json* v = get(j, "diffuse")) l.diffuse = color(*v, member(path, "diffuse"));
-        if (const json* v = get(j, "specular")) l.specular = color(*v, member(path, "specular"));
+        read_light_colors(j, path, &l);
         if (const json* v = get(j, "position")) l.position = vec3(*v, member(path, "position"));
         if (const json* v = get(j, "direction")) {
             Vec3f d = normalize(direction(*v, member(path, "direction")));
@@ -1272,16 +1069,8 @@ private:
                 l.direction = d;
             }
         }
-        if (const json* v = get(j, "attenuation")) {
-            std::string ap = member(path, "attenuation");
-            check_keys(*v, ap, {"constant", "linear", "quadratic"});
-            if (const json* x = get(*v, "constant"))
-                l.kc = non_negative(*x, member(ap, "constant"));
-            if (const json* x = get(*v, "linear")) l.kl = non_negative(*x, member(ap, "linear"));
-            if (const json* x = get(*v, "quadratic"))
-                l.kq = non_negative(*x, member(ap, "quadratic"));
-            if (l.kc == 0 && l.kl == 0 && l.kq == 0) fail(ap, ap + " must not be all zero");
-        }
+        if (const json* v = get(j, "attenuation"))
+            read_attenuation(*v, member(path, "attenuation"), &l);
         if (const json* v = get(j, "cutoff")) {
             std::string cp = member(path, "cutoff");
             double d = number(*v, cp);
@@ -1292,26 +1081,56 @@ private:
         if (const json* v = get(j, "exponent"))
             l.spot_exponent =
                 number_in(*v, member(path, "exponent"), 0, 128, false, false, "[0, 128]");
-        if (l.type == scene::LightType::kArea) {
-            if (const json* v = get(j, "u")) l.u = direction(*v, member(path, "u"));
-            if (const json* v = get(j, "v")) l.v = direction(*v, member(path, "v"));
-            if (!(length(cross(l.u, l.v)) > 0)) fail(path, path + ": u and v must not be parallel");
-            l.emission = color(require(j, path, "emission"), member(path, "emission"));
-            scene::Material m;
-            m.name = "area_light_" + std::to_string(index);
-            m.ka = m.kd = m.ks = Vec3f(0);
-            m.ke = l.emission;
-            scene::Shape q;
-            q.type = scene::ShapeType::kQuad;
-            q.center = l.position;
-            q.u = l.u;
-            q.v = l.v;
-            q.material = static_cast<int>(scene_.materials.size());
-            scene_.materials.push_back(m);
-            l.shape = static_cast<int>(scene_.shapes.size());
-            scene_.shapes.push_back(q);
-        }
+        if (l.type == scene::LightType::kArea) read_area_light(j, path, index, &l);
         scene_.lights.push_back(l);
+    }
+
+    // GL's diffuse and specular colours, or one colour times an intensity for both.
+    void read_light_colors(const json& j, const std::string& path, scene::Light* l) const {
+        const json* c = get(j, "color");
+        const json* in = get(j, "intensity");
+        if (c || in) {
+            for (const char* k : {"diffuse", "specular"})
+                if (get(j, k))
+                    fail_key(member(path, k),
+                             member(path, k) + ": give either color/intensity or diffuse/specular");
+            Vec3f col = c ? color(*c, member(path, "color")) : Vec3f(1);
+            float inten = in ? non_negative(*in, member(path, "intensity")) : 1.0f;
+            l->diffuse = l->specular = col * inten;
+        }
+        if (const json* v = get(j, "diffuse")) l->diffuse = color(*v, member(path, "diffuse"));
+        if (const json* v = get(j, "specular")) l->specular = color(*v, member(path, "specular"));
+    }
+
+    // "attenuation": {"constant": kc, "linear": kl, "quadratic": kq}, GL's constants.
+    void read_attenuation(const json& j, const std::string& ap, scene::Light* l) {
+        check_keys(j, ap, {"constant", "linear", "quadratic"});
+        if (const json* x = get(j, "constant")) l->kc = non_negative(*x, member(ap, "constant"));
+        if (const json* x = get(j, "linear")) l->kl = non_negative(*x, member(ap, "linear"));
+        if (const json* x = get(j, "quadratic")) l->kq = non_negative(*x, member(ap, "quadratic"));
+        if (l->kc == 0 && l->kl == 0 && l->kq == 0) fail(ap, ap + " must not be all zero");
+    }
+
+    // An area light's quad (position, u, v) and emission; the light is also an emissive quad
+    // shape of its own material, area_light_<index>.
+    void read_area_light(const json& j, const std::string& path, size_t index, scene::Light* l) {
+        if (const json* v = get(j, "u")) l->u = direction(*v, member(path, "u"));
+        if (const json* v = get(j, "v")) l->v = direction(*v, member(path, "v"));
+        if (!(length(cross(l->u, l->v)) > 0)) fail(path, path + ": u and v must not be parallel");
+        l->emission = color(require(j, path, "emission"), member(path, "emission"));
+        scene::Material m;
+        m.name = "area_light_" + std::to_string(index);
+        m.ka = m.kd = m.ks = Vec3f(0);
+        m.ke = l->emission;
+        scene::Shape q;
+        q.type = scene::ShapeType::kQuad;
+        q.center = l->position;
+        q.u = l->u;
+        q.v = l->v;
+        q.material = static_cast<int>(scene_.materials.size());
+        scene_.materials.push_back(m);
+        l->shape = static_cast<int>(scene_.shapes.size());
+        scene_.shapes.push_back(q);
     }
 
     void read_fog(const json& j, const std::string& path) {
