@@ -1,14 +1,15 @@
 # `cmake --install` puts the library, its headers and a CandelaConfig.cmake in place so that
-# find_package(Candela CONFIG) + target_link_libraries(app PRIVATE Candela::candela) works.
+# find_package(Candela CONFIG) + target_link_libraries(app PRIVATE Candela::candela) works
+# (Candela::candela_app adds the registry of methods, app/methods.h).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS candela EXPORT CandelaTargets
+install(TARGETS candela candela_app EXPORT CandelaTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/candela DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.h" PATTERN "*_test.*" EXCLUDE PATTERN "app" EXCLUDE)
+        FILES_MATCHING PATTERN "*.h" PATTERN "*_test.*" EXCLUDE)
 if(TARGET candela_cli)
   install(TARGETS candela_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

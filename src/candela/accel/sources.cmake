@@ -1,6 +1,8 @@
 # accel/: ray–shape intersection and the acceleration structures behind accel::Intersector.
 set(CANDELA_ACCEL_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/brute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/direct.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/grid.cpp
   ${CMAKE_CURRENT_LIST_DIR}/intersector.cpp

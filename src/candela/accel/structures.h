@@ -7,6 +7,11 @@
 
 namespace candela::accel {
 
+// Below this many primitives a tree only adds traversal to the tests it cannot avoid (Whitted's
+// three-primitive scene: 13 % fewer instructions tested directly, the same image):
+// make_intersector(kBvh) takes the direct intersector.
+constexpr size_t kDirectPrimitives = 8;
+
 std::unique_ptr<Intersector> make_brute_intersector(Geometry&& geometry);
 // Brute force for a few primitives (make_intersector(kBvh) takes it for ≤ 8): the same hits as
 // make_brute_intersector, lazy records for spheres (Intersector::intersect_surface).

@@ -124,25 +124,105 @@ int64_t Rasterizer::work(const PreparedScene& ps, int width, int height) {
            (static_cast<int64_t>(ps.shapes.size()) + ps.skipped_shapes);
 }
 
-void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Shading shading,
-                        int width, int height, int spp, film::Film& film, Progress* progress) {
-    const scene::RenderSettings& set = ps.settings;
-    width = std::max(width, 1);
-    height = std::max(height, 1);
-    spp = std::clamp(spp, 1, kMaxSamples);
-    Buffers& buf = *buffers_;
-    // The frame's lights, moved into eye space by its camera (as glLightfv after gluLookAt).
-    const Mat4 eye_from_world = camera.eye_from_world();
-    Mat4 world_from_eye;
-    if (!invert(eye_from_world, &world_from_eye)) world_from_eye = Mat4::identity();
-    buf.lights.clear();
-    for (const scene::Light& l : ps.lights)
-        buf.lights.push_back(shading::to_gl_light(l, eye_from_world));
-    const size_t npix = size_t(width) * height;
-    const Vec3f bg = ps.background;
+namespace {
 
-    // The target, cleared: with one sample per pixel the film itself (RGB, row 0 at the top)
-    // and a depth buffer; with more, the multisample framebuffer, resolved at the end.
+// What the vertex stage of one frame needs, shape after shape.
+struct FrameSetup {
+    Mat4 eye_from_world, world_from_eye, clip_from_eye;
+    std::span<const shading::GLLight> lights;  // eye space
+    const shading::LightModel* model = nullptr;
+    const scene::Fog* fog = nullptr;
+    bool fog_per_vertex = false;
+    Shading shading = Shading::kPhong;
+};
+
+// Transforms the mesh's vertices into `verts` and, for flat and Gouraud shading, lights each once
+// (front and, when two-sided, back).
+void vertex_stage(const FrameSetup& f, const scene::Mesh& mesh, const PixelLighting& lighting,
+                  bool two_sided, Vertex* verts) {
+    const size_t n = mesh.positions.size();
+    const bool has_normals = mesh.normals.size() == n;
+    const bool has_uvs = mesh.uvs.size() == n;
+    const bool light_vertices = f.shading != Shading::kPhong;
+    const bool fogged = f.fog->mode != scene::Fog::Mode::kNone;
+    const Vec3f* positions = mesh.positions.data();
+    const Vec3f* normals = mesh.normals.data();
+    const Vec2f* uvs = mesh.uvs.data();
+    parallel_for(static_cast<int64_t>((n + kVertexChunk - 1) / kVertexChunk), [&](int64_t c) {
+        size_t end = std::min(n, size_t(c + 1) * kVertexChunk);
+        for (size_t i = size_t(c) * kVertexChunk; i < end; ++i) {
+            Vertex& v = verts[i];
+            Vec3f pe = mul_point(f.eye_from_world, positions[i], 1.0f).xyz();
+            v.eye_pos = pe;
+            v.clip = mul_point(f.clip_from_eye, pe, 1.0f);
+            v.eye_normal = has_normals ? mul_normal(f.world_from_eye, normals[i]) : Vec3f{0, 0, 1};
+            v.uv = has_uvs ? uvs[i] : Vec2f{};
+            // Per fragment the fog coordinate is −z_eye: linear, so it interpolates (and clips)
+            // exactly, and equal to Mesa's |z_eye| at every visible fragment (all have z_eye ≤
+            // −near). Interpolating |z_eye| itself, as Mesa does, goes wrong on triangles
+            // reaching behind the eye. Per vertex: GL's f(|z_eye|).
+            v.fog = fogged && f.fog_per_vertex ? shading::fog_factor(*f.fog, std::fabs(pe.z))
+                                               : -pe.z;
+            if (light_vertices) {
+                v.color[0] = shading::clamp_color(shading::light_point(
+                    *f.model, f.lights, lighting.material[0], pe, v.eye_normal));
+                v.color[1] = two_sided ? shading::clamp_color(shading::light_point(
+                                             *f.model, f.lights, lighting.material[1], pe,
+                                             -v.eye_normal))
+                                       : v.color[0];
+            } else {
+                v.color[0] = v.color[1] = Vec4f{1, 1, 1, 1};
+            }
+        }
+    });
+}
+
+// Flat shading at the centroid: one colour per triangle (front and back), lit at the mean of its
+// vertices with their mean normal.
+void centroid_colors(const FrameSetup& f, const scene::Mesh& mesh, const PixelLighting& lighting,
+                     bool two_sided, const Vertex* verts, Vec4f* face_front, Vec4f* face_back) {
+    const size_t n = mesh.positions.size();
+    const size_t nt = mesh.indices.size() / 3;
+    const uint32_t* indices = mesh.indices.data();
+    parallel_for(static_cast<int64_t>((nt + kVertexChunk - 1) / kVertexChunk), [&](int64_t c) {
+        size_t end = std::min(nt, size_t(c + 1) * kVertexChunk);
+        for (size_t t = size_t(c) * kVertexChunk; t < end; ++t) {
+            const uint32_t* id = &indices[t * 3];
+            if (id[0] >= n || id[1] >= n || id[2] >= n) continue;
+            const Vertex &a = verts[id[0]], &b = verts[id[1]], &d = verts[id[2]];
+            Vec3f p = (a.eye_pos + b.eye_pos + d.eye_pos) / 3.0f;
+            Vec3f nn = normalize(a.eye_normal + b.eye_normal + d.eye_normal);
+            face_front[t] = shading::clamp_color(
+                shading::light_point(*f.model, f.lights, lighting.material[0], p, nn));
+            face_back[t] = two_sided ? shading::clamp_color(shading::light_point(
+                                           *f.model, f.lights, lighting.material[1], p, -nn))
+                                     : face_front[t];
+        }
+    });
+}
+
+// The film's depth: the eye-space distance of each pixel's nearest sample (window depth `depth`,
+// spp per pixel, rows bottom up), +inf where nothing was drawn; the film's rows run top down.
+void depth_to_film(const float* depth, int width, int height, int spp, const Mat4& clip_from_eye,
+                   film::Film& film) {
+    for_row_bands(height, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            float* out = &film.depth[size_t(height - 1 - y) * width];
+            const float* in = depth + size_t(y) * width * spp;
+            for (int x = 0; x < width; ++x) {
+                float d = in[size_t(x) * spp];
+                for (int s = 1; s < spp; ++s) d = std::min(d, in[size_t(x) * spp + s]);
+                out[x] = d < 1.0f ? eye_distance(clip_from_eye, d) : INFINITY;
+            }
+        }
+    });
+}
+
+}  // namespace
+
+RenderTarget Rasterizer::clear_target(int width, int height, int spp, Vec3f bg, film::Film& film) {
+    Buffers& buf = *buffers_;
+    const size_t npix = size_t(width) * height;
     film.width = width;
     film.height = height;
     film.rgb.resize(npix);
@@ -172,11 +252,33 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
             buf.fb.clear(Vec4f(bg, 1.0f));
         target = render_target(buf.fb);
     }
+    return target;
+}
 
-    const Mat4 clip_from_eye =
-        camera.clip_from_eye(static_cast<float>(width) / static_cast<float>(height));
-    const std::span<const shading::GLLight> lights = buf.lights;
-    const shading::LightModel& model = ps.model;
+void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Shading shading,
+                        int width, int height, int spp, film::Film& film, Progress* progress) {
+    const scene::RenderSettings& set = ps.settings;
+    width = std::max(width, 1);
+    height = std::max(height, 1);
+    spp = std::clamp(spp, 1, kMaxSamples);
+    Buffers& buf = *buffers_;
+    // The frame's lights, moved into eye space by its camera (as glLightfv after gluLookAt).
+    FrameSetup f;
+    f.eye_from_world = camera.eye_from_world();
+    if (!invert(f.eye_from_world, &f.world_from_eye)) f.world_from_eye = Mat4::identity();
+    f.clip_from_eye = camera.clip_from_eye(static_cast<float>(width) / static_cast<float>(height));
+    buf.lights.clear();
+    for (const scene::Light& l : ps.lights)
+        buf.lights.push_back(shading::to_gl_light(l, f.eye_from_world));
+    f.lights = buf.lights;
+    f.model = &ps.model;
+    f.fog = &ps.fog;
+    f.fog_per_vertex = set.fog_per_vertex;
+    f.shading = shading;
+
+    // The target, cleared: with one sample per pixel the film itself (RGB, row 0 at the top)
+    // and a depth buffer; with more, the multisample framebuffer, resolved at the end.
+    const RenderTarget target = clear_target(width, height, spp, ps.background, film);
 
     RasterState state;
     state.shade_model = shading == Shading::kFlat      ? ShadeModel::kFlat
@@ -185,7 +287,6 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
     state.cull = set.cull_back_faces ? CullFace::kBack : CullFace::kNone;
     state.fog.fog = ps.fog;
     state.fog.per_vertex = set.fog_per_vertex;
-    const bool fogged = ps.fog.mode != scene::Fog::Mode::kNone;
 
     const int64_t tiles = tile_count(width, height, state);
     if (progress) progress->advance(tiles * ps.skipped_shapes);
@@ -193,58 +294,20 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
     for (const PreparedShape& shape : ps.shapes) {
         if (cancelled()) break;
         const scene::Mesh& mesh = *shape.mesh;
-        const bool two_sided = shape.two_sided;
         PixelLighting lighting;
-        lighting.model = model;
-        lighting.lights = lights;
+        lighting.model = ps.model;
+        lighting.lights = f.lights;
         lighting.material[0] = shape.material[0];
         lighting.material[1] = shape.material[1];
-
-        state.two_sided = two_sided;
+        state.two_sided = shape.two_sided;
         state.lighting = &lighting;
         state.texture = shape.texture >= 0 ? &ps.textures[shape.texture] : nullptr;
 
-        // Vertex stage: transform and (flat, Gouraud) light each vertex once.
         const size_t n = mesh.positions.size();
-        const bool has_normals = mesh.normals.size() == n;
-        const bool has_uvs = mesh.uvs.size() == n;
-        const bool light_vertices = shading != Shading::kPhong;
         if (buf.verts.size() < n) buf.verts.resize(n);
-        Vertex* verts = buf.verts.data();
-        const Vec3f* positions = mesh.positions.data();
-        const Vec3f* normals = mesh.normals.data();
-        const Vec2f* uvs = mesh.uvs.data();
-        parallel_for(static_cast<int64_t>((n + kVertexChunk - 1) / kVertexChunk), [&](int64_t c) {
-            size_t end = std::min(n, size_t(c + 1) * kVertexChunk);
-            for (size_t i = size_t(c) * kVertexChunk; i < end; ++i) {
-                Vertex& v = verts[i];
-                Vec3f pe = mul_point(eye_from_world, positions[i], 1.0f).xyz();
-                v.eye_pos = pe;
-                v.clip = mul_point(clip_from_eye, pe, 1.0f);
-                v.eye_normal = has_normals ? mul_normal(world_from_eye, normals[i])
-                                           : Vec3f{0, 0, 1};
-                v.uv = has_uvs ? uvs[i] : Vec2f{};
-                // Per fragment the fog coordinate is −z_eye: linear, so it interpolates (and
-                // clips) exactly, and equal to Mesa's |z_eye| at every visible fragment (all
-                // have z_eye ≤ −near). Interpolating |z_eye| itself, as Mesa does, goes wrong
-                // on triangles reaching behind the eye. Per vertex: GL's f(|z_eye|).
-                v.fog = fogged && set.fog_per_vertex ? shading::fog_factor(ps.fog, std::fabs(pe.z))
-                                                     : -pe.z;
-                if (light_vertices) {
-                    v.color[0] = shading::clamp_color(shading::light_point(
-                        model, lights, lighting.material[0], pe, v.eye_normal));
-                    v.color[1] = two_sided
-                                     ? shading::clamp_color(shading::light_point(
-                                           model, lights, lighting.material[1], pe, -v.eye_normal))
-                                     : v.color[0];
-                } else {
-                    v.color[0] = v.color[1] = Vec4f{1, 1, 1, 1};
-                }
-            }
-        });
-
+        vertex_stage(f, mesh, lighting, shape.two_sided, buf.verts.data());
         DrawCall draw;
-        draw.vertices = std::span<const Vertex>(verts, n);
+        draw.vertices = std::span<const Vertex>(buf.verts.data(), n);
         draw.indices = mesh.indices;
         if (shading == Shading::kFlat && set.flat_color_at == scene::FlatColorAt::kCentroid) {
             const size_t nt = mesh.indices.size() / 3;
@@ -252,46 +315,18 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
                 buf.face_front.resize(nt);
                 buf.face_back.resize(nt);
             }
-            Vec4f* face_front = buf.face_front.data();
-            Vec4f* face_back = buf.face_back.data();
-            const uint32_t* indices = mesh.indices.data();
-            parallel_for(
-                static_cast<int64_t>((nt + kVertexChunk - 1) / kVertexChunk), [&](int64_t c) {
-                    size_t end = std::min(nt, size_t(c + 1) * kVertexChunk);
-                    for (size_t t = size_t(c) * kVertexChunk; t < end; ++t) {
-                        const uint32_t* id = &indices[t * 3];
-                        if (id[0] >= n || id[1] >= n || id[2] >= n) continue;
-                        const Vertex &a = verts[id[0]], &b = verts[id[1]], &d = verts[id[2]];
-                        Vec3f p = (a.eye_pos + b.eye_pos + d.eye_pos) / 3.0f;
-                        Vec3f nn = normalize(a.eye_normal + b.eye_normal + d.eye_normal);
-                        face_front[t] = shading::clamp_color(
-                            shading::light_point(model, lights, lighting.material[0], p, nn));
-                        face_back[t] = two_sided ? shading::clamp_color(shading::light_point(
-                                                       model, lights, lighting.material[1], p, -nn))
-                                                 : face_front[t];
-                    }
-                });
-            draw.face_color[0] = std::span<const Vec4f>(face_front, nt);
-            draw.face_color[1] = std::span<const Vec4f>(face_back, nt);
+            centroid_colors(f, mesh, lighting, shape.two_sided, buf.verts.data(),
+                            buf.face_front.data(), buf.face_back.data());
+            draw.face_color[0] = std::span<const Vec4f>(buf.face_front.data(), nt);
+            draw.face_color[1] = std::span<const Vec4f>(buf.face_back.data(), nt);
         }
         draw_triangles(target, draw, state, buf.scratch, progress);
     }
 
-    // Depth: eye-space distance of the nearest sample, +inf where nothing was drawn; the film's
-    // rows run top down. With more samples, colour is box-filtered into the film too.
+    // With more samples, colour is box-filtered into the film; depth either way.
     if (spp > 1) resolve(buf.fb, film);
-    const float* depth = spp == 1 ? buf.depth.data() : buf.fb.depth.data();
-    for_row_bands(height, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) {
-            float* out = &film.depth[size_t(height - 1 - y) * width];
-            const float* in = depth + size_t(y) * width * spp;
-            for (int x = 0; x < width; ++x) {
-                float d = in[size_t(x) * spp];
-                for (int s = 1; s < spp; ++s) d = std::min(d, in[size_t(x) * spp + s]);
-                out[x] = d < 1.0f ? eye_distance(clip_from_eye, d) : INFINITY;
-            }
-        }
-    });
+    depth_to_film(spp == 1 ? buf.depth.data() : buf.fb.depth.data(), width, height, spp,
+                  f.clip_from_eye, film);
 }
 
 namespace {

@@ -29,6 +29,8 @@ namespace candela::raster {
 
 enum class Shading { kFlat, kGouraud, kPhong };
 
+struct RenderTarget;  // rasterizer.h
+
 // A scene made ready to draw, once, the way an OpenGL program keeps its buffer objects: each
 // shape's world-space triangle mesh (scene::tessellate), its GL materials and texture, the world-
 // space lights, the light model. Frames drawn from it (Rasterizer) redo only the per-frame work:
@@ -81,6 +83,8 @@ public:
 
 private:
     struct Buffers;
+    // The frame's target of width × height × spp, cleared to bg (renders into `film` at 1 spp).
+    RenderTarget clear_target(int width, int height, int spp, Vec3f bg, film::Film& film);
     std::unique_ptr<Buffers> buffers_;
 };
 
