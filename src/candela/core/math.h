@@ -65,6 +65,8 @@ inline Vec3f clamp01(Vec3f a) {
 inline constexpr Vec3f lerp(Vec3f a, Vec3f b, float t) { return a + (b - a) * t; }
 inline bool is_finite(Vec3f a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 inline float max_component(Vec3f a) { return std::max(a.x, std::max(a.y, a.z)); }
+// The luminance Y of a linear RGB colour (Rec.709 / sRGB primaries).
+inline constexpr float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 struct Vec4f {
     float x = 0, y = 0, z = 0, w = 0;

@@ -28,9 +28,6 @@
 
 namespace candela::radiosity {
 
-// The luminance of a radiance (Rec.709 / sRGB primaries).
-inline float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
-
 // Per element: 1 where it should be split — its reflected luminance differs from an edge
 // neighbour's by more than threshold · (the scene's largest), and its halves would still be at
 // least min_element_size long (longest edge / 2 ≥ min_element_size).

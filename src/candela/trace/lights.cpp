@@ -10,8 +10,6 @@ namespace candela::trace {
 
 namespace {
 
-float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
-
 Vec3f uniform_sphere(Vec2f u) {
     const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
     return {r * std::cos(phi), r * std::sin(phi), z};

@@ -48,7 +48,6 @@ inline bool sample_cosine_lobe(Vec3f wo, Vec2f u, Vec3f* wi) {
     *wi = w;
     return true;
 }
-inline float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 // The mirror direction of w about the unit normal n (PBRT eq. 9.1): -w + 2(w·n)n.
 inline Vec3f reflect_about(Vec3f w, Vec3f n) { return -w + n * (2 * dot(w, n)); }
