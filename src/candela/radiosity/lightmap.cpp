@@ -8,6 +8,7 @@
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/scene/tessellate.h"
+#include "candela/scene/texture_filter.h"
 
 namespace candela::radiosity {
 
@@ -514,14 +515,16 @@ Lightmap bake_lightmap(const scene::Scene& scene, const DisplayMesh& display,
 
 Vec3f sample_bilinear(const film::Film& image, Vec2f uv) {
     if (image.width <= 0 || image.height <= 0) return {};
-    float fx = uv.x * image.width - 0.5f, fy = uv.y * image.height - 0.5f;
-    int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-    float tx = fx - x0, ty = fy - y0;
+    // The texel-centre convention and blend of scene/texture_filter.h; clamped at the border
+    // rather than repeated, as an atlas of charts wants.
+    const scene::TexelSpan sx = scene::texel_span(uv.x * float(image.width));
+    const scene::TexelSpan sy = scene::texel_span(uv.y * float(image.height));
+    const int x0 = static_cast<int>(sx.lower), y0 = static_cast<int>(sy.lower);
     auto at = [&](int x, int y) {
         return image.at(std::clamp(x, 0, image.width - 1), std::clamp(y, 0, image.height - 1));
     };
-    return (at(x0, y0) * (1 - tx) + at(x0 + 1, y0) * tx) * (1 - ty) +
-           (at(x0, y0 + 1) * (1 - tx) + at(x0 + 1, y0 + 1) * tx) * ty;
+    return scene::bilinear_blend(at(x0, y0), at(x0 + 1, y0), at(x0, y0 + 1), at(x0 + 1, y0 + 1),
+                                 sx.t, sy.t);
 }
 
 }  // namespace candela::radiosity

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "candela/scene/texture_filter.h"
+
 namespace candela::raster {
 
 MipTexture build_mip_texture(const scene::Texture& t, bool mipmapped) {
@@ -42,29 +44,25 @@ MipTexture build_mip_texture(const scene::Texture& t, bool mipmapped) {
 }
 
 namespace {
-inline int wrap(int i, int n) {
-    int r = i % n;
-    return r < 0 ? r + n : r;
-}
+using scene::wrap_repeat;
 }  // namespace
 
 Vec4f sample_bilinear(const MipLevel& level, Vec2f uv) {
-    // GL 2.1 eq. 3.23–3.25: i0 = wrap(⌊u·w − ½⌋), α = frac(u·w − ½).
-    float fu = uv.x * static_cast<float>(level.width) - 0.5f;
-    float fv = uv.y * static_cast<float>(level.height) - 0.5f;
-    if (!std::isfinite(fu) || !std::isfinite(fv)) return level.texels[0];
-    float flu = std::floor(fu), flv = std::floor(fv);
-    float a = fu - flu, b = fv - flv;
+    // GL 2.1 eq. 3.23–3.25: i0 = wrap(⌊u·w − ½⌋), α = frac(u·w − ½) (scene/texture_filter.h).
+    // Unlike scene::bilinear_repeat, the level is in GL order (row 0 at the bottom, one level of a
+    // mip pyramid) and the blend is GL's form.
+    const scene::TexelSpan su = scene::texel_span(uv.x * static_cast<float>(level.width));
+    const scene::TexelSpan sv = scene::texel_span(uv.y * static_cast<float>(level.height));
+    if (!std::isfinite(su.lower) || !std::isfinite(sv.lower)) return level.texels[0];
     // Reduce before converting so huge texcoords cannot overflow int.
-    int i0 = wrap(static_cast<int>(std::fmod(flu, static_cast<float>(level.width))), level.width);
-    int j0 = wrap(static_cast<int>(std::fmod(flv, static_cast<float>(level.height))), level.height);
+    int i0 = wrap_repeat(static_cast<int>(std::fmod(su.lower, static_cast<float>(level.width))),
+                         level.width);
+    int j0 = wrap_repeat(static_cast<int>(std::fmod(sv.lower, static_cast<float>(level.height))),
+                         level.height);
     int i1 = i0 + 1 == level.width ? 0 : i0 + 1;
     int j1 = j0 + 1 == level.height ? 0 : j0 + 1;
-    const Vec4f& t00 = level.at(i0, j0);
-    const Vec4f& t10 = level.at(i1, j0);
-    const Vec4f& t01 = level.at(i0, j1);
-    const Vec4f& t11 = level.at(i1, j1);
-    return (t00 * (1 - a) + t10 * a) * (1 - b) + (t01 * (1 - a) + t11 * a) * b;
+    return scene::bilinear_blend(level.at(i0, j0), level.at(i1, j0), level.at(i0, j1),
+                                 level.at(i1, j1), su.t, sv.t);
 }
 
 namespace {
@@ -76,7 +74,7 @@ inline int wrap_index(float fl, int k, int n, TextureWrap w) {
     switch (w) {
         case TextureWrap::kRepeat: {
             int i = static_cast<int>(std::fmod(fl, static_cast<float>(n))) + k;
-            return wrap(i, n);
+            return wrap_repeat(i, n);
         }
         case TextureWrap::kClampToEdge:
         case TextureWrap::kMirroredRepeat: {
@@ -127,16 +125,13 @@ Vec4f sample_level(const MipTexture& t, int level_index, TextureFilter filter, V
     if (t.wrap_s == TextureWrap::kRepeat && t.wrap_t == TextureWrap::kRepeat)
         return sample_bilinear(level, {u, v});
     // GL 2.1 eq. 3.23–3.25: i0 = ⌊u·w − ½⌋, α = frac(u·w − ½).
-    fu -= 0.5f;
-    fv -= 0.5f;
-    float flu = std::floor(fu), flv = std::floor(fv);
-    float a = fu - flu, b = fv - flv;
-    int i0 = wrap_index(flu, 0, level.width, t.wrap_s);
-    int i1 = wrap_index(flu, 1, level.width, t.wrap_s);
-    int j0 = wrap_index(flv, 0, level.height, t.wrap_t);
-    int j1 = wrap_index(flv, 1, level.height, t.wrap_t);
-    return (fetch(i0, j0) * (1 - a) + fetch(i1, j0) * a) * (1 - b) +
-           (fetch(i0, j1) * (1 - a) + fetch(i1, j1) * a) * b;
+    const scene::TexelSpan su = scene::texel_span(fu), sv = scene::texel_span(fv);
+    int i0 = wrap_index(su.lower, 0, level.width, t.wrap_s);
+    int i1 = wrap_index(su.lower, 1, level.width, t.wrap_s);
+    int j0 = wrap_index(sv.lower, 0, level.height, t.wrap_t);
+    int j1 = wrap_index(sv.lower, 1, level.height, t.wrap_t);
+    return scene::bilinear_blend(fetch(i0, j0), fetch(i1, j0), fetch(i0, j1), fetch(i1, j1), su.t,
+                                 sv.t);
 }
 
 Vec4f sample_texture(const MipTexture& t, Vec2f uv, float lod) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "candela/scene/texture_filter.h"
+
 namespace candela::trace {
 
 namespace {
@@ -77,22 +79,7 @@ Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<c
 
 Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv) {
     if (texture < 0 || texture >= int(scene.textures.size())) return Vec3f(1);
-    const scene::Texture& t = scene.textures[size_t(texture)];
-    if (t.width <= 0 || t.height <= 0 || t.rgba.size() < size_t(t.width) * t.height * 4)
-        return Vec3f(1);
-    // GL_LINEAR with GL_REPEAT on level 0; texcoord (0,0) is the bottom-left (row 0 at the top).
-    const float x = uv.x * float(t.width) - 0.5f;
-    const float y = (1 - uv.y) * float(t.height) - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
-    const float ax = x - fx, ay = y - fy;
-    auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
-    auto texel = [&](long i, long j) {
-        const float* p = &t.rgba[(size_t(wrap(j, t.height)) * t.width + wrap(i, t.width)) * 4];
-        return Vec3f{p[0], p[1], p[2]};
-    };
-    const long i0 = long(fx), j0 = long(fy);
-    return lerp(lerp(texel(i0, j0), texel(i0 + 1, j0), ax),
-                lerp(texel(i0, j0 + 1), texel(i0 + 1, j0 + 1), ax), ay);
+    return scene::bilinear_repeat(scene.textures[size_t(texture)], uv);
 }
 
 Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {

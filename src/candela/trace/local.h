@@ -104,7 +104,8 @@ inline bool textured(const scene::Material* m) {
 // The diffuse texture or checkerboard colour at uv (1 where the material has none), and the local
 // colour clamped and modulated by it.
 Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
-// Bilinear, repeating lookup of scene.textures[texture] at uv (1 for no texture).
+// Bilinear, repeating lookup of scene.textures[texture] at uv (1 for no texture):
+// scene::bilinear_repeat (scene/texture_filter.h).
 Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv);
 // The emitted radiance at uv: ke, modulated by the emissive texture (glTF) where there is one.
 Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
