@@ -7,23 +7,13 @@
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/radiosity/hemicube.h"
+#include "candela/trace/sampler.h"
 
 namespace candela::radiosity {
 
 namespace {
 
 constexpr int64_t kChunk = 64;  // elements per parallel task
-
-// A deterministic float in [0,1) from a few integers (PCG output permutation).
-float hash01(uint32_t a, uint32_t b, uint32_t c) {
-    uint32_t s = a * 747796405u + 2891336453u;
-    s ^= b * 2654435761u;
-    s = s * 747796405u + 2891336453u;
-    s ^= c * 2246822519u;
-    uint32_t w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-    w = (w >> 22u) ^ w;
-    return float(w >> 8) * (1.0f / 16777216.0f);
-}
 
 // Sutherland–Hodgman: the part of `in` with dot(p − x, n) ≥ 0.
 int clip_to_hemisphere(const Polygon& in, Vec3f x, Vec3f n, Vec3f out[8]) {
@@ -108,7 +98,8 @@ float FormFactors::ray_cast(Vec3f x, Vec3f n, int p, uint32_t seed) const {
     for (size_t k = 0; k < cells.size(); ++k) {
         const Polygon& cell = cells[k];
         const float da = area(cell);
-        Vec3f y = point_at(cell, hash01(seed, uint32_t(k), 1), hash01(seed, uint32_t(k), 2));
+        Vec3f y = point_at(cell, trace::hash01(seed, uint32_t(k), 1),
+                           trace::hash01(seed, uint32_t(k), 2));
         Vec3f d = y - x;
         float r2 = dot(d, d);
         if (!(r2 > 0)) continue;

@@ -33,6 +33,21 @@ inline uint64_t mix64(uint64_t z) {
     return z ^ (z >> 31);
 }
 
+// A deterministic float in [0,1) from three 32-bit keys (PCG's LCG step and output permutation,
+// O'Neill 2014) — the sample points of the ray-cast form factors (radiosity/form_factor.cpp),
+// keyed by (seed, cell, coordinate). It is not mix64: those form factors were computed with this
+// hash from the start, and keeping it keeps their numbers (and radiosity images made with
+// them) bit for bit. New code draws from PixelSampler or mix64.
+inline float hash01(uint32_t a, uint32_t b, uint32_t c) {
+    uint32_t s = a * 747796405u + 2891336453u;
+    s ^= b * 2654435761u;
+    s = s * 747796405u + 2891336453u;
+    s ^= c * 2246822519u;
+    uint32_t w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+    w = (w >> 22u) ^ w;
+    return float(w >> 8) * (1.0f / 16777216.0f);
+}
+
 // Burley 2020, listing 1: a hash that, applied to bit-reversed values, is an Owen scramble
 // (every output bit depends only on the input bits above it, in the unreversed order).
 inline uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
