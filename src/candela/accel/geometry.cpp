@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "candela/accel/shapes.h"
+#include "candela/scene/polygon.h"
 #include "candela/scene/teapot_data.h"
 #include "candela/scene/tessellate.h"
 
@@ -134,15 +135,7 @@ void append_sphere(Geometry& g, Vec3f center, float radius, const Mat4& world_fr
 void append_polygon(Geometry& g, const std::vector<Vec3f>& v, int shape) {
     if (v.size() < 3) return;
     // Newell's method for the plane normal of a possibly non-convex polygon.
-    Vec3f n;
-    for (size_t i = 0; i < v.size(); ++i) {
-        const Vec3f& a = v[i];
-        const Vec3f& b = v[(i + 1) % v.size()];
-        n.x += (a.y - b.y) * (a.z + b.z);
-        n.y += (a.z - b.z) * (a.x + b.x);
-        n.z += (a.x - b.x) * (a.y + b.y);
-    }
-    n = normalize(n);
+    const Vec3f n = normalize(scene::newell_normal(v));
     if (dot(n, n) == 0) return;  // zero area
     Polygon p;
     p.first = uint32_t(g.polygon_vertices.size());

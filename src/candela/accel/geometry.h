@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "candela/core/math.h"
+#include "candela/scene/bezier.h"
 #include "candela/scene/scene.h"
 
 namespace candela::accel {
@@ -133,8 +134,8 @@ void append_bezier_patch(Geometry& g, const Vec3f cp[16], int shape = -1);
 // The Utah teapot (32 patches, Newell's data, z up) mapped by world_from_object.
 void append_teapot(Geometry& g, const Mat4& world_from_object = {}, int shape = -1);
 
-// Bézier evaluation shared by the intersector and the tests: position and both derivatives.
-Vec3f bezier_eval(const Vec3f cp[16], float u, float v, Vec3f* dpdu = nullptr,
-                  Vec3f* dpdv = nullptr);
+// Bézier evaluation shared by the intersector and the tests: position and both derivatives
+// (scene/bezier.h, with the intersector's basis).
+using scene::bezier_eval;
 
 }  // namespace candela::accel

@@ -327,35 +327,6 @@ void surface_triangle(const TriangleMesh& m, uint32_t tri, const Vec3f v[3], flo
 
 // --- Bézier patches -------------------------------------------------------------------------
 
-Vec3f bezier_eval(const Vec3f cp[16], float u, float v, Vec3f* dpdu, Vec3f* dpdv) {
-    auto bern = [](float t, float* b, float* db) {
-        float s = 1 - t;
-        b[0] = s * s * s;
-        b[1] = 3 * s * s * t;
-        b[2] = 3 * s * t * t;
-        b[3] = t * t * t;
-        db[0] = -3 * s * s;
-        db[1] = 3 * s * s - 6 * s * t;
-        db[2] = 6 * s * t - 3 * t * t;
-        db[3] = 3 * t * t;
-    };
-    float bu[4], dbu[4], bv[4], dbv[4];
-    bern(u, bu, dbu);
-    bern(v, bv, dbv);
-    Vec3f p, du, dv;
-    for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) {
-            const Vec3f& q = cp[4 * r + c];
-            p += q * (bu[c] * bv[r]);
-            du += q * (dbu[c] * bv[r]);
-            dv += q * (bu[c] * dbv[r]);
-        }
-    }
-    if (dpdu) *dpdu = du;
-    if (dpdv) *dpdv = dv;
-    return p;
-}
-
 namespace {
 
 // De Casteljau split of the cubic a[0..3] (stride `stride`) at 1/2 into lo and hi.

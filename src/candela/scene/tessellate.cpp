@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cmath>
 
+#include "candela/scene/bezier.h"
 #include "candela/scene/mesh_ops.h"
+#include "candela/scene/polygon.h"
 
 namespace candela::scene {
 
@@ -176,14 +178,7 @@ Mesh polygon_mesh(const Shape& s) {
     Mesh m;
     const std::vector<Vec3f>& v = s.points;
     if (v.size() < 3) return m;
-    Vec3f n;
-    for (size_t i = 0; i < v.size(); ++i) {
-        const Vec3f& a = v[i];
-        const Vec3f& b = v[(i + 1) % v.size()];
-        n.x += (a.y - b.y) * (a.z + b.z);
-        n.y += (a.z - b.z) * (a.x + b.x);
-        n.z += (a.x - b.x) * (a.y + b.y);
-    }
+    Vec3f n = newell_normal(v);
     if (!(dot(n, n) > 0)) return m;
     n = normalize(n);
     Vec3f tu = v[1] - v[0];
@@ -238,27 +233,10 @@ Mesh polygon_mesh(const Shape& s) {
     return m;
 }
 
+// Tessellation's basis (scene/bezier.h: its products in their own order, so meshes stay bit for
+// bit what they were).
 Vec3f bezier_point(const Vec3f* cp, float u, float v, Vec3f* dpdu, Vec3f* dpdv) {
-    auto basis = [](float t, float* b, float* d) {
-        float s = 1 - t;
-        b[0] = s * s * s; b[1] = 3 * t * s * s; b[2] = 3 * t * t * s; b[3] = t * t * t;
-        d[0] = -3 * s * s; d[1] = 3 * s * s - 6 * t * s; d[2] = 6 * t * s - 3 * t * t;
-        d[3] = 3 * t * t;
-    };
-    float bu[4], du[4], bv[4], dv[4];
-    basis(u, bu, du);
-    basis(v, bv, dv);
-    Vec3f p, pu, pv;
-    for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) {
-            p += cp[4 * r + c] * (bu[c] * bv[r]);
-            pu += cp[4 * r + c] * (du[c] * bv[r]);
-            pv += cp[4 * r + c] * (bu[c] * dv[r]);
-        }
-    }
-    *dpdu = pu;
-    *dpdv = pv;
-    return p;
+    return bezier_eval(cp, cubic_bernstein_t_first(u), cubic_bernstein_t_first(v), dpdu, dpdv);
 }
 
 // Bicubic patches on a grid each, normal ∂P/∂u × ∂P/∂v; where that vanishes (the teapot's lid
