@@ -1,14 +1,22 @@
-// Specular optics for the Whitted ray tracer. Directions: `d` is the incoming ray direction (unit,
-// pointing towards the surface) and `n` the unit normal on the side the ray arrives from
-// (dot(n, d) < 0). eta = η_i/η_t, the index of the medium the ray is in over the index of the one
-// it enters.
-//   reflection  R = d − 2(d·n)n                                     (Whitted 1980, eq. 3)
-//   refraction  T = η d + (η cos θi − cos θt) n,  cos θt = √(1 − η²(1 − cos² θi))
+// Specular optics for the ray tracers (the Whitted renderer here, the BSDFs of trace/bsdf/).
+//
+// The one direction convention of trace/: wo (towards the viewer, the reversed incoming ray) and
+// wi (towards the light, the direction a reflected or refracted ray leaves in) both point AWAY from
+// the surface and are unit; n is a unit normal. A renderer holding a ray direction d (pointing
+// towards the surface) passes wo = −d.
+//   reflection  wi = −wo + 2(wo·n)n                                 (Whitted 1980, eq. 3 with
+//               d = −wo: R = d − 2(d·n)n; PBRT eq. 9.1)
+//   refraction  with n on wo's side (wo·n > 0) and eta = η_i/η_t, the index of the medium wo is in
+//               over the index of the one the ray enters:
+//               T = −η wo + (η cos θi − cos θt) n,  cos θi = wo·n,  cos θt = √(1 − η²(1 − cos² θi))
 //               (Heckbert, "Writing a Ray Tracer", in Glassner ed., An Introduction to Ray
 //               Tracing, 1989; the T = η u − (cos θr − η cos θi) n with n the other way)
 //   total internal reflection when η²(1 − cos² θi) > 1.
 //   Fresnel for unpolarised light at a dielectric boundary, exact (Born & Wolf §1.5) or Schlick's
 //   approximation ("An Inexpensive BRDF Model for Physically-based Rendering", 1994).
+// (trace/bsdf/bxdf.h's refract_dir is the BSDFs' form of refraction: the same convention, eta the
+// other way up, either side of n.)
+//
 // MediumStack tracks nested media (glass in water): the media (ids chosen by the caller; the
 // Whitted renderer uses material indices) a ray is inside, innermost last, with air (η = 1)
 // outside them all.
@@ -21,14 +29,16 @@
 
 namespace candela::trace {
 
-inline Vec3f reflect(Vec3f d, Vec3f n) { return d - n * (2 * dot(d, n)); }
+// The mirror direction of wo about n (both away from the surface).
+inline Vec3f reflect(Vec3f wo, Vec3f n) { return -wo + n * (2 * dot(wo, n)); }
 
-// False on total internal reflection (then *t is untouched).
-inline bool refract(Vec3f d, Vec3f n, float eta, Vec3f* t) {
-    const float cos_i = -dot(n, d);
+// The refracted direction of wo (n on wo's side, eta = η_i/η_t); false on total internal
+// reflection (then *t is untouched).
+inline bool refract(Vec3f wo, Vec3f n, float eta, Vec3f* t) {
+    const float cos_i = dot(n, wo);
     const float k = 1 - eta * eta * (1 - cos_i * cos_i);
     if (k < 0) return false;
-    *t = normalize(d * eta + n * (eta * cos_i - std::sqrt(k)));
+    *t = normalize(-wo * eta + n * (eta * cos_i - std::sqrt(k)));
     return true;
 }
 

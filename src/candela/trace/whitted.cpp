@@ -99,8 +99,9 @@ public:
         // geometric one decides which side of the surface a new ray leaves from.
         const Vec3f ngf = dot(hit.ng, d) < 0 ? hit.ng : -hit.ng;
         const Vec3f nsf = dot(hit.ns, d) < 0 ? hit.ns : -hit.ns;
-        Vec3f r = reflect(d, nsf);
-        if (!(dot(r, ngf) > 0)) r = reflect(d, ngf);
+        const Vec3f wo = -d;  // optics.h: directions point away from the surface
+        Vec3f r = reflect(wo, nsf);
+        if (!(dot(r, ngf) > 0)) r = reflect(wo, ngf);
 
         Vec3f wr = m->kr, wt = m->kt;
         Vec3f t;
@@ -122,8 +123,8 @@ public:
                 inner.remove(medium);
                 eta_t = inner.current();
             }
-            bool ok = refract(d, nsf, eta_i / eta_t, &t);
-            if (ok && !(dot(t, ngf) < 0)) ok = refract(d, ngf, eta_i / eta_t, &t);
+            bool ok = refract(wo, nsf, eta_i / eta_t, &t);
+            if (ok && !(dot(t, ngf) < 0)) ok = refract(wo, ngf, eta_i / eta_t, &t);
             if (!ok) {
                 wr = wr + wt;  // total internal reflection
                 wt = Vec3f(0);

@@ -58,17 +58,18 @@ scene::Scene base_scene(int w, int h) {
 TEST(Optics, ReflectRefractFresnel) {
     const Vec3f d = normalize(Vec3f{1, -1, 0});
     const Vec3f n{0, 1, 0};
-    const Vec3f r = reflect(d, n);
+    // optics.h: wo = −d, pointing away from the surface.
+    const Vec3f r = reflect(-d, n);
     EXPECT_NEAR(r.x, d.x, 1e-6f);
     EXPECT_NEAR(r.y, -d.y, 1e-6f);
     Vec3f t;
-    ASSERT_TRUE(refract(d, n, 1 / 1.5f, &t));
+    ASSERT_TRUE(refract(-d, n, 1 / 1.5f, &t));
     // Snell: sin θt = sin θi / 1.5.
     EXPECT_NEAR(t.x, std::sin(radians(45)) / 1.5f, 1e-5f);
     EXPECT_LT(t.y, 0);
     // Leaving glass at 45° > the critical angle asin(1/1.5) = 41.8°: total internal reflection.
-    EXPECT_FALSE(refract(d, n, 1.5f, &t));
-    EXPECT_TRUE(refract(normalize(Vec3f{0.6f, -1, 0}), n, 1.5f, &t));  // 31° < 41.8°
+    EXPECT_FALSE(refract(-d, n, 1.5f, &t));
+    EXPECT_TRUE(refract(-normalize(Vec3f{0.6f, -1, 0}), n, 1.5f, &t));  // 31° < 41.8°
     // Normal incidence: ((1 − 1.5)/(1 + 1.5))² = 0.04, both forms.
     EXPECT_NEAR(fresnel_exact(1, 1, 1.5f), 0.04f, 1e-6f);
     EXPECT_NEAR(fresnel_schlick(1, 1, 1.5f), 0.04f, 1e-6f);

@@ -13,6 +13,7 @@
 
 #include "candela/core/math.h"
 #include "candela/trace/bsdf/sampling.h"
+#include "candela/trace/optics.h"
 
 namespace candela::trace {
 
@@ -48,9 +49,20 @@ inline bool sample_cosine_lobe(Vec3f wo, Vec2f u, Vec3f* wi) {
     *wi = w;
     return true;
 }
+// A sample of a BxDF sampled by its cosine lobe (sample_cosine_lobe): a reflection with pdf
+// |cos θi|/π and f = f_of(wi); invalid where the lobe gives no direction.
+template <class F>
+inline BsdfSample cosine_lobe_sample(Vec3f wo, Vec2f u, F&& f_of) {
+    BsdfSample s;
+    if (!sample_cosine_lobe(wo, u, &s.wi)) return s;
+    s.f = f_of(s.wi);
+    s.pdf = abs_cos_theta(s.wi) / kPi;
+    s.flags = kBsdfReflection;
+    return s;
+}
 
-// The mirror direction of w about the unit normal n (PBRT eq. 9.1): -w + 2(w·n)n.
-inline Vec3f reflect_about(Vec3f w, Vec3f n) { return -w + n * (2 * dot(w, n)); }
+// The mirror direction of w about the unit normal n is trace/optics.h's reflect(w, n), whose
+// direction convention (wo and wi away from the surface) is the one stated above.
 
 // Refraction of w (pointing away from the surface) through a boundary with normal n and relative
 // index eta = η_t/η_i of the side opposite n (PBRT §9.3.2 "Refract"). Handles w below n by

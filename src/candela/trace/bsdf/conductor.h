@@ -77,7 +77,7 @@ struct ConductorBxdf {
             return s;
         }
         const Vec3f wm = ggx.sample_visible(wo, u2);
-        const Vec3f wi = normalize(reflect_about(wo, wm));
+        const Vec3f wi = normalize(reflect(wo, wm));
         if (!same_hemisphere(wo, wi)) return s;
         const float om = std::fabs(dot(wo, wm));
         if (!(om > 0)) return s;

@@ -97,7 +97,7 @@ struct DielectricBxdf {
         const float om = std::fabs(dot(wo, wm));
         if (!(om > 0)) return s;
         if (u1 < r) {
-            const Vec3f wi = normalize(reflect_about(wo, wm));
+            const Vec3f wi = normalize(reflect(wo, wm));
             if (!same_hemisphere(wo, wi)) return s;
             s.wi = wi;
             s.pdf = ggx.d_visible(wo, wm) / (4 * om) * r;

@@ -40,12 +40,7 @@ struct LambertBxdf {
     Vec3f eval(Vec3f wo, Vec3f wi) const { return same_hemisphere(wo, wi) ? kd / kPi : Vec3f(0); }
     float pdf(Vec3f wo, Vec3f wi) const { return cosine_lobe_pdf(wo, wi); }
     BsdfSample sample(Vec3f wo, float /*u1*/, Vec2f u2) const {
-        BsdfSample s;
-        if (!sample_cosine_lobe(wo, u2, &s.wi)) return s;
-        s.f = kd / kPi;
-        s.pdf = abs_cos_theta(s.wi) / kPi;
-        s.flags = kBsdfReflection;
-        return s;
+        return cosine_lobe_sample(wo, u2, [this](Vec3f) { return kd / kPi; });
     }
     bool has_delta() const { return false; }
     bool all_delta() const { return false; }

@@ -121,7 +121,7 @@ struct MetallicRoughnessBxdf {
             s.wi = wi;
         } else {
             const Vec3f wm = ggx.sample_visible(wo, u2);
-            const Vec3f wi = normalize(reflect_about(wo, wm));
+            const Vec3f wi = normalize(reflect(wo, wm));
             if (!same_hemisphere(wo, wi)) return s;
             s.wi = wi;
         }

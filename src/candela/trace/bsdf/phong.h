@@ -86,7 +86,7 @@ struct PhongBxdf {
             const float sn = std::sqrt(std::max(0.0f, 1 - c * c)), phi = 2 * kPi * u2.y;
             const Vec3f local{sn * std::cos(phi), sn * std::sin(phi), c};
             if (blinn) {
-                wi = reflect_about(wo_up, local);
+                wi = reflect(wo_up, local);
             } else {
                 wi = Frame(Vec3f{-wo_up.x, -wo_up.y, wo_up.z}).to_world(local);
             }
