@@ -52,6 +52,16 @@ struct LightModel {
 Vec4f light_point(const LightModel& model, std::span<const GLLight> lights, const GLMaterial& m,
                   Vec3f p, Vec3f n);
 
+// The spot factor of GL 2.1 eq. 2.4, the one cone test of every method: for c = −VP·ŝ (the
+// cosine between the spot direction and the direction from the light to the point), false
+// outside the cone (c < cos cutoff), where the light gives nothing; inside, *spot = c₊^e (1 for
+// e = 0: GL's 0⁰ = 1). The exponent is GL's, in [0, 128].
+inline bool spot_factor(float c, float cos_cutoff, float exponent, float* spot) {
+    if (c < cos_cutoff) return false;
+    *spot = exponent == 0 ? 1.0f : std::pow(std::max(c, 0.0f), exponent);
+    return true;
+}
+
 // The contribution of one light alone, without emission and global ambient (for tests, and for
 // the ray tracers which multiply each light by its shadow factor).
 // Inline: the ray tracers call it once per light at every hit.
@@ -79,11 +89,7 @@ inline Vec3f light_contribution(const LightModel& model, const GLLight& L, const
         // GL 2.1 eq. 2.4: (-VP · ŝ)₊^e inside the cone, 0 outside.
         float c = dot(-vp, normalize(L.spot_direction));
         float cos_cutoff = std::cos(radians(L.spot_cutoff_deg));
-        if (c < cos_cutoff) {
-            spot = 0;
-        } else {
-            spot = L.spot_exponent == 0 ? 1.0f : std::pow(std::max(c, 0.0f), L.spot_exponent);
-        }
+        if (!spot_factor(c, cos_cutoff, L.spot_exponent, &spot)) spot = 0;
     }
     float k = att * spot;
     if (k == 0) return Vec3f{};

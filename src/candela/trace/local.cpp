@@ -65,18 +65,6 @@ Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp) {
     return shading::light_point(ls.model, ls.lights, *sp.gl, sp.p, sp.n).xyz();
 }
 
-Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<const Vec3f> shadow) {
-    Vec3f c = shading::emission_and_ambient(ls.model, *sp.gl);
-    for (size_t i = 0; i < ls.lights.size(); ++i) {
-        if (!(ls.ambient[i].ambient == Vec3f(0)))
-            c += shading::light_contribution(ls.model, ls.ambient[i], *sp.gl, sp.p, sp.n);
-        if (shadow[i] == Vec3f(0)) continue;
-        c += shadow[i] *
-             shading::light_contribution(ls.model, ls.lit[i], *sp.gl, sp.p, sp.n);
-    }
-    return c;
-}
-
 Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv) {
     if (texture < 0 || texture >= int(scene.textures.size())) return Vec3f(1);
     return scene::bilinear_repeat(scene.textures[size_t(texture)], uv);

@@ -90,10 +90,14 @@ inline SurfacePoint surface_point(const LocalShading& ls, const accel::Hit& hit,
 // The local term with no shadows at all (exactly shading::light_point).
 Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp);
 
-// The local term with shadow factors, one per light (shadow.size() == ls.lights.size()), and for
-// each light the GL light to use for its direct term (nullptr entries: ls.lit[i]) — area lights
-// pass one sample position at a time through this.
-Vec3f local_shadowed(const LocalShading& ls, const SurfacePoint& sp, std::span<const Vec3f> shadow);
+// The material of scene shape `shape`; null for no shape (−1, or out of range) or a shape without
+// a valid material (the GL default material).
+inline const scene::Material* material_of(const scene::Scene& scene, int shape) {
+    if (shape < 0 || shape >= int(scene.shapes.size())) return nullptr;
+    const int mi = scene.shapes[size_t(shape)].material;
+    if (mi < 0 || mi >= int(scene.materials.size())) return nullptr;
+    return &scene.materials[size_t(mi)];
+}
 
 // Whether the material's colour depends on uv (a diffuse texture or a checkerboard), so that a hit
 // on it needs its uv (accel::Intersector::complete_hit after intersect_surface).

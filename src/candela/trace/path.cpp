@@ -21,15 +21,8 @@ namespace candela::trace {
 
 namespace {
 
-const scene::Material* material_of(const scene::Scene& scene, int shape) {
-    if (shape < 0 || shape >= int(scene.shapes.size())) return nullptr;
-    const int mi = scene.shapes[size_t(shape)].material;
-    if (mi < 0 || mi >= int(scene.materials.size())) return nullptr;
-    return &scene.materials[size_t(mi)];
-}
-
 // What the random numbers at a path vertex are for (sampler.h's node_dimension, node = bounce+1).
-enum Purpose : uint64_t {
+enum PathDimension : uint64_t {
     kBsdf = 1, kRoulette = 2, kLightSelect = 3, kBsdfLobe = 4, kLightSample = 16
 };
 
@@ -61,9 +54,9 @@ struct VertexDraws {
 // when they are reached.
 constexpr int kTabulatedNodes = 64;
 
-class Tracer {
+class PathIntegrator {
 public:
-    Tracer(const scene::Scene& scene, const accel::Intersector& accel,
+    PathIntegrator(const scene::Scene& scene, const accel::Intersector& accel,
            PathStrategy strategy = PathStrategy::kMis)
         : scene_(scene),
           accel_(accel),
@@ -94,7 +87,7 @@ public:
         std::optional<VertexDimensions> scratch;
         const VertexDimensions& dims = dimensions(kNode, &scratch);
         const VertexDraws draws = draw(0, dims, rng, /*with_bsdf=*/false);  // the bounce is u
-        Vec3f L = direct(p, n, n, bsdf, draws);
+        Vec3f L = direct_light(p, n, n, bsdf, draws);
         const BsdfSample s = bsdf.sample(0, u);
         const float cos_i = dot(s.wi, n);
         if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i > 0)) return L;
@@ -125,7 +118,7 @@ private:
                 break;
             }
             const Vec3f d = normalize(ray.d);
-            const scene::Material* m = material(hit.shape);
+            const scene::Material* m = material_of(scene_, hit.shape);
             if (m && max_component(m->ke) > 0) {
                 float light_pdf = 0;  // 0: not a light NEE can sample
                 const int li = lights_.light_of_shape(hit.shape);
@@ -157,7 +150,7 @@ private:
             const float u1 = bsdf.uses_lobe_sample() ? rng.uniform(dims->bsdf_lobe) : 0.0f;
             const BsdfSample s = bsdf.sample(u1, draws.bsdf);
 
-            if (!bsdf.all_delta()) L += beta * direct(hit.p, n, ng, bsdf, draws);
+            if (!bsdf.all_delta()) L += beta * direct_light(hit.p, n, ng, bsdf, draws);
             // A reflected wi must leave on the arriving side of both normals, a transmitted one
             // on the other side of both.
             const float cos_i = dot(s.wi, n);
@@ -200,12 +193,6 @@ private:
         return d;
     }
 
-    const scene::Material* material(int shape) const {
-        if (shape < 0 || shape >= int(scene_.shapes.size())) return nullptr;
-        const int mi = scene_.shapes[size_t(shape)].material;
-        if (mi < 0 || mi >= int(scene_.materials.size())) return nullptr;
-        return &scene_.materials[size_t(mi)];
-    }
     // The MIS weight of emission found by a BSDF-sampled ray whose light-sampling pdf is
     // `light_pdf` (0: NEE cannot sample it): 1 for camera rays and unsampled emitters.
     float emitted_weight(float bsdf_pdf, float light_pdf) const {
@@ -218,8 +205,9 @@ private:
     // Next-event estimation: every delta light, and one emitter chosen by power (trace/lights.h),
     // MIS-weighted against the BSDF's pdf.
     // Inlined into the path loop: its arguments by value cost more to pass than to use.
-    [[gnu::always_inline]] Vec3f direct(Vec3f p, Vec3f n, Vec3f ng, const SurfaceBsdf& bsdf,
-                                        const VertexDraws& draws) const {
+    [[gnu::always_inline]] Vec3f direct_light(Vec3f p, Vec3f n, Vec3f ng,
+                                              const SurfaceBsdf& bsdf,
+                                              const VertexDraws& draws) const {
         Vec3f c;
         for (const DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
@@ -236,8 +224,7 @@ private:
                 float spot = 1;
                 if (l.spot) {
                     const float cs = dot(-wi, l.spot_direction);
-                    if (cs < l.spot_cos) continue;
-                    spot = l.spot_exponent > 0 ? std::pow(std::max(cs, 0.0f), l.spot_exponent) : 1;
+                    if (!shading::spot_factor(cs, l.spot_cos, l.spot_exponent, &spot)) continue;
                 }
                 e = l.intensity * (spot / d2);
                 shadow = accel::spawn_ray_to(p, ng, l.position);
@@ -283,6 +270,9 @@ private:
 
 // A prepared scene: the acceleration structure, the light set and the BSDFs, built once; each
 // view's passes go through film::splat_pass.
+// PathSession below still names the integrator Tracer (its lines are being edited elsewhere).
+using Tracer = PathIntegrator;
+
 class PathSession final : public render::Session {
 public:
     PathSession(const scene::Scene& scene, const render::Settings& settings, accel::Kind kind,
@@ -397,7 +387,7 @@ std::unique_ptr<render::Method> make_path_method(const PathOptions& options) {
 struct DiffuseRadiance::Impl {
     Impl(const scene::Scene& scene, const accel::Intersector& accel, PathStrategy strategy)
         : tracer(scene, accel, strategy), sampler(scene.settings.path.sampler) {}
-    Tracer tracer;
+    PathIntegrator tracer;
     scene::SamplerKind sampler;
 };
 

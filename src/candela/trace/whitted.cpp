@@ -20,7 +20,7 @@ namespace {
 using film::kTile;
 
 // What the random numbers at a ray-tree node are for (sampler.h's node_dimension).
-enum Purpose : uint64_t { kGlossReflect = 1, kGlossRefract = 2, kAreaLight = 16 };
+enum RayTreeDimension : uint64_t { kGlossReflect = 1, kGlossRefract = 2, kAreaLight = 16 };
 
 // A light where the shadow feelers go: world space.
 struct ShadowLight {
@@ -35,10 +35,10 @@ struct Counters {
     uint32_t cost = 0;   // traversal nodes + primitives over every ray of the tree
 };
 
-class Tracer {
+class WhittedTracer {
 public:
-    Tracer(const scene::Scene& scene, const accel::Intersector& accel, const LocalShading& ls,
-           const scene::WhittedSettings& ws)
+    WhittedTracer(const scene::Scene& scene, const accel::Intersector& accel,
+                  const LocalShading& ls, const scene::WhittedSettings& ws)
         : scene_(scene), accel_(accel), ls_(ls), ws_(ws) {
         for (const scene::Light& l : scene.lights) {
             ShadowLight s;
@@ -87,7 +87,7 @@ public:
         const SurfacePoint sp = surface_point(ls_, hit, d);
         if (textured(sp.material)) accel_.complete_hit(ray, &hit);  // uv for the texture
         const Vec3f local =
-            finish_local(scene_, sp, hit.uv, direct(hit, sp, node, rng, counters, shadows));
+            finish_local(scene_, sp, hit.uv, shadowed_local(hit, sp, node, rng, counters, shadows));
         const bool on_light =
             hit.shape >= 0 && hit.shape < int(emitter_.size()) && emitter_[size_t(hit.shape)];
         const scene::Material* m = sp.material;
@@ -197,8 +197,9 @@ public:
 private:
     // The local term: emission, ambient, and each light times its shadow factor; area lights
     // with n > 1 as n×n stratified point lights over the quad (Cook 1984's soft shadows).
-    Vec3f direct(const accel::Hit& hit, const SurfacePoint& sp, uint64_t node,
-                 const PixelSampler& rng, Counters* counters, const Vec3f* shadows) const {
+    Vec3f shadowed_local(const accel::Hit& hit, const SurfacePoint& sp, uint64_t node,
+                         const PixelSampler& rng, Counters* counters,
+                         const Vec3f* shadows) const {
         if (!ws_.shadows) return local_unshadowed(ls_, sp);
         Vec3f c = shading::emission_and_ambient(ls_.model, *sp.gl);
         for (size_t i = 0; i < lights_.size(); ++i) {
@@ -331,7 +332,7 @@ public:
 
         const CameraRays camera(view.camera, w, h);
         const LocalShading ls(scene, camera.eye_from_world());
-        const Tracer tracer(scene, *accel, ls, ws);
+        const WhittedTracer tracer(scene, *accel, ls, ws);
         const float focus = ws.focus_distance > 0
                                 ? ws.focus_distance
                                 : length(view.camera.look_at - view.camera.position);
@@ -420,7 +421,7 @@ public:
             struct Packet {
                 accel::Ray rays[accel::Intersector::kMaxPacket];
                 accel::Hit hits[accel::Intersector::kMaxPacket];
-                Vec3f shadows[Tracer::kPacketLights][accel::Intersector::kMaxPacket];
+                Vec3f shadows[WhittedTracer::kPacketLights][accel::Intersector::kMaxPacket];
                 accel::Ray feelers[accel::Intersector::kMaxPacket];
                 Vec3f factors[accel::Intersector::kMaxPacket];
                 accel::Ray centre[kTile];
@@ -481,7 +482,7 @@ public:
                                                                    shadows, pk.feelers, pk.factors);
                         for (int k = 0; k < spp; ++k) {
                             const PixelSampler rng(seed, i, uint64_t(k));
-                            Vec3f s[Tracer::kPacketLights];
+                            Vec3f s[WhittedTracer::kPacketLights];
                             if (packed)
                                 for (size_t l = 0; l < scene.lights.size(); ++l)
                                     s[l] = shadows[l][k];
