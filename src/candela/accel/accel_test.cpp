@@ -13,6 +13,8 @@
 #include "candela/accel/intersector.h"
 #include "candela/accel/structures.h"
 #include "support/test_geometry.h"
+#include "support/test_rays.h"
+#include "support/test_random.h"
 #include "candela/core/error.h"
 
 namespace candela::accel {
@@ -22,13 +24,7 @@ namespace {
 // on every ray; Embree has its own triangle test and is checked apart, statistically.
 std::vector<Kind> structures() { return {Kind::kBvh, Kind::kGrid, Kind::kOctree}; }
 
-Vec3f random_unit(std::mt19937& rng) {
-    std::normal_distribution<float> n;
-    Vec3f v;
-    do v = {n(rng), n(rng), n(rng)};
-    while (dot(v, v) < 1e-6f);
-    return normalize(v);
-}
+using testing::random_unit;
 
 // A soup of random triangles of mixed sizes plus adversarial ones: zero-area (collinear and
 // repeated vertices), duplicated and coplanar overlapping triangles, axis-aligned ones.
@@ -90,70 +86,7 @@ Geometry mixed_scene(uint32_t seed) {
     return g;
 }
 
-// Random rays of several families: through random points of the bounds from outside and inside,
-// at vertices, along edges, axis-parallel (zero direction components), and short ones.
-std::vector<Ray> random_rays(const Geometry& g, uint32_t seed, int count) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0, 1);
-    Bounds3f b = g.bounds();
-    Vec3f c = b.center(), e = b.diagonal();
-    auto in_box = [&] { return b.lo + Vec3f{u(rng), u(rng), u(rng)} * e; };
-    const TriangleMesh& m = g.meshes[0];
-    std::vector<Ray> rays;
-    rays.reserve(count);
-    for (int i = 0; i < count; ++i) {
-        Ray r;
-        switch (i % 8) {
-            case 0:  // outside → a point inside
-                r.o = c + random_unit(rng) * (length(e) * 1.5f);
-                r.d = in_box() - r.o;
-                break;
-            case 1:  // origin inside, random direction
-                r.o = in_box();
-                r.d = random_unit(rng);
-                break;
-            case 2: {  // through a vertex
-                Vec3f v = m.positions[m.indices[rng() % m.indices.size()]];
-                r.o = c + random_unit(rng) * length(e);
-                r.d = v - r.o;
-                break;
-            }
-            case 3: {  // along an edge of a triangle
-                uint32_t t = rng() % m.triangle_count();
-                Vec3f a = m.positions[m.indices[3 * t]], bb = m.positions[m.indices[3 * t + 1]];
-                r.d = bb - a;
-                r.o = a - r.d * (0.5f + u(rng));
-                break;
-            }
-            case 4: {  // axis-parallel
-                r.o = in_box();
-                Vec3f d;
-                d[rng() % 3] = u(rng) < 0.5f ? -1.0f : 1.0f;
-                r.d = d;
-                break;
-            }
-            case 5: {  // through an edge's midpoint
-                uint32_t t = rng() % m.triangle_count();
-                Vec3f a = m.positions[m.indices[3 * t + 1]], bb = m.positions[m.indices[3 * t + 2]];
-                r.o = c + random_unit(rng) * length(e);
-                r.d = (a + bb) * 0.5f - r.o;
-                break;
-            }
-            case 6:  // in the plane of the axis-aligned and coplanar triangles
-                r.o = {c.x - e.x, u(rng) - 0.5f, u(rng) < 0.5f ? -0.9f : 0.3f};
-                r.d = {1, u(rng) - 0.5f, 0};
-                break;
-            default:  // short segment
-                r.o = in_box();
-                r.d = random_unit(rng);
-                r.t_min = 0.01f * u(rng);
-                r.t_max = 0.3f * u(rng);
-                break;
-        }
-        rays.push_back(r);
-    }
-    return rays;
-}
+using testing::random_rays;
 
 struct Reference {
     std::vector<Hit> hits;

@@ -8,6 +8,7 @@
 #include "candela/accel/intersector.h"
 #include "candela/accel/shapes.h"
 #include "candela/scene/scene.h"
+#include "support/test_random.h"
 
 namespace candela::accel {
 namespace {
@@ -24,13 +25,7 @@ void expect_frame(const Hit& h, float tol = 2e-3f) {
     EXPECT_TRUE(is_finite(h.p));
 }
 
-Vec3f random_unit(std::mt19937& rng) {
-    std::normal_distribution<float> n;
-    Vec3f v;
-    do v = {n(rng), n(rng), n(rng)};
-    while (dot(v, v) < 1e-6f);
-    return normalize(v);
-}
+using testing::random_unit;
 
 TEST(Shape, SphereHitsAnalyticallyAndFarFromTheOrigin) {
     for (Vec3f c : {Vec3f{0, 0, 0}, Vec3f{1e4f, -2e4f, 3e4f}}) {

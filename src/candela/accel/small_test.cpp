@@ -13,17 +13,13 @@
 #include "candela/accel/intersector.h"
 #include "candela/accel/structures.h"
 #include "support/test_geometry.h"
+#include "support/test_rays.h"
+#include "support/test_random.h"
 
 namespace candela::accel {
 namespace {
 
-Vec3f unit(std::mt19937& rng) {
-    std::normal_distribution<float> n;
-    Vec3f v;
-    do v = {n(rng), n(rng), n(rng)};
-    while (dot(v, v) < 1e-6f);
-    return normalize(v);
-}
+Vec3f unit(std::mt19937& rng) { return testing::random_unit(rng); }
 
 // `count` random triangles plus duplicates, a coplanar overlapping pair, a zero-area one and a
 // shared-edge quad; with_others adds vertex normals, a rectangle, a sphere and a plane.
@@ -93,60 +89,13 @@ Geometry closed_box(float offset) {
     return g;
 }
 
+// The shared random rays (tests/support/test_rays.h), and more at the polygons.
 std::vector<Ray> rays_for(const Geometry& g, uint32_t seed, int count) {
-    std::mt19937 rng(seed);
+    std::vector<Ray> rays = testing::random_rays(g, seed, count);
+    std::mt19937 rng(seed + 1);
     std::uniform_real_distribution<float> u(0, 1);
-    const Bounds3f b = g.bounds();
-    const Vec3f c = b.center(), e = b.diagonal();
-    auto in_box = [&] { return b.lo + Vec3f{u(rng), u(rng), u(rng)} * e; };
-    const TriangleMesh& m = g.meshes[0];
-    auto vertex = [&](uint32_t t, int k) { return m.positions[m.indices[3 * t + uint32_t(k)]]; };
-    std::vector<Ray> rays;
-    rays.reserve(size_t(count));
-    for (int i = 0; i < count; ++i) {
-        Ray r;
-        const uint32_t t = uint32_t(rng() % m.triangle_count());
-        switch (i % 8) {
-            case 0:  // from outside through a point inside
-                r.o = c + unit(rng) * (length(e) * 1.5f);
-                r.d = in_box() - r.o;
-                break;
-            case 1:  // from inside, any direction
-                r.o = in_box();
-                r.d = unit(rng);
-                break;
-            case 2:  // through a vertex
-                r.o = c + unit(rng) * length(e);
-                r.d = vertex(t, int(rng() % 3)) - r.o;
-                break;
-            case 3:  // along an edge
-                r.d = vertex(t, 1) - vertex(t, 0);
-                r.o = vertex(t, 0) - r.d * (0.5f + u(rng));
-                break;
-            case 4: {  // axis-parallel
-                r.o = in_box();
-                Vec3f d;
-                d[int(rng() % 3)] = u(rng) < 0.5f ? -1.0f : 1.0f;
-                r.d = d;
-                break;
-            }
-            case 5:  // through an edge's midpoint
-                r.o = c + unit(rng) * length(e);
-                r.d = (vertex(t, 1) + vertex(t, 2)) * 0.5f - r.o;
-                break;
-            case 6:  // in the plane of the coplanar triangles
-                r.o = {c.x - e.x, u(rng) - 0.5f, u(rng) < 0.5f ? -0.9f : 0.3f};
-                r.d = {1, u(rng) - 0.5f, 0};
-                break;
-            default:  // a short segment
-                r.o = in_box();
-                r.d = unit(rng);
-                r.t_min = 0.01f * u(rng);
-                r.t_max = 0.3f * u(rng);
-                break;
-        }
-        rays.push_back(r);
-    }
+    const Bounds3f bounds = g.bounds();
+    const Vec3f c = bounds.center(), e = bounds.diagonal();
     // Through the polygons' vertices and edge midpoints, and along their edges.
     for (int i = 0; i < count / 4 && !g.polygon_vertices.empty(); ++i) {
         const Polygon& pg = g.polygons[size_t(rng()) % g.polygons.size()];

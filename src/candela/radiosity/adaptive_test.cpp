@@ -18,16 +18,12 @@
 #include "candela/radiosity/display.h"
 #include "candela/radiosity/mesh.h"
 #include "candela/radiosity/solver.h"
+#include "support/test_radiosity.h"
 
 namespace candela::radiosity {
 namespace {
 
-Polygon quad(Vec3f a, Vec3f b, Vec3f c, Vec3f d) {
-    Polygon p;
-    p.p[0] = a, p.p[1] = b, p.p[2] = c, p.p[3] = d;
-    p.n = 4;
-    return p;
-}
+using testing::quad;
 
 // Display edges that are cracks: an edge used by one triangle only whose segment overlaps
 // (collinear, same facing) another such edge — one side of a T-junction that the other side

@@ -18,6 +18,7 @@
 #include "candela/io/load.h"
 #include "candela/radiosity/lightmap.h"
 #include "candela/radiosity/radiosity_renderer.h"
+#include "support/test_radiosity.h"
 #include "support/test_scenes.h"
 
 namespace candela::radiosity {
@@ -30,12 +31,7 @@ using testing::furnace_scene;
 const BakeResult& bake_cornell() {
     static BakeResult cached = [] {
         scene::Scene scene = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-box.json");
-        BakeOptions bo;
-        bo.mesh.patch_size = 0.5f;
-        bo.mesh.element_size = 0.25f;
-        bo.solve.form_factors.hemicube_resolution = 64;
-        bo.solve.threshold = 0.01f;
-        return bake(scene, bo);
+        return bake(scene, testing::cornell_bake_options());
     }();
     return cached;
 }

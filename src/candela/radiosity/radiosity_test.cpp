@@ -15,16 +15,12 @@
 #include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/solver.h"
 #include "candela/app/methods.h"
+#include "support/test_radiosity.h"
 
 namespace candela::radiosity {
 namespace {
 
-Polygon quad(Vec3f a, Vec3f b, Vec3f c, Vec3f d) {
-    Polygon p;
-    p.p[0] = a, p.p[1] = b, p.p[2] = c, p.p[3] = d;
-    p.n = 4;
-    return p;
-}
+using testing::quad;
 
 // The inside of a w × 1 × 1 box; face 1 (the top) may glow alone.
 Mesh box(Vec3f emission_all, Vec3f rho, bool light_on_top, float patch, float element) {
@@ -226,12 +222,7 @@ TEST(Radiosity, SolutionFileRoundTrips) {
 
 TEST(Radiosity, RendersTheCornellBoxWithColourBleeding) {
     scene::Scene scene = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-box.json");
-    BakeOptions bo;
-    bo.mesh.patch_size = 0.5f;
-    bo.mesh.element_size = 0.25f;
-    bo.solve.form_factors.hemicube_resolution = 64;
-    bo.solve.threshold = 0.01f;
-    BakeResult r = bake(scene, bo);
+    BakeResult r = bake(scene, testing::cornell_bake_options());
     EXPECT_GT(r.elements, 100);
     EXPECT_LT(r.residual, 0.01f);
     film::Film film = render_display(r.file.display, scene, 64, 64, 1);

@@ -11,16 +11,12 @@
 #include "candela/trace/environment.h"
 #include "candela/trace/lights.h"
 #include "candela/trace/sampler.h"
+#include "support/test_random.h"
 
 namespace candela::trace {
 namespace {
 
-// The upper tail of the chi-square distribution with k degrees of freedom (Wilson–Hilferty).
-double chi2_upper_tail(double x, int k) {
-    const double s = 2.0 / (9.0 * k);
-    const double z = (std::cbrt(x / k) - (1 - s)) / std::sqrt(s);
-    return 0.5 * std::erfc(z / std::sqrt(2.0));
-}
+using testing::chi2_upper_tail;
 
 double chi2(const std::vector<double>& observed, const std::vector<double>& expected) {
     double c = 0;

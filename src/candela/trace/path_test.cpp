@@ -16,17 +16,12 @@
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/sampler.h"
 #include "candela/trace/whitted.h"
+#include "support/test_random.h"
 
 namespace candela::trace {
 namespace {
 
-// The upper tail of the chi-square distribution with k degrees of freedom, by the Wilson–Hilferty
-// cube-root normal approximation (accurate to ~1e-3 for k in the hundreds).
-double chi2_upper_tail(double x, int k) {
-    const double s = 2.0 / (9.0 * k);
-    const double z = (std::cbrt(x / k) - (1 - s)) / std::sqrt(s);
-    return 0.5 * std::erfc(z / std::sqrt(2.0));
-}
+using testing::chi2_upper_tail;
 
 TEST(PathSampling, CosineHemisphereChiSquare) {
     constexpr int kTheta = 16, kPhi = 32, kN = 200000;

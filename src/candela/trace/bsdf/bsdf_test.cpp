@@ -23,6 +23,7 @@
 #include "candela/trace/optics.h"
 #include "candela/trace/sampler.h"
 #include "support/file_fixture.h"
+#include "support/test_random.h"
 
 namespace candela::trace {
 namespace {
@@ -32,13 +33,7 @@ Vec3f direction(float theta_deg, float phi_deg = 0) {
     return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
 }
 
-// Chi-square upper tail by the Wilson–Hilferty cube-root normal approximation.
-double chi2_upper_tail(double x, int k) {
-    if (k <= 0) return 1;
-    const double s = 2.0 / (9.0 * k);
-    const double z = (std::cbrt(x / k) - (1 - s)) / std::sqrt(s);
-    return 0.5 * std::erfc(z / std::sqrt(2.0));
-}
+using testing::chi2_upper_tail;
 
 // The number of χ² tests below (16 expect_chi2 calls of 6 each, and one), for Šidák's correction.
 constexpr int kChi2Tests = 97;
