@@ -271,9 +271,6 @@ private:
 
 // A prepared scene: the acceleration structure, the light set and the BSDFs, built once; each
 // view's passes go through film::splat_pass.
-// PathSession below still names the integrator Tracer (its lines are being edited elsewhere).
-using Tracer = PathIntegrator;
-
 class PathSession final : public render::Session {
 public:
     PathSession(const scene::Scene& scene, const render::Settings& settings,
@@ -365,7 +362,7 @@ private:
     const scene::Scene& scene_;
     scene::RenderSettings settings_;
     std::unique_ptr<accel::Intersector> accel_;
-    Tracer tracer_;
+    PathIntegrator tracer_;
 };
 
 }  // namespace
