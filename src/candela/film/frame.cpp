@@ -1,5 +1,7 @@
 #include "candela/film/frame.h"
 
+#include <cmath>
+
 namespace candela::film {
 
 void Frame::reset(int w, int h) {
@@ -15,6 +17,15 @@ void Frame::reset(int w, int h) {
     film.spp.clear();
     sum.clear();
     weight.clear();
+}
+
+Film& Frame::start_image(int w, int h, Vec3f background) {
+    reset(w, h);
+    const size_t n = size_t(w) * size_t(h);
+    film.rgb.assign(n, background);
+    film.depth.assign(n, INFINITY);
+    film.normal.assign(n, Vec3f{});
+    return film;
 }
 
 Film Frame::image() const {

@@ -16,6 +16,8 @@ struct Frame {
     // Empties the frame for a width × height image (the storage is kept for reuse).
     void reset(int width, int height);
     bool empty() const { return samples == 0; }
+    // reset, then a one-pass image started: rgb filled with `background`, depth +inf, normal 0.
+    Film& start_image(int width, int height, Vec3f background);
 
     int width = 0, height = 0;
     int samples = 0;            // samples per pixel of every finished pass

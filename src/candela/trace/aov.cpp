@@ -7,6 +7,15 @@
 
 namespace candela::trace {
 
+void hit_aov(Aov aov, Vec3f ns, Vec2f uv, int shape, uint32_t primitive, Vec3f* rgb) {
+    switch (aov) {
+        case Aov::kNormal: *rgb = ns * 0.5f + Vec3f(0.5f); break;
+        case Aov::kPrimitive: *rgb = id_color(uint32_t(shape + 1), primitive); break;
+        case Aov::kUv: *rgb = {uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0}; break;
+        default: break;  // none, or an AOV over the whole image (finish_image_aov)
+    }
+}
+
 Vec3f id_color(uint32_t a, uint32_t b) {
     // Wang's integer hash.
     uint32_t h = a * 0x9E3779B9u ^ (b + 0x7F4A7C15u);

@@ -21,6 +21,10 @@ using render::Aov;
 // A bright-ish colour per (a, b), stable across runs.
 Vec3f id_color(uint32_t a, uint32_t b);
 
+// The per-hit AOVs: for normal, primitive and uv, *rgb becomes the AOV's colour of the hit
+// (shading normal ns, texture coordinate uv, shape and primitive ids); other AOVs leave it.
+void hit_aov(Aov aov, Vec3f ns, Vec2f uv, int shape, uint32_t primitive, Vec3f* rgb);
+
 // Black → blue → green → yellow → red → white over x in [0, 1].
 Vec3f heat(float x);
 

@@ -39,11 +39,7 @@ public:
         if (first != 0) return;  // one ray per pixel: one pass
         const scene::Scene& scene = scene_;
         const int w = view.width, h = view.height;
-        frame.reset(w, h);
-        film::Film& film = frame.film;
-        film.rgb.assign(size_t(w) * h, scene.background);
-        film.depth.assign(size_t(w) * h, INFINITY);
-        film.normal.assign(size_t(w) * h, Vec3f{});
+        film::Film& film = frame.start_image(w, h, scene.background);
         std::vector<uint32_t> cost(size_t(w) * h, 0);
         const Aov aov = aov_;
         const accel::Intersector* accel = accel_.get();
@@ -69,21 +65,8 @@ public:
                     film.normal[i] = hit.ns;
                     Vec3f rgb = finish_local(scene, sp, hit.uv, local_unshadowed(ls, sp));
                     rgb = apply_fog(scene.fog, rgb, std::fabs(z_eye));
-                    switch (aov) {
-                        case Aov::kNone: film.rgb[i] = rgb; break;
-                        case Aov::kNormal: film.rgb[i] = hit.ns * 0.5f + Vec3f(0.5f); break;
-                        case Aov::kPrimitive:
-                            film.rgb[i] = id_color(uint32_t(hit.shape + 1), hit.primitive);
-                            break;
-                        case Aov::kUv:
-                            film.rgb[i] = {hit.uv.x - std::floor(hit.uv.x),
-                                           hit.uv.y - std::floor(hit.uv.y), 0};
-                            break;
-                        case Aov::kDepth:
-                        case Aov::kCost:
-                        case Aov::kDepthTree:
-                        case Aov::kWireframe: break;  // after the loop, over the whole image
-                    }
+                    if (aov == Aov::kNone) film.rgb[i] = rgb;
+                    hit_aov(aov, hit.ns, hit.uv, hit.shape, hit.primitive, &film.rgb[i]);
                 }
             }
             if (progress) progress->advance();

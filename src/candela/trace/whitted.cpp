@@ -293,6 +293,241 @@ private:
     std::vector<bool> emitter_;
 };
 
+// One frame of one view: the camera, the local shading in its eye space, the tracer and the
+// sampling pattern, and the pixels rendered tile by tile.
+class WhittedFrame {
+public:
+    WhittedFrame(const scene::Scene& scene, const accel::Intersector& accel, uint64_t seed,
+                 const render::View& view, Aov aov, film::Film& film)
+        : scene_(scene),
+          ws_(scene.settings.whitted),
+          accel_(accel),
+          seed_(seed),
+          w_(view.width),
+          spp_(std::max(1, view.spp)),
+          aov_(aov),
+          camera_(view.camera, view.width, view.height),
+          ls_(scene, camera_.eye_from_world()),
+          tracer_(scene, accel, ls_, ws_),
+          focus_(ws_.focus_distance > 0 ? ws_.focus_distance
+                                        : length(view.camera.look_at - view.camera.position)),
+          // A pinhole camera's primary rays of one pixel go to the intersector as a packet.
+          packet_(!ws_.adaptive && !(ws_.aperture > 0) &&
+                  size_t(spp_) <= accel::Intersector::kMaxPacket),
+          nx_(std::max(1, int(std::sqrt(double(spp_))))),
+          ny_((spp_ + nx_ - 1) / nx_),
+          grid_(1 << ws_.adaptive_depth),
+          lattice_w_(uint64_t(view.width) * grid_ + 1),
+          film_(film),
+          // The per-pixel counters only where an AOV shows them (at 1080p they would be 16 MB
+          // filled by one thread before the parallel loop).
+          cost_(aov == Aov::kCost ? size_t(view.width) * view.height : 0, 0),
+          tree_(aov == Aov::kDepthTree ? size_t(view.width) * view.height : 0, 0) {}
+
+    void tile(const film::Tile& t) const;
+
+    // The AOVs over the whole image, once every tile is done.
+    void finish() {
+        finish_image_aov(aov_, cost_, film_);
+        if (aov_ == Aov::kDepthTree) {
+            for (size_t i = 0; i < film_.rgb.size(); ++i)
+                film_.rgb[i] = heat(float(tree_[i]) / float(ws_.max_depth + 1));
+        }
+    }
+
+private:
+    // The packets' rays, hits and shadow factors, made once per tile (a Hit and a Ray initialise
+    // their members). A lazy record may leave a sphere hit's uv and derivatives as an earlier
+    // pixel had them: they are read only after complete_hit.
+    struct Packet {
+        accel::Ray rays[accel::Intersector::kMaxPacket];
+        accel::Hit hits[accel::Intersector::kMaxPacket];
+        Vec3f shadows[WhittedTracer::kPacketLights][accel::Intersector::kMaxPacket];
+        accel::Ray feelers[accel::Intersector::kMaxPacket];
+        Vec3f factors[accel::Intersector::kMaxPacket];
+        accel::Ray centre[kTile];
+        accel::Hit centre_hit[kTile];
+    };
+
+    // One sample from its primary ray's intersection (intersect_surface's answer and record);
+    // returns the colour with fog.
+    Vec3f sample_hit(const accel::Ray& ray, bool found, accel::Hit& hit, const PixelSampler& rng,
+                     Counters* counters, const Vec3f* shadows = nullptr) const {
+        int depth_before = counters->tree_depth;
+        counters->tree_depth = 0;
+        Vec3f c = tracer_.trace_hit(ray, found, hit, 0, Vec3f(1), MediumStack{}, 1, rng,
+                                    counters, shadows);
+        // Fog by the eye-space depth of the primary hit (the caller's record).
+        if (scene_.fog.mode != scene::Fog::Mode::kNone && found) {
+            const Vec3f pe = transform_point(camera_.eye_from_world(), hit.p);
+            c = apply_fog(scene_.fog, c, std::fabs(pe.z));
+        }
+        counters->tree_depth = std::max(depth_before, counters->tree_depth);
+        return c;
+    }
+
+    // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
+    // sample) key.
+    Vec3f sample(float fx, float fy, const PixelSampler& rng, Vec2f lens, Counters* counters) const {
+        const accel::Ray ray = camera_.lens_ray(fx, fy, lens, ws_.aperture, focus_);
+        accel::Hit hit;
+        const bool found = accel_.intersect_surface(ray, &hit);
+        return sample_hit(ray, found, hit, rng, counters);
+    }
+
+    // Sample k's position in its pixel: the centre for one sample, else jittered in cell k of the
+    // nx × ny strata.
+    Vec2f jitter(int k, const PixelSampler& rng) const {
+        if (spp_ <= 1) return Vec2f{0.5f, 0.5f};
+        const Vec2f u = rng.uniform2(kDimPixel);
+        return stratum_point(k, nx_, ny_, u);
+    }
+
+    // Adaptive supersampling: one ray per lattice point, keyed by its lattice position so that
+    // tiles sharing an edge trace the very same rays.
+    Vec3f lattice(int X, int Y, Counters* counters) const {
+        const uint64_t key = uint64_t(Y) * lattice_w_ + uint64_t(X);
+        const PixelSampler rng(seed_, key, 0);
+        return sample(float(X) / float(grid_), float(Y) / float(grid_), rng,
+                      rng.uniform2(kDimLens), counters);
+    }
+
+    // Whitted 1980, §4: the square with lattice corner (X, Y) and side s, corners c[4] (top-left,
+    // top-right, bottom-left, bottom-right), split in four while they differ.
+    Vec3f square(int X, int Y, int s, const Vec3f* c, Counters* counters) const {
+        const Vec3f mean = (c[0] + c[1] + c[2] + c[3]) * 0.25f;
+        float diff = 0;
+        for (int k = 0; k < 4; ++k) {
+            const Vec3f e = clamp01(c[k]) - clamp01(mean);
+            diff = std::max(diff, std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}));
+        }
+        if (s == 1 || diff <= ws_.adaptive_threshold) return mean;
+        const int hs = s / 2;
+        const Vec3f top = lattice(X + hs, Y, counters), left = lattice(X, Y + hs, counters);
+        const Vec3f mid = lattice(X + hs, Y + hs, counters);
+        const Vec3f right = lattice(X + s, Y + hs, counters);
+        const Vec3f bottom = lattice(X + hs, Y + s, counters);
+        const Vec3f q0[4] = {c[0], top, left, mid}, q1[4] = {top, c[1], mid, right};
+        const Vec3f q2[4] = {left, mid, c[2], bottom}, q3[4] = {mid, right, bottom, c[3]};
+        return (square(X, Y, hs, q0, counters) + square(X + hs, Y, hs, q1, counters) +
+                square(X, Y + hs, hs, q2, counters) + square(X + hs, Y + hs, hs, q3, counters)) *
+               0.25f;
+    }
+
+    // Pixel (x, y) = i: the pixel's primary rays intersected together, then each traced on.
+    Vec3f pixel_packet(int x, int y, size_t i, Packet& pk, Counters* counters) const {
+        float fx[accel::Intersector::kMaxPacket], fy[accel::Intersector::kMaxPacket];
+        for (int k = 0; k < spp_; ++k) {
+            const Vec2f j = jitter(k, PixelSampler(seed_, i, uint64_t(k)));
+            fx[k] = float(x) + j.x;
+            fy[k] = float(y) + j.y;
+        }
+        accel::Ray* rays = pk.rays;
+        camera_.rays(fx, fy, size_t(spp_), rays);
+        accel::Hit* hits = pk.hits;
+        const uint32_t found = accel_.intersect_surface_packet({rays, size_t(spp_)}, hits);
+        // Their shadow feelers too, where the tracer can take them so.
+        auto& shadows = pk.shadows;
+        const bool packed =
+            tracer_.primary_shadows(hits, found, size_t(spp_), shadows, pk.feelers, pk.factors);
+        Vec3f c;
+        for (int k = 0; k < spp_; ++k) {
+            const PixelSampler rng(seed_, i, uint64_t(k));
+            Vec3f s[WhittedTracer::kPacketLights];
+            if (packed)
+                for (size_t l = 0; l < scene_.lights.size(); ++l) s[l] = shadows[l][k];
+            c += sample_hit(rays[k], found >> k & 1, hits[k], rng, counters, packed ? s : nullptr);
+        }
+        return c / float(spp_);
+    }
+
+    // Pixel (x, y) = i sample by sample (a thin lens, or more samples than a packet holds).
+    Vec3f pixel_strata(int x, int y, size_t i, Counters* counters) const {
+        Vec3f c;
+        for (int k = 0; k < spp_; ++k) {
+            const PixelSampler rng(seed_, i, uint64_t(k));
+            const Vec2f j = jitter(k, rng);
+            // The lens position only matters for a thin lens.
+            const Vec2f lens = ws_.aperture > 0 ? rng.uniform2(kDimLens) : Vec2f{};
+            c += sample(float(x) + j.x, float(y) + j.y, rng, lens, counters);
+        }
+        return c / float(spp_);
+    }
+
+    const scene::Scene& scene_;
+    const scene::WhittedSettings& ws_;
+    const accel::Intersector& accel_;
+    uint64_t seed_;
+    int w_, spp_;
+    Aov aov_;
+    CameraRays camera_;
+    LocalShading ls_;
+    WhittedTracer tracer_;
+    float focus_;
+    bool packet_;
+    int nx_, ny_, grid_;
+    uint64_t lattice_w_;
+    film::Film& film_;
+    mutable std::vector<uint32_t> cost_;  // per pixel; each tile writes its own
+    mutable std::vector<int> tree_;
+};
+
+void WhittedFrame::tile(const film::Tile& t) const {
+    const int x0 = t.x0, y0 = t.y0, x1 = t.x1, y1 = t.y1;
+    Packet pk;
+    std::vector<Vec3f> corners;
+    const int cw = x1 - x0 + 1;
+    if (ws_.adaptive) {
+        corners.resize(size_t(cw) * (y1 - y0 + 1));
+        Counters scratch;
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x)
+                corners[size_t(y - y0) * cw + (x - x0)] = lattice(x * grid_, y * grid_, &scratch);
+    }
+    for (int y = y0; y < y1; ++y) {
+        // The row's centre rays (the film's depth and normal and the geometric AOVs),
+        // intersected as one packet.
+        static_assert(kTile <= int(accel::Intersector::kMaxPacket));
+        float cx[kTile], cy[kTile];
+        for (int x = x0; x < x1; ++x) {
+            cx[x - x0] = float(x) + 0.5f;
+            cy[x - x0] = float(y) + 0.5f;
+        }
+        accel::Ray* centre = pk.centre;
+        camera_.rays(cx, cy, size_t(x1 - x0), centre);
+        accel::Hit* centre_hit = pk.centre_hit;
+        const uint32_t centre_found =
+            accel_.intersect_surface_packet({centre, size_t(x1 - x0)}, centre_hit);
+        for (int x = x0; x < x1; ++x) {
+            const size_t i = size_t(y) * w_ + x;
+            Counters counters;
+            Vec3f c;
+            if (ws_.adaptive) {
+                const Vec3f* row0 = &corners[size_t(y - y0) * cw + (x - x0)];
+                const Vec3f* row1 = row0 + cw;
+                const Vec3f q[4] = {row0[0], row0[1], row1[0], row1[1]};
+                c = square(x * grid_, y * grid_, grid_, q, &counters);
+            } else if (packet_) {
+                c = pixel_packet(x, y, i, pk, &counters);
+            } else {
+                c = pixel_strata(x, y, i, &counters);
+            }
+            film_.rgb[i] = c;
+            if (!tree_.empty()) tree_[i] = counters.tree_depth;
+            if (!cost_.empty()) cost_[i] = counters.cost;
+
+            // The film's depth and normal and the geometric AOVs: the centre ray.
+            if (!(centre_found >> (x - x0) & 1)) continue;
+            const accel::Ray& ray = centre[x - x0];
+            accel::Hit& hit = centre_hit[x - x0];
+            if (aov_ == Aov::kUv) accel_.complete_hit(ray, &hit);
+            film_.depth[i] = -transform_point(camera_.eye_from_world(), hit.p).z;
+            film_.normal[i] = hit.ns;
+            hit_aov(aov_, hit.ns, hit.uv, hit.shape, hit.primitive, &film_.rgb[i]);
+        }
+    }
+}
+
 class WhittedSession final : public render::Session {
 public:
     WhittedSession(const scene::Scene& scene, const render::Settings& settings,
@@ -313,230 +548,15 @@ public:
     void render(const render::View& view, int first, int, film::Frame& frame,
                 Progress* progress) override {
         if (first != 0) return;  // one pass renders every sample
-        const scene::Scene& scene = scene_;
-        const int w = view.width, h = view.height;
-        frame.reset(w, h);
-        film::Film& film = frame.film;
-        film.rgb.assign(size_t(w) * h, scene.background);
-        film.depth.assign(size_t(w) * h, INFINITY);
-        film.normal.assign(size_t(w) * h, Vec3f{});
-        const Aov aov = aov_;
-        // The per-pixel counters only where an AOV shows them (at 1080p they would be 16 MB
-        // filled by one thread before the parallel loop).
-        std::vector<uint32_t> cost(aov == Aov::kCost ? size_t(w) * h : 0, 0);
-        std::vector<int> tree(aov == Aov::kDepthTree ? size_t(w) * h : 0, 0);
-        const int spp = std::max(1, view.spp);
-        const scene::WhittedSettings& ws = scene.settings.whitted;
-        const uint64_t seed = settings_.seed;
-        const accel::Intersector* accel = accel_.get();
-
-        const CameraRays camera(view.camera, w, h);
-        const LocalShading ls(scene, camera.eye_from_world());
-        const WhittedTracer tracer(scene, *accel, ls, ws);
-        const float focus = ws.focus_distance > 0
-                                ? ws.focus_distance
-                                : length(view.camera.look_at - view.camera.position);
-
-        // One sample from its primary ray's intersection (intersect_surface's answer and record);
-        // returns the colour with fog.
-        auto sample_hit = [&](const accel::Ray& ray, bool found, accel::Hit& hit,
-                              const PixelSampler& rng, Counters* counters,
-                              const Vec3f* shadows = nullptr) {
-            int depth_before = counters->tree_depth;
-            counters->tree_depth = 0;
-            Vec3f c = tracer.trace_hit(ray, found, hit, 0, Vec3f(1), MediumStack{}, 1, rng,
-                                       counters, shadows);
-            // Fog by the eye-space depth of the primary hit (the caller's record).
-            if (scene.fog.mode != scene::Fog::Mode::kNone && found) {
-                const Vec3f pe = transform_point(camera.eye_from_world(), hit.p);
-                c = apply_fog(scene.fog, c, std::fabs(pe.z));
-            }
-            counters->tree_depth = std::max(depth_before, counters->tree_depth);
-            return c;
-        };
-        // One sample: the ray through film position (fx, fy), with the sampler of its (pixel,
-        // sample) key.
-        auto sample = [&](float fx, float fy, const PixelSampler& rng, Vec2f lens,
-                          Counters* counters) {
-            const accel::Ray ray = camera.lens_ray(fx, fy, lens, ws.aperture, focus);
-            accel::Hit hit;
-            const bool found = accel->intersect_surface(ray, &hit);
-            return sample_hit(ray, found, hit, rng, counters);
-        };
-
-        // A pinhole camera's primary rays of one pixel go to the intersector as a packet.
-        const bool packet =
-            !ws.adaptive && !(ws.aperture > 0) && size_t(spp) <= accel::Intersector::kMaxPacket;
-        const int nx = std::max(1, int(std::sqrt(double(spp))));
-        const int ny = (spp + nx - 1) / nx;
-        // Sample k's position in its pixel: the centre for one sample, else jittered in cell k of
-        // the nx × ny strata.
-        auto jitter = [&](int k, const PixelSampler& rng) {
-            if (spp <= 1) return Vec2f{0.5f, 0.5f};
-            const Vec2f u = rng.uniform2(kDimPixel);
-            return stratum_point(k, nx, ny, u);
-        };
-        const int grid = 1 << ws.adaptive_depth;  // adaptive: sample lattice per pixel side
-        const uint64_t lattice_w = uint64_t(w) * grid + 1;
-
-        film::for_each_tile(w, h, [&](const film::Tile& t) {
-            const int x0 = t.x0, y0 = t.y0, x1 = t.x1, y1 = t.y1;
-
-            // Adaptive supersampling: one ray per lattice point, keyed by its lattice position
-            // so that tiles sharing an edge trace the very same rays.
-            auto lattice = [&](int X, int Y, Counters* counters) {
-                const uint64_t key = uint64_t(Y) * lattice_w + uint64_t(X);
-                const PixelSampler rng(seed, key, 0);
-                return sample(float(X) / float(grid), float(Y) / float(grid), rng,
-                              rng.uniform2(kDimLens), counters);
-            };
-            // Whitted 1980, §4: the square with lattice corner (X, Y) and side s, corners c[4]
-            // (top-left, top-right, bottom-left, bottom-right), split in four while they differ.
-            auto square = [&](auto&& self, int X, int Y, int s, const Vec3f* c,
-                              Counters* counters) -> Vec3f {
-                const Vec3f mean = (c[0] + c[1] + c[2] + c[3]) * 0.25f;
-                float diff = 0;
-                for (int k = 0; k < 4; ++k) {
-                    const Vec3f e = clamp01(c[k]) - clamp01(mean);
-                    diff =
-                        std::max(diff, std::max({std::fabs(e.x), std::fabs(e.y), std::fabs(e.z)}));
-                }
-                if (s == 1 || diff <= ws.adaptive_threshold) return mean;
-                const int hs = s / 2;
-                const Vec3f top = lattice(X + hs, Y, counters), left = lattice(X, Y + hs, counters);
-                const Vec3f mid = lattice(X + hs, Y + hs, counters);
-                const Vec3f right = lattice(X + s, Y + hs, counters);
-                const Vec3f bottom = lattice(X + hs, Y + s, counters);
-                const Vec3f q0[4] = {c[0], top, left, mid}, q1[4] = {top, c[1], mid, right};
-                const Vec3f q2[4] = {left, mid, c[2], bottom}, q3[4] = {mid, right, bottom, c[3]};
-                return (self(self, X, Y, hs, q0, counters) +
-                        self(self, X + hs, Y, hs, q1, counters) +
-                        self(self, X, Y + hs, hs, q2, counters) +
-                        self(self, X + hs, Y + hs, hs, q3, counters)) *
-                       0.25f;
-            };
-            // The packets' rays, hits and shadow factors, made once per tile (a Hit and a Ray
-            // initialise their members). A lazy record may leave a sphere hit's uv and
-            // derivatives as an earlier pixel had them: they are read only after complete_hit.
-            struct Packet {
-                accel::Ray rays[accel::Intersector::kMaxPacket];
-                accel::Hit hits[accel::Intersector::kMaxPacket];
-                Vec3f shadows[WhittedTracer::kPacketLights][accel::Intersector::kMaxPacket];
-                accel::Ray feelers[accel::Intersector::kMaxPacket];
-                Vec3f factors[accel::Intersector::kMaxPacket];
-                accel::Ray centre[kTile];
-                accel::Hit centre_hit[kTile];
-            };
-            Packet pk;
-            std::vector<Vec3f> corners;
-            const int cw = x1 - x0 + 1;
-            if (ws.adaptive) {
-                corners.resize(size_t(cw) * (y1 - y0 + 1));
-                Counters scratch;
-                for (int y = y0; y <= y1; ++y)
-                    for (int x = x0; x <= x1; ++x)
-                        corners[size_t(y - y0) * cw + (x - x0)] =
-                            lattice(x * grid, y * grid, &scratch);
-            }
-
-            for (int y = y0; y < y1; ++y) {
-                // The row's centre rays (the film's depth and normal and the geometric AOVs),
-                // intersected as one packet.
-                static_assert(kTile <= int(accel::Intersector::kMaxPacket));
-                float cx[kTile], cy[kTile];
-                for (int x = x0; x < x1; ++x) {
-                    cx[x - x0] = float(x) + 0.5f;
-                    cy[x - x0] = float(y) + 0.5f;
-                }
-                accel::Ray* centre = pk.centre;
-                camera.rays(cx, cy, size_t(x1 - x0), centre);
-                accel::Hit* centre_hit = pk.centre_hit;
-                const uint32_t centre_found =
-                    accel->intersect_surface_packet({centre, size_t(x1 - x0)}, centre_hit);
-                for (int x = x0; x < x1; ++x) {
-                    const size_t i = size_t(y) * w + x;
-                    Counters counters;
-                    Vec3f c;
-                    if (ws.adaptive) {
-                        const Vec3f* row0 = &corners[size_t(y - y0) * cw + (x - x0)];
-                        const Vec3f* row1 = row0 + cw;
-                        const Vec3f q[4] = {row0[0], row0[1], row1[0], row1[1]};
-                        c = square(square, x * grid, y * grid, grid, q, &counters);
-                    } else if (packet) {
-                        // The pixel's primary rays intersected together, then each traced on.
-                        float fx[accel::Intersector::kMaxPacket],
-                            fy[accel::Intersector::kMaxPacket];
-                        for (int k = 0; k < spp; ++k) {
-                            const Vec2f j = jitter(k, PixelSampler(seed, i, uint64_t(k)));
-                            fx[k] = float(x) + j.x;
-                            fy[k] = float(y) + j.y;
-                        }
-                        accel::Ray* rays = pk.rays;
-                        camera.rays(fx, fy, size_t(spp), rays);
-                        accel::Hit* hits = pk.hits;
-                        const uint32_t found =
-                            accel->intersect_surface_packet({rays, size_t(spp)}, hits);
-                        // Their shadow feelers too, where the tracer can take them so.
-                        auto& shadows = pk.shadows;
-                        const bool packed = tracer.primary_shadows(hits, found, size_t(spp),
-                                                                   shadows, pk.feelers, pk.factors);
-                        for (int k = 0; k < spp; ++k) {
-                            const PixelSampler rng(seed, i, uint64_t(k));
-                            Vec3f s[WhittedTracer::kPacketLights];
-                            if (packed)
-                                for (size_t l = 0; l < scene.lights.size(); ++l)
-                                    s[l] = shadows[l][k];
-                            c += sample_hit(rays[k], found >> k & 1, hits[k], rng, &counters,
-                                            packed ? s : nullptr);
-                        }
-                        c = c / float(spp);
-                    } else {
-                        for (int k = 0; k < spp; ++k) {
-                            const PixelSampler rng(seed, i, uint64_t(k));
-                            const Vec2f j = jitter(k, rng);
-                            // The lens position only matters for a thin lens.
-                            const Vec2f lens = ws.aperture > 0 ? rng.uniform2(kDimLens) : Vec2f{};
-                            c += sample(float(x) + j.x, float(y) + j.y, rng, lens, &counters);
-                        }
-                        c = c / float(spp);
-                    }
-                    film.rgb[i] = c;
-                    if (!tree.empty()) tree[i] = counters.tree_depth;
-                    if (!cost.empty()) cost[i] = counters.cost;
-
-                    // The film's depth and normal and the geometric AOVs: the centre ray.
-                    if (!(centre_found >> (x - x0) & 1)) continue;
-                    const accel::Ray& ray = centre[x - x0];
-                    accel::Hit& hit = centre_hit[x - x0];
-                    if (aov == Aov::kUv) accel->complete_hit(ray, &hit);
-                    film.depth[i] = -transform_point(camera.eye_from_world(), hit.p).z;
-                    film.normal[i] = hit.ns;
-                    switch (aov) {
-                        case Aov::kNormal:
-                            film.rgb[i] = hit.ns * 0.5f + Vec3f(0.5f);
-                            break;
-                        case Aov::kPrimitive:
-                            film.rgb[i] = id_color(uint32_t(hit.shape + 1), hit.primitive);
-                            break;
-                        case Aov::kUv:
-                            film.rgb[i] = {hit.uv.x - std::floor(hit.uv.x),
-                                           hit.uv.y - std::floor(hit.uv.y), 0};
-                            break;
-                        default:
-                            break;
-                    }
-                }
-            }
+        film::Film& film = frame.start_image(view.width, view.height, scene_.background);
+        WhittedFrame f(scene_, *accel_, settings_.seed, view, aov_, film);
+        film::for_each_tile(view.width, view.height, [&](const film::Tile& t) {
+            f.tile(t);
             if (progress) progress->advance();
         });
         if (cancelled()) return;  // the frame stays without samples
-
-        finish_image_aov(aov, cost, film);
-        if (aov == Aov::kDepthTree) {
-            for (size_t i = 0; i < film.rgb.size(); ++i)
-                film.rgb[i] = heat(float(tree[i]) / float(ws.max_depth + 1));
-        }
-        frame.samples = spp;
+        f.finish();
+        frame.samples = std::max(1, view.spp);
     }
 
 private:
