@@ -109,6 +109,54 @@ TEST_F(Cli, PathSamplerTimeLimitAndAovs) {
         << r.output;
 }
 
+// Ctrl-C (SIGINT) stops a progressive render between tiles: the command exits 130 and writes the
+// whole passes it finished — every pixel with the same sample count, a count of 1, 2, 4, ... (or
+// none, if the first pass was not done).
+TEST_F(Cli, InterruptWritesTheFinishedPasses) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string out = (dir_ / "i.exr").string();
+    const std::string cmd = "sh -c '" + std::string(CANDELA_CLI_PATH) + " render " + scene +
+                            " -m path --res 256x192 --spp 65536 -o " + out +
+                            " >/dev/null 2>&1 & p=$!; sleep 1.5; kill -INT $p; wait $p; echo $?'";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    char buf[64] = {};
+    const size_t n = fread(buf, 1, sizeof buf - 1, p);
+    pclose(p);
+    EXPECT_EQ(std::string(buf, n), "130\n");
+    ASSERT_TRUE(fs::exists(out));
+    const auto ch = candela::io::read_exr_channels(out);
+    const std::vector<float>& spp = ch.at("spp");
+    ASSERT_EQ(spp.size(), size_t(256 * 192));
+    for (float v : spp) ASSERT_EQ(v, spp[0]);
+    const int k = int(spp[0]);
+    EXPECT_LT(k, 65536);
+    EXPECT_TRUE(k == 0 || (k & (k - 1)) == 0) << k;  // passes of 1, 1, 2, 4, ...
+}
+
+// Options a method cannot honour are errors naming the option, never silently ignored: an AOV of
+// the ray tracers on a rasterizer or on the path tracer, radiosity's wireframe on a ray tracer, a
+// baked solution on any method but radiosity, an unknown AOV or structure.
+TEST_F(Cli, OptionsAMethodCannotHonourAreErrors) {
+    std::string scene = write("tiny.json", kTinyScene);
+    std::string out = (dir_ / "x.png").string();
+    const std::pair<const char*, const char*> cases[] = {
+        {"-m phong --aov normal", "--aov: the rasterizing methods show no AOVs"},
+        {"-m path --aov depth", "--aov: the path tracer writes its AOVs"},
+        {"-m whitted --aov wireframe", "--aov wireframe: only the radiosity method"},
+        {"-m raycast --aov depth-tree", "--aov depth-tree: only the whitted method"},
+        {"-m raycast --aov albedo", "--aov \"albedo\": expected normal, depth"},
+        {"-m raycast --accel kd", "--accel: "},
+        {"-m path --solution nothing.rad", "--solution: only the radiosity method"},
+    };
+    for (const auto& [args, message] : cases) {
+        CliResult r = run_cli("render " + scene + " " + args + " -o " + out);
+        EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+        EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+    }
+    EXPECT_FALSE(fs::exists(out));
+}
+
 // --seed replaces the scene's render.seed: the same seed gives the same image bit for bit, another
 // seed another one (the path tracer's noise moves), and the scene's own seed equals --seed 0.
 TEST_F(Cli, SeedSelectsTheRandomSequence) {
