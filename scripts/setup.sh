@@ -15,6 +15,7 @@ packages=(
   libopenexr-dev
   libcli11-dev
   libosmesa6-dev
+  libnanoflann-dev
 )
 
 missing=()

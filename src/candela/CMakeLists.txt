@@ -1,7 +1,7 @@
 # The candela library: one target, sources listed per module in each folder's sources.cmake.
 set(CANDELA_SOURCES)
 set(CANDELA_TEST_SOURCES)
-foreach(module core scene film accel render shading raster trace radiosity io)
+foreach(module core scene film accel render shading raster trace photon radiosity io)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake)
 endforeach()
 set(CANDELA_TEST_SOURCES ${CANDELA_TEST_SOURCES} PARENT_SCOPE)
@@ -12,7 +12,8 @@ target_compile_features(candela PUBLIC cxx_std_20)
 target_include_directories(candela PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(candela SYSTEM PRIVATE ${CANDELA_TINYGLTF_INCLUDE_DIR})
+target_include_directories(candela SYSTEM PRIVATE ${CANDELA_TINYGLTF_INCLUDE_DIR}
+                                                  ${CANDELA_NANOFLANN_INCLUDE_DIR})
 target_compile_options(candela PRIVATE -Wall -Wextra)
 target_link_libraries(candela
   PUBLIC Threads::Threads

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "candela/core/error.h"
+#include "candela/photon/photon.h"
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/raster/renderer.h"
 #include "candela/trace/path.h"
@@ -32,6 +33,8 @@ const Entry kMethods[] = {
      [] { return trace::make_whitted_method(); }},
     {"path", "Monte Carlo path tracing: physical BSDFs, next-event estimation, MIS",
      [] { return trace::make_path_method(); }},
+    {"photon", "photon mapping: global and caustic photon maps, final gathering",
+     [] { return photon::make_photon_method(); }},
     {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
      [] { return radiosity::make_radiosity_method(); }},
 };

@@ -330,7 +330,7 @@ private:
                     "fog_per_vertex", "cull_back_faces", "mipmaps", "exposure", "tonemap",
                     "max_depth", "min_contribution", "shadows", "transmissive_shadows", "fresnel",
                     "adaptive", "adaptive_threshold", "adaptive_depth", "area_light_samples",
-                    "glossy", "aperture", "focus_distance", "path"});
+                    "glossy", "aperture", "focus_distance", "path", "photon"});
         scene::RenderSettings& s = scene_.settings;
         if (const json* v = get(j, "method"))
             s.method = methods_.empty() ? string(*v, member(path, "method"))
@@ -347,6 +347,7 @@ private:
         read_local_settings(j, path);
         read_whitted_settings(j, path);
         if (const json* v = get(j, "path")) read_path_settings(*v, member(path, "path"));
+        if (const json* v = get(j, "photon")) read_photon_settings(*v, member(path, "photon"));
     }
 
     // The keys of "render" for the local methods (OpenGL's state) and for the film's exposure
@@ -449,6 +450,24 @@ private:
                 number_in(*v, member(path, "filter_radius"), 0, 8, true, false, "(0, 8]");
         if (const json* v = get(j, "time_limit"))
             p.time_limit_s = non_negative(*v, member(path, "time_limit"));
+    }
+
+    // "photon": {"photons", "caustic_photons", "k", "gather_rays", "max_depth"} — photon mapping
+    // (docs/photon-mapping.md).
+    void read_photon_settings(const json& j, const std::string& path) {
+        check_keys(j, path, {"photons", "caustic_photons", "k", "gather_rays", "max_depth"});
+        scene::PhotonSettings& p = scene_.settings.photon;
+        if (const json* v = get(j, "photons"))
+            p.photons = static_cast<int>(integer_in(*v, member(path, "photons"), 0, 1 << 28));
+        if (const json* v = get(j, "caustic_photons"))
+            p.caustic_photons =
+                static_cast<int>(integer_in(*v, member(path, "caustic_photons"), 0, 1 << 28));
+        if (const json* v = get(j, "k"))
+            p.k = static_cast<int>(integer_in(*v, member(path, "k"), 1, 4096));
+        if (const json* v = get(j, "gather_rays"))
+            p.gather_rays = static_cast<int>(integer_in(*v, member(path, "gather_rays"), 0, 4096));
+        if (const json* v = get(j, "max_depth"))
+            p.max_depth = static_cast<int>(integer_in(*v, member(path, "max_depth"), 0, 1024));
     }
 
     // "environment": {"map": "sky.hdr", "intensity": 1, "rotation": 0} — an equirectangular map

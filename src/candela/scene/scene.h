@@ -228,6 +228,15 @@ struct PathSettings {
     float time_limit_s = 0;        // 0 = none; otherwise stop after the pass that crosses it
 };
 
+// Photon mapping (-m photon, docs/photon-mapping.md): Jensen's two-pass method.
+struct PhotonSettings {
+    int photons = 200000;          // photons emitted for the global map
+    int caustic_photons = 200000;  // photons emitted for the caustic map (kept where light → specular+ → diffuse)
+    int k = 50;                    // photons per density estimate (k nearest, cone filter)
+    int gather_rays = 16;          // final-gathering rays per camera sample
+    int max_depth = 8;             // bounces of a photon, and of a camera path through specular surfaces
+};
+
 // Light arriving from infinitely far away along rays that escape the scene. With no map it is
 // the constant `Scene::background`; with one, an equirectangular (lat-long) HDR image, +y up,
 // u = 0.5 looking down -z, scaled by `intensity` and turned by `rotation_deg` about +y.
@@ -255,6 +264,7 @@ struct RenderSettings {
     std::string tonemap = "clamp";
     WhittedSettings whitted;
     PathSettings path;
+    PhotonSettings photon;
 };
 
 struct Scene {

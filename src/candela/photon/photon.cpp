@@ -1,0 +1,609 @@
+#include "candela/photon/photon.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "candela/core/error.h"
+#include "candela/core/parallel.h"
+#include "candela/core/progress.h"
+#include "candela/film/filter.h"
+#include "candela/film/splat.h"
+#include "candela/film/tiles.h"
+#include "candela/shading/lighting.h"
+#include "candela/trace/bsdf/bsdf.h"
+#include "candela/trace/bsdf/material_bsdf.h"
+#include "candela/trace/bsdf/sampling.h"
+#include "candela/trace/camera.h"
+#include "candela/trace/distribution.h"
+#include "candela/trace/lights.h"
+#include "candela/trace/local.h"
+#include "candela/trace/sampler.h"
+
+namespace candela::photon {
+
+using trace::PixelSampler;
+using trace::SurfaceBsdf;
+
+namespace {
+
+// Salts of the photons' seeds: the global and the caustic photons are different photons.
+constexpr uint64_t kGlobalSalt = 0x50484F544F4E4731ull;   // "PHOTONG1"
+constexpr uint64_t kCausticSalt = 0x50484F544F4E4331ull;  // "PHOTONC1"
+
+// What the numbers of a photon are for: emission (dimensions 0–3), then per bounce b the
+// purposes below at node_dimension(b + 1, purpose).
+enum EmitDimension : uint64_t { kEmitSelect = 0, kEmitPosition = 1, kEmitDirection = 2, kEmitSide = 3 };
+enum BounceDimension : uint64_t { kBounceBsdf = 1, kBounceLobe = 2, kBounceRoulette = 3 };
+// A camera path's vertex at depth d: node d + 1 (sampler.h), these purposes; gather ray j's
+// direction at kGather + 2j, its lobe at kGather + 2j + 1.
+enum CameraDimension : uint64_t {
+    kCamBsdf = 1, kCamLobe = 2, kCamLightSelect = 3, kCamLightSample = 4, kGather = 16
+};
+
+// Photons per parallel range: ranges are fixed by index, whatever the thread count.
+constexpr int64_t kPhotonsPerRange = 4096;
+
+Vec3f uniform_sphere(Vec2f u) {
+    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// A direction about unit `axis` with cos θ uniform in [cos_max, 1].
+Vec3f uniform_cone(Vec3f axis, float cos_max, Vec2f u) {
+    const float c = 1 - u.x * (1 - cos_max), s = std::sqrt(std::max(0.0f, 1 - c * c));
+    const float phi = 2 * kPi * u.y;
+    return normalize(trace::Frame(axis).to_world({s * std::cos(phi), s * std::sin(phi), c}));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Emission.
+
+struct PhotonEmitters::Impl {
+    enum class Kind : uint8_t { kQuad, kSphere, kMesh, kPoint, kSpot, kDirectional };
+    struct Source {
+        Kind kind = Kind::kQuad;
+        Vec3f power;              // RGB Φ
+        trace::Emitter area;      // quad, sphere, mesh
+        trace::DeltaLight delta;  // point, spot, directional
+        uint32_t first = 0;       // mesh: its triangles in tri_*
+        size_t table = 0;         // mesh: its triangle table
+    };
+    std::vector<Source> sources;
+    trace::AliasTable select;
+    std::vector<Vec3f> tri_v0, tri_e1, tri_e2, tri_n;
+    std::vector<trace::AliasTable> mesh_tables;
+    Vec3f center;
+    float radius = 1;
+
+    explicit Impl(const scene::Scene& scene) {
+        const trace::LightSet lights(scene);
+        for (const trace::Emitter& e : lights.emitters()) {
+            Source s;
+            s.area = e;
+            switch (e.kind) {
+                case trace::EmitterKind::kQuad:
+                    s.kind = Kind::kQuad;
+                    s.power = e.le * (2 * kPi * e.area);  // both faces
+                    break;
+                case trace::EmitterKind::kSphere:
+                    s.kind = Kind::kSphere;
+                    s.power = e.le * (kPi * e.area);  // outwards: what leaves the sphere
+                    break;
+                case trace::EmitterKind::kMesh:
+                    s.kind = Kind::kMesh;
+                    s.power = e.le * (2 * kPi * e.area);
+                    if (!add_mesh(scene, e, &s)) continue;
+                    break;
+                case trace::EmitterKind::kEnvironment:
+                    continue;  // no photons from the environment (photon.h)
+            }
+            sources.push_back(s);
+        }
+        const Bounds3f b = scene.world_bounds();
+        center = b.empty() ? Vec3f(0) : b.center();
+        radius = b.empty() ? 1.0f : std::max(1e-3f, 0.5f * length(b.diagonal()));
+        for (const trace::DeltaLight& l : lights.deltas()) {
+            Source s;
+            s.delta = l;
+            if (l.type == scene::LightType::kDirectional) {
+                s.kind = Kind::kDirectional;
+                s.power = l.intensity * (kPi * radius * radius);
+            } else if (l.spot) {
+                s.kind = Kind::kSpot;
+                s.power = l.intensity * spot_solid_angle(l);
+            } else {
+                s.kind = Kind::kPoint;
+                s.power = l.intensity * (4 * kPi);
+            }
+            if (!(max_component(s.power) > 0)) continue;
+            sources.push_back(s);
+        }
+        std::vector<float> w;
+        for (const Source& s : sources) w.push_back(std::max(0.0f, luminance(s.power)));
+        select = trace::AliasTable(w);
+    }
+
+    // ∫ spot(ω) dω over the cone, spot = max(cos, 0)^e within the cutoff (shading::spot_factor).
+    static float spot_solid_angle(const trace::DeltaLight& l) {
+        const float c = std::clamp(l.spot_cos, -1.0f, 1.0f);
+        if (l.spot_exponent == 0) return 2 * kPi * (1 - c);
+        const float m = std::max(c, 0.0f), e = l.spot_exponent;
+        return 2 * kPi * (1 - std::pow(m, e + 1)) / (e + 1);
+    }
+
+    // The mesh's triangles in world space, as trace::LightSet keeps them.
+    bool add_mesh(const scene::Scene& scene, const trace::Emitter& e, Source* s) {
+        const scene::Shape& shape = scene.shapes[size_t(e.shape)];
+        const scene::Mesh& m = scene.meshes[size_t(shape.mesh)];
+        s->first = uint32_t(tri_v0.size());
+        std::vector<float> areas;
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+            const uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1],
+                           i2 = m.indices[3 * t + 2];
+            if (i0 >= m.positions.size() || i1 >= m.positions.size() || i2 >= m.positions.size())
+                continue;
+            const Vec3f p0 = transform_point(shape.world_from_object, m.positions[i0]);
+            const Vec3f e1 = transform_point(shape.world_from_object, m.positions[i1]) - p0;
+            const Vec3f e2 = transform_point(shape.world_from_object, m.positions[i2]) - p0;
+            const float a = 0.5f * length(cross(e1, e2));
+            if (!(a > 0)) continue;
+            tri_v0.push_back(p0);
+            tri_e1.push_back(e1);
+            tri_e2.push_back(e2);
+            tri_n.push_back(normalize(cross(e1, e2)));
+            areas.push_back(a);
+        }
+        if (areas.empty()) return false;
+        s->table = mesh_tables.size();
+        mesh_tables.emplace_back(areas);
+        return true;
+    }
+
+    EmittedPhoton emit(uint64_t seed, uint64_t index, uint64_t count) const {
+        EmittedPhoton ph;
+        if (sources.empty() || count == 0) return ph;
+        const PixelSampler rng(seed, index, 0, scene::SamplerKind::kIndependent);
+        const size_t i = sources.size() == 1 ? 0 : select.sample(rng.uniform(kEmitSelect));
+        const float p_select = sources.size() == 1 ? 1.0f : select.probability(i);
+        if (!(p_select > 0)) return ph;
+        const Source& s = sources[i];
+        const Vec2f up = rng.uniform2(kEmitPosition), ud = rng.uniform2(kEmitDirection);
+        Vec3f weight(1);  // the direction's share where it is not sampled in proportion to Φ
+        switch (s.kind) {
+            case Kind::kQuad:
+            case Kind::kMesh: {
+                Vec3f n;
+                if (s.kind == Kind::kQuad) {
+                    ph.o = s.area.corner + s.area.u * up.x + s.area.v * up.y;
+                    n = s.area.n;
+                } else {
+                    float ux = 0;
+                    const size_t k = s.first + mesh_tables[s.table].sample(up.x, &ux);
+                    const float su = std::sqrt(ux);
+                    ph.o = tri_v0[k] + tri_e1[k] * (1 - su) + tri_e2[k] * (up.y * su);
+                    n = tri_n[k];
+                }
+                if (rng.uniform(kEmitSide) < 0.5f) n = -n;  // both faces emit
+                ph.n = n;
+                ph.d = normalize(trace::Frame(n).to_world(trace::sample_cosine_hemisphere(ud)));
+                break;
+            }
+            case Kind::kSphere: {
+                const Vec3f n = uniform_sphere(up);
+                ph.o = s.area.center + n * s.area.radius;
+                ph.n = n;
+                ph.d = normalize(trace::Frame(n).to_world(trace::sample_cosine_hemisphere(ud)));
+                break;
+            }
+            case Kind::kPoint:
+                ph.o = s.delta.position;
+                ph.d = uniform_sphere(ud);
+                break;
+            case Kind::kSpot: {
+                ph.o = s.delta.position;
+                const float c = std::clamp(s.delta.spot_cos, -1.0f, 1.0f);
+                ph.d = uniform_cone(s.delta.spot_direction, c, ud);
+                float spot = 0;
+                if (!shading::spot_factor(dot(ph.d, s.delta.spot_direction), s.delta.spot_cos,
+                                          s.delta.spot_exponent, &spot))
+                    spot = 0;
+                // Φ · spot(ω)/pdf(ω) / ∫spot: pdf = 1 / (2π(1 − c)).
+                weight = Vec3f(spot * 2 * kPi * (1 - c) / spot_solid_angle(s.delta));
+                break;
+            }
+            case Kind::kDirectional: {
+                const Vec3f d = s.delta.direction;
+                const Vec2f disk = trace::concentric_disk_polynomial(up);
+                ph.o = center + trace::Frame(d).to_world({disk.x * radius, disk.y * radius, 0}) -
+                       d * (radius * 1.01f);
+                ph.d = d;
+                break;
+            }
+        }
+        ph.power = s.power * weight / (p_select * float(count));
+        ph.valid = max_component(ph.power) > 0;
+        return ph;
+    }
+};
+
+PhotonEmitters::PhotonEmitters(const scene::Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+PhotonEmitters::~PhotonEmitters() = default;
+
+EmittedPhoton PhotonEmitters::emit(uint64_t seed, uint64_t index, uint64_t count) const {
+    return impl_->emit(seed, index, count);
+}
+
+Vec3f PhotonEmitters::power() const {
+    Vec3f sum;
+    for (const Impl::Source& s : impl_->sources) sum += s.power;
+    return sum;
+}
+
+bool PhotonEmitters::empty() const { return impl_->sources.empty(); }
+
+// ---------------------------------------------------------------------------------------------
+// Surfaces as both passes see them.
+
+namespace {
+
+// The BSDF at a hit reached along unit direction d, with the path tracer's normals
+// (trace/path.cpp): n and ng on the side d arrives from, the BSDF's frame the outward shading
+// normal.
+struct SurfacePoint {
+    Vec3f n, ng;
+    SurfaceBsdf bsdf;
+};
+
+inline SurfacePoint surface_at(const scene::Scene& scene, const trace::MaterialBsdfs& bsdfs,
+                               const accel::Hit& hit, Vec3f d) {
+    const scene::Material* m = trace::material_of(scene, hit.shape);
+    const Vec3f ng = dot(hit.ng, d) < 0 ? hit.ng : -hit.ng;
+    Vec3f n = dot(hit.ns, d) < 0 ? hit.ns : -hit.ns;
+    if (!(dot(n, ng) > 0)) n = ng;
+    const bool front = dot(hit.ng, d) < 0;
+    const Vec3f n_out = bsdfs.shading_normal(m, hit, front ? n : -n);
+    n = front ? n_out : -n_out;
+    const trace::Bsdf* uniform = bsdfs.uniform(m);
+    return {n, ng, SurfaceBsdf(n_out, -d, uniform ? *uniform : bsdfs.make(m, hit.uv))};
+}
+
+// The photon pass over one scene.
+class PhotonTracer {
+public:
+    PhotonTracer(const scene::Scene& scene, const accel::Intersector& accel, int max_depth)
+        : scene_(scene), accel_(accel), bsdfs_(scene), max_depth_(std::max(0, max_depth)) {}
+
+    // Photon ph's stored photons into *out: every hit on a surface with a non-delta lobe
+    // (global), or only the first such hit after one or more delta bounces (caustic).
+    void trace(const EmittedPhoton& ph, const PixelSampler& rng, bool caustic,
+               std::vector<Photon>* out) const {
+        Vec3f power = ph.power;
+        accel::Ray ray = ph.n == Vec3f(0) ? accel::Ray(ph.o, ph.d, 0, INFINITY)
+                                          : accel::spawn_ray(ph.o, ph.n, ph.d);
+        int specular = 0;
+        for (int bounce = 0; bounce < max_depth_; ++bounce) {
+            accel::Hit hit;
+            if (!accel_.intersect(ray, &hit)) return;
+            const Vec3f d = normalize(ray.d);
+            const SurfacePoint sp = surface_at(scene_, bsdfs_, hit, d);
+            if (!sp.bsdf.all_delta()) {
+                if (caustic) {
+                    if (specular > 0) out->push_back({hit.p, -d, power});
+                    return;  // a caustic photon ends at its first diffuse surface
+                }
+                out->push_back({hit.p, -d, power});
+            }
+            if (bounce + 1 >= max_depth_) return;
+            const uint64_t node = uint64_t(bounce) + 1;
+            const float u1 = sp.bsdf.uses_lobe_sample()
+                                 ? rng.uniform(trace::node_dimension(node, kBounceLobe))
+                                 : 0.0f;
+            const trace::BsdfSample s =
+                sp.bsdf.sample(u1, rng.uniform2(trace::node_dimension(node, kBounceBsdf)));
+            const float cos_i = dot(s.wi, sp.n);
+            if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, sp.ng) > 0))
+                return;
+            if (s.delta()) ++specular;
+            // Russian roulette by the bounce's albedo: survivors carry power·t/q.
+            const Vec3f t = s.f * (std::fabs(cos_i) / s.pdf);
+            const float q = std::min(1.0f, max_component(t));
+            if (!(q > 0)) return;
+            if (q < 1 && rng.uniform(trace::node_dimension(node, kBounceRoulette)) >= q) return;
+            power = power * t / q;
+            ray = accel::spawn_ray(hit.p, sp.ng, s.wi);
+        }
+    }
+
+private:
+    const scene::Scene& scene_;
+    const accel::Intersector& accel_;
+    trace::MaterialBsdfs bsdfs_;
+    int max_depth_;
+};
+
+std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTracer& tracer,
+                                  uint64_t seed, int64_t count, bool caustic) {
+    if (count <= 0 || emitters.empty()) return {};
+    const int64_t ranges = (count + kPhotonsPerRange - 1) / kPhotonsPerRange;
+    std::vector<std::vector<Photon>> out(static_cast<size_t>(ranges));
+    parallel_for(ranges, [&](int64_t r) {
+        const int64_t i0 = r * kPhotonsPerRange, i1 = std::min(count, i0 + kPhotonsPerRange);
+        std::vector<Photon>& mine = out[size_t(r)];
+        for (int64_t i = i0; i < i1; ++i) {
+            const EmittedPhoton ph = emitters.emit(seed, uint64_t(i), uint64_t(count));
+            if (!ph.valid) continue;
+            tracer.trace(ph, PixelSampler(seed, uint64_t(i), 0, scene::SamplerKind::kIndependent),
+                         caustic, &mine);
+        }
+    });
+    size_t total = 0;
+    for (const auto& v : out) total += v.size();
+    std::vector<Photon> all;
+    all.reserve(total);
+    for (const auto& v : out) all.insert(all.end(), v.begin(), v.end());
+    return all;
+}
+
+}  // namespace
+
+PhotonMaps build_photon_maps(const scene::Scene& scene, const accel::Intersector& accel,
+                             const scene::RenderSettings& settings) {
+    const scene::PhotonSettings& ps = settings.photon;
+    const PhotonEmitters emitters(scene);
+    const PhotonTracer tracer(scene, accel, ps.max_depth);
+    PhotonMaps maps;
+    maps.global = PhotonMap(
+        trace_photons(emitters, tracer, settings.seed ^ kGlobalSalt, ps.photons, false));
+    maps.caustic = PhotonMap(
+        trace_photons(emitters, tracer, settings.seed ^ kCausticSalt, ps.caustic_photons, true));
+    return maps;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The camera pass.
+
+namespace {
+
+class PhotonIntegrator {
+public:
+    PhotonIntegrator(const scene::Scene& scene, const accel::Intersector& accel,
+                     const scene::RenderSettings& settings)
+        : scene_(scene),
+          accel_(accel),
+          lights_(scene),
+          bsdfs_(scene),
+          maps_(build_photon_maps(scene, accel, settings)),
+          max_depth_(std::max(0, settings.photon.max_depth)),
+          k_(std::max(1, settings.photon.k)),
+          gather_rays_(std::max(0, settings.photon.gather_rays)) {
+        const Bounds3f b = scene.world_bounds();
+        const float diag = b.empty() ? 1.0f : std::max(1e-3f, length(b.diagonal()));
+        r_global_ = 0.1f * diag;
+        r_caustic_ = 0.05f * diag;
+    }
+
+    const PhotonMaps& maps() const { return maps_; }
+
+    // The radiance arriving along `ray`.
+    Vec3f radiance(accel::Ray ray, const PixelSampler& rng) const {
+        Vec3f L, beta(1);
+        for (int depth = 0;; ++depth) {
+            accel::Hit hit;
+            if (!accel_.intersect(ray, &hit)) {
+                L += beta * lights_.environment(normalize(ray.d));
+                break;
+            }
+            const Vec3f d = normalize(ray.d);
+            const scene::Material* m = trace::material_of(scene_, hit.shape);
+            if (m && max_component(m->ke) > 0)
+                L += beta * trace::emission_color(scene_, m, hit.uv);
+            if (depth >= max_depth_) break;
+            const SurfacePoint sp = surface_at(scene_, bsdfs_, hit, d);
+            const uint64_t node = uint64_t(depth) + 1;
+            if (!sp.bsdf.all_delta()) {
+                Vec3f c = direct_light(hit.p, sp, rng, node);
+                c += maps_.caustic.radiance(hit.p, sp.bsdf, k_, r_caustic_);
+                c += gather(hit.p, sp, rng, node);
+                L += beta * c;
+                if (!sp.bsdf.bsdf.has_delta()) break;
+            }
+            // Through a delta lobe only: the other lobes' light is the estimate above.
+            const float u1 = sp.bsdf.uses_lobe_sample()
+                                 ? rng.uniform(trace::node_dimension(node, kCamLobe))
+                                 : 0.0f;
+            const trace::BsdfSample s =
+                sp.bsdf.sample(u1, rng.uniform2(trace::node_dimension(node, kCamBsdf)));
+            const float cos_i = dot(s.wi, sp.n);
+            if (!s.valid() || !s.delta() || !(max_component(s.f) > 0) ||
+                !(cos_i * dot(s.wi, sp.ng) > 0))
+                break;
+            beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
+            ray = accel::spawn_ray(hit.p, sp.ng, s.wi);
+        }
+        return L;
+    }
+
+private:
+    // Next-event estimation as the path tracer's, without MIS (emission found by other rays is
+    // not counted here): every delta light and one emitter chosen by power.
+    Vec3f direct_light(Vec3f p, const SurfacePoint& sp, const PixelSampler& rng,
+                       uint64_t node) const {
+        const Vec3f n = sp.n, ng = sp.ng;
+        Vec3f c;
+        for (const trace::DeltaLight& l : lights_.deltas()) {
+            Vec3f wi, e;
+            accel::Ray shadow;
+            if (l.type == scene::LightType::kDirectional) {
+                wi = -l.direction;
+                e = l.intensity;
+                shadow = accel::spawn_ray(p, ng, wi);
+            } else {
+                const Vec3f to = l.position - p;
+                const float d2 = dot(to, to);
+                if (!(d2 > 0)) continue;
+                wi = to / std::sqrt(d2);
+                float spot = 1;
+                if (l.spot) {
+                    const float cs = dot(-wi, l.spot_direction);
+                    if (!shading::spot_factor(cs, l.spot_cos, l.spot_exponent, &spot)) continue;
+                }
+                e = l.intensity * (spot / d2);
+                shadow = accel::spawn_ray_to(p, ng, l.position);
+            }
+            const float cos_s = dot(n, wi);
+            if (!(cos_s * dot(ng, wi) > 0)) continue;
+            const Vec3f f = sp.bsdf.f(wi);
+            if (!(max_component(f) > 0)) continue;
+            if (accel_.occluded(shadow, shadow.t_max)) continue;
+            c += f * e * std::fabs(cos_s);
+        }
+        if (!lights_.has_emitters()) return c;
+        const float u_select = lights_.emitter_count() > 1
+                                   ? rng.uniform(trace::node_dimension(node, kCamLightSelect))
+                                   : 0.0f;
+        const trace::LightSample ls = lights_.sample(
+            p, u_select, rng.uniform2(trace::node_dimension(node, kCamLightSample)));
+        if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
+        const float cos_s = dot(n, ls.wi);
+        if (!(cos_s * dot(ng, ls.wi) > 0)) return c;
+        const Vec3f f = sp.bsdf.f(ls.wi);
+        if (!(max_component(f) > 0)) return c;
+        const accel::Ray shadow = ls.infinite ? accel::spawn_ray(p, ng, ls.wi)
+                                              : accel::spawn_ray_to(p, ng, ls.p);
+        if (accel_.occluded(shadow, shadow.t_max)) return c;
+        return c + f * ls.le * (std::fabs(cos_s) / ls.pdf);
+    }
+
+    // Indirect light by final gathering: BSDF-sampled rays (cosine-distributed on a Lambertian
+    // surface), each carried through delta bounces to a non-specular surface whose global-map
+    // estimate it brings back. Emission and escapes found this way are direct light (NEE's) or
+    // caustics (the caustic map's) and are not counted.
+    Vec3f gather(Vec3f p, const SurfacePoint& sp, const PixelSampler& rng, uint64_t node) const {
+        if (gather_rays_ == 0 || maps_.global.empty()) return {};
+        Vec3f sum;
+        for (int j = 0; j < gather_rays_; ++j) {
+            const uint64_t dim = kGather + 2 * uint64_t(j);
+            const float u1 = sp.bsdf.uses_lobe_sample()
+                                 ? rng.uniform(trace::node_dimension(node, dim + 1))
+                                 : 0.0f;
+            const trace::BsdfSample s =
+                sp.bsdf.sample(u1, rng.uniform2(trace::node_dimension(node, dim)));
+            if (!s.valid() || s.delta()) continue;
+            const float cos_i = dot(s.wi, sp.n);
+            if (!(cos_i * dot(s.wi, sp.ng) > 0)) continue;
+            const Vec3f t = s.f * (std::fabs(cos_i) / s.pdf);
+            if (!(max_component(t) > 0)) continue;
+            sum += t * gathered(accel::spawn_ray(p, sp.ng, s.wi), rng, node, uint64_t(j));
+        }
+        return sum / float(gather_rays_);
+    }
+
+    Vec3f gathered(accel::Ray ray, const PixelSampler& rng, uint64_t node, uint64_t j) const {
+        Vec3f beta(1);
+        for (int b = 0; b < max_depth_; ++b) {
+            accel::Hit hit;
+            if (!accel_.intersect(ray, &hit)) return {};
+            const SurfacePoint sp = surface_at(scene_, bsdfs_, hit, normalize(ray.d));
+            if (!sp.bsdf.all_delta())
+                return beta * maps_.global.radiance(hit.p, sp.bsdf, k_, r_global_);
+            const uint64_t key = (node * 4096 + j) * 64 + uint64_t(b) + 1;  // this chain's vertex
+            const float u1 = sp.bsdf.uses_lobe_sample()
+                                 ? rng.uniform(trace::node_dimension(key, kGather + 1) ^ 1)
+                                 : 0.0f;
+            const trace::BsdfSample s =
+                sp.bsdf.sample(u1, rng.uniform2(trace::node_dimension(key, kGather) ^ 1));
+            const float cos_i = dot(s.wi, sp.n);
+            if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, sp.ng) > 0))
+                return {};
+            beta = beta * s.f * (std::fabs(cos_i) / s.pdf);
+            ray = accel::spawn_ray(hit.p, sp.ng, s.wi);
+        }
+        return {};
+    }
+
+    const scene::Scene& scene_;
+    const accel::Intersector& accel_;
+    trace::LightSet lights_;
+    trace::MaterialBsdfs bsdfs_;
+    PhotonMaps maps_;
+    int max_depth_, k_, gather_rays_;
+    float r_global_ = 1, r_caustic_ = 1;
+};
+
+// A prepared scene: the acceleration structure, the lights, the BSDFs and both photon maps,
+// built once; each view's passes go through film::splat_pass as the path tracer's do (its
+// sampler and reconstruction filter are settings.path's).
+class PhotonSession final : public render::Session {
+public:
+    PhotonSession(const scene::Scene& scene, const render::Settings& settings,
+                  const PhotonOptions& options)
+        : scene_(scene),
+          settings_(render::resolve(scene, settings)),
+          accel_(accel::make_intersector(settings.accel.value_or(options.accel),
+                                         accel::build_geometry(scene))),
+          integrator_(scene, *accel_, settings_) {
+        if (settings.aov != render::Aov::kNone)
+            throw Error("--aov: the photon method writes no AOV pictures; they are the raycast "
+                        "and whitted methods'");
+    }
+
+    bool progressive() const override { return true; }
+
+    int64_t work(const render::View& view, int samples) const override {
+        return film::TileGrid(view.width, view.height).count() * samples;
+    }
+
+    void render(const render::View& view, int first, int end, film::Frame& frame,
+                Progress* progress) override {
+        const int w = view.width, h = view.height;
+        const trace::CameraRays camera(view.camera, w, h);
+        if (first == 0) frame.reset(w, h);
+        const int spp = std::max(1, view.spp);
+        const uint64_t seed = settings_.seed;
+        const scene::PathSettings& ps = settings_.path;
+        const scene::SamplerKind sampler = ps.sampler;
+        const film::Filter filter{ps.filter, ps.filter_radius > 0 ? ps.filter_radius : 0.5f};
+        const int nx = std::max(1, int(std::sqrt(double(spp))));
+        const int ny = (spp + nx - 1) / nx;
+        const trace::SampleDimension pixel_dimension(trace::kDimPixel);
+        film::splat_pass(
+            frame, filter, first, end,
+            [&](int x, int y, int k0, int k1, const film::Splatter& splat) {
+                const PixelSampler::PixelKey pixel_key(seed, size_t(y) * w + x);
+                for (int k = k0; k < k1; ++k) {
+                    const PixelSampler rng(pixel_key, uint64_t(k), sampler);
+                    Vec2f j;
+                    if (sampler == scene::SamplerKind::kSobol)
+                        j = rng.uniform2(pixel_dimension);
+                    else if (spp <= 1)
+                        j = {0.5f, 0.5f};
+                    else
+                        j = trace::stratum_point(k, nx, ny, rng.uniform2(pixel_dimension));
+                    const float sx = float(x) + j.x, sy = float(y) + j.y;
+                    splat(sx, sy, integrator_.radiance(camera.ray(sx, sy), rng));
+                }
+            },
+            progress);
+    }
+
+private:
+    const scene::Scene& scene_;
+    scene::RenderSettings settings_;
+    std::unique_ptr<accel::Intersector> accel_;
+    PhotonIntegrator integrator_;
+};
+
+}  // namespace
+
+std::unique_ptr<render::Method> make_photon_method() {
+    return make_photon_method(PhotonOptions{});
+}
+
+std::unique_ptr<render::Method> make_photon_method(const PhotonOptions& options) {
+    return std::make_unique<render::SessionMethod<PhotonSession, PhotonOptions>>(options);
+}
+
+}  // namespace candela::photon

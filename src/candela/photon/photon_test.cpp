@@ -1,0 +1,146 @@
+// Photon mapping (photon/photon.h): emitted power, the furnace, agreement with the path tracer on
+// the Cornell box, determinism across thread counts.
+#include "candela/photon/photon.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "candela/accel/intersector.h"
+#include "candela/core/parallel.h"
+#include "candela/render/session.h"
+#include "candela/trace/path.h"
+#include "support/test_scenes.h"
+
+namespace candela::photon {
+namespace {
+
+scene::Scene one_quad_light(Vec3f ke, float w, float h) {
+    scene::Scene s;
+    scene::Material m;
+    m.kd = Vec3f(0.5f);
+    m.ke = ke;
+    s.materials.push_back(m);
+    scene::Shape q;
+    q.type = scene::ShapeType::kQuad;
+    q.center = Vec3f(0, 1, 0);
+    q.u = Vec3f(w, 0, 0);
+    q.v = Vec3f(0, 0, h);
+    q.material = 0;
+    s.shapes.push_back(q);
+    return s;
+}
+
+// (a) The photons of a quad light carry 2π·ke·A (the path tracer's quads emit from both faces).
+TEST(PhotonEmission, QuadLightPhotonsCarryItsPower) {
+    const Vec3f ke(1, 2, 4);
+    const scene::Scene s = one_quad_light(ke, 0.5f, 2);
+    const PhotonEmitters emitters(s);
+    const Vec3f want = ke * (2 * kPi * 0.5f * 2);
+    EXPECT_NEAR(emitters.power().x, want.x, 1e-4f * want.x);
+    EXPECT_NEAR(emitters.power().z, want.z, 1e-4f * want.z);
+    constexpr int kCount = 10000;
+    double sum[3] = {0, 0, 0};
+    int up = 0;
+    for (int i = 0; i < kCount; ++i) {
+        const EmittedPhoton ph = emitters.emit(7, uint64_t(i), kCount);
+        ASSERT_TRUE(ph.valid);
+        for (int c = 0; c < 3; ++c) sum[c] += ph.power[c];
+        EXPECT_NEAR(ph.o.y, 1.0f, 1e-5f);
+        EXPECT_GT(dot(ph.d, ph.n), 0);
+        up += ph.d.y > 0;
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], want[c], 1e-3 * want[c]) << c;
+    EXPECT_NEAR(double(up) / kCount, 0.5, 0.02);  // both faces
+}
+
+// A point light of intensity I has radiant intensity π·I: power 4π·π·I; with a quad light beside
+// it photons are chosen by power and still carry the total.
+TEST(PhotonEmission, PointAndQuadLightsTogetherCarryTheirPower) {
+    scene::Scene s = one_quad_light(Vec3f(1), 1, 1);
+    scene::Light l;
+    l.type = scene::LightType::kPoint;
+    l.position = Vec3f(0, 3, 0);
+    l.diffuse = Vec3f(0.5f, 0.25f, 1);
+    s.lights.push_back(l);
+    const PhotonEmitters emitters(s);
+    const Vec3f want = Vec3f(2 * kPi) + l.diffuse * (4 * kPi * kPi);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(emitters.power()[c], want[c], 1e-4f * want[c]);
+    constexpr int kCount = 200000;
+    double sum[3] = {0, 0, 0};
+    for (int i = 0; i < kCount; ++i) {
+        const EmittedPhoton ph = emitters.emit(3, uint64_t(i), kCount);
+        for (int c = 0; c < 3; ++c) sum[c] += ph.power[c];
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], want[c], 0.01 * want[c]) << c;
+}
+
+film::Film render(const char* method, const scene::Scene& s) {
+    if (std::strcmp(method, "photon") == 0) return make_photon_method()->render(s, {});
+    return trace::make_path_method()->render(s, {});
+}
+
+Vec3f mean(const film::Film& f) {
+    double sum[3] = {0, 0, 0};
+    for (const Vec3f& v : f.rgb)
+        for (int c = 0; c < 3; ++c) sum[c] += v[c];
+    const double n = double(f.rgb.size());
+    return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
+}
+
+// (b) Inside a closed box of albedo ρ emitting E every point's radiance is E/(1 − ρ).
+TEST(PhotonRender, FurnaceRadianceIsEOverOneMinusRho) {
+    const float rho = 0.5f, e = 1;
+    scene::Scene s = testing::furnace_scene(rho, e);
+    s.camera.position = Vec3f(0.5f, 0.5f, 0.7f);
+    s.camera.look_at = Vec3f(0.5f, 0.5f, 0);
+    s.camera.fov_y_deg = 60;
+    s.settings.width = 16;
+    s.settings.height = 16;
+    s.settings.spp = 4;
+    s.settings.photon.photons = 100000;
+    s.settings.photon.caustic_photons = 0;
+    s.settings.photon.max_depth = 64;
+    s.settings.photon.k = 100;
+    const Vec3f m = mean(render("photon", s));
+    const float want = e / (1 - rho);
+    std::printf("furnace: photon mean %.4f %.4f %.4f, E/(1-rho) %.4f\n", m.x, m.y, m.z, want);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c], want, 0.03f * want) << c;
+}
+
+// (c) The Cornell box: the photon map's mean radiance within 5 % of the path tracer's.
+TEST(PhotonRender, CornellBoxMeanAgreesWithThePathTracer) {
+    scene::Scene s = testing::cornell_box_one_emitter(16);
+    s.settings.width = 32;
+    s.settings.height = 32;
+    s.settings.photon.max_depth = 16;
+    s.settings.spp = 256;
+    const Vec3f path = mean(render("path", s));
+    s.settings.spp = 8;
+    const Vec3f photon = mean(render("photon", s));
+    std::printf("cornell box: photon mean %.4f %.4f %.4f, path %.4f %.4f %.4f\n", photon.x,
+                photon.y, photon.z, path.x, path.y, path.z);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(photon[c], path[c], 0.05f * path[c]) << c;
+}
+
+// (d) The same bits at one and two threads: photons in fixed ranges, pixels keyed by index.
+TEST(PhotonRender, SameBitsAtOneAndTwoThreads) {
+    scene::Scene s = testing::cornell_box_one_emitter(8);
+    s.settings.width = 24;
+    s.settings.height = 16;
+    s.settings.spp = 2;
+    s.settings.photon.photons = 30000;
+    s.settings.photon.caustic_photons = 30000;
+    set_thread_count(1);
+    const film::Film a = render("photon", s);
+    set_thread_count(2);
+    const film::Film b = render("photon", s);
+    set_thread_count(0);
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(Vec3f)), 0);
+}
+
+}  // namespace
+}  // namespace candela::photon

@@ -1,0 +1,7 @@
+# photon/: photon mapping (photon/photon.h) — photon tracing, the kd-tree photon maps
+# (nanoflann), density estimation and final gathering.
+list(APPEND CANDELA_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/photon.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/photon_map.cpp)
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/photon_test.cpp)
