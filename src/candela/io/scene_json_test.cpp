@@ -151,7 +151,7 @@ TEST_F(SceneJson, ResolutionOutOfRange) {
 TEST_F(SceneJson, UnknownMethodSuggests) {
     expect_error("{\"version\": 1, \"render\": {\"method\": @\"phomg\"}}",
                  "render.method must be one of flat, gouraud, phong, raycast, whitted, path, "
-                 "radiosity, got \"phomg\" (did you mean \"phong\"?)");
+                 "photon, radiosity, got \"phomg\" (did you mean \"phong\"?)");
 }
 
 TEST_F(SceneJson, MethodListComesFromCaller) {
