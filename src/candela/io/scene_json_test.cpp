@@ -788,6 +788,23 @@ TEST_F(SceneJson, PathSettingsAreChecked) {
     expect_error("{\"version\": 1, \"render\": {\"path\": @3}}", "render.path must be an object");
 }
 
+TEST_F(SceneJson, PhotonSettingsAreReadAndChecked) {
+    scene::Scene s = read_scene_json(write("ph.json", R"({"version": 1, "render": {"photon": {
+        "photons": 1000, "caustic_photons": 0, "k": 20, "gather_rays": 4, "max_depth": 5}}})"));
+    const scene::PhotonSettings& p = s.settings.photon;
+    EXPECT_EQ(p.photons, 1000);
+    EXPECT_EQ(p.caustic_photons, 0);
+    EXPECT_EQ(p.k, 20);
+    EXPECT_EQ(p.gather_rays, 4);
+    EXPECT_EQ(p.max_depth, 5);
+    expect_error("{\"version\": 1, \"render\": {\"photon\": {\"k\": @0}}}",
+                 "render.photon.k must be an integer in [1, 4096]");
+    expect_error("{\"version\": 1, \"render\": {\"photon\": {@\"gather_ray\": 3}}}",
+                 "unknown key \"gather_ray\" in render.photon (did you mean \"gather_rays\"?)");
+    expect_error("{\"version\": 1, \"render\": {\"photon\": @3}}",
+                 "render.photon must be an object");
+}
+
 TEST_F(SceneJson, EnvironmentMapIsReadLinear) {
     // A 4 × 2 Radiance .hdr written by stb, read back as linear floats.
     std::vector<float> rgb(4 * 2 * 3);
