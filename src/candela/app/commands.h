@@ -25,6 +25,7 @@ struct RenderArgs {
     std::string sampler;     // path: independent, sobol; empty: the scene's
     float time_limit = -1;   // path: seconds, stop after the pass that crosses it; < 0: scene's
     std::optional<uint64_t> seed;  // ray tracers' random seed; unset: the scene's render.seed
+    int photons = 0;         // photon: photons for the global map; 0: the scene's render.photon
 };
 
 struct BakeArgs {

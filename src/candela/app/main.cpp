@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
     render->add_option("--solution", r.solution,
                        "radiosity: display this baked solution (candela bake) without solving");
     render->add_option("--sampler", r.sampler, "Path tracing: independent or sobol (default)");
+    render->add_option("--photons", r.photons,
+                       "Photon mapping: photons emitted for the global map (default: the scene's "
+                       "render.photon.photons)")
+        ->check(CLI::Range(1, 100000000));
     render->add_option("--time-limit", r.time_limit,
                        "Path tracing: stop after the pass of samples that crosses S seconds")
         ->check(CLI::NonNegativeNumber);

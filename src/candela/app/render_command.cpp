@@ -60,6 +60,7 @@ int render_command(const RenderArgs& args) {
     if (!args.sampler.empty()) settings.sampler = parse_sampler(args.sampler);
     if (args.time_limit >= 0) settings.time_limit_s = args.time_limit;
     if (args.seed) settings.seed = *args.seed;
+    if (args.photons > 0) settings.photons = args.photons;
     if (!args.accel.empty()) settings.accel = parse_accel(args.accel);
     settings.aov = parse_aov(args.aov);
     settings.progress = Progress::stderr_is_terminal();

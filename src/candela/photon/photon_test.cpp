@@ -142,5 +142,27 @@ TEST(PhotonRender, SameBitsAtOneAndTwoThreads) {
     EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(Vec3f)), 0);
 }
 
+// render::Settings::photons (`--photons N`) overrides the scene's render.photon.photons: the same
+// scene with its own count given as the override is the same image bit for bit, another count is
+// another image; the scene is not changed.
+TEST(PhotonRender, PhotonsOverrideReplacesTheScenesCount) {
+    scene::Scene s = testing::cornell_box_one_emitter(8);
+    s.settings.width = 16;
+    s.settings.height = 12;
+    s.settings.spp = 1;
+    s.settings.photon.photons = 20000;
+    s.settings.photon.caustic_photons = 1000;
+    const auto method = make_photon_method();
+    const film::Film own = method->render(s, {});
+    render::Settings same;
+    same.photons = 20000;
+    render::Settings fewer;
+    fewer.photons = 2000;
+    const film::Film a = method->render(s, same), b = method->render(s, fewer);
+    EXPECT_EQ(std::memcmp(own.rgb.data(), a.rgb.data(), a.rgb.size() * sizeof(Vec3f)), 0);
+    EXPECT_NE(std::memcmp(own.rgb.data(), b.rgb.data(), b.rgb.size() * sizeof(Vec3f)), 0);
+    EXPECT_EQ(s.settings.photon.photons, 20000);
+}
+
 }  // namespace
 }  // namespace candela::photon
