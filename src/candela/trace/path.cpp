@@ -181,8 +181,10 @@ private:
 
     // The draws of the vertex at `depth` (VertexDraws).
     // with_bsdf false: not the bounce's direction (the caller has its own).
-    VertexDraws draw(int depth, const VertexDimensions& dims, const PixelSampler& rng,
-                     bool with_bsdf = true) const {
+    // Always inline (as direct_light): drawn before the vertex's ray is traced, its hashes
+    // overlap the intersection only inside trace().
+    [[gnu::always_inline]] VertexDraws draw(int depth, const VertexDimensions& dims,
+                                            const PixelSampler& rng, bool with_bsdf = true) const {
         VertexDraws d;
         if (nee_ && lights_.has_emitters()) {
             // The emitter's choice is not drawn where there is only one (the Cornell box's lamp).

@@ -167,7 +167,10 @@ public:
     float uniform(uint64_t dimension) const { return uniform(SampleDimension(dimension)); }
     Vec2f uniform2(uint64_t dimension) const { return uniform2(SampleDimension(dimension)); }
 
-    float uniform(const SampleDimension& d) const {
+    // Always inline: drawn inside the path loop, their hashes overlap the intersection test only
+    // where the compiler sees them (path.cpp, VertexDraws); GCC stopped inlining uniform2 there
+    // once the session's pixel loop called it too (+2 % path-tracing time).
+    [[gnu::always_inline]] float uniform(const SampleDimension& d) const {
         if (sobol_) {
             const uint64_t h = mix64(pixel_key_ ^ d.sobol_1d);
             // nested_uniform_scramble(sobol_dim0(i), s) with the reversals that cancel taken out.
@@ -176,7 +179,7 @@ public:
         }
         return hashed(d.independent);
     }
-    Vec2f uniform2(const SampleDimension& d) const {
+    [[gnu::always_inline]] Vec2f uniform2(const SampleDimension& d) const {
         if (sobol_) {
             const uint64_t h = mix64(pixel_key_ ^ d.sobol_2d);
             const uint32_t i = index(uint32_t(h));
