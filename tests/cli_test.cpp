@@ -145,6 +145,8 @@ TEST_F(Cli, OptionsAMethodCannotHonourAreErrors) {
         {"-m path --aov depth", "--aov: the path tracer writes its AOVs"},
         {"-m whitted --aov wireframe", "--aov wireframe: only the radiosity method"},
         {"-m raycast --aov depth-tree", "--aov depth-tree: only the whitted method"},
+        {"-m whitted --aov photons", "--aov photons: only the photon method"},
+        {"-m photon --aov normal", "--aov: the photon method shows only \"photons\""},
         {"-m raycast --aov albedo", "--aov \"albedo\": expected normal, depth"},
         {"-m raycast --accel kd", "--accel: "},
         {"-m path --solution nothing.rad", "--solution: only the radiosity method"},

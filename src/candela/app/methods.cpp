@@ -78,8 +78,9 @@ render::Aov parse_aov(const std::string& name) {
     if (name == "cost") return Aov::kCost;
     if (name == "depth-tree") return Aov::kDepthTree;
     if (name == "wireframe") return Aov::kWireframe;
+    if (name == "photons") return Aov::kPhotons;
     throw Error("--aov \"" + name +
-                "\": expected normal, depth, primitive, uv, cost, depth-tree or wireframe");
+                "\": expected normal, depth, primitive, uv, cost, depth-tree, wireframe or photons");
 }
 
 scene::SamplerKind parse_sampler(const std::string& name) {

@@ -544,20 +544,26 @@ public:
           settings_(render::resolve(scene, settings)),
           accel_(accel::make_intersector(settings.accel.value_or(options.accel),
                                          accel::build_geometry(scene))),
-          integrator_(scene, *accel_, settings_) {
-        if (settings.aov != render::Aov::kNone)
-            throw Error("--aov: the photon method writes no AOV pictures; they are the raycast "
-                        "and whitted methods'");
+          integrator_(scene, *accel_, settings_),
+          photons_aov_(settings.aov == render::Aov::kPhotons) {
+        if (settings.aov != render::Aov::kNone && !photons_aov_)
+            throw Error("--aov: the photon method shows only \"photons\" (its photon maps); the "
+                        "other AOV pictures are the raycast and whitted methods'");
     }
 
-    bool progressive() const override { return true; }
+    bool progressive() const override { return !photons_aov_; }
 
     int64_t work(const render::View& view, int samples) const override {
-        return film::TileGrid(view.width, view.height).count() * samples;
+        return photons_aov_ ? 1 : film::TileGrid(view.width, view.height).count() * samples;
     }
 
     void render(const render::View& view, int first, int end, film::Frame& frame,
                 Progress* progress) override {
+        if (photons_aov_) {
+            if (first == 0) photon_picture(view, frame);
+            if (progress) progress->advance();
+            return;
+        }
         const int w = view.width, h = view.height;
         const trace::CameraRays camera(view.camera, w, h);
         if (first == 0) frame.reset(w, h);
@@ -590,10 +596,49 @@ public:
     }
 
 private:
+    // `--aov photons`: the stored photons the camera sees, as the lectures draw a photon map —
+    // each one a dot at its pixel, the global map's in its colour (power over the map's mean
+    // photon power, a quarter each), the caustic map's in blue over it, on black. A photon is
+    // seen when the segment from the eye to it is unoccluded (up to 1e-3 of its distance short).
+    void photon_picture(const render::View& view, film::Frame& frame) const {
+        const int w = view.width, h = view.height;
+        film::Film& film = frame.start_image(w, h, Vec3f(0));
+        const Mat4 eye_from_world = view.camera.eye_from_world();
+        const Mat4 clip_from_world = view.camera.clip_from_eye(float(w) / float(h)) * eye_from_world;
+        auto plot = [&](const PhotonMap& map, bool caustic) {
+            Vec3f mean;
+            for (const Photon& ph : map.photons()) mean += ph.power;
+            const float scale = map.empty() ? 0.0f : 0.25f * float(map.size()) /
+                                                         std::max(1e-30f, max_component(mean));
+            for (const Photon& ph : map.photons()) {
+                const Vec4f c = clip_from_world * Vec4f(ph.p, 1.0f);
+                if (!(c.w > 0)) continue;
+                const float nx = c.x / c.w, ny = c.y / c.w, nz = c.z / c.w;
+                if (!(nx >= -1 && nx < 1 && ny >= -1 && ny < 1 && nz >= -1 && nz <= 1)) continue;
+                const int px = std::min(w - 1, int((nx * 0.5f + 0.5f) * float(w)));
+                const int py = std::min(h - 1, int((0.5f - ny * 0.5f) * float(h)));
+                const Vec3f to = ph.p - view.camera.position;
+                accel::Ray ray;
+                ray.o = view.camera.position;
+                ray.d = to;
+                ray.t_min = 0;
+                ray.t_max = 1 - 1e-3f;
+                if (accel_->occluded(ray, ray.t_max)) continue;
+                Vec3f& rgb = film.rgb[size_t(py) * w + px];
+                rgb += caustic ? Vec3f(0.1f, 0.3f, 1.0f) * (scale * max_component(ph.power))
+                               : ph.power * scale;
+            }
+        };
+        plot(integrator_.maps().global, false);
+        plot(integrator_.maps().caustic, true);
+        frame.samples = std::max(1, view.spp);
+    }
+
     const scene::Scene& scene_;
     scene::RenderSettings settings_;
     std::unique_ptr<accel::Intersector> accel_;
     PhotonIntegrator integrator_;
+    bool photons_aov_ = false;
 };
 
 }  // namespace

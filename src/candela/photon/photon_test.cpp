@@ -142,6 +142,37 @@ TEST(PhotonRender, SameBitsAtOneAndTwoThreads) {
     EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(Vec3f)), 0);
 }
 
+// `--aov photons` draws the stored photons the camera sees: with more photons more pixels are lit,
+// every lit pixel is finite and non-negative, and the picture is the same at 1 and 2 threads.
+TEST(PhotonRender, PhotonsAovDrawsTheStoredPhotons) {
+    scene::Scene s = testing::cornell_box_one_emitter(8);
+    s.settings.width = 64;
+    s.settings.height = 48;
+    s.settings.photon.caustic_photons = 1000;
+    const auto method = make_photon_method();
+    auto lit = [&](int photons, film::Film* out) {
+        render::Settings o;
+        o.aov = render::Aov::kPhotons;
+        o.photons = photons;
+        *out = method->render(s, o);
+        size_t n = 0;
+        for (const Vec3f& c : out->rgb) {
+            EXPECT_TRUE(std::isfinite(c.x) && c.x >= 0 && c.y >= 0 && c.z >= 0);
+            if (max_component(c) > 0) ++n;
+        }
+        return n;
+    };
+    film::Film few, many, again;
+    const size_t n_few = lit(500, &few), n_many = lit(20000, &many);
+    EXPECT_GT(n_few, 50u);
+    EXPECT_GT(n_many, 4 * n_few);
+    EXPECT_LT(n_many, size_t(64 * 48));  // the background and the shadows stay black
+    set_thread_count(1);
+    lit(20000, &again);
+    set_thread_count(0);
+    EXPECT_EQ(std::memcmp(many.rgb.data(), again.rgb.data(), many.rgb.size() * sizeof(Vec3f)), 0);
+}
+
 // render::Settings::photons (`--photons N`) overrides the scene's render.photon.photons: the same
 // scene with its own count given as the override is the same image bit for bit, another count is
 // another image; the scene is not changed.

@@ -14,8 +14,9 @@ namespace candela::render {
 
 // Arbitrary output values: one quantity shown as an image in place of the colour (`--aov`).
 // normal, depth, primitive, uv, cost: the ray-traced methods (trace/aov.h); depth-tree: Whitted;
-// wireframe: radiosity (its element mesh beside the shaded result).
-enum class Aov { kNone, kNormal, kDepth, kPrimitive, kUv, kCost, kDepthTree, kWireframe };
+// wireframe: radiosity (its element mesh beside the shaded result); photons: photon mapping (the
+// stored photons where the camera sees them).
+enum class Aov { kNone, kNormal, kDepth, kPrimitive, kUv, kCost, kDepthTree, kWireframe, kPhotons };
 
 // Radiosity's options for a render that solves (a baked solution is handed to the method
 // instead, radiosity/radiosity_renderer.h).

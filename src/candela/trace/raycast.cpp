@@ -23,10 +23,11 @@ public:
           aov_(settings.aov != Aov::kNone ? settings.aov : options.aov),
           accel_(accel::make_intersector(settings.accel.value_or(options.accel),
                                          accel::build_geometry(scene))) {
-        if (aov_ == Aov::kWireframe || aov_ == Aov::kDepthTree)
+        if (aov_ == Aov::kWireframe || aov_ == Aov::kDepthTree || aov_ == Aov::kPhotons)
             throw Error(std::string("--aov ") +
-                        (aov_ == Aov::kWireframe ? "wireframe: only the radiosity method"
-                                                 : "depth-tree: only the whitted method") +
+                        (aov_ == Aov::kWireframe   ? "wireframe: only the radiosity method"
+                         : aov_ == Aov::kPhotons ? "photons: only the photon method"
+                                                   : "depth-tree: only the whitted method") +
                         " shows it");
     }
 

@@ -539,6 +539,8 @@ public:
                                          accel::build_geometry(scene))) {
         if (aov_ == Aov::kWireframe)
             throw Error("--aov wireframe: only the radiosity method shows its element mesh");
+        if (aov_ == Aov::kPhotons)
+            throw Error("--aov photons: only the photon method shows its photon maps");
     }
 
     int64_t work(const render::View& view, int) const override {
