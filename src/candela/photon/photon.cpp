@@ -436,23 +436,7 @@ private:
         for (const trace::DeltaLight& l : lights_.deltas()) {
             Vec3f wi, e;
             accel::Ray shadow;
-            if (l.type == scene::LightType::kDirectional) {
-                wi = -l.direction;
-                e = l.intensity;
-                shadow = accel::spawn_ray(p, ng, wi);
-            } else {
-                const Vec3f to = l.position - p;
-                const float d2 = dot(to, to);
-                if (!(d2 > 0)) continue;
-                wi = to / std::sqrt(d2);
-                float spot = 1;
-                if (l.spot) {
-                    const float cs = dot(-wi, l.spot_direction);
-                    if (!shading::spot_factor(cs, l.spot_cos, l.spot_exponent, &spot)) continue;
-                }
-                e = l.intensity * (spot / d2);
-                shadow = accel::spawn_ray_to(p, ng, l.position);
-            }
+            if (!trace::delta_light_towards(l, p, ng, &wi, &e, &shadow)) continue;
             const float cos_s = dot(n, wi);
             if (!(cos_s * dot(ng, wi) > 0)) continue;
             const Vec3f f = sp.bsdf.f(wi);

@@ -28,8 +28,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "candela/accel/ray.h"
 #include "candela/core/math.h"
 #include "candela/scene/scene.h"
+#include "candela/shading/lighting.h"
 #include "candela/trace/distribution.h"
 
 namespace candela::trace {
@@ -57,6 +59,33 @@ struct DeltaLight {
     float spot_cos = -1, spot_exponent = 0;
     bool spot = false;
 };
+
+// The light a delta light sends towards a point p (geometric normal ng, for the shadow ray's
+// offset): the unit direction wi towards it, the irradiance e at normal incidence (π·I for a
+// directional light; π·I·spot/d² for a point or spot light — inverse square, GL's spot cone,
+// DESIGN.md "Light units") and the shadow ray. False where it sends none (p at the light, or
+// outside a spot's cone). The path tracer's and the photon method's next-event estimation.
+[[gnu::always_inline]] inline bool delta_light_towards(const DeltaLight& l, Vec3f p, Vec3f ng,
+                                                       Vec3f* wi, Vec3f* e, accel::Ray* shadow) {
+    if (l.type == scene::LightType::kDirectional) {
+        *wi = -l.direction;
+        *e = l.intensity;
+        *shadow = accel::spawn_ray(p, ng, *wi);
+        return true;
+    }
+    const Vec3f to = l.position - p;
+    const float d2 = dot(to, to);
+    if (!(d2 > 0)) return false;
+    *wi = to / std::sqrt(d2);
+    float spot = 1;
+    if (l.spot) {
+        const float cs = dot(-*wi, l.spot_direction);
+        if (!shading::spot_factor(cs, l.spot_cos, l.spot_exponent, &spot)) return false;
+    }
+    *e = l.intensity * (spot / d2);
+    *shadow = accel::spawn_ray_to(p, ng, l.position);
+    return true;
+}
 
 struct LightSample {
     Vec3f wi;              // unit, from the reference point towards the light
