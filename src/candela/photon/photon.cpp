@@ -44,11 +44,6 @@ enum CameraDimension : uint64_t {
 // Photons per parallel range: ranges are fixed by index, whatever the thread count.
 constexpr int64_t kPhotonsPerRange = 4096;
 
-Vec3f uniform_sphere(Vec2f u) {
-    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 // A direction about unit `axis` with cos θ uniform in [cos_max, 1].
 Vec3f uniform_cone(Vec3f axis, float cos_max, Vec2f u) {
     const float c = 1 - u.x * (1 - cos_max), s = std::sqrt(std::max(0.0f, 1 - c * c));
@@ -66,23 +61,20 @@ struct PhotonEmitters::Impl {
     struct Source {
         Kind kind = Kind::kQuad;
         Vec3f power;              // RGB Φ
-        trace::Emitter area;      // quad, sphere, mesh
+        size_t emitter = 0;       // quad, sphere, mesh: its index in `lights`
         trace::DeltaLight delta;  // point, spot, directional
-        uint32_t first = 0;       // mesh: its triangles in tri_*
-        size_t table = 0;         // mesh: its triangle table
     };
+    trace::LightSet lights;  // the path tracer's emitters, sampled by area (sample_area)
     std::vector<Source> sources;
     trace::AliasTable select;
-    std::vector<Vec3f> tri_v0, tri_e1, tri_e2, tri_n;
-    std::vector<trace::AliasTable> mesh_tables;
     Vec3f center;
     float radius = 1;
 
-    explicit Impl(const scene::Scene& scene) {
-        const trace::LightSet lights(scene);
-        for (const trace::Emitter& e : lights.emitters()) {
+    explicit Impl(const scene::Scene& scene) : lights(scene) {
+        for (size_t i = 0; i < lights.emitters().size(); ++i) {
+            const trace::Emitter& e = lights.emitters()[i];
             Source s;
-            s.area = e;
+            s.emitter = i;
             switch (e.kind) {
                 case trace::EmitterKind::kQuad:
                     s.kind = Kind::kQuad;
@@ -95,7 +87,6 @@ struct PhotonEmitters::Impl {
                 case trace::EmitterKind::kMesh:
                     s.kind = Kind::kMesh;
                     s.power = e.le * (2 * kPi * e.area);
-                    if (!add_mesh(scene, e, &s)) continue;
                     break;
                 case trace::EmitterKind::kEnvironment:
                     continue;  // no photons from the environment (photon.h)
@@ -134,34 +125,6 @@ struct PhotonEmitters::Impl {
         return 2 * kPi * (1 - std::pow(m, e + 1)) / (e + 1);
     }
 
-    // The mesh's triangles in world space, as trace::LightSet keeps them.
-    bool add_mesh(const scene::Scene& scene, const trace::Emitter& e, Source* s) {
-        const scene::Shape& shape = scene.shapes[size_t(e.shape)];
-        const scene::Mesh& m = scene.meshes[size_t(shape.mesh)];
-        s->first = uint32_t(tri_v0.size());
-        std::vector<float> areas;
-        for (size_t t = 0; t < m.triangle_count(); ++t) {
-            const uint32_t i0 = m.indices[3 * t], i1 = m.indices[3 * t + 1],
-                           i2 = m.indices[3 * t + 2];
-            if (i0 >= m.positions.size() || i1 >= m.positions.size() || i2 >= m.positions.size())
-                continue;
-            const Vec3f p0 = transform_point(shape.world_from_object, m.positions[i0]);
-            const Vec3f e1 = transform_point(shape.world_from_object, m.positions[i1]) - p0;
-            const Vec3f e2 = transform_point(shape.world_from_object, m.positions[i2]) - p0;
-            const float a = 0.5f * length(cross(e1, e2));
-            if (!(a > 0)) continue;
-            tri_v0.push_back(p0);
-            tri_e1.push_back(e1);
-            tri_e2.push_back(e2);
-            tri_n.push_back(normalize(cross(e1, e2)));
-            areas.push_back(a);
-        }
-        if (areas.empty()) return false;
-        s->table = mesh_tables.size();
-        mesh_tables.emplace_back(areas);
-        return true;
-    }
-
     EmittedPhoton emit(uint64_t seed, uint64_t index, uint64_t count) const {
         EmittedPhoton ph;
         if (sources.empty() || count == 0) return ph;
@@ -174,33 +137,19 @@ struct PhotonEmitters::Impl {
         Vec3f weight(1);  // the direction's share where it is not sampled in proportion to Φ
         switch (s.kind) {
             case Kind::kQuad:
-            case Kind::kMesh: {
-                Vec3f n;
-                if (s.kind == Kind::kQuad) {
-                    ph.o = s.area.corner + s.area.u * up.x + s.area.v * up.y;
-                    n = s.area.n;
-                } else {
-                    float ux = 0;
-                    const size_t k = s.first + mesh_tables[s.table].sample(up.x, &ux);
-                    const float su = std::sqrt(ux);
-                    ph.o = tri_v0[k] + tri_e1[k] * (1 - su) + tri_e2[k] * (up.y * su);
-                    n = tri_n[k];
-                }
-                if (rng.uniform(kEmitSide) < 0.5f) n = -n;  // both faces emit
-                ph.n = n;
-                ph.d = normalize(trace::Frame(n).to_world(trace::sample_cosine_hemisphere(ud)));
-                break;
-            }
+            case Kind::kMesh:
             case Kind::kSphere: {
-                const Vec3f n = uniform_sphere(up);
-                ph.o = s.area.center + n * s.area.radius;
+                Vec3f n;
+                lights.sample_area(s.emitter, up, &ph.o, &n);
+                // Both faces of quads and meshes emit; a sphere outwards.
+                if (s.kind != Kind::kSphere && rng.uniform(kEmitSide) < 0.5f) n = -n;
                 ph.n = n;
                 ph.d = normalize(trace::Frame(n).to_world(trace::sample_cosine_hemisphere(ud)));
                 break;
             }
             case Kind::kPoint:
                 ph.o = s.delta.position;
-                ph.d = uniform_sphere(ud);
+                ph.d = trace::uniform_sphere(ud);
                 break;
             case Kind::kSpot: {
                 ph.o = s.delta.position;

@@ -10,11 +10,6 @@ namespace candela::trace {
 
 namespace {
 
-Vec3f uniform_sphere(Vec2f u) {
-    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 // The sphere's uniform scale under `m`, or 0 if m scales unevenly or shears.
 float uniform_scale(const Mat4& m) {
     const Vec3f a = transform_vector(m, {1, 0, 0}), b = transform_vector(m, {0, 1, 0}),
@@ -225,16 +220,14 @@ LightSample LightSet::sample(Vec3f ref, float u_select, Vec2f u) const {
     return s;
 }
 
-LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
-    LightSample s;
-    const Emitter& e = emitters_[i];
-    Vec3f p, n;  // a point on a finite emitter and its normal; the area pdf 1/A
-    float area = e.area;
+// Inlined into sample_emitter, on the path tracer's every vertex.
+[[gnu::always_inline]] inline void LightSet::area_point(const Emitter& e, Vec2f u, Vec3f* p,
+                                                        Vec3f* n) const {
     switch (e.kind) {
         case EmitterKind::kQuad:
-            p = e.corner + e.u * u.x + e.v * u.y;
-            n = e.n;
-            break;
+            *p = e.corner + e.u * u.x + e.v * u.y;
+            *n = e.n;
+            return;
         case EmitterKind::kMesh: {
             // A triangle in proportion to its area by u.x, then a uniform point in it (uniform
             // over the mesh's area) by what the choice left of u.x and u.y — so that a 2D
@@ -245,16 +238,39 @@ LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
             const size_t k = e.first + mesh_triangles_[e.cdf].sample(u.x, &ux);
             const float su = std::sqrt(ux);
             const float b1 = 1 - su, b2 = u.y * su;
-            p = tri_v0_[k] + tri_e1_[k] * b1 + tri_e2_[k] * b2;
-            n = tri_n_[k];
-            break;
+            *p = tri_v0_[k] + tri_e1_[k] * b1 + tri_e2_[k] * b2;
+            *n = tri_n_[k];
+            return;
         }
+        case EmitterKind::kSphere:
+            *n = uniform_sphere(u);
+            *p = e.center + *n * e.radius;
+            return;
+        case EmitterKind::kEnvironment:
+            *p = *n = Vec3f{};
+            return;
+    }
+}
+
+void LightSet::sample_area(size_t i, Vec2f u, Vec3f* p, Vec3f* n) const {
+    area_point(emitters_[i], u, p, n);
+}
+
+LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
+    LightSample s;
+    const Emitter& e = emitters_[i];
+    Vec3f p, n;  // a point on a finite emitter and its normal; the area pdf 1/A
+    float area = e.area;
+    switch (e.kind) {
+        case EmitterKind::kQuad:
+        case EmitterKind::kMesh:
+            area_point(e, u, &p, &n);
+            break;
         case EmitterKind::kSphere: {
             const Vec3f to_c = e.center - ref;
             const float dc2 = dot(to_c, to_c), r2 = e.radius * e.radius;
             if (dc2 <= r2 * kOnSphere) {  // inside or on it: by area
-                n = uniform_sphere(u);
-                p = e.center + n * e.radius;
+                area_point(e, u, &p, &n);
                 break;
             }
             // pbrt-v4 §6.2.4: θ uniform in cosine within the cone, then the point on the sphere

@@ -112,6 +112,10 @@ public:
     LightSample sample(Vec3f ref, float u_select, Vec2f u) const;
     // The same for a given emitter; the pdf excludes the selection probability.
     LightSample sample_emitter(size_t i, Vec3f ref, Vec2f u) const;
+    // A point p uniform by area on finite emitter i (quad, mesh, sphere) and its unit geometric
+    // normal n (a sphere's outward), from u in [0,1)²: the point sample_emitter turns into a
+    // direction, and where the photon method's photons leave.
+    void sample_area(size_t i, Vec2f u, Vec3f* p, Vec3f* n) const;
 
     // The emitter index of a shape, or −1 if BSDF sampling alone finds it.
     int light_of_shape(int shape) const {
@@ -128,6 +132,7 @@ public:
 
 private:
     bool as_parallelogram(uint32_t first, Emitter* e) const;
+    void area_point(const Emitter& e, Vec2f u, Vec3f* p, Vec3f* n) const;  // sample_area
 
     const scene::Scene& scene_;
     std::vector<Emitter> emitters_;

@@ -38,6 +38,12 @@ inline Vec2f concentric_disk_polynomial(Vec2f u) {
     return wide ? Vec2f{r * cos_x, r * sin_x} : Vec2f{r * sin_x, r * cos_x};
 }
 
+// A direction uniform over the unit sphere (pdf 1/(4π)), from u in [0,1)².
+inline Vec3f uniform_sphere(Vec2f u) {
+    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
 // A direction about +z (local frame) with pdf cosθ/π over solid angle, from u in [0,1)².
 inline Vec3f sample_cosine_hemisphere(Vec2f u) {
     const Vec2f d = concentric_disk_polynomial(u);
