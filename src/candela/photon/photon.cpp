@@ -15,6 +15,7 @@
 #include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/camera.h"
+#include "candela/trace/camera_pass.h"
 #include "candela/trace/distribution.h"
 #include "candela/trace/lights.h"
 #include "candela/trace/local.h"
@@ -497,35 +498,12 @@ public:
             if (progress) progress->advance();
             return;
         }
-        const int w = view.width, h = view.height;
-        const trace::CameraRays camera(view.camera, w, h);
-        if (first == 0) frame.reset(w, h);
-        const int spp = std::max(1, view.spp);
-        const uint64_t seed = settings_.seed;
-        const scene::PathSettings& ps = settings_.path;
-        const scene::SamplerKind sampler = ps.sampler;
-        const film::Filter filter{ps.filter, ps.filter_radius > 0 ? ps.filter_radius : 0.5f};
-        const int nx = std::max(1, int(std::sqrt(double(spp))));
-        const int ny = (spp + nx - 1) / nx;
-        const trace::SampleDimension pixel_dimension(trace::kDimPixel);
-        film::splat_pass(
-            frame, filter, first, end,
-            [&](int x, int y, int k0, int k1, const film::Splatter& splat) {
-                const PixelSampler::PixelKey pixel_key(seed, size_t(y) * w + x);
-                for (int k = k0; k < k1; ++k) {
-                    const PixelSampler rng(pixel_key, uint64_t(k), sampler);
-                    Vec2f j;
-                    if (sampler == scene::SamplerKind::kSobol)
-                        j = rng.uniform2(pixel_dimension);
-                    else if (spp <= 1)
-                        j = {0.5f, 0.5f};
-                    else
-                        j = trace::stratum_point(k, nx, ny, rng.uniform2(pixel_dimension));
-                    const float sx = float(x) + j.x, sy = float(y) + j.y;
-                    splat(sx, sy, integrator_.radiance(camera.ray(sx, sy), rng));
-                }
-            },
-            progress);
+        const trace::CameraRays camera(view.camera, view.width, view.height);
+        if (first == 0) frame.reset(view.width, view.height);
+        trace::camera_pass(view, settings_, camera, first, end, frame, progress,
+                           [&](const accel::Ray& ray, const PixelSampler& rng) {
+                               return integrator_.radiance(ray, rng);
+                           });
     }
 
 private:

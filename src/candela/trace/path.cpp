@@ -14,6 +14,7 @@
 #include "candela/trace/bsdf/material_bsdf.h"
 #include "candela/trace/bsdf/sampling.h"
 #include "candela/trace/camera.h"
+#include "candela/trace/camera_pass.h"
 #include "candela/trace/lights.h"
 #include "candela/trace/local.h"
 #include "candela/trace/sampler.h"
@@ -285,40 +286,10 @@ public:
             frame.reset(w, h);
             first_hits(camera, frame);
         }
-        const int spp = std::max(1, view.spp);
-        const uint64_t seed = settings_.seed;
-        const scene::PathSettings& ps = settings_.path;
-        const scene::SamplerKind sampler = ps.sampler;
-        const film::Filter filter{ps.filter, ps.filter_radius > 0 ? ps.filter_radius : 0.5f};
-        // The independent sampler keeps the stratified jitter over an nx × ny grid of the
-        // pixel (one stratum per sample of the frame's spp); Sobol's pixel pair is stratified
-        // by construction at every power of two.
-        const int nx = std::max(1, int(std::sqrt(double(spp))));
-        const int ny = (spp + nx - 1) / nx;
-        const SampleDimension pixel_dimension(kDimPixel);
-        film::splat_pass(
-            frame, filter, first, end,
-            [&](int x, int y, int k0, int k1, const film::Splatter& splat) {
-                const PixelSampler::PixelKey pixel_key(seed, size_t(y) * w + x);
-                // The position in the pixel of sample k; the next sample's is drawn before this
-                // one is traced, so that its hashes run alongside.
-                auto jitter = [&](int k) {
-                    const PixelSampler rng(pixel_key, uint64_t(k), sampler);
-                    if (sampler == scene::SamplerKind::kSobol)
-                        return rng.uniform2(pixel_dimension);
-                    if (spp <= 1) return Vec2f{0.5f, 0.5f};
-                    return stratum_point(k, nx, ny, rng.uniform2(pixel_dimension));
-                };
-                Vec2f j_next = jitter(k0);
-                for (int k = k0; k < k1; ++k) {
-                    const PixelSampler rng(pixel_key, uint64_t(k), sampler);
-                    const Vec2f j = j_next;
-                    if (k + 1 < k1) j_next = jitter(k + 1);
-                    const float sx = float(x) + j.x, sy = float(y) + j.y;
-                    splat(sx, sy, tracer_.radiance(camera.ray(sx, sy), rng));
-                }
-            },
-            progress);
+        camera_pass(view, settings_, camera, first, end, frame, progress,
+                    [&](const accel::Ray& ray, const PixelSampler& rng) {
+                        return tracer_.radiance(ray, rng);
+                    });
     }
 
 private:
