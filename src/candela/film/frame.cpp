@@ -28,33 +28,27 @@ Film& Frame::start_image(int w, int h, Vec3f background) {
     return film;
 }
 
-Film Frame::image() const {
-    Film out = film;
+void Frame::resolve_into(Film& out) const {
     const size_t n = size_t(width) * size_t(height);
     out.width = width;
     out.height = height;
     if (sum.size() != n) {  // a one-pass method's colours, or black where none were written
         if (out.rgb.size() != n) out.rgb.assign(n, Vec3f{});
-        return out;
+        return;
     }
     out.rgb.resize(n);
     out.spp.assign(n, float(samples));
     for (size_t i = 0; i < n; ++i) out.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
+}
+
+Film Frame::image() const {
+    Film out = film;
+    resolve_into(out);
     return out;
 }
 
 Film Frame::take_image() {
-    const size_t n = size_t(width) * size_t(height);
-    film.width = width;
-    film.height = height;
-    if (sum.size() == n) {
-        film.rgb.resize(n);
-        film.spp.assign(n, float(samples));
-        for (size_t i = 0; i < n; ++i)
-            film.rgb[i] = weight[i] != 0 ? sum[i] / weight[i] : Vec3f{};
-    } else if (film.rgb.size() != n) {
-        film.rgb.assign(n, Vec3f{});
-    }
+    resolve_into(film);
     Film out = std::move(film);
     reset(width, height);
     return out;

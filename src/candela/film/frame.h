@@ -15,7 +15,6 @@ namespace candela::film {
 struct Frame {
     // Empties the frame for a width × height image (the storage is kept for reuse).
     void reset(int width, int height);
-    bool empty() const { return samples == 0; }
     // reset, then a one-pass image started: rgb filled with `background`, depth +inf, normal 0.
     Film& start_image(int width, int height, Vec3f background);
 
@@ -30,6 +29,10 @@ struct Frame {
     Film image() const;
     // The same, moved out of the frame (which is left empty): no copy of a large film.
     Film take_image();
+
+private:
+    // out (the film or a copy of it) made the image: size, rgb, spp.
+    void resolve_into(Film& out) const;
 };
 
 }  // namespace candela::film
