@@ -324,7 +324,8 @@ public:
           cost_(aov == Aov::kCost ? size_t(view.width) * view.height : 0, 0),
           tree_(aov == Aov::kDepthTree ? size_t(view.width) * view.height : 0, 0) {}
 
-    void tile(const film::Tile& t) const;
+    // The pixels of one tile (tiles run in parallel; each writes only its own pixels).
+    void tile(const film::Tile& t);
 
     // The AOVs over the whole image, once every tile is done.
     void finish() {
@@ -468,11 +469,11 @@ private:
     int nx_, ny_, grid_;
     uint64_t lattice_w_;
     film::Film& film_;
-    mutable std::vector<uint32_t> cost_;  // per pixel; each tile writes its own
-    mutable std::vector<int> tree_;
+    std::vector<uint32_t> cost_;  // per pixel; each tile writes its own
+    std::vector<int> tree_;
 };
 
-void WhittedFrame::tile(const film::Tile& t) const {
+void WhittedFrame::tile(const film::Tile& t) {
     const int x0 = t.x0, y0 = t.y0, x1 = t.x1, y1 = t.y1;
     Packet pk;
     std::vector<Vec3f> corners;
