@@ -6,7 +6,8 @@
 # Builds the scene from the OBJ/MTL itself (no importer, so no axis conversion: Candela's y-up
 # coordinates are used as they are and only the camera's orientation matters): every material a
 # Diffuse BSDF of colour Kd, every material with Ke > 0 also an Emission of colour Ke and
-# strength 1 (radiance Ke, as Candela's ke), duplicated faces dropped (see below), a black world, Candela's camera (position, look_at,
+# strength 1 on its front face and 0 on its back (radiance Ke from the front, as Candela's ke),
+# duplicated faces dropped (see below), a black world, Candela's camera (position, look_at,
 # up, vertical field of view). Cycles on the CPU with no denoising, no adaptive sampling, no
 # clamping, a 1-pixel box filter (Candela's default), MAX_BOUNCES bounces (Cycles' count: 0 =
 # direct light only, i.e. Candela's render.path.max_depth − 1), linear float EXR out. Prints
@@ -74,18 +75,7 @@ for f, m in faces:
         seen.add(key)
         unique.append((f, m))
 faces = unique
-# A black lid over the back of the light, 5 mm above it and 1.5 times its size (also in
-# bench/cycles/cornell-box.json): Candela's emitters emit from both faces, Cycles' from the
-# front, and the light's back faces the ceiling 1 cm above it; with the lid neither renderer's
-# convention reaches the picture.
-LID = [(-0.3575, 1.985, -0.315), (0.3475, 1.985, -0.315), (0.3475, 1.985, 0.255),
-       (-0.3575, 1.985, 0.255)]
-base = len(verts)
-verts = verts + LID
-faces.append(([base, base + 1, base + 2, base + 3], "__lid"))
-LID_MATERIAL = {"Kd": (0, 0, 0), "Ke": (0, 0, 0)}
 mtl = read_mtl(os.path.join(os.path.dirname(obj_path), mtllib)) if mtllib else {}
-mtl["__lid"] = LID_MATERIAL
 names = sorted({m for _, m in faces if m})
 mesh = bpy.data.meshes.new("cornell")
 mesh.from_pydata(verts, [], [f for f, _ in faces])
@@ -101,9 +91,16 @@ for name in names:
     diffuse.inputs["Color"].default_value = (*kd, 1)
     diffuse.inputs["Roughness"].default_value = 0  # Lambert
     if max(ke) > 0:
+        # Emission from the front face only (Candela's convention, DESIGN.md "Emitters"; Cycles
+        # emits from both faces): strength 1 − Backfacing.
         emit = nt.nodes.new("ShaderNodeEmission")
         emit.inputs["Color"].default_value = (*ke, 1)
-        emit.inputs["Strength"].default_value = 1
+        geometry = nt.nodes.new("ShaderNodeNewGeometry")
+        front = nt.nodes.new("ShaderNodeMath")
+        front.operation = "SUBTRACT"
+        front.inputs[0].default_value = 1
+        nt.links.new(geometry.outputs["Backfacing"], front.inputs[1])
+        nt.links.new(front.outputs[0], emit.inputs["Strength"])
         add = nt.nodes.new("ShaderNodeAddShader")
         nt.links.new(diffuse.outputs[0], add.inputs[0])
         nt.links.new(emit.outputs[0], add.inputs[1])

@@ -32,14 +32,12 @@ inline scene::Scene furnace_scene(float rho, float e) {
     return s;
 }
 
-// scenes/cornell-box.json with one emitter, the scene's area light. McGuire's OBJ brings its own
-// emissive quad 1 mm above that light: switched off here (only BSDF-sampled paths through the gap
-// could find it: a firefly source that would make the path tracer slow to converge, not a
-// difference between the methods), made black and widened to 1.5 times the light as a lid over
-// its back. The path tracer's area lights emit from both sides and radiosity's from the front
-// only; with the back's light absorbed by the lid instead of escaping sideways through the gap
-// to the ceiling (about 0.5 % of the image's mean), both solve the same problem. The path
-// tracer's depth is set to path_depth.
+// scenes/cornell-box.json with one emitter, the scene's area light (front face down, as
+// radiosity's patches and every method's emitters: DESIGN.md "Emitters"). McGuire's OBJ brings
+// its own emissive quad 1 mm above that light, facing down onto the light's black back: switched
+// off here, in every method alike (only paths through the 1 mm gap could carry its light, a
+// firefly source that would make the path tracer slow to converge, not a difference between the
+// methods). The path tracer's depth is set to path_depth.
 inline scene::Scene cornell_box_one_emitter(int path_depth) {
     scene::Scene s = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-box.json");
     s.settings.path.max_depth = path_depth;
@@ -48,15 +46,6 @@ inline scene::Scene cornell_box_one_emitter(int path_depth) {
         if (l.shape >= 0) light_material[size_t(s.shapes[size_t(l.shape)].material)] = true;
     for (size_t i = 0; i < s.materials.size(); ++i)
         if (!light_material[i]) s.materials[i].ke = Vec3f(0);
-    const scene::Light& light = s.lights.at(0);
-    for (scene::Shape& shape : s.shapes) {
-        scene::Material& m = s.materials[size_t(shape.material)];
-        if (m.name != "light") continue;
-        m.kd = Vec3f(0);
-        const Vec3f c = light.position;
-        shape.world_from_object =
-            translate(c) * scale(Vec3f(1.5f, 1, 1.5f)) * translate(-c) * shape.world_from_object;
-    }
     return s;
 }
 

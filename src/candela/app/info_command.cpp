@@ -74,6 +74,12 @@ int info_command(const std::string& path) {
             std::printf(" at (%g, %g, %g)", l.position.x, l.position.y, l.position.z);
         if (l.type == scene::LightType::kSpot)
             std::printf(" cutoff %g° exponent %g", l.spot_cutoff_deg, l.spot_exponent);
+        if (l.type == scene::LightType::kArea)
+            std::printf(" %s", l.two_sided ? "two-sided" : "front face");
+        if (l.stand_in)
+            std::printf(" stand-in for emissive shape %d (local methods and Whitted; the global "
+                        "methods integrate the emitter itself)",
+                        l.shape);
         std::printf("\n");
     }
     std::printf("materials   %zu\n", s.materials.size());

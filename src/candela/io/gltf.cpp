@@ -883,7 +883,7 @@ scene::Scene load_gltf(const std::string& path) {
     s.source_path = path;
     GltfImport g = add_gltf(s, path);
     s.camera = g.camera ? *g.camera : scene::frame_bounds(s.world_bounds());
-    if (g.lights.empty()) s.lights.push_back(default_light(s.camera));
+    if (g.lights.empty()) add_model_lights(s);
     s.global_ambient = Vec3f(0.2f);
     return s;
 }

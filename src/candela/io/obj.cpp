@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
 #include "candela/core/error.h"
 #include "candela/io/image.h"
+#include "candela/io/mtl_illum.h"
 #include "candela/scene/mesh_ops.h"
 
 namespace candela::io {
@@ -98,6 +100,8 @@ void expect_numbers(const std::string& file, int line, const std::vector<Token>&
 // What the pre-scan learns about an MTL file: where each material was defined, for textures.
 struct MtlScan {
     std::map<std::string, std::string> dir_of_material;
+    std::set<std::string> with_tf;     // materials that give Tf
+    std::set<std::string> with_illum;  // materials that give illum (else 2, as if highlight on)
 };
 
 // Validates the numbers of an MTL file, giving the line of the first bad one.
@@ -105,6 +109,7 @@ void scan_mtl(const std::string& path, MtlScan* scan) {
     bool ok;
     std::vector<std::string> lines = read_lines(path, &ok);
     std::string dir = fs::path(path).parent_path().string();
+    std::string current;
     for (size_t li = 0; li < lines.size(); ++li) {
         std::vector<Token> t = tokenize(lines[li]);
         if (t.empty()) continue;
@@ -112,13 +117,25 @@ void scan_mtl(const std::string& path, MtlScan* scan) {
         std::string_view k = t[0].text;
         if (k == "newmtl") {
             if (t.size() < 2) throw Error(path, line, t[0].column, "\"newmtl\" needs a name");
-            scan->dir_of_material[std::string(t[1].text)] = dir;
+            current = std::string(t[1].text);
+            scan->dir_of_material[current] = dir;
         } else if (k == "Ka" || k == "Kd" || k == "Ks" || k == "Ke" || k == "Tf") {
             if (t.size() >= 2 && t[1].text == "spectral") continue;  // not supported, ignored
             if (t.size() >= 2 && t[1].text == "xyz") continue;
             expect_numbers(path, line, t, 1, 3);
-        } else if (k == "Ns" || k == "Ni" || k == "d" || k == "Tr" || k == "illum") {
+            if (k == "Tf") scan->with_tf.insert(current);
+        } else if (k == "Ns" || k == "Ni" || k == "d" || k == "Tr") {
             expect_numbers(path, line, t, 1, 1);
+        } else if (k == "illum") {
+            expect_numbers(path, line, t, 1, 1);
+            scan->with_illum.insert(current);
+            int v = -1;
+            const std::string_view x = t[1].text;
+            const auto r = std::from_chars(x.data(), x.data() + x.size(), v);
+            if (r.ec != std::errc() || r.ptr != x.data() + x.size() || v < 0 || v > 10)
+                throw Error(path, line, t[1].column,
+                            "illum must be an integer in [0, 10] (an MTL illumination model), "
+                            "got \"" + std::string(x) + "\"");
         }
     }
 }
@@ -282,10 +299,9 @@ ObjModel read_obj(const std::string& path) {
         out.shininess = std::clamp(ns, 0.0f, kMaxShininess);
         out.ior = static_cast<float>(m.ior);
         out.alpha = std::clamp(static_cast<float>(m.dissolve), 0.0f, 1.0f);
-        out.illum = m.illum;
-        if (m.illum >= 3 && m.illum <= 7) out.kr = out.ks;
-        if (m.illum == 4 || m.illum == 6 || m.illum == 7 || m.illum == 9)
-            out.kt = vec3(m.transmittance);
+        // Without an illum line: 2, the model that uses every coefficient the MTL gives.
+        apply_mtl_illum(mtl.with_illum.count(m.name) ? m.illum : 2, vec3(m.transmittance),
+                        mtl.with_tf.count(m.name) > 0, &out);
         if (!m.diffuse_texname.empty()) {
             auto it = mtl.dir_of_material.find(m.name);
             fs::path dir = it != mtl.dir_of_material.end() ? fs::path(it->second)
@@ -370,6 +386,7 @@ ObjModel read_obj(const std::string& path) {
                  std::to_string(r.degenerate_triangles) + " degenerate triangle(s), replaced " +
                  std::to_string(r.bad_normals) + " bad normal(s)");
         }
+        if (mesh.indices.empty()) continue;  // every triangle degenerate
         if (m == nmat) {
             scene::Material def;
             def.name = "default";
@@ -378,6 +395,10 @@ ObjModel read_obj(const std::string& path) {
         model.meshes.push_back(std::move(mesh));
         model.mesh_material.push_back(m);
     }
+    if (model.meshes.empty())
+        throw Error(path, 0, 0,
+                    "no faces: expected \"f\" lines of three or more vertices (\"v\" lines) that "
+                    "are not all degenerate; is this an OBJ file?");
     return model;
 }
 

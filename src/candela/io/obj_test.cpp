@@ -301,6 +301,62 @@ TEST_F(ObjTest, LoadSceneGivesBareObjACameraAndLight) {
     EXPECT_EQ(s.camera.look_at, want.look_at);
 }
 
+// A bare model with an emitter lights itself: no default light; one stand-in for the local
+// methods at the emitter's centroid, facing its front (counter-clockwise) side, with the GL
+// intensity of a small Lambertian emitter, ke·A/π, and inverse-square falloff.
+TEST_F(ObjTest, BareObjWithAnEmitterGetsAStandInInsteadOfTheDefaultLight) {
+    write("m.mtl", "newmtl lamp\nKd 0 0 0\nKe 2 4 8\nnewmtl wall\nKd 0.5 0.5 0.5\n");
+    // A 0.5 × 0.25 lamp at y = 1 wound clockwise seen from above: its front faces down.
+    const std::string p = write(
+        "m.obj",
+        "mtllib m.mtl\nv 0 1 0\nv 0 1 0.25\nv 0.5 1 0.25\nv 0.5 1 0\n"
+        "v -1 0 -1\nv -1 0 1\nv 1 0 1\nv 1 0 -1\n"
+        "usemtl lamp\nf 1 4 3 2\nusemtl wall\nf 5 6 7 8\n");
+    const scene::Scene s = load_scene(p);
+    ASSERT_EQ(s.lights.size(), 1u);
+    const scene::Light& l = s.lights[0];
+    EXPECT_EQ(l.type, scene::LightType::kArea);
+    EXPECT_TRUE(l.stand_in);
+    ASSERT_GE(l.shape, 0);
+    EXPECT_EQ(s.materials[size_t(s.shapes[size_t(l.shape)].material)].name, "lamp");
+    EXPECT_NEAR(l.position.x, 0.25f, 1e-6f);
+    EXPECT_NEAR(l.position.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(l.position.z, 0.125f, 1e-6f);
+    const Vec3f n = cross(l.u, l.v);
+    EXPECT_NEAR(length(n), 0.125f, 1e-6f);  // the emitter's area
+    EXPECT_NEAR(n.y / length(n), -1.0f, 1e-6f);
+    EXPECT_FALSE(l.two_sided);
+    const float kPi = 3.14159265f;
+    EXPECT_NEAR(l.diffuse.z, 8 * 0.125f / kPi, 1e-6f);
+    EXPECT_EQ(l.specular, l.diffuse);
+    EXPECT_EQ(l.kc, 0.0f);
+    EXPECT_EQ(l.kq, 1.0f);
+}
+
+// A file with no faces — random bytes named .obj, or vertices alone — is an error naming it.
+TEST_F(ObjTest, NoFacesIsAnError) {
+    std::string bytes;
+    uint32_t x = 12345;
+    for (int i = 0; i < 4096; ++i) {
+        x = x * 1664525u + 1013904223u;
+        bytes.push_back(char(x >> 24));
+    }
+    for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+             {"random.obj", bytes},
+             {"points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+             {"flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"}}) {
+        SCOPED_TRACE(name);
+        const std::string p = write(name, text);
+        try {
+            load_scene(p);
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("no faces"), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST_F(ObjTest, LoadSceneRejectsUnknownExtension) {
     std::string p = write("scene.xml", "<scene/>");
     try {

@@ -509,8 +509,9 @@ private:
     // One element of "materials" (its "back" is resolved once all are read).
     scene::Material read_material(const json& m, const std::string& p) {
         check_keys(m, p,
-                   {"name", "ka", "kd", "ks", "ke", "shininess", "alpha", "kr", "kt", "ior",
-                    "illum", "two_sided", "back", "diffuse_texture", "checker", "gloss", "model",
+                   {"name", "ka", "kd", "ks", "ke", "emission_two_sided", "shininess", "alpha",
+                    "kr", "kt", "ior", "illum", "fresnel", "two_sided", "back", "diffuse_texture",
+                    "checker", "gloss", "model",
                     "base_color", "metallic", "roughness", "eta", "k", "conductor",
                     "transmission", "measured"});
         scene::Material mat;
@@ -533,6 +534,9 @@ private:
         if (const json* v = get(m, "illum"))
             mat.illum = static_cast<int>(integer_in(*v, member(p, "illum"), 0, 10));
         if (const json* v = get(m, "two_sided")) mat.two_sided = boolean(*v, member(p, "two_sided"));
+        if (const json* v = get(m, "emission_two_sided"))
+            mat.emission_two_sided = boolean(*v, member(p, "emission_two_sided"));
+        if (const json* v = get(m, "fresnel")) mat.fresnel = boolean(*v, member(p, "fresnel"));
         if (const json* v = get(m, "diffuse_texture"))
             mat.diffuse_texture = read_texture(*v, member(p, "diffuse_texture"));
         if (const json* v = get(m, "gloss"))
@@ -1068,7 +1072,7 @@ private:
             {"point", {"position", "attenuation"}},
             {"directional", {"direction"}},
             {"spot", {"position", "attenuation", "direction", "cutoff", "exponent"}},
-            {"area", {"position", "u", "v", "emission", "attenuation"}}};
+            {"area", {"position", "u", "v", "emission", "emission_two_sided", "attenuation"}}};
         for (const std::string& k : extra.at(type)) keys.push_back(k);
         check_keys(j, path, keys);
 
@@ -1137,10 +1141,13 @@ private:
         if (const json* v = get(j, "v")) l->v = direction(*v, member(path, "v"));
         if (!(length(cross(l->u, l->v)) > 0)) fail(path, path + ": u and v must not be parallel");
         l->emission = color(require(j, path, "emission"), member(path, "emission"));
+        if (const json* v = get(j, "emission_two_sided"))
+            l->two_sided = boolean(*v, member(path, "emission_two_sided"));
         scene::Material m;
         m.name = "area_light_" + std::to_string(index);
         m.ka = m.kd = m.ks = Vec3f(0);
         m.ke = l->emission;
+        m.emission_two_sided = l->two_sided;
         scene::Shape q;
         q.type = scene::ShapeType::kQuad;
         q.center = l->position;

@@ -1,6 +1,7 @@
 list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mtl_illum.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tiny_gltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json.cpp
@@ -14,6 +15,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_files.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mtl_illum_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)
 # Image files: EXR AOV channels, HDR/EXR texture errors.

@@ -63,6 +63,7 @@ struct PhotonEmitters::Impl {
         Kind kind = Kind::kQuad;
         Vec3f power;              // RGB Φ
         size_t emitter = 0;       // quad, sphere, mesh: its index in `lights`
+        bool two_sided = false;   // quad, sphere, mesh: emits from both faces
         trace::DeltaLight delta;  // point, spot, directional
     };
     trace::LightSet lights;  // the path tracer's emitters, sampled by area (sample_area)
@@ -78,16 +79,15 @@ struct PhotonEmitters::Impl {
             s.emitter = i;
             switch (e.kind) {
                 case trace::EmitterKind::kQuad:
-                    s.kind = Kind::kQuad;
-                    s.power = e.le * (2 * kPi * e.area);  // both faces
-                    break;
-                case trace::EmitterKind::kSphere:
-                    s.kind = Kind::kSphere;
-                    s.power = e.le * (kPi * e.area);  // outwards: what leaves the sphere
-                    break;
                 case trace::EmitterKind::kMesh:
-                    s.kind = Kind::kMesh;
-                    s.power = e.le * (2 * kPi * e.area);
+                case trace::EmitterKind::kSphere:
+                    // π·A·Le from the front face; twice that from both (trace/lights.h). What
+                    // a two-sided sphere sends inwards stays inside it, and still counts.
+                    s.kind = e.kind == trace::EmitterKind::kQuad   ? Kind::kQuad
+                             : e.kind == trace::EmitterKind::kMesh ? Kind::kMesh
+                                                                   : Kind::kSphere;
+                    s.power = e.le * ((e.two_sided ? 2 : 1) * kPi * e.area);
+                    s.two_sided = e.two_sided;
                     break;
                 case trace::EmitterKind::kEnvironment:
                     continue;  // no photons from the environment (photon.h)
@@ -142,8 +142,9 @@ struct PhotonEmitters::Impl {
             case Kind::kSphere: {
                 Vec3f n;
                 lights.sample_area(s.emitter, up, &ph.o, &n);
-                // Both faces of quads and meshes emit; a sphere outwards.
-                if (s.kind != Kind::kSphere && rng.uniform(kEmitSide) < 0.5f) n = -n;
+                // The front face emits (a sphere's outside); a two-sided emitter each face
+                // with probability ½.
+                if (s.two_sided && rng.uniform(kEmitSide) < 0.5f) n = -n;
                 ph.n = n;
                 ph.d = normalize(trace::Frame(n).to_world(trace::sample_cosine_hemisphere(ud)));
                 break;
@@ -348,7 +349,8 @@ public:
             }
             const Vec3f d = normalize(ray.d);
             const scene::Material* m = trace::material_of(scene_, hit.shape);
-            if (m && max_component(m->ke) > 0)
+            if (m && max_component(m->ke) > 0 &&
+                trace::emits_towards(m->emission_two_sided, hit.ng, -d))
                 L += beta * trace::emission_color(scene_, m, hit.uv);
             if (depth >= max_depth_) break;
             const SurfacePoint sp = surface_at(scene_, bsdfs_, hit, d);

@@ -1,8 +1,9 @@
 // Photon mapping (Jensen, "Global Illumination Using Photon Maps", EGWR 1996; "Realistic Image
 // Synthesis Using Photon Mapping", 2001), `candela render -m photon`. Two passes:
 //   1. prepare (view-independent, once): photons leave the emitters in proportion to their power
-//      with the path tracer's emission convention (trace/lights.h, trace/path.h): quads and
-//      meshes with ke emit from both faces (Φ = 2π·A·ke), spheres outward (Φ = π·A·ke), point and
+//      with the path tracer's emission convention (trace/lights.h): quads, meshes and spheres
+//      with ke emit from their front face (Φ = π·A·ke; both faces, 2π·A·ke, where the material
+//      says emission_two_sided), point and
 //      spot lights have radiant intensity π·I (GL's spot cone and exponent), directional lights
 //      irradiance π·I over the disc of the scene's bounding sphere. The environment emits no
 //      photons: its direct light is next-event estimation's, its bounced light is missing

@@ -13,6 +13,7 @@
 #include "candela/render/session.h"
 #include "candela/trace/path.h"
 #include "support/test_scenes.h"
+#include "support/film_mean.h"
 
 namespace candela::photon {
 namespace {
@@ -33,27 +34,36 @@ scene::Scene one_quad_light(Vec3f ke, float w, float h) {
     return s;
 }
 
-// (a) The photons of a quad light carry 2π·ke·A (the path tracer's quads emit from both faces).
+// (a) The photons of a quad light carry π·ke·A and leave its front face, the side of u × v
+// (−y here); a two-sided emitter's carry 2π·ke·A and leave each face half the time.
 TEST(PhotonEmission, QuadLightPhotonsCarryItsPower) {
-    const Vec3f ke(1, 2, 4);
-    const scene::Scene s = one_quad_light(ke, 0.5f, 2);
-    const PhotonEmitters emitters(s);
-    const Vec3f want = ke * (2 * kPi * 0.5f * 2);
-    EXPECT_NEAR(emitters.power().x, want.x, 1e-4f * want.x);
-    EXPECT_NEAR(emitters.power().z, want.z, 1e-4f * want.z);
-    constexpr int kCount = 10000;
-    double sum[3] = {0, 0, 0};
-    int up = 0;
-    for (int i = 0; i < kCount; ++i) {
-        const EmittedPhoton ph = emitters.emit(7, uint64_t(i), kCount);
-        ASSERT_TRUE(ph.valid);
-        for (int c = 0; c < 3; ++c) sum[c] += ph.power[c];
-        EXPECT_NEAR(ph.o.y, 1.0f, 1e-5f);
-        EXPECT_GT(dot(ph.d, ph.n), 0);
-        up += ph.d.y > 0;
+    for (const bool two_sided : {false, true}) {
+        SCOPED_TRACE(two_sided ? "two-sided" : "front face");
+        const Vec3f ke(1, 2, 4);
+        scene::Scene s = one_quad_light(ke, 0.5f, 2);
+        s.materials[0].emission_two_sided = two_sided;
+        const PhotonEmitters emitters(s);
+        const Vec3f want = ke * ((two_sided ? 2 : 1) * kPi * 0.5f * 2);
+        EXPECT_NEAR(emitters.power().x, want.x, 1e-4f * want.x);
+        EXPECT_NEAR(emitters.power().z, want.z, 1e-4f * want.z);
+        constexpr int kCount = 10000;
+        double sum[3] = {0, 0, 0};
+        int up = 0;
+        for (int i = 0; i < kCount; ++i) {
+            const EmittedPhoton ph = emitters.emit(7, uint64_t(i), kCount);
+            ASSERT_TRUE(ph.valid);
+            for (int c = 0; c < 3; ++c) sum[c] += ph.power[c];
+            EXPECT_NEAR(ph.o.y, 1.0f, 1e-5f);
+            EXPECT_GT(dot(ph.d, ph.n), 0);
+            up += ph.d.y > 0;
+        }
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], want[c], 1e-3 * want[c]) << c;
+        if (two_sided) {
+            EXPECT_NEAR(double(up) / kCount, 0.5, 0.02);
+        } else {
+            EXPECT_EQ(up, 0);
+        }
     }
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], want[c], 1e-3 * want[c]) << c;
-    EXPECT_NEAR(double(up) / kCount, 0.5, 0.02);  // both faces
 }
 
 // A point light of intensity I has radiant intensity π·I: power 4π·π·I; with a quad light beside
@@ -66,7 +76,7 @@ TEST(PhotonEmission, PointAndQuadLightsTogetherCarryTheirPower) {
     l.diffuse = Vec3f(0.5f, 0.25f, 1);
     s.lights.push_back(l);
     const PhotonEmitters emitters(s);
-    const Vec3f want = Vec3f(2 * kPi) + l.diffuse * (4 * kPi * kPi);
+    const Vec3f want = Vec3f(kPi) + l.diffuse * (4 * kPi * kPi);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(emitters.power()[c], want[c], 1e-4f * want[c]);
     constexpr int kCount = 200000;
     double sum[3] = {0, 0, 0};
@@ -82,13 +92,7 @@ film::Film render(const char* method, const scene::Scene& s) {
     return trace::make_path_method()->render(s, {});
 }
 
-Vec3f mean(const film::Film& f) {
-    double sum[3] = {0, 0, 0};
-    for (const Vec3f& v : f.rgb)
-        for (int c = 0; c < 3; ++c) sum[c] += v[c];
-    const double n = double(f.rgb.size());
-    return {float(sum[0] / n), float(sum[1] / n), float(sum[2] / n)};
-}
+Vec3f mean(const film::Film& f) { return testing::film_mean(f); }
 
 // (b) Inside a closed box of albedo ρ emitting E every point's radiance is E/(1 − ρ).
 TEST(PhotonRender, FurnaceRadianceIsEOverOneMinusRho) {

@@ -258,6 +258,14 @@ Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
                 q = a;
             if (!meshed.insert(surface_key(q)).second) continue;  // a copy: the first one stays
             add_surface(mesh, q, e, rho, psize, element_size, static_cast<int>(s));
+            // An emitter that emits from both faces is also meshed facing the other way (the
+            // same emission and reflectance): patches are one-sided.
+            if (mat.emission_two_sided && max_component(e) > 0) {
+                Polygon back = q;
+                for (int k = 0; k < q.n; ++k) back.p[k] = q.p[q.n - 1 - k];
+                if (meshed.insert(surface_key(back)).second)
+                    add_surface(mesh, back, e, rho, psize, element_size, static_cast<int>(s));
+            }
         }
     }
     finish_mesh(mesh);

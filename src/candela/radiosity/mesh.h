@@ -3,7 +3,8 @@
 // "substructuring" of Cohen, Greenberg, Immel & Brock 1986. Every surface is treated as
 // Lambertian: reflectance ρ = material kd, emission E = material ke. Patches and elements are
 // planar convex polygons with 3 or 4 corners, counter-clockwise seen from the front (normal
-// side); light leaves and arrives on the front only.
+// side); light leaves and arrives on the front only. An emitter whose material says
+// emission_two_sided is meshed twice, once facing each way.
 //
 // Units: radiosity quantities here are exitant radiance (W·sr⁻¹·m⁻²), i.e. B/π in the classic
 // notation. The radiosity equation B_i = E_i + ρ_i Σ_j F_ij B_j is linear, so dividing it by π

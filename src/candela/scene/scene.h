@@ -44,12 +44,17 @@ struct Light {
     Vec3f spot_direction{0, 0, -1};
     float spot_cutoff_deg = 180;   // [0, 90] or 180 (= no spot)
     float spot_exponent = 0;       // [0, 128]
-    // Area lights: an emissive quad with corners position ± u/2 ± v/2, radiance `emission`.
-    // The local methods light with a point light at its centre (diffuse = specular = emission·area
-    // /π would be physical; we keep the user's diffuse/specular colours). `shape` is the quad.
+    // Area lights: an emissive quad with corners position ± u/2 ± v/2, radiance `emission`,
+    // emitted on the side of u × v (both sides if two_sided). The local methods and Whitted light
+    // with a GL light at its centre with the user's diffuse/specular colours: a spot of cutoff 90°
+    // and exponent 1 along u × v (a small Lambertian emitter's cosine lobe, front side only), or
+    // a point light if two_sided. `shape` is the quad (or, for the stand-in of an emissive shape
+    // of a bare model, that shape; io/load.h).
     Vec3f u{1, 0, 0}, v{0, 0, 1};
     Vec3f emission{0, 0, 0};
+    bool two_sided = false;
     int shape = -1;
+    bool stand_in = false;  // made by io::add_model_lights for an emissive shape (not the user's)
 };
 
 // Linear RGB(A) texture, row 0 at the top of the image; texcoord (0,0) is the bottom-left corner
@@ -99,12 +104,17 @@ struct Material {
     Vec3f kd{0.8f, 0.8f, 0.8f};
     Vec3f ks{0, 0, 0};
     Vec3f ke{0, 0, 0};
+    bool emission_two_sided = false;  // emit from the back face too (docs/scene-format.md)
     float shininess = 0;         // Phong exponent, [0, 128] as in OpenGL
     float alpha = 1;             // opacity (MTL d)
     Vec3f kr{0, 0, 0};           // mirror reflection
     Vec3f kt{0, 0, 0};           // transmission
     float ior = 1;
-    int illum = 2;               // MTL illumination model, kept for the ray tracers
+    int illum = 2;               // MTL illumination model, as read (io/obj.cpp maps it)
+    // Whitted: weight kr and kt by the Fresnel reflectance of this surface even where
+    // render.fresnel is off (MTL illum 5 and 7); kr then is the reflectance at normal incidence
+    // of a surface that does not transmit (Schlick).
+    bool fresnel = false;
     bool two_sided = false;      // light the back face with `back` (or this material) and -n
     int back = -1;               // material used for back faces under two-sided lighting
     int diffuse_texture = -1;    // modulates kd (and ka, as GL_MODULATE does the lit colour)
@@ -256,7 +266,7 @@ struct RenderSettings {
     bool two_sided_lighting = false;
     FlatColorAt flat_color_at = FlatColorAt::kProvokingVertex;
     NormalMode normals = NormalMode::kFromFile;  // kFromFile falls back to kAngleWeighted
-    float crease_angle_deg = 180;  // adjacent faces meeting at more than this keep separate normals
+    float crease_angle_deg = 60;   // adjacent faces meeting at more than this keep separate normals
     bool fog_per_vertex = false;   // GL evaluates fog per fragment (Mesa); per vertex on request
     bool cull_back_faces = false;
     bool textures_mipmapped = true;

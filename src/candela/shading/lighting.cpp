@@ -48,8 +48,17 @@ GLLight to_gl_light(const scene::Light& l, const Mat4& frame_from_world) {
             g.spot_exponent = l.spot_exponent;
             break;
         case scene::LightType::kPoint:
-        case scene::LightType::kArea:
             g.position = Vec4f(transform_point(frame_from_world, l.position), 1.0f);
+            break;
+        case scene::LightType::kArea:
+            // Front side only: a spot of cutoff 90° and exponent 1 along u × v, the cosine lobe
+            // of a small Lambertian emitter; a two-sided one lights all round, as a point light.
+            g.position = Vec4f(transform_point(frame_from_world, l.position), 1.0f);
+            if (!l.two_sided) {
+                g.spot_direction = normalize(transform_vector(frame_from_world, cross(l.u, l.v)));
+                g.spot_cutoff_deg = 90;
+                g.spot_exponent = 1;
+            }
             break;
     }
     return g;

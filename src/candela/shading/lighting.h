@@ -134,7 +134,8 @@ GLMaterial apply_color_material(GLMaterial m, ColorMaterial mode, Vec4f color);
 
 // From the scene's vocabulary to GL's. Lights are moved into the frame `frame_from_world` maps to
 // (the camera's eye_from_world for the rasterizer), exactly as glLightfv does with the model-view.
-// Area lights become point lights at their centre.
+// Area lights become GL lights at their centre: spots of cutoff 90° and exponent 1 facing
+// u × v, or point lights if two-sided (scene::Light).
 GLLight to_gl_light(const scene::Light& light, const Mat4& frame_from_world);
 GLMaterial to_gl_material(const scene::Material& m);
 // The same for a scene's material: GL has one emission colour per material, so an emissive

@@ -210,6 +210,32 @@ TEST(Lighting, SceneLightsAreMovedIntoTheEyeFrame) {
     EXPECT_EQ(g.spot_cutoff_deg, 20);
 }
 
+// An area light lights the side of u × v only, with a small Lambertian emitter's cosine lobe:
+// a white surface facing it at emission angle θ gets I·cosθ; behind its plane nothing. A
+// two-sided one lights all round, as a point light.
+TEST(Lighting, AreaLightsLightTheirFrontSideWithACosineLobe) {
+    scene::Light l;
+    l.type = scene::LightType::kArea;
+    l.position = {0, 2, 0};
+    l.u = {1, 0, 0};
+    l.v = {0, 0, 1};  // u × v = −y: the front faces down
+    l.diffuse = Vec3f(1);
+    l.specular = Vec3f(0);
+    const GLMaterial white = only(&GLMaterial::diffuse, Vec3f(1));
+    const LightModel lm = dark_model();
+    // Below, 60° off the light's axis, the receiver facing the light.
+    const Vec3f below = Vec3f(0, 2, 0) + normalize(Vec3f(std::sqrt(3.0f), -1, 0)) * 2.0f;
+    const Vec3f to_light = normalize(l.position - below);
+    const GLLight g = to_gl_light(l, Mat4::identity());
+    expect_rgb(light_contribution(lm, g, white, below, to_light), Vec3f(0.5f));  // cos 60°
+    const Vec3f above{0.5f, 3, 0};
+    const Vec3f up_n = normalize(l.position - above);
+    expect_rgb(light_contribution(lm, g, white, above, up_n), Vec3f(0));
+    l.two_sided = true;
+    expect_rgb(light_contribution(lm, to_gl_light(l, Mat4::identity()), white, above, up_n),
+               Vec3f(1));
+}
+
 TEST(Lighting, FogFactorsFollowGL) {
     scene::Fog f;
     f.mode = scene::Fog::Mode::kLinear;

@@ -49,6 +49,7 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
         Emitter e;
         e.shape = int(si);
         e.le = ke;
+        e.two_sided = scene.materials[size_t(s.material)].emission_two_sided;
         if (s.type == scene::ShapeType::kQuad) {
             e.kind = EmitterKind::kQuad;
             const Vec3f c = transform_point(s.world_from_object, s.center);
@@ -105,7 +106,7 @@ LightSet::LightSet(const scene::Scene& scene) : scene_(scene) {
         } else {
             continue;
         }
-        e.power = 2 * kPi * e.area * luminance(e.le);
+        e.power = (e.two_sided ? 2 : 1) * kPi * e.area * luminance(e.le);
         light_of_shape_[si] = int(emitters_.size());
         emitters_.push_back(e);
     }
@@ -269,7 +270,7 @@ LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
         case EmitterKind::kSphere: {
             const Vec3f to_c = e.center - ref;
             const float dc2 = dot(to_c, to_c), r2 = e.radius * e.radius;
-            if (dc2 <= r2 * kOnSphere) {  // inside or on it: by area
+            if (dc2 <= r2 * kOnSphere) {  // inside or on it: by area (the back, from inside)
                 area_point(e, u, &p, &n);
                 break;
             }
@@ -329,7 +330,7 @@ LightSample LightSet::sample_emitter(size_t i, Vec3f ref, Vec2f u) const {
     const float cos_l = std::fabs(dot(n, s.wi));
     if (!(cos_l > 0)) return s;
     s.p = p;
-    s.le = e.le;
+    s.le = emits_towards(e.two_sided, n, -s.wi) ? e.le : Vec3f(0);
     s.pdf = d2 / (cos_l * area);
     return s;
 }

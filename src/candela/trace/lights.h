@@ -1,7 +1,11 @@
 // The lights of the physical renderers, built once per scene from scene::Scene:
 //   - emitters: every quad, sphere and triangle-mesh shape whose material has ke > 0 is a light,
 //     automatically — a Light::kArea entry is not needed (and adds nothing: its quad is the shape
-//     already counted). Emission is two-sided (trace/path.h). A quad is sampled uniformly by area;
+//     already counted). An emitter emits from its front face, the side its geometric normal
+//     points to (a quad's u × v, a triangle's counter-clockwise side, a sphere's outside), or from
+//     both where its material says emission_two_sided (DESIGN.md "Emitters"; emits_towards). A
+//     point sampled on the back of a one-sided emitter has zero radiance (its pdf is unchanged,
+//     so that the estimators stay consistent with BSDF sampling). A quad is sampled uniformly by area;
 //     a mesh by area over all its triangles (an alias table over the triangle areas, then a
 //     uniform point in the triangle, Pharr, Jakob & Humphreys, "Physically Based Rendering", 4th
 //     ed., §6.5.4) — or, where its two triangles make a parallelogram (a quad split along a
@@ -16,8 +20,8 @@
 //   - delta lights: point, spot and directional, with radiant intensity π·I (DESIGN.md "Light
 //     units").
 // Next-event estimation picks one emitter per sample with probability proportional to its power
-// (an alias table, distribution.h — constant time however many lights): Φ = 2π·A·lum(Le) for a
-// two-sided emitter of area A, and π·R²·4π·lum(mean L) for the environment with R the radius of
+// (an alias table, distribution.h — constant time however many lights): Φ = π·A·lum(Le) for an
+// emitter of area A (2π·A·lum(Le) if two-sided), and π·R²·4π·lum(mean L) for the environment with R the radius of
 // the scene's bounding sphere (pbrt §12.5, "Phi"). Delta lights are few and noise-free: the path
 // tracer evaluates every one of them at every vertex instead of selecting among them, so its
 // direct light from point, spot and directional lights stays the local model's exactly.
@@ -38,8 +42,13 @@ namespace candela::trace {
 
 enum class EmitterKind : uint8_t { kQuad, kSphere, kMesh, kEnvironment };
 
+// Whether an emitter with geometric normal n (unit or not) sends light along w (pointing away
+// from it, towards whoever receives): its front face does, its back only if two-sided.
+inline bool emits_towards(bool two_sided, Vec3f n, Vec3f w) { return two_sided || dot(n, w) > 0; }
+
 struct Emitter {
     EmitterKind kind = EmitterKind::kQuad;
+    bool two_sided = false;  // emits from both faces (Material::emission_two_sided)
     int shape = -1;
     Vec3f le;            // radiance (quads, spheres, meshes): the material's ke
     float area = 0;      // quad, mesh: total surface area; sphere: 4πr²

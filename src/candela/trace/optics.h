@@ -100,4 +100,12 @@ struct MediumStack {
     }
 };
 
+// Schlick's approximation with a given reflectance at normal incidence r0 (per channel): an
+// opaque mirror whose reflectance rises to 1 at grazing incidence (MTL illum 5).
+inline Vec3f fresnel_schlick_r0(float cos_i, Vec3f r0) {
+    const float m = 1 - std::clamp(cos_i, 0.0f, 1.0f);
+    const float m5 = m * m * m * m * m;
+    return r0 + (Vec3f(1) - r0) * m5;
+}
+
 }  // namespace candela::trace

@@ -2,7 +2,7 @@
 // `candela render -m path`: paths from the camera, surfaces shaded by the physical BSDFs of
 // trace/bsdf/ (material_bsdf.h: Lambert, normalized Phong, GGX conductors and dielectrics, glTF
 // metallic-roughness, MERL; the classic kd, ks, kr, kt map onto them), emission from every
-// material's ke (two-sided: quads, meshes, spheres, ... all emit from both faces), and at each
+// material's ke (from the front face, or both if emission_two_sided; trace/lights.h), and at each
 // vertex with a non-delta BSDF lobe (on both sides of the surface) next-event estimation
 // (trace/lights.h) towards
 //   - every delta light at every vertex: a point or spot light has radiant intensity π·I

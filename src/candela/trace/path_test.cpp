@@ -17,6 +17,7 @@
 #include "candela/trace/sampler.h"
 #include "candela/trace/whitted.h"
 #include "support/test_random.h"
+#include "support/film_mean.h"
 
 namespace candela::trace {
 namespace {
@@ -79,6 +80,9 @@ scene::Scene sphere_scene(float kd, Vec3f ke) {
     m.name = "wall";
     m.kd = Vec3f(kd);
     m.ke = ke;
+    // The camera is inside, on the sphere's back: an enclosure that emits inwards emits from
+    // both faces (a sphere's front face is its outside).
+    m.emission_two_sided = true;
     s.materials.push_back(m);
     scene::Shape sphere;
     sphere.type = scene::ShapeType::kSphere;
@@ -89,11 +93,7 @@ scene::Scene sphere_scene(float kd, Vec3f ke) {
     return s;
 }
 
-Vec3f mean(const film::Film& f) {
-    Vec3f sum;
-    for (const Vec3f& c : f.rgb) sum += c;
-    return sum / float(f.rgb.size());
-}
+Vec3f mean(const film::Film& f) { return testing::film_mean(f); }
 
 // pbrt's analytic case: a point light of radiant intensity π·I at the centre of a sphere of radius
 // r with albedo kd. The wall's radiosity B satisfies B = kd·(π·I/r² + B) (a closed sphere of
@@ -149,6 +149,17 @@ TEST(PathTracer, EmissiveTextureModulatesEmission) {
     EXPECT_GT(right, 1.25f);
     EXPECT_LT(right, 2.0f + 1e-3f);
     EXPECT_NEAR(f.at(8, 2).x, f.at(8, 13).x, 0.02f);  // constant along v (up to pixel jitter in u)
+}
+
+// Emitters emit from their front face only: seen from inside (its back), a sphere that emits
+// from its outside sends nothing in — neither to the camera nor, by light sampling, to the wall.
+TEST(PathTracer, OneSidedEmitterSendsNothingFromItsBack) {
+    scene::Scene s = sphere_scene(0.5f, Vec3f(0.25f, 0.5f, 1.0f));
+    s.materials[0].emission_two_sided = false;
+    render::Settings opt;
+    opt.spp = 8;
+    const film::Film f = make_path_method()->render(s, opt);
+    EXPECT_EQ(mean(f), Vec3f(0));
 }
 
 // White furnace: inside a closed sphere of albedo ½ emitting E, L = E + ½·L, so L = 2E.
@@ -255,7 +266,7 @@ TEST(PathTracer, EmitterEstimatorsAgree) {
         } else if (kind == 2) {  // a tetrahedron
             scene::Mesh m;
             m.positions = {{-0.4f, 0.6f, -0.3f}, {0.4f, 0.6f, -0.3f}, {0, 0.6f, 0.4f}, {0, 1, 0}};
-            m.indices = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+            m.indices = {0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0};  // counter-clockwise outside
             s.meshes.push_back(m);
             q.type = scene::ShapeType::kMesh;
             q.mesh = 0;

@@ -104,6 +104,11 @@ public:
         if (!(dot(r, ngf) > 0)) r = reflect(wo, ngf);
 
         Vec3f wr = m->kr, wt = m->kt;
+        // The material's own Fresnel (MTL illum 5 and 7) where the scene's is off.
+        const scene::Fresnel fresnel = ws_.fresnel != scene::Fresnel::kOff ? ws_.fresnel
+                                       : m->fresnel                      ? scene::Fresnel::kExact
+                                                                         : scene::Fresnel::kOff;
+        if (!clear && m->fresnel) wr = fresnel_schlick_r0(-dot(nsf, d), m->kr);
         Vec3f t;
         MediumStack inner = media;
         if (clear) {
@@ -128,9 +133,9 @@ public:
             if (!ok) {
                 wr = wr + wt;  // total internal reflection
                 wt = Vec3f(0);
-            } else if (ws_.fresnel != scene::Fresnel::kOff) {
+            } else if (fresnel != scene::Fresnel::kOff) {
                 const float cos_i = -dot(nsf, d);
-                const float f = ws_.fresnel == scene::Fresnel::kExact
+                const float f = fresnel == scene::Fresnel::kExact
                                     ? fresnel_exact(cos_i, eta_i, eta_t)
                                     : fresnel_schlick(cos_i, eta_i, eta_t);
                 wr = wr + wt * f;
