@@ -4,39 +4,6 @@
 
 namespace candela::accel {
 
-namespace {
-
-// De Casteljau: the control points of the cubic p restricted to [a, b].
-void restrict_cubic(const Vec3f p[4], float a, float b, Vec3f out[4]) {
-    auto split = [](const Vec3f q[4], float t, Vec3f lo[4], Vec3f hi[4]) {
-        Vec3f q01 = lerp(q[0], q[1], t), q12 = lerp(q[1], q[2], t), q23 = lerp(q[2], q[3], t);
-        Vec3f q012 = lerp(q01, q12, t), q123 = lerp(q12, q23, t);
-        Vec3f m = lerp(q012, q123, t);
-        lo[0] = q[0]; lo[1] = q01; lo[2] = q012; lo[3] = m;
-        hi[0] = m; hi[1] = q123; hi[2] = q23; hi[3] = q[3];
-    };
-    Vec3f lo[4], hi[4], tmp[4];
-    split(p, b, lo, hi);                          // [0, b]
-    split(lo, b > 0 ? a / b : 0, tmp, out);       // [a, b]
-}
-
-BezierPiece make_piece(const BezierPatch& patch, uint32_t index, float u0, float u1, float v0,
-                       float v1) {
-    BezierPiece piece;
-    piece.patch = index;
-    piece.u0 = u0; piece.u1 = u1; piece.v0 = v0; piece.v1 = v1;
-    Vec3f rows[16];
-    for (int r = 0; r < 4; ++r) restrict_cubic(&patch.cp[4 * r], u0, u1, &rows[4 * r]);
-    for (int c = 0; c < 4; ++c) {
-        Vec3f col[4] = {rows[c], rows[4 + c], rows[8 + c], rows[12 + c]}, out[4];
-        restrict_cubic(col, v0, v1, out);
-        for (int r = 0; r < 4; ++r) piece.cp[4 * r + c] = out[r];
-    }
-    return piece;
-}
-
-}  // namespace
-
 PrimitiveSet::PrimitiveSet(Geometry geometry) : geo_(std::move(geometry)) {
     size_t ntri = geo_.triangle_count();
     tri_verts_.reserve(3 * ntri);
@@ -51,13 +18,8 @@ PrimitiveSet::PrimitiveSet(Geometry geometry) : geo_(std::move(geometry)) {
     quadric_end_ = sphere_end_ + uint32_t(geo_.quadrics.size());
     disk_end_ = quadric_end_ + uint32_t(geo_.disks.size());
     polygon_end_ = disk_end_ + uint32_t(geo_.polygons.size());
-    for (uint32_t i = 0; i < geo_.patches.size(); ++i) {
-        const float step = 1.0f / kBezierSplit;
-        for (int a = 0; a < kBezierSplit; ++a)
-            for (int b = 0; b < kBezierSplit; ++b)
-                pieces_.push_back(make_piece(geo_.patches[i], i, a * step, (a + 1) * step,
-                                             b * step, (b + 1) * step));
-    }
+    for (uint32_t i = 0; i < geo_.patches.size(); ++i)
+        split_bezier_patch(geo_.patches[i], i, &pieces_);
     bezier_end_ = polygon_end_ + uint32_t(pieces_.size());
     live_.reserve(bezier_end_);
     for (uint32_t p = 0; p < tri_end_; ++p) {
@@ -107,7 +69,8 @@ Bounds3f PrimitiveSet::bounds(uint32_t p) const {
     return b;
 }
 
-bool PrimitiveSet::intersect_other(uint32_t p, const Ray& ray, float t_min, PrimHit* best) const {
+bool PrimitiveSet::intersect_other(uint32_t p, const Ray& ray, const WatertightRay& wr,
+                                   float t_min, PrimHit* best) const {
     float t = 0, u = 0, v = 0;
     bool hit = false;
     if (p < sphere_end_) {
@@ -122,7 +85,7 @@ bool PrimitiveSet::intersect_other(uint32_t p, const Ray& ray, float t_min, Prim
         hit = intersect_polygon(pg, &polygon_2d_[pg.first], polygon_drop_[i], ray, t_min, best->t,
                                 &t);
     } else if (p < bezier_end_) {
-        hit = intersect_bezier(pieces_[p - polygon_end_], ray, t_min, best->t, &t, &u, &v);
+        hit = intersect_bezier(pieces_[p - polygon_end_], ray, wr, t_min, best->t, &t, &u, &v);
     }
     if (!hit) return false;
     *best = {t, p, u, v};

@@ -1,6 +1,6 @@
 // The flat list of bounded primitives every acceleration structure indexes (internal to accel/).
 // One id space, in this order: triangles of every mesh, spheres, quadrics, disks, polygons,
-// Bézier pieces (each patch split into kBezierSplit² pieces with tight control points). Planes
+// Bézier pieces (each patch split into flat pieces with tight control points, accel/bezier.cpp). Planes
 // are unbounded and tested apart, after the hierarchy. Dispatch on an id is a few range
 // comparisons and a switch — the hot case, triangles, is the first test.
 #pragma once
@@ -30,8 +30,6 @@ struct PrimHit {
 
 class PrimitiveSet {
 public:
-    static constexpr int kBezierSplit = 4;
-
     explicit PrimitiveSet(Geometry geometry);
 
     const Geometry& geometry() const { return geo_; }
@@ -60,7 +58,7 @@ public:
             *best = {t, p, b1, b2};
             return true;
         }
-        return intersect_other(p, ray, t_min, best);
+        return intersect_other(p, ray, wr, t_min, best);
     }
     // The planes, over (t_min, best->t).
     bool intersect_planes(const Ray& ray, float t_min, PrimHit* best) const;
@@ -69,7 +67,8 @@ public:
     void finalize(const Ray& ray, const PrimHit& best, Hit* hit) const;
 
 private:
-    bool intersect_other(uint32_t p, const Ray& ray, float t_min, PrimHit* best) const;
+    bool intersect_other(uint32_t p, const Ray& ray, const WatertightRay& wr, float t_min,
+                         PrimHit* best) const;
 
     Geometry geo_;
     std::vector<Vec3f> tri_verts_;      // 3 per triangle, world space, in id order

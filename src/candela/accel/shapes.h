@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "candela/accel/geometry.h"
 #include "candela/accel/ray.h"
@@ -66,13 +67,25 @@ inline bool intersect_triangle(const WatertightRay& r, Vec3f v0, Vec3f v1, Vec3f
     return true;
 }
 
-// A piece of a Bézier patch, its control points re-derived for the sub-domain [u0,u1]×[v0,v1] of
-// patch `patch` (so its bounding box is tight). The BVH holds pieces, not whole patches.
+// A piece of a Bézier patch: its control points re-derived for the sub-domain [u0,u1]×[v0,v1] of
+// patch `patch` (de Casteljau halvings), so that their box bounds it tightly. The structures hold
+// pieces, not whole patches.
 struct BezierPiece {
     Vec3f cp[16];
     uint32_t patch = 0;
     float u0 = 0, u1 = 1, v0 = 0, v1 = 1;
+    // An orthonormal frame: ∂P/∂u and the unit normal at the piece's parameter centre
+    // (axis[2]), and the box in it that holds the control points (lo, hi per axis, padded);
+    // graze: the sine of the widest angle between that normal and the piece's others (1:
+    // unknown) — rays steeper than that meet the piece at most once.
+    Vec3f axis[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    float graze = 1;
 };
+// The pieces of patch `index` (accel/bezier.cpp): halved in u or v, whichever is more curved,
+// until each is flat (its control points within 2% of its size of the chords), appended in
+// order; together they tile [0,1]² exactly.
+void split_bezier_patch(const BezierPatch& patch, uint32_t index, std::vector<BezierPiece>* out);
 
 // Each returns true on a hit with *t in (t_min, t_max). Where a shape needs its hit parameters
 // later they are written to *u, *v.
@@ -160,11 +173,13 @@ inline bool intersect_polygon_rect(Vec3f normal, Vec3f origin, const ProjectedRe
     *t = tt;
     return true;
 }
-// Subdivision of the piece in a ray-aligned frame until it is small, then Newton iteration
-// (Martin et al., "Practical Ray Tracing of Trimmed NURBS Surfaces", JGT 2000; Benthin et al.
-// 2004). *u, *v are the patch's own parameters.
-bool intersect_bezier(const BezierPiece& piece, const Ray& ray, float t_min, float t_max, float* t,
-                      float* u, float* v);
+// Newton's method from the piece's parameter centre in the ray's sheared frame (the triangle
+// test's), the root kept where it lies in the piece's domain up to its float uncertainty, so
+// that pieces and patches sharing an edge overlap by that much and no ray slips between them;
+// subdivision in the ray frame where Newton does not settle. accel/bezier.cpp says more. *u, *v
+// are the patch's own parameters, in [0, 1].
+bool intersect_bezier(const BezierPiece& piece, const Ray& ray, const WatertightRay& wr,
+                      float t_min, float t_max, float* t, float* u, float* v);
 
 // Full hit records from the traversal's (t, u, v). surface_triangle takes the triangle's three
 // vertices (mesh.positions of its indices, e.g. PrimitiveSet's packed copy) and reads the index
@@ -220,6 +235,7 @@ void surface_bezier(const BezierPatch& patch, float u, float v, Hit* hit);
 Bounds3f bounds_of(const Sphere& s);
 Bounds3f bounds_of(const Quadric& q);
 Bounds3f bounds_of(const Disk& d);
+// The piece's control-point box, padded a little (conservative: the convex hull property).
 Bounds3f bounds_of(const BezierPiece& p);
 
 // The polygon in 2D with its dominant normal axis dropped, for the even–odd test.

@@ -1,5 +1,6 @@
 # accel/: ray–shape intersection and the acceleration structures behind accel::Intersector.
 set(CANDELA_ACCEL_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/bezier.cpp
   ${CMAKE_CURRENT_LIST_DIR}/brute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/direct.cpp
@@ -45,5 +46,6 @@ set_source_files_properties(${CANDELA_ACCEL_SOURCES} PROPERTIES COMPILE_OPTIONS 
 list(APPEND CANDELA_SOURCES ${CANDELA_ACCEL_SOURCES})
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/accel_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/bezier_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/shapes_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/small_test.cpp)
