@@ -35,8 +35,14 @@ void split_cubic(const T* a, int stride, T* lo, T* hi) {
     const T p01 = (p0 + p1) * 0.5f, p12 = (p1 + p2) * 0.5f, p23 = (p2 + p3) * 0.5f;
     const T p012 = (p01 + p12) * 0.5f, p123 = (p12 + p23) * 0.5f;
     const T m = (p012 + p123) * 0.5f;
-    lo[0] = p0; lo[stride] = p01; lo[2 * stride] = p012; lo[3 * stride] = m;
-    hi[0] = m; hi[stride] = p123; hi[2 * stride] = p23; hi[3 * stride] = p3;
+    lo[0] = p0;
+    lo[stride] = p01;
+    lo[2 * stride] = p012;
+    lo[3 * stride] = m;
+    hi[0] = m;
+    hi[stride] = p123;
+    hi[2 * stride] = p23;
+    hi[3 * stride] = p3;
 }
 
 // The 4×4 net cp (cp[4r + c], c along u) halved in u (along each row) or in v (each column).
@@ -193,9 +199,12 @@ Newton newton(const RayNet& n, float z_min, float z_max, float noise, float* s_o
               float* z_out) {
     float xlo = n.x[0], xhi = n.x[0], ylo = n.y[0], yhi = n.y[0], zlo = n.z[0], zhi = n.z[0];
     for (int i = 1; i < 16; ++i) {
-        xlo = std::min(xlo, n.x[i]); xhi = std::max(xhi, n.x[i]);
-        ylo = std::min(ylo, n.y[i]); yhi = std::max(yhi, n.y[i]);
-        zlo = std::min(zlo, n.z[i]); zhi = std::max(zhi, n.z[i]);
+        xlo = std::min(xlo, n.x[i]);
+        xhi = std::max(xhi, n.x[i]);
+        ylo = std::min(ylo, n.y[i]);
+        yhi = std::max(yhi, n.y[i]);
+        zlo = std::min(zlo, n.z[i]);
+        zhi = std::max(zhi, n.z[i]);
     }
     const float extent = std::max(xhi - xlo, yhi - ylo);
     const float pad = 1e-4f * extent + 16 * noise;
@@ -258,8 +267,8 @@ bool subdivide(const RayNet& root, float z_min, float z_max, float noise, float*
     while (top > 0) {
         const FallbackNode node = stack[--top];
         float s, t, z;
-        const Newton r = node.depth == 0 ? Newton::kUnsure
-                                         : newton(node.net, z_min, z_max, noise, &s, &t, &z);
+        const Newton r =
+            node.depth == 0 ? Newton::kUnsure : newton(node.net, z_min, z_max, noise, &s, &t, &z);
         if (r == Newton::kHit) {
             *s_out = node.s0 + s * (node.s1 - node.s0);
             *t_out = node.t0 + t * (node.t1 - node.t0);
@@ -284,8 +293,10 @@ bool subdivide(const RayNet& root, float z_min, float z_max, float noise, float*
             const float sm = 0.5f * (node.s0 + node.s1), tm = 0.5f * (node.t0 + node.t1);
             a.s0 = b.s0 = h == 0 ? node.s0 : sm;
             a.s1 = b.s1 = h == 0 ? sm : node.s1;
-            a.t0 = node.t0; a.t1 = tm;
-            b.t0 = tm; b.t1 = node.t1;
+            a.t0 = node.t0;
+            a.t1 = tm;
+            b.t0 = tm;
+            b.t1 = node.t1;
             a.depth = b.depth = node.depth + 1;
         }
         for (const FallbackNode& k : kids) stack[top++] = k;
@@ -309,8 +320,8 @@ bool intersect_bezier(const BezierPiece& piece, const Ray& ray, const Watertight
     float t0 = t_min, t1 = t_max;
     for (int k = 0; k < 3; ++k) {
         const float on = dot(ray.o, piece.axis[k]), dn = dot(ray.d, piece.axis[k]);
-        const float e = 4 * FLT_EPSILON * (std::fabs(on) + std::fabs(piece.lo[k]) +
-                                           std::fabs(piece.hi[k]));
+        const float e =
+            4 * FLT_EPSILON * (std::fabs(on) + std::fabs(piece.lo[k]) + std::fabs(piece.hi[k]));
         const float lo = piece.lo[k] - e - on, hi = piece.hi[k] + e - on;
         if (dn == 0) {
             if (lo > 0 || hi < 0) return false;

@@ -34,13 +34,21 @@ D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 D3 operator*(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-D3 cross(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+D3 cross(D3 a, D3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 D3 to_d(Vec3f v) { return {v.x, v.y, v.z}; }
 
 void bernstein(double t, double b[4], double d[4]) {
     const double s = 1 - t;
-    b[0] = s * s * s; b[1] = 3 * s * s * t; b[2] = 3 * s * t * t; b[3] = t * t * t;
-    d[0] = -3 * s * s; d[1] = 3 * s * s - 6 * s * t; d[2] = 6 * s * t - 3 * t * t; d[3] = 3 * t * t;
+    b[0] = s * s * s;
+    b[1] = 3 * s * s * t;
+    b[2] = 3 * s * t * t;
+    b[3] = t * t * t;
+    d[0] = -3 * s * s;
+    d[1] = 3 * s * s - 6 * s * t;
+    d[2] = 6 * s * t - 3 * t * t;
+    d[3] = 3 * t * t;
 }
 
 D3 eval_d(const BezierPatch& p, double u, double v, D3* du = nullptr, D3* dv = nullptr) {
@@ -70,6 +78,43 @@ D3 analytic_normal(const BezierPatch& p, double u, double v) {
         n = cross(du, dv);
     }
     return n * (1 / std::sqrt(dot(n, n)));
+}
+
+// The split: the pieces of each patch tile [0,1]² (their areas add to one and none is empty), and
+// each piece's box and its oriented box hold the surface over its domain (dense samples of the
+// patch itself, not of the piece's own control points).
+TEST(Bezier, PiecesTileThePatchAndTheirBoundsHoldIt) {
+    const Geometry g = teapot();
+    for (uint32_t i = 0; i < g.patches.size(); ++i) {
+        std::vector<BezierPiece> pieces;
+        split_bezier_patch(g.patches[i], i, &pieces);
+        ASSERT_FALSE(pieces.empty());
+        double area = 0;
+        for (const BezierPiece& pc : pieces) {
+            ASSERT_EQ(pc.patch, i);
+            ASSERT_LT(pc.u0, pc.u1);
+            ASSERT_LT(pc.v0, pc.v1);
+            area += double(pc.u1 - pc.u0) * (pc.v1 - pc.v0);
+            const Bounds3f b = bounds_of(pc);
+            for (int a = 0; a <= 10; ++a)
+                for (int c = 0; c <= 10; ++c) {
+                    const float u = pc.u0 + (pc.u1 - pc.u0) * a / 10;
+                    const float v = pc.v0 + (pc.v1 - pc.v0) * c / 10;
+                    const Vec3f q = bezier_eval(g.patches[i].cp, u, v);
+                    for (int k = 0; k < 3; ++k) {
+                        ASSERT_GE(q[k], b.lo[k]);
+                        ASSERT_LE(q[k], b.hi[k]);
+                        const float d = dot(q, pc.axis[k]);
+                        ASSERT_GE(d, pc.lo[k]);
+                        ASSERT_LE(d, pc.hi[k]);
+                    }
+                }
+        }
+        EXPECT_NEAR(area, 1.0, 1e-9);
+        // Flat pieces: the teapot's patches split at least once, none into thousands.
+        EXPECT_GT(pieces.size(), 1u);
+        EXPECT_LT(pieces.size(), 1000u);
+    }
 }
 
 // Rays aimed at a point p of the surface from random directions (none within ~3° of the tangent
@@ -134,8 +179,14 @@ void halve(const D3* a, int stride, D3* lo, D3* hi) {
     const D3 p0 = a[0], p1 = a[stride], p2 = a[2 * stride], p3 = a[3 * stride];
     const D3 p01 = (p0 + p1) * 0.5, p12 = (p1 + p2) * 0.5, p23 = (p2 + p3) * 0.5;
     const D3 p012 = (p01 + p12) * 0.5, p123 = (p12 + p23) * 0.5, m = (p012 + p123) * 0.5;
-    lo[0] = p0; lo[stride] = p01; lo[2 * stride] = p012; lo[3 * stride] = m;
-    hi[0] = m; hi[stride] = p123; hi[2 * stride] = p23; hi[3 * stride] = p3;
+    lo[0] = p0;
+    lo[stride] = p01;
+    lo[2 * stride] = p012;
+    lo[3 * stride] = m;
+    hi[0] = m;
+    hi[stride] = p123;
+    hi[2 * stride] = p23;
+    hi[3 * stride] = p3;
 }
 
 RefHit reference_hit(const Geometry& g, const Ray& ray, double leaf) {
@@ -175,10 +226,22 @@ RefHit reference_hit(const Geometry& g, const Ray& ray, double leaf) {
                 halve(h + c, 4, k[2].cp + c, k[3].cp + c);
             }
             const double um = 0.5 * (n.u0 + n.u1), vm = 0.5 * (n.v0 + n.v1);
-            k[0].u0 = n.u0; k[0].u1 = um; k[0].v0 = n.v0; k[0].v1 = vm;
-            k[1].u0 = n.u0; k[1].u1 = um; k[1].v0 = vm; k[1].v1 = n.v1;
-            k[2].u0 = um; k[2].u1 = n.u1; k[2].v0 = n.v0; k[2].v1 = vm;
-            k[3].u0 = um; k[3].u1 = n.u1; k[3].v0 = vm; k[3].v1 = n.v1;
+            k[0].u0 = n.u0;
+            k[0].u1 = um;
+            k[0].v0 = n.v0;
+            k[0].v1 = vm;
+            k[1].u0 = n.u0;
+            k[1].u1 = um;
+            k[1].v0 = vm;
+            k[1].v1 = n.v1;
+            k[2].u0 = um;
+            k[2].u1 = n.u1;
+            k[2].v0 = n.v0;
+            k[2].v1 = vm;
+            k[3].u0 = um;
+            k[3].u1 = n.u1;
+            k[3].v0 = vm;
+            k[3].v1 = n.v1;
             stack.insert(stack.end(), k, k + 4);
         }
     }

@@ -1,7 +1,7 @@
 // The flat list of bounded primitives every acceleration structure indexes (internal to accel/).
 // One id space, in this order: triangles of every mesh, spheres, quadrics, disks, polygons,
-// Bézier pieces (each patch split into flat pieces with tight control points, accel/bezier.cpp). Planes
-// are unbounded and tested apart, after the hierarchy. Dispatch on an id is a few range
+// Bézier pieces (each patch split into flat pieces with tight control points, accel/bezier.cpp).
+// Planes are unbounded and tested apart, after the hierarchy. Dispatch on an id is a few range
 // comparisons and a switch — the hot case, triangles, is the first test.
 #pragma once
 
