@@ -10,3 +10,10 @@ list(APPEND CANDELA_TEST_SOURCES
 # The film accumulator and the frame loop (tiles, filtered passes).
 list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/frame.cpp)
+# Image metrics against a reference: mean difference, relMSE (metrics) and LDR-FLIP (flip).
+list(APPEND CANDELA_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/flip.cpp)
+list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/metrics_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/flip_test.cpp)
