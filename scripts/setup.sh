@@ -16,6 +16,7 @@ packages=(
   libcli11-dev
   libosmesa6-dev
   libnanoflann-dev
+  fonts-dejavu-core
 )
 
 missing=()

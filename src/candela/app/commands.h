@@ -2,6 +2,7 @@
 // 0 success, 2 bad input (candela::Error), 130 interrupted (the partial image is still written).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -49,7 +50,27 @@ struct BakeArgs {
     int lightmap_spp = 0;         // path: samples per texel; 0 = 64
 };
 
+struct CompareArgs {
+    std::string scene;
+    std::string methods;     // comma-separated; empty: kCompareDefaultMethods
+    std::string reference;   // a linear EXR; empty: the path tracer at reference_spp
+    int reference_spp = 0;   // 0: kCompareReferenceSpp
+    std::string resolution;  // "WxH", empty: the scene's (or the reference EXR's)
+    int spp = 0;             // every method's; 0: the scene's
+    std::optional<uint64_t> seed;
+    std::string output;      // the sheet, .png
+    std::string report;      // JSON; empty: none
+    std::string images;      // a folder for every render (EXR, PNG) and error map; empty: none
+    std::string font;        // a TrueType file for the sheet's text; empty: DejaVu Sans
+    int threads = 0;
+    float exposure = -1;     // < 0: the scene's
+    std::string tonemap;     // empty: the scene's
+};
+extern const char* const kCompareDefaultMethods;
+inline constexpr int kCompareReferenceSpp = 256;
+
 int render_command(const RenderArgs& args);
+int compare_command(const CompareArgs& args);
 int info_command(const std::string& scene_path);
 int bake_command(const BakeArgs& args);
 

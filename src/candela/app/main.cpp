@@ -1,4 +1,4 @@
-// `candela`: render a scene with any method, or describe it.
+// `candela`: render a scene with any method, compare the methods, or describe a scene.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -110,6 +110,34 @@ int main(int argc, char** argv) {
                      "--lightmap-source path: path samples per texel (default 64)")
         ->check(CLI::Range(1, 1 << 20));
 
+    candela::app::CompareArgs c;
+    CLI::App* compare = cli.add_subcommand(
+        "compare", "Render a scene by several methods onto one sheet, with errors against a reference");
+    compare->add_option("scene", c.scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
+    compare->add_option("--methods", c.methods,
+                        std::string("Comma-separated methods (default: ") +
+                            candela::app::kCompareDefaultMethods + "; photon on request)");
+    CLI::Option* ref = compare->add_option(
+        "--reference", c.reference, "Reference image: a linear EXR (default: the path tracer)");
+    compare->add_option("--reference-spp", c.reference_spp,
+                        "The path-traced reference's samples per pixel (default " +
+                            std::to_string(candela::app::kCompareReferenceSpp) + ")")
+        ->check(CLI::Range(1, 1 << 20))
+        ->excludes(ref);
+    compare->add_option("--res", c.resolution, "Resolution WxH of every image, e.g. 160x120");
+    compare->add_option("--spp", c.spp, "Samples per pixel of every method")->check(CLI::Range(1, 1 << 20));
+    compare->add_option("--seed", c.seed, "Random seed of the methods (the reference uses seed + 1)");
+    compare->add_option("-o,--output", c.output, "The sheet (.png)")->required();
+    compare->add_option("--report", c.report, "Write the figures as JSON");
+    compare->add_option("--images", c.images,
+                        "Write every render (EXR, PNG) and error map (-flip.png) into this folder");
+    compare->add_option("--font", c.font, "TrueType font for the sheet (default: DejaVu Sans)");
+    compare->add_option("--threads", c.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
+    compare->add_option("--exposure", c.exposure, "Exposure multiplier before tone mapping")
+        ->check(CLI::PositiveNumber);
+    compare->add_option("--tonemap", c.tonemap, "clamp (default, as OpenGL), reinhard, aces, filmic");
+
     std::string info_scene;
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
     info->add_option("scene", info_scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
@@ -124,6 +152,7 @@ int main(int argc, char** argv) {
         if (render->parsed()) return candela::app::render_command(r);
         if (info->parsed()) return candela::app::info_command(info_scene);
         if (bake->parsed()) return candela::app::bake_command(b);
+        if (compare->parsed()) return candela::app::compare_command(c);
     } catch (const candela::Error& e) {
         std::fprintf(stderr, "candela: error: %s\n", e.what());
         return 2;

@@ -1,5 +1,6 @@
 #include "candela/app/methods.h"
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "candela/core/error.h"
@@ -66,6 +67,17 @@ std::unique_ptr<render::Method> make_method(const std::string& name) {
     for (const Entry& e : kMethods)
         if (name == e.name) return e.make();
     throw Error("unknown method \"" + name + "\" (available: " + known_names() + ")");
+}
+
+void parse_resolution(const std::string& s, int* w, int* h) {
+    int pw = 0, ph = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &pw, &x, &ph, &extra) != 3 || (x != 'x' && x != 'X'))
+        throw Error("--res \"" + s + "\": expected WIDTHxHEIGHT, e.g. 1280x720");
+    if (pw < 1 || ph < 1 || pw > 32768 || ph > 32768)
+        throw Error("--res \"" + s + "\": width and height must be in [1, 32768]");
+    *w = pw;
+    *h = ph;
 }
 
 render::Aov parse_aov(const std::string& name) {

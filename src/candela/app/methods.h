@@ -23,6 +23,8 @@ std::unique_ptr<render::Method> make_method(const std::string& name);
 
 // The typed options of render::Settings from their command-line spellings; each throws
 // candela::Error naming the option and the accepted values.
+// --res "WxH": width and height in [1, 32768].
+void parse_resolution(const std::string& s, int* width, int* height);
 render::Aov parse_aov(const std::string& name);                 // --aov
 scene::SamplerKind parse_sampler(const std::string& name);      // --sampler
 accel::Kind parse_accel(const std::string& name);               // --accel

@@ -22,17 +22,6 @@ namespace {
 
 extern "C" void on_interrupt(int) { request_cancel(); }
 
-void parse_resolution(const std::string& s, int* w, int* h) {
-    int pw = 0, ph = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d%c", &pw, &x, &ph, &extra) != 3 || (x != 'x' && x != 'X'))
-        throw Error("--res \"" + s + "\": expected WIDTHxHEIGHT, e.g. 1280x720");
-    if (pw < 1 || ph < 1 || pw > 32768 || ph > 32768)
-        throw Error("--res \"" + s + "\": width and height must be in [1, 32768]");
-    *w = pw;
-    *h = ph;
-}
-
 // Writes next to the target and renames, so an existing image is replaced only by a complete one.
 void write_atomically(const fs::path& out, const film::Film& film, float exposure, film::ToneMap tm) {
     fs::path tmp = out;
