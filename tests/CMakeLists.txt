@@ -1,10 +1,12 @@
 # One gtest binary with every module's tests (they sit beside the code they test).
-add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp compare_test.cpp scenes_test.cpp methods_agree_test.cpp)
+add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp compare_test.cpp scenes_test.cpp
+               ${PROJECT_SOURCE_DIR}/src/candela/app/sheet_test.cpp methods_agree_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
 target_compile_options(candela_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(candela_tests PRIVATE
   CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CANDELA_FONT_DIR="${CANDELA_FONT_DIR}"
   CANDELA_CLI_PATH="$<$<TARGET_EXISTS:candela_cli>:$<TARGET_FILE:candela_cli>>")
 if(TARGET candela_cli)
   add_dependencies(candela_tests candela_cli)  # the CLI tests run the real binary
