@@ -68,8 +68,9 @@ bool contains(const std::vector<uint8_t>& sheet, int sw, int sh, const std::vect
         for (int x0 = 0; x0 + w <= sw; ++x0) {
             bool same = true;
             for (int y = 0; y < h && same; ++y)
-                same = std::equal(sub.begin() + size_t(y) * w * 3, sub.begin() + size_t(y + 1) * w * 3,
-                                  sheet.begin() + (size_t(y0 + y) * sw + x0) * 3);
+                same =
+                    std::equal(sub.begin() + size_t(y) * w * 3, sub.begin() + size_t(y + 1) * w * 3,
+                               sheet.begin() + (size_t(y0 + y) * sw + x0) * 3);
             if (same) return true;
         }
     return false;
@@ -77,9 +78,11 @@ bool contains(const std::vector<uint8_t>& sheet, int sw, int sh, const std::vect
 
 TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     const fs::path sheet = dir_ / "sheet.png", report = dir_ / "report.json";
-    const CliResult r = run_cli("compare " + kCornell +
-                                " --methods flat,path --res 64x48 --spp 2 --reference-spp 8 --seed 3"
-                                " -o " + sheet.string() + " --report " + report.string());
+    const CliResult r =
+        run_cli("compare " + kCornell +
+                " --methods flat,path --res 64x48 --spp 2 --reference-spp 8 --seed 3"
+                " -o " +
+                sheet.string() + " --report " + report.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find(sheet.string()), std::string::npos);
 
@@ -125,14 +128,16 @@ TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     }
     // The local model (no indirect light, an ambient term) is farther from the path-traced
     // reference than the path tracer itself.
-    EXPECT_GT(j["methods"]["flat"]["flip_mean"].get<double>(), j["methods"]["path"]["flip_mean"].get<double>());
+    EXPECT_GT(j["methods"]["flat"]["flip_mean"].get<double>(),
+              j["methods"]["path"]["flip_mean"].get<double>());
 
     // The same reference handed in as an EXR gives the same figures; its size is the comparison's.
     const fs::path exr = dir_ / "ref.exr", report2 = dir_ / "report2.json";
     candela::io::write_exr(exr.string(), ref);
-    const CliResult r2 = run_cli("compare " + kCornell + " --methods flat,path --spp 2 --seed 3 --reference " +
-                                 exr.string() + " -o " + (dir_ / "sheet2.png").string() +
-                                 " --report " + report2.string() + " --images " + (dir_ / "images").string());
+    const CliResult r2 =
+        run_cli("compare " + kCornell + " --methods flat,path --spp 2 --seed 3 --reference " +
+                exr.string() + " -o " + (dir_ / "sheet2.png").string() + " --report " +
+                report2.string() + " --images " + (dir_ / "images").string());
     ASSERT_EQ(r2.status, 0) << r2.output;
     const nlohmann::json j2 = read_json(report2);
     EXPECT_EQ(j2["reference"]["kind"], "exr");
@@ -144,14 +149,16 @@ TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     }
     // --images holds the renders the figures were computed from.
     int w = 0, h = 0;
-    const auto flat = candela::io::read_exr_channels((dir_ / "images" / "flat.exr").string(), &w, &h);
+    const auto flat =
+        candela::io::read_exr_channels((dir_ / "images" / "flat.exr").string(), &w, &h);
     const Film flat_lib = render(scene, "flat", 2, 3);
     ASSERT_EQ(w, 64);
     EXPECT_EQ(flat.at("G")[1000], flat_lib.rgb[1000].y);
 
     // A reference of another size than --res is an error.
-    const CliResult r3 = run_cli("compare " + kCornell + " --methods flat --res 32x24 --reference " +
-                                 exr.string() + " -o " + (dir_ / "s3.png").string());
+    const CliResult r3 =
+        run_cli("compare " + kCornell + " --methods flat --res 32x24 --reference " + exr.string() +
+                " -o " + (dir_ / "s3.png").string());
     EXPECT_EQ(r3.status, 2);
     EXPECT_NE(r3.output.find("the reference is 64x48, --res asks for 32x24"), std::string::npos)
         << r3.output;
@@ -169,8 +176,10 @@ TEST_F(Compare, BadArgumentsExitWithStatus2AndSayWhy) {
         {"--methods flat --res 64by48", "--res \"64by48\": expected WIDTHxHEIGHT"},
         {"--methods flat --res 0x48", "width and height must be in [1, 32768]"},
         {"--methods flat --reference a.exr --reference-spp 4", "excludes"},
-        {"--methods flat --font /nonexistent/font.ttf", "/nonexistent/font.ttf: cannot open the font"},
-        {"--methods flat --reference /nonexistent/ref.exr", "/nonexistent/ref.exr: cannot read EXR"},
+        {"--methods flat --font /nonexistent/font.ttf",
+         "/nonexistent/font.ttf: cannot open the font"},
+        {"--methods flat --reference /nonexistent/ref.exr",
+         "/nonexistent/ref.exr: cannot read EXR"},
     };
     for (const Case& c : cases) {
         const CliResult r = run_cli("compare " + kCornell + " " + c.args + out);

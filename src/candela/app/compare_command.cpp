@@ -40,7 +40,8 @@ std::vector<std::string> split_methods(const std::string& list) {
         name.erase(0, name.find_first_not_of(" \t"));
         name.erase(name.find_last_not_of(" \t") + 1);
         if (name.empty())
-            throw Error("--methods \"" + list + "\": expected names separated by commas, e.g. "
+            throw Error("--methods \"" + list +
+                        "\": expected names separated by commas, e.g. "
                         "flat,phong,path");
         if (!seen.insert(name).second)
             throw Error("--methods \"" + list + "\": \"" + name + "\" is listed twice");
@@ -74,7 +75,8 @@ film::Film read_reference_exr(const std::string& path) {
     const auto channels = io::read_exr_channels(path, &w, &h);
     for (const char* c : {"R", "G", "B"})
         if (!channels.count(c))
-            throw Error(path + ": the reference EXR has no \"" + c + "\" channel (expected R, G, B)");
+            throw Error(path + ": the reference EXR has no \"" + c +
+                        "\" channel (expected R, G, B)");
     film::Film film(w, h);
     const auto &r = channels.at("R"), &g = channels.at("G"), &b = channels.at("B");
     for (size_t i = 0; i < film.rgb.size(); ++i) film.rgb[i] = Vec3f(r[i], g[i], b[i]);
@@ -97,7 +99,9 @@ std::string format(const char* fmt, double v) {
 }
 
 std::string format_time(double s) {
-    return s < 0.1 ? format("%.0f ms", s * 1000) : s < 10 ? format("%.2f s", s) : format("%.1f s", s);
+    return s < 0.1  ? format("%.0f ms", s * 1000)
+           : s < 10 ? format("%.2f s", s)
+                    : format("%.1f s", s);
 }
 
 // "+0.012" with a true minus sign for negative values.
@@ -136,7 +140,8 @@ int compare_command(const CompareArgs& args) {
         split_methods(args.methods.empty() ? kCompareDefaultMethods : args.methods);
 
     render::Settings settings;
-    if (!args.resolution.empty()) parse_resolution(args.resolution, &settings.width, &settings.height);
+    if (!args.resolution.empty())
+        parse_resolution(args.resolution, &settings.width, &settings.height);
     settings.spp = args.spp;
     if (args.seed) settings.seed = *args.seed;
 
@@ -183,8 +188,8 @@ int compare_command(const CompareArgs& args) {
                           {"spp", ref_settings.spp},
                           {"seed", *ref_settings.seed},
                           {"time_s", reference_time}};
-        reference_caption = "path, " + std::to_string(ref_settings.spp) + " spp, " +
-                            format_time(reference_time);
+        reference_caption =
+            "path, " + std::to_string(ref_settings.spp) + " spp, " + format_time(reference_time);
     }
     const std::vector<uint8_t> reference8 = film::to_srgb8(reference, exposure, tm);
     const std::vector<Vec3f> reference_unit = film::unit_rgb(reference8);
@@ -197,8 +202,8 @@ int compare_command(const CompareArgs& args) {
         r.film = render_timed(name, scene, settings, &r.time_s);
         if (r.film.width != view.width || r.film.height != view.height)
             throw Error(name + ": rendered " + std::to_string(r.film.width) + "x" +
-                        std::to_string(r.film.height) + " instead of " + std::to_string(view.width) +
-                        "x" + std::to_string(view.height));
+                        std::to_string(r.film.height) + " instead of " +
+                        std::to_string(view.width) + "x" + std::to_string(view.height));
         r.srgb8 = film::to_srgb8(r.film, exposure, tm);
         r.flip = film::ldr_flip(reference_unit, film::unit_rgb(r.srgb8), view.width, view.height);
         r.mean_diff = film::mean_difference(r.film, reference);
@@ -226,7 +231,10 @@ int compare_command(const CompareArgs& args) {
     layout.cells.push_back({"reference", reference_caption, reference8, {}, {}});
     for (const Result& r : results) {
         layout.cells.push_back(
-            {r.name, format_time(r.time_s), r.srgb8, magma8(r.flip.flip),
+            {r.name,
+             format_time(r.time_s),
+             r.srgb8,
+             magma8(r.flip.flip),
              {"FLIP " + format("%.3f", r.flip.mean()) + "   relMSE " + format("%.3g", r.rel_mse),
               "\u0394 " + signed3(r.mean_diff[0]) + " " + signed3(r.mean_diff[1]) + " " +
                   signed3(r.mean_diff[2])}});
@@ -261,8 +269,9 @@ int compare_command(const CompareArgs& args) {
             {"reference", reference_json},
             {"metrics",
              {{"rel_mse_epsilon", film::kRelMseEpsilon},
-              {"flip", "LDR-FLIP (Andersson et al. 2020) of the 8-bit sRGB images after exposure "
-                       "and tone mapping"},
+              {"flip",
+               "LDR-FLIP (Andersson et al. 2020) of the 8-bit sRGB images after exposure "
+               "and tone mapping"},
               {"flip_pixels_per_degree", film::kFlipPixelsPerDegree}}},
             {"order", names},
         };
@@ -280,7 +289,8 @@ int compare_command(const CompareArgs& args) {
 
     std::printf("%-10s %9s %9s %11s\n", "method", "time_s", "flip", "rel_mse");
     for (const Result& r : results)
-        std::printf("%-10s %9.3f %9.4f %11.4g\n", r.name.c_str(), r.time_s, r.flip.mean(), r.rel_mse);
+        std::printf("%-10s %9.3f %9.4f %11.4g\n", r.name.c_str(), r.time_s, r.flip.mean(),
+                    r.rel_mse);
     std::printf("%s\n", out.string().c_str());
     if (!args.report.empty()) std::printf("%s\n", args.report.c_str());
     return 0;

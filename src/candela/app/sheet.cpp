@@ -14,8 +14,7 @@
 
 namespace candela::app {
 
-Canvas::Canvas(int w, int h, Rgb8 background)
-    : width(w), height(h), rgb(size_t(w) * h * 3) {
+Canvas::Canvas(int w, int h, Rgb8 background) : width(w), height(h), rgb(size_t(w) * h * 3) {
     fill(0, 0, w, h, background);
 }
 
@@ -51,8 +50,9 @@ Font::~Font() = default;
 Font Font::load(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
-        throw Error(path + ": cannot open the font (install Debian's fonts-dejavu-core, which "
-                           "scripts/setup.sh does, or pass --font FILE.ttf)");
+        throw Error(path +
+                    ": cannot open the font (install Debian's fonts-dejavu-core, which "
+                    "scripts/setup.sh does, or pass --font FILE.ttf)");
     auto impl = std::make_unique<Impl>();
     impl->data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     const int offset = stbtt_GetFontOffsetForIndex(impl->data.data(), 0);
@@ -100,13 +100,15 @@ float Font::draw(Canvas& canvas, float x, float baseline, float px, std::string_
                 const int a = bitmap[j * w + k];
                 uint8_t* p = &canvas.rgb[(size_t(cy) * canvas.width + cx) * 3];
                 const uint8_t c[3] = {colour.r, colour.g, colour.b};
-                for (int ch = 0; ch < 3; ++ch) p[ch] = uint8_t((c[ch] * a + p[ch] * (255 - a) + 127) / 255);
+                for (int ch = 0; ch < 3; ++ch)
+                    p[ch] = uint8_t((c[ch] * a + p[ch] * (255 - a) + 127) / 255);
             }
         stbtt_FreeBitmap(bitmap, nullptr);
         x += advance * scale;
         if (i < text.size()) {
             size_t j = i;
-            x += scale * stbtt_GetCodepointKernAdvance(&info, int(cp), int(next_code_point(text, &j)));
+            x += scale *
+                 stbtt_GetCodepointKernAdvance(&info, int(cp), int(next_code_point(text, &j)));
         }
     }
     return x - x0;
@@ -123,7 +125,8 @@ float Font::width(std::string_view text, float px) const {
         x += advance * scale;
         if (i < text.size()) {
             size_t j = i;
-            x += scale * stbtt_GetCodepointKernAdvance(&info, int(cp), int(next_code_point(text, &j)));
+            x += scale *
+                 stbtt_GetCodepointKernAdvance(&info, int(cp), int(next_code_point(text, &j)));
         }
     }
     return x;
@@ -137,7 +140,8 @@ float Font::ascent(float px) const {
 
 namespace {
 
-constexpr Rgb8 kBackground{250, 250, 248}, kInk{28, 28, 32}, kMuted{96, 96, 104}, kFrame{200, 200, 204};
+constexpr Rgb8 kBackground{250, 250, 248}, kInk{28, 28, 32}, kMuted{96, 96, 104},
+    kFrame{200, 200, 204};
 constexpr int kMargin = 24, kGap = 18;
 constexpr float kTitlePx = 22, kSubtitlePx = 13, kLabelPx = 15, kTextPx = 12;
 
@@ -172,9 +176,11 @@ Canvas compose_sheet(const SheetLayout& L, const Font& regular, const Font& bold
     // label, image, caption, error map, figures
     const int cell_h = label_h + ih + 4 + text_h + 6 + ih + 4 + int(figure_lines) * text_h;
 
-    const int header_h = line_height(kTitlePx) + int(L.subtitle.size()) * line_height(kSubtitlePx) + 10;
+    const int header_h =
+        line_height(kTitlePx) + int(L.subtitle.size()) * line_height(kSubtitlePx) + 10;
     float title_w = bold.width(L.title, kTitlePx);
-    for (const std::string& s : L.subtitle) title_w = std::max(title_w, regular.width(s, kSubtitlePx));
+    for (const std::string& s : L.subtitle)
+        title_w = std::max(title_w, regular.width(s, kSubtitlePx));
     const int grid_w = columns * cell_w + (columns - 1) * kGap;
     const int width = 2 * kMargin + std::max(grid_w, int(std::ceil(title_w)));
     const int height = kMargin + header_h + rows * cell_h + (rows - 1) * kGap + kMargin;
@@ -232,7 +238,8 @@ Canvas compose_sheet(const SheetLayout& L, const Font& regular, const Font& bold
             canvas.fill(tx, by - 2, 1, 4, kInk);
             const float tw = regular.width(ticks[t], kTextPx - 1);
             const float lx = std::clamp(tx - tw / 2, float(ix), float(ix + bar_w) - tw);
-            regular.draw(canvas, lx, by + 3 + regular.ascent(kTextPx - 1), kTextPx - 1, ticks[t], kInk);
+            regular.draw(canvas, lx, by + 3 + regular.ascent(kTextPx - 1), kTextPx - 1, ticks[t],
+                         kInk);
         }
         yy = by + 4 + text_h;
         for (const std::string& n : L.scale_notes) {

@@ -49,11 +49,11 @@ private:
 // under it, and (for a method) its error map with a few lines of figures; the reference's cell
 // shows the error maps' colour scale in place of an error map.
 struct SheetCell {
-    std::string label;                      // e.g. "phong"
-    std::string caption;                    // e.g. "0.12 s"
-    std::vector<uint8_t> image;             // width × height RGB8
-    std::vector<uint8_t> error;             // width × height RGB8; empty: the scale goes here
-    std::vector<std::string> figures;       // lines under the error map
+    std::string label;                 // e.g. "phong"
+    std::string caption;               // e.g. "0.12 s"
+    std::vector<uint8_t> image;        // width × height RGB8
+    std::vector<uint8_t> error;        // width × height RGB8; empty: the scale goes here
+    std::vector<std::string> figures;  // lines under the error map
 };
 
 struct SheetLayout {
@@ -61,8 +61,8 @@ struct SheetLayout {
     std::vector<std::string> subtitle;  // lines under the title
     int image_width = 0, image_height = 0;
     std::vector<SheetCell> cells;
-    int columns = 5;                    // cells per row at most
-    std::string scale_label;            // above the colour bar, e.g. "LDR-FLIP error"
+    int columns = 5;                       // cells per row at most
+    std::string scale_label;               // above the colour bar, e.g. "LDR-FLIP error"
     std::vector<std::string> scale_notes;  // lines under it
 };
 

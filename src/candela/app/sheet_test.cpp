@@ -38,8 +38,8 @@ TEST_F(Sheet, TextLeavesInkWhereItIsDrawnAndWidthsAdd) {
             dark += ink;
             dark_right += ink && x > 10 + advance + 2;
         }
-    EXPECT_GT(dark, 50);         // the glyphs are there
-    EXPECT_EQ(dark_right, 0);    // and nothing past the advance
+    EXPECT_GT(dark, 50);       // the glyphs are there
+    EXPECT_EQ(dark_right, 0);  // and nothing past the advance
 }
 
 TEST_F(Sheet, ImagesLandWholeInTheirCells) {

@@ -16,9 +16,10 @@ constexpr double kPiD = 3.14159265358979323846;
 
 // Linear Rec.709 RGB ↔ CIE XYZ (D65), the matrix of the reference implementation; the white
 // (1, 1, 1) maps to its row sums.
-constexpr double kRgbToXyz[3][3] = {{10135552.0 / 24577794, 8788810.0 / 24577794, 4435075.0 / 24577794},
-                                    {2613072.0 / 12288897, 8788810.0 / 12288897, 887015.0 / 12288897},
-                                    {1425312.0 / 73733382, 8788810.0 / 73733382, 70074185.0 / 73733382}};
+constexpr double kRgbToXyz[3][3] = {
+    {10135552.0 / 24577794, 8788810.0 / 24577794, 4435075.0 / 24577794},
+    {2613072.0 / 12288897, 8788810.0 / 12288897, 887015.0 / 12288897},
+    {1425312.0 / 73733382, 8788810.0 / 73733382, 70074185.0 / 73733382}};
 constexpr double kXyzToRgb[3][3] = {{3.241003275, -1.537398934, -0.498615861},
                                     {-0.969224334, 1.875930071, 0.041554224},
                                     {0.055639423, -0.204011202, 1.057148933}};
@@ -97,7 +98,8 @@ Plane separable(const Plane& in, int w, int h, const std::vector<double>& kx,
 struct Csf {
     double a1, b1, a2, b2;
 };
-constexpr Csf kCsfA{1, 0.0047, 0, 1e-5}, kCsfRg{1, 0.0053, 0, 1e-5}, kCsfBy{34.1, 0.04, 13.5, 0.025};
+constexpr Csf kCsfA{1, 0.0047, 0, 1e-5}, kCsfRg{1, 0.0053, 0, 1e-5},
+    kCsfBy{34.1, 0.04, 13.5, 0.025};
 
 Plane csf_filter(const Plane& in, int w, int h, const Csf& c, float ppd) {
     // One window for all channels, from the widest of the Gaussians (b = 0.04).
@@ -217,9 +219,10 @@ FlipMaps ldr_flip(const std::vector<Vec3f>& reference, const std::vector<Vec3f>&
     out.flip.resize(n);
     for (size_t i = 0; i < n; ++i) {
         const double e = std::pow(hyab(lab_r[i], lab_t[i]), kQc);
-        const double ec = e < pccmax ? kPt / pccmax * e
-                                     : kPt + (e - pccmax) / (cmax - pccmax) * (1 - kPt);
-        const double df = std::max(std::abs(edge_r[i] - edge_t[i]), std::abs(point_r[i] - point_t[i]));
+        const double ec =
+            e < pccmax ? kPt / pccmax * e : kPt + (e - pccmax) / (cmax - pccmax) * (1 - kPt);
+        const double df =
+            std::max(std::abs(edge_r[i] - edge_t[i]), std::abs(point_r[i] - point_t[i]));
         const double f = std::pow(df / std::sqrt(2.0), kQf);
         out.colour[i] = float(ec);
         out.feature[i] = float(f);

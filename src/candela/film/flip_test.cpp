@@ -47,10 +47,12 @@ Lab hunt_lab_of_srgb(Vec3f s) {
 }
 double hyab(Lab p, Lab q) { return std::abs(p.L - q.L) + std::hypot(p.a - q.a, p.b - q.b); }
 double expected_uniform_flip(Vec3f ref, Vec3f test) {
-    const double cmax = std::pow(hyab(hunt_lab_of_srgb({0, 1, 0}), hunt_lab_of_srgb({0, 0, 1})), 0.7);
+    const double cmax =
+        std::pow(hyab(hunt_lab_of_srgb({0, 1, 0}), hunt_lab_of_srgb({0, 0, 1})), 0.7);
     const double e = std::pow(hyab(hunt_lab_of_srgb(ref), hunt_lab_of_srgb(test)), 0.7);
     const double pc = 0.4, pt = 0.95;
-    return e < pc * cmax ? pt / (pc * cmax) * e : pt + (e - pc * cmax) / (cmax - pc * cmax) * (1 - pt);
+    return e < pc * cmax ? pt / (pc * cmax) * e
+                         : pt + (e - pc * cmax) / (cmax - pc * cmax) * (1 - pt);
 }
 
 TEST(Flip, IdenticalImagesAreZero) {
@@ -65,7 +67,7 @@ TEST(Flip, IdenticalImagesAreZero) {
 
 TEST(Flip, AConstantColourShiftIsTheHuntAdjustedHyAbDifference) {
     const Vec3f pairs[][2] = {
-        {{0, 0, 0}, {1, 1, 1}},          // black against white: ΔE ≈ 0.967
+        {{0, 0, 0}, {1, 1, 1}},  // black against white: ΔE ≈ 0.967
         {{0.5f, 0.5f, 0.5f}, {0.55f, 0.5f, 0.5f}},
         {{0.2f, 0.4f, 0.6f}, {0.25f, 0.4f, 0.55f}},
         {{0.9f, 0.1f, 0.1f}, {0.1f, 0.9f, 0.1f}},
@@ -104,7 +106,8 @@ TEST(Flip, ContrastSensitivityHidesDetailTooFineToSee) {
     auto checker = [&](int square) {
         std::vector<Vec3f> img(size_t(w) * h);
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) img[size_t(y) * w + x] = Vec3f(((x / square + y / square) & 1) ? 1.0f : 0.0f);
+            for (int x = 0; x < w; ++x)
+                img[size_t(y) * w + x] = Vec3f(((x / square + y / square) & 1) ? 1.0f : 0.0f);
         return img;
     };
     const double fine = ldr_flip(uniform(w, h, Vec3f(grey)), checker(1), w, h).mean();
