@@ -933,5 +933,82 @@ TEST(Octree, AdaptsToClusteredPrimitives) {
     expect_same(*brute, *oct, rays, true);
 }
 
+// Back-face culling (Geometry::cull_back_faces, glTF doubleSided false) in every structure: two
+// parallel squares of many triangles each (so that the trees are trees), the culled one at z = 1
+// facing −z, an unculled one at z = 0 facing +z. A ray from +z meets the culled square's back
+// and passes on to the far one, with that one's t on the caller's ray; a ray from −z meets the
+// culled square's front, which is there; feelers agree (occluded) either way.
+TEST(Accel, BackFaceCullingInEveryStructure) {
+    Geometry g;
+    auto square = [&](float z, bool up, int shape) {
+        TriangleMesh m;
+        const int n = 8;
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+                m.positions.push_back({-1 + 2.0f * i / n, -1 + 2.0f * j / n, z});
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const uint32_t a = uint32_t(j * (n + 1) + i), b = a + 1, c = a + n + 1, d = c + 1;
+                if (up)
+                    m.indices.insert(m.indices.end(), {a, b, d, a, d, c});
+                else
+                    m.indices.insert(m.indices.end(), {a, d, b, a, c, d});
+            }
+        m.shape = shape;
+        g.meshes.push_back(m);
+    };
+    square(0, true, 0);
+    square(1, false, 1);
+    g.cull_back_faces = {0, 1};
+    for (Kind kind : {Kind::kBvh, Kind::kGrid, Kind::kOctree, Kind::kBrute}) {
+        const auto acc = make_intersector(kind, g);
+        Geometry plain = g;
+        plain.cull_back_faces.clear();
+        const auto ref = make_intersector(kind, plain);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<float> xy(-0.7f, 0.7f);  // both squares hit
+        for (int k = 0; k < 200; ++k) {
+            const Vec3f target{xy(rng), xy(rng), 0.5f};
+            // From above: through the culled back face to the square at z = 0.
+            const Vec3f top{0.3f, -0.2f, 3};
+            const Ray down(top, (target - top) * 0.5f);
+            Hit h;
+            ASSERT_TRUE(acc->intersect(down, &h)) << kind_name(kind);
+            EXPECT_EQ(h.shape, 0) << kind_name(kind);
+            EXPECT_NEAR(down.at(h.t).z, 0, 1e-5f) << kind_name(kind);  // t in the caller's units
+            Hit r;
+            ASSERT_TRUE(ref->intersect(down, &r));
+            EXPECT_EQ(r.shape, 1);  // without culling the back face is what it meets
+            Hit lazy;
+            ASSERT_TRUE(acc->intersect_surface(down, &lazy));
+            EXPECT_EQ(lazy.shape, 0);
+            EXPECT_EQ(lazy.t, h.t);
+            // A feeler stopping between the squares sees nothing; one reaching past z = 0 is blocked.
+            EXPECT_FALSE(acc->occluded(down, 0.9f * h.t)) << kind_name(kind);
+            EXPECT_TRUE(acc->occluded(down, 1.1f * h.t)) << kind_name(kind);
+            // From below: the square at z = 0 is seen from its back, but it is not culled.
+            const Vec3f bottom{-0.1f, 0.4f, -2};
+            const Ray up(bottom, target - bottom);
+            ASSERT_TRUE(acc->intersect(up, &h)) << kind_name(kind);
+            EXPECT_EQ(h.shape, 0) << kind_name(kind);
+            EXPECT_NEAR(up.at(h.t).z, 0, 1e-5f);
+            EXPECT_TRUE(acc->occluded(up, INFINITY));
+        }
+        // Both culled (they face each other): from below, the back of z = 0 is passed and the
+        // front of z = 1 is met; from above, the reverse; past both, a miss.
+        g.cull_back_faces = {1, 1};
+        const auto both = make_intersector(kind, g);
+        g.cull_back_faces = {0, 1};
+        Hit h;
+        ASSERT_TRUE(both->intersect(Ray({0.1f, 0.1f, -3}, {0, 0, 1}), &h)) << kind_name(kind);
+        EXPECT_EQ(h.shape, 1);
+        EXPECT_NEAR(h.t, 4, 1e-5f);
+        ASSERT_TRUE(both->intersect(Ray({0.1f, 0.1f, 3}, {0, 0, -1}), &h)) << kind_name(kind);
+        EXPECT_EQ(h.shape, 0);
+        EXPECT_NEAR(h.t, 3, 1e-5f);
+        EXPECT_FALSE(both->intersect(Ray({0.1f, 0.1f, 0.5f}, {0, 0, 1}, 1.0f), &h));  // t ≥ 1 only
+    }
+}
+
 }  // namespace
 }  // namespace candela::accel

@@ -294,6 +294,11 @@ Geometry build_geometry(const scene::Scene& scene) {
                 }
                 break;
         }
+        const bool in_range = s.material >= 0 && size_t(s.material) < scene.materials.size();
+        if (in_range && scene.materials[size_t(s.material)].cull_back_faces) {
+            g.cull_back_faces.resize(scene.shapes.size(), 0);
+            g.cull_back_faces[i] = 1;
+        }
     }
     return g;
 }

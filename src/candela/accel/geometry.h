@@ -110,6 +110,10 @@ struct Geometry {
     std::vector<Polygon> polygons;
     std::vector<Vec3f> polygon_vertices;
     std::vector<BezierPatch> patches;
+    // Back-face culling, by shape id (Hit::shape): where cull_back_faces[shape] is set, a ray that
+    // meets the shape's back face (d · ng > 0) passes through it, in every query of every
+    // structure (make_intersector). Empty (the common case): nothing is culled, at no cost.
+    std::vector<uint8_t> cull_back_faces;
 
     size_t triangle_count() const;
     Bounds3f bounds() const;  // of every bounded shape (planes excluded)
@@ -117,7 +121,8 @@ struct Geometry {
 
 // The scene's shapes: meshes become world-space triangle meshes with the vertex normals the
 // rasterizer uses (scene::tessellate, so shading agrees), spheres stay spheres, quads become
-// 4-gons and boxes six of them (uv per face as scene/tessellate).
+// 4-gons and boxes six of them (uv per face as scene/tessellate). Shapes whose material sets
+// cull_back_faces (glTF doubleSided false) are culled (Geometry::cull_back_faces).
 Geometry build_geometry(const scene::Scene& scene);
 
 // Appending shapes. The polygon overload takes world-space vertices (at least 3, planar). The

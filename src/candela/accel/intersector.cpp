@@ -1,5 +1,6 @@
 #include "candela/accel/intersector.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 
@@ -53,8 +54,9 @@ std::atomic<int64_t> g_builds{0};
 
 int64_t build_count() { return g_builds.load(std::memory_order_relaxed); }
 
-std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
-    g_builds.fetch_add(1, std::memory_order_relaxed);
+namespace {
+
+std::unique_ptr<Intersector> make_structure(Kind kind, Geometry&& geometry) {
     switch (kind) {
         case Kind::kBvh: {
             const size_t n = geometry.triangle_count() + geometry.spheres.size() +
@@ -77,6 +79,18 @@ std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
             return make_brute_intersector(std::move(geometry));
     }
     throw Error("unknown acceleration structure");
+}
+
+}  // namespace
+
+std::unique_ptr<Intersector> make_intersector(Kind kind, Geometry&& geometry) {
+    g_builds.fetch_add(1, std::memory_order_relaxed);
+    std::vector<uint8_t> cull = std::move(geometry.cull_back_faces);
+    geometry.cull_back_faces.clear();
+    const bool culls = std::find(cull.begin(), cull.end(), uint8_t(1)) != cull.end();
+    std::unique_ptr<Intersector> inner = make_structure(kind, std::move(geometry));
+    if (!culls) return inner;
+    return make_culling_intersector(std::move(inner), std::move(cull));
 }
 
 #ifndef CANDELA_HAVE_EMBREE

@@ -2,6 +2,7 @@
 set(CANDELA_ACCEL_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/brute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/bvh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/culling.cpp
   ${CMAKE_CURRENT_LIST_DIR}/direct.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/grid.cpp

@@ -1,7 +1,9 @@
 // The factories behind make_intersector, one per structure (internal to accel/).
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "candela/accel/intersector.h"
 
@@ -24,5 +26,9 @@ bool bvh_avx2_available();
 std::unique_ptr<Intersector> make_grid_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_octree_intersector(Geometry&& geometry);
 std::unique_ptr<Intersector> make_embree_intersector(Geometry&& geometry);  // throws without Embree
+// `inner` with back faces of the shapes in `cull` (Geometry::cull_back_faces) made invisible: each
+// query walks the ray past culled hits (culling.cpp). The traversal itself stays as it is.
+std::unique_ptr<Intersector> make_culling_intersector(std::unique_ptr<Intersector> inner,
+                                                      std::vector<uint8_t> cull);
 
 }  // namespace candela::accel

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "candela/core/error.h"
 #include "candela/film/film.h"
@@ -267,7 +268,7 @@ private:
         // unloadable; an unknown optional one is ignored, with a warning.
         static const std::set<std::string> supported = {
             "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_transmission",
-            "KHR_materials_ior"};
+            "KHR_materials_ior", "KHR_texture_transform"};
         for (const std::string& e : model_.extensionsRequired)
             if (!supported.count(e))
                 fail("requires the extension " + e + ", which Candela does not support");
@@ -423,16 +424,21 @@ private:
             fail(who + ": texture " + std::to_string(t) + " does not exist (" +
                  std::to_string(model_.textures.size()) + " textures)");
         const tinygltf::Texture& tex = model_.textures[size_t(t)];
-        if (tex.sampler >= 0 && size_t(tex.sampler) < model_.samplers.size()) {
-            const tinygltf::Sampler& s = model_.samplers[size_t(tex.sampler)];
-            if (s.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT || s.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)
-                ++non_repeat_samplers_;
+        scene::TextureSampler sampler;
+        if (tex.sampler >= 0) {
+            if (size_t(tex.sampler) >= model_.samplers.size())
+                fail(who + ": texture " + std::to_string(t) + ": sampler " +
+                     std::to_string(tex.sampler) + " does not exist (" +
+                     std::to_string(model_.samplers.size()) + " samplers)");
+            sampler = texture_sampler(tex.sampler);
         }
         int im = tex.source;
         if (im < 0 || size_t(im) >= model_.images.size())
             fail(who + ": texture " + std::to_string(t) + " has no image (source " +
                  std::to_string(im) + ")");
-        auto key = std::make_pair(im, srgb);
+        // One scene texture per (image, colour space, sampler): an image sampled two ways (the
+        // TextureSettingsTest reuses each image under several samplers) is decoded once per way.
+        const TextureKey key{im, srgb, sampler_key(sampler)};
         if (auto it = texture_cache_.find(key); it != texture_cache_.end()) return it->second;
         const tinygltf::Image& img = model_.images[size_t(im)];
         std::string label;
@@ -452,6 +458,7 @@ private:
             img.image.size() != size_t(img.width) * size_t(img.height) * size_t(nc) * size_t(bytes))
             fail(iname + " has an unsupported pixel layout");
         scene::Texture out;
+        out.sampler = sampler;
         out.path = srgb ? label : label + " (linear)";
         out.width = img.width;
         out.height = img.height;
@@ -485,9 +492,143 @@ private:
         return index;
     }
 
-    int texture_ref(const tinygltf::TextureInfo& info, bool srgb, const std::string& who) {
-        if (info.index >= 0 && info.texCoord != 0) ++uv1_textures_;
-        return texture(info.index, srgb, who);
+    // glTF 2.0 §5.26: a sampler's wrap modes (default REPEAT) and filters (absent: the
+    // renderer's defaults, scene::TextureSampler's); an unknown enum is an error.
+    scene::TextureSampler texture_sampler(int si) const {
+        const tinygltf::Sampler& g = model_.samplers[size_t(si)];
+        const std::string who = "sampler " + std::to_string(si);
+        auto wrap = [&](int w, const char* axis) {
+            switch (w) {
+                case TINYGLTF_TEXTURE_WRAP_REPEAT:
+                    return scene::TextureWrap::kRepeat;
+                case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+                    return scene::TextureWrap::kClampToEdge;
+                case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+                    return scene::TextureWrap::kMirroredRepeat;
+            }
+            fail(who + ": " + axis + " " + std::to_string(w) +
+                 " is not a wrap mode (expected 10497 REPEAT, 33071 CLAMP_TO_EDGE or 33648 "
+                 "MIRRORED_REPEAT)");
+        };
+        scene::TextureSampler out;
+        out.wrap_s = wrap(g.wrapS, "wrapS");
+        out.wrap_t = wrap(g.wrapT, "wrapT");
+        switch (g.magFilter) {
+            case -1:
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST:
+                out.mag_filter = scene::TextureFilter::kNearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR:
+                out.mag_filter = scene::TextureFilter::kLinear;
+                break;
+            default:
+                fail(who + ": magFilter " + std::to_string(g.magFilter) +
+                     " is not a magnification filter (expected 9728 NEAREST or 9729 LINEAR)");
+        }
+        switch (g.minFilter) {
+            case -1:
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST:
+                out.min_filter = scene::TextureFilter::kNearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR:
+                out.min_filter = scene::TextureFilter::kLinear;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+                out.min_filter = scene::TextureFilter::kNearestMipmapNearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+                out.min_filter = scene::TextureFilter::kLinearMipmapNearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+                out.min_filter = scene::TextureFilter::kNearestMipmapLinear;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+                out.min_filter = scene::TextureFilter::kLinearMipmapLinear;
+                break;
+            default:
+                fail(who + ": minFilter " + std::to_string(g.minFilter) +
+                     " is not a minification filter (expected 9728, 9729 or 9984–9987)");
+        }
+        return out;
+    }
+
+    static int sampler_key(const scene::TextureSampler& s) {
+        return int(s.wrap_s) | int(s.wrap_t) << 4 | int(s.min_filter) << 8 |
+               int(s.mag_filter) << 12;
+    }
+
+    // KHR_texture_transform (an object, or null): uv' = T·R·S·uv in glTF's texcoords (origin
+    // top-left), T = translate(offset), R = [[cos r, sin r], [−sin r, cos r]], S = scale; its
+    // texCoord replaces the reference's. Candela's v is 1 − v_glTF (build_mesh), so the map
+    // becomes, in Candela's texcoords, with A = cos r·sx, B = sin r·sy, C = −sin r·sx,
+    // D = cos r·sy:  u' = A·u − B·v + (B + ox),  v' = −C·u + D·v + (1 − D − oy).
+    scene::UvTransform uv_transform(const tinygltf::Value* e, int* texcoord,
+                                    const std::string& who) const {
+        scene::UvTransform out;
+        if (!e) return out;
+        const std::string w = who + ": KHR_texture_transform";
+        if (!e->IsObject()) fail(w + " must be an object");
+        auto pair = [&](const char* key, double fallback, double* x, double* y) {
+            *x = *y = fallback;
+            if (!e->Has(key)) return;
+            const tinygltf::Value& v = e->Get(key);
+            if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+                fail(w + ": \"" + key + "\" must be an array of 2 numbers");
+            *x = v.Get(0).GetNumberAsDouble();
+            *y = v.Get(1).GetNumberAsDouble();
+        };
+        double ox, oy, sx, sy;
+        pair("offset", 0.0, &ox, &oy);
+        pair("scale", 1.0, &sx, &sy);
+        if (e->Has("rotation") && !e->Get("rotation").IsNumber())
+            fail(w + ": \"rotation\" must be a number (radians)");
+        const double r = number(*e, "rotation", 0.0);
+        if (e->Has("texCoord")) {
+            const tinygltf::Value& tc = e->Get("texCoord");
+            if (!tc.IsNumber() || tc.GetNumberAsDouble() < 0)
+                fail(w + ": \"texCoord\" must be a non-negative integer");
+            *texcoord = int(tc.GetNumberAsDouble());
+        }
+        if (!std::isfinite(ox) || !std::isfinite(oy) || !std::isfinite(sx) || !std::isfinite(sy) ||
+            !std::isfinite(r))
+            fail(w + ": offset, rotation and scale must be finite");
+        const double A = std::cos(r) * sx, B = std::sin(r) * sy, C = -std::sin(r) * sx,
+                     D = std::cos(r) * sy;
+        out.a = float(A), out.b = float(-B), out.c = float(B + ox);
+        out.d = float(-C), out.e = float(D), out.f = float(1 - D - oy);
+        return out;
+    }
+
+    // A texture reference: its scene texture, and into *uv its KHR_texture_transform. A reference
+    // on TEXCOORD_1 (after the transform's override) is read with TEXCOORD_0 (one warning).
+    int texture_ref(int index, int texcoord, const tinygltf::Value* transform, bool srgb,
+                    const std::string& who, scene::UvTransform* uv) {
+        if (index < 0) return -1;
+        *uv = uv_transform(transform, &texcoord, who + " texture " + std::to_string(index));
+        if (texcoord != 0) ++uv1_textures_;
+        return texture(index, srgb, who);
+    }
+    int texture_ref(const tinygltf::TextureInfo& info, bool srgb, const std::string& who,
+                    scene::UvTransform* uv) {
+        return texture_ref(info.index, info.texCoord,
+                           extension(info.extensions, "KHR_texture_transform"), srgb, who, uv);
+    }
+    // A textureInfo inside an extension (tinygltf leaves those as JSON values).
+    int texture_ref(const tinygltf::Value& info, bool srgb, const std::string& who,
+                    scene::UvTransform* uv) {
+        const std::string w = who + ": texture reference";
+        if (!info.IsObject() || !info.Has("index") || !info.Get("index").IsNumber())
+            fail(w + " must be an object with an \"index\"");
+        const tinygltf::Value* transform = nullptr;
+        if (info.Has("extensions") && info.Get("extensions").Has("KHR_texture_transform"))
+            transform = &info.Get("extensions").Get("KHR_texture_transform");
+        const double index = info.Get("index").GetNumberAsDouble();
+        if (!(index >= 0) || index >= double(model_.textures.size()))
+            fail(w + ": texture " + std::to_string(int64_t(index)) + " does not exist (" +
+                 std::to_string(model_.textures.size()) + " textures)");
+        return texture_ref(int(index), int(number(info, "texCoord", 0)), transform, srgb, who, uv);
     }
 
     scene::Material material(int mi) {
@@ -502,26 +643,37 @@ private:
         m.base_color = base;
         m.metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
         m.roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
-        m.base_color_texture = texture_ref(pbr.baseColorTexture, true, who);
-        m.metallic_roughness_texture = texture_ref(pbr.metallicRoughnessTexture, false, who);
+        m.base_color_texture = texture_ref(pbr.baseColorTexture, true, who, &m.base_color_uv);
+        m.metallic_roughness_texture =
+            texture_ref(pbr.metallicRoughnessTexture, false, who, &m.metallic_roughness_uv);
         if (g.normalTexture.index >= 0) {
-            if (g.normalTexture.texCoord != 0) ++uv1_textures_;
-            m.normal_texture = texture(g.normalTexture.index, false, who);
+            m.normal_texture = texture_ref(
+                g.normalTexture.index, g.normalTexture.texCoord,
+                extension(g.normalTexture.extensions, "KHR_texture_transform"), false, who,
+                &m.normal_uv);
             m.normal_scale = float(g.normalTexture.scale);
         }
         float strength = 1;
         if (const tinygltf::Value* e = extension(g.extensions, "KHR_materials_emissive_strength"))
             strength = float(number(*e, "emissiveStrength", 1.0));
         m.ke = vec3(g.emissiveFactor, Vec3f(0)) * strength;
-        m.emissive_texture = texture_ref(g.emissiveTexture, true, who);
+        m.emissive_texture = texture_ref(g.emissiveTexture, true, who, &m.emissive_uv);
         if (const tinygltf::Value* e = extension(g.extensions, "KHR_materials_transmission")) {
             m.transmission = std::clamp(float(number(*e, "transmissionFactor", 0.0)), 0.0f, 1.0f);
-            if (e->Has("transmissionTexture")) ++ignored_transmission_textures_;
+            // The texture's R channel multiplies the factor (linear data).
+            if (e->Has("transmissionTexture"))
+                m.transmission_texture = texture_ref(e->Get("transmissionTexture"), false,
+                                                     who + " KHR_materials_transmission",
+                                                     &m.transmission_uv);
         }
         m.ior = 1.5f;  // KHR_materials_ior's default, the glTF dielectric's
         if (const tinygltf::Value* e = extension(g.extensions, "KHR_materials_ior"))
             m.ior = float(number(*e, "ior", 1.5));
+        // glTF 2.0 §3.9.5: doubleSided false culls back faces (in every method); true lights
+        // back faces with the reversed normal, and an emissive double-sided surface emits from both.
         m.two_sided = g.doubleSided;
+        m.cull_back_faces = !g.doubleSided;
+        m.emission_two_sided = g.doubleSided;
         // alphaMode (glTF 2.0 §3.9.4): the factor's alpha; MASK thresholds it at alphaCutoff.
         if (g.alphaMode == "BLEND")
             m.alpha = std::clamp(base_alpha, 0.0f, 1.0f);
@@ -532,6 +684,13 @@ private:
         // The classic face has no per-texel metallic or roughness: it takes the factors times
         // the texture's mean B (metallic) and G (roughness) channels.
         float metal = m.metallic, rough = m.roughness;
+        const float transmission = m.transmission;
+        if (m.transmission_texture >= 0) {  // likewise its transmission: the texture's mean R
+            const std::vector<float>& px = scene_.textures[size_t(m.transmission_texture)].rgba;
+            double r = 0;
+            for (size_t i = 0; i + 3 < px.size(); i += 4) r += px[i];
+            m.transmission *= float(r / double(std::max<size_t>(1, px.size() / 4)));
+        }
         if (m.metallic_roughness_texture >= 0) {
             const std::vector<float>& px =
                 scene_.textures[size_t(m.metallic_roughness_texture)].rgba;
@@ -542,7 +701,9 @@ private:
             rough *= float(g / n);
         }
         classic_face(m, metal, rough);
+        m.transmission = transmission;  // the physical face's factor (the texture modulates it)
         m.diffuse_texture = m.base_color_texture;
+        m.diffuse_uv = m.base_color_uv;
         return m;
     }
 
@@ -550,13 +711,16 @@ private:
     // shininess = 2/α² − 2 with α = roughness² (the Phong exponent whose lobe matches a Beckmann
     // distribution of slope α; Walter et al. 2007, §5.2), clamped to GL's [0, 128]; transmission
     // moves the dielectric part of kd into kt (KHR_materials_transmission: the base colour tints
-    // what passes through). ka = kd, so that the global ambient shows the surface's colour.
+    // what passes through). ka = kd + ks: GL's ambient term stands in for light arriving from
+    // everywhere, which a surface returns by its whole albedo, diffuse and specular — so that a
+    // metal (kd = 0) shows its colour under the global ambient as it does under the path tracer's
+    // uniform environment (load_gltf), instead of going black.
     static void classic_face(scene::Material& m, float metal, float rough) {
         const Vec3f base = m.base_color;
         const float t = m.transmission;
         m.kd = base * ((1 - metal) * (1 - t));
-        m.ka = m.kd;
         m.ks = lerp(Vec3f(0.04f), base, metal);
+        m.ka = min(m.kd + m.ks, Vec3f(1));
         const float alpha = rough * rough;
         m.shininess = alpha > 0 ? std::clamp(2 / (alpha * alpha) - 2, 0.0f, 128.0f) : 128.0f;
         m.kt = base * ((1 - metal) * t);
@@ -834,15 +998,6 @@ private:
 
 public:
     void report_ignored() const {
-        if (non_repeat_samplers_ > 0)
-            warn(path_ +
-                 ": texture sampler wrap modes other than REPEAT are not supported "
-                 "(scene textures repeat); " +
-                 std::to_string(non_repeat_samplers_) + " texture reference(s) affected");
-        if (ignored_transmission_textures_ > 0)
-            warn(path_ +
-                 ": KHR_materials_transmission textures are not supported; the factor "
-                 "is used");
         if (ranged_lights_ > 0)
             warn(path_ + ": KHR_lights_punctual range is not supported; lights fall off as 1/d²");
     }
@@ -855,7 +1010,8 @@ private:
     tinygltf::Model model_;
     std::string warnings_;
     GltfImport result_;
-    std::map<std::pair<int, bool>, int> texture_cache_;
+    using TextureKey = std::tuple<int, bool, int>;  // image, sRGB, sampler_key
+    std::map<TextureKey, int> texture_cache_;
     std::map<int, int> material_cache_;
     std::map<std::pair<int, size_t>, int> mesh_cache_, mirror_cache_;
     static constexpr size_t kMaxUnbackedCount = size_t(1) << 24;
@@ -863,9 +1019,9 @@ private:
     int default_material_ = -1;
     int camera_node_ = -1;
     bool camera_far_missing_ = false;
-    int skipped_modes_ = 0, uv1_textures_ = 0, non_repeat_samplers_ = 0, repaired_meshes_ = 0;
+    int skipped_modes_ = 0, uv1_textures_ = 0, repaired_meshes_ = 0;
     scene::RepairReport repaired_;
-    int ignored_transmission_textures_ = 0, ranged_lights_ = 0;
+    int ranged_lights_ = 0;
 };
 
 }  // namespace
@@ -883,8 +1039,16 @@ scene::Scene load_gltf(const std::string& path) {
     s.source_path = path;
     GltfImport g = add_gltf(s, path);
     s.camera = g.camera ? *g.camera : scene::frame_bounds(s.world_bounds());
-    if (g.lights.empty()) s.lights.push_back(default_light(s.camera));
     s.global_ambient = Vec3f(0.2f);
+    if (g.lights.empty()) {
+        // A bare model names no lighting; glTF viewers light it with an environment. Candela
+        // adds the bare-OBJ default light and, for the global methods, a uniform environment
+        // of radiance equal to the local methods' global ambient: a white Lambertian surface then
+        // gets kd·0.2 from it in every method (GL: ka·ambient; path: ∫ kd/π·L cos θ dω = kd·L),
+        // and metals, which only mirror their surroundings, show their colour instead of black.
+        s.lights.push_back(default_light(s.camera));
+        s.background = s.global_ambient;
+    }
     return s;
 }
 

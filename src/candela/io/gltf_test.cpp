@@ -19,6 +19,7 @@
 #include "candela/io/load.h"
 #include "candela/io/scene_json.h"
 #include "candela/raster/texture.h"
+#include "candela/scene/texture_filter.h"
 #include "support/file_fixture.h"
 
 namespace candela::io {
@@ -641,14 +642,14 @@ TEST_F(GltfTest, MirroredInstanceKeepsCounterClockwiseFrontFaces) {
     expect_error(write("deep.gltf", deep.dump()), "deeper than");
     // A required extension Candela does not know is an error; an optional one a warning.
     json required = json::parse(read_bytes(p));
-    required["extensionsUsed"] = {"KHR_draco_mesh_compression", "KHR_texture_transform"};
+    required["extensionsUsed"] = {"KHR_draco_mesh_compression", "KHR_materials_clearcoat"};
     required["extensionsRequired"] = {"KHR_draco_mesh_compression"};
     expect_error(write("required.gltf", required.dump()), "KHR_draco_mesh_compression");
     required.erase("extensionsRequired");
     warnings().clear();
     EXPECT_NO_THROW(load_gltf(write("optional.gltf", required.dump())));
     ASSERT_EQ(warnings().size(), 1u);
-    EXPECT_NE(warnings()[0].find("KHR_texture_transform"), std::string::npos) << warnings()[0];
+    EXPECT_NE(warnings()[0].find("KHR_materials_clearcoat"), std::string::npos) << warnings()[0];
     json cycle = json::parse(read_bytes(p));
     cycle["nodes"] = json::array({{{"children", {1}}}, {{"children", {0}}}});
     expect_error(write("cycle.gltf", cycle.dump()), "cycle");
@@ -699,7 +700,8 @@ std::string run_cli(const std::string& args, int* status) {
 }
 
 // `candela info` and `candela render -m phong` on a .gltf: counts as loaded, and the box lit and
-// textured in the middle of the image (the default camera frames it) on a black background.
+// textured in the middle of the image (the default camera frames it) on the bare model's
+// background: its uniform environment, radiance 0.2 (the global ambient), sRGB-encoded.
 TEST_F(GltfTest, CliInfoAndPhongRenderOfBoxTextured) {
     if (std::string(CANDELA_CLI_PATH).empty()) GTEST_SKIP() << "the CLI is not built";
     REQUIRE_MODEL(path, "BoxTextured/glTF/BoxTextured.gltf");
@@ -729,9 +731,297 @@ TEST_F(GltfTest, CliInfoAndPhongRenderOfBoxTextured) {
         }
     EXPECT_GT(lit, 16 * 16 * 9 / 10);  // the box covers the centre
     EXPECT_GT(colours.size(), 2u);     // and is textured, not flat
+    // IEC 61966-2-1 encoding of 0.2: 1.055·0.2^(1/2.4) − 0.055 = 0.4845 → 124 of 255.
+    const int grey = int(std::lround(255 * (1.055 * std::pow(0.2, 1 / 2.4) - 0.055)));
     for (int x : {0, 63})
         for (int y : {0, 47})
-            EXPECT_EQ(at(x, y, 0) + at(x, y, 1) + at(x, y, 2), 0) << x << "," << y;
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(at(x, y, c), grey, 1) << x << "," << y;
+}
+
+// ---- samplers, KHR_texture_transform, material extensions, doubleSided ---------------------
+
+// A .gltf of two unit quads over a data-URI buffer (positions, normals, TEXCOORD_0 in glTF's
+// convention: (0, 0) at the image's top-left), mesh 0 at z = 0 facing +z, mesh 1 at z = 1 facing
+// −z (counter-clockwise seen from −z), one node each (node 1 only when `both`); materials,
+// textures and so on are the caller's to add.
+json two_quads_gltf(bool both) {
+    std::vector<float> pos = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0,
+                              -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1};
+    std::vector<float> nrm = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1,
+                              0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1};
+    std::vector<float> uv = {0, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0};
+    std::vector<uint8_t> idx = {0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2};
+    std::string buf;
+    append(buf, pos);
+    append(buf, nrm);
+    append(buf, uv);
+    append(buf, idx);
+    json views = json::array();
+    json accessors = json::array();
+    auto add = [&](size_t bytes, size_t count, const char* type, int ct, size_t offset) {
+        views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+        accessors.push_back({{"bufferView", views.size() - 1},
+                             {"componentType", ct},
+                             {"count", count},
+                             {"type", type}});
+    };
+    // Per mesh: 4 vertices of each attribute, 6 indices.
+    for (int m = 0; m < 2; ++m) {
+        add(48, 4, "VEC3", 5126, size_t(m) * 48);
+        add(48, 4, "VEC3", 5126, 96 + size_t(m) * 48);
+        add(32, 4, "VEC2", 5126, 192 + size_t(m) * 32);
+        add(6, 6, "SCALAR", 5121, 256 + size_t(m) * 6);
+    }
+    json meshes = json::array();
+    for (int m = 0; m < 2; ++m)
+        meshes.push_back(
+            {{"primitives",
+              json::array({{{"attributes",
+                             {{"POSITION", 4 * m}, {"NORMAL", 4 * m + 1}, {"TEXCOORD_0", 4 * m + 2}}},
+                            {"indices", 4 * m + 3},
+                            {"material", m}}})}});
+    json g = {{"asset", {{"version", "2.0"}}},
+              {"scenes", json::array({{{"nodes", both ? json::array({0, 1}) : json::array({0})}}})},
+              {"nodes", json::array({{{"mesh", 0}}, {{"mesh", 1}}})},
+              {"meshes", meshes},
+              {"buffers",
+               json::array({{{"byteLength", buf.size()},
+                             {"uri", "data:application/octet-stream;base64," + base64(buf)}}})},
+              {"bufferViews", views},
+              {"accessors", accessors},
+              {"materials", json::array({json::object(), json::object()})}};
+    return g;
+}
+
+// Each glTF sampler (wrap per axis, both filters) reaches its scene texture; one image under two
+// samplers is two scene textures, under one sampler one; a wrap mode or filter that is not a glTF
+// enum is an error naming the sampler.
+TEST_F(GltfTest, SamplersReachTheirTextures) {
+    // A 4×2 image; texel (i, j) from the top-left has red 60·i + 10 and green 200·j.
+    std::vector<uint8_t> px;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 4; ++i) px.insert(px.end(), {uint8_t(60 * i + 10), uint8_t(200 * j), 0});
+    write_png((dir_ / "tex.png").string(), 4, 2, px);
+    json g = two_quads_gltf(true);
+    g["images"] = json::array({{{"uri", "tex.png"}}});
+    g["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33648}, {"magFilter", 9728},
+                                  {"minFilter", 9984}},
+                                 {{"wrapS", 33648}, {"wrapT", 10497}, {"magFilter", 9729},
+                                  {"minFilter", 9729}},
+                                 json::object()});
+    g["textures"] = json::array({{{"source", 0}, {"sampler", 0}},
+                                 {{"source", 0}, {"sampler", 1}},
+                                 {{"source", 0}, {"sampler", 2}},
+                                 {{"source", 0}}});
+    g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+    g["materials"][0]["emissiveTexture"] = {{"index", 1}};
+    g["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 2}};
+    g["materials"][1]["emissiveTexture"] = {{"index", 3}};  // the same sampler as texture 2
+    scene::Scene s = load_gltf(write("samplers.gltf", g.dump()));
+    ASSERT_EQ(s.materials.size(), 2u);
+    const scene::Material& m0 = s.materials[0];
+    const scene::Material& m1 = s.materials[1];
+    ASSERT_GE(m0.base_color_texture, 0);
+    ASSERT_GE(m0.emissive_texture, 0);
+    EXPECT_NE(m0.base_color_texture, m0.emissive_texture);
+    EXPECT_EQ(m1.base_color_texture, m1.emissive_texture);  // one image, one sampler, sRGB both
+    EXPECT_EQ(s.textures.size(), 3u);
+    using W = scene::TextureWrap;
+    using F = scene::TextureFilter;
+    const scene::TextureSampler& a = s.textures[size_t(m0.base_color_texture)].sampler;
+    EXPECT_EQ(a.wrap_s, W::kClampToEdge);
+    EXPECT_EQ(a.wrap_t, W::kMirroredRepeat);
+    EXPECT_EQ(a.mag_filter, F::kNearest);
+    EXPECT_EQ(a.min_filter, F::kNearestMipmapNearest);
+    const scene::TextureSampler& b = s.textures[size_t(m0.emissive_texture)].sampler;
+    EXPECT_EQ(b.wrap_s, W::kMirroredRepeat);
+    EXPECT_EQ(b.wrap_t, W::kRepeat);
+    EXPECT_EQ(b.mag_filter, F::kLinear);
+    EXPECT_EQ(b.min_filter, F::kLinear);
+    EXPECT_EQ(s.textures[size_t(m1.base_color_texture)].sampler, scene::TextureSampler());
+    // Through the loader's uv (v flipped), glTF uv (1.3, 0.2) under sampler 0 (nearest, S
+    // clamped, T mirrored): column ⌊1.3·4⌋ = 5 → clamped to 3; row ⌊0.2·2⌋ = 0 from the top.
+    // Red 190 sRGB-decoded; green 0.
+    const scene::Texture& ta = s.textures[size_t(m0.base_color_texture)];
+    const Vec3f c = scene::texture_lookup(ta, {1.3f, 1 - 0.2f});
+    EXPECT_NEAR(c.x, srgb_to_linear(190 / 255.0f), 1e-5f);
+    EXPECT_EQ(c.y, 0);
+    // glTF v = 1.3 mirrors to 0.7: row 1 (green 200).
+    EXPECT_NEAR(scene::texture_lookup(ta, {0.1f, 1 - 1.3f}).y, srgb_to_linear(200 / 255.0f), 1e-5f);
+    // No warning about samplers any more.
+    for (const std::string& w : warnings()) EXPECT_EQ(w.find("sampler"), std::string::npos) << w;
+
+    json bad = g;
+    bad["samplers"][0]["wrapS"] = 12345;
+    expect_error(write("bad-wrap.gltf", bad.dump()), "sampler 0: wrapS 12345");
+    bad = g;
+    bad["samplers"][1]["minFilter"] = 7;
+    expect_error(write("bad-min.gltf", bad.dump()), "sampler 1: minFilter 7");
+    bad = g;
+    bad["textures"][0]["sampler"] = 9;
+    expect_error(write("bad-sampler.gltf", bad.dump()), "sampler 9 does not exist");
+}
+
+// KHR_texture_transform, with the extension's own formula: uv' = T(offset)·R(rotation)·S(scale)·uv
+// in glTF's texcoords, R = [[cos, sin], [−sin, cos]]. The loader's UvTransform acts on Candela's
+// texcoords (v' = 1 − v), so Candela (u, 1 − v) must map to (u', 1 − v'). Every texture reference
+// carries its own; texCoord 1 in the extension overrides the reference's 0 (and is read with
+// TEXCOORD_0, with a warning).
+TEST_F(GltfTest, TextureTransformFollowsTheExtensionsFormula) {
+    std::vector<uint8_t> px = {255, 255, 255, 0, 0, 0, 0, 0, 0, 255, 255, 255};
+    write_png((dir_ / "t.png").string(), 2, 2, px);
+    json g = two_quads_gltf(false);
+    g["extensionsUsed"] = {"KHR_texture_transform"};
+    g["images"] = json::array({{{"uri", "t.png"}}});
+    g["textures"] = json::array({{{"source", 0}}});
+    const double ox = 0.25, oy = -0.5, rot = 0.3, sx = 2, sy = 3;
+    json xf = {{"offset", {ox, oy}}, {"rotation", rot}, {"scale", {sx, sy}}};
+    json& m = g["materials"][0];
+    m["pbrMetallicRoughness"]["baseColorTexture"] = {
+        {"index", 0}, {"extensions", {{"KHR_texture_transform", xf}}}};
+    m["pbrMetallicRoughness"]["metallicRoughnessTexture"] = {
+        {"index", 0},
+        {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}, {"texCoord", 1}}}}}};
+    m["normalTexture"] = {{"index", 0},
+                          {"extensions", {{"KHR_texture_transform", {{"rotation", 1.5707963}}}}}};
+    m["emissiveTexture"] = {{"index", 0}};
+    warnings().clear();
+    scene::Scene s = load_gltf(write("xf.gltf", g.dump()));
+    const scene::Material& mat = s.materials[0];
+    auto spec = [&](double u, double v) {
+        const double su = sx * u, sv = sy * v;
+        return std::pair<double, double>(std::cos(rot) * su + std::sin(rot) * sv + ox,
+                                         -std::sin(rot) * su + std::cos(rot) * sv + oy);
+    };
+    for (auto [u, v] : {std::pair<double, double>{0, 0}, {1, 0}, {0, 1}, {0.3, 0.7}, {-2, 5}}) {
+        const auto [ug, vg] = spec(u, v);
+        const Vec2f c = mat.base_color_uv.apply({float(u), float(1 - v)});
+        EXPECT_NEAR(c.x, ug, 1e-5) << u << "," << v;
+        EXPECT_NEAR(c.y, 1 - vg, 1e-5) << u << "," << v;
+        // The rasterizer's and Whitted's diffuse texture is the base colour's, with its transform.
+        const Vec2f d = mat.diffuse_uv.apply({float(u), float(1 - v)});
+        EXPECT_EQ(d.x, c.x);
+        EXPECT_EQ(d.y, c.y);
+        // Offset only: u + 0.5, v unchanged.
+        const Vec2f r = mat.metallic_roughness_uv.apply({float(u), float(1 - v)});
+        EXPECT_NEAR(r.x, u + 0.5, 1e-6);
+        EXPECT_NEAR(r.y, 1 - v, 1e-6);
+        // A quarter turn: (u, v) → (v, −u) in glTF's texcoords.
+        const Vec2f n = mat.normal_uv.apply({float(u), float(1 - v)});
+        EXPECT_NEAR(n.x, v, 1e-5);
+        EXPECT_NEAR(n.y, 1 + u, 1e-5);
+    }
+    EXPECT_TRUE(mat.emissive_uv.identity());
+    bool uv1 = false;
+    for (const std::string& w : warnings()) uv1 |= w.find("TEXCOORD_1") != std::string::npos;
+    EXPECT_TRUE(uv1);
+    // The extension is supported: requiring it loads.
+    g["extensionsRequired"] = {"KHR_texture_transform"};
+    EXPECT_NO_THROW(load_gltf(write("xf-required.gltf", g.dump())));
+    json bad = g;
+    bad["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"]
+       ["KHR_texture_transform"]["scale"] = {1};
+    expect_error(write("xf-bad.gltf", bad.dump()), "\"scale\" must be an array of 2 numbers");
+}
+
+// KHR_materials_emissive_strength, KHR_materials_ior and KHR_materials_transmission (factor and
+// texture, whose R channel multiplies the factor): the physical face as the extensions define it,
+// the classic face by gltf.md's rules — kt = base·(1 − metallic)·transmission with the texture's
+// mean R, kd the rest, ka = kd + ks.
+TEST_F(GltfTest, MaterialExtensionsAsTheirSpecsSay) {
+    // R = 255 and 51 (linear data: 1 and 0.2): mean 0.6.
+    std::vector<uint8_t> px = {255, 0, 0, 51, 0, 0};
+    write_png((dir_ / "tr.png").string(), 2, 1, px);
+    json g = two_quads_gltf(false);
+    g["extensionsUsed"] = {"KHR_materials_emissive_strength", "KHR_materials_ior",
+                           "KHR_materials_transmission"};
+    g["images"] = json::array({{{"uri", "tr.png"}}});
+    g["textures"] = json::array({{{"source", 0}}});
+    json& m = g["materials"][0];
+    m["pbrMetallicRoughness"] = {{"baseColorFactor", {0.5, 1.0, 0.25, 1}},
+                                 {"metallicFactor", 0.2},
+                                 {"roughnessFactor", 0.5}};
+    m["emissiveFactor"] = {0.5, 0.25, 1};
+    m["extensions"] = {
+        {"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}},
+        {"KHR_materials_ior", {{"ior", 1.33}}},
+        {"KHR_materials_transmission",
+         {{"transmissionFactor", 0.5}, {"transmissionTexture", {{"index", 0}}}}}};
+    warnings().clear();
+    scene::Scene s = load_gltf(write("ext.gltf", g.dump()));
+    const scene::Material& mat = s.materials[0];
+    EXPECT_NEAR(mat.ke.x, 2, 1e-6);
+    EXPECT_NEAR(mat.ke.y, 1, 1e-6);
+    EXPECT_NEAR(mat.ke.z, 4, 1e-6);
+    EXPECT_NEAR(mat.ior, 1.33f, 1e-6);
+    EXPECT_NEAR(mat.transmission, 0.5f, 1e-6);  // the factor; the texture modulates it per texel
+    ASSERT_GE(mat.transmission_texture, 0);
+    const scene::Texture& tt = s.textures[size_t(mat.transmission_texture)];
+    EXPECT_NEAR(tt.rgba[0], 1, 1e-6);
+    EXPECT_NEAR(tt.rgba[4], 0.2f, 1e-6);  // linear, not sRGB-decoded
+    const float t = 0.5f * 0.6f, metal = 0.2f;
+    const Vec3f base(0.5f, 1, 0.25f);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(mat.kt[c], base[c] * (1 - metal) * t, 1e-5) << c;
+        EXPECT_NEAR(mat.kd[c], base[c] * (1 - metal) * (1 - t), 1e-5) << c;
+        const float ks = 0.04f + (base[c] - 0.04f) * metal;
+        EXPECT_NEAR(mat.ks[c], ks, 1e-6) << c;
+        EXPECT_NEAR(mat.ka[c], std::min(1.0f, mat.kd[c] + ks), 1e-6) << c;
+    }
+    for (const std::string& w : warnings())
+        EXPECT_EQ(w.find("transmission"), std::string::npos) << w;
+}
+
+// doubleSided (glTF 2.0 §3.9.5): false culls back faces, true lights them with the reversed
+// normal and lets an emitter emit from both faces.
+TEST_F(GltfTest, DoubleSidedSetsCullingTwoSidedLightingAndEmission) {
+    json g = two_quads_gltf(true);
+    g["materials"][0]["doubleSided"] = true;  // material 1 leaves it at its default, false
+    scene::Scene s = load_gltf(write("ds.gltf", g.dump()));
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_TRUE(s.materials[0].two_sided);
+    EXPECT_TRUE(s.materials[0].emission_two_sided);
+    EXPECT_FALSE(s.materials[0].cull_back_faces);
+    EXPECT_FALSE(s.materials[1].two_sided);
+    EXPECT_FALSE(s.materials[1].emission_two_sided);
+    EXPECT_TRUE(s.materials[1].cull_back_faces);
+}
+
+// The TextureSettingsTest arrangement: a single-sided quad turned away from the viewer (red) in
+// front of one facing it (green). Every method sees through the red quad's back face to the green
+// one — the rasterizer culls it, the ray tracers' rays pass through it; with doubleSided true
+// the red quad's lit back face hides the green one in every method. The green quad emits green,
+// so that it is green in every method whatever light reaches it: the red quad's front, which
+// faces it, rightly shadows it from the default light and most of the environment.
+TEST_F(GltfTest, SingleSidedBackFacesAreInvisibleInEveryMethod) {
+    if (std::string(CANDELA_CLI_PATH).empty()) GTEST_SKIP() << "the CLI is not built";
+    json g = two_quads_gltf(true);
+    g["materials"][0]["pbrMetallicRoughness"] = {{"baseColorFactor", {0, 1, 0, 1}},
+                                                 {"metallicFactor", 0}};
+    g["materials"][0]["emissiveFactor"] = {0, 1, 0};
+    g["materials"][1]["pbrMetallicRoughness"] = {{"baseColorFactor", {1, 0, 0, 1}},
+                                                 {"metallicFactor", 0}};
+    for (bool double_sided : {false, true}) {
+        g["materials"][1]["doubleSided"] = double_sided;
+        const std::string file = write(double_sided ? "ds1.gltf" : "ds0.gltf", g.dump());
+        for (const char* method : {"phong", "raycast", "whitted", "path", "photon"}) {
+            const std::string png =
+                (dir_ / (std::string(method) + (double_sided ? "1" : "0") + ".png")).string();
+            int status = -1;
+            std::string out = run_cli("render " + file + " -m " + method +
+                                          " --res 24x24 --spp 4 --photons 2000 -o " + png,
+                                      &status);
+            ASSERT_EQ(status, 0) << out;
+            int w, h;
+            std::vector<uint8_t> rgb = read_png8(png, &w, &h);
+            ASSERT_EQ(w * h, 24 * 24);
+            const uint8_t* c = &rgb[(size_t(12) * 24 + 12) * 3];  // the centre pixel
+            if (double_sided)
+                EXPECT_GT(int(c[0]), int(c[1]) + 40) << method << ": the red quad's back face";
+            else
+                EXPECT_GT(int(c[1]), int(c[0]) + 40) << method << ": through to the green quad";
+        }
+    }
 }
 
 }  // namespace

@@ -80,6 +80,8 @@ PreparedScene::PreparedScene(const scene::Scene& scene)
         const bool in_range = shape.material >= 0 && shape.material < nmat;
         const scene::Material& mat = in_range ? scene.materials[shape.material] : default_material;
         ps.two_sided = settings.two_sided_lighting || mat.two_sided;
+        ps.cull_back = mat.cull_back_faces;
+        ps.uv = mat.diffuse_uv;
         const scene::Material& back_mat =
             (mat.back >= 0 && mat.back < nmat) ? scene.materials[mat.back] : mat;
         ps.material[0] = shading::to_gl_material(mat, scene.textures);
@@ -139,7 +141,7 @@ struct FrameSetup {
 // Transforms the mesh's vertices into `verts` and, for flat and Gouraud shading, lights each once
 // (front and, when two-sided, back).
 void vertex_stage(const FrameSetup& f, const scene::Mesh& mesh, const PixelLighting& lighting,
-                  bool two_sided, Vertex* verts) {
+                  bool two_sided, const scene::UvTransform& uv_transform, Vertex* verts) {
     const size_t n = mesh.positions.size();
     const bool has_normals = mesh.normals.size() == n;
     const bool has_uvs = mesh.uvs.size() == n;
@@ -156,7 +158,7 @@ void vertex_stage(const FrameSetup& f, const scene::Mesh& mesh, const PixelLight
             v.eye_pos = pe;
             v.clip = mul_point(f.clip_from_eye, pe, 1.0f);
             v.eye_normal = has_normals ? mul_normal(f.world_from_eye, normals[i]) : Vec3f{0, 0, 1};
-            v.uv = has_uvs ? uvs[i] : Vec2f{};
+            v.uv = has_uvs ? uv_transform.apply(uvs[i]) : Vec2f{};
             // Per fragment the fog coordinate is −z_eye: linear, so it interpolates (and clips)
             // exactly, and equal to Mesa's |z_eye| at every visible fragment (all have z_eye ≤
             // −near). Interpolating |z_eye| itself, as Mesa does, goes wrong on triangles
@@ -284,7 +286,6 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
     state.shade_model = shading == Shading::kFlat      ? ShadeModel::kFlat
                         : shading == Shading::kGouraud ? ShadeModel::kSmooth
                                                        : ShadeModel::kPerPixel;
-    state.cull = set.cull_back_faces ? CullFace::kBack : CullFace::kNone;
     state.fog.fog = ps.fog;
     state.fog.per_vertex = set.fog_per_vertex;
 
@@ -305,7 +306,8 @@ void Rasterizer::render(const PreparedScene& ps, const scene::Camera& camera, Sh
 
         const size_t n = mesh.positions.size();
         if (buf.verts.size() < n) buf.verts.resize(n);
-        vertex_stage(f, mesh, lighting, shape.two_sided, buf.verts.data());
+        state.cull = set.cull_back_faces || shape.cull_back ? CullFace::kBack : CullFace::kNone;
+        vertex_stage(f, mesh, lighting, shape.two_sided, shape.uv, buf.verts.data());
         DrawCall draw;
         draw.vertices = std::span<const Vertex>(buf.verts.data(), n);
         draw.indices = mesh.indices;

@@ -9,6 +9,10 @@ namespace candela::raster {
 
 MipTexture build_mip_texture(const scene::Texture& t, bool mipmapped) {
     MipTexture out;
+    out.min_filter = t.sampler.min_filter;
+    out.mag_filter = t.sampler.mag_filter;
+    out.wrap_s = t.sampler.wrap_s;
+    out.wrap_t = t.sampler.wrap_t;
     if (t.width <= 0 || t.height <= 0 || t.rgba.size() < size_t(t.width) * t.height * 4) return out;
     MipLevel base;
     base.width = t.width;
@@ -49,7 +53,7 @@ using scene::wrap_repeat;
 
 Vec4f sample_bilinear(const MipLevel& level, Vec2f uv) {
     // GL 2.1 eq. 3.23–3.25: i0 = wrap(⌊u·w − ½⌋), α = frac(u·w − ½) (scene/texture_filter.h).
-    // Unlike scene::bilinear_repeat, the level is in GL order (row 0 at the bottom, one level of a
+    // Unlike scene::texture_lookup, the level is in GL order (row 0 at the bottom, one level of a
     // mip pyramid) and the blend is GL's form.
     const scene::TexelSpan su = scene::texel_span(uv.x * static_cast<float>(level.width));
     const scene::TexelSpan sv = scene::texel_span(uv.y * static_cast<float>(level.height));
@@ -67,44 +71,14 @@ Vec4f sample_bilinear(const MipLevel& level, Vec2f uv) {
 
 namespace {
 
-// Texel index along one axis for texcoord u (in texture units) under a wrap mode; −1 means
-// outside (GL_CLAMP's border). `f` is u·n − ½ for linear filtering (offset k = 0 or 1), u·n for
-// nearest.
-inline int wrap_index(float fl, int k, int n, TextureWrap w) {
-    switch (w) {
-        case TextureWrap::kRepeat: {
-            int i = static_cast<int>(std::fmod(fl, static_cast<float>(n))) + k;
-            return wrap_repeat(i, n);
-        }
-        case TextureWrap::kClampToEdge:
-        case TextureWrap::kMirroredRepeat: {
-            float c = std::clamp(fl, -1.0f, static_cast<float>(n));
-            return std::clamp(static_cast<int>(c) + k, 0, n - 1);
-        }
-        case TextureWrap::kClamp: {
-            float c = std::clamp(fl, -2.0f, static_cast<float>(n) + 1);
-            int i = static_cast<int>(c) + k;
-            return i < 0 || i >= n ? -1 : i;
-        }
-    }
-    return 0;
-}
-
-// GL 2.1 §3.8.7: the coordinate the texel filters see (mirrored or clamped where the mode says).
+// GL 2.1 §3.8.7: GL_CLAMP clamps the coordinate to [0, 1] before filtering (so its border blends
+// in over the outer half-texel); every other mode is taken on texel indices, scene::wrap_texel.
 inline float wrap_coord(float u, TextureWrap w) {
-    if (w == TextureWrap::kMirroredRepeat) {
-        float fl = std::floor(u);
-        float fr = u - fl;
-        return std::fmod(fl, 2.0f) == 0 ? fr : 1 - fr;
-    }
-    if (w == TextureWrap::kClamp) return std::clamp(u, 0.0f, 1.0f);
-    return u;
+    return w == TextureWrap::kClamp ? std::clamp(u, 0.0f, 1.0f) : u;
 }
 
-inline bool is_linear(TextureFilter f) {
-    return f == TextureFilter::kLinear || f == TextureFilter::kLinearMipmapNearest ||
-           f == TextureFilter::kLinearMipmapLinear;
-}
+using scene::is_linear;
+using scene::wrap_texel;
 
 }  // namespace
 
@@ -117,19 +91,19 @@ Vec4f sample_level(const MipTexture& t, int level_index, TextureFilter filter, V
     if (!is_linear(filter)) {
         // GL 2.1 eq. 3.22: i = ⌊u·w⌋ (u = 1 under clamping gives the last texel).
         float flu = std::floor(fu), flv = std::floor(fv);
-        if (t.wrap_s != TextureWrap::kRepeat) flu = std::min(flu, float(level.width - 1));
-        if (t.wrap_t != TextureWrap::kRepeat) flv = std::min(flv, float(level.height - 1));
-        return fetch(wrap_index(flu, 0, level.width, t.wrap_s),
-                     wrap_index(flv, 0, level.height, t.wrap_t));
+        if (t.wrap_s == TextureWrap::kClamp) flu = std::min(flu, float(level.width - 1));
+        if (t.wrap_t == TextureWrap::kClamp) flv = std::min(flv, float(level.height - 1));
+        return fetch(wrap_texel(flu, 0, level.width, t.wrap_s),
+                     wrap_texel(flv, 0, level.height, t.wrap_t));
     }
     if (t.wrap_s == TextureWrap::kRepeat && t.wrap_t == TextureWrap::kRepeat)
         return sample_bilinear(level, {u, v});
     // GL 2.1 eq. 3.23–3.25: i0 = ⌊u·w − ½⌋, α = frac(u·w − ½).
     const scene::TexelSpan su = scene::texel_span(fu), sv = scene::texel_span(fv);
-    int i0 = wrap_index(su.lower, 0, level.width, t.wrap_s);
-    int i1 = wrap_index(su.lower, 1, level.width, t.wrap_s);
-    int j0 = wrap_index(sv.lower, 0, level.height, t.wrap_t);
-    int j1 = wrap_index(sv.lower, 1, level.height, t.wrap_t);
+    int i0 = wrap_texel(su.lower, 0, level.width, t.wrap_s);
+    int i1 = wrap_texel(su.lower, 1, level.width, t.wrap_s);
+    int j0 = wrap_texel(sv.lower, 0, level.height, t.wrap_t);
+    int j1 = wrap_texel(sv.lower, 1, level.height, t.wrap_t);
     return scene::bilinear_blend(fetch(i0, j0), fetch(i1, j0), fetch(i0, j1), fetch(i1, j1), su.t,
                                  sv.t);
 }

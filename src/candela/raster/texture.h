@@ -22,15 +22,10 @@ struct MipLevel {
     const Vec4f& at(int x, int y) const { return texels[size_t(y) * width + x]; }
 };
 
-enum class TextureFilter {
-    kNearest,
-    kLinear,
-    kNearestMipmapNearest,
-    kLinearMipmapNearest,
-    kNearestMipmapLinear,
-    kLinearMipmapLinear,
-};
-enum class TextureWrap { kRepeat, kClampToEdge, kClamp, kMirroredRepeat };
+// The wrap modes and filters are the scene's (scene/scene.h), so that a scene texture's sampler
+// reaches the rasterizer unchanged; the wrap itself is scene::wrap_texel, shared with trace/.
+using scene::TextureFilter;
+using scene::TextureWrap;
 
 struct MipTexture {
     std::vector<MipLevel> levels;  // [0] = the full image; one level when not mip-mapped
@@ -47,6 +42,7 @@ struct MipTexture {
 // Level 0 is the texture; each further level halves each dimension (floor, at least 1) and each
 // texel is the mean of the 2×2 (or 2×1, 1×2 at a size-1 side) texels it covers; an odd size drops
 // its last row/column from the average (a box filter, not GL's exact but unspecified choice).
+// The filters and wrap modes are the texture's sampler.
 MipTexture build_mip_texture(const scene::Texture& texture, bool mipmapped);
 
 // GL_LINEAR with GL_REPEAT on one level.

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "candela/scene/texture_filter.h"
+
 namespace candela::raster {
 namespace {
 
@@ -27,6 +31,39 @@ TEST(RasterTexture, BilinearAtTexelCentresAndBetween) {
     EXPECT_FLOAT_EQ(sample_bilinear(t.levels[0], {1.25f, -0.75f}).x, 2);
     // A quarter of the way from the bottom-left centre to the bottom-right centre.
     EXPECT_FLOAT_EQ(sample_bilinear(t.levels[0], {0.375f, 0.25f}).x, 2.25f);
+}
+
+// One wrap function (scene::wrap_texel) behind both lookups: the rasterizer's level 0, built from
+// a scene texture with its sampler, reads the texels the ray tracers' scene::texture_lookup reads,
+// under every wrap mode on each axis and both magnification filters (the two blend in different
+// orders, so linear agrees to rounding).
+TEST(RasterTexture, SamplerWrapAndFilterAgreeWithTheSceneLookup) {
+    std::vector<float> rows;
+    for (int k = 0; k < 15; ++k) rows.push_back(float((k * 7) % 15));
+    const scene::Texture base = grey_texture(5, 3, rows);
+    using W = scene::TextureWrap;
+    const W modes[] = {W::kRepeat, W::kClampToEdge, W::kMirroredRepeat};
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> coord(-2.5f, 2.5f);
+    for (W ws : modes)
+        for (W wt : modes)
+            for (TextureFilter f : {TextureFilter::kNearest, TextureFilter::kLinear}) {
+                scene::Texture t = base;
+                t.sampler.wrap_s = ws;
+                t.sampler.wrap_t = wt;
+                t.sampler.mag_filter = f;
+                const MipTexture mip = build_mip_texture(t, false);
+                EXPECT_EQ(mip.wrap_s, ws);
+                EXPECT_EQ(mip.wrap_t, wt);
+                EXPECT_EQ(mip.mag_filter, f);
+                for (int k = 0; k < 300; ++k) {
+                    const Vec2f uv{coord(rng), coord(rng)};
+                    const float want = scene::texture_lookup(t, uv).x;
+                    const float got = sample_texture(mip, uv, -1).x;  // λ ≤ 0: magnification
+                    ASSERT_NEAR(got, want, f == TextureFilter::kLinear ? 1e-4f : 0.0f)
+                        << uv.x << "," << uv.y << " modes " << int(ws) << int(wt);
+                }
+            }
 }
 
 TEST(RasterTexture, BoxFilteredPyramid) {

@@ -52,12 +52,51 @@ struct Light {
     int shape = -1;
 };
 
+// How a texture lookup treats texcoords outside [0, 1] (GL 2.1 §3.8.7, glTF 2.0 samplers), per
+// axis: s along u, t along v. kClamp (GL_CLAMP, the border colour) is the GL façade's only.
+enum class TextureWrap { kRepeat, kClampToEdge, kClamp, kMirroredRepeat };
+// GL 2.1 §3.8.8: the six minification filters; magnification takes kNearest or kLinear.
+enum class TextureFilter {
+    kNearest,
+    kLinear,
+    kNearestMipmapNearest,
+    kLinearMipmapNearest,
+    kNearestMipmapLinear,
+    kLinearMipmapLinear,
+};
+
+// A texture's sampler state (glTF 2.0 §5.26 "Sampler", GL's texture parameters). The defaults
+// are the scene renderers' (GL_REPEAT; trilinear minification, bilinear magnification). The ray
+// tracers have no footprint to minify over: they sample the full-resolution image with the
+// magnification filter (scene/texture_filter.h).
+struct TextureSampler {
+    TextureWrap wrap_s = TextureWrap::kRepeat, wrap_t = TextureWrap::kRepeat;
+    TextureFilter min_filter = TextureFilter::kLinearMipmapLinear;
+    TextureFilter mag_filter = TextureFilter::kLinear;
+    bool operator==(const TextureSampler&) const = default;
+};
+
 // Linear RGB(A) texture, row 0 at the top of the image; texcoord (0,0) is the bottom-left corner
 // as in OpenGL, so v is flipped on lookup.
 struct Texture {
     std::string path;
     int width = 0, height = 0;
     std::vector<float> rgba;  // width·height·4, linear
+    TextureSampler sampler;
+};
+
+// An affine map of texcoords applied before a texture lookup (glTF KHR_texture_transform), in
+// Candela's texcoords (origin at the bottom-left): uv' = (a·u + b·v + c, d·u + e·v + f). Applied
+// per vertex by the rasterizer (affine maps commute with the barycentric interpolation) and per
+// hit by the ray tracers. The identity leaves texcoords untouched, bit for bit.
+struct UvTransform {
+    float a = 1, b = 0, c = 0;
+    float d = 0, e = 1, f = 0;
+    bool identity() const { return a == 1 && b == 0 && c == 0 && d == 0 && e == 1 && f == 0; }
+    Vec2f apply(Vec2f uv) const {
+        if (identity()) return uv;
+        return {a * uv.x + b * uv.y + c, d * uv.x + e * uv.y + f};
+    }
 };
 
 // A procedural checkerboard in texture space: `scale` squares per unit of u and of v, colour a on
@@ -99,6 +138,7 @@ struct Material {
     Vec3f kd{0.8f, 0.8f, 0.8f};
     Vec3f ks{0, 0, 0};
     Vec3f ke{0, 0, 0};
+    bool emission_two_sided = false;  // emit from the back face too (docs/scene-format.md)
     float shininess = 0;         // Phong exponent, [0, 128] as in OpenGL
     float alpha = 1;             // opacity (MTL d)
     Vec3f kr{0, 0, 0};           // mirror reflection
@@ -107,6 +147,9 @@ struct Material {
     int illum = 2;               // MTL illumination model, kept for the ray tracers
     bool two_sided = false;      // light the back face with `back` (or this material) and -n
     int back = -1;               // material used for back faces under two-sided lighting
+    // Back faces invisible (glTF doubleSided false): the rasterizer culls them and every ray
+    // tracer's rays pass through them (accel::make_intersector's culling), shadow rays included.
+    bool cull_back_faces = false;
     int diffuse_texture = -1;    // modulates kd (and ka, as GL_MODULATE does the lit colour)
     // A procedural checkerboard replacing the diffuse texture. The ray tracers evaluate it exactly;
     // the loader also bakes it into `diffuse_texture` so the rasterizer shows it too.
@@ -134,6 +177,10 @@ struct Material {
     int normal_texture = -1;             // tangent-space normal map (linear, [0,1] → [-1,1])
     float normal_scale = 1;
     int emissive_texture = -1;           // modulates ke
+    int transmission_texture = -1;       // glTF: R modulates transmission (linear)
+    // The texcoord transform of each texture reference above (glTF KHR_texture_transform).
+    UvTransform diffuse_uv, base_color_uv, metallic_roughness_uv, normal_uv, emissive_uv,
+        transmission_uv;
 };
 
 // Indexed triangle mesh in object space. normals/uvs are empty or one per position.

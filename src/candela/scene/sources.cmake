@@ -4,4 +4,5 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/mesh_ops.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/tessellate_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/mesh_ops_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/mesh_ops_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/texture_filter_test.cpp)

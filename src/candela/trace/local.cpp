@@ -67,19 +67,20 @@ Vec3f local_unshadowed(const LocalShading& ls, const SurfacePoint& sp) {
 
 Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv) {
     if (texture < 0 || texture >= int(scene.textures.size())) return Vec3f(1);
-    return scene::bilinear_repeat(scene.textures[size_t(texture)], uv);
+    return scene::texture_lookup(scene.textures[size_t(texture)], uv);
 }
 
 Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {
     if (!m) return Vec3f(1);
-    if (m->has_checker) return scene::checker_color(m->checker, uv);
-    return texture_lookup(scene, m->diffuse_texture, uv);
+    const Vec2f st = m->diffuse_uv.apply(uv);
+    if (m->has_checker) return scene::checker_color(m->checker, st);
+    return texture_lookup(scene, m->diffuse_texture, st);
 }
 
 Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv) {
     if (!m) return Vec3f(0);
     if (m->emissive_texture < 0) return m->ke;
-    return m->ke * texture_lookup(scene, m->emissive_texture, uv);
+    return m->ke * texture_lookup(scene, m->emissive_texture, m->emissive_uv.apply(uv));
 }
 
 Vec3f apply_fog(const scene::Fog& fog, Vec3f rgb, float eye_distance) {

@@ -105,13 +105,14 @@ inline bool textured(const scene::Material* m) {
     return m && (m->has_checker || m->diffuse_texture >= 0);
 }
 
-// The diffuse texture or checkerboard colour at uv (1 where the material has none), and the local
-// colour clamped and modulated by it.
+// The diffuse texture or checkerboard colour at uv (1 where the material has none; uv through the
+// material's diffuse_uv first), and the local colour clamped and modulated by it.
 Vec3f texture_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
-// Bilinear, repeating lookup of scene.textures[texture] at uv (1 for no texture):
-// scene::bilinear_repeat (scene/texture_filter.h).
+// The lookup of scene.textures[texture] at uv under its sampler (1 for no texture):
+// scene::texture_lookup (scene/texture_filter.h). The caller applies the reference's UvTransform.
 Vec3f texture_lookup(const scene::Scene& scene, int texture, Vec2f uv);
-// The emitted radiance at uv: ke, modulated by the emissive texture (glTF) where there is one.
+// The emitted radiance at uv: ke, modulated by the emissive texture (glTF, through emissive_uv)
+// where there is one.
 Vec3f emission_color(const scene::Scene& scene, const scene::Material* m, Vec2f uv);
 inline Vec3f finish_local(const scene::Scene& scene, const SurfacePoint& sp, Vec2f uv, Vec3f lit) {
     Vec3f c = clamp01(lit);

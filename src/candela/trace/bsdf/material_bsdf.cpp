@@ -27,7 +27,7 @@ PhongBxdf phong(Vec3f kd, Vec3f ks, float exponent, bool blinn) {
 }  // namespace
 
 Vec3f texture_rgb(const scene::Scene& scene, int index, Vec2f uv) {
-    return texture_lookup(scene, index, uv);  // trace/local.h: the one bilinear lookup
+    return texture_lookup(scene, index, uv);  // trace/local.h: the one scene-texture lookup
 }
 
 MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
@@ -49,7 +49,7 @@ MaterialBsdfs::MaterialBsdfs(const scene::Scene& scene) : scene_(scene) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         const scene::Material& m = scene.materials[i];
         if (m.has_checker || m.diffuse_texture >= 0 || m.base_color_texture >= 0 ||
-            m.metallic_roughness_texture >= 0)
+            m.metallic_roughness_texture >= 0 || m.transmission_texture >= 0)
             continue;
         uniform_[i] = build(&m, Vec2f{0, 0});
     }
@@ -114,7 +114,7 @@ Vec3f MaterialBsdfs::mapped_normal(const scene::Material* m, const accel::Hit& h
         b = cross(n, t);
         if (dot(b, hit.dpdv) < 0) b = -b;
     }
-    const Vec3f c = texture_rgb(scene_, m->normal_texture, hit.uv) * 2 - Vec3f(1);
+    const Vec3f c = texture_rgb(scene_, m->normal_texture, m->normal_uv.apply(hit.uv)) * 2 - Vec3f(1);
     const Vec3f mapped = t * (c.x * m->normal_scale) + b * (c.y * m->normal_scale) + n * c.z;
     if (!(dot(mapped, mapped) > 0)) return n;
     const Vec3f out = normalize(mapped);
@@ -169,15 +169,20 @@ Bsdf MaterialBsdfs::build(const scene::Material* m, Vec2f uv) const {
             break;
         }
         case scene::BsdfModel::kMetallicRoughness: {
-            const Vec3f base = m->base_color * texture_rgb(scene_, m->base_color_texture, uv);
+            const Vec3f base = m->base_color * texture_rgb(scene_, m->base_color_texture, m->base_color_uv.apply(uv));
             float metallic = m->metallic, roughness = m->roughness;
             if (m->metallic_roughness_texture >= 0) {
-                const Vec3f mr = texture_rgb(scene_, m->metallic_roughness_texture, uv);
+                const Vec3f mr = texture_rgb(scene_, m->metallic_roughness_texture,
+                                            m->metallic_roughness_uv.apply(uv));
                 roughness *= mr.y;
                 metallic *= mr.z;
             }
+            float transmission = m->transmission;
+            if (m->transmission_texture >= 0)
+                transmission *= texture_rgb(scene_, m->transmission_texture,
+                                            m->transmission_uv.apply(uv)).x;
             const float ior = m->ior == 1 ? 1.5f : m->ior;
-            b.model = MetallicRoughnessBxdf::make(base, metallic, roughness, m->transmission, ior);
+            b.model = MetallicRoughnessBxdf::make(base, metallic, roughness, transmission, ior);
             break;
         }
         case scene::BsdfModel::kMeasured: {

@@ -9,7 +9,9 @@
 //                    the default) with exponent `shininess` over kd/π
 //   else             Lambert, kd/π
 // kd is modulated by the diffuse texture or checkerboard; base_color by base_color_texture;
-// roughness and metallic by metallic_roughness_texture's G and B. Where kd + ks (or kd + kr)
+// roughness and metallic by metallic_roughness_texture's G and B; transmission by
+// transmission_texture's R — each looked up under its texture's sampler at the reference's
+// UvTransform of uv (glTF KHR_texture_transform). Where kd + ks (or kd + kr)
 // exceeds 1 in a channel both are scaled down by the same factor so that no surface reflects
 // more than it receives. Explicit models:
 //   lambert            kd
