@@ -983,7 +983,8 @@ TEST(Accel, BackFaceCullingInEveryStructure) {
             ASSERT_TRUE(acc->intersect_surface(down, &lazy));
             EXPECT_EQ(lazy.shape, 0);
             EXPECT_EQ(lazy.t, h.t);
-            // A feeler stopping between the squares sees nothing; one reaching past z = 0 is blocked.
+            // A feeler stopping between the squares sees nothing; one reaching past z = 0 is
+            // blocked.
             EXPECT_FALSE(acc->occluded(down, 0.9f * h.t)) << kind_name(kind);
             EXPECT_TRUE(acc->occluded(down, 1.1f * h.t)) << kind_name(kind);
             // From below: the square at z = 0 is seen from its back, but it is not culled.

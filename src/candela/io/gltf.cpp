@@ -647,10 +647,10 @@ private:
         m.metallic_roughness_texture =
             texture_ref(pbr.metallicRoughnessTexture, false, who, &m.metallic_roughness_uv);
         if (g.normalTexture.index >= 0) {
-            m.normal_texture = texture_ref(
-                g.normalTexture.index, g.normalTexture.texCoord,
-                extension(g.normalTexture.extensions, "KHR_texture_transform"), false, who,
-                &m.normal_uv);
+            m.normal_texture =
+                texture_ref(g.normalTexture.index, g.normalTexture.texCoord,
+                            extension(g.normalTexture.extensions, "KHR_texture_transform"), false,
+                            who, &m.normal_uv);
             m.normal_scale = float(g.normalTexture.scale);
         }
         float strength = 1;
@@ -662,15 +662,16 @@ private:
             m.transmission = std::clamp(float(number(*e, "transmissionFactor", 0.0)), 0.0f, 1.0f);
             // The texture's R channel multiplies the factor (linear data).
             if (e->Has("transmissionTexture"))
-                m.transmission_texture = texture_ref(e->Get("transmissionTexture"), false,
-                                                     who + " KHR_materials_transmission",
-                                                     &m.transmission_uv);
+                m.transmission_texture =
+                    texture_ref(e->Get("transmissionTexture"), false,
+                                who + " KHR_materials_transmission", &m.transmission_uv);
         }
         m.ior = 1.5f;  // KHR_materials_ior's default, the glTF dielectric's
         if (const tinygltf::Value* e = extension(g.extensions, "KHR_materials_ior"))
             m.ior = float(number(*e, "ior", 1.5));
         // glTF 2.0 §3.9.5: doubleSided false culls back faces (in every method); true lights
-        // back faces with the reversed normal, and an emissive double-sided surface emits from both.
+        // back faces with the reversed normal, and an emissive double-sided surface emits from
+        // both.
         m.two_sided = g.doubleSided;
         m.cull_back_faces = !g.doubleSided;
         m.emission_two_sided = g.doubleSided;

@@ -747,7 +747,7 @@ TEST_F(GltfTest, CliInfoAndPhongRenderOfBoxTextured) {
 json two_quads_gltf(bool both) {
     std::vector<float> pos = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0,
                               -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1};
-    std::vector<float> nrm = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1,
+    std::vector<float> nrm = {0, 0, 1,  0, 0, 1,  0, 0, 1,  0, 0, 1,
                               0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1};
     std::vector<float> uv = {0, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0};
     std::vector<uint8_t> idx = {0, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2};
@@ -776,10 +776,11 @@ json two_quads_gltf(bool both) {
     for (int m = 0; m < 2; ++m)
         meshes.push_back(
             {{"primitives",
-              json::array({{{"attributes",
-                             {{"POSITION", 4 * m}, {"NORMAL", 4 * m + 1}, {"TEXCOORD_0", 4 * m + 2}}},
-                            {"indices", 4 * m + 3},
-                            {"material", m}}})}});
+              json::array(
+                  {{{"attributes",
+                     {{"POSITION", 4 * m}, {"NORMAL", 4 * m + 1}, {"TEXCOORD_0", 4 * m + 2}}},
+                    {"indices", 4 * m + 3},
+                    {"material", m}}})}});
     json g = {{"asset", {{"version", "2.0"}}},
               {"scenes", json::array({{{"nodes", both ? json::array({0, 1}) : json::array({0})}}})},
               {"nodes", json::array({{{"mesh", 0}}, {{"mesh", 1}}})},
@@ -800,15 +801,15 @@ TEST_F(GltfTest, SamplersReachTheirTextures) {
     // A 4×2 image; texel (i, j) from the top-left has red 60·i + 10 and green 200·j.
     std::vector<uint8_t> px;
     for (int j = 0; j < 2; ++j)
-        for (int i = 0; i < 4; ++i) px.insert(px.end(), {uint8_t(60 * i + 10), uint8_t(200 * j), 0});
+        for (int i = 0; i < 4; ++i)
+            px.insert(px.end(), {uint8_t(60 * i + 10), uint8_t(200 * j), 0});
     write_png((dir_ / "tex.png").string(), 4, 2, px);
     json g = two_quads_gltf(true);
     g["images"] = json::array({{{"uri", "tex.png"}}});
-    g["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33648}, {"magFilter", 9728},
-                                  {"minFilter", 9984}},
-                                 {{"wrapS", 33648}, {"wrapT", 10497}, {"magFilter", 9729},
-                                  {"minFilter", 9729}},
-                                 json::object()});
+    g["samplers"] =
+        json::array({{{"wrapS", 33071}, {"wrapT", 33648}, {"magFilter", 9728}, {"minFilter", 9984}},
+                     {{"wrapS", 33648}, {"wrapT", 10497}, {"magFilter", 9729}, {"minFilter", 9729}},
+                     json::object()});
     g["textures"] = json::array({{{"source", 0}, {"sampler", 0}},
                                  {{"source", 0}, {"sampler", 1}},
                                  {{"source", 0}, {"sampler", 2}},
@@ -942,11 +943,10 @@ TEST_F(GltfTest, MaterialExtensionsAsTheirSpecsSay) {
                                  {"metallicFactor", 0.2},
                                  {"roughnessFactor", 0.5}};
     m["emissiveFactor"] = {0.5, 0.25, 1};
-    m["extensions"] = {
-        {"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}},
-        {"KHR_materials_ior", {{"ior", 1.33}}},
-        {"KHR_materials_transmission",
-         {{"transmissionFactor", 0.5}, {"transmissionTexture", {{"index", 0}}}}}};
+    m["extensions"] = {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}},
+                       {"KHR_materials_ior", {{"ior", 1.33}}},
+                       {"KHR_materials_transmission",
+                        {{"transmissionFactor", 0.5}, {"transmissionTexture", {{"index", 0}}}}}};
     warnings().clear();
     scene::Scene s = load_gltf(write("ext.gltf", g.dump()));
     const scene::Material& mat = s.materials[0];

@@ -43,7 +43,7 @@ struct PreparedShape {
     scene::Mesh owned;
     shading::GLMaterial material[2];       // [0] front, [1] back (= front unless two-sided)
     bool two_sided = false;
-    bool cull_back = false;                // the material's cull_back_faces (glTF doubleSided false)
+    bool cull_back = false;  // the material's cull_back_faces (glTF doubleSided false)
     int texture = -1;                      // index into PreparedScene::textures, −1 = none
     scene::UvTransform uv;                 // the material's diffuse_uv, applied per vertex
 };

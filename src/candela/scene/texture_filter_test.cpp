@@ -95,12 +95,13 @@ TEST(TextureLookup, AgreesWithGlCoordinateWrappingEverywhere) {
     for (W ws : modes)
         for (W wt : modes)
             for (bool linear : {false, true}) {
-                const Texture t = with(base, ws, wt, linear ? TextureFilter::kLinear
-                                                            : TextureFilter::kNearest);
+                const Texture t =
+                    with(base, ws, wt, linear ? TextureFilter::kLinear : TextureFilter::kNearest);
                 for (int k = 0; k < 400; ++k) {
                     const Vec2f uv{coord(rng), coord(rng)};
                     // The row axis of a scene texture runs down from the top: 1 − v.
-                    const GlAxis s = gl_axis(uv.x, 5, ws, linear), r = gl_axis(1 - uv.y, 3, wt, linear);
+                    const GlAxis s = gl_axis(uv.x, 5, ws, linear),
+                                 r = gl_axis(1 - uv.y, 3, wt, linear);
                     auto at = [](int i, int j) { return float(i + 10 * j); };
                     float want = at(s.i0, r.i0);
                     if (linear)

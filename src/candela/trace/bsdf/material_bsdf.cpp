@@ -114,7 +114,8 @@ Vec3f MaterialBsdfs::mapped_normal(const scene::Material* m, const accel::Hit& h
         b = cross(n, t);
         if (dot(b, hit.dpdv) < 0) b = -b;
     }
-    const Vec3f c = texture_rgb(scene_, m->normal_texture, m->normal_uv.apply(hit.uv)) * 2 - Vec3f(1);
+    const Vec3f c =
+        texture_rgb(scene_, m->normal_texture, m->normal_uv.apply(hit.uv)) * 2 - Vec3f(1);
     const Vec3f mapped = t * (c.x * m->normal_scale) + b * (c.y * m->normal_scale) + n * c.z;
     if (!(dot(mapped, mapped) > 0)) return n;
     const Vec3f out = normalize(mapped);
@@ -169,18 +170,19 @@ Bsdf MaterialBsdfs::build(const scene::Material* m, Vec2f uv) const {
             break;
         }
         case scene::BsdfModel::kMetallicRoughness: {
-            const Vec3f base = m->base_color * texture_rgb(scene_, m->base_color_texture, m->base_color_uv.apply(uv));
+            const Vec3f base = m->base_color * texture_rgb(scene_, m->base_color_texture,
+                                                           m->base_color_uv.apply(uv));
             float metallic = m->metallic, roughness = m->roughness;
             if (m->metallic_roughness_texture >= 0) {
                 const Vec3f mr = texture_rgb(scene_, m->metallic_roughness_texture,
-                                            m->metallic_roughness_uv.apply(uv));
+                                             m->metallic_roughness_uv.apply(uv));
                 roughness *= mr.y;
                 metallic *= mr.z;
             }
             float transmission = m->transmission;
             if (m->transmission_texture >= 0)
-                transmission *= texture_rgb(scene_, m->transmission_texture,
-                                            m->transmission_uv.apply(uv)).x;
+                transmission *=
+                    texture_rgb(scene_, m->transmission_texture, m->transmission_uv.apply(uv)).x;
             const float ior = m->ior == 1 ? 1.5f : m->ior;
             b.model = MetallicRoughnessBxdf::make(base, metallic, roughness, transmission, ior);
             break;
