@@ -999,6 +999,13 @@ TEST_F(GltfTest, SingleSidedBackFacesAreInvisibleInEveryMethod) {
     g["materials"][0]["pbrMetallicRoughness"] = {{"baseColorFactor", {0, 1, 0, 1}},
                                                  {"metallicFactor", 0}};
     g["materials"][0]["emissiveFactor"] = {0, 1, 0};
+    // A model with an emitter lights itself (no default light): a directional light of its own,
+    // travelling along −z onto the red quad's back, lights that back where it is two-sided.
+    g["extensions"]["KHR_lights_punctual"]["lights"] =
+        json::array({{{"type", "directional"}, {"intensity", 3}}});
+    g["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    g["scenes"][0]["nodes"].push_back(2);
+    g["extensionsUsed"] = json::array({"KHR_lights_punctual"});
     g["materials"][1]["pbrMetallicRoughness"] = {{"baseColorFactor", {1, 0, 0, 1}},
                                                  {"metallicFactor", 0}};
     for (bool double_sided : {false, true}) {
