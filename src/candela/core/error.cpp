@@ -2,6 +2,8 @@
 
 #include <atomic>
 
+#include "candela/core/excerpt.h"
+
 namespace candela {
 
 namespace {
@@ -16,6 +18,13 @@ std::string Error::format(const std::string& file, int line, int column, const s
     if (line > 0 && column > 0) s.append(":").append(std::to_string(column));
     if (!s.empty()) s.append(": ");
     return s.append(msg);
+}
+
+std::string excerpt(std::string_view text, size_t max_chars) {
+    if (text.size() <= max_chars) return std::string(text);
+    size_t n = max_chars > 3 ? max_chars - 3 : 0;
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;  // a lead byte
+    return std::string(text.substr(0, n)) + "... (" + std::to_string(text.size()) + " bytes)";
 }
 
 void set_warning_sink(WarningSink sink) { g_sink.store(sink); }

@@ -1,5 +1,7 @@
 #include "candela/io/gltf.h"
 
+// As in tiny_gltf_impl.cpp: tinygltf without its stb_image loader (images are decoded here).
+#define TINYGLTF_NO_STB_IMAGE
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -12,7 +14,9 @@
 #include <tuple>
 
 #include "candela/core/error.h"
-#include "candela/film/film.h"
+#include "candela/core/excerpt.h"
+#include "candela/io/files.h"
+#include "candela/io/image.h"
 #include "candela/io/load.h"
 #include "candela/scene/mesh_ops.h"
 
@@ -248,10 +252,43 @@ public:
 private:
     [[noreturn]] void fail(const std::string& what) const { throw Error(path_, 0, 0, what); }
 
+    // tinygltf's image callback, which decodes nothing. tinygltf calls it while it parses, before
+    // Candela has checked anything: for an image in a buffer view with the view's offset and
+    // length straight from the JSON, unchecked against the buffer (a crafted view would have
+    // stb_image read past the buffer's end). Those are left for texture(), which reads them
+    // once view_bytes has checked the view; the bytes of a data URI or an external file, which
+    // tinygltf read itself, are kept to be decoded, with the pixel budget, on first use.
+    static bool keep_encoded_image(tinygltf::Image* image, int index, std::string*, std::string*,
+                                   int, int, const unsigned char* bytes, int size, void* user) {
+        if (image->bufferView >= 0) return true;
+        auto& encoded = *static_cast<std::map<int, std::vector<unsigned char>>*>(user);
+        if (bytes && size > 0) encoded[index].assign(bytes, bytes + size);
+        return true;
+    }
+
+    // tinygltf's file reader, for the model, its buffers and its images: a folder or a device is
+    // refused by name (tinygltf's own reader takes a folder's size as 2^63 bytes and throws
+    // std::bad_alloc).
+    static bool read_whole_file(std::vector<unsigned char>* out, std::string* err,
+                                const std::string& path, void*) {
+        try {
+            *out = read_file_bytes(path, "file");
+            if (!out->empty()) return true;
+            if (err)
+                *err += "File is empty: " + excerpt(path, 255) + "\n";  // tinygltf reads byte 0
+            return false;
+        } catch (const Error& e) {
+            if (err) *err += e.what() + std::string("\n");
+            return false;
+        }
+    }
+
     void load() {
-        std::error_code ec;
-        if (!fs::is_regular_file(path_, ec)) fail("glTF file not found");
+        if (std::string p = file_problem(path_); !p.empty()) fail("glTF file " + p);
         tinygltf::TinyGLTF loader;
+        loader.SetImageLoader(&Importer::keep_encoded_image, &encoded_images_);
+        loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath,
+                               &Importer::read_whole_file, &tinygltf::WriteWholeFile, nullptr});
         std::string err, warnings;
         std::string ext = fs::path(path_).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -261,7 +298,8 @@ private:
         if (!ok) {
             std::string msg = one_line(err);
             if (!trim(warnings).empty()) msg += (msg.empty() ? "" : "; ") + one_line(warnings);
-            fail("cannot read glTF: " + (msg.empty() ? std::string("unknown error") : msg));
+            fail("cannot read glTF: " +
+                 (msg.empty() ? std::string("unknown error") : excerpt(msg, 400)));
         }
         warnings_ = one_line(warnings);
         // glTF 2.0 §3.12: a required extension the loader does not know makes the asset
@@ -271,11 +309,12 @@ private:
             "KHR_materials_ior", "KHR_texture_transform"};
         for (const std::string& e : model_.extensionsRequired)
             if (!supported.count(e))
-                fail("requires the extension " + e + ", which Candela does not support");
+                fail("requires the extension " + excerpt(e) + ", which Candela does not support");
         std::string ignored;
         for (const std::string& e : model_.extensionsUsed)
             if (!supported.count(e)) ignored += (ignored.empty() ? "" : ", ") + e;
-        if (!ignored.empty()) warn(path_ + ": extensions not supported, ignored: " + ignored);
+        if (!ignored.empty())
+            warn(path_ + ": extensions not supported, ignored: " + excerpt(ignored, 400));
     }
 
     // ---- accessors ------------------------------------------------------------------------
@@ -302,7 +341,7 @@ private:
             fail(vname + ": buffer " + std::to_string(v.buffer) + " does not exist");
         const std::vector<unsigned char>& buf = model_.buffers[size_t(v.buffer)].data;
         if (v.byteOffset > buf.size() || v.byteLength > buf.size() - v.byteOffset)
-            fail(vname + " (offset " + std::to_string(v.byteOffset) + ", length " +
+            fail(who + ": " + vname + " (offset " + std::to_string(v.byteOffset) + ", length " +
                  std::to_string(v.byteLength) + ") runs past the end of buffer " +
                  std::to_string(v.buffer) + " (" + std::to_string(buf.size()) + " bytes)");
         size_t s = v.byteStride ? v.byteStride : element;
@@ -447,45 +486,33 @@ private:
             label = (fs::path(path_).parent_path() / img.uri).lexically_normal().string();
         else
             label = path_ + "#images[" + std::to_string(im) + "]";
-        const std::string iname =
-            "image " + std::to_string(im) + (external ? " (\"" + img.uri + "\")" : std::string());
-        if (img.image.empty() || img.width <= 0 || img.height <= 0)
-            fail(iname + " could not be read" +
-                 (warnings_.empty() ? std::string() : ": " + warnings_));
-        const int nc = img.component;
-        const int bytes = img.bits == 16 ? 2 : 1;
-        if (nc < 1 || nc > 4 || (img.bits != 8 && img.bits != 16) ||
-            img.image.size() != size_t(img.width) * size_t(img.height) * size_t(nc) * size_t(bytes))
-            fail(iname + " has an unsupported pixel layout");
+        const std::string iname = "image " + std::to_string(im) +
+                                  (external ? " (\"" + excerpt(img.uri) + "\")" : std::string());
+        // The encoded bytes: a buffer view's once checked against its buffer, or what tinygltf
+        // read from a data URI or a file.
+        const unsigned char* bytes = nullptr;
+        size_t size = 0;
+        if (img.bufferView >= 0) {
+            size_t stride;
+            bytes = view_bytes(img.bufferView, 0, 0, 1, &stride, who + ": " + iname);
+            size = model_.bufferViews[size_t(img.bufferView)].byteLength;
+        } else if (auto it = encoded_images_.find(im); it != encoded_images_.end()) {
+            bytes = it->second.data();
+            size = it->second.size();
+        } else if (std::string p = external ? file_problem(label) : ""; !p.empty()) {
+            fail(who + ": " + iname + ": file \"" + excerpt(label, 255) + "\" " + p);
+        } else {
+            fail(who + ": " + iname + " could not be read" +
+                 (warnings_.empty() ? std::string() : ": " + excerpt(warnings_, 400)));
+        }
         scene::Texture out;
+        try {
+            out = decode_image(bytes, size, label, !srgb);
+        } catch (const Error& e) {
+            fail(who + ": " + iname + ": " + e.message());
+        }
         out.sampler = sampler;
         out.path = srgb ? label : label + " (linear)";
-        out.width = img.width;
-        out.height = img.height;
-        const size_t count = size_t(img.width) * size_t(img.height);
-        out.rgba.resize(count * 4);
-        // Colour channels through a table for 8-bit images (as io/image.cpp does), directly for
-        // 16-bit ones; alpha is linear in glTF.
-        float lut[256];
-        for (int i = 0; i < 256; ++i) lut[i] = srgb ? film::srgb_decode(i / 255.0f) : i / 255.0f;
-        auto channel = [&](size_t i, int c, bool colour) {
-            size_t at = (i * size_t(nc) + size_t(c)) * size_t(bytes);
-            if (bytes == 1) return colour ? lut[img.image[at]] : img.image[at] / 255.0f;
-            uint16_t u;
-            std::memcpy(&u, &img.image[at], 2);
-            float v = u / 65535.0f;
-            return colour && srgb ? film::srgb_decode(v) : v;
-        };
-        for (size_t i = 0; i < count; ++i) {
-            float* px = &out.rgba[i * 4];
-            if (nc <= 2) {
-                px[0] = px[1] = px[2] = channel(i, 0, true);
-                px[3] = nc == 2 ? channel(i, 1, false) : 1.0f;
-            } else {
-                for (int c = 0; c < 3; ++c) px[c] = channel(i, c, true);
-                px[3] = nc == 4 ? channel(i, 3, false) : 1.0f;
-            }
-        }
         int index = int(scene_.textures.size());
         scene_.textures.push_back(std::move(out));
         texture_cache_[key] = index;
@@ -991,7 +1018,7 @@ private:
             }
         } else {
             fail("KHR_lights_punctual light " + std::to_string(index) + " has unknown type \"" +
-                 g.type + "\"");
+                 excerpt(g.type) + "\"");
         }
         if (g.range > 0) ++ranged_lights_;
         return l;
@@ -1009,6 +1036,7 @@ private:
     Mat4 world_;
     int override_;
     tinygltf::Model model_;
+    std::map<int, std::vector<unsigned char>> encoded_images_;  // by image index (not views)
     std::string warnings_;
     GltfImport result_;
     using TextureKey = std::tuple<int, bool, int>;  // image, sRGB, sampler_key

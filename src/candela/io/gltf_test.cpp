@@ -577,6 +577,104 @@ TEST_F(GltfTest, BrokenBuffersAndAccessorsAreErrors) {
     expect_error(write("garbage.gltf", "{ this is not json"), "cannot read glTF");
 }
 
+// A .glb with its JSON chunk edited by `edit` and its BIN chunk by `edit_bin` (the chunk's data,
+// which holds buffer 0), rebuilt with the chunk and file lengths the format asks for.
+std::string patched_glb(const std::string& bytes, const std::function<void(json&)>& edit,
+                        const std::function<void(std::string&)>& edit_bin = {}) {
+    uint32_t json_len;
+    std::memcpy(&json_len, bytes.data() + 12, 4);
+    json doc = json::parse(bytes.substr(20, json_len));
+    edit(doc);
+    std::string text = doc.dump();
+    while (text.size() % 4) text += ' ';
+    std::string rest = bytes.substr(20 + json_len);  // the BIN chunk: length, type, data
+    if (edit_bin) {
+        std::string data = rest.substr(8);
+        edit_bin(data);
+        rest = rest.substr(0, 8) + data;
+    }
+    auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    const uint32_t total = uint32_t(12 + 8 + text.size() + rest.size());
+    return std::string("glTF", 4) + u32(2) + u32(total) + u32(uint32_t(text.size())) +
+           u32(0x4E4F534A) + text + rest;
+}
+
+// The audit's crash: BoxTextured.glb with the image's buffer view moved 2^30 bytes into a buffer
+// of 5176. tinygltf handed that view's bytes, unchecked, to stb_image (a read far out of bounds,
+// a segfault); images are now decoded only after Candela has checked the view against its buffer.
+// So are the other ways to point an image at the wrong bytes: a view too long, a view over vertex
+// data, a PNG header claiming more pixels than the limit.
+TEST_F(GltfTest, ImageBufferViewsAreCheckedBeforeDecoding) {
+    REQUIRE_MODEL(path, "BoxTextured/glTF-Binary/BoxTextured.glb");
+    const std::string bytes = read_bytes(path);
+    const json g = gltf_json(path);
+    ASSERT_EQ(g["images"][0]["bufferView"], 3);
+    const size_t png_at = g["bufferViews"][3]["byteOffset"];
+    // Sanity: the rebuilt file, unchanged, loads with its texture.
+    EXPECT_EQ(load_gltf(write("same.glb", patched_glb(bytes, [](json&) {}))).textures.size(), 1u);
+
+    expect_error(
+        write("far.glb",
+              patched_glb(bytes,
+                          [](json& j) { j["bufferViews"][3]["byteOffset"] = uint64_t(1) << 30; })),
+        "buffer view 3 (offset 1073741824, length 4333) runs past the end of buffer 0 "
+        "(5176 bytes)");
+    expect_error(write("long.glb", patched_glb(bytes,
+                                               [](json& j) {
+                                                   j["bufferViews"][3]["byteLength"] =
+                                                       (uint64_t(1) << 31) - 1;
+                                               })),
+                 "buffer view 3 (offset 840, length 2147483647) runs past the end of buffer 0");
+    expect_error(write("vertices.glb", patched_glb(bytes,
+                                                   [](json& j) {
+                                                       j["bufferViews"][3]["byteOffset"] = 0;
+                                                       j["bufferViews"][3]["byteLength"] = 576;
+                                                   })),
+                 "image 0: cannot read image");
+    expect_error(
+        write("noview.glb", patched_glb(bytes, [](json& j) { j["images"][0]["bufferView"] = 99; })),
+        "cannot read glTF");
+    // IHDR's width and height (big-endian, at bytes 16 and 20 of the PNG): 17000 × 17000, more
+    // pixels than the limit; and its colour type RGB (stb_image itself refuses a paletted PNG of
+    // more than 2^28 pixels, an RGB one of more than 2^30 / 3).
+    expect_error(write("huge.glb", patched_glb(
+                                       bytes, [](json&) {},
+                                       [&](std::string& bin) {
+                                           const char big[4] = {0, 0, 0x42, 0x68};
+                                           bin.replace(png_at + 16, 4, big, 4);
+                                           bin.replace(png_at + 20, 4, big, 4);
+                                           bin[png_at + 25] = 2;  // RGB, not paletted
+                                       })),
+                 "image 0: image of 17000 x 17000 pixels");
+}
+
+// Buffers and images that are folders or devices are refused by name: tinygltf's own file
+// reader took a folder for 2^63 bytes (std::bad_alloc).
+TEST_F(GltfTest, BuffersAndImagesThatAreNotRegularFiles) {
+    REQUIRE_MODEL(path, "BoxTextured/glTF/BoxTextured.gltf");
+    const fs::path dir = fs::path(path).parent_path();
+    fs::copy_file(dir / "BoxTextured0.bin", dir_ / "BoxTextured0.bin");
+    fs::create_directories(dir_ / "folder");
+    const json g = gltf_json(path);
+    json image_dir = g, buffer_dir = g;
+    image_dir["images"][0]["uri"] = "folder";
+    buffer_dir["buffers"][0]["uri"] = "folder";
+    expect_error(write("image_dir.gltf", image_dir.dump()),
+                 "image 0 (\"folder\"): file \"" + (dir_ / "folder").string() +
+                     "\" is not a regular file (a directory)");
+    expect_error(write("buffer_dir.gltf", buffer_dir.dump()),
+                 "is not a regular file (a directory)");
+    if (fs::exists("/dev/zero")) {
+        json image_dev = g;
+        image_dev["images"][0]["uri"] = "/dev/zero";
+        expect_error(write("image_dev.gltf", image_dev.dump()),
+                     "is not a regular file (a character device)");
+    }
+    expect_error(dir_.string() + "/folder.glb", "glTF file not found");
+    fs::create_directories(dir_ / "model.glb");
+    expect_error((dir_ / "model.glb").string(), "glTF file is not a regular file (a directory)");
+}
+
 TEST_F(GltfTest, IndexPastTheVertexCountIsAnError) {
     std::string p = triangle_gltf("tri.gltf", {0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 5});
     expect_error(p, "index 5 at position 2");

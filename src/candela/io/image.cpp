@@ -6,18 +6,28 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStdIO.h>
 #include <ImfThreading.h>
+#include <ImfVersion.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
 #include <algorithm>
-#include <span>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <span>
 
 #include "candela/core/error.h"
+#include "candela/core/excerpt.h"
 #include "candela/core/parallel.h"
+#include "candela/io/files.h"
+#include "candela/io/rgbe.h"
 
 namespace candela::io {
 
@@ -87,8 +97,13 @@ void write_exr(const std::string& path, const film::Film& film) {
     }
 }
 
+namespace {
+void check_exr_size(const std::string& path);
+}  // namespace
+
 std::map<std::string, std::vector<float>> read_exr_channels(const std::string& path, int* width,
                                                             int* height) {
+    check_exr_size(path);
     std::map<std::string, std::vector<float>> out;
     try {
         Imf::InputFile file(path.c_str());
@@ -124,16 +139,144 @@ void write_image(const std::string& path, const film::Film& film, float exposure
     }
 }
 
-scene::Texture read_texture(const std::string& path, bool linear) {
+namespace {
+
+constexpr uint64_t kDefaultMaxImagePixels = uint64_t(1) << 28;
+
+// 0: not set, the environment's (or the default) applies.
+std::atomic<uint64_t> g_max_image_pixels{0};
+
+uint64_t environment_max_image_pixels() {
+    static const uint64_t value = [] {
+        const char* env = std::getenv("CANDELA_MAX_IMAGE_PIXELS");
+        if (!env || !*env) return kDefaultMaxImagePixels;
+        char* end = nullptr;
+        errno = 0;
+        const unsigned long long v = std::strtoull(env, &end, 10);
+        if (errno != 0 || *end != '\0' || v == 0 || env[0] == '-') {
+            warn("CANDELA_MAX_IMAGE_PIXELS=" + excerpt(env) +
+                 " is not a positive integer; the limit stays " +
+                 std::to_string(kDefaultMaxImagePixels) + " pixels");
+            return kDefaultMaxImagePixels;
+        }
+        return uint64_t(v);
+    }();
+    return value;
+}
+
+// The EXR's data window from its header alone, read before OpenEXR allocates anything for the
+// pixels (its line offset table alone is 8 bytes per block of rows).
+Imath::Box2i exr_data_window(const std::string& path) {
+    Imf::StdIFStream is(path.c_str());
+    char magic_version[8];
+    is.read(magic_version, 8);
+    if (!Imf::isImfMagic(magic_version))
+        throw Error(path, 0, 0, "cannot read EXR: not an EXR file");
+    int version;
+    std::memcpy(&version, magic_version + 4, 4);  // little-endian, as the file stores it
+    Imf::Header header;
+    header.readFrom(is, version);
+    return header.dataWindow();
+}
+
+void check_exr_size(const std::string& path) {
+    if (std::string p = file_problem(path); !p.empty())
+        throw Error(path, 0, 0, "cannot read EXR: file " + p);
+    Imath::Box2i dw;
+    try {
+        dw = exr_data_window(path);
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(path, 0, 0, std::string("cannot read EXR: ") + e.what());
+    }
+    check_image_size(path, int64_t(dw.max.x) - dw.min.x + 1, int64_t(dw.max.y) - dw.min.y + 1);
+}
+
+}  // namespace
+
+uint64_t max_image_pixels() {
+    const uint64_t v = g_max_image_pixels.load(std::memory_order_relaxed);
+    return v > 0 ? v : environment_max_image_pixels();
+}
+
+void set_max_image_pixels(uint64_t pixels) {
+    g_max_image_pixels.store(pixels, std::memory_order_relaxed);
+}
+
+void check_image_size(const std::string& label, int64_t width, int64_t height) {
+    const std::string size = std::to_string(width) + " x " + std::to_string(height);
+    if (width < 1 || height < 1) throw Error(label, 0, 0, "image of " + size + " pixels is empty");
+    const uint64_t limit = max_image_pixels();
+    const uint64_t n = uint64_t(width) * uint64_t(height);  // each below 2^31: no overflow
+    if (n > limit) {
+        char gib[32];
+        std::snprintf(gib, sizeof gib, "%.1f", double(n) * 16 / double(uint64_t(1) << 30));
+        throw Error(label, 0, 0,
+                    "image of " + size + " pixels (" + std::to_string(n) + " pixels, " + gib +
+                        " GiB as a float RGBA texture) is larger than the limit of " +
+                        std::to_string(limit) +
+                        " pixels; the environment variable CANDELA_MAX_IMAGE_PIXELS sets it");
+    }
+}
+
+scene::Texture decode_image(const unsigned char* data, size_t size, const std::string& label,
+                            bool linear) {
     scene::Texture t;
-    t.path = path;
-    std::string ext = extension(path);
-    if (ext == "exr") {
+    t.path = label;
+    if (is_rgbe(data, size)) {  // never stb_image's Radiance reader (CVE-2021-42715)
+        const RgbeHeader header = read_rgbe_header(data, size, label);
+        check_image_size(label, header.width, header.height);
+        t.width = header.width;
+        t.height = header.height;
+        t.rgba.resize(size_t(t.width) * size_t(t.height) * 4);
+        decode_rgbe(data, size, label, header, t.rgba.data());
+        return t;
+    }
+    if (size > size_t(std::numeric_limits<int>::max()))
+        throw Error(label, 0, 0, "cannot read image: the file is larger than 2 GiB");
+    const int n = int(size);
+    int w = 0, h = 0, comp = 0;
+    if (!stbi_info_from_memory(data, n, &w, &h, &comp))
+        throw Error(label, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    check_image_size(label, w, h);
+    if (stbi_is_16_bit_from_memory(data, n)) {
+        if (stbi_us* px = stbi_load_16_from_memory(data, n, &t.width, &t.height, &comp, 4)) {
+            const size_t count = size_t(t.width) * size_t(t.height);
+            t.rgba.resize(count * 4);
+            for (size_t i = 0; i < count * 4; ++i) {
+                const float v = px[i] / 65535.0f;
+                t.rgba[i] = linear || i % 4 == 3 ? v : film::srgb_decode(v);
+            }
+            stbi_image_free(px);
+            return t;
+        }
+    }
+    unsigned char* px = stbi_load_from_memory(data, n, &t.width, &t.height, &comp, 4);
+    if (!px) throw Error(label, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    const size_t count = size_t(t.width) * size_t(t.height);
+    t.rgba.resize(count * 4);
+    float lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = linear ? i / 255.0f : film::srgb_decode(i / 255.0f);
+    for (size_t i = 0; i < count; ++i) {
+        for (int c = 0; c < 3; ++c) t.rgba[i * 4 + c] = lut[px[i * 4 + c]];
+        t.rgba[i * 4 + 3] = px[i * 4 + 3] / 255.0f;
+    }
+    stbi_image_free(px);
+    return t;
+}
+
+scene::Texture read_texture(const std::string& path, bool linear) {
+    if (extension(path) == "exr") {
+        check_exr_size(path);
+        scene::Texture t;
+        t.path = path;
         try {
             Imf::InputFile file(path.c_str());
             Imath::Box2i dw = file.header().dataWindow();
             t.width = dw.max.x - dw.min.x + 1;
             t.height = dw.max.y - dw.min.y + 1;
+            check_image_size(path, t.width, t.height);
             t.rgba.assign(size_t(t.width) * t.height * 4, 1.0f);
             Imf::FrameBuffer fb;
             char* base = reinterpret_cast<char*>(t.rgba.data()) -
@@ -144,39 +287,25 @@ scene::Texture read_texture(const std::string& path, bool linear) {
                                                4 * sizeof(float) * t.width, 1, 1, c == 3 ? 1.0 : 0.0));
             file.setFrameBuffer(fb);
             file.readPixels(dw.min.y, dw.max.y);
+        } catch (const Error&) {
+            throw;
         } catch (const std::exception& e) {
-            throw Error(path + ": cannot read EXR: " + e.what());
+            throw Error(path, 0, 0, std::string("cannot read EXR: ") + e.what());
         }
         return t;
     }
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw Error(path + ": cannot open image file");
-    int n = 0;
-    if (stbi_is_hdr(path.c_str())) {
-        float* data = stbi_loadf(path.c_str(), &t.width, &t.height, &n, 4);
-        if (!data) throw Error(path + ": cannot read image: " + stbi_failure_reason());
-        t.rgba.assign(data, data + size_t(t.width) * t.height * 4);
-        stbi_image_free(data);
-        return t;
-    }
-    unsigned char* data = stbi_load(path.c_str(), &t.width, &t.height, &n, 4);
-    if (!data) throw Error(path + ": cannot read image: " + stbi_failure_reason());
-    size_t count = size_t(t.width) * t.height;
-    t.rgba.resize(count * 4);
-    float lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = linear ? i / 255.0f : film::srgb_decode(i / 255.0f);
-    for (size_t i = 0; i < count; ++i) {
-        for (int c = 0; c < 3; ++c) t.rgba[i * 4 + c] = lut[data[i * 4 + c]];
-        t.rgba[i * 4 + 3] = data[i * 4 + 3] / 255.0f;
-    }
-    stbi_image_free(data);
-    return t;
+    const std::vector<unsigned char> bytes = read_file_bytes(path, "image file");
+    return decode_image(bytes.data(), bytes.size(), path, linear);
 }
 
 std::vector<uint8_t> read_png8(const std::string& path, int* w, int* h) {
+    const std::vector<unsigned char> bytes = read_file_bytes(path, "image file");
+    if (is_rgbe(bytes.data(), bytes.size()) ||
+        bytes.size() > size_t(std::numeric_limits<int>::max()))
+        throw Error(path, 0, 0, "cannot read image: not an 8-bit image");
     int n = 0;
-    unsigned char* data = stbi_load(path.c_str(), w, h, &n, 3);
-    if (!data) throw Error(path + ": cannot read image: " + stbi_failure_reason());
+    unsigned char* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), w, h, &n, 3);
+    if (!data) throw Error(path, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
     std::vector<uint8_t> out(data, data + size_t(*w) * *h * 3);
     stbi_image_free(data);
     return out;

@@ -1,6 +1,11 @@
-// Image files: PNG (8-bit sRGB) and OpenEXR (linear float32 RGB), and texture reading (PNG/JPG/
-// HDR via stb_image, EXR via OpenEXR). Writers refuse nothing silently: a failure throws
-// candela::Error naming the path.
+// Image files: PNG (8-bit sRGB) and OpenEXR (linear float32 RGB), and texture reading (PNG, JPEG,
+// TGA, BMP, GIF, PSD, PIC, PNM via stb_image; Radiance HDR via io/rgbe.h; EXR via OpenEXR).
+// Writers refuse nothing silently: a failure throws candela::Error naming the path.
+//
+// Readers check the image's size from its header before decoding a pixel: an image of more than
+// max_image_pixels() pixels is an error naming the file and its size, so that a 25-byte header
+// claiming 65535 × 65535 pixels costs nothing (a texture is stored as float RGBA, 16 bytes a
+// pixel, plus a third more for its mip-maps).
 #pragma once
 
 #include <cstdint>
@@ -28,8 +33,24 @@ std::map<std::string, std::vector<float>> read_exr_channels(const std::string& p
 void write_image(const std::string& path, const film::Film& film, float exposure = 1,
                  film::ToneMap tm = film::ToneMap::kClamp);
 
+// The most pixels (width × height) an image read as a texture may have: 2^28 (16384 × 16384,
+// 4 GiB as float RGBA) unless the environment variable CANDELA_MAX_IMAGE_PIXELS, read once,
+// gives another positive integer, or set_max_image_pixels another value (0: back to that).
+uint64_t max_image_pixels();
+void set_max_image_pixels(uint64_t pixels);
+
+// Throws candela::Error(label, ...) naming the size unless 1 ≤ width, height and
+// width·height ≤ max_image_pixels().
+void check_image_size(const std::string& label, int64_t width, int64_t height);
+
+// Decodes an image held in memory (any format read_texture reads but EXR) into linear RGBA, as
+// read_texture does; 16-bit PNGs keep their 16 bits. `label` names it in errors.
+scene::Texture decode_image(const unsigned char* data, size_t size, const std::string& label,
+                            bool linear = false);
+
 // Reads an image into linear RGBA. 8-bit formats are sRGB-decoded unless `linear` is set;
-// HDR and EXR are linear already.
+// HDR and EXR are linear already. A path that is not a regular file, an image larger than
+// max_image_pixels() or a file that does not decode throws candela::Error naming the path.
 scene::Texture read_texture(const std::string& path, bool linear = false);
 
 // For tests: reads an 8-bit PNG back exactly (RGB).

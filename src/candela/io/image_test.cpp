@@ -4,9 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
-
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,8 @@
 
 namespace candela::io {
 namespace {
+
+namespace fs = std::filesystem;
 
 class Image : public candela::testing::FileFixture {};
 
@@ -141,6 +144,86 @@ TEST_F(Image, BadHdrAndExrAreErrors) {
     EXPECT_THROW(read_texture(exr), Error);
     EXPECT_THROW(read_exr_channels(exr), Error);
     EXPECT_THROW(read_texture((dir_ / "missing.hdr").string()), Error);
+}
+
+// The message of the candela::Error read_texture(path) throws ("" if none).
+std::string texture_error(const std::string& path) {
+    try {
+        read_texture(path);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// A TGA header (18 bytes) of the given type, size and depth.
+std::string tga_header(int type, int w, int h, int bpp) {
+    std::string b(18, '\0');
+    b[2] = char(type);
+    b[12] = char(w & 255), b[13] = char(w >> 8);
+    b[14] = char(h & 255), b[15] = char(h >> 8);
+    b[16] = char(bpp);
+    return b;
+}
+
+// The audit's two TGAs: 25 bytes that asked for one 6.3 GB allocation, 34 bytes (run-length
+// encoded) that took 5.8 GB and 24 s and then rendered. Both are refused from the header, naming
+// the file and the size, before a pixel is decoded.
+TEST_F(Image, ImagesLargerThanThePixelLimitAreRefusedFromTheHeader) {
+    const std::string flat =
+        write("flat.tga", tga_header(2, 20000, 19700, 24) + std::string(7, '\x7f'));
+    ASSERT_EQ(fs::file_size(flat), 25u);
+    std::string rle_data;
+    for (int i = 0; i < 4; ++i) rle_data += std::string("\xff\x10\x20\x30", 4);  // 4 runs of 128
+    const std::string rle = write("rle.tga", tga_header(10, 19000, 19000, 24) + rle_data);
+    ASSERT_EQ(fs::file_size(rle), 34u);
+    const auto start = std::chrono::steady_clock::now();
+    for (const auto& [path, size] : {std::pair{flat, std::string("20000 x 19700")},
+                                     std::pair{rle, std::string("19000 x 19000")}}) {
+        const std::string e = texture_error(path);
+        EXPECT_NE(e.find(path + ": image of " + size + " pixels"), std::string::npos) << e;
+        EXPECT_NE(e.find("larger than the limit of " + std::to_string(max_image_pixels())),
+                  std::string::npos)
+            << e;
+        EXPECT_NE(e.find("CANDELA_MAX_IMAGE_PIXELS"), std::string::npos) << e;
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+}
+
+// The limit is settable (and CANDELA_MAX_IMAGE_PIXELS sets it for a whole run); it applies to
+// every reader: stb_image's formats, Radiance HDR and EXR.
+TEST_F(Image, ThePixelLimitIsSettableAndCoversEveryFormat) {
+    film::Film f(20, 10, Vec3f(0.25f));
+    const std::string png = (dir_ / "a.png").string(), exr = (dir_ / "a.exr").string();
+    write_image(png, f);
+    write_image(exr, f);
+    std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 10 +X 20\n";
+    for (int i = 0; i < 200; ++i) hdr += std::string("\x80\x80\x80\x80", 4);
+    const std::string hdr_path = write("a.hdr", hdr);
+    for (const std::string& p : {png, exr, hdr_path}) EXPECT_EQ(texture_error(p), "") << p;
+    set_max_image_pixels(199);
+    for (const std::string& p : {png, exr, hdr_path})
+        EXPECT_NE(texture_error(p).find("image of 20 x 10 pixels (200 pixels"), std::string::npos)
+            << texture_error(p);
+    EXPECT_THROW(read_exr_channels(exr), Error);
+    set_max_image_pixels(200);
+    for (const std::string& p : {png, exr, hdr_path}) EXPECT_EQ(texture_error(p), "") << p;
+    set_max_image_pixels(0);  // back to the default
+    EXPECT_GE(max_image_pixels(), 200u);
+}
+
+// A folder or a device is "not a regular file", not "not found", and is never read.
+TEST_F(Image, FoldersAndDevicesAreNotRegularFiles) {
+    EXPECT_NE(texture_error(dir_.string()).find("image file is not a regular file (a directory)"),
+              std::string::npos)
+        << texture_error(dir_.string());
+    if (fs::exists("/dev/zero")) {
+        EXPECT_NE(texture_error("/dev/zero").find("is not a regular file (a character device)"),
+                  std::string::npos)
+            << texture_error("/dev/zero");
+    }
+    EXPECT_NE(texture_error((dir_ / "absent.png").string()).find("image file not found"),
+              std::string::npos);
 }
 
 }  // namespace

@@ -4,12 +4,12 @@
 #include "candela/io/json_positions.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "candela/core/error.h"
+#include "candela/core/excerpt.h"
 
 namespace candela::io {
 
@@ -28,8 +28,6 @@ public:
     }
 
     std::unordered_map<std::string, PositionIndex::Pos> index;
-    size_t overflow_offset = kNpos;
-    std::string overflow_path;
 
 private:
     void skip_ws() {
@@ -65,18 +63,23 @@ private:
         } else if (c == '"') {
             skip_string();
         } else {
-            scalar(path, c);
+            scalar();
         }
     }
-    void scalar(const std::string& path, char c) {
-        size_t start = i_;
+    void scalar() {
         while (i_ < text_.size() && !std::strchr(",]} \t\r\n", text_[i_])) ++i_;
-        if (overflow_offset == kNpos && (c == '-' || (c >= '0' && c <= '9'))) {
-            std::string num = text_.substr(start, i_ - start);
-            if (!std::isfinite(std::strtod(num.c_str(), nullptr))) {
-                overflow_offset = start;
-                overflow_path = path;
-            }
+    }
+    // The key whose opening quote is at k (the text is valid JSON: nlohmann has parsed it, so a
+    // key without escapes is its bytes as they are).
+    std::string decode_key(size_t k) const {
+        const std::string_view raw = std::string_view(text_).substr(k + 1, i_ - k - 2);
+        if (raw.find('\\') == std::string_view::npos) return std::string(raw);
+        try {
+            return nlohmann::json::parse(text_.substr(k, i_ - k)).get<std::string>();
+        } catch (const nlohmann::json::exception&) {
+            int line, col;
+            lines_.locate(k, &line, &col);
+            throw Error(file_, line, col, "malformed key");
         }
     }
     void object(const std::string& path) {
@@ -89,15 +92,14 @@ private:
         while (i_ < text_.size()) {
             skip_ws();
             size_t k = skip_string();
-            std::string key =
-                nlohmann::json::parse(text_.substr(k, i_ - k)).get<std::string>();
+            std::string key = decode_key(k);
             std::string child = path.empty() ? key : path + "." + key;
             auto [it, inserted] = index.try_emplace(child);
             if (!inserted && it->second.key != kNpos) {
                 int line, col;
                 lines_.locate(k, &line, &col);
                 throw Error(file_, line, col,
-                            "duplicate key \"" + key + "\"" +
+                            "duplicate key \"" + excerpt(key) + "\"" +
                                 (path.empty() ? std::string(" at the top level") : " in " + path));
             }
             it->second.key = k;
@@ -156,15 +158,6 @@ PositionIndex::PositionIndex(const std::string& text, const std::string& file,
     Scanner scanner(text, file, lines);
     scanner.run();
     index_ = std::move(scanner.index);
-    overflow_offset_ = scanner.overflow_offset;
-    overflow_path_ = std::move(scanner.overflow_path);
-}
-
-bool PositionIndex::overflow(std::string* path, size_t* offset) const {
-    if (overflow_offset_ == kNpos) return false;
-    *path = overflow_path_;
-    *offset = overflow_offset_;
-    return true;
 }
 
 PositionIndex::Pos PositionIndex::find(const std::string& path) const {

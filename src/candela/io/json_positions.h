@@ -32,17 +32,13 @@ public:
     };
 
     // Scans `text` once, after nlohmann has validated it. Throws Error (in `file`, located by
-    // `lines`) on a duplicate key or on nesting deeper than 256 levels.
+    // `lines`) on a duplicate key or on nesting deeper than 256 levels, and nothing else.
     PositionIndex(const std::string& text, const std::string& file, const LineMap& lines);
-    // The first number in the text that overflows a double (nlohmann refuses those unlocated).
-    bool overflow(std::string* path, size_t* offset) const;
     // {npos, npos} for a path not in the text.
     Pos find(const std::string& path) const;
 
 private:
     std::unordered_map<std::string, Pos> index_;
-    size_t overflow_offset_ = std::string::npos;
-    std::string overflow_path_;
 };
 
 }  // namespace candela::io

@@ -13,6 +13,8 @@
 #include <unordered_map>
 
 #include "candela/core/error.h"
+#include "candela/core/excerpt.h"
+#include "candela/io/files.h"
 #include "candela/io/image.h"
 #include "candela/io/mtl_illum.h"
 #include "candela/scene/mesh_ops.h"
@@ -24,10 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Never throws (an unreadable or over-long path is simply not a file).
-bool is_file(const fs::path& p) {
-    std::error_code ec;
-    return fs::is_regular_file(p, ec);
-}
+bool is_file(const fs::path& p) { return file_problem(p.string()).empty(); }
 
 constexpr float kMaxShininess = 128;  // GL's limit for GL_SHININESS
 
@@ -84,15 +83,15 @@ void expect_numbers(const std::string& file, int line, const std::vector<Token>&
     size_t n = t.size() - 1;
     if (n < min_n) {
         throw Error(file, line, t[0].column,
-                    "\"" + std::string(t[0].text) + "\" needs " + std::to_string(min_n) +
-                        " number" + (min_n == 1 ? "" : "s") + ", got " + std::to_string(n));
+                    "\"" + excerpt(t[0].text) + "\" needs " + std::to_string(min_n) + " number" +
+                        (min_n == 1 ? "" : "s") + ", got " + std::to_string(n));
     }
     for (size_t i = 1; i < t.size() && i <= max_n; ++i) {
         double v;
         if (!parse_real(t[i].text, &v)) {
             throw Error(file, line, t[i].column,
-                        "malformed number \"" + std::string(t[i].text) + "\" in \"" +
-                            std::string(t[0].text) + "\"");
+                        "malformed number \"" + excerpt(t[i].text) + "\" in \"" +
+                            excerpt(t[0].text) + "\"");
         }
     }
 }
@@ -192,19 +191,19 @@ ObjScan scan_obj(const std::string& path, const std::vector<std::string>& lines)
                     int pcol = col + static_cast<int>(start);
                     if (part > 2)
                         throw Error(path, line, col,
-                                    "malformed face vertex \"" + std::string(s) + "\"");
+                                    "malformed face vertex \"" + excerpt(s) + "\"");
                     char kind = "vtn"[part];
                     if (piece.empty()) {
                         if (part == 0) {
                             throw Error(path, line, col,
-                                        "malformed face vertex \"" + std::string(s) + "\"");
+                                        "malformed face vertex \"" + excerpt(s) + "\"");
                         }
                     } else {
                         long idx;
                         if (!parse_int(piece, &idx) || idx == 0) {
                             throw Error(path, line, pcol,
                                         "malformed " + kind_name(kind) + " index \"" +
-                                            std::string(piece) + "\"");
+                                            excerpt(piece) + "\"");
                         }
                         long have = counts[slot(kind)];
                         if (idx < 0) {
@@ -229,8 +228,9 @@ ObjScan scan_obj(const std::string& path, const std::vector<std::string>& lines)
                     scan.mtl_paths.push_back(mp.string());
                 } else {
                     warn(Error::format(path, line, t[i].column,
-                                       "material library \"" + std::string(t[i].text) +
-                                           "\" not found; its materials fall back to the default"));
+                                       "material library \"" + excerpt(t[i].text) + "\" " +
+                                           file_problem(mp.string()) +
+                                           "; its materials fall back to the default"));
                 }
             }
         }
@@ -264,6 +264,7 @@ struct CornerKeyHash {
 }  // namespace
 
 ObjModel read_obj(const std::string& path) {
+    if (std::string p = file_problem(path); !p.empty()) throw Error(path, 0, 0, "OBJ file " + p);
     bool ok;
     std::vector<std::string> lines = read_lines(path, &ok);
     if (!ok) throw Error(path, 0, 0, "cannot open OBJ file");
@@ -311,8 +312,8 @@ ObjModel read_obj(const std::string& path) {
                 out.diffuse_texture = static_cast<int>(model.texture_paths.size());
                 model.texture_paths.push_back(tex.string());
             } else {
-                warn(path + ": texture \"" + m.diffuse_texname + "\" of material \"" + m.name +
-                     "\" not found; ignored");
+                warn(path + ": texture \"" + excerpt(m.diffuse_texname) + "\" of material \"" +
+                     excerpt(m.name) + "\" " + file_problem(tex.string()) + "; ignored");
             }
         }
         model.materials.push_back(out);
@@ -406,7 +407,8 @@ int add_texture(scene::Scene& scene, const std::string& path) {
     std::string norm = fs::path(path).lexically_normal().string();
     for (size_t i = 0; i < scene.textures.size(); ++i)
         if (scene.textures[i].path == norm) return static_cast<int>(i);
-    if (!is_file(norm)) throw Error(norm, 0, 0, "texture file not found");
+    if (std::string p = file_problem(norm); !p.empty())
+        throw Error(norm, 0, 0, "texture file " + p);
     scene::Texture t = read_texture(norm);
     t.path = norm;
     scene.textures.push_back(std::move(t));

@@ -16,7 +16,9 @@
 #include <sstream>
 
 #include "candela/core/error.h"
+#include "candela/core/excerpt.h"
 #include "candela/io/checker_bake.h"
+#include "candela/io/files.h"
 #include "candela/io/gltf.h"
 #include "candela/io/json_positions.h"
 #include "candela/io/merl.h"
@@ -34,10 +36,18 @@ using nlohmann::json;
 
 namespace {
 
-// Never throws (an unreadable or over-long path is simply not a file).
-bool is_file(const fs::path& p) {
-    std::error_code ec;
-    return fs::is_regular_file(p, ec);
+// A file path as messages quote it: whole up to a file name's longest (255 bytes), not a
+// hostile value's 200 MB.
+// (Built with append(): GCC 12 reports a false -Wrestrict for "x" + std::string, bug 105329.)
+std::string quoted_path(const std::string& p) {
+    return std::string("\"").append(excerpt(p, 255)).append("\"");
+}
+
+// What a loader's exception says, without the file name a candela::Error about `file` starts with.
+std::string error_text(const std::exception& e, const std::string& file) {
+    if (const auto* ce = dynamic_cast<const Error*>(&e); ce && ce->file() == file)
+        return ce->message();
+    return e.what();
 }
 
 constexpr int kMaxResolution = 32768;
@@ -80,6 +90,85 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& shape_kinds
     return kKinds;
 }
 
+// nlohmann's DOM builder behind a SAX handler that remembers, when the text is not valid, where
+// the error is and the key path of the value being read. json::parse's exceptions carry neither
+// for a number that overflows a double, and only a byte count for a syntax error; they are not
+// candela::Error, and the text they leave is no use to PositionIndex (which needs valid JSON).
+class LocatingSax {
+public:
+    using Dom = nlohmann::detail::json_sax_dom_parser<json>;
+    explicit LocatingSax(json& root) : dom_(root, /*allow_exceptions_=*/false) {}
+
+    bool null() { return done(dom_.null()); }
+    bool boolean(bool v) { return done(dom_.boolean(v)); }
+    bool number_integer(json::number_integer_t v) { return done(dom_.number_integer(v)); }
+    bool number_unsigned(json::number_unsigned_t v) { return done(dom_.number_unsigned(v)); }
+    bool number_float(json::number_float_t v, const std::string& s) {
+        return done(dom_.number_float(v, s));
+    }
+    bool string(std::string& v) { return done(dom_.string(v)); }
+    bool binary(json::binary_t& v) { return done(dom_.binary(v)); }
+    bool start_object(size_t n) {
+        frames_.push_back({false, 0, {}});
+        return dom_.start_object(n);
+    }
+    bool key(std::string& k) {
+        frames_.back().key = k;
+        return dom_.key(k);
+    }
+    bool end_object() {
+        frames_.pop_back();
+        return done(dom_.end_object());
+    }
+    bool start_array(size_t n) {
+        frames_.push_back({true, 0, {}});
+        return dom_.start_array(n);
+    }
+    bool end_array() {
+        frames_.pop_back();
+        return done(dom_.end_array());
+    }
+    template <class Exception>
+    bool parse_error(size_t position, const std::string& token, const Exception& ex) {
+        error_position = position;
+        error_token = token;
+        error_id = ex.id;
+        error_message = ex.what();
+        error_path = path();
+        return dom_.parse_error(position, token, ex);
+    }
+
+    // Set by parse_error: the characters read so far, the last token, nlohmann's exception id
+    // and message, and the key path of the value being read (as messages name it).
+    size_t error_position = 0;
+    std::string error_token, error_message, error_path;
+    int error_id = 0;
+
+private:
+    struct Frame {
+        bool array;
+        size_t index;     // of the element being read (arrays)
+        std::string key;  // of the member being read (objects)
+    };
+    bool done(bool ok) {  // after a whole value: the next element of an array
+        if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+        return ok;
+    }
+    std::string path() const {
+        std::string p;
+        for (const Frame& f : frames_) {
+            if (f.array)
+                p.append("[").append(std::to_string(f.index)).append("]");
+            else
+                p.append(p.empty() ? "" : ".").append(f.key);
+        }
+        return p;
+    }
+
+    Dom dom_;
+    std::vector<Frame> frames_;
+};
+
 // One scene text to a scene::Scene: typed accessors that check a value and fail with its
 // file:line:col, then one function per part of the format (render, materials, shapes, lights…).
 class SceneReader {
@@ -91,30 +180,7 @@ public:
     }
 
     scene::Scene read() {
-        try {
-            root_ = json::parse(text_);
-        } catch (const json::parse_error& e) {
-            // nlohmann reports the byte count read so far; the error is at the last byte read.
-            size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-            int line, col;
-            lines_.locate(offset, &line, &col);
-            std::string msg = e.what();
-            size_t colon =
-                msg.find(": ");  // drop "[json.exception.parse_error.101] parse error at ...: "
-            if (colon != kNpos) msg = msg.substr(colon + 2);
-            throw Error(file_, line, col, "JSON syntax error: " + msg);
-        } catch (const json::exception& e) {
-            // Syntactically valid but not representable: a number that overflows a double.
-            index_ = std::make_unique<PositionIndex>(text_, file_, lines_);
-            std::string path;
-            size_t offset;
-            if (index_->overflow(&path, &offset)) {
-                std::string num =
-                    text_.substr(offset, text_.find_first_of(",]} \t\r\n", offset) - offset);
-                fail_at(offset, path + " must be a finite number, got " + num + " (it overflows)");
-            }
-            fail_at(kNpos, e.what());
-        }
+        parse();
         index_ = std::make_unique<PositionIndex>(text_, file_, lines_);
         scene_.source_path = file_;
         read_root();
@@ -122,6 +188,41 @@ public:
     }
 
 private:
+    // The text into root_, or a candela::Error at the real line and column: nothing nlohmann
+    // throws reaches the caller.
+    void parse() {
+        LocatingSax sax(root_);
+        bool ok = false;
+        try {
+            ok = json::sax_parse(text_, &sax);
+        } catch (const json::exception& e) {  // nlohmann's own limits (excessive sizes)
+            throw Error(file_, 0, 0, "JSON: " + excerpt(e.what(), 200));
+        }
+        if (ok) return;
+        if (sax.error_id == 406) {
+            // A number that overflows a double: its token ends where the parser stopped.
+            const size_t n = sax.error_token.size();
+            const size_t start = sax.error_position >= n ? sax.error_position - n : 0;
+            const std::string& path = sax.error_path;
+            fail_at(start, (path.empty() ? std::string("the number") : path) +
+                               " must be a finite number, got " + excerpt(sax.error_token) +
+                               " (it overflows)");
+        }
+        // nlohmann counts the characters read; the error is at the last one.
+        const size_t offset = sax.error_position > 0 ? sax.error_position - 1 : 0;
+        std::string msg = sax.error_message;
+        // "[json.exception.parse_error.101] parse error at line 1, column 6: syntax error ..."
+        if (size_t colon = msg.find(": "); colon != kNpos) msg = msg.substr(colon + 2);
+        // "...; last read: '<token>'": the token may be a whole (unterminated) string.
+        const std::string last = "; last read: '";
+        if (size_t lr = msg.find(last); lr != kNpos) {
+            std::string token = msg.substr(lr + last.size());
+            if (!token.empty() && token.back() == '\'') token.pop_back();
+            msg = msg.substr(0, lr + last.size()) + excerpt(token) + "'";
+        }
+        fail_at(offset, "JSON syntax error: " + excerpt(msg, 300));
+    }
+
     // ---- positions and errors ----
     [[noreturn]] void fail_at(size_t offset, const std::string& msg) const {
         int line = 0, col = 0;
@@ -141,23 +242,47 @@ private:
         if (off != kNpos) lines_.locate(off, &line, &col);
         return Error::format(file_, line, col, "");
     }
-    // The value as the user wrote it, for messages (so 1e999 reads as 1e999, not inf).
+    // The value as the user wrote it, for messages (so 1e999 reads as 1e999, not inf), at most
+    // about 80 characters of it.
     std::string source(const std::string& path, const json& j) const {
-        size_t off = index_->find(path).value;
-        std::string s;
-        if (off != kNpos && !j.is_structured()) {
-            size_t end = off;
-            if (j.is_string()) {
-                s = j.dump();
-            } else {
-                while (end < text_.size() && !std::strchr(",]} \t\r\n", text_[end])) ++end;
-                s = text_.substr(off, end - off);
-            }
-        } else {
-            s = j.dump();
+        constexpr size_t kMax = 80;
+        const size_t off = index_->find(path).value;
+        if (j.is_string()) {
+            const std::string& str = j.get_ref<const std::string&>();
+            return str.size() > kMax ? "\"" + excerpt(str, kMax) + "\"" : j.dump();
         }
-        if (s.size() > 40) s = s.substr(0, 37) + "...";
-        return s;
+        if (off == kNpos)
+            return j.is_structured() ? std::string(j.is_array() ? "an array" : "an object")
+                                     : j.dump();
+        // The text from the value's first character to its end, or to kMax characters.
+        size_t end = off;
+        if (j.is_structured()) {
+            int depth = 0;
+            bool in_string = false;
+            for (; end < text_.size() && end - off <= kMax; ++end) {
+                const char c = text_[end];
+                if (in_string) {
+                    if (c == '\\') {
+                        ++end;  // an escaped character
+                    } else if (c == '"') {
+                        in_string = false;
+                    }
+                } else if (c == '"') {
+                    in_string = true;
+                } else if (c == '[' || c == '{') {
+                    ++depth;
+                } else if ((c == ']' || c == '}') && --depth == 0) {
+                    ++end;
+                    break;
+                }
+            }
+            end = std::min(end, text_.size());
+        } else {
+            while (end < text_.size() && end - off <= kMax &&
+                   !std::strchr(",]} \t\r\n", text_[end]))
+                ++end;
+        }
+        return excerpt(std::string_view(text_).substr(off, end - off), kMax);
     }
     static std::string name_of(const std::string& path) {
         return path.empty() ? "the scene" : path;
@@ -170,7 +295,7 @@ private:
         for (auto it = j.begin(); it != j.end(); ++it) {
             if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
             fail_key(member(path, it.key()),
-                     "unknown key \"" + it.key() + "\" in " +
+                     "unknown key \"" + excerpt(it.key()) + "\" in " +
                          (path.empty() ? std::string("the top level") : path) +
                          did_you_mean(it.key(), allowed));
         }
@@ -184,12 +309,18 @@ private:
         if (!v) fail(path, name_of(path) + " is missing the required key \"" + key + "\"");
         return *v;
     }
-    double number(const json& j, const std::string& path) const {
+    // Every number of the format is stored as a float: one finite as a double is not enough
+    // (a light of intensity 1e308 is +inf as a float, and so is every pixel it lights).
+    float number(const json& j, const std::string& path) const {
         if (!j.is_number()) fail(path, path + " must be a number, got " + source(path, j));
-        double v = j.get<double>();
+        const double v = j.get<double>();
         if (!std::isfinite(v))
             fail(path, path + " must be a finite number, got " + source(path, j) + " (overflows)");
-        return v;
+        if (!(std::fabs(v) <= double(std::numeric_limits<float>::max())))
+            fail(path, path +
+                           " must be a number of magnitude at most 3.4e38 (a 32-bit float), got " +
+                           source(path, j));
+        return static_cast<float>(v);
     }
     // A number in a range; `range` is the text shown to the user, e.g. "(0, 180)".
     float number_in(const json& j, const std::string& path, double lo, double hi, bool lo_open,
@@ -235,7 +366,7 @@ private:
                        const std::vector<std::string>& options) const {
         std::string s = string(j, path);
         if (std::find(options.begin(), options.end(), s) == options.end()) {
-            fail(path, path + " must be one of " + join(options) + ", got \"" + s + "\"" +
+            fail(path, path + " must be one of " + join(options) + ", got \"" + excerpt(s) + "\"" +
                            did_you_mean(s, options));
         }
         return s;
@@ -482,11 +613,13 @@ private:
         if (const json* v = get(j, "map")) {
             const std::string mp = member(path, "map");
             const std::string full = resolve(string(*v, mp));
-            if (!is_file(full)) fail(mp, mp + ": environment map \"" + full + "\" not found");
+            if (std::string problem = file_problem(full); !problem.empty())
+                fail(mp, mp + ": environment map " + quoted_path(full) + " " + problem);
             try {
                 e.texture = add_texture(scene_, full);
             } catch (const std::exception& ex) {
-                fail(mp, mp + ": cannot read environment map \"" + full + "\": " + ex.what());
+                fail(mp, mp + ": cannot read environment map " + quoted_path(full) + ": " +
+                             error_text(ex, full));
             }
         }
     }
@@ -517,8 +650,8 @@ private:
         scene::Material mat;
         mat.name = string(require(m, p, "name"), member(p, "name"));
         if (material_by_name_.count(mat.name)) {
-            fail(member(p, "name"), member(p, "name") + ": a material named \"" + mat.name +
-                                        "\" is already defined");
+            fail(member(p, "name"), member(p, "name") + ": a material named \"" +
+                                        excerpt(mat.name) + "\" is already defined");
         }
         if (const json* v = get(m, "ka")) mat.ka = color(*v, member(p, "ka"));
         if (const json* v = get(m, "kd")) mat.kd = color(*v, member(p, "kd"));
@@ -557,11 +690,13 @@ private:
     // A texture file named relative to the scene file, added to the scene; returns its index.
     int read_texture(const json& v, const std::string& tp) {
         std::string full = resolve(string(v, tp));
-        if (!is_file(full)) fail(tp, tp + ": texture file \"" + full + "\" not found");
+        if (std::string problem = file_problem(full); !problem.empty())
+            fail(tp, tp + ": texture file " + quoted_path(full) + " " + problem);
         try {
             return add_texture(scene_, full);
         } catch (const std::exception& e) {
-            fail(tp, tp + ": cannot read texture \"" + full + "\": " + e.what());
+            fail(tp,
+                 tp + ": cannot read texture " + quoted_path(full) + ": " + error_text(e, full));
         }
     }
 
@@ -648,7 +783,7 @@ private:
         const scene::ConductorPreset* preset = scene::conductor_preset(name);
         if (!preset) {
             const std::vector<std::string> names = {"gold", "copper", "silver", "aluminium"};
-            fail(cp, cp + " must be one of " + join(names) + ", got \"" + name + "\"" +
+            fail(cp, cp + " must be one of " + join(names) + ", got \"" + excerpt(name) + "\"" +
                          did_you_mean(name, names));
         }
         mat->eta = preset->eta;
@@ -660,7 +795,8 @@ private:
     // "measured".
     void read_measured(const json& m, const json& v, const std::string& mp, scene::Material* mat) {
         const std::string full = resolve(string(v, mp));
-        if (!is_file(full)) fail(mp, mp + ": measured BRDF file \"" + full + "\" not found");
+        if (std::string problem = file_problem(full); !problem.empty())
+            fail(mp, mp + ": measured BRDF file " + quoted_path(full) + " " + problem);
         mat->measured = full;
         mat->measured_brdf = -1;
         for (size_t t = 0; t < scene_.measured_brdfs.size(); ++t)
@@ -678,7 +814,7 @@ private:
         if (it == material_by_name_.end()) {
             std::vector<std::string> names;
             for (const auto& [n, i] : material_by_name_) names.push_back(n);
-            fail(path, path + ": no material named \"" + name + "\"" +
+            fail(path, path + ": no material named \"" + excerpt(name) + "\"" +
                            (names.empty() ? std::string(" (the scene defines no materials)")
                                           : did_you_mean(name, names)));
         }
@@ -734,6 +870,10 @@ private:
             }
             m = m * t;  // GL call order: the last op listed acts on the object first
         }
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c)
+                if (!std::isfinite(m(r, c)))
+                    fail(path, path + " overflows a 32-bit float (3.4e38) when composed");
         Mat4 inv;
         if (!invert(m, &inv)) fail(path, path + " is singular");
         return m;
@@ -795,7 +935,8 @@ private:
                          int material) {
         std::string fp = member(path, "file");
         std::string full = resolve(string(require(j, path, "file"), fp));
-        if (!is_file(full)) fail(fp, fp + ": glTF file \"" + full + "\" not found");
+        if (std::string problem = file_problem(full); !problem.empty())
+            fail(fp, fp + ": glTF file " + quoted_path(full) + " " + problem);
         add_gltf(scene_, full, s.world_from_object, material);
     }
 
@@ -914,7 +1055,8 @@ private:
         if (file) {
             std::string fp = member(path, "file");
             std::string full = resolve(string(*file, fp));
-            if (!is_file(full)) fail(fp, fp + ": patch file \"" + full + "\" not found");
+            if (std::string problem = file_problem(full); !problem.empty())
+                fail(fp, fp + ": patch file " + quoted_path(full) + " " + problem);
             s->points = read_newell_patches(full);
             return;
         }
@@ -1014,10 +1156,12 @@ private:
                          member(path, k) + " is only for inline meshes (with \"positions\")");
         std::string fp = member(path, "file");
         std::string full = resolve(string(file, fp));
-        if (!is_file(full)) fail(fp, fp + ": OBJ file \"" + full + "\" not found");
+        if (std::string problem = file_problem(full); !problem.empty())
+            fail(fp, fp + ": OBJ file " + quoted_path(full) + " " + problem);
         std::string ext = fs::path(full).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-        if (ext != ".obj") fail(fp, fp + ": only .obj meshes are supported, got \"" + full + "\"");
+        if (ext != ".obj")
+            fail(fp, fp + ": only .obj meshes are supported, got " + quoted_path(full));
         ObjModel model = read_obj(full);
         add_obj(scene_, model, s.world_from_object, material);
     }
@@ -1120,6 +1264,9 @@ private:
             Vec3f col = c ? color(*c, member(path, "color")) : Vec3f(1);
             float inten = in ? non_negative(*in, member(path, "intensity")) : 1.0f;
             l->diffuse = l->specular = col * inten;
+            if (!is_finite(l->diffuse))
+                fail(in ? member(path, "intensity") : member(path, "color"),
+                     path + ": color x intensity overflows a 32-bit float (3.4e38)");
         }
         if (const json* v = get(j, "diffuse")) l->diffuse = color(*v, member(path, "diffuse"));
         if (const json* v = get(j, "specular")) l->specular = color(*v, member(path, "specular"));
@@ -1239,11 +1386,8 @@ scene::Scene parse_scene_json(const std::string& text, const std::string& path,
 }
 
 scene::Scene read_scene_json(const std::string& path, const std::vector<std::string>& methods) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, 0, 0, "cannot open scene file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parse_scene_json(ss.str(), path, methods);
+    const std::vector<unsigned char> bytes = read_file_bytes(path, "scene file");
+    return parse_scene_json(std::string(bytes.begin(), bytes.end()), path, methods);
 }
 
 }  // namespace candela::io

@@ -1,21 +1,21 @@
 #include "candela/io/scene_json.h"
 
 #include <gtest/gtest.h>
+#include <stb/stb_image_write.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include "candela/app/methods.h"
 #include "candela/core/error.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
-#include "candela/app/methods.h"
 #include "support/file_fixture.h"
-
-#include <stb/stb_image_write.h>
 
 namespace candela::io {
 namespace {
@@ -189,6 +189,16 @@ TEST_F(SceneJson, NegativeColourCoefficient) {
                  "materials[0].ks must be a colour");
     expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"ka\": @[1, 2]}]}",
                  "materials[0].ka must be a colour");
+    // An array is quoted as written, and no more of the text after it.
+    try {
+        parse_scene_json(
+            "{\"version\": 1, \"materials\": [{\"name\": \"a\", \"ka\": [1, \"]\", [2], 3]}]}",
+            "s.json");
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        const std::string m = e.what(), tail = "got [1, \"]\", [2], 3]";
+        EXPECT_EQ(m.substr(m.size() - std::min(m.size(), tail.size())), tail) << m;
+    }
 }
 
 TEST_F(SceneJson, ShininessOutOfRange) {
@@ -952,6 +962,148 @@ TEST_F(SceneJson, CheckerMaterial) {
                  "unknown key \"size\" in materials[0].checker");
     expect_error("{\"version\": 1, \"materials\": [{\"name\": \"a\", \"gloss\": @-1}]}",
                  "materials[0].gloss must be a number in [0, 1e6]");
+}
+
+// ---- hostile input (the audit of issue 21) ----
+
+// Every JSON error is a candela::Error at the real line and column. {"a":1e400,} made nlohmann
+// throw an out_of_range; the reader then re-scanned the invalid text for the number's position,
+// and that threw a parse_error past every catch: std::terminate for a library caller.
+TEST_F(SceneJson, NumberOverflowInInvalidJsonIsAnErrorWithItsPosition) {
+    expect_error("{\"a\":@1e400,}", "a must be a finite number, got 1e400 (it overflows)");
+    expect_error("{\"version\": 1, \"camera\": {\"fov\": @1e400", "camera.fov must be a finite");
+    expect_error("[0, @-1e400]", "[1] must be a finite number, got -1e400");
+    expect_error("{\"a\": [[1], {\"b\": [2, @1e999]}]", "a[1].b[1] must be a finite number");
+    expect_error("{\"version\": 1,\n  \"a\": 1,@}", "JSON syntax error");
+    expect_error("{\"version\": 1, \"b\": \"unterminated@\n", "JSON syntax error");
+}
+
+TEST_F(SceneJson, NothingButCandelaErrorEscapes) {
+    const std::vector<std::string> hostile = {"{\"a\":1e400,}",
+                                              "{\"a\":1e400",
+                                              "[1e400,",
+                                              "{\"a\":-1e400}}",
+                                              "1e400",
+                                              "[",
+                                              "{",
+                                              "{\"a\"",
+                                              "{\"a\":",
+                                              "\"\\ud800\"",
+                                              "{\"a\":\"\\uDC00\"}",
+                                              std::string("\"\xff\""),
+                                              std::string("{\"\xc3\":1}"),
+                                              "{\"version\":1}garbage",
+                                              "",
+                                              " ",
+                                              "nul",
+                                              "[1,]",
+                                              "{,}",
+                                              std::string(300, '[') + std::string(300, ']'),
+                                              "{\"a\":1, \"a\":2}",
+                                              "{\"version\":1e400, \"version\":2,}",
+                                              std::string("{\"a\":\"\0\"}", 9)};
+    for (const std::string& text : hostile) {
+        try {
+            parse_scene_json(text, "hostile.json");
+            ADD_FAILURE() << "no error for " << text.substr(0, 60);
+        } catch (const Error& e) {
+            EXPECT_EQ(e.file(), "hostile.json") << e.what();
+            EXPECT_LT(std::string(e.what()).size(), 400u) << text.substr(0, 60);
+        }
+        // Anything else (nlohmann's exceptions, std::terminate) fails the test by itself.
+    }
+}
+
+// Numbers are range-checked as the float they are stored in, with the key path: a light of
+// intensity 1e308 rendered 2,013 of 4,096 pixels +Inf; a camera at z = 1e308 was refused as
+// "camera.up must not be parallel".
+TEST_F(SceneJson, NumbersMustFitAFloat) {
+    const std::string msg = " must be a number of magnitude at most 3.4e38 (a 32-bit float), got ";
+    expect_error("{\"version\": 1, \"lights\": [{\"type\": \"point\", \"intensity\": @1e308}]}",
+                 "lights[0].intensity" + msg + "1e308");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"sphere\", \"radius\": @1e308}]}",
+                 "shapes[0].radius" + msg + "1e308");
+    expect_error("{\"version\": 1, \"camera\": {\"position\": [0, 0, @1e308]}}",
+                 "camera.position[2]" + msg + "1e308");
+    expect_error("{\"version\": 1, \"camera\": {\"position\": [0, 0, @-3.5e38]}}",
+                 "camera.position[2]" + msg + "-3.5e38");
+    expect_error("{\"version\": 1, \"materials\": [{\"name\": \"m\", \"kd\": [0, @4e38, 0]}]}",
+                 "materials[0].kd[1]" + msg);
+    // Each factor a float, their product not.
+    expect_error(
+        "{\"version\": 1, \"lights\": [{\"type\": \"point\", \"color\": [3e38, 1, 1],\n"
+        "  \"intensity\": @10}]}",
+        "lights[0]: color x intensity overflows a 32-bit float");
+    expect_error(
+        "{\"version\": 1, \"shapes\": [{\"type\": \"sphere\",\n"
+        "  \"transform\": @[{\"scale\": 1e30}, {\"scale\": 1e30}]}]}",
+        "shapes[0].transform overflows a 32-bit float");
+    // The largest float itself is a number like any other.
+    EXPECT_NO_THROW(parse_scene_json(
+        "{\"version\": 1, \"lights\": [{\"type\": \"point\", \"intensity\": 3.4e38}]}", "ok.json"));
+}
+
+// A message quotes at most about 80 characters of a value: the audit's 200 MB value was echoed
+// in full (here 4 MB: what matters is the message's size, not the parse's).
+TEST_F(SceneJson, MessagesQuoteAtMostAbout80CharactersOfAValue) {
+    const std::string big(4 << 20, 'x');
+    const std::vector<std::string> cases = {
+        "{\"version\": 1, \"render\": {\"method\": \"" + big + "\"}}",
+        "{\"version\": 1, \"" + big + "\": 1}",
+        "{\"version\": 1, \"camera\": {\"fov\": \"" + big + "\"}}",
+        "{\"version\": 1, \"camera\": {\"fov\": [" + std::string(1 << 20, '1') + "]}}",
+        "{\"version\": 1, \"camera\": {\"fov\": 1" + std::string(1 << 20, '0') + "}}",
+        "{\"version\": 1, \"shapes\": [{\"type\": \"sphere\", \"material\": \"" + big + "\"}]}",
+        "{\"version\": 1, \"materials\": [{\"name\": \"" + big + "\"}, {\"name\": \"" + big +
+            "\"}]}",
+        "{\"version\": 1, \"materials\": [{\"name\": \"a\", \"diffuse_texture\": \"" + big +
+            "\"}]}",
+        "{\"version\": 1, \"camera\": \"" + big,  // unterminated: nlohmann's "last read" token
+        "{\"version\": 1, \"" + big + "\": 1, \"" + big + "\": 2}",  // duplicate key
+    };
+    for (const std::string& text : cases) {
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            parse_scene_json(text, "big.json", app::method_names());
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            EXPECT_LT(m.size(), 500u) << m.substr(0, 200);
+            EXPECT_NE(m.find("big.json:1:"), std::string::npos) << m.substr(0, 200);
+        }
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                  5.0)
+            << text.substr(0, 60);
+    }
+}
+
+// A texture (or environment map, or model) that is a folder or a device is "not a regular file"
+// — it was "not found" — and is never read.
+TEST_F(SceneJson, FoldersAndDevicesAreNotRegularFiles) {
+    fs::create_directories(dir_ / "folder.png");
+    expect_error(
+        "{\"version\": 1, \"materials\": [{\"name\": \"a\", \"diffuse_texture\": "
+        "@\"folder.png\"}]}",
+        "folder.png\" is not a regular file (a directory)");
+    expect_error("{\"version\": 1, \"environment\": {\"map\": @\"folder.png\"}}",
+                 "folder.png\" is not a regular file (a directory)");
+    expect_error("{\"version\": 1, \"shapes\": [{\"type\": \"mesh\", \"file\": @\"folder.png\"}]}",
+                 "OBJ file \"" + (dir_ / "folder.png").string() + "\" is not a regular file");
+    if (fs::exists("/dev/zero")) {
+        expect_error(
+            "{\"version\": 1, \"materials\": [{\"name\": \"a\", \"diffuse_texture\": "
+            "@\"/dev/zero\"}]}",
+            "texture file \"/dev/zero\" is not a regular file (a character device)");
+        expect_error("{\"version\": 1, \"environment\": {\"map\": @\"/dev/zero\"}}",
+                     "\"/dev/zero\" is not a regular file");
+    }
+    try {
+        read_scene_json(dir_.string());
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("scene file is not a regular file"), std::string::npos)
+            << e.what();
+    }
 }
 
 }  // namespace

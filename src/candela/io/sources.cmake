@@ -1,5 +1,7 @@
 list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/image.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/files.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/rgbe.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mtl_illum.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
@@ -20,4 +22,5 @@ list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)
 # Image files: EXR AOV channels, HDR/EXR texture errors.
 list(APPEND CANDELA_TEST_SOURCES
-  ${CMAKE_CURRENT_LIST_DIR}/image_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/image_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/rgbe_test.cpp)

@@ -38,6 +38,12 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& options) {
+    // Nothing is near a word longer than every option by more than the limit below, and the
+    // edit distance of a hostile 200 MB key would take minutes.
+    size_t longest = 0;
+    for (const std::string& o : options) longest = std::max(longest, o.size());
+    for (const auto& [alias, key] : synonyms()) longest = std::max(longest, alias.size());
+    if (word.size() > longest + 3) return "";
     std::string best, via;
     size_t best_d = std::string::npos;
     for (const std::string& o : options) {

@@ -1,5 +1,6 @@
 #include "candela/scene/mesh_ops.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -143,8 +144,16 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
         return;
     }
 
-    // Group corners by position value, not by index, so that seams in uvs or file normals do not
-    // break the smoothing.
+    // Smoothing groups. Corners are grouped by position value, not by index, so that seams in
+    // uvs or file normals do not break the smoothing. Below a crease angle of 180° the corners at
+    // a position form one group per fan of faces around it that are joined by smooth edges: two
+    // faces sharing an edge (by position) are joined at both of its ends when their normals
+    // differ by at most the crease angle. At 180° every corner at a position is in one group.
+    // Each group's normal is the weighted sum of its faces' normals, summed in corner order: the
+    // same bits whatever else the mesh holds, so that the corners of a group share one vertex.
+    // Work and memory are O(n log n) in the number of corners (one sort of the edges), however
+    // many faces meet at a vertex — a cone's tip, a fan, 40,000 copies of one triangle.
+    const size_t nc = nt * 3;
     std::vector<Vec3f> face_n(nt);
     std::vector<float> face_area2(nt);
     for (size_t t = 0; t < nt; ++t) {
@@ -152,34 +161,114 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
         face_area2[t] = length(c);
         face_n[t] = normalize(c);
     }
-    std::unordered_map<Vec3f, std::vector<uint32_t>, Vec3fHash> corners_at;  // corner = 3t + k
-    corners_at.reserve(mesh.positions.size());
-    for (size_t c = 0; c < nt * 3; ++c)
-        corners_at[mesh.positions[mesh.indices[c]]].push_back(static_cast<uint32_t>(c));
+    // One id per distinct position value, in order of first appearance.
+    std::vector<uint32_t> pid(mesh.positions.size());
+    {
+        std::unordered_map<Vec3f, uint32_t, Vec3fHash> ids;
+        ids.reserve(mesh.positions.size());
+        for (size_t v = 0; v < mesh.positions.size(); ++v)
+            pid[v] = ids.try_emplace(mesh.positions[v], uint32_t(ids.size())).first->second;
+    }
+    auto corner_pid = [&](size_t c) { return pid[mesh.indices[c]]; };
 
-    const float cos_crease =
-        crease_angle_deg >= 180 ? -2.0f : std::cos(radians(std::max(0.0f, crease_angle_deg)));
-    std::vector<Vec3f> corner_n(nt * 3);
-    for (const auto& [pos, corners] : corners_at) {
-        (void)pos;
-        for (uint32_t c : corners) {
-            const Vec3f nc = face_n[c / 3];
-            Vec3f sum{};
-            for (uint32_t o : corners) {
-                size_t f = o / 3;
-                if (dot(face_n[f], face_n[f]) == 0) continue;
-                // 1e-6 keeps coplanar faces together despite rounding in their normals.
-                if (cos_crease > -2.0f && dot(face_n[f], nc) < cos_crease - 1e-6f) continue;
-                float w = 1;
-                if (mode == NormalMode::kAreaWeighted) w = face_area2[f];
-                if (mode == NormalMode::kAngleWeighted) w = corner_angle(mesh, f, o % 3);
-                sum += face_n[f] * w;
+    // Union-find over corners; the root of a group is its first corner.
+    std::vector<uint32_t> parent(nc);
+    for (size_t c = 0; c < nc; ++c) parent[c] = uint32_t(c);
+    auto find = [&](uint32_t c) {
+        while (parent[c] != c) c = parent[c] = parent[parent[c]];
+        return c;
+    };
+    auto unite = [&](uint32_t a, uint32_t b) {
+        a = find(a), b = find(b);
+        if (a < b) parent[b] = a;
+        if (b < a) parent[a] = b;
+    };
+    auto has_normal = [&](size_t f) { return dot(face_n[f], face_n[f]) > 0; };
+    if (crease_angle_deg >= 180) {
+        std::vector<uint32_t> first(mesh.positions.size(), UINT32_MAX);
+        for (size_t c = 0; c < nc; ++c) {
+            uint32_t& f = first[corner_pid(c)];
+            if (f == UINT32_MAX) f = uint32_t(c);
+            unite(f, uint32_t(c));
+        }
+    } else {
+        const float cos_crease = std::cos(radians(std::max(0.0f, crease_angle_deg)));
+        // 1e-6 keeps coplanar faces together despite rounding in their normals.
+        auto smooth = [&](size_t f, size_t g) {
+            return has_normal(f) && has_normal(g) &&
+                   dot(face_n[f], face_n[g]) >= cos_crease - 1e-6f;
+        };
+        // Each edge of each face, by its ends' position ids (low, high), with the face's corners
+        // at those ends; sorted, the faces of one edge are adjacent.
+        struct EdgeUse {
+            uint64_t key;           // low id << 32 | high id
+            uint32_t at_lo, at_hi;  // the face's corners at the low and high end
+        };
+        std::vector<EdgeUse> edges;
+        edges.reserve(nc);
+        for (size_t t = 0; t < nt; ++t)
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t c0 = uint32_t(3 * t + k), c1 = uint32_t(3 * t + (k + 1) % 3);
+                const uint32_t a = corner_pid(c0), b = corner_pid(c1);
+                if (a == b) continue;  // a degenerate face's collapsed edge
+                edges.push_back(a < b ? EdgeUse{uint64_t(a) << 32 | b, c0, c1}
+                                      : EdgeUse{uint64_t(b) << 32 | a, c1, c0});
             }
-            Vec3f n = normalize(sum);
-            if (dot(n, n) == 0) n = dot(nc, nc) > 0 ? nc : Vec3f{0, 0, 1};
-            corner_n[c] = n;
+        std::sort(edges.begin(), edges.end(), [](const EdgeUse& x, const EdgeUse& y) {
+            return x.key != y.key ? x.key < y.key : x.at_lo < y.at_lo;
+        });
+        auto join = [&](const EdgeUse& x, const EdgeUse& y) {
+            if (!smooth(x.at_lo / 3, y.at_lo / 3)) return;
+            unite(x.at_lo, y.at_lo);
+            unite(x.at_hi, y.at_hi);
+        };
+        std::vector<std::pair<float, size_t>> around;  // (angle about the edge, edge use)
+        for (size_t i = 0; i < edges.size();) {
+            size_t j = i + 1;
+            while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+            if (j - i == 2) {
+                join(edges[i], edges[i + 1]);  // a manifold edge
+            } else if (j - i > 2) {
+                // A non-manifold edge: its faces' normals, all perpendicular to it, in order of
+                // their angle about it; neighbours in that order within the crease angle are
+                // joined, which joins every pair a chain of such steps connects.
+                const Vec3f lo = mesh.positions[mesh.indices[edges[i].at_lo]];
+                const Vec3f axis = normalize(mesh.positions[mesh.indices[edges[i].at_hi]] - lo);
+                const Vec3f u = normalize(std::fabs(axis.x) < 0.9f ? cross(axis, Vec3f(1, 0, 0))
+                                                                   : cross(axis, Vec3f(0, 1, 0)));
+                const Vec3f v = cross(axis, u);
+                around.clear();
+                for (size_t e = i; e < j; ++e) {
+                    const Vec3f n = face_n[edges[e].at_lo / 3];
+                    around.emplace_back(std::atan2(dot(n, v), dot(n, u)), e);
+                }
+                std::sort(around.begin(), around.end());
+                for (size_t e = 0; e + 1 < around.size(); ++e)
+                    join(edges[around[e].second], edges[around[e + 1].second]);
+                join(edges[around.back().second], edges[around.front().second]);
+            }
+            i = j;
         }
     }
+
+    // Each group's weighted normal, summed in corner order.
+    std::vector<Vec3f> group_sum(nc);
+    for (size_t c = 0; c < nc; ++c) {
+        const size_t f = c / 3;
+        if (!has_normal(f)) continue;
+        float w = 1;
+        if (mode == NormalMode::kAreaWeighted) w = face_area2[f];
+        if (mode == NormalMode::kAngleWeighted) w = corner_angle(mesh, f, int(c % 3));
+        group_sum[find(uint32_t(c))] += face_n[f] * w;
+    }
+    std::vector<Vec3f> corner_n(nc);
+    for (size_t c = 0; c < nc; ++c) {
+        const Vec3f nf = face_n[c / 3];
+        Vec3f n = normalize(group_sum[find(uint32_t(c))]);
+        if (dot(n, n) == 0) n = dot(nf, nf) > 0 ? nf : Vec3f{0, 0, 1};
+        corner_n[c] = n;
+    }
+    group_sum = {};
 
     // One output vertex per (input vertex, normal): vertices split only where creases demand.
     struct Key {

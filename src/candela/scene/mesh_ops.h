@@ -18,8 +18,11 @@ RepairReport repair_mesh(Mesh& mesh);
 
 // Fills mesh.normals according to `mode`. kFromFile keeps normals the mesh has and otherwise
 // behaves as kAngleWeighted. kFace gives each triangle its own vertices with the face normal.
-// The averaging modes (plain, area-weighted, angle-weighted — Thürmer & Wüthrich 1998) treat
-// faces meeting at a dihedral angle above `crease_angle_deg` as separate, splitting vertices.
+// The averaging modes (plain, area-weighted, angle-weighted — Thürmer & Wüthrich 1998) average,
+// at each position, the faces of each fan joined by smooth edges: two faces sharing an edge (by
+// position, so uv seams do not count) are joined unless their normals differ by more than
+// `crease_angle_deg`; a crease splits the vertices along it. At 180° every face at a position is
+// averaged, and no vertex is split. O(n log n) in the corners, deterministic.
 void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg);
 
 }  // namespace candela::scene

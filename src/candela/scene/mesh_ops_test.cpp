@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <set>
+#include <tuple>
 
 namespace candela::scene {
 namespace {
@@ -194,6 +198,128 @@ TEST(MeshOps, SmoothingWeldsSeamsByPosition) {
     compute_vertex_normals(m, NormalMode::kAverage, 180);
     EXPECT_NEAR(length(m.normals[1] - m.normals[3]), 0, 1e-6);
     EXPECT_GT(length(m.normals[0] - m.normals[1]), 1e-3f);
+}
+
+// ---- many faces at one vertex (issue 21: the normals took quadratic time) ----
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A fan of n triangles around an apex at height `h` above a unit circle (h = 0: a flat disk).
+Mesh fan(size_t n, float h) {
+    Mesh m;
+    m.positions.push_back({0, 0, h});
+    for (size_t i = 0; i < n; ++i) {
+        const float a = 2 * kPi * float(i) / float(n);
+        m.positions.push_back({std::cos(a), std::sin(a), 0});
+    }
+    for (size_t i = 0; i < n; ++i)
+        m.indices.insert(m.indices.end(), {0, uint32_t(1 + i), uint32_t(1 + (i + 1) % n)});
+    return m;
+}
+
+// The audit's file: 40,000 copies of one triangle took 72 s (every pair of the 120,000 corners at
+// its three positions compared). It takes milliseconds now, shared vertices or not.
+TEST(MeshOps, FortyThousandIdenticalFacesAreFast) {
+    for (bool shared : {true, false}) {
+        Mesh m;
+        for (uint32_t t = 0; t < 40000; ++t) {
+            if (!shared || t == 0) {
+                m.positions.insert(m.positions.end(), {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+            }
+            const uint32_t b = shared ? 0 : 3 * t;
+            m.indices.insert(m.indices.end(), {b, b + 1, b + 2});
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        compute_vertex_normals(m, NormalMode::kAngleWeighted, 60);
+        EXPECT_LT(seconds_since(t0), 5.0);  // ~0.01 s; loose for a loaded machine
+        EXPECT_EQ(m.triangle_count(), 40000u);
+        float worst = 0;
+        for (const Vec3f& n : m.normals) worst = std::max(worst, length(n - Vec3f{0, 0, 1}));
+        EXPECT_LT(worst, 1e-6f);
+        if (shared) {
+            EXPECT_EQ(m.positions.size(), 3u);  // one smoothing group a position
+        }
+    }
+}
+
+// A fan of 40,000 triangles: a flat disk, and a cone whose neighbouring faces differ by a
+// fraction of a degree — one smooth fan at the apex, whose normal is then the cone's axis.
+TEST(MeshOps, FortyThousandFaceFansAreFastAndSmooth) {
+    for (float h : {0.0f, 1.0f}) {
+        Mesh m = fan(40000, h);
+        const auto t0 = std::chrono::steady_clock::now();
+        compute_vertex_normals(m, NormalMode::kAngleWeighted, 60);
+        EXPECT_LT(seconds_since(t0), 5.0);
+        EXPECT_EQ(m.positions.size(), 40001u) << "h = " << h;  // nothing split
+        EXPECT_NEAR(m.normals[0].z, 1, 1e-5) << "h = " << h;
+        // The rim: each vertex between two faces, leaning outwards on the cone.
+        EXPECT_NEAR(length(m.normals[1]), 1, 1e-5);
+        if (h > 0) {
+            EXPECT_NEAR(m.normals[1].x, std::sqrt(0.5f), 1e-3);
+        }
+    }
+}
+
+// Creases still split a fan: folded along a line through its apex, the two halves meet at 90°
+// and each keeps its own normal at the apex below 90°, one shared normal above.
+TEST(MeshOps, CreaseSplitsAFoldedFanAtItsApex) {
+    Mesh m = fan(64, 0);  // rim points 0 and 32 lie on the x axis, the fold line
+    for (Vec3f& p : m.positions)
+        if (p.y < -1e-6f) p = {p.x, 0, -p.y};  // the lower half turned up into the plane y = 0
+    Mesh sharp = m, soft = m;
+    compute_vertex_normals(sharp, NormalMode::kAngleWeighted, 60);
+    compute_vertex_normals(soft, NormalMode::kAngleWeighted, 100);
+    auto normals_at_apex = [](const Mesh& mm) {
+        std::set<std::tuple<float, float, float>> out;
+        for (size_t i = 0; i < mm.positions.size(); ++i)
+            if (length(mm.positions[i]) == 0)
+                out.insert({mm.normals[i].x, mm.normals[i].y, mm.normals[i].z});
+        return out;
+    };
+    EXPECT_EQ(normals_at_apex(sharp).size(), 2u);
+    EXPECT_EQ(normals_at_apex(soft).size(), 1u);
+}
+
+// Faces sharing an edge by position only (more than two: a non-manifold "book") join where their
+// normals are within the crease angle of a neighbour in order about the edge; and a sheet with
+// both windings (a face and its reverse) keeps the two sides apart.
+TEST(MeshOps, NonManifoldEdgesAndBothWindings) {
+    Mesh book;
+    book.positions = {{0, 0, 0}, {0, 0, 1}};
+    for (float deg : {0.0f, 40.0f, 180.0f}) {
+        const float a = radians(deg);
+        book.positions.push_back({std::cos(a), std::sin(a), 0.5f});
+        book.indices.insert(book.indices.end(), {0, 1, uint32_t(book.positions.size() - 1)});
+    }
+    compute_vertex_normals(book, NormalMode::kAverage, 60);
+    std::set<std::tuple<float, float, float>> at_origin;
+    for (size_t c = 0; c < book.indices.size(); ++c)
+        if (length(book.positions[book.indices[c]]) == 0) {
+            const Vec3f n = book.normals[book.indices[c]];
+            at_origin.insert({n.x, n.y, n.z});
+        }
+    EXPECT_EQ(at_origin.size(), 2u);  // pages 0° and 40° together, the 180° page alone
+
+    Mesh sheet;
+    sheet.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    sheet.indices = {0, 1, 2, 0, 2, 1};
+    compute_vertex_normals(sheet, NormalMode::kAngleWeighted, 60);
+    EXPECT_EQ(sheet.positions.size(), 6u);
+    EXPECT_NEAR(sheet.normals[sheet.indices[0]].z, 1, 1e-6);
+    EXPECT_NEAR(sheet.normals[sheet.indices[3]].z, -1, 1e-6);
+}
+
+// The same mesh gives the same bits, and a vertex shared by a smooth fan gets one normal: every
+// corner of a group sums the same faces in the same order.
+TEST(MeshOps, NormalsAreDeterministic) {
+    Mesh a = fan(1000, 0.3f), b = fan(1000, 0.3f);
+    compute_vertex_normals(a, NormalMode::kAngleWeighted, 30);
+    compute_vertex_normals(b, NormalMode::kAngleWeighted, 30);
+    ASSERT_EQ(a.normals.size(), b.normals.size());
+    EXPECT_EQ(std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3f)), 0);
+    EXPECT_EQ(a.indices, b.indices);
 }
 
 }  // namespace
