@@ -161,13 +161,30 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
         face_area2[t] = length(c);
         face_n[t] = normalize(c);
     }
-    // One id per distinct position value, in order of first appearance.
+    // One id per distinct position value, in order of first appearance: a hash table with linear
+    // probing over the vertices (no allocation per entry); a non-finite position equals none.
     std::vector<uint32_t> pid(mesh.positions.size());
+    uint32_t npid = 0;
     {
-        std::unordered_map<Vec3f, uint32_t, Vec3fHash> ids;
-        ids.reserve(mesh.positions.size());
-        for (size_t v = 0; v < mesh.positions.size(); ++v)
-            pid[v] = ids.try_emplace(mesh.positions[v], uint32_t(ids.size())).first->second;
+        size_t cap = 16;
+        while (cap < 2 * mesh.positions.size()) cap <<= 1;
+        std::vector<uint32_t> slot(cap, UINT32_MAX);  // the first vertex at a position
+        for (size_t v = 0; v < mesh.positions.size(); ++v) {
+            const Vec3f p = mesh.positions[v];
+            if (!is_finite(p)) {
+                pid[v] = npid++;
+                continue;
+            }
+            size_t h = Vec3fHash{}(p) & (cap - 1);
+            while (slot[h] != UINT32_MAX && !(mesh.positions[slot[h]] == p))
+                h = (h + 1) & (cap - 1);
+            if (slot[h] == UINT32_MAX) {
+                slot[h] = uint32_t(v);
+                pid[v] = npid++;
+            } else {
+                pid[v] = pid[slot[h]];
+            }
+        }
     }
     auto corner_pid = [&](size_t c) { return pid[mesh.indices[c]]; };
 
@@ -199,24 +216,38 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
                    dot(face_n[f], face_n[g]) >= cos_crease - 1e-6f;
         };
         // Each edge of each face, by its ends' position ids (low, high), with the face's corners
-        // at those ends; sorted, the faces of one edge are adjacent.
+        // at those ends; bucketed by the low end (a counting sort) and each bucket sorted, the
+        // faces of one edge are adjacent.
         struct EdgeUse {
-            uint64_t key;           // low id << 32 | high id
+            uint32_t lo, hi;        // position ids, lo < hi
             uint32_t at_lo, at_hi;  // the face's corners at the low and high end
         };
-        std::vector<EdgeUse> edges;
-        edges.reserve(nc);
+        auto edge_use = [&](size_t t, int k, EdgeUse* e) {
+            const uint32_t c0 = uint32_t(3 * t + k), c1 = uint32_t(3 * t + (k + 1) % 3);
+            const uint32_t a = corner_pid(c0), b = corner_pid(c1);
+            if (a == b) return false;  // a degenerate face's collapsed edge
+            *e = a < b ? EdgeUse{a, b, c0, c1} : EdgeUse{b, a, c1, c0};
+            return true;
+        };
+        std::vector<uint32_t> bucket(size_t(npid) + 1, 0);
+        EdgeUse e;
         for (size_t t = 0; t < nt; ++t)
-            for (int k = 0; k < 3; ++k) {
-                const uint32_t c0 = uint32_t(3 * t + k), c1 = uint32_t(3 * t + (k + 1) % 3);
-                const uint32_t a = corner_pid(c0), b = corner_pid(c1);
-                if (a == b) continue;  // a degenerate face's collapsed edge
-                edges.push_back(a < b ? EdgeUse{uint64_t(a) << 32 | b, c0, c1}
-                                      : EdgeUse{uint64_t(b) << 32 | a, c1, c0});
-            }
-        std::sort(edges.begin(), edges.end(), [](const EdgeUse& x, const EdgeUse& y) {
-            return x.key != y.key ? x.key < y.key : x.at_lo < y.at_lo;
-        });
+            for (int k = 0; k < 3; ++k)
+                if (edge_use(t, k, &e)) ++bucket[e.lo + 1];
+        for (size_t i = 0; i < npid; ++i) bucket[i + 1] += bucket[i];
+        std::vector<EdgeUse> edges(bucket[npid]);
+        {
+            std::vector<uint32_t> fill(bucket.begin(), bucket.end() - 1);
+            for (size_t t = 0; t < nt; ++t)
+                for (int k = 0; k < 3; ++k)
+                    if (edge_use(t, k, &e)) edges[fill[e.lo]++] = e;
+        }
+        for (size_t i = 0; i < npid; ++i)
+            if (bucket[i + 1] - bucket[i] > 1)
+                std::sort(edges.begin() + bucket[i], edges.begin() + bucket[i + 1],
+                          [](const EdgeUse& x, const EdgeUse& y) {
+                              return x.hi != y.hi ? x.hi < y.hi : x.at_lo < y.at_lo;
+                          });
         auto join = [&](const EdgeUse& x, const EdgeUse& y) {
             if (!smooth(x.at_lo / 3, y.at_lo / 3)) return;
             unite(x.at_lo, y.at_lo);
@@ -225,13 +256,24 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
         std::vector<std::pair<float, size_t>> around;  // (angle about the edge, edge use)
         for (size_t i = 0; i < edges.size();) {
             size_t j = i + 1;
-            while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+            while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi)
+                ++j;
             if (j - i == 2) {
                 join(edges[i], edges[i + 1]);  // a manifold edge
             } else if (j - i > 2) {
-                // A non-manifold edge: its faces' normals, all perpendicular to it, in order of
-                // their angle about it; neighbours in that order within the crease angle are
-                // joined, which joins every pair a chain of such steps connects.
+                // A non-manifold edge. Its faces all within the crease angle of the first (copies
+                // of one face, a crack's two sides) are one fan: joined to the first.
+                bool all_near_first = true;
+                for (size_t e = i + 1; e < j && all_near_first; ++e)
+                    all_near_first = smooth(edges[i].at_lo / 3, edges[e].at_lo / 3);
+                if (all_near_first) {
+                    for (size_t e = i + 1; e < j; ++e) join(edges[i], edges[e]);
+                    i = j;
+                    continue;
+                }
+                // Otherwise its faces' normals, all perpendicular to it, in order of their angle
+                // about it; neighbours in that order within the crease angle are joined, which
+                // joins every pair a chain of such steps connects.
                 const Vec3f lo = mesh.positions[mesh.indices[edges[i].at_lo]];
                 const Vec3f axis = normalize(mesh.positions[mesh.indices[edges[i].at_hi]] - lo);
                 const Vec3f u = normalize(std::fabs(axis.x) < 0.9f ? cross(axis, Vec3f(1, 0, 0))
@@ -261,14 +303,13 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
         if (mode == NormalMode::kAngleWeighted) w = corner_angle(mesh, f, int(c % 3));
         group_sum[find(uint32_t(c))] += face_n[f] * w;
     }
-    std::vector<Vec3f> corner_n(nc);
-    for (size_t c = 0; c < nc; ++c) {
+    // A corner's normal: its group's, or where that sum vanishes its face's (or any unit vector).
+    auto corner_normal = [&](size_t c) {
         const Vec3f nf = face_n[c / 3];
         Vec3f n = normalize(group_sum[find(uint32_t(c))]);
         if (dot(n, n) == 0) n = dot(nf, nf) > 0 ? nf : Vec3f{0, 0, 1};
-        corner_n[c] = n;
-    }
-    group_sum = {};
+        return n;
+    };
 
     // One output vertex per (input vertex, normal): vertices split only where creases demand.
     struct Key {
@@ -294,28 +335,28 @@ void compute_vertex_normals(Mesh& mesh, NormalMode mode, float crease_angle_deg)
     if (has_tangents) tangents = mesh.tangents;
     std::vector<bool> claimed(mesh.positions.size(), false);
     for (size_t c = 0; c < nt * 3; ++c) {
-        uint32_t v = mesh.indices[c];
-        Key key{v, corner_n[c]};
-        auto it = remap.find(key);
-        if (it != remap.end()) {
-            indices[c] = it->second;
+        const uint32_t v = mesh.indices[c];
+        const Vec3f n = corner_normal(c);
+        if (!claimed[v]) {  // the vertex keeps its index, with its first corner's normal
+            claimed[v] = true;
+            normals[v] = n;
+            indices[c] = v;
             continue;
         }
-        uint32_t out;
-        if (!claimed[v]) {
-            claimed[v] = true;
-            out = v;
-            normals[v] = corner_n[c];
-        } else {
-            out = static_cast<uint32_t>(positions.size());
+        if (normals[v] == n) {
+            indices[c] = v;
+            continue;
+        }
+        // A split (a crease, or a seam's other side): one new vertex per other normal.
+        auto [it, inserted] = remap.try_emplace(Key{v, n}, uint32_t(positions.size()));
+        if (inserted) {
             positions.push_back(mesh.positions[v]);
-            normals.push_back(corner_n[c]);
+            normals.push_back(n);
             if (has_uvs) uvs.push_back(mesh.uvs[v]);
             if (has_uvs1) uvs1.push_back(mesh.uvs1[v]);
             if (has_tangents) tangents.push_back(mesh.tangents[v]);
         }
-        remap.emplace(key, out);
-        indices[c] = out;
+        indices[c] = it->second;
     }
     for (size_t v = 0; v < claimed.size(); ++v)
         if (!claimed[v]) normals[v] = Vec3f{0, 0, 1};  // unreferenced: any unit vector will do
