@@ -107,13 +107,11 @@ TEST(MethodsAgree, RadiosityMatchesPathTracingOnTheDiffuseCornellBoxWithRayCastF
 // McGuire's Cornell box exactly as the OBJ gives it — its own emissive quad the only light, no
 // lid, no stand-in (scenes/cornell-mcguire.json) — by the path tracer and by radiosity: one
 // emission convention (front faces; the lamp's back faces the ceiling 1 cm above it), one answer.
-// The image means agree within 2 % (the light's own pixels and their neighbours left out as
-// above). Block by block over a 4 × 4 grid the issue asks for 6 %; radiosity does not meet it on
-// the bottom row yet (the floor and box fronts nearest the camera: −5 to −12 % however fine the
-// mesh, with ray-cast form factors too, while the rows above agree within 3.5 %; and the
-// hemicube overestimates the direct light at grazing angles there by up to 9 %, where ray-cast
-// form factors match the path tracer and the analytic integral to 0.1 %). The test holds 6 % on
-// the rows above and what is true of the bottom row, 13 %, so that a regression shows.
+// The image means agree within 2 % and the means of each block of a 4 × 4 grid over the image
+// within 6 %, the light's own pixels and their neighbours left out as above. Radiosity needs
+// the floor under the boxes out of its mesh for this (radiosity/buried.h: with it in, the bottom
+// row was 5–12 % dark however fine the mesh) and ray-cast form factors (the hemicube's 2 × 2
+// points on the lamp make four hard shadows where the penumbra is: 10 % in the darkest block).
 TEST(MethodsAgree, McGuireCornellBoxAsItIsPathAndRadiosityAgree) {
     constexpr int kRes = 64, kGrid = 4;
     scene::Scene scene = io::load_scene(CANDELA_SOURCE_DIR "/scenes/cornell-mcguire.json");
@@ -124,10 +122,8 @@ TEST(MethodsAgree, McGuireCornellBoxAsItIsPathAndRadiosityAgree) {
     const film::Film path = app::make_method("path")->render(scene, ro);
     radiosity::BakeOptions bo;
     bo.mesh.patch_size = 0.25f;
-    bo.mesh.element_size = 0.03f;
-    bo.solve.form_factors.method = radiosity::FormFactorMethod::kHemicube;
-    bo.solve.form_factors.hemicube_resolution = 64;
-    bo.solve.form_factors.points = 2;
+    bo.mesh.element_size = 0.06f;
+    bo.solve.form_factors.method = radiosity::FormFactorMethod::kRayCast;
     bo.solve.threshold = 1e-4f;
     const radiosity::BakeResult r = radiosity::bake(scene, bo);
     ASSERT_LT(r.residual, 1e-3f);
@@ -163,8 +159,7 @@ TEST(MethodsAgree, McGuireCornellBoxAsItIsPathAndRadiosityAgree) {
                     ++count;
                 }
             if (count < side * side / 2) continue;  // mostly light: nothing left to compare
-            const double tolerance = by + 1 < kGrid ? 0.06 : 0.13;  // the bottom row: above
-            EXPECT_NEAR(sr / sp, 1.0, tolerance) << "block (" << bx << ", " << by << "): radiosity "
+            EXPECT_NEAR(sr / sp, 1.0, 0.06) << "block (" << bx << ", " << by << "): radiosity "
                                             << sr / count << ", path " << sp / count;
         }
 }

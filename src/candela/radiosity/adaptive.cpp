@@ -127,6 +127,7 @@ int split_elements(Mesh& mesh, std::span<const uint8_t> split) {
                 child.centroid = centroid(piece);
                 child.area = area(piece);
                 child.patch = static_cast<int>(p);
+                child.buried = el.buried;
                 if (child.area > 0) out.push_back(child);
             }
             ++count;

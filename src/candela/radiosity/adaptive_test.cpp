@@ -240,32 +240,37 @@ TEST(Adaptive, FurnaceSplitsNothingALitBoxDoes) {
 
 // The element of `mesh`'s patch p that contains x (the nearest centroid if rounding puts x on
 // no element).
-int element_at(const Mesh& mesh, int p, Vec3f x) {
-    const Patch& patch = mesh.patches[p];
-    int best = patch.first_element;
+// The element of `mesh` that holds point x of a surface of normal n (else the nearest one
+// facing the same way): the meshes compared need not have the same patches (buried.h splits
+// some of them).
+int element_at(const Mesh& mesh, Vec3f n, Vec3f x) {
+    int best = 0;
     float best_d = INFINITY;
-    for (int e = patch.first_element; e < patch.first_element + patch.element_count; ++e) {
-        const Polygon& poly = mesh.elements[e].poly;
-        bool inside = true;
-        for (int k = 0; k < poly.n && inside; ++k)
-            inside = dot(cross(poly.p[(k + 1) % poly.n] - poly.p[k], x - poly.p[k]),
-                         patch.normal) >= -1e-7f;
-        if (inside) return e;
-        float d = length(mesh.elements[e].centroid - x);
-        if (d < best_d) best_d = d, best = e;
+    for (size_t e = 0; e < mesh.elements.size(); ++e) {
+        const Element& el = mesh.elements[e];
+        if (dot(el.normal, n) < 0.999f) continue;
+        const float d = length(el.centroid - x);
+        if (std::fabs(dot(x - el.poly.p[0], el.normal)) < 1e-4f) {
+            bool inside = true;
+            for (int k = 0; k < el.poly.n && inside; ++k)
+                inside = dot(cross(el.poly.p[(k + 1) % el.poly.n] - el.poly.p[k], x - el.poly.p[k]),
+                             el.normal) >= -1e-7f;
+            if (inside) return int(e);
+        }
+        if (d < best_d) best_d = d, best = int(e);
     }
     return best;
 }
 
 // Area-weighted mean |ΔY| between `mesh`'s solution and the fine reference's, sampled at the
-// reference's element centroids (emitters left out); the two meshes have the same patches.
+// reference's element centroids (emitters left out).
 double mean_difference(const Mesh& mesh, const std::vector<Vec3f>& b, const Mesh& ref,
                        const std::vector<Vec3f>& ref_b) {
     double sum = 0, area = 0;
     for (size_t e = 0; e < ref.elements.size(); ++e) {
         const Element& el = ref.elements[e];
         if (max_component(ref.patches[el.patch].emission) > 0) continue;
-        int f = element_at(mesh, el.patch, el.centroid);
+        int f = element_at(mesh, el.normal, el.centroid);
         sum += std::fabs(luminance(b[f]) - luminance(ref_b[e])) * el.area;
         area += el.area;
     }
@@ -294,8 +299,9 @@ TEST(Adaptive, CornellBoxRefinesTheShadowsAndApproachesTheFineSolution) {
     // The reference: every element as small as the finest adaptive ones.
     MeshOptions fine = mo;
     fine.element_size = mo.element_size / 4;
+    // (Its patches are the coarse mesh's, but for those that hold elements buried under the
+    // blocks: one patch per element there, radiosity/buried.h.)
     const Mesh ref = build_mesh(scene, fine);
-    ASSERT_EQ(ref.patches.size(), coarse.patches.size());
     const Solution ref_b = solve(ref, so);
 
     // Where the new elements went: the floor (its shadows under the blocks) against the back

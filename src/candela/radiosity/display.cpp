@@ -71,9 +71,11 @@ DisplayMesh make_display_mesh(std::span<const Element> elements, std::span<const
                 weld.insert(p, found);
             }
             corner[e * 4 + k] = found;
-            // Nodal averaging, area-weighted.
-            sum[found] += (e < radiance.size() ? radiance[e] : Vec3f{}) * el.area;
-            weight[found] += el.area;
+            // Nodal averaging, area-weighted; a buried element (buried.h) counts only at
+            // vertices no visible element shares, so that its darkness does not leak out.
+            const float w = el.buried ? el.area * 1e-6f : el.area;
+            sum[found] += (e < radiance.size() ? radiance[e] : Vec3f{}) * w;
+            weight[found] += w;
         }
     }
     out.radiance.resize(out.positions.size());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "candela/radiosity/buried.h"
 #include "candela/scene/tessellate.h"
 
 namespace candela::radiosity {
@@ -269,6 +270,7 @@ Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
         }
     }
     finish_mesh(mesh);
+    isolate_buried_elements(mesh);  // the floor under a box (buried.h)
     return mesh;
 }
 

@@ -44,6 +44,7 @@ struct Element {
     Vec3f normal, centroid;
     float area = 0;
     int patch = -1;
+    bool buried = false;  // inside a solid (buried.h): left out of the display's vertex averages
 };
 
 struct Patch {
@@ -79,6 +80,7 @@ struct MeshOptions {
 // quads are merged so walls become quads). Emitters are one patch per polygon. Reflectance is
 // clamped to 0.999 so that a closed scene still converges. A polygon with exactly the corners,
 // order and facing of one already meshed (a surface listed twice) is skipped: the first copy stays.
+// Elements buried inside solids (the floor under a box) neither reflect nor shoot (buried.h).
 Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options = {});
 
 // Adds one input polygon as patches of `patch_size` cut into elements of `element_size`

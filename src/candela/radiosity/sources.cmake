@@ -3,6 +3,7 @@
 # radiosity solution or from the path tracer).
 list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/mesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/buried.cpp
   ${CMAKE_CURRENT_LIST_DIR}/form_factor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hemicube.cpp
   ${CMAKE_CURRENT_LIST_DIR}/solver.cpp
@@ -14,6 +15,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_path.cpp)
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/form_factor_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/buried_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_path_test.cpp
