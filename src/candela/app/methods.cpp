@@ -5,6 +5,7 @@
 
 #include "candela/core/error.h"
 #include "candela/photon/photon.h"
+#include "candela/photon/sppm.h"
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/raster/renderer.h"
 #include "candela/trace/path.h"
@@ -36,6 +37,8 @@ const Entry kMethods[] = {
      [] { return trace::make_path_method(); }},
     {"photon", "photon mapping: global and caustic photon maps, final gathering",
      [] { return photon::make_photon_method(); }},
+    {"sppm", "stochastic progressive photon mapping: consistent, radii shrinking pass by pass",
+     [] { return photon::make_sppm_method(); }},
     {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
      [] { return radiosity::make_radiosity_method(); }},
 };

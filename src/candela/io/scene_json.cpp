@@ -330,7 +330,7 @@ private:
                     "fog_per_vertex", "cull_back_faces", "mipmaps", "exposure", "tonemap",
                     "max_depth", "min_contribution", "shadows", "transmissive_shadows", "fresnel",
                     "adaptive", "adaptive_threshold", "adaptive_depth", "area_light_samples",
-                    "glossy", "aperture", "focus_distance", "path", "photon"});
+                    "glossy", "aperture", "focus_distance", "path", "photon", "sppm"});
         scene::RenderSettings& s = scene_.settings;
         if (const json* v = get(j, "method"))
             s.method = methods_.empty() ? string(*v, member(path, "method"))
@@ -348,6 +348,7 @@ private:
         read_whitted_settings(j, path);
         if (const json* v = get(j, "path")) read_path_settings(*v, member(path, "path"));
         if (const json* v = get(j, "photon")) read_photon_settings(*v, member(path, "photon"));
+        if (const json* v = get(j, "sppm")) read_sppm_settings(*v, member(path, "sppm"));
     }
 
     // The keys of "render" for the local methods (OpenGL's state) and for the film's exposure
@@ -466,6 +467,20 @@ private:
             p.k = static_cast<int>(integer_in(*v, member(path, "k"), 1, 4096));
         if (const json* v = get(j, "gather_rays"))
             p.gather_rays = static_cast<int>(integer_in(*v, member(path, "gather_rays"), 0, 4096));
+        if (const json* v = get(j, "max_depth"))
+            p.max_depth = static_cast<int>(integer_in(*v, member(path, "max_depth"), 0, 1024));
+    }
+
+    // "sppm": {"photons", "radius", "alpha", "max_depth"} — stochastic progressive photon mapping
+    // (docs/photon-mapping.md).
+    void read_sppm_settings(const json& j, const std::string& path) {
+        check_keys(j, path, {"photons", "radius", "alpha", "max_depth"});
+        scene::SppmSettings& p = scene_.settings.sppm;
+        if (const json* v = get(j, "photons"))
+            p.photons = static_cast<int>(integer_in(*v, member(path, "photons"), 1, 1 << 28));
+        if (const json* v = get(j, "radius")) p.radius = non_negative(*v, member(path, "radius"));
+        if (const json* v = get(j, "alpha"))
+            p.alpha = number_in(*v, member(path, "alpha"), 0, 1, true, true, "(0, 1)");
         if (const json* v = get(j, "max_depth"))
             p.max_depth = static_cast<int>(integer_in(*v, member(path, "max_depth"), 0, 1024));
     }

@@ -1,5 +1,7 @@
 #include "candela/photon/photon.h"
 
+#include "candela/photon/photon_tracer.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "candela/trace/camera.h"
 #include "candela/trace/camera_pass.h"
 #include "candela/trace/distribution.h"
+#include "candela/trace/environment.h"
 #include "candela/trace/lights.h"
 #include "candela/trace/local.h"
 #include "candela/trace/sampler.h"
@@ -35,7 +38,6 @@ constexpr uint64_t kCausticSalt = 0x50484F544F4E4331ull;  // "PHOTONC1"
 // What the numbers of a photon are for: emission (dimensions 0–3), then per bounce b the
 // purposes below at node_dimension(b + 1, purpose).
 enum EmitDimension : uint64_t { kEmitSelect = 0, kEmitPosition = 1, kEmitDirection = 2, kEmitSide = 3 };
-enum BounceDimension : uint64_t { kBounceBsdf = 1, kBounceLobe = 2, kBounceRoulette = 3 };
 // A camera path's vertex at depth d: node d + 1 (sampler.h), these purposes; gather ray j's
 // direction at kGather + 2j, its lobe at kGather + 2j + 1.
 enum CameraDimension : uint64_t {
@@ -58,11 +60,11 @@ Vec3f uniform_cone(Vec3f axis, float cos_max, Vec2f u) {
 // Emission.
 
 struct PhotonEmitters::Impl {
-    enum class Kind : uint8_t { kQuad, kSphere, kMesh, kPoint, kSpot, kDirectional };
+    enum class Kind : uint8_t { kQuad, kSphere, kMesh, kEnvironment, kPoint, kSpot, kDirectional };
     struct Source {
         Kind kind = Kind::kQuad;
         Vec3f power;              // RGB Φ
-        size_t emitter = 0;       // quad, sphere, mesh: its index in `lights`
+        size_t emitter = 0;       // quad, sphere, mesh, environment: its index in `lights`
         bool two_sided = false;   // quad, sphere, mesh: emits from both faces
         trace::DeltaLight delta;  // point, spot, directional
     };
@@ -90,13 +92,17 @@ struct PhotonEmitters::Impl {
                     s.two_sided = e.two_sided;
                     break;
                 case trace::EmitterKind::kEnvironment:
-                    continue;  // no photons from the environment (photon.h)
+                    s.kind = Kind::kEnvironment;  // its power once the radius is known
+                    break;
             }
             sources.push_back(s);
         }
         const Bounds3f b = scene.world_bounds();
         center = b.empty() ? Vec3f(0) : b.center();
         radius = b.empty() ? 1.0f : std::max(1e-3f, 0.5f * length(b.diagonal()));
+        for (Source& s : sources)
+            if (s.kind == Kind::kEnvironment)
+                s.power = environment_integral(scene) * (kPi * radius * radius);
         for (const trace::DeltaLight& l : lights.deltas()) {
             Source s;
             s.delta = l;
@@ -116,6 +122,25 @@ struct PhotonEmitters::Impl {
         std::vector<float> w;
         for (const Source& s : sources) w.push_back(std::max(0.0f, luminance(s.power)));
         select = trace::AliasTable(w);
+    }
+
+    // ∫ L dω over the sphere of the environment (trace/environment.h): 4π·background, or the
+    // map's texels (piecewise constant, as LightSet samples them), dω = 2π²·sinθ du dv.
+    static Vec3f environment_integral(const scene::Scene& scene) {
+        const scene::Texture* map = trace::environment_texture(scene);
+        if (!map) return scene.background * (4 * kPi);
+        const int w = map->width, h = map->height;
+        double sum[3] = {0, 0, 0};
+        for (int y = 0; y < h; ++y) {
+            // ∫ sinθ dv over the row: (cos θ0 − cos θ1)/π.
+            const double band = (std::cos(double(y) / h * kPi) - std::cos(double(y + 1) / h * kPi)) / kPi;
+            for (int x = 0; x < w; ++x) {
+                const float* t = &map->rgba[(size_t(y) * w + x) * 4];
+                for (int c = 0; c < 3; ++c) sum[c] += double(std::max(0.0f, t[c])) * band / w;
+            }
+        }
+        const double k = 2 * double(kPi) * kPi * scene.environment.intensity;
+        return Vec3f(float(sum[0] * k), float(sum[1] * k), float(sum[2] * k));
     }
 
     // ∫ spot(ω) dω over the cone, spot = max(cos, 0)^e within the cutoff (shading::spot_factor).
@@ -148,6 +173,20 @@ struct PhotonEmitters::Impl {
                 ph.n = n;
                 ph.d = normalize(trace::Frame(n).to_world(trace::sample_cosine_hemisphere(ud)));
                 break;
+            }
+            case Kind::kEnvironment: {
+                // A direction by the environment's own importance sampling (LightSet), the photon
+                // travelling the other way, from a uniform point of the disc of radius R across
+                // it behind the scene: Φ = π·R²·L/pdf for this one (π·R²·∫L dω on average).
+                const trace::LightSample ls = lights.sample_emitter(s.emitter, center, ud);
+                if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return ph;
+                ph.d = -ls.wi;
+                const Vec2f disk = trace::concentric_disk_polynomial(up);
+                ph.o = center + trace::Frame(ph.d).to_world({disk.x * radius, disk.y * radius, 0}) -
+                       ph.d * (radius * 1.01f);
+                ph.power = ls.le * (kPi * radius * radius / (ls.pdf * p_select * float(count)));
+                ph.valid = max_component(ph.power) > 0;
+                return ph;
             }
             case Kind::kPoint:
                 ph.o = s.delta.position;
@@ -196,84 +235,9 @@ Vec3f PhotonEmitters::power() const {
 bool PhotonEmitters::empty() const { return impl_->sources.empty(); }
 
 // ---------------------------------------------------------------------------------------------
-// Surfaces as both passes see them.
+// The photon pass.
 
 namespace {
-
-// The BSDF at a hit reached along unit direction d, with the path tracer's normals
-// (trace/path.cpp): n and ng on the side d arrives from, the BSDF's frame the outward shading
-// normal.
-struct SurfacePoint {
-    Vec3f n, ng;
-    SurfaceBsdf bsdf;
-};
-
-inline SurfacePoint surface_at(const scene::Scene& scene, const trace::MaterialBsdfs& bsdfs,
-                               const accel::Hit& hit, Vec3f d) {
-    const scene::Material* m = trace::material_of(scene, hit.shape);
-    const Vec3f ng = dot(hit.ng, d) < 0 ? hit.ng : -hit.ng;
-    Vec3f n = dot(hit.ns, d) < 0 ? hit.ns : -hit.ns;
-    if (!(dot(n, ng) > 0)) n = ng;
-    const bool front = dot(hit.ng, d) < 0;
-    const Vec3f n_out = bsdfs.shading_normal(m, hit, front ? n : -n);
-    n = front ? n_out : -n_out;
-    const trace::Bsdf* uniform = bsdfs.uniform(m);
-    return {n, ng, SurfaceBsdf(n_out, -d, uniform ? *uniform : bsdfs.make(m, hit.uv))};
-}
-
-// The photon pass over one scene.
-class PhotonTracer {
-public:
-    PhotonTracer(const scene::Scene& scene, const accel::Intersector& accel, int max_depth)
-        : scene_(scene), accel_(accel), bsdfs_(scene), max_depth_(std::max(0, max_depth)) {}
-
-    // Photon ph's stored photons into *out: every hit on a surface with a non-delta lobe
-    // (global), or only the first such hit after one or more delta bounces (caustic).
-    void trace(const EmittedPhoton& ph, const PixelSampler& rng, bool caustic,
-               std::vector<Photon>* out) const {
-        Vec3f power = ph.power;
-        accel::Ray ray = ph.n == Vec3f(0) ? accel::Ray(ph.o, ph.d, 0, INFINITY)
-                                          : accel::spawn_ray(ph.o, ph.n, ph.d);
-        int specular = 0;
-        for (int bounce = 0; bounce < max_depth_; ++bounce) {
-            accel::Hit hit;
-            if (!accel_.intersect(ray, &hit)) return;
-            const Vec3f d = normalize(ray.d);
-            const SurfacePoint sp = surface_at(scene_, bsdfs_, hit, d);
-            if (!sp.bsdf.all_delta()) {
-                if (caustic) {
-                    if (specular > 0) out->push_back({hit.p, -d, power});
-                    return;  // a caustic photon ends at its first diffuse surface
-                }
-                out->push_back({hit.p, -d, power});
-            }
-            if (bounce + 1 >= max_depth_) return;
-            const uint64_t node = uint64_t(bounce) + 1;
-            const float u1 = sp.bsdf.uses_lobe_sample()
-                                 ? rng.uniform(trace::node_dimension(node, kBounceLobe))
-                                 : 0.0f;
-            const trace::BsdfSample s =
-                sp.bsdf.sample(u1, rng.uniform2(trace::node_dimension(node, kBounceBsdf)));
-            const float cos_i = dot(s.wi, sp.n);
-            if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, sp.ng) > 0))
-                return;
-            if (s.delta()) ++specular;
-            // Russian roulette by the bounce's albedo: survivors carry power·t/q.
-            const Vec3f t = s.f * (std::fabs(cos_i) / s.pdf);
-            const float q = std::min(1.0f, max_component(t));
-            if (!(q > 0)) return;
-            if (q < 1 && rng.uniform(trace::node_dimension(node, kBounceRoulette)) >= q) return;
-            power = power * t / q;
-            ray = accel::spawn_ray(hit.p, sp.ng, s.wi);
-        }
-    }
-
-private:
-    const scene::Scene& scene_;
-    const accel::Intersector& accel_;
-    trace::MaterialBsdfs bsdfs_;
-    int max_depth_;
-};
 
 std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTracer& tracer,
                                   uint64_t seed, int64_t count, bool caustic) {
@@ -379,38 +343,14 @@ public:
     }
 
 private:
-    // Next-event estimation as the path tracer's, without MIS (emission found by other rays is
-    // not counted here): every delta light and one emitter chosen by power.
+    // Next-event estimation (photon_tracer.h): every delta light and one emitter chosen by power.
     Vec3f direct_light(Vec3f p, const SurfacePoint& sp, const PixelSampler& rng,
                        uint64_t node) const {
-        const Vec3f n = sp.n, ng = sp.ng;
-        Vec3f c;
-        for (const trace::DeltaLight& l : lights_.deltas()) {
-            Vec3f wi, e;
-            accel::Ray shadow;
-            if (!trace::delta_light_towards(l, p, ng, &wi, &e, &shadow)) continue;
-            const float cos_s = dot(n, wi);
-            if (!(cos_s * dot(ng, wi) > 0)) continue;
-            const Vec3f f = sp.bsdf.f(wi);
-            if (!(max_component(f) > 0)) continue;
-            if (accel_.occluded(shadow, shadow.t_max)) continue;
-            c += f * e * std::fabs(cos_s);
-        }
-        if (!lights_.has_emitters()) return c;
         const float u_select = lights_.emitter_count() > 1
                                    ? rng.uniform(trace::node_dimension(node, kCamLightSelect))
                                    : 0.0f;
-        const trace::LightSample ls = lights_.sample(
-            p, u_select, rng.uniform2(trace::node_dimension(node, kCamLightSample)));
-        if (!(ls.pdf > 0) || !(max_component(ls.le) > 0)) return c;
-        const float cos_s = dot(n, ls.wi);
-        if (!(cos_s * dot(ng, ls.wi) > 0)) return c;
-        const Vec3f f = sp.bsdf.f(ls.wi);
-        if (!(max_component(f) > 0)) return c;
-        const accel::Ray shadow = ls.infinite ? accel::spawn_ray(p, ng, ls.wi)
-                                              : accel::spawn_ray_to(p, ng, ls.p);
-        if (accel_.occluded(shadow, shadow.t_max)) return c;
-        return c + f * ls.le * (std::fabs(cos_s) / ls.pdf);
+        return next_event(lights_, accel_, p, sp, u_select,
+                          rng.uniform2(trace::node_dimension(node, kCamLightSample)));
     }
 
     // Indirect light by final gathering: BSDF-sampled rays (cosine-distributed on a Lambertian

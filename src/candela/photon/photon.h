@@ -5,10 +5,10 @@
 //      with ke emit from their front face (Φ = π·A·ke; both faces, 2π·A·ke, where the material
 //      says emission_two_sided), point and
 //      spot lights have radiant intensity π·I (GL's spot cone and exponent), directional lights
-//      irradiance π·I over the disc of the scene's bounding sphere. The environment emits no
-//      photons: its direct light is next-event estimation's, its bounced light is missing
-//      (docs/photon-mapping.md). Photons are traced through the path tracer's BSDFs (SurfaceBsdf
-//      sample/f) with Russian roulette by the bounce's albedo, into two maps (photon_map.h):
+//      irradiance π·I over the disc of the scene's bounding sphere, and the environment (constant
+//      background or HDR map) π·R²·∫L dω: directions by its importance sampling, origins on the
+//      disc of radius R across them behind the scene. Photons are traced through the path
+//      tracer's BSDFs (SurfaceBsdf sample/f, photon_tracer.h) with Russian roulette by the bounce's albedo, into two maps (photon_map.h):
 //      the global map (every hit on a surface with a non-delta lobe) and the caustic map (paths
 //      light → specular⁺ → non-specular, from a second, separate set of photons).
 //   2. a session renders views progressively (film::splat_pass, as the path tracer): a camera
@@ -51,8 +51,8 @@ struct EmittedPhoton {
     bool valid = false;
 };
 
-// The scene's photon emitters: every emitter of trace::LightSet but the environment, and every
-// delta light, chosen by the luminance of its power.
+// The scene's photon emitters: every emitter of trace::LightSet (the environment included) and
+// every delta light, chosen by the luminance of its power.
 class PhotonEmitters {
 public:
     explicit PhotonEmitters(const scene::Scene& scene);

@@ -55,6 +55,25 @@ private:
     float r2_max_;
 };
 
+// Every photon within a squared radius, in the order the search visits them.
+class WithinRadius {
+public:
+    using DistanceType = float;
+    using IndexType = uint32_t;
+    WithinRadius(std::vector<uint32_t>* out, float r2) : out_(out), r2_(r2) {}
+    size_t size() const { return out_->size(); }
+    bool full() const { return true; }
+    float worstDist() const { return r2_; }
+    bool addPoint(float dist, uint32_t index) {
+        if (dist < r2_) out_->push_back(index);
+        return true;
+    }
+
+private:
+    std::vector<uint32_t>* out_;
+    float r2_;
+};
+
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>,
                                                    Cloud, 3, uint32_t>;
 
@@ -100,6 +119,14 @@ Vec3f PhotonMap::radiance(Vec3f x, const trace::SurfaceBsdf& bsdf, int k, float 
     }
     // ∫ cone over the disc = (1 − 2/3) π r².
     return sum / ((1.0f / 3.0f) * kPi * r * r);
+}
+
+void PhotonMap::within(Vec3f x, float r, std::vector<uint32_t>* out) const {
+    out->clear();
+    if (!tree_ || !(r > 0)) return;
+    WithinRadius found(out, r * r);
+    const float q[3] = {x.x, x.y, x.z};
+    tree_->index.findNeighbors(found, q, nanoflann::SearchParams());
 }
 
 }  // namespace candela::photon

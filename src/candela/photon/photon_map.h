@@ -38,6 +38,11 @@ public:
     // has searched with this k.
     Vec3f radiance(Vec3f x, const trace::SurfaceBsdf& bsdf, int k, float r_max) const;
 
+    // The indices of the photons within distance r of x (|p − x| < r) into *out (cleared), in the
+    // tree's traversal order: the same order for the same map and query on any thread.
+    // Thread-safe.
+    void within(Vec3f x, float r, std::vector<uint32_t>* out) const;
+
 private:
     struct Tree;
     std::vector<Photon> photons_;

@@ -293,6 +293,15 @@ struct PhotonSettings {
     int max_depth = 8;             // bounces of a photon, and of a camera path through specular surfaces
 };
 
+// Stochastic progressive photon mapping (-m sppm, docs/photon-mapping.md; Hachisuka & Jensen
+// 2009): each pass one camera pass and one photon pass; per-pixel radii shrink by α.
+struct SppmSettings {
+    int photons = 100000;      // photons emitted per pass
+    float radius = 0;          // initial gather radius (scene units); 0 = 1/200 of the scene's diagonal
+    float alpha = 2.0f / 3.0f; // the fraction of new photons kept: R² ← R²·(N + αM)/(N + M)
+    int max_depth = 8;         // bounces of a photon, and specular bounces of a camera path
+};
+
 // Light arriving from infinitely far away along rays that escape the scene. With no map it is
 // the constant `Scene::background`; with one, an equirectangular (lat-long) HDR image, +y up,
 // u = 0.5 looking down -z, scaled by `intensity` and turned by `rotation_deg` about +y.
@@ -321,6 +330,7 @@ struct RenderSettings {
     WhittedSettings whitted;
     PathSettings path;
     PhotonSettings photon;
+    SppmSettings sppm;
 };
 
 struct Scene {
