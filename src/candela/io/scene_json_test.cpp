@@ -151,7 +151,7 @@ TEST_F(SceneJson, ResolutionOutOfRange) {
 TEST_F(SceneJson, UnknownMethodSuggests) {
     expect_error("{\"version\": 1, \"render\": {\"method\": @\"phomg\"}}",
                  "render.method must be one of flat, gouraud, phong, raycast, whitted, path, "
-                 "photon, radiosity, got \"phomg\" (did you mean \"phong\"?)");
+                 "photon, sppm, radiosity, got \"phomg\" (did you mean \"phong\"?)");
 }
 
 TEST_F(SceneJson, MethodListComesFromCaller) {
@@ -803,6 +803,25 @@ TEST_F(SceneJson, PhotonSettingsAreReadAndChecked) {
                  "unknown key \"gather_ray\" in render.photon (did you mean \"gather_rays\"?)");
     expect_error("{\"version\": 1, \"render\": {\"photon\": @3}}",
                  "render.photon must be an object");
+}
+
+// "render.sppm": photons per pass, the initial radius, α and the depth (docs/scene-format.md).
+TEST_F(SceneJson, SppmSettings) {
+    scene::Scene s = read_scene_json(write("sppm.json", R"({"version": 1, "render": {"sppm": {
+        "photons": 5000, "radius": 0.02, "alpha": 0.5, "max_depth": 6}}})"));
+    const scene::SppmSettings& p = s.settings.sppm;
+    EXPECT_EQ(p.photons, 5000);
+    EXPECT_FLOAT_EQ(p.radius, 0.02f);
+    EXPECT_FLOAT_EQ(p.alpha, 0.5f);
+    EXPECT_EQ(p.max_depth, 6);
+    const scene::SppmSettings defaults;
+    EXPECT_FLOAT_EQ(defaults.alpha, 2.0f / 3.0f);
+    expect_error("{\"version\": 1, \"render\": {\"sppm\": {\"alpha\": @1}}}",
+                 "render.sppm.alpha must be a number in (0, 1), got 1");
+    expect_error("{\"version\": 1, \"render\": {\"sppm\": {\"photons\": @0}}}",
+                 "render.sppm.photons must be an integer in [1, 268435456]");
+    expect_error("{\"version\": 1, \"render\": {\"sppm\": {@\"radious\": 1}}}",
+                 "unknown key \"radious\" in render.sppm (did you mean \"radius\"?)");
 }
 
 TEST_F(SceneJson, EnvironmentMapIsReadLinear) {

@@ -87,6 +87,40 @@ TEST(PhotonEmission, PointAndQuadLightsTogetherCarryTheirPower) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], want[c], 0.01 * want[c]) << c;
 }
 
+// A constant background B emits photons with power π·R²·∫B dω = π·R²·4π·B (R the radius of the
+// scene's bounding sphere, LightSet's power), directions isotropic, each from the disc of radius R
+// across its direction behind the scene. The irradiance they bring to a small disc at the centre
+// from one side is π·B, the analytic irradiance under a uniform sky.
+TEST(PhotonEmission, ConstantEnvironmentEmitsPiRSquaredTimesFourPiB) {
+    scene::Scene s = one_quad_light(Vec3f(0), 2, 2);  // a dark quad: the scene's extent
+    s.shapes[0].center = Vec3f(0);
+    s.background = Vec3f(0.5f, 1, 2);
+    const Bounds3f b = s.world_bounds();
+    const float r = 0.5f * length(b.diagonal());
+    const PhotonEmitters emitters(s);
+    const Vec3f want = s.background * (kPi * r * r * 4 * kPi);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(emitters.power()[c], want[c], 1e-4f * want[c]) << c;
+    constexpr int kCount = 400000;
+    const float disc = 0.3f * r;  // a disc of this radius at the centre, normal +y
+    double sum[3] = {0, 0, 0}, through = 0, mean_d[3] = {0, 0, 0};
+    for (int i = 0; i < kCount; ++i) {
+        const EmittedPhoton ph = emitters.emit(5, uint64_t(i), kCount);
+        ASSERT_TRUE(ph.valid);
+        for (int c = 0; c < 3; ++c) sum[c] += ph.power[c], mean_d[c] += ph.d[c] / kCount;
+        EXPECT_GE(length(ph.o - b.center()), r);  // from outside the bounding sphere
+        if (!(ph.d.y < 0)) continue;  // arriving from above
+        const float t = (b.center().y - ph.o.y) / ph.d.y;
+        const Vec3f p = ph.o + ph.d * t - b.center();
+        if (p.x * p.x + p.z * p.z < disc * disc) through += ph.power.y;
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], want[c], 1e-3 * want[c]) << c;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_d[c], 0, 0.01) << c;
+    const double e = through / (kPi * disc * disc);
+    std::printf("environment photons: irradiance at the centre %.4f, pi*B %.4f\n", e,
+                kPi * s.background.y);
+    EXPECT_NEAR(e, kPi * s.background.y, 0.03 * kPi * s.background.y);
+}
+
 film::Film render(const char* method, const scene::Scene& s) {
     if (std::strcmp(method, "photon") == 0) return make_photon_method()->render(s, {});
     return trace::make_path_method()->render(s, {});
