@@ -1,7 +1,5 @@
 #include "candela/photon/photon.h"
 
-#include "candela/photon/photon_tracer.h"
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -12,6 +10,7 @@
 #include "candela/film/filter.h"
 #include "candela/film/splat.h"
 #include "candela/film/tiles.h"
+#include "candela/photon/photon_tracer.h"
 #include "candela/shading/lighting.h"
 #include "candela/trace/bsdf/bsdf.h"
 #include "candela/trace/bsdf/material_bsdf.h"
@@ -37,7 +36,12 @@ constexpr uint64_t kCausticSalt = 0x50484F544F4E4331ull;  // "PHOTONC1"
 
 // What the numbers of a photon are for: emission (dimensions 0–3), then per bounce b the
 // purposes below at node_dimension(b + 1, purpose).
-enum EmitDimension : uint64_t { kEmitSelect = 0, kEmitPosition = 1, kEmitDirection = 2, kEmitSide = 3 };
+enum EmitDimension : uint64_t {
+    kEmitSelect = 0,
+    kEmitPosition = 1,
+    kEmitDirection = 2,
+    kEmitSide = 3
+};
 // A camera path's vertex at depth d: node d + 1 (sampler.h), these purposes; gather ray j's
 // direction at kGather + 2j, its lobe at kGather + 2j + 1.
 enum CameraDimension : uint64_t {
@@ -133,7 +137,8 @@ struct PhotonEmitters::Impl {
         double sum[3] = {0, 0, 0};
         for (int y = 0; y < h; ++y) {
             // ∫ sinθ dv over the row: (cos θ0 − cos θ1)/π.
-            const double band = (std::cos(double(y) / h * kPi) - std::cos(double(y + 1) / h * kPi)) / kPi;
+            const double band =
+                (std::cos(double(y) / h * kPi) - std::cos(double(y + 1) / h * kPi)) / kPi;
             for (int x = 0; x < w; ++x) {
                 const float* t = &map->rgba[(size_t(y) * w + x) * 4];
                 for (int c = 0; c < 3; ++c) sum[c] += double(std::max(0.0f, t[c])) * band / w;

@@ -8,9 +8,10 @@
 //      irradiance π·I over the disc of the scene's bounding sphere, and the environment (constant
 //      background or HDR map) π·R²·∫L dω: directions by its importance sampling, origins on the
 //      disc of radius R across them behind the scene. Photons are traced through the path
-//      tracer's BSDFs (SurfaceBsdf sample/f, photon_tracer.h) with Russian roulette by the bounce's albedo, into two maps (photon_map.h):
-//      the global map (every hit on a surface with a non-delta lobe) and the caustic map (paths
-//      light → specular⁺ → non-specular, from a second, separate set of photons).
+//      tracer's BSDFs (SurfaceBsdf sample/f, photon_tracer.h) with Russian roulette by the bounce's
+//      albedo, into two maps (photon_map.h): the global map (every hit on a surface with a
+//      non-delta lobe) and the caustic map (paths light → specular⁺ → non-specular, from a second,
+//      separate set of photons).
 //   2. a session renders views progressively (film::splat_pass, as the path tracer): a camera
 //      ray is followed through specular (delta) bounces; at its first surface with a non-delta
 //      lobe the radiance is emission + direct light by next-event estimation (LightSet::sample,

@@ -108,7 +108,7 @@ TEST(PhotonEmission, ConstantEnvironmentEmitsPiRSquaredTimesFourPiB) {
         ASSERT_TRUE(ph.valid);
         for (int c = 0; c < 3; ++c) sum[c] += ph.power[c], mean_d[c] += ph.d[c] / kCount;
         EXPECT_GE(length(ph.o - b.center()), r);  // from outside the bounding sphere
-        if (!(ph.d.y < 0)) continue;  // arriving from above
+        if (!(ph.d.y < 0)) continue;              // arriving from above
         const float t = (b.center().y - ph.o.y) / ph.d.y;
         const Vec3f p = ph.o + ph.d * t - b.center();
         if (p.x * p.x + p.z * p.z < disc * disc) through += ph.power.y;

@@ -74,8 +74,7 @@ public:
             const trace::BsdfSample s =
                 sp.bsdf.sample(u1, rng.uniform2(trace::node_dimension(node, kBounceBsdf)));
             const float cos_i = dot(s.wi, sp.n);
-            if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, sp.ng) > 0))
-                return;
+            if (!s.valid() || !(max_component(s.f) > 0) || !(cos_i * dot(s.wi, sp.ng) > 0)) return;
             if (s.delta()) ++specular;
             // Russian roulette by the bounce's albedo: survivors carry power·t/q.
             const Vec3f t = s.f * (std::fabs(cos_i) / s.pdf);

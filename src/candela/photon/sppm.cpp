@@ -35,7 +35,11 @@ constexpr int64_t kPhotonsPerRange = 4096;  // fixed ranges of photon indices, a
 
 // A camera path's vertex at depth d: node d + 1 (sampler.h), these purposes.
 enum CameraDimension : uint64_t {
-    kCamBsdf = 1, kCamLobe = 2, kCamLightSelect = 3, kCamLightSample = 4, kCamSplit = 5
+    kCamBsdf = 1,
+    kCamLobe = 2,
+    kCamLightSelect = 3,
+    kCamLightSample = 4,
+    kCamSplit = 5
 };
 
 // Where one pixel's camera ray of one pass met its first non-delta surface.
@@ -61,8 +65,9 @@ public:
           photons_(std::max(1, settings_.sppm.photons)),
           alpha_(std::clamp(settings_.sppm.alpha, 1e-3f, 1.0f)) {
         if (settings.aov != render::Aov::kNone)
-            throw Error("--aov: the sppm method shows no AOV pictures (the raycast and whitted "
-                        "methods draw them; -m photon --aov photons draws a photon map)");
+            throw Error(
+                "--aov: the sppm method shows no AOV pictures (the raycast and whitted "
+                "methods draw them; -m photon --aov photons draws a photon map)");
         const Bounds3f b = scene.world_bounds();
         const float diag = b.empty() ? 1.0f : std::max(1e-3f, length(b.diagonal()));
         r0_ = settings_.sppm.radius > 0 ? settings_.sppm.radius : diag / 200;
@@ -118,10 +123,9 @@ private:
     bool same_view(const render::View& v) const {
         const scene::Camera &a = v.camera, &b = view_.camera;
         return v.width == view_.width && v.height == view_.height && v.spp == view_.spp &&
-               a.projection == b.projection && a.position == b.position &&
-               a.look_at == b.look_at && a.up == b.up && a.fov_y_deg == b.fov_y_deg &&
-               a.ortho_height == b.ortho_height && a.aspect == b.aspect &&
-               a.z_near == b.z_near && a.z_far == b.z_far;
+               a.projection == b.projection && a.position == b.position && a.look_at == b.look_at &&
+               a.up == b.up && a.fov_y_deg == b.fov_y_deg && a.ortho_height == b.ortho_height &&
+               a.aspect == b.aspect && a.z_near == b.z_near && a.z_far == b.z_far;
     }
     void restart() { frame_ = nullptr, done_ = 0; }
 
@@ -157,8 +161,8 @@ private:
                 } else if (spp > 1) {
                     j = trace::stratum_point(k % spp, nx, ny, rng.uniform2(trace::kDimPixel));
                 }
-                direct_[i] += trace_camera(camera.ray(float(x) + j.x, float(y) + j.y), rng,
-                                           &points_[i]);
+                direct_[i] +=
+                    trace_camera(camera.ray(float(x) + j.x, float(y) + j.y), rng, &points_[i]);
             }
         });
     }
@@ -224,14 +228,15 @@ private:
 
     // photons_ photons of pass k, then every visible point's gather and the SPPM update.
     void photon_pass(int k) {
-        const uint64_t seed = trace::mix64((settings_.seed ^ kSppmSalt) +
-                                           uint64_t(k) * 0x9E3779B97F4A7C15ull);
+        const uint64_t seed =
+            trace::mix64((settings_.seed ^ kSppmSalt) + uint64_t(k) * 0x9E3779B97F4A7C15ull);
         const int64_t count = photons_;
         const int64_t ranges = (count + kPhotonsPerRange - 1) / kPhotonsPerRange;
         std::vector<std::vector<Photon>> out(static_cast<size_t>(ranges));
         if (!emitters_.empty()) {
             parallel_for(ranges, [&](int64_t r) {
-                const int64_t i0 = r * kPhotonsPerRange, i1 = std::min(count, i0 + kPhotonsPerRange);
+                const int64_t i0 = r * kPhotonsPerRange,
+                              i1 = std::min(count, i0 + kPhotonsPerRange);
                 std::vector<Photon>& mine = out[size_t(r)];
                 for (int64_t i = i0; i < i1; ++i) {
                     const EmittedPhoton ph = emitters_.emit(seed, uint64_t(i), uint64_t(count));
@@ -254,8 +259,7 @@ private:
         constexpr int64_t kPixelsPerRange = 256;
         parallel_for((n + kPixelsPerRange - 1) / kPixelsPerRange, [&](int64_t r) {
             thread_local std::vector<uint32_t> found;
-            for (int64_t i = r * kPixelsPerRange; i < std::min(n, (r + 1) * kPixelsPerRange);
-                 ++i) {
+            for (int64_t i = r * kPixelsPerRange; i < std::min(n, (r + 1) * kPixelsPerRange); ++i) {
                 const VisiblePoint& vp = points_[size_t(i)];
                 SppmPixel& px = pixels_[size_t(i)];
                 if (!vp.valid) continue;

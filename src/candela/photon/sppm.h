@@ -47,8 +47,8 @@ struct SppmPixel {
     Vec3f tau;
 };
 
-// The progressive radius reduction (Hachisuka, Ogaki & Jensen 2008, §4.2; kept by SPPM): after a photon
-// pass in which M photons bringing Φ fell within the pixel's radius,
+// The progressive radius reduction (Hachisuka, Ogaki & Jensen 2008, §4.2; kept by SPPM): after a
+// photon pass in which M photons bringing Φ fell within the pixel's radius,
 //   N ← N + αM,  R² ← R²·(N + αM)/(N + M),  τ ← (τ + Φ)·(N + αM)/(N + M).
 // M = 0 leaves the pixel unchanged.
 void sppm_update(SppmPixel* pixel, float m, Vec3f phi, float alpha);

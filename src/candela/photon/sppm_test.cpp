@@ -73,9 +73,10 @@ TEST(SppmRender, CornellBoxMeanWithinOnePercentOfThePathTracer) {
     s.settings.sppm.photons = kCornellPhotons;
     s.settings.sppm.max_depth = 16;
     const Vec3f sppm = testing::film_mean(render_sppm(s));
-    std::printf("cornell box: sppm mean %.4f %.4f %.4f (%d passes of %d photons), path %.4f %.4f "
-                "%.4f (1024 spp)\n",
-                sppm.x, sppm.y, sppm.z, kCornellPasses, kCornellPhotons, path.x, path.y, path.z);
+    std::printf(
+        "cornell box: sppm mean %.4f %.4f %.4f (%d passes of %d photons), path %.4f %.4f "
+        "%.4f (1024 spp)\n",
+        sppm.x, sppm.y, sppm.z, kCornellPasses, kCornellPhotons, path.x, path.y, path.z);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sppm[c], path[c], 0.01f * path[c]) << c;
 }
 
@@ -142,7 +143,8 @@ TEST(SppmRender, BallLensCausticPeaksAtTheParaxialFocus) {
         s.lights.push_back(sun);
         const float elevation = 35 * kPi / 180;
         s.camera.look_at = Vec3f(0, -z, 0);
-        s.camera.position = s.camera.look_at + Vec3f(0, std::sin(elevation), std::cos(elevation)) * 3;
+        s.camera.position =
+            s.camera.look_at + Vec3f(0, std::sin(elevation), std::cos(elevation)) * 3;
         s.camera.fov_y_deg = 8;
         s.settings.width = s.settings.height = 33;
         s.settings.spp = 8;

@@ -33,7 +33,7 @@ struct Settings {
     std::optional<uint64_t> seed;
     std::optional<scene::SamplerKind> sampler;
     std::optional<float> time_limit_s;  // path tracing: stop after the pass that crosses it
-    std::optional<int> photons;         // photon mapping: photons for the global map, sppm: per pass (≥ 1)
+    std::optional<int> photons;  // photon mapping: photons for the global map, sppm: per pass (≥ 1)
 
     // Ray-traced methods: the acceleration structure (unset = the method's default) and an AOV.
     std::optional<accel::Kind> accel;
