@@ -19,6 +19,7 @@
 // threads.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -89,10 +90,27 @@ private:
     Options options_;
 };
 
+// How render_frame runs a frame's passes.
+struct FrameLoop {
+    bool progress = false;         // draw one progress bar labelled `label`
+    float time_limit_s = 0;        // > 0: stop after the pass that crosses it
+    std::string label = "render";
+    // The frame holds the finished passes of an earlier run of this view (a checkpoint,
+    // render/checkpoint.h): go on after its frame.samples instead of starting over. Only a
+    // progressive session resumes; the frame must be of the view's size with at most view.spp
+    // samples (else candela::Error).
+    bool resume = false;
+    // Called after every finished pass, with the frame as it stands (e.g. to save a checkpoint);
+    // not after a cancelled pass.
+    std::function<void(const film::Frame&)> after_pass;
+};
+
 // Renders `view` into `frame` in passes of 1, 1, 2, 4, ... samples up to view.spp (one pass for
 // a one-pass session), so that the frame after k passes is the image of that many spp; stops
-// after the pass that crosses time_limit_s (> 0), or when cancelled, keeping the finished passes.
-// Draws one progress bar labelled `label` when `progress`.
+// after the pass that crosses loop.time_limit_s, or when cancelled, keeping the finished passes.
+// The next pass depends only on the samples done, so a resumed frame takes the passes an
+// uninterrupted one would have taken and ends with the same bits.
+void render_frame(Session& session, const View& view, film::Frame& frame, const FrameLoop& loop);
 void render_frame(Session& session, const View& view, film::Frame& frame, bool progress = false,
                   float time_limit_s = 0, const std::string& label = "render");
 
