@@ -258,10 +258,18 @@ TEST_F(Cli, BakeLightmapWritesTheFourFiles) {
     EXPECT_EQ(h, 128);
     for (const auto& e : fs::directory_iterator(lm))
         EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
-    // The density and the size are alternatives; a missing folder is an input error.
+    // The density and the size are alternatives.
     EXPECT_EQ(run_cli("bake " + scene + " --lightmap " + lm.string() +
                       " --lightmap-size 64 --texels-per-unit 10").status, 2);
-    EXPECT_EQ(run_cli("bake " + scene + " --lightmap " + (dir_ / "missing").string()).status, 2);
+    // A folder that does not exist yet is made (with its parents); a file is not a folder.
+    const fs::path fresh = dir_ / "new" / "lm";
+    r = run_cli("bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 --lightmap " +
+                fresh.string() + " --lightmap-size 32");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(fresh / "scene.gltf"));
+    r = run_cli("bake " + scene + " --lightmap " + write("file", "x"));
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("not a folder"), std::string::npos) << r.output;
 }
 
 TEST_F(Cli, BakeAdaptiveAddsElements) {

@@ -6,13 +6,14 @@
 // `--lightmap-source path` the light map comes from the path tracer instead
 // (radiosity::bake_lightmap_path, `--lightmap-spp N` samples per texel) and nothing is solved.
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "candela/app/commands.h"
 #include "candela/app/methods.h"
+#include "candela/app/output_file.h"
+#include "candela/app/stop_signals.h"
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
@@ -25,10 +26,6 @@
 namespace candela::app {
 
 namespace fs = std::filesystem;
-
-namespace {
-extern "C" void on_bake_interrupt(int) { request_cancel(); }
-}  // namespace
 
 int bake_command(const BakeArgs& args) {
     scene::Scene scene = io::load_scene(args.scene, method_names());
@@ -55,28 +52,27 @@ int bake_command(const BakeArgs& args) {
         throw Error("--lightmap-source path solves no radiosity, so there is no solution for -o");
     const bool want_rad = !from_path && (!args.output.empty() || args.lightmap.empty());
     if (!args.lightmap.empty()) {
-        if (!fs::is_directory(args.lightmap))
-            throw Error(args.lightmap + ": the light-map folder does not exist");
         std::error_code ec;
         for (const char* name : {"lightmap.exr", "lightmap.png", "scene.gltf", "scene.bin"}) {
             fs::path f = fs::path(args.lightmap) / name;
             if (fs::exists(f, ec) && fs::equivalent(f, args.scene, ec))
                 throw Error(f.string() + ": refusing to overwrite the scene file with the light map");
         }
+        // The folder is made as needed (prepare_output makes the parents of a file in it).
+        if (fs::exists(args.lightmap, ec) && !fs::is_directory(args.lightmap, ec))
+            throw Error(args.lightmap + ": not a folder (--lightmap names the folder to write into)");
+        prepare_output(fs::path(args.lightmap) / "lightmap.exr", args.force, "light map");
     }
     fs::path out = args.output;
-    if (out.empty() && want_rad) {
+    if (out.empty() && want_rad)
         out = fs::path("out") / (fs::path(args.scene).stem().string() + ".rad");
-        fs::create_directories(out.parent_path());
-    }
-    if (want_rad && !out.parent_path().empty() && !fs::is_directory(out.parent_path()))
-        throw Error(out.string() + ": the folder " + out.parent_path().string() + " does not exist");
     std::error_code ec;
     if (fs::exists(out, ec) && fs::equivalent(out, args.scene, ec))
         throw Error(out.string() + ": refusing to overwrite the scene file with the solution");
+    if (want_rad) prepare_output(out, args.force, "solution");
 
     set_thread_count(args.threads);
-    clear_cancel();
+    const StopSignals stop;
     radiosity::LightmapOptions lo;
     lo.texels_per_unit = args.texels_per_unit;
     if (args.lightmap_size > 0) lo.size = args.lightmap_size;
@@ -85,24 +81,20 @@ int bake_command(const BakeArgs& args) {
         radiosity::PathLightmapOptions po;
         if (args.lightmap_spp > 0) po.spp = args.lightmap_spp;
         po.progress = Progress::stderr_is_terminal();
-        auto previous = std::signal(SIGINT, on_bake_interrupt);
         const auto start = std::chrono::steady_clock::now();
         map = radiosity::bake_lightmap_path(scene, lo, po);
-        std::signal(SIGINT, previous);
         if (cancelled()) {
-            std::fprintf(stderr, "candela: interrupted; no light map written\n");
-            return 130;
+            std::fprintf(stderr, "candela: stopped by %s; no light map written\n", stop.name());
+            return stop.exit_status();
         }
         std::fprintf(stderr, "candela: light map path traced, %d samples per texel, %.2f s\n",
                      po.spp,
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     } else {
-        auto previous = std::signal(SIGINT, on_bake_interrupt);
         radiosity::BakeResult r = radiosity::bake(scene, o);
-        std::signal(SIGINT, previous);
         if (cancelled()) {
-            std::fprintf(stderr, "candela: interrupted; no solution written\n");
-            return 130;
+            std::fprintf(stderr, "candela: stopped by %s; no solution written\n", stop.name());
+            return stop.exit_status();
         }
         std::fprintf(stderr,
                      "candela: %d patches, %d elements, %d iterations, residual %.2g; form factors "
@@ -118,13 +110,10 @@ int bake_command(const BakeArgs& args) {
             std::fprintf(stderr, "candela: adaptive subdivision split %s elements in %zu rounds\n",
                          rounds.c_str(), r.adaptive_split.size());
         }
-        if (want_rad) {
-            fs::path tmp = out;
-            tmp += ".partial";
-            radiosity::write_solution(tmp.string(), r.file);
-            fs::rename(tmp, out, ec);
-            if (ec) throw Error(out.string() + ": cannot write: " + ec.message());
-        }
+        if (want_rad)
+            write_atomically(out, [&](const std::string& tmp) {
+                radiosity::write_solution(tmp, r.file);
+            });
         if (!args.lightmap.empty()) map = radiosity::bake_lightmap(scene, r.file.display, lo);
     }
     if (!args.lightmap.empty()) {

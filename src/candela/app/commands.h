@@ -1,5 +1,6 @@
 // The `candela` command line's subcommands. Each returns the process exit status:
-// 0 success, 2 bad input (candela::Error), 130 interrupted (the partial image is still written).
+// 0 success, 2 bad input (candela::Error), 130 stopped by SIGINT and 143 by SIGTERM (the finished
+// passes are still written, app/stop_signals.h).
 #pragma once
 
 #include <cstdint>
@@ -27,6 +28,11 @@ struct RenderArgs {
     float time_limit = -1;   // path: seconds, stop after the pass that crosses it; < 0: scene's
     std::optional<uint64_t> seed;  // ray tracers' random seed; unset: the scene's render.seed
     int photons = 0;         // photon: photons for the global map; 0: the scene's render.photon
+    std::string checkpoint;  // progressive methods: save the frame here (render/checkpoint.h)
+    double checkpoint_every = 10;  // minutes between checkpoints (0: after every pass)
+    std::string resume;      // progressive methods: continue the render this checkpoint holds
+    bool force = false;      // replace read-only output files
+    std::string max_memory;  // "4G", "512M"; empty: 75 % of the machine's memory
 };
 
 struct BakeArgs {
@@ -48,6 +54,7 @@ struct BakeArgs {
     int lightmap_size = 0;     // light-map atlas side; 0 = 1024
     std::string lightmap_source;  // radiosity (default) or path (no radiosity solve)
     int lightmap_spp = 0;         // path: samples per texel; 0 = 64
+    bool force = false;           // replace a read-only solution file
 };
 
 struct CompareArgs {

@@ -68,6 +68,20 @@ int main(int argc, char** argv) {
                        "radiosity: split where neighbours differ by more than T of the brightest (0.1)")
         ->check(CLI::PositiveNumber);
 
+    render->add_option("--checkpoint", r.checkpoint,
+                       "Progressive methods (path, photon): save the render's film here every "
+                       "--checkpoint-every minutes and when it stops, for --resume");
+    render->add_option("--checkpoint-every", r.checkpoint_every,
+                       "Minutes between checkpoints (default 10; 0: after every pass)")
+        ->check(CLI::NonNegativeNumber);
+    render->add_option("--resume", r.resume,
+                       "Continue the render this checkpoint holds (the same scene, method, "
+                       "settings and seed); the result equals an uninterrupted render");
+    render->add_flag("--force", r.force, "Replace read-only output files (keeping their mode)");
+    render->add_option("--max-memory", r.max_memory,
+                       "Refuse a render estimated to need more memory than SIZE, e.g. 4G, 512M "
+                       "(default: 75 % of the machine's memory)");
+
     candela::app::BakeArgs b;
     CLI::App* bake = cli.add_subcommand("bake", "Solve a scene's radiosity once and write the solution");
     bake->add_option("scene", b.scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
@@ -109,6 +123,8 @@ int main(int argc, char** argv) {
     bake->add_option("--lightmap-spp", b.lightmap_spp,
                      "--lightmap-source path: path samples per texel (default 64)")
         ->check(CLI::Range(1, 1 << 20));
+
+    bake->add_flag("--force", b.force, "Replace read-only output files (keeping their mode)");
 
     candela::app::CompareArgs c;
     CLI::App* compare = cli.add_subcommand(

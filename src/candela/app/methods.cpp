@@ -15,29 +15,33 @@ namespace candela::app {
 
 namespace {
 
+using Frame = render::Footprint::Frame;
+
 struct Entry {
     const char* name;
     const char* description;
     std::unique_ptr<render::Method> (*make)();
+    render::Footprint footprint;  // what its frames and prepared scene hold (render/memory.h)
 };
 
 const Entry kMethods[] = {
     {"flat", "rasterizer, one OpenGL lighting computation per polygon",
-     [] { return raster::make_raster_method(raster::Shading::kFlat); }},
+     [] { return raster::make_raster_method(raster::Shading::kFlat); }, {Frame::kRaster}},
     {"gouraud", "rasterizer, OpenGL lighting per vertex, colours interpolated",
-     [] { return raster::make_raster_method(raster::Shading::kGouraud); }},
+     [] { return raster::make_raster_method(raster::Shading::kGouraud); }, {Frame::kRaster}},
     {"phong", "rasterizer, normals interpolated, OpenGL lighting per pixel",
-     [] { return raster::make_raster_method(raster::Shading::kPhong); }},
+     [] { return raster::make_raster_method(raster::Shading::kPhong); }, {Frame::kRaster}},
     {"raycast", "primary rays only (no recursion), OpenGL lighting at each hit",
-     [] { return trace::make_raycast_method(); }},
+     [] { return trace::make_raycast_method(); }, {Frame::kOnePass, true}},
     {"whitted", "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
-     [] { return trace::make_whitted_method(); }},
+     [] { return trace::make_whitted_method(); }, {Frame::kOnePass, true}},
     {"path", "Monte Carlo path tracing: physical BSDFs, next-event estimation, MIS",
-     [] { return trace::make_path_method(); }},
+     [] { return trace::make_path_method(); }, {Frame::kProgressive, true}},
     {"photon", "photon mapping: global and caustic photon maps, final gathering",
-     [] { return photon::make_photon_method(); }},
+     [] { return photon::make_photon_method(); },
+     {Frame::kProgressive, true, true}},
     {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
-     [] { return radiosity::make_radiosity_method(); }},
+     [] { return radiosity::make_radiosity_method(); }, {Frame::kRaster}},
 };
 
 std::string known_names() {
@@ -61,6 +65,12 @@ std::vector<std::string> method_names() {
     std::vector<std::string> out;
     for (const Entry& e : kMethods) out.push_back(e.name);
     return out;
+}
+
+render::Footprint method_footprint(const std::string& name) {
+    for (const Entry& e : kMethods)
+        if (name == e.name) return e.footprint;
+    throw Error("unknown method \"" + name + "\" (available: " + known_names() + ")");
 }
 
 std::unique_ptr<render::Method> make_method(const std::string& name) {

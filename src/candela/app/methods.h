@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "candela/render/memory.h"
 #include "candela/render/session.h"
 
 namespace candela::app {
@@ -20,6 +21,8 @@ std::vector<std::string> method_names();
 
 // Throws candela::Error listing the known names when `name` is unknown.
 std::unique_ptr<render::Method> make_method(const std::string& name);
+// What the method's frames and prepared scene hold, for the memory estimate (render/memory.h).
+render::Footprint method_footprint(const std::string& name);
 
 // The typed options of render::Settings from their command-line spellings; each throws
 // candela::Error naming the option and the accepted values.

@@ -1,18 +1,24 @@
-#include <csignal>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <vector>
 #include <filesystem>
+#include <optional>
+#include <vector>
 
 #include "candela/app/commands.h"
+#include "candela/app/memory_budget.h"
+#include "candela/app/methods.h"
+#include "candela/app/output_file.h"
+#include "candela/app/stop_signals.h"
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
-#include "candela/app/methods.h"
 #include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/radiosity_renderer.h"
+#include "candela/render/checkpoint.h"
+#include "candela/render/memory.h"
 
 namespace candela::app {
 
@@ -20,19 +26,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-extern "C" void on_interrupt(int) { request_cancel(); }
+void write_image_atomically(const fs::path& out, const film::Film& film, float exposure,
+                            film::ToneMap tm) {
+    write_atomically(out, [&](const std::string& tmp) {
+        io::write_image(tmp, film, exposure, tm);
+    });
+}
 
-// Writes next to the target and renames, so an existing image is replaced only by a complete one.
-void write_atomically(const fs::path& out, const film::Film& film, float exposure, film::ToneMap tm) {
-    fs::path tmp = out;
-    tmp += ".partial" + out.extension().string();
-    io::write_image(tmp.string(), film, exposure, tm);
-    std::error_code ec;
-    fs::rename(tmp, out, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(out.string() + ": cannot write: " + ec.message());
-    }
+void write_checkpoint(const fs::path& path, const std::string& identity, const film::Frame& frame) {
+    const std::vector<uint8_t> bytes = render::encode_checkpoint(identity, frame);
+    write_atomically(path, [&](const std::string& tmp) { write_bytes(tmp, bytes); });
 }
 
 }  // namespace
@@ -59,20 +62,40 @@ int render_command(const RenderArgs& args) {
     const float exposure = args.exposure > 0 ? args.exposure : scene.settings.exposure;
     const film::ToneMap tm =
         film::parse_tonemap(args.tonemap.empty() ? scene.settings.tonemap : args.tonemap);
+    const std::optional<uint64_t> max_memory =
+        args.max_memory.empty() ? std::nullopt : std::optional(parse_size(args.max_memory));
 
     fs::path out = args.output;
-    if (out.empty()) {
+    if (out.empty())
         out = fs::path("out") / (fs::path(args.scene).stem().string() + "-" + method_name + ".png");
-        fs::create_directories(out.parent_path());
-    }
     std::string ext = out.extension().string();
     if (ext != ".png" && ext != ".exr")
         throw Error(out.string() + ": unknown image format \"" + ext + "\" (expected .png or .exr)");
     std::error_code ec;
     if (fs::exists(out, ec) && fs::equivalent(out, args.scene, ec))
         throw Error(out.string() + ": refusing to overwrite the scene file with the image");
-    if (!out.parent_path().empty() && !fs::is_directory(out.parent_path()))
-        throw Error(out.string() + ": the folder " + out.parent_path().string() + " does not exist");
+
+    // Checkpoints: progressive methods only, one view.
+    const render::Footprint footprint = method_footprint(method_name);
+    const bool checkpointing = !args.checkpoint.empty() || !args.resume.empty();
+    if (checkpointing) {
+        const char* option = args.resume.empty() ? "--checkpoint" : "--resume";
+        if (footprint.frame != render::Footprint::Frame::kProgressive ||
+            settings.aov != render::Aov::kNone)
+            throw Error(std::string(option) + ": only the progressive methods (path, photon) " +
+                        "continue a render; -m " + method_name +
+                        (settings.aov != render::Aov::kNone ? " --aov " + args.aov : "") +
+                        " renders in one pass");
+        if (!counts.empty()) throw Error(std::string(option) + ": not with --iterations");
+    }
+    const fs::path checkpoint = args.checkpoint;
+    if (!checkpoint.empty()) {
+        if (fs::exists(checkpoint, ec) && fs::equivalent(checkpoint, args.scene, ec))
+            throw Error(checkpoint.string() + ": refusing to overwrite the scene with a checkpoint");
+        if (checkpoint == out) throw Error(checkpoint.string() + ": the checkpoint is the image");
+        prepare_output(checkpoint, args.force, "checkpoint");
+    }
+    prepare_output(out, args.force, "image");
 
     if (!args.solution.empty()) {
         if (method_name != "radiosity")
@@ -84,38 +107,80 @@ int render_command(const RenderArgs& args) {
             std::make_shared<const radiosity::SolutionFile>(radiosity::read_solution(args.solution)));
     }
 
-    set_thread_count(args.threads);
-    clear_cancel();
-    auto previous = std::signal(SIGINT, on_interrupt);
     const render::View view = render::scene_view(scene, settings);
-    const float time_limit = render::resolve(scene, settings).path.time_limit_s;
-    // A session with one view (and, for --iterations, one solve per count).
-    auto render_once = [&](const render::Settings& s) {
-        std::unique_ptr<render::Session> session = method->prepare(scene, s);
-        film::Frame frame;
-        render::render_frame(*session, view, frame, s.progress, time_limit, method_name);
-        return frame.take_image();
-    };
-    if (counts.empty()) {
-        write_atomically(out, render_once(settings), exposure, tm);
-        std::printf("%s\n", out.string().c_str());
+    // Before anything large is allocated: the frame and the acceleration structure must fit.
+    check_memory_budget(render::estimate_memory(scene, settings, view, footprint, ext == ".exr"),
+                        max_memory,
+                        args.scene + " by " + method_name + " at " + std::to_string(view.width) +
+                            "x" + std::to_string(view.height) + ", " + std::to_string(view.spp) +
+                            " spp");
+
+    // The identity a checkpoint carries: the scene's data, the method and the settings.
+    std::string identity;
+    film::Frame frame;
+    if (checkpointing) {
+        const std::vector<uint8_t> scene_bytes = read_bytes(args.scene);
+        identity = render::render_identity(
+            method_name, scene, settings,
+            render::scene_digest(scene, std::string(scene_bytes.begin(), scene_bytes.end())));
     }
+    if (!args.resume.empty()) {
+        render::Checkpoint c = render::decode_checkpoint(read_bytes(args.resume), args.resume);
+        render::check_identity(c.identity, identity, args.resume);
+        frame = std::move(c.frame);
+    }
+
+    set_thread_count(args.threads);
+    const StopSignals stop;
+    const float time_limit = render::resolve(scene, settings).path.time_limit_s;
+    if (counts.empty()) {
+        std::unique_ptr<render::Session> session = method->prepare(scene, settings);
+        render::FrameLoop loop;
+        loop.progress = settings.progress;
+        loop.time_limit_s = time_limit;
+        loop.label = method_name;
+        loop.resume = !args.resume.empty();
+        auto last_save = std::chrono::steady_clock::now();
+        if (!checkpoint.empty())
+            loop.after_pass = [&](const film::Frame& f) {
+                const auto now = std::chrono::steady_clock::now();
+                if (std::chrono::duration<double>(now - last_save).count() <
+                    args.checkpoint_every * 60.0)
+                    return;
+                write_checkpoint(checkpoint, identity, f);
+                last_save = now;
+            };
+        render::render_frame(*session, view, frame, loop);
+        // The checkpoint of where the render stopped (or ended), then the image.
+        const int samples = frame.samples;
+        if (!checkpoint.empty()) write_checkpoint(checkpoint, identity, frame);
+        write_image_atomically(out, frame.take_image(), exposure, tm);
+        std::printf("%s\n", out.string().c_str());
+        if (stop.received()) {
+            std::fprintf(stderr, "candela: stopped by %s after %d of %d samples per pixel; wrote %s%s\n",
+                         stop.name(), samples, std::max(1, view.spp), out.string().c_str(),
+                         checkpoint.empty()
+                             ? ""
+                             : ("; continue with --resume " + checkpoint.string()).c_str());
+        }
+        return stop.exit_status();
+    }
+    // Radiosity's --iterations: one solve and one image per count.
     for (int n : counts) {
         if (cancelled()) break;
         render::Settings each_settings = settings;
         each_settings.radiosity.iterations = n;
-        const film::Film film = render_once(each_settings);
+        std::unique_ptr<render::Session> session = method->prepare(scene, each_settings);
+        render::render_frame(*session, view, frame, settings.progress, time_limit, method_name);
         fs::path each = out.parent_path() /
                         (out.stem().string() + "-iter-" + std::to_string(n) + out.extension().string());
-        write_atomically(each, film, exposure, tm);
+        write_image_atomically(each, frame.take_image(), exposure, tm);
         std::printf("%s\n", each.string().c_str());
     }
-    std::signal(SIGINT, previous);
-    if (cancelled()) {
-        std::fprintf(stderr, "candela: interrupted; wrote the part rendered so far\n");
-        return 130;
-    }
-    return 0;
+    if (stop.received())
+        std::fprintf(stderr, "candela: stopped by %s; wrote the images finished so far\n",
+                     stop.name());
+    return stop.exit_status();
 }
 
 }  // namespace candela::app
