@@ -1,11 +1,18 @@
 // The `candela` command line end to end: exit codes, messages on bad input, outputs.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "candela/app/memory_budget.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
 #include "candela/radiosity/lightmap.h"
@@ -358,6 +365,220 @@ TEST_F(Cli, BakeLightmapFromThePathTracer) {
     EXPECT_EQ(run_cli(base + " --lightmap-source path -o " + (dir_ / "c.rad").string()).status, 2);
     EXPECT_EQ(run_cli("bake " + scene + " --lightmap-source path").status, 2);
     EXPECT_FALSE(fs::exists(dir_ / "c.rad"));
+}
+
+// ---- Stopping, resuming, output errors and memory budgets (issue 21) ----
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The CLI as a child process of its own (stdout and stderr into `log`), so that a test can
+// signal it: its pid, or -1.
+pid_t spawn_cli(const std::string& args, const fs::path& log) {
+    const std::string cmd =
+        "exec " + std::string(CANDELA_CLI_PATH) + " " + args + " >" + log.string() + " 2>&1";
+    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+    pid_t pid = -1;
+    if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
+        return -1;
+    return pid;
+}
+
+// The exit status of a child, -1 if it did not exit (a signal killed it).
+int wait_status(pid_t pid) {
+    int st = 0;
+    if (waitpid(pid, &st, 0) != pid) return -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+// "stopped by SIGTERM after N of M samples per pixel": N, or -1.
+int reported_samples(const std::string& log) {
+    const size_t at = log.find(" after ");
+    if (at == std::string::npos) return -1;
+    return std::atoi(log.c_str() + at + 7);
+}
+
+// SIGTERM (a scheduler's preemption) and SIGINT (Ctrl-C) stop a render after its whole passes:
+// exit 143 and 130, the image written with the samples it reports — bit for bit the image of a
+// render asked for that many samples per pixel — and a checkpoint from which a resumed render
+// continues: one more pass gives, bit for bit, the render of twice the samples.
+TEST_F(Cli, SigtermAndSigintWriteTheFinishedPassesAndACheckpoint) {
+    const std::string scene = write("tiny.json", kTinyScene);
+    const std::string base = "render " + scene + " -m path --res 64x48 ";
+    for (const auto& [sig, status] : {std::pair{SIGTERM, 143}, std::pair{SIGINT, 130}}) {
+        SCOPED_TRACE(sig == SIGTERM ? "SIGTERM" : "SIGINT");
+        const fs::path out = dir_ / "stopped.exr", ck = dir_ / "ck.bin", log = dir_ / "log";
+        fs::remove(ck);
+        const pid_t pid = spawn_cli(base + "--spp 1048576 --checkpoint " + ck.string() +
+                                        " --checkpoint-every 0 -o " + out.string(),
+                                    log);
+        ASSERT_GT(pid, 0);
+        // The first checkpoint means the first pass is done: the render is under way.
+        const auto start = std::chrono::steady_clock::now();
+        while (!fs::exists(ck) && std::chrono::steady_clock::now() - start < std::chrono::minutes(2))
+            usleep(20000);
+        ASSERT_TRUE(fs::exists(ck)) << read_text(log);
+        kill(pid, sig);
+        ASSERT_EQ(wait_status(pid), status) << read_text(log);
+        const std::string text = read_text(log);
+        const int n = reported_samples(text);
+        ASSERT_GE(n, 1) << text;
+        ASSERT_LT(n, 1048576) << text;
+        EXPECT_NE(text.find("continue with --resume " + ck.string()), std::string::npos) << text;
+        for (float v : candela::io::read_exr_channels(out.string()).at("spp")) ASSERT_EQ(v, float(n));
+        const fs::path ref = dir_ / "ref.exr";
+        CliResult r = run_cli(base + "--spp " + std::to_string(n) + " -o " + ref.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(read_text(out), read_text(ref)) << "the stopped image is not the " << n
+                                                  << "-spp render";
+        // Resumed for one pass (the time limit stops it after the pass that crosses it).
+        const fs::path resumed = dir_ / "resumed.exr";
+        r = run_cli(base + "--spp 1048576 --time-limit 0.000001 --resume " + ck.string() + " -o " +
+                    resumed.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        r = run_cli(base + "--spp " + std::to_string(2 * n) + " -o " + ref.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(read_text(resumed), read_text(ref)) << "resumed after " << n << " spp";
+    }
+}
+
+// A render stopped after each of its passes in turn (--time-limit stops after one pass; each
+// run resumes the last one's checkpoint and saves its own), at alternating thread counts, ends
+// with the bytes of the uninterrupted render — with the box filter and with a Gaussian (whose
+// samples reach the neighbouring tiles).
+TEST_F(Cli, ARenderResumedAfterEveryPassIsTheUninterruptedOne) {
+    for (const char* filter : {"box", "gaussian"}) {
+        SCOPED_TRACE(filter);
+        std::string text = kTinyScene;
+        text.replace(text.find("\"render\": {"), 11,
+                     std::string("\"render\": {\"path\": {\"filter\": \"") + filter +
+                         "\", \"filter_radius\": " + (filter[0] == 'b' ? "0.5" : "1.5") + "}, ");
+        const std::string scene = write(std::string(filter) + ".json", text);
+        const std::string base = "render " + scene + " -m path --spp 16 ";
+        const fs::path whole = dir_ / "whole.png", part = dir_ / "part.png", ck = dir_ / "ck";
+        fs::remove(ck);
+        CliResult r = run_cli(base + "--threads 2 -o " + whole.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        // Passes of 1, 1, 2, 4, 8 samples: five runs.
+        for (int run = 0; run < 5; ++run) {
+            const std::string resume = run == 0 ? "" : "--resume " + ck.string() + " ";
+            r = run_cli(base + resume + "--checkpoint " + ck.string() + " --time-limit 0.000001 " +
+                        "--threads " + std::to_string(1 + run % 2) + " -o " + part.string());
+            ASSERT_EQ(r.status, 0) << r.output;
+            if (run < 4) {
+                EXPECT_NE(read_text(part), read_text(whole)) << "run " << run;
+            }
+        }
+        EXPECT_EQ(read_text(part), read_text(whole));
+        // Resuming a finished render renders nothing more and writes the same image.
+        r = run_cli(base + "--resume " + ck.string() + " -o " + part.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(read_text(part), read_text(whole));
+    }
+}
+
+// A checkpoint resumes only its own render; a damaged or foreign file is an error with its byte
+// offset; a one-pass method has nothing to resume.
+TEST_F(Cli, ACheckpointOfAnotherRenderOrABadFileIsRefused) {
+    const std::string scene = write("tiny.json", kTinyScene);
+    const std::string ck = (dir_ / "ck").string(), out = (dir_ / "x.png").string();
+    const std::string base = "render " + scene + " -o " + out + " ";
+    ASSERT_EQ(run_cli(base + "-m path --spp 4 --checkpoint " + ck).status, 0);
+    const std::pair<std::string, std::string> cases[] = {
+        {"-m path --spp 8 --resume " + ck, ck + ": the checkpoint is of spp=4, this render asks for spp=8"},
+        {"-m path --spp 4 --seed 3 --resume " + ck, "seed=0, this render asks for seed=3"},
+        {"-m path --spp 4 --res 30x20 --resume " + ck, "width=32, this render asks for width=30"},
+        {"-m path --spp 4 --resume " + write("short", read_text(ck).substr(0, 40)),
+         "short: byte 20: the file ends inside the identity"},
+        {"-m path --spp 4 --resume " + scene, "tiny.json: byte 0: not a Candela checkpoint"},
+        {"-m path --spp 4 --resume " + (dir_ / "none").string(), "none: not found"},
+        {"--spp 4 -m whitted --resume " + ck, "--resume: only the progressive methods"},
+        {"--spp 4 -m photon --aov photons --checkpoint " + ck, "--checkpoint: only the progressive"},
+    };
+    for (const auto& [args, message] : cases) {
+        CliResult r = run_cli(base + args);
+        EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+        EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+    }
+    // A scene changed since the checkpoint (another colour) is another render.
+    std::string text = kTinyScene;
+    text.replace(text.find("[1, 0, 0]"), 9, "[0, 1, 0]");
+    std::ofstream(scene) << text;
+    CliResult r = run_cli(base + "-m path --spp 4 --resume " + ck);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("a scene whose data differ"), std::string::npos) << r.output;
+}
+
+// Output errors name the real cause: a folder given as the image; folders made as needed; a
+// read-only image refused unless --force, which keeps its mode; a replaced image keeps its mode.
+TEST_F(Cli, OutputErrorsNameTheirCause) {
+    const std::string scene = write("tiny.json", kTinyScene);
+    const std::string base = "render " + scene + " -m flat -o ";
+    fs::create_directories(dir_ / "folder.png");
+    CliResult r = run_cli(base + (dir_ / "folder.png").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("folder.png: is a folder"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("Success"), std::string::npos) << r.output;
+
+    const fs::path deep = dir_ / "a" / "b" / "c.png";
+    r = run_cli(base + deep.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(deep));
+
+    const std::string ro = write("ro.png", "not an image");
+    ASSERT_EQ(chmod(ro.c_str(), 0444), 0);
+    r = run_cli(base + ro);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("ro.png: the file is read-only"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--force"), std::string::npos) << r.output;
+    EXPECT_EQ(read_text(ro), "not an image");
+    r = run_cli(base + ro + " --force");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(read_text(ro), "not an image");
+    struct stat st {};
+    ASSERT_EQ(stat(ro.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0444u);
+
+    const std::string shared = write("shared.png", "old");
+    ASSERT_EQ(chmod(shared.c_str(), 0664), 0);
+    ASSERT_EQ(run_cli(base + shared).status, 0);
+    ASSERT_EQ(stat(shared.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0664u);
+    EXPECT_NE(read_text(shared), "old");
+}
+
+// A render estimated to need more memory than the limit fails at once, with the estimate and the
+// machine's memory: --res 32768x32768 (about 86 GiB by the path tracer) under --max-memory 16G,
+// and under the default limit (75 % of the machine) wherever that is smaller than the estimate.
+TEST_F(Cli, ARenderOverTheMemoryBudgetFailsAtOnce) {
+    const std::string scene = write("tiny.json", kTinyScene);
+    const std::string out = (dir_ / "x.png").string();
+    const auto start = std::chrono::steady_clock::now();
+    CliResult r = run_cli("render " + scene + " -m path --res 32768x32768 --max-memory 16G -o " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("at 32768x32768, 1 spp: the render needs about "), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("more than the limit of 16.0 GiB (--max-memory)"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("this machine has "), std::string::npos) << r.output;
+    // No frame was allocated: a generous bound for a loaded machine (a render takes minutes).
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    EXPECT_FALSE(fs::exists(out));
+
+    if (candela::app::default_memory_limit(candela::app::machine_memory()) < (80ull << 30)) {
+        r = run_cli("render " + scene + " -m path --res 32768x32768 -o " + out);
+        EXPECT_EQ(r.status, 2) << r.output;
+        EXPECT_NE(r.output.find("(75 % of this machine's memory)"), std::string::npos) << r.output;
+    }
+    r = run_cli("render " + scene + " -m phong --max-memory 1K -o " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    r = run_cli("render " + scene + " -m phong --max-memory 1G -o " + out);
+    EXPECT_EQ(r.status, 0) << r.output;
+    r = run_cli("render " + scene + " --max-memory 4Q -o " + out);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--max-memory \"4Q\": expected a size"), std::string::npos) << r.output;
 }
 
 }  // namespace

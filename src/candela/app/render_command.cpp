@@ -68,6 +68,9 @@ int render_command(const RenderArgs& args) {
     fs::path out = args.output;
     if (out.empty())
         out = fs::path("out") / (fs::path(args.scene).stem().string() + "-" + method_name + ".png");
+    if (fs::is_directory(out))
+        throw Error(out.string() + ": is a folder; -o names the image file (e.g. " +
+                    (out / "image.png").string() + ")");
     std::string ext = out.extension().string();
     if (ext != ".png" && ext != ".exr")
         throw Error(out.string() + ": unknown image format \"" + ext + "\" (expected .png or .exr)");

@@ -1,7 +1,7 @@
 // Progress reporting for long work: a bar with ETA on a terminal, nothing otherwise.
-// Thread-safe: workers call advance() from any thread. Cancellation is cooperative: a SIGINT
-// handler (installed by the app) sets the flag, renderers poll cancelled() between tiles and
-// return what they finished.
+// Thread-safe: workers call advance() from any thread. Cancellation is cooperative: a SIGINT or
+// SIGTERM handler (installed by the app, app/stop_signals.h) sets the flag, renderers poll
+// cancelled() between tiles and return what they finished.
 #pragma once
 
 #include <atomic>
