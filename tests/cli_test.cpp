@@ -270,8 +270,9 @@ TEST_F(Cli, BakeLightmapWritesTheFourFiles) {
                       " --lightmap-size 64 --texels-per-unit 10").status, 2);
     // A folder that does not exist yet is made (with its parents); a file is not a folder.
     const fs::path fresh = dir_ / "new" / "lm";
-    r = run_cli("bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 --lightmap " +
-                fresh.string() + " --lightmap-size 32");
+    r = run_cli("bake " + scene +
+                " --element-size 0.25 --hemicube 32 --threshold 0.01 --lightmap " + fresh.string() +
+                " --lightmap-size 32");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(fs::exists(fresh / "scene.gltf"));
     r = run_cli("bake " + scene + " --lightmap " + write("file", "x"));
@@ -381,7 +382,8 @@ pid_t spawn_cli(const std::string& args, const fs::path& log) {
         "exec " + std::string(CANDELA_CLI_PATH) + " " + args + " >" + log.string() + " 2>&1";
     const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
     pid_t pid = -1;
-    if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
+    if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) !=
+        0)
         return -1;
     return pid;
 }
@@ -417,7 +419,8 @@ TEST_F(Cli, SigtermAndSigintWriteTheFinishedPassesAndACheckpoint) {
         ASSERT_GT(pid, 0);
         // The first checkpoint means the first pass is done: the render is under way.
         const auto start = std::chrono::steady_clock::now();
-        while (!fs::exists(ck) && std::chrono::steady_clock::now() - start < std::chrono::minutes(2))
+        while (!fs::exists(ck) &&
+               std::chrono::steady_clock::now() - start < std::chrono::minutes(2))
             usleep(20000);
         ASSERT_TRUE(fs::exists(ck)) << read_text(log);
         kill(pid, sig);
@@ -427,12 +430,13 @@ TEST_F(Cli, SigtermAndSigintWriteTheFinishedPassesAndACheckpoint) {
         ASSERT_GE(n, 1) << text;
         ASSERT_LT(n, 1048576) << text;
         EXPECT_NE(text.find("continue with --resume " + ck.string()), std::string::npos) << text;
-        for (float v : candela::io::read_exr_channels(out.string()).at("spp")) ASSERT_EQ(v, float(n));
+        for (float v : candela::io::read_exr_channels(out.string()).at("spp"))
+            ASSERT_EQ(v, float(n));
         const fs::path ref = dir_ / "ref.exr";
         CliResult r = run_cli(base + "--spp " + std::to_string(n) + " -o " + ref.string());
         ASSERT_EQ(r.status, 0) << r.output;
-        EXPECT_EQ(read_text(out), read_text(ref)) << "the stopped image is not the " << n
-                                                  << "-spp render";
+        EXPECT_EQ(read_text(out), read_text(ref))
+            << "the stopped image is not the " << n << "-spp render";
         // Resumed for one pass (the time limit stops it after the pass that crosses it).
         const fs::path resumed = dir_ / "resumed.exr";
         r = run_cli(base + "--spp 1048576 --time-limit 0.000001 --resume " + ck.string() + " -o " +
@@ -487,7 +491,8 @@ TEST_F(Cli, ACheckpointOfAnotherRenderOrABadFileIsRefused) {
     const std::string base = "render " + scene + " -o " + out + " ";
     ASSERT_EQ(run_cli(base + "-m path --spp 4 --checkpoint " + ck).status, 0);
     const std::pair<std::string, std::string> cases[] = {
-        {"-m path --spp 8 --resume " + ck, ck + ": the checkpoint is of spp=4, this render asks for spp=8"},
+        {"-m path --spp 8 --resume " + ck,
+         ck + ": the checkpoint is of spp=4, this render asks for spp=8"},
         {"-m path --spp 4 --seed 3 --resume " + ck, "seed=0, this render asks for seed=3"},
         {"-m path --spp 4 --res 30x20 --resume " + ck, "width=32, this render asks for width=30"},
         {"-m path --spp 4 --resume " + write("short", read_text(ck).substr(0, 40)),
@@ -495,7 +500,8 @@ TEST_F(Cli, ACheckpointOfAnotherRenderOrABadFileIsRefused) {
         {"-m path --spp 4 --resume " + scene, "tiny.json: byte 0: not a Candela checkpoint"},
         {"-m path --spp 4 --resume " + (dir_ / "none").string(), "none: not found"},
         {"--spp 4 -m whitted --resume " + ck, "--resume: only the progressive methods"},
-        {"--spp 4 -m photon --aov photons --checkpoint " + ck, "--checkpoint: only the progressive"},
+        {"--spp 4 -m photon --aov photons --checkpoint " + ck,
+         "--checkpoint: only the progressive"},
     };
     for (const auto& [args, message] : cases) {
         CliResult r = run_cli(base + args);
@@ -556,7 +562,8 @@ TEST_F(Cli, ARenderOverTheMemoryBudgetFailsAtOnce) {
     const std::string scene = write("tiny.json", kTinyScene);
     const std::string out = (dir_ / "x.png").string();
     const auto start = std::chrono::steady_clock::now();
-    CliResult r = run_cli("render " + scene + " -m path --res 32768x32768 --max-memory 16G -o " + out);
+    CliResult r =
+        run_cli("render " + scene + " -m path --res 32768x32768 --max-memory 16G -o " + out);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("at 32768x32768, 1 spp: the render needs about "), std::string::npos)
         << r.output;

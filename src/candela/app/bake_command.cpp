@@ -60,7 +60,8 @@ int bake_command(const BakeArgs& args) {
         }
         // The folder is made as needed (prepare_output makes the parents of a file in it).
         if (fs::exists(args.lightmap, ec) && !fs::is_directory(args.lightmap, ec))
-            throw Error(args.lightmap + ": not a folder (--lightmap names the folder to write into)");
+            throw Error(args.lightmap +
+                        ": not a folder (--lightmap names the folder to write into)");
         prepare_output(fs::path(args.lightmap) / "lightmap.exr", args.force, "light map");
     }
     fs::path out = args.output;
@@ -111,9 +112,8 @@ int bake_command(const BakeArgs& args) {
                          rounds.c_str(), r.adaptive_split.size());
         }
         if (want_rad)
-            write_atomically(out, [&](const std::string& tmp) {
-                radiosity::write_solution(tmp, r.file);
-            });
+            write_atomically(
+                out, [&](const std::string& tmp) { radiosity::write_solution(tmp, r.file); });
         if (!args.lightmap.empty()) map = radiosity::bake_lightmap(scene, r.file.display, lo);
     }
     if (!args.lightmap.empty()) {

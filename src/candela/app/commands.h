@@ -30,9 +30,9 @@ struct RenderArgs {
     int photons = 0;         // photon: photons for the global map; 0: the scene's render.photon
     std::string checkpoint;  // progressive methods: save the frame here (render/checkpoint.h)
     double checkpoint_every = 10;  // minutes between checkpoints (0: after every pass)
-    std::string resume;      // progressive methods: continue the render this checkpoint holds
-    bool force = false;      // replace read-only output files
-    std::string max_memory;  // "4G", "512M"; empty: 75 % of the machine's memory
+    std::string resume;            // progressive methods: continue the render this checkpoint holds
+    bool force = false;            // replace read-only output files
+    std::string max_memory;        // "4G", "512M"; empty: 75 % of the machine's memory
 };
 
 struct BakeArgs {

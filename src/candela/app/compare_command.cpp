@@ -10,6 +10,7 @@
 
 #include "candela/app/commands.h"
 #include "candela/app/methods.h"
+#include "candela/app/output_file.h"
 #include "candela/app/sheet.h"
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
@@ -110,10 +111,13 @@ std::string signed3(double v) {
     return s[0] == '-' ? "\u2212" + s.substr(1) : s;
 }
 
+// Its folder made as needed; a folder or a file that is not a regular one refused.
 void check_output_folder(const fs::path& p, const char* option) {
-    if (!p.parent_path().empty() && !fs::is_directory(p.parent_path()))
-        throw Error(std::string(option) + " " + p.string() + ": the folder " +
-                    p.parent_path().string() + " does not exist");
+    try {
+        prepare_output(p, true, std::string(option) + " file");
+    } catch (const Error& e) {
+        throw Error(std::string(option) + " " + e.what());
+    }
 }
 
 struct Result {

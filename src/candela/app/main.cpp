@@ -71,8 +71,9 @@ int main(int argc, char** argv) {
     render->add_option("--checkpoint", r.checkpoint,
                        "Progressive methods (path, photon): save the render's film here every "
                        "--checkpoint-every minutes and when it stops, for --resume");
-    render->add_option("--checkpoint-every", r.checkpoint_every,
-                       "Minutes between checkpoints (default 10; 0: after every pass)")
+    render
+        ->add_option("--checkpoint-every", r.checkpoint_every,
+                     "Minutes between checkpoints (default 10; 0: after every pass)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--resume", r.resume,
                        "Continue the render this checkpoint holds (the same scene, method, "

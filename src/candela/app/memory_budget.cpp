@@ -25,12 +25,18 @@ uint64_t parse_size(const std::string& text, const std::string& option) {
     for (char& c : unit) c = char(std::toupper(static_cast<unsigned char>(c)));
     if (unit.size() > 1 && (unit.substr(1) == "B" || unit.substr(1) == "IB")) unit.resize(1);
     double scale = 1;
-    if (unit.empty() || unit == "B") scale = 1;
-    else if (unit == "K") scale = 1024.0;
-    else if (unit == "M") scale = 1024.0 * 1024;
-    else if (unit == "G") scale = 1024.0 * 1024 * 1024;
-    else if (unit == "T") scale = 1024.0 * 1024 * 1024 * 1024;
-    else throw Error(message);
+    if (unit.empty() || unit == "B")
+        scale = 1;
+    else if (unit == "K")
+        scale = 1024.0;
+    else if (unit == "M")
+        scale = 1024.0 * 1024;
+    else if (unit == "G")
+        scale = 1024.0 * 1024 * 1024;
+    else if (unit == "T")
+        scale = 1024.0 * 1024 * 1024 * 1024;
+    else
+        throw Error(message);
     const double bytes = v * scale;
     if (!std::isfinite(bytes) || bytes < 1 || bytes > 1.8e19) throw Error(message);
     return uint64_t(bytes);
@@ -67,9 +73,7 @@ MachineMemory machine_memory() {
     return m;
 }
 
-uint64_t default_memory_limit(const MachineMemory& m) {
-    return m.usable() / 4 * 3;
-}
+uint64_t default_memory_limit(const MachineMemory& m) { return m.usable() / 4 * 3; }
 
 void check_memory_budget(const render::MemoryEstimate& e, std::optional<uint64_t> limit,
                          const std::string& what) {

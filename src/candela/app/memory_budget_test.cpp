@@ -42,8 +42,7 @@ TEST(MemoryBudget, AnEstimateOverTheLimitIsAnErrorThatGivesBoth) {
                   std::string::npos)
             << m;
         EXPECT_NE(m.find("88 bytes per pixel"), std::string::npos) << m;
-        EXPECT_NE(m.find("more than the limit of 97.7 KiB (--max-memory)"), std::string::npos)
-            << m;
+        EXPECT_NE(m.find("more than the limit of 97.7 KiB (--max-memory)"), std::string::npos) << m;
         EXPECT_NE(m.find("this machine has "), std::string::npos) << m;
     }
 }

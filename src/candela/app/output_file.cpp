@@ -25,7 +25,8 @@ void prepare_output(const fs::path& path, bool force, const std::string& what) {
             throw Error(name + ": not a regular file; refusing to replace it with the " + what);
         const bool no_write_bit = (st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0;
         if (!force && (no_write_bit || ::access(name.c_str(), W_OK) != 0))
-            throw Error(name + ": the file is read-only; refusing to replace it (--force "
+            throw Error(name +
+                        ": the file is read-only; refusing to replace it (--force "
                         "replaces it, keeping its mode)");
         return;
     }
@@ -33,8 +34,7 @@ void prepare_output(const fs::path& path, bool force, const std::string& what) {
     if (folder.empty()) return;
     std::error_code ec;
     if (fs::is_directory(folder, ec)) return;
-    if (fs::exists(folder, ec))
-        throw Error(name + ": " + folder.string() + " is not a folder");
+    if (fs::exists(folder, ec)) throw Error(name + ": " + folder.string() + " is not a folder");
     fs::create_directories(folder, ec);
     if (ec)
         throw Error(name + ": cannot create the folder " + folder.string() + ": " + ec.message());
@@ -80,7 +80,8 @@ std::vector<uint8_t> read_bytes(const fs::path& path) {
     if (!fs::is_regular_file(path, ec)) throw Error(name + ": not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(name + ": cannot read: " + std::strerror(errno));
-    std::vector<uint8_t> out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<uint8_t> out((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
     if (in.bad()) throw Error(name + ": cannot read: " + std::strerror(errno));
     return out;
 }

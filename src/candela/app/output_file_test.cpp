@@ -39,8 +39,9 @@ TEST_F(OutputFile, MissingFoldersAreMadeAndAFolderIsNotAFile) {
     EXPECT_NE(message_of([&] { prepare_output(dir_, false, "image"); }).find(": is a folder"),
               std::string::npos);
     const std::string file = write("f", "x");
-    EXPECT_NE(message_of([&] { prepare_output(fs::path(file) / "x.png", false, "image"); })
-                  .find("is not a folder"),
+    EXPECT_NE(message_of([&] {
+                  prepare_output(fs::path(file) / "x.png", false, "image");
+              }).find("is not a folder"),
               std::string::npos);
 }
 

@@ -28,9 +28,8 @@ namespace {
 
 void write_image_atomically(const fs::path& out, const film::Film& film, float exposure,
                             film::ToneMap tm) {
-    write_atomically(out, [&](const std::string& tmp) {
-        io::write_image(tmp, film, exposure, tm);
-    });
+    write_atomically(out,
+                     [&](const std::string& tmp) { io::write_image(tmp, film, exposure, tm); });
 }
 
 void write_checkpoint(const fs::path& path, const std::string& identity, const film::Frame& frame) {
@@ -94,7 +93,8 @@ int render_command(const RenderArgs& args) {
     const fs::path checkpoint = args.checkpoint;
     if (!checkpoint.empty()) {
         if (fs::exists(checkpoint, ec) && fs::equivalent(checkpoint, args.scene, ec))
-            throw Error(checkpoint.string() + ": refusing to overwrite the scene with a checkpoint");
+            throw Error(checkpoint.string() +
+                        ": refusing to overwrite the scene with a checkpoint");
         if (checkpoint == out) throw Error(checkpoint.string() + ": the checkpoint is the image");
         prepare_output(checkpoint, args.force, "checkpoint");
     }
@@ -112,11 +112,10 @@ int render_command(const RenderArgs& args) {
 
     const render::View view = render::scene_view(scene, settings);
     // Before anything large is allocated: the frame and the acceleration structure must fit.
-    check_memory_budget(render::estimate_memory(scene, settings, view, footprint, ext == ".exr"),
-                        max_memory,
-                        args.scene + " by " + method_name + " at " + std::to_string(view.width) +
-                            "x" + std::to_string(view.height) + ", " + std::to_string(view.spp) +
-                            " spp");
+    check_memory_budget(
+        render::estimate_memory(scene, settings, view, footprint, ext == ".exr"), max_memory,
+        args.scene + " by " + method_name + " at " + std::to_string(view.width) + "x" +
+            std::to_string(view.height) + ", " + std::to_string(view.spp) + " spp");
 
     // The identity a checkpoint carries: the scene's data, the method and the settings.
     std::string identity;
@@ -160,11 +159,11 @@ int render_command(const RenderArgs& args) {
         write_image_atomically(out, frame.take_image(), exposure, tm);
         std::printf("%s\n", out.string().c_str());
         if (stop.received()) {
-            std::fprintf(stderr, "candela: stopped by %s after %d of %d samples per pixel; wrote %s%s\n",
-                         stop.name(), samples, std::max(1, view.spp), out.string().c_str(),
-                         checkpoint.empty()
-                             ? ""
-                             : ("; continue with --resume " + checkpoint.string()).c_str());
+            std::fprintf(
+                stderr, "candela: stopped by %s after %d of %d samples per pixel; wrote %s%s\n",
+                stop.name(), samples, std::max(1, view.spp), out.string().c_str(),
+                checkpoint.empty() ? ""
+                                   : ("; continue with --resume " + checkpoint.string()).c_str());
         }
         return stop.exit_status();
     }

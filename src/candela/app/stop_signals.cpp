@@ -19,7 +19,8 @@ extern "C" void on_stop_signal(int sig) {
 }  // namespace
 
 struct StopSignals::Saved {
-    struct sigaction interrupt {}, terminate {};
+    struct sigaction interrupt {
+    }, terminate{};
 };
 
 StopSignals::StopSignals() : saved_(std::make_unique<Saved>()) {
@@ -44,9 +45,12 @@ int StopSignals::exit_status() { return g_signal ? 128 + g_signal : 0; }
 
 const char* StopSignals::name() {
     switch (g_signal) {
-        case SIGINT: return "SIGINT";
-        case SIGTERM: return "SIGTERM";
-        default: return "";
+        case SIGINT:
+            return "SIGINT";
+        case SIGTERM:
+            return "SIGTERM";
+        default:
+            return "";
     }
 }
 

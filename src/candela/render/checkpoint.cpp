@@ -38,13 +38,27 @@ constexpr Channel kChannels[] = {{"SUM ", 3}, {"WGHT", 1}, {"RGB ", 3}, {"DPTH",
 template <class F, class Fn>
 void visit_channel(F& f, int i, const Fn& fn) {
     switch (i) {
-        case 0: fn(f.sum); break;
-        case 1: fn(f.weight); break;
-        case 2: fn(f.film.rgb); break;
-        case 3: fn(f.film.depth); break;
-        case 4: fn(f.film.normal); break;
-        case 5: fn(f.film.albedo); break;
-        default: fn(f.film.spp); break;
+        case 0:
+            fn(f.sum);
+            break;
+        case 1:
+            fn(f.weight);
+            break;
+        case 2:
+            fn(f.film.rgb);
+            break;
+        case 3:
+            fn(f.film.depth);
+            break;
+        case 4:
+            fn(f.film.normal);
+            break;
+        case 5:
+            fn(f.film.albedo);
+            break;
+        default:
+            fn(f.film.spp);
+            break;
     }
 }
 
@@ -101,8 +115,10 @@ std::vector<std::pair<std::string, std::string>> lines_of(const std::string& ide
     std::string line;
     while (std::getline(in, line)) {
         const size_t eq = line.find('=');
-        if (eq == std::string::npos) out.emplace_back(line, "");
-        else out.emplace_back(line.substr(0, eq), line.substr(eq + 1));
+        if (eq == std::string::npos)
+            out.emplace_back(line, "");
+        else
+            out.emplace_back(line.substr(0, eq), line.substr(eq + 1));
     }
     return out;
 }
@@ -149,8 +165,8 @@ std::string scene_digest(const scene::Scene& s, const std::string& extra) {
     for (float v : {c.fov_y_deg, c.ortho_height, c.aspect, c.z_near, c.z_far}) d.pod(v);
     for (const scene::Light& l : s.lights) {
         d.pod(int(l.type));
-        for (Vec3f v : {l.position, l.direction, l.ambient, l.diffuse, l.specular,
-                        l.spot_direction, l.u, l.v, l.emission})
+        for (Vec3f v : {l.position, l.direction, l.ambient, l.diffuse, l.specular, l.spot_direction,
+                        l.u, l.v, l.emission})
             d.pod(v);
         for (float v : {l.kc, l.kl, l.kq, l.spot_cutoff_deg, l.spot_exponent}) d.pod(v);
         d.pod(int(l.two_sided));
@@ -158,8 +174,8 @@ std::string scene_digest(const scene::Scene& s, const std::string& extra) {
     }
     for (const scene::Material& m : s.materials) {
         for (Vec3f v : {m.ka, m.kd, m.ks, m.ke, m.kr, m.kt, m.base_color, m.eta, m.k}) d.pod(v);
-        for (float v : {m.shininess, m.alpha, m.ior, m.gloss, m.metallic, m.roughness,
-                        m.anisotropy, m.transmission, m.normal_scale})
+        for (float v : {m.shininess, m.alpha, m.ior, m.gloss, m.metallic, m.roughness, m.anisotropy,
+                        m.transmission, m.normal_scale})
             d.pod(v);
         for (int v : {int(m.model), m.illum, int(m.fresnel), int(m.two_sided), m.back,
                       int(m.cull_back_faces), int(m.emission_two_sided), m.diffuse_texture,
@@ -218,11 +234,11 @@ std::string render_identity(const std::string& method, const scene::Scene& scene
     add("seed", std::to_string(r.seed));
     add("sampler", p.sampler == scene::SamplerKind::kSobol ? "sobol" : "independent");
     add("filter", std::to_string(int(p.filter)) + ":" + fmt(p.filter_radius));
-    add("path", "depth " + std::to_string(p.max_depth) + ", roulette " +
-                    std::to_string(p.roulette_depth));
+    add("path",
+        "depth " + std::to_string(p.max_depth) + ", roulette " + std::to_string(p.roulette_depth));
     add("photon", std::to_string(ph.photons) + ", caustic " + std::to_string(ph.caustic_photons) +
-                      ", k " + std::to_string(ph.k) + ", gather " +
-                      std::to_string(ph.gather_rays) + ", depth " + std::to_string(ph.max_depth));
+                      ", k " + std::to_string(ph.k) + ", gather " + std::to_string(ph.gather_rays) +
+                      ", depth " + std::to_string(ph.max_depth));
     add("accel", settings.accel ? std::to_string(int(*settings.accel)) : "default");
     add("aov", std::to_string(int(settings.aov)));
     return s;
@@ -265,8 +281,8 @@ Checkpoint decode_checkpoint(const std::vector<uint8_t>& bytes, const std::strin
     const size_t at_identity = r.pos();
     const uint64_t n_identity = r.pod<uint64_t>("the identity's length");
     if (n_identity > kMaxIdentity)
-        r.fail(at_identity, "an identity of " + std::to_string(n_identity) +
-                                " bytes (at most " + std::to_string(kMaxIdentity) + " expected)");
+        r.fail(at_identity, "an identity of " + std::to_string(n_identity) + " bytes (at most " +
+                                std::to_string(kMaxIdentity) + " expected)");
     const uint8_t* id = r.take(size_t(n_identity), "the identity");
     c.identity.assign(reinterpret_cast<const char*>(id), size_t(n_identity));
     film::Frame& f = c.frame;
@@ -338,11 +354,12 @@ void check_identity(const std::string& saved, const std::string& wanted, const s
             throw Error(name + ": the checkpoint does not record \"" + key +
                         "\": it is not of this render");
         if (have != value) {
-            const std::string what = key == "scene" ? "a scene whose data differ (digest " + have +
-                                                          ", this scene's " + value + ")"
-                                                    : key + "=" + have + ", this render asks for " +
-                                                          key + "=" + value;
-            throw Error(name + ": the checkpoint is of " + what + "; it resumes only the render "
+            const std::string what =
+                key == "scene"
+                    ? "a scene whose data differ (digest " + have + ", this scene's " + value + ")"
+                    : key + "=" + have + ", this render asks for " + key + "=" + value;
+            throw Error(name + ": the checkpoint is of " + what +
+                        "; it resumes only the render "
                         "that wrote it (the same scene, method, settings and seed)");
         }
     }

@@ -171,8 +171,8 @@ TEST_P(Resume, AStoppedAndResumedRenderIsTheUninterruptedOne) {
 
     // Stopped after each whole pass (1, 2, 4 samples), and part-way through each pass.
     struct Stop {
-        int pass;        // the pass during which to stop (0-based)
-        int64_t at;      // after this many tiles of it; 0 = before it starts (after pass - 1)
+        int pass;    // the pass during which to stop (0-based)
+        int64_t at;  // after this many tiles of it; 0 = before it starts (after pass - 1)
     };
     const int64_t tiles = film::TileGrid(view.width, view.height).count();
     std::vector<Stop> stops;

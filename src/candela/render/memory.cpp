@@ -51,7 +51,9 @@ MemoryEstimate estimate_memory(const scene::Scene& scene, const Settings& settin
             per_pixel += kRasterPerSample * spp + kRasterFilmPerPixel;
             break;
         }
-        case Footprint::Frame::kOnePass: per_pixel += kOnePassPerPixel; break;
+        case Footprint::Frame::kOnePass:
+            per_pixel += kOnePassPerPixel;
+            break;
         case Footprint::Frame::kProgressive: {
             per_pixel += kProgressivePerPixel;
             // A filter wider than a pixel: each tile's buffer with its apron (film/splat.h).
@@ -68,7 +70,8 @@ MemoryEstimate estimate_memory(const scene::Scene& scene, const Settings& settin
 
     uint64_t triangles = 0, vertices = 0;
     for (const scene::Shape& s : scene.shapes) {
-        if (s.type != scene::ShapeType::kMesh || s.mesh < 0 || size_t(s.mesh) >= scene.meshes.size())
+        if (s.type != scene::ShapeType::kMesh || s.mesh < 0 ||
+            size_t(s.mesh) >= scene.meshes.size())
             continue;
         triangles += scene.meshes[size_t(s.mesh)].triangle_count();
         vertices += scene.meshes[size_t(s.mesh)].positions.size();

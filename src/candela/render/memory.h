@@ -31,8 +31,8 @@ struct Footprint {
 
 struct MemoryEstimate {
     uint64_t pixels = 0;
-    uint64_t frame_bytes = 0;     // everything per pixel, the writer's buffer included
-    uint64_t scene_bytes = 0;     // acceleration structure / tessellation, photon maps
+    uint64_t frame_bytes = 0;  // everything per pixel, the writer's buffer included
+    uint64_t scene_bytes = 0;  // acceleration structure / tessellation, photon maps
     uint64_t total() const { return frame_bytes + scene_bytes; }
 };
 

@@ -55,9 +55,9 @@ TEST(Memory, TheSceneGrowsWithTrianglesAndPhotons) {
     using F = Footprint::Frame;
     const View v = view_of(10, 10, 1);
     const MemoryEstimate a = estimate_memory(box, {}, v, {F::kProgressive, true}, true);
-    EXPECT_GT(a.scene_bytes, estimate_memory(empty, {}, v, {F::kProgressive, true}, true).scene_bytes);
-    const MemoryEstimate photons =
-        estimate_memory(box, {}, v, {F::kProgressive, true, true}, true);
+    EXPECT_GT(a.scene_bytes,
+              estimate_memory(empty, {}, v, {F::kProgressive, true}, true).scene_bytes);
+    const MemoryEstimate photons = estimate_memory(box, {}, v, {F::kProgressive, true, true}, true);
     EXPECT_GT(photons.scene_bytes, a.scene_bytes);
 }
 

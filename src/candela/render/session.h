@@ -92,8 +92,8 @@ private:
 
 // How render_frame runs a frame's passes.
 struct FrameLoop {
-    bool progress = false;         // draw one progress bar labelled `label`
-    float time_limit_s = 0;        // > 0: stop after the pass that crosses it
+    bool progress = false;   // draw one progress bar labelled `label`
+    float time_limit_s = 0;  // > 0: stop after the pass that crosses it
     std::string label = "render";
     // The frame holds the finished passes of an earlier run of this view (a checkpoint,
     // render/checkpoint.h): go on after its frame.samples instead of starting over. Only a
