@@ -430,8 +430,8 @@ TEST_F(Cli, SigtermAndSigintWriteTheFinishedPassesAndACheckpoint) {
         ASSERT_GE(n, 1) << text;
         ASSERT_LT(n, 1048576) << text;
         EXPECT_NE(text.find("continue with --resume " + ck.string()), std::string::npos) << text;
-        for (float v : candela::io::read_exr_channels(out.string()).at("spp"))
-            ASSERT_EQ(v, float(n));
+        const auto channels = candela::io::read_exr_channels(out.string());  // kept alive
+        for (float v : channels.at("spp")) ASSERT_EQ(v, float(n));
         const fs::path ref = dir_ / "ref.exr";
         CliResult r = run_cli(base + "--spp " + std::to_string(n) + " -o " + ref.string());
         ASSERT_EQ(r.status, 0) << r.output;
