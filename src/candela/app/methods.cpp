@@ -16,31 +16,52 @@ namespace candela::app {
 
 namespace {
 
+using Frame = render::Footprint::Frame;
+
 struct Entry {
     const char* name;
     const char* description;
     std::unique_ptr<render::Method> (*make)();
+    render::Footprint footprint;  // what its frames and prepared scene hold (render/memory.h)
 };
 
 const Entry kMethods[] = {
-    {"flat", "rasterizer, one OpenGL lighting computation per polygon",
-     [] { return raster::make_raster_method(raster::Shading::kFlat); }},
-    {"gouraud", "rasterizer, OpenGL lighting per vertex, colours interpolated",
-     [] { return raster::make_raster_method(raster::Shading::kGouraud); }},
-    {"phong", "rasterizer, normals interpolated, OpenGL lighting per pixel",
-     [] { return raster::make_raster_method(raster::Shading::kPhong); }},
-    {"raycast", "primary rays only (no recursion), OpenGL lighting at each hit",
-     [] { return trace::make_raycast_method(); }},
-    {"whitted", "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
-     [] { return trace::make_whitted_method(); }},
-    {"path", "Monte Carlo path tracing: physical BSDFs, next-event estimation, MIS",
-     [] { return trace::make_path_method(); }},
-    {"photon", "photon mapping: global and caustic photon maps, final gathering",
-     [] { return photon::make_photon_method(); }},
-    {"sppm", "stochastic progressive photon mapping: consistent, radii shrinking pass by pass",
-     [] { return photon::make_sppm_method(); }},
-    {"radiosity", "diffuse global illumination by radiosity, Gouraud-displayed from any view",
-     [] { return radiosity::make_radiosity_method(); }},
+    {"flat",
+     "rasterizer, one OpenGL lighting computation per polygon",
+     [] { return raster::make_raster_method(raster::Shading::kFlat); },
+     {Frame::kRaster}},
+    {"gouraud",
+     "rasterizer, OpenGL lighting per vertex, colours interpolated",
+     [] { return raster::make_raster_method(raster::Shading::kGouraud); },
+     {Frame::kRaster}},
+    {"phong",
+     "rasterizer, normals interpolated, OpenGL lighting per pixel",
+     [] { return raster::make_raster_method(raster::Shading::kPhong); },
+     {Frame::kRaster}},
+    {"raycast",
+     "primary rays only (no recursion), OpenGL lighting at each hit",
+     [] { return trace::make_raycast_method(); },
+     {Frame::kOnePass, true}},
+    {"whitted",
+     "Whitted ray tracing: shadows, reflection, refraction, distribution effects",
+     [] { return trace::make_whitted_method(); },
+     {Frame::kOnePass, true}},
+    {"path",
+     "Monte Carlo path tracing: physical BSDFs, next-event estimation, MIS",
+     [] { return trace::make_path_method(); },
+     {Frame::kProgressive, true}},
+    {"photon",
+     "photon mapping: global and caustic photon maps, final gathering",
+     [] { return photon::make_photon_method(); },
+     {Frame::kProgressive, true, true}},
+    {"sppm",
+     "stochastic progressive photon mapping: consistent, radii shrinking pass by pass",
+     [] { return photon::make_sppm_method(); },
+     {Frame::kProgressive, true, true}},
+    {"radiosity",
+     "diffuse global illumination by radiosity, Gouraud-displayed from any view",
+     [] { return radiosity::make_radiosity_method(); },
+     {Frame::kRaster}},
 };
 
 std::string known_names() {
@@ -64,6 +85,12 @@ std::vector<std::string> method_names() {
     std::vector<std::string> out;
     for (const Entry& e : kMethods) out.push_back(e.name);
     return out;
+}
+
+render::Footprint method_footprint(const std::string& name) {
+    for (const Entry& e : kMethods)
+        if (name == e.name) return e.footprint;
+    throw Error("unknown method \"" + name + "\" (available: " + known_names() + ")");
 }
 
 std::unique_ptr<render::Method> make_method(const std::string& name) {
