@@ -2,7 +2,7 @@
 # and the `candela` executable.
 add_library(candela_app STATIC methods.cpp render_command.cpp info_command.cpp bake_command.cpp
                                compare_command.cpp sheet.cpp output_file.cpp
-                               stop_signals.cpp memory_budget.cpp)
+                               stop_signals.cpp memory_budget.cpp trackball.cpp)
 add_library(Candela::candela_app ALIAS candela_app)
 target_link_libraries(candela_app PUBLIC candela)
 target_compile_options(candela_app PRIVATE -Wall -Wextra)
