@@ -20,7 +20,23 @@ target_compile_definitions(candela_app PRIVATE CANDELA_FONT_DIR="${CANDELA_FONT_
 if(NOT CANDELA_BUILD_APP)
   return()
 endif()
+# `candela view` (SDL2 from Debian's libsdl2-dev): a library of its own, for the executable only,
+# so that Candela::candela_app's consumers need no SDL2. Without SDL2 the command says so.
+add_library(candela_view STATIC view_command.cpp)
+target_link_libraries(candela_view PRIVATE candela_app candela)
+target_compile_options(candela_view PRIVATE -Wall -Wextra)
+find_package(SDL2 CONFIG QUIET)
+if(TARGET SDL2::SDL2)
+  target_link_libraries(candela_view PRIVATE SDL2::SDL2)
+  target_compile_definitions(candela_view PRIVATE CANDELA_HAVE_SDL2=1)
+  set(CANDELA_HAVE_SDL2 ON CACHE INTERNAL "candela view has a window")
+else()
+  message(WARNING "SDL2 not found: `candela view` is built without a window (install the Debian "
+                  "package 'libsdl2-dev', e.g. with scripts/setup.sh)")
+  set(CANDELA_HAVE_SDL2 OFF CACHE INTERNAL "candela view has a window")
+endif()
+
 add_executable(candela_cli main.cpp)
 set_target_properties(candela_cli PROPERTIES OUTPUT_NAME candela)
-target_link_libraries(candela_cli PRIVATE candela_app CLI11::CLI11)
+target_link_libraries(candela_cli PRIVATE candela_app candela_view CLI11::CLI11)
 target_compile_options(candela_cli PRIVATE -Wall -Wextra)

@@ -33,6 +33,7 @@ struct RenderArgs {
     std::string resume;            // progressive methods: continue the render this checkpoint holds
     bool force = false;            // replace read-only output files
     std::string max_memory;        // "4G", "512M"; empty: 75 % of the machine's memory
+    int orbit = 0;  // > 0: a turntable of this many frames about look_at, OUT-0000.png ...
 };
 
 struct BakeArgs {
@@ -76,7 +77,23 @@ struct CompareArgs {
 extern const char* const kCompareDefaultMethods;
 inline constexpr int kCompareReferenceSpp = 256;
 
+struct ViewArgs {
+    std::string scene;
+    std::string method;      // empty: the scene's
+    std::string resolution;  // "WxH", empty: the scene's
+    int spp = 0;             // the still picture's samples per pixel; 0: the scene's
+    int threads = 0;
+    std::string trackball = "bell";  // bell or arcball (app/trackball.h)
+    int screenshot_frames = 0;       // > 0: write the picture shown after this many frames, exit
+    std::string screenshot_file;
+    long frames = 0;                 // > 0: exit after this many frames
+};
+// The methods the keys 1-8 of `candela view` select, in order.
+extern const char* const kViewKeyMethods[8];
+
 int render_command(const RenderArgs& args);
+// Throws candela::Error (exit 2) without a display, or when built without SDL2.
+int view_command(const ViewArgs& args);
 int compare_command(const CompareArgs& args);
 int info_command(const std::string& scene_path);
 int bake_command(const BakeArgs& args);

@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
+#include <vector>
 #include <string>
 
 #include "candela/app/commands.h"
@@ -82,6 +84,31 @@ int main(int argc, char** argv) {
     render->add_option("--max-memory", r.max_memory,
                        "Refuse a render estimated to need more memory than SIZE, e.g. 4G, 512M "
                        "(default: 75 % of the machine's memory)");
+
+    render->add_option("--orbit", r.orbit,
+                       "A turntable: N frames around the camera's look_at (about its up axis) "
+                       "from one prepared session, OUT-0000.png, OUT-0001.png, ...")
+        ->check(CLI::Range(1, 100000));
+
+    candela::app::ViewArgs v;
+    CLI::App* view = cli.add_subcommand(
+        "view", "Show a scene in a window: turn it with the mouse, switch methods with 1-8");
+    view->add_option("scene", v.scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
+    view->add_option("-m,--method", v.method, "The first method shown:" + method_list());
+    view->add_option("--res", v.resolution, "Window and image size WxH, e.g. 640x480");
+    view->add_option("--spp", v.spp, "Samples per pixel of a still picture (ray-traced methods)")
+        ->check(CLI::Range(1, 1 << 20));
+    view->add_option("--threads", v.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
+    view->add_option("--trackball", v.trackball,
+                     "bell (default: sphere and hyperbolic sheet) or arcball (sphere and rim)")
+        ->check(CLI::IsMember({"bell", "arcball"}));
+    std::vector<std::string> shot;
+    view->add_option("--screenshot-after", shot,
+                     "FRAMES FILE: write the picture shown after FRAMES frames as PNG, then exit")
+        ->expected(2)
+        ->type_name("FRAMES FILE");
+    view->add_option("--frames", v.frames, "Exit after N frames")->check(CLI::PositiveNumber);
 
     candela::app::BakeArgs b;
     CLI::App* bake = cli.add_subcommand("bake", "Solve a scene's radiosity once and write the solution");
@@ -167,6 +194,18 @@ int main(int argc, char** argv) {
     }
     try {
         if (render->parsed()) return candela::app::render_command(r);
+        if (view->parsed()) {
+            if (!shot.empty()) {
+                char* end = nullptr;
+                const long n = std::strtol(shot[0].c_str(), &end, 10);
+                if (end == shot[0].c_str() || *end || n < 1 || n > (1L << 30))
+                    throw candela::Error("--screenshot-after: FRAMES must be a whole number >= 1, "
+                                         "not \"" + shot[0] + "\"");
+                v.screenshot_frames = int(n);
+                v.screenshot_file = shot[1];
+            }
+            return candela::app::view_command(v);
+        }
         if (info->parsed()) return candela::app::info_command(info_scene);
         if (bake->parsed()) return candela::app::bake_command(b);
         if (compare->parsed()) return candela::app::compare_command(c);

@@ -10,6 +10,7 @@
 #include "candela/app/methods.h"
 #include "candela/app/output_file.h"
 #include "candela/app/stop_signals.h"
+#include "candela/app/trackball.h"
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
@@ -135,6 +136,28 @@ int render_command(const RenderArgs& args) {
     set_thread_count(args.threads);
     const StopSignals stop;
     const float time_limit = render::resolve(scene, settings).path.time_limit_s;
+    if (args.orbit > 0) {
+        // A turntable: one prepared session, one view per frame, each rendered as a one-shot
+        // render of its camera would be (the session contract makes them the same bits).
+        if (checkpointing || !counts.empty())
+            throw Error("--orbit: not with --checkpoint, --resume or --iterations");
+        std::unique_ptr<render::Session> session = method->prepare(scene, settings);
+        for (int i = 0; i < args.orbit && !cancelled(); ++i) {
+            render::View each = view;
+            each.camera = orbit_camera(view.camera, i, args.orbit);
+            render::render_frame(*session, each, frame, settings.progress, time_limit,
+                                 method_name + " " + std::to_string(i + 1) + "/" +
+                                     std::to_string(args.orbit));
+            char suffix[32];
+            std::snprintf(suffix, sizeof suffix, "-%04d", i);
+            const fs::path each_out = out.parent_path() /
+                                      (out.stem().string() + suffix + out.extension().string());
+            prepare_output(each_out, args.force, "image");
+            write_image_atomically(each_out, frame.take_image(), exposure, tm);
+            std::printf("%s\n", each_out.string().c_str());
+        }
+        return stop.exit_status();
+    }
     if (counts.empty()) {
         std::unique_ptr<render::Session> session = method->prepare(scene, settings);
         render::FrameLoop loop;

@@ -151,4 +151,12 @@ scene::Camera OrbitCamera::camera() const {
     return c;
 }
 
+scene::Camera orbit_camera(const scene::Camera& camera, int i, int n) {
+    scene::Camera c = camera;
+    const Quat q = axis_angle(to_d(camera.up), 2 * std::numbers::pi * i / std::max(1, n));
+    c.position = to_f(plus(to_d(camera.look_at),
+                           rotate(q, to_d(camera.position) - to_d(camera.look_at))));
+    return c;
+}
+
 }  // namespace candela::app

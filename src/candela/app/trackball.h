@@ -87,4 +87,8 @@ private:
     double ortho_height_ = 2;
 };
 
+// Frame i of an n-frame turntable (`candela render --orbit n`): the camera's eye turned about
+// the axis through look_at along its up vector by 360°·i/n, counter-clockwise seen from above.
+scene::Camera orbit_camera(const scene::Camera& camera, int i, int n);
+
 }  // namespace candela::app
