@@ -17,6 +17,8 @@ packages=(
   libosmesa6-dev
   libnanoflann-dev
   fonts-dejavu-core
+  libsdl2-dev
+  xvfb xauth xdotool
 )
 
 missing=()

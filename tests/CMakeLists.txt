@@ -3,7 +3,7 @@ add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp 
                ${PROJECT_SOURCE_DIR}/src/candela/app/sheet_test.cpp methods_agree_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/output_file_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp
-               ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp)
+               ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp viewer_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
 target_compile_options(candela_tests PRIVATE -Wall -Wextra)
@@ -13,6 +13,9 @@ target_compile_definitions(candela_tests PRIVATE
   CANDELA_CLI_PATH="$<$<TARGET_EXISTS:candela_cli>:$<TARGET_FILE:candela_cli>>")
 if(TARGET candela_cli)
   add_dependencies(candela_tests candela_cli)  # the CLI tests run the real binary
+endif()
+if(CANDELA_HAVE_SDL2)
+  target_compile_definitions(candela_tests PRIVATE CANDELA_HAVE_SDL2=1)  # viewer_test.cpp
 endif()
 include(GoogleTest)
 gtest_discover_tests(candela_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
