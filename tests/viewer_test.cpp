@@ -126,8 +126,17 @@ TEST_F(ViewerXvfb, TheFirstFrameIsTheOneShotRender) {
 
 TEST_F(ViewerXvfb, ADragTurnsTheSceneAsTheTrackballPredictsAndAKeySwitchesTheMethod) {
     const fs::path dir = fresh_dir("viewer-drag");
-    const Outcome s = run(xvfb() + "bash " + CANDELA_SOURCE_DIR + "/tests/viewer/xvfb_session.sh " +
-                      kCli + " " + kScene + " " + dir.string());
+    const std::string session = xvfb() + "bash " + CANDELA_SOURCE_DIR +
+                                "/tests/viewer/xvfb_session.sh " + kCli + " " + kScene + " " +
+                                dir.string();
+    Outcome s = run(session);
+    // Once, on a loaded machine, no window appeared within the script's 60 s (the X server or
+    // the window manager-less map was late, not the viewer wrong): the session is tried again
+    // then, and only then. Any other failure fails at once.
+    if (s.status != 0 && s.output.find("no viewer window") != std::string::npos) {
+        std::printf("[ viewer ] no window on the first try; again:\n%s\n", s.output.c_str());
+        s = run(session);
+    }
     ASSERT_EQ(s.status, 0) << s.output;
     int w, h;
     const auto before = png(dir / "marked-phong-0000.png", &w, &h);
