@@ -33,6 +33,7 @@ struct RenderArgs {
     std::string resume;            // progressive methods: continue the render this checkpoint holds
     bool force = false;            // replace read-only output files
     std::string max_memory;        // "4G", "512M"; empty: 75 % of the machine's memory
+    bool lenient = false;          // .pbrt: what Candela cannot honour is a warning, not an error
 };
 
 struct BakeArgs {

@@ -40,7 +40,7 @@ void write_checkpoint(const fs::path& path, const std::string& identity, const f
 }  // namespace
 
 int render_command(const RenderArgs& args) {
-    const scene::Scene scene = io::load_scene(args.scene, method_names());
+    const scene::Scene scene = io::load_scene(args.scene, method_names(), {args.lenient});
     const std::string method_name = args.method.empty() ? scene.settings.method : args.method;
     std::unique_ptr<render::Method> method = make_method(method_name);  // unknown names fail here
 

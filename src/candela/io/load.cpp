@@ -7,6 +7,8 @@
 #include "candela/core/error.h"
 #include "candela/io/gltf.h"
 #include "candela/io/obj.h"
+#include "candela/io/pbrt.h"
+#include "candela/io/ply.h"
 #include "candela/scene/tessellate.h"
 
 namespace candela::io {
@@ -76,13 +78,15 @@ int add_model_lights(scene::Scene& scene) {
     return added;
 }
 
-scene::Scene load_scene(const std::string& path, const std::vector<std::string>& methods) {
+scene::Scene load_scene(const std::string& path, const std::vector<std::string>& methods,
+                        const LoadOptions& options) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
     if (ext == ".json") return read_scene_json(path, methods);
-    if (ext == ".obj") {
-        scene::Scene s = load_obj(path);
+    if (ext == ".pbrt") return load_pbrt(path, options);
+    if (ext == ".obj" || ext == ".ply") {
+        scene::Scene s = ext == ".obj" ? load_obj(path) : load_ply(path);
         s.camera = scene::frame_bounds(s.world_bounds());
         add_model_lights(s);
         s.global_ambient = Vec3f(0.2f);
@@ -97,7 +101,7 @@ scene::Scene load_scene(const std::string& path, const std::vector<std::string>&
         return s;
     }
     throw Error(path, 0, 0,
-                "unknown scene file type \"" + ext + "\" (expected .json, .obj, .gltf or .glb)");
+                "unknown scene file type \"" + ext + "\" (expected .json, .obj, .ply, .pbrt, .gltf or .glb)");
 }
 
 }  // namespace candela::io

@@ -21,6 +21,7 @@
 #include "candela/io/json_positions.h"
 #include "candela/io/merl.h"
 #include "candela/io/obj.h"
+#include "candela/io/ply.h"
 #include "candela/io/patch_file.h"
 #include "candela/io/suggest.h"
 #include "candela/scene/conductors.h"
@@ -1032,7 +1033,13 @@ private:
         if (!is_file(full)) fail(fp, fp + ": OBJ file \"" + full + "\" not found");
         std::string ext = fs::path(full).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-        if (ext != ".obj") fail(fp, fp + ": only .obj meshes are supported, got \"" + full + "\"");
+        if (ext == ".ply") {
+            add_ply_mesh(scene_, read_ply(full), s.world_from_object,
+                         material >= 0 ? material : default_material());
+            return;
+        }
+        if (ext != ".obj")
+            fail(fp, fp + ": only .obj and .ply meshes are supported, got \"" + full + "\"");
         ObjModel model = read_obj(full);
         add_obj(scene_, model, s.world_from_object, material);
     }
