@@ -1,6 +1,6 @@
 # One gtest binary with every module's tests (they sit beside the code they test).
 add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp compare_test.cpp scenes_test.cpp
-               ${PROJECT_SOURCE_DIR}/src/candela/app/sheet_test.cpp methods_agree_test.cpp
+               ${PROJECT_SOURCE_DIR}/src/candela/app/sheet_test.cpp methods_agree_test.cpp pbrt_scene_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/output_file_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
