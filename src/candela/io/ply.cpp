@@ -354,12 +354,51 @@ private:
                                 std::to_string(bytes_.size() - pos_));
     }
 
+    // The common layout, a face element of one list "uchar int|uint vertex_indices" of
+    // triangles, read without the general per-property dispatch: the same checks, faster.
+    bool read_triangles_fast(const Element& e) {
+        if (e.name != "face" || e.props.size() != 1 || e.props[0].role != kIndices ||
+            e.props[0].count_type != Type::kUint8 ||
+            (e.props[0].type != Type::kInt32 && e.props[0].type != Type::kUint32))
+            return false;
+        const bool is_signed = e.props[0].type == Type::kInt32;
+        mesh_.indices.reserve(mesh_.indices.size() + size_t(e.count) * 3);
+        for (uint64_t i = 0; i < e.count; ++i) {
+            need(1, e, i);
+            const uint8_t n = uint8_t(bytes_[pos_]);
+            if (n != 3) return fail_back(e, i);
+            need(13, e, i);
+            uint32_t c[3];
+            for (int k = 0; k < 3; ++k) {
+                const size_t at = pos_ + 1 + 4 * size_t(k);
+                const int64_t idx = is_signed ? int64_t(load<int32_t>(at)) : int64_t(load<uint32_t>(at));
+                if (idx < 0 || uint64_t(idx) >= vertex_count_)
+                    fail_byte(at, "face " + std::to_string(i) + ": vertex index " + std::to_string(idx) +
+                                      " is out of range (" + std::to_string(vertex_count_) + " vertices)");
+                c[k] = uint32_t(idx);
+            }
+            mesh_.indices.insert(mesh_.indices.end(), c, c + 3);
+            pos_ += 13;
+        }
+        return true;
+    }
+    // A polygon that is not a triangle: finish the element on the general path from face i.
+    bool fail_back(const Element& e, uint64_t i) {
+        read_binary_items(e, i);
+        return true;
+    }
+
     void read_binary(const Element& e) {
         swap_ = (format_ == Format::kLittle) != host_little();
         begin_element(e);
+        if (read_triangles_fast(e)) return;
+        read_binary_items(e, 0);
+    }
+
+    void read_binary_items(const Element& e, uint64_t first) {
         const bool vertex = e.name == "vertex";
         std::vector<uint32_t> corners;
-        for (uint64_t i = 0; i < e.count; ++i) {
+        for (uint64_t i = first; i < e.count; ++i) {
             for (const Property& p : e.props) {
                 if (!p.list) {
                     const size_t sz = size_t(size_of(p.type));

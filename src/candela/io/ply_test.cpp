@@ -123,6 +123,19 @@ TEST_F(PlyTest, BinaryLittleAndBigEndianReadTheSame) {
     }
 }
 
+// Triangles first (the reader's fast path), then a quad: the rest goes the general way.
+TEST_F(PlyTest, BinaryTrianglesThenAPolygon) {
+    Bytes b;
+    b.s = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+          "property float y\nproperty float z\nelement face 2\n"
+          "property list uchar int vertex_indices\nend_header\n";
+    for (int i = 0; i < 12; ++i) b.put(float(i));
+    b.put(uint8_t(3)).put(int32_t(0)).put(int32_t(1)).put(int32_t(2));
+    b.put(uint8_t(4)).put(int32_t(0)).put(int32_t(1)).put(int32_t(2)).put(int32_t(3));
+    scene::Mesh m = read_ply(write("m.ply", b.s));
+    EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2, 0, 1, 2, 0, 2, 3}));
+}
+
 TEST_F(PlyTest, TruncatedBinaryNamesTheByteOffset) {
     const std::string bytes = binary_ply(false, true);
     expect_error(write("m.ply", bytes), "truncated");
