@@ -2,6 +2,8 @@
 // scripts/cornell_obj_to_pbrt.py) renders like the JSON scene of the same box.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "candela/app/methods.h"
 #include "candela/io/load.h"
 #include "support/film_mean.h"
@@ -30,7 +32,10 @@ TEST(PbrtScene, McGuireCornellBoxMatchesTheJsonScene) {
     ro.seed = 8;  // independent noise: the agreement is not one of shared random numbers
     const film::Film b = app::make_method("path")->render(json, ro);
     const Vec3f ma = testing::film_mean(a), mb = testing::film_mean(b);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(ma[c] / mb[c], 1, 0.02) << "channel " << c;
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(ma[c] / mb[c], 1, 0.02) << "channel " << c;
+        RecordProperty("pbrt_over_json_" + std::to_string(c), std::to_string(ma[c] / mb[c]));
+    }
     // Not mirrored: the red wall on the left in both.
     const Vec3f la = half_mean(a, true), ra = half_mean(a, false), lb = half_mean(b, true);
     EXPECT_GT(la.x / la.y, 1.5f * ra.x / ra.y);

@@ -117,7 +117,8 @@ private:
         if (!options_.lenient)
             fail(l, msg + " (Candela cannot honour it; --lenient skips it with a warning)");
         if (warned_.insert(kind).second)
-            warn(Error::format(files_[size_t(l.file)], l.line, l.col, msg + "; skipped (--lenient)"));
+            warn(Error::format(files_[size_t(l.file)], l.line, l.col,
+                               msg + "; skipped (--lenient)"));
     }
     void approximate(const std::string& kind, const std::string& msg) {
         if (warned_.insert("approx " + kind).second) warn(files_[0] + ": " + msg);
@@ -162,7 +163,8 @@ private:
                 size_t e = s.pos + 1;
                 bool escaped = false;
                 while (e < t.size() && t[e] != '"') {
-                    if (t[e] == '\n') fail(tok.loc, "unterminated string (a newline before its closing \")");
+                    if (t[e] == '\n')
+                        fail(tok.loc, "unterminated string (a newline before its closing \")");
                     if (t[e] == '\\') {
                         escaped = true;
                         ++e;
@@ -198,7 +200,7 @@ private:
             tok.text = std::string_view(t).substr(s.pos, e - s.pos);
             const char f = tok.text[0];
             tok.kind = (f >= '0' && f <= '9') || f == '-' || f == '+' || f == '.' ? Kind::kNumber
-                                                                                   : Kind::kWord;
+                                                                                  : Kind::kWord;
             s.col += int(e - s.pos);
             s.pos = e;
             return tok;
@@ -221,7 +223,8 @@ private:
         return t;
     }
     double number(const Token& t) {
-        if (t.kind != Kind::kNumber) fail(t.loc, "expected a number, got \"" + std::string(t.text) + "\"");
+        if (t.kind != Kind::kNumber)
+            fail(t.loc, "expected a number, got \"" + std::string(t.text) + "\"");
         std::string_view s = t.text;
         if (s[0] == '+') s.remove_prefix(1);
         double v = 0;
@@ -246,7 +249,8 @@ private:
         for (size_t i = 0; i < n; ++i) v.push_back(number(next()));
         if (bracket) {
             Token t = next();
-            if (t.kind != Kind::kClose) fail(t.loc, "expected ] after " + std::to_string(n) + " numbers");
+            if (t.kind != Kind::kClose)
+                fail(t.loc, "expected ] after " + std::to_string(n) + " numbers");
         }
         return v;
     }
@@ -264,13 +268,16 @@ private:
             size_t c = b == std::string_view::npos ? b : d.find_first_not_of(" \t", b);
             size_t e = c == std::string_view::npos ? c : d.find_first_of(" \t", c);
             if (c == std::string_view::npos ||
-                (e != std::string_view::npos && d.find_first_not_of(" \t", e) != std::string_view::npos))
-                fail(decl.loc, "expected a parameter \"type name\", got \"" + std::string(d) + "\"");
+                (e != std::string_view::npos &&
+                 d.find_first_not_of(" \t", e) != std::string_view::npos))
+                fail(decl.loc,
+                     "expected a parameter \"type name\", got \"" + std::string(d) + "\"");
             p.type = std::string(d.substr(a, b - a));
             p.name = std::string(d.substr(c, e == std::string_view::npos ? e : e - c));
             static const std::set<std::string> kTypes = {
-                "integer", "float",  "point2", "vector2", "point3",    "vector3", "normal3", "normal",
-                "point",   "vector", "rgb",    "spectrum", "blackbody", "bool",   "string",  "texture"};
+                "integer",   "float",  "point2", "vector2", "point3", "vector3",
+                "normal3",   "normal", "point",  "vector",  "rgb",    "spectrum",
+                "blackbody", "bool",   "string", "texture"};
             if (!kTypes.count(p.type)) fail(decl.loc, "unknown parameter type \"" + p.type + "\"");
             std::vector<Token> vals;
             if (peek().kind == Kind::kOpen) {
@@ -297,11 +304,12 @@ private:
                 } else if (numeric && v.kind == Kind::kNumber) {
                     const double x = number(v);
                     if (p.type == "integer" && x != std::floor(x))
-                        fail(v.loc, "\"integer " + p.name + "\" must hold integers, got " + std::string(v.text));
+                        fail(v.loc, "\"integer " + p.name + "\" must hold integers, got " +
+                                        std::string(v.text));
                     p.nums.push_back(x);
                 } else {
-                    fail(v.loc, "\"" + p.type + " " + p.name + "\": value \"" + std::string(v.text) +
-                                    "\" is not of type " + p.type);
+                    fail(v.loc, "\"" + p.type + " " + p.name + "\": value \"" +
+                                    std::string(v.text) + "\" is not of type " + p.type);
                 }
             }
             if (!p.strs.empty() && !p.nums.empty())
@@ -348,7 +356,8 @@ private:
         if (p->bools.size() != 1) fail(p->loc, "\"bool " + name + "\" takes one value");
         return p->bools[0];
     }
-    std::string get_string(std::vector<Param>& ps, const std::string& name, const std::string& def) {
+    std::string get_string(std::vector<Param>& ps, const std::string& name,
+                           const std::string& def) {
         Param* p = find(ps, name, {"string"});
         if (!p) return def;
         if (p->strs.size() != 1) fail(p->loc, "\"string " + name + "\" takes one value");
@@ -366,8 +375,9 @@ private:
         for (Param& p : ps)
             if (p.name == name && p.type == "blackbody") {
                 p.used = true;
-                unsupported(p.loc, "blackbody", "\"blackbody " + name + "\" of " + where +
-                                                    " (only rgb and constant spectra are read)");
+                unsupported(p.loc, "blackbody",
+                            "\"blackbody " + name + "\" of " + where +
+                                " (only rgb and constant spectra are read)");
                 return def;
             }
         Param* p = find(ps, name, {"rgb", "spectrum", "texture"});
@@ -382,19 +392,22 @@ private:
         }
         if (p->nums.size() == 1) return Vec3f(float(p->nums[0]));
         if (!p->strs.empty()) {
-            unsupported(p->loc, "named spectrum",
-                        "named or file spectrum \"" + p->strs[0] + "\" for \"" + name + "\" of " + where);
+            unsupported(
+                p->loc, "named spectrum",
+                "named or file spectrum \"" + p->strs[0] + "\" for \"" + name + "\" of " + where);
             return def;
         }
-        unsupported(p->loc, "sampled spectrum",
-                    "a sampled spectrum (wavelength, value pairs) for \"" + name + "\" of " + where);
+        unsupported(
+            p->loc, "sampled spectrum",
+            "a sampled spectrum (wavelength, value pairs) for \"" + name + "\" of " + where);
         return def;
     }
     void check_unused(std::vector<Param>& ps, const std::string& where) {
         for (Param& p : ps)
             if (!p.used)
-                unsupported(p.loc, where + "/" + p.name,
-                            "parameter \"" + p.type + " " + p.name + "\" of " + where + " is not read");
+                unsupported(
+                    p.loc, where + "/" + p.name,
+                    "parameter \"" + p.type + " " + p.name + "\" of " + where + " is not read");
     }
 
     // ---- files ----
@@ -590,13 +603,15 @@ private:
     }
 
     // "point3 P", "integer indices", "normal N", "point2 uv" of a trianglemesh or bilinearmesh.
-    scene::Mesh inline_mesh(std::vector<Param>& ps, const Loc& at, int corners, const std::string& where) {
+    scene::Mesh inline_mesh(std::vector<Param>& ps, const Loc& at, int corners,
+                            const std::string& where) {
         scene::Mesh mesh;
         mesh.name = files_[size_t(at.file)] + ":" + std::to_string(at.line) + " " + where;
         Param* P = find(ps, "P", {"point3", "point"});
         if (!P) fail(at, where + " needs \"point3 P\"");
         if (P->nums.size() % 3 != 0 || P->nums.empty())
-            fail(P->loc, "\"P\" must hold 3 numbers per vertex, got " + std::to_string(P->nums.size()));
+            fail(P->loc,
+                 "\"P\" must hold 3 numbers per vertex, got " + std::to_string(P->nums.size()));
         const size_t nv = P->nums.size() / 3;
         for (size_t i = 0; i < nv; ++i)
             mesh.positions.emplace_back(float(P->nums[3 * i]), float(P->nums[3 * i + 1]),
@@ -616,11 +631,13 @@ private:
         } else if (nv == size_t(corners)) {
             for (int i = 0; i < corners; ++i) idx.push_back(uint32_t(i));
         } else {
-            fail(at, where + " needs \"integer indices\" (it has " + std::to_string(nv) + " vertices)");
+            fail(at,
+                 where + " needs \"integer indices\" (it has " + std::to_string(nv) + " vertices)");
         }
         if (corners == 3) {
             mesh.indices = idx;
-        } else {  // bilinear patch p00 p10 p01 p11 → (p00 p10 p11), (p00 p11 p01), facing ∂p/∂u × ∂p/∂v
+        } else {  // bilinear patch p00 p10 p01 p11 → (p00 p10 p11), (p00 p11 p01), facing ∂p/∂u ×
+                  // ∂p/∂v
             for (size_t q = 0; q < idx.size(); q += 4)
                 for (int k : {0, 1, 3, 0, 3, 2}) mesh.indices.push_back(idx[q + size_t(k)]);
         }
@@ -678,8 +695,7 @@ private:
         } else if (type == "disk") {
             const float h = get_float(ps, "height", 0), r = get_float(ps, "radius", 1);
             const float ri = get_float(ps, "innerradius", 0), phimax = get_float(ps, "phimax", 360);
-            if (!(r > 0) || ri < 0 || ri >= r)
-                fail(at, where + ": needs 0 ≤ innerradius < radius");
+            if (!(r > 0) || ri < 0 || ri >= r) fail(at, where + ": needs 0 ≤ innerradius < radius");
             if (phimax < 360) unsupported(at, "partial disk", "a partial disk (phimax < 360)");
             check_unused(ps, where);
             scene::Shape s;
@@ -730,12 +746,14 @@ private:
                 l.spot_cutoff_deg = std::max(cone - 0.5f * std::min(delta, cone), 0.5f);
                 l.spot_exponent = 0;
                 if (delta > 0)
-                    approximate("spot", "spot lights: pbrt's smooth falloff over conedeltaangle "
-                                        "becomes a hard edge at its middle (docs/import.md)");
+                    approximate("spot",
+                                "spot lights: pbrt's smooth falloff over conedeltaangle "
+                                "becomes a hard edge at its middle (docs/import.md)");
             }
         } else if (type == "distant") {
             const Vec3f L = get_color(ps, "L", Vec3f(1), where) * sc;
-            const Vec3f from = get_point(ps, "from", Vec3f(0)), to = get_point(ps, "to", Vec3f(0, 0, 1));
+            const Vec3f from = get_point(ps, "from", Vec3f(0)),
+                        to = get_point(ps, "to", Vec3f(0, 0, 1));
             l.type = scene::LightType::kDirectional;
             l.direction = normalize(transform_vector(m, to - from));
             // pbrt's L is the irradiance on a surface facing the light; Candela's is π·I_gl.
@@ -809,7 +827,8 @@ private:
                 const Vec3f up = vec3_at(v, 6);
                 const Vec3f dir = normalize(look - eye);
                 if (!(length(look - eye) > 0) || !(length(cross(normalize(up), dir)) > 1e-6f))
-                    fail(t.loc, "LookAt: the up vector and the viewing direction must not be parallel");
+                    fail(t.loc,
+                         "LookAt: the up vector and the viewing direction must not be parallel");
                 const Vec3f right = normalize(cross(normalize(up), dir));
                 const Vec3f new_up = cross(dir, right);
                 Mat4 world_from_camera;
@@ -837,7 +856,8 @@ private:
                 const std::vector<double> v = numbers(16);
                 float f[16];
                 for (int i = 0; i < 16; ++i) f[i] = float(v[size_t(i)]);
-                // pbrt's 16 numbers are the matrix column by column (it transposes a row-major read).
+                // pbrt's 16 numbers are the matrix column by column (it transposes a row-major
+                // read).
                 const Mat4 m = Mat4::from_column_major(f);
                 gs_.ctm = d == "Transform" ? m : gs_.ctm * m;
             } else if (d == "Identity") {
@@ -847,7 +867,8 @@ private:
                 s.begin = t.loc;
                 stack_gs_.push_back(s);
             } else if (d == "AttributeEnd") {
-                if (stack_gs_.empty()) fail(t.loc, "AttributeEnd without a matching AttributeBegin");
+                if (stack_gs_.empty())
+                    fail(t.loc, "AttributeEnd without a matching AttributeBegin");
                 gs_ = stack_gs_.back();
                 stack_gs_.pop_back();
             } else if (d == "ReverseOrientation") {
@@ -880,8 +901,10 @@ private:
                 std::vector<Param> ps = params();
                 need_world(t.loc, "MakeNamedMaterial");
                 const std::string type = get_string(ps, "type", "");
-                if (type.empty()) fail(t.loc, "MakeNamedMaterial \"" + name + "\" needs \"string type\"");
-                if (named_.count(name)) fail(t.loc, "named material \"" + name + "\" defined twice");
+                if (type.empty())
+                    fail(t.loc, "MakeNamedMaterial \"" + name + "\" needs \"string type\"");
+                if (named_.count(name))
+                    fail(t.loc, "named material \"" + name + "\" defined twice");
                 scene::Material m = read_material(type, ps, t.loc);
                 m.name = name;
                 named_[name] = int(scene_.materials.size());
@@ -896,7 +919,8 @@ private:
             } else if (d == "AreaLightSource") {
                 area_light(t.loc);
             } else {
-                unsupported(t.loc, "directive " + d, "unknown or unsupported directive \"" + d + "\"");
+                unsupported(t.loc, "directive " + d,
+                            "unknown or unsupported directive \"" + d + "\"");
                 skip_arguments();
             }
         }
@@ -944,8 +968,8 @@ private:
         const std::string type = next_string("a sampler type");
         std::vector<Param> ps = params();
         const std::string where = "Sampler \"" + type + "\"";
-        static const std::set<std::string> kQuasi = {"halton", "sobol", "zsobol", "paddedsobol",
-                                                     "pmj02bn", "stratified"};
+        static const std::set<std::string> kQuasi = {"halton",      "sobol",   "zsobol",
+                                                     "paddedsobol", "pmj02bn", "stratified"};
         int spp = 16;
         if (type == "independent") {
             scene_.settings.path.sampler = scene::SamplerKind::kIndependent;
@@ -963,7 +987,8 @@ private:
         }
         if (Param* p = find(ps, "randomization", {"string"})) p->used = true;
         const int seed = get_int(ps, "seed", 0);
-        if (spp < 1 || spp > (1 << 20)) fail(at, where + ": samples per pixel must be in [1, 2^20]");
+        if (spp < 1 || spp > (1 << 20))
+            fail(at, where + ": samples per pixel must be in [1, 2^20]");
         check_unused(ps, where);
         scene_.settings.spp = spp;
         scene_.settings.seed = uint64_t(seed);
@@ -1052,7 +1077,8 @@ private:
 
 }  // namespace
 
-scene::Scene parse_pbrt(std::string_view text, const std::string& path, const LoadOptions& options) {
+scene::Scene parse_pbrt(std::string_view text, const std::string& path,
+                        const LoadOptions& options) {
     return Parser(path, options).parse(text);
 }
 

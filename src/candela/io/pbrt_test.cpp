@@ -34,15 +34,18 @@ protected:
     }
 };
 
-const char* kTriangle = "Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]\n";
+const char* kTriangle =
+    "Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]\n";
 
 TEST_F(PbrtTest, TokenizerCommentsStringsBracketsAndInclude) {
-    write("sub/mesh.pbrt", "# an included file\nShape \"trianglemesh\" \"point3 P\" [ 0 0 0  1 0 0  0 1 0 ]\n"
-                           "  \"normal N\" [0 0 1 0 0 1 0 0 1] \"point2 uv\" [0 0 1 0 0 1]\n");
-    scene::Scene s = load("# comment [ \"not a string\n"
-                          "Film \"rgb\" \"integer xresolution\" 64 \"integer yresolution\" [ 32 ] # tail\n"
-                          "WorldBegin\nInclude \"sub/mesh.pbrt\"\n"
-                          "Shape \"sphere\" \"float radius\" .5\n");
+    write("sub/mesh.pbrt",
+          "# an included file\nShape \"trianglemesh\" \"point3 P\" [ 0 0 0  1 0 0  0 1 0 ]\n"
+          "  \"normal N\" [0 0 1 0 0 1 0 0 1] \"point2 uv\" [0 0 1 0 0 1]\n");
+    scene::Scene s = load(
+        "# comment [ \"not a string\n"
+        "Film \"rgb\" \"integer xresolution\" 64 \"integer yresolution\" [ 32 ] # tail\n"
+        "WorldBegin\nInclude \"sub/mesh.pbrt\"\n"
+        "Shape \"sphere\" \"float radius\" .5\n");
     EXPECT_EQ(s.settings.width, 64);
     EXPECT_EQ(s.settings.height, 32);
     ASSERT_EQ(s.shapes.size(), 2u);
@@ -59,29 +62,33 @@ TEST_F(PbrtTest, TokenizerCommentsStringsBracketsAndInclude) {
 // right-handed camera's: the loader mirrors the world about x = 0, so world +x lands on the
 // image's left, as in pbrt. With `Scale -1 1 1` first, nothing is mirrored.
 TEST_F(PbrtTest, HandednessMatchesPbrtsImage) {
-    const std::string world = "WorldBegin\nTranslate 1 0 0\nShape \"sphere\" \"float radius\" 0.1\n";
+    const std::string world =
+        "WorldBegin\nTranslate 1 0 0\nShape \"sphere\" \"float radius\" 0.1\n";
     for (bool flip : {false, true}) {
-        scene::Scene s = load(std::string(flip ? "Scale -1 1 1\n" : "") +
-                              "LookAt 0 0 5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 30\n" +
-                              world);
+        scene::Scene s =
+            load(std::string(flip ? "Scale -1 1 1\n" : "") +
+                 "LookAt 0 0 5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 30\n" + world);
         const Vec3f p = transform_point(s.shapes[0].world_from_object, Vec3f(0));
         const Vec3f eye = transform_point(s.camera.eye_from_world(), p);
         EXPECT_LT(eye.z, 0) << flip;  // in front
         if (flip)
-            EXPECT_GT(eye.x, 0.9f);   // right of the image, as a right-handed camera sees it
+            EXPECT_GT(eye.x, 0.9f);  // right of the image, as a right-handed camera sees it
         else
             EXPECT_LT(eye.x, -0.9f);  // left: pbrt's camera x is cross(up, dir) = −x here
     }
 }
 
 TEST_F(PbrtTest, TransformsAndAttributeBlocks) {
-    scene::Scene s = load("Scale -1 1 1\nCamera \"perspective\"\nWorldBegin\n"
-                          "AttributeBegin\nTranslate 1 2 3\nShape \"sphere\"\nAttributeEnd\n"
-                          "AttributeBegin\nTransform [1 0 0 0  0 1 0 0  0 0 1 0  5 6 7 1]\nShape \"sphere\"\n"
-                          "ConcatTransform [2 0 0 0  0 2 0 0  0 0 2 0  0 0 0 1]\nShape \"sphere\"\nAttributeEnd\n"
-                          "Rotate 90 0 0 1\nScale 1 3 1\nShape \"sphere\"\n");
+    scene::Scene s = load(
+        "Scale -1 1 1\nCamera \"perspective\"\nWorldBegin\n"
+        "AttributeBegin\nTranslate 1 2 3\nShape \"sphere\"\nAttributeEnd\n"
+        "AttributeBegin\nTransform [1 0 0 0  0 1 0 0  0 0 1 0  5 6 7 1]\nShape \"sphere\"\n"
+        "ConcatTransform [2 0 0 0  0 2 0 0  0 0 2 0  0 0 0 1]\nShape \"sphere\"\nAttributeEnd\n"
+        "Rotate 90 0 0 1\nScale 1 3 1\nShape \"sphere\"\n");
     ASSERT_EQ(s.shapes.size(), 4u);
-    auto at = [&](int i, Vec3f p) { return transform_point(s.shapes[size_t(i)].world_from_object, p); };
+    auto at = [&](int i, Vec3f p) {
+        return transform_point(s.shapes[size_t(i)].world_from_object, p);
+    };
     EXPECT_EQ(at(0, Vec3f(0)), Vec3f(1, 2, 3));
     EXPECT_EQ(at(1, Vec3f(0)), Vec3f(5, 6, 7));
     EXPECT_EQ(at(2, Vec3f(1, 0, 0)), Vec3f(7, 6, 7));
@@ -91,11 +98,12 @@ TEST_F(PbrtTest, TransformsAndAttributeBlocks) {
 }
 
 TEST_F(PbrtTest, CameraFilmSamplerIntegrator) {
-    scene::Scene s = load("LookAt 1 2 3  1 2 0  0 1 0\nCamera \"perspective\" \"float fov\" [ 50 ]\n"
-                          "Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 200\n"
-                          "Sampler \"independent\" \"integer pixelsamples\" 7\n"
-                          "Integrator \"path\" \"integer maxdepth\" [ 3 ]\nWorldBegin\n" +
-                          std::string(kTriangle));
+    scene::Scene s = load(
+        "LookAt 1 2 3  1 2 0  0 1 0\nCamera \"perspective\" \"float fov\" [ 50 ]\n"
+        "Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 200\n"
+        "Sampler \"independent\" \"integer pixelsamples\" 7\n"
+        "Integrator \"path\" \"integer maxdepth\" [ 3 ]\nWorldBegin\n" +
+        std::string(kTriangle));
     EXPECT_EQ(s.settings.spp, 7);
     EXPECT_EQ(s.settings.path.max_depth, 3);
     EXPECT_EQ(s.settings.path.sampler, scene::SamplerKind::kIndependent);
@@ -111,12 +119,14 @@ TEST_F(PbrtTest, CameraFilmSamplerIntegrator) {
 TEST_F(PbrtTest, MaterialsDiffuseConductorDielectricNamed) {
     scene::Scene s = load(
         "WorldBegin\n"
-        "MakeNamedMaterial \"gold\" \"string type\" \"conductor\" \"spectrum eta\" \"metal-Au-eta\"\n"
+        "MakeNamedMaterial \"gold\" \"string type\" \"conductor\" \"spectrum eta\" "
+        "\"metal-Au-eta\"\n"
         "    \"spectrum k\" \"metal-Au-k\" \"float roughness\" 0.0625\n"
-        "Material \"diffuse\" \"rgb reflectance\" [0.1 0.2 0.3]\n" + std::string(kTriangle) +
-        "NamedMaterial \"gold\"\n" + kTriangle +
+        "Material \"diffuse\" \"rgb reflectance\" [0.1 0.2 0.3]\n" +
+        std::string(kTriangle) + "NamedMaterial \"gold\"\n" + kTriangle +
         "Material \"dielectric\" \"float eta\" 1.33\n" + kTriangle +
-        "Material \"conductor\" \"rgb eta\" [1 2 3] \"rgb k\" [4 5 6] \"bool remaproughness\" false \"float roughness\" 0.25\n" +
+        "Material \"conductor\" \"rgb eta\" [1 2 3] \"rgb k\" [4 5 6] \"bool remaproughness\" "
+        "false \"float roughness\" 0.25\n" +
         kTriangle);
     ASSERT_EQ(s.shapes.size(), 4u);
     auto mat = [&](int i) { return s.materials[size_t(s.shapes[size_t(i)].material)]; };
@@ -135,10 +145,13 @@ TEST_F(PbrtTest, LightsAndTheirUnits) {
     scene::Scene s = load(
         "Scale -1 1 1\nCamera \"perspective\"\nWorldBegin\n"
         "LightSource \"point\" \"rgb I\" [3.14159265 0 0] \"point3 from\" [1 2 3]\n"
-        "LightSource \"spot\" \"rgb I\" [1 1 1] \"float scale\" 2 \"float coneangle\" 40 \"float conedeltaangle\" 10\n"
-        "LightSource \"distant\" \"rgb L\" [3.14159265 3.14159265 3.14159265] \"point3 from\" [0 1 0] \"point3 to\" [0 0 0]\n"
+        "LightSource \"spot\" \"rgb I\" [1 1 1] \"float scale\" 2 \"float coneangle\" 40 \"float "
+        "conedeltaangle\" 10\n"
+        "LightSource \"distant\" \"rgb L\" [3.14159265 3.14159265 3.14159265] \"point3 from\" [0 1 "
+        "0] \"point3 to\" [0 0 0]\n"
         "LightSource \"infinite\" \"rgb L\" [0.5 0.25 1]\n"
-        "AttributeBegin\nAreaLightSource \"diffuse\" \"rgb L\" [2 3 4] \"float scale\" 0.5 \"bool twosided\" true\n" +
+        "AttributeBegin\nAreaLightSource \"diffuse\" \"rgb L\" [2 3 4] \"float scale\" 0.5 \"bool "
+        "twosided\" true\n" +
         std::string(kTriangle) + "AttributeEnd\n" + kTriangle);
     ASSERT_EQ(s.lights.size(), 3u);
     EXPECT_EQ(s.lights[0].type, scene::LightType::kPoint);
@@ -157,17 +170,20 @@ TEST_F(PbrtTest, LightsAndTheirUnits) {
     EXPECT_EQ(s.materials[size_t(s.shapes[1].material)].ke, Vec3f(0));  // the block ended
 }
 
-// Winding: kept under a camera that needs no mirror (`Scale -1 1 1`), reversed by ReverseOrientation;
-// a bilinear patch is two triangles facing ∂p/∂u × ∂p/∂v; disks and PLY meshes.
+// Winding: kept under a camera that needs no mirror (`Scale -1 1 1`), reversed by
+// ReverseOrientation; a bilinear patch is two triangles facing ∂p/∂u × ∂p/∂v; disks and PLY meshes.
 TEST_F(PbrtTest, ShapesAndOrientation) {
-    write("q.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                   "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
-    scene::Scene s = load("Scale -1 1 1\nCamera \"perspective\"\nWorldBegin\n" + std::string(kTriangle) +
-                          "AttributeBegin\nReverseOrientation\n" + kTriangle + "AttributeEnd\n"
-                          "Shape \"bilinearmesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0 1 1 0]\n"
-                          "Shape \"disk\" \"float radius\" 2 \"float height\" 1\n"
-                          "Shape \"plymesh\" \"string filename\" \"q.ply\"\n");
+    write("q.ply",
+          "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+          "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+          "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    scene::Scene s =
+        load("Scale -1 1 1\nCamera \"perspective\"\nWorldBegin\n" + std::string(kTriangle) +
+             "AttributeBegin\nReverseOrientation\n" + kTriangle +
+             "AttributeEnd\n"
+             "Shape \"bilinearmesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0 1 1 0]\n"
+             "Shape \"disk\" \"float radius\" 2 \"float height\" 1\n"
+             "Shape \"plymesh\" \"string filename\" \"q.ply\"\n");
     ASSERT_EQ(s.shapes.size(), 5u);
     auto normal = [&](int i) {
         const scene::Mesh& m = s.meshes[size_t(s.shapes[size_t(i)].mesh)];
@@ -192,13 +208,16 @@ TEST_F(PbrtTest, ShapesAndOrientation) {
 }
 
 TEST_F(PbrtTest, ErrorsNameFileLineAndColumn) {
-    expect_error("WorldBegin\n  Frobnicate 1 2\n", 2, 3, "unknown or unsupported directive \"Frobnicate\"");
+    expect_error("WorldBegin\n  Frobnicate 1 2\n", 2, 3,
+                 "unknown or unsupported directive \"Frobnicate\"");
     expect_error("Camera \"perspective\" \"integer fov\" [ 45 ]\n", 1, 22,
                  "parameter \"fov\" must be of type float");
     expect_error("Film \"rgb\" \"integer xresolution\" [ 1.5 ]\n", 1, 36, "must hold integers");
-    expect_error("Camera \"perspective\" \"float fov\" [ \"wide\" ]\n", 1, 36, "is not of type float");
+    expect_error("Camera \"perspective\" \"float fov\" [ \"wide\" ]\n", 1, 36,
+                 "is not of type float");
     expect_error("WorldBegin\nInclude \"missing.pbrt\"\n", 2, 1, "cannot open included file");
-    expect_error("WorldBegin\nShape \"plymesh\" \"string filename\" \"nope.ply\"\n", 2, 17, "not found");
+    expect_error("WorldBegin\nShape \"plymesh\" \"string filename\" \"nope.ply\"\n", 2, 17,
+                 "not found");
     expect_error("WorldBegin\nAttributeBegin\nAttributeEnd\nAttributeEnd\n", 4, 1,
                  "AttributeEnd without a matching AttributeBegin");
     expect_error("WorldBegin\nAttributeBegin\n" + std::string(kTriangle), 2, 1,
@@ -206,18 +225,22 @@ TEST_F(PbrtTest, ErrorsNameFileLineAndColumn) {
     expect_error("Camera \"perspective\" \"float lensradius\" 0.1\n", 1, 1, "thin lens");
     expect_error("Camera \"perspective\" \"float fov\" 45 \"float screenwindow\" 1\n", 1, 37,
                  "\"float screenwindow\" of Camera \"perspective\" is not read");
-    expect_error("WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 3]\n",
-                 2, 53, "index 3 is out of range");
+    expect_error(
+        "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" "
+        "[0 1 3]\n",
+        2, 53, "index 3 is out of range");
     expect_error("WorldBegin\nShape \"sphere\" \"float radius\" [ 1\n", 2, 0, "expected ]");
     expect_error("WorldBegin\nNamedMaterial \"none\"\n", 2, 1, "no named material");
-    expect_error("WorldBegin\nMaterial \"coateddiffuse\"\n", 2, 1, "material type \"coateddiffuse\"");
+    expect_error("WorldBegin\nMaterial \"coateddiffuse\"\n", 2, 1,
+                 "material type \"coateddiffuse\"");
 }
 
 TEST_F(PbrtTest, LenientWarnsOncePerKindAndSkips) {
-    scene::Scene s = load("Option \"bool wavefront\" true\nWorldBegin\nFrobnicate 1 [2 3] \"x\"\n"
-                          "Frobnicate 4\nShape \"curve\" \"float width\" 1\n"
-                          "Shape \"sphere\" \"float zmin\" -1 \"float radius\" 1 \"float bogus\" 2\n",
-                          true);
+    scene::Scene s = load(
+        "Option \"bool wavefront\" true\nWorldBegin\nFrobnicate 1 [2 3] \"x\"\n"
+        "Frobnicate 4\nShape \"curve\" \"float width\" 1\n"
+        "Shape \"sphere\" \"float zmin\" -1 \"float radius\" 1 \"float bogus\" 2\n",
+        true);
     EXPECT_EQ(s.shapes.size(), 1u);
     size_t frob = 0;
     for (const std::string& w : warnings()) frob += w.find("Frobnicate") != std::string::npos;

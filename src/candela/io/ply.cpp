@@ -19,13 +19,17 @@ enum class Type : uint8_t { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFl
 int size_of(Type t) {
     switch (t) {
         case Type::kInt8:
-        case Type::kUint8: return 1;
+        case Type::kUint8:
+            return 1;
         case Type::kInt16:
-        case Type::kUint16: return 2;
+        case Type::kUint16:
+            return 2;
         case Type::kInt32:
         case Type::kUint32:
-        case Type::kFloat32: return 4;
-        case Type::kFloat64: return 8;
+        case Type::kFloat32:
+            return 4;
+        case Type::kFloat64:
+            return 8;
     }
     return 1;
 }
@@ -34,11 +38,11 @@ bool is_integer(Type t) { return t != Type::kFloat32 && t != Type::kFloat64; }
 
 bool parse_type(std::string_view s, Type* t) {
     static const std::pair<std::string_view, Type> kNames[] = {
-        {"char", Type::kInt8},     {"int8", Type::kInt8},       {"uchar", Type::kUint8},
-        {"uint8", Type::kUint8},   {"short", Type::kInt16},     {"int16", Type::kInt16},
-        {"ushort", Type::kUint16}, {"uint16", Type::kUint16},   {"int", Type::kInt32},
-        {"int32", Type::kInt32},   {"uint", Type::kUint32},     {"uint32", Type::kUint32},
-        {"float", Type::kFloat32}, {"float32", Type::kFloat32}, {"double", Type::kFloat64},
+        {"char", Type::kInt8},      {"int8", Type::kInt8},       {"uchar", Type::kUint8},
+        {"uint8", Type::kUint8},    {"short", Type::kInt16},     {"int16", Type::kInt16},
+        {"ushort", Type::kUint16},  {"uint16", Type::kUint16},   {"int", Type::kInt32},
+        {"int32", Type::kInt32},    {"uint", Type::kUint32},     {"uint32", Type::kUint32},
+        {"float", Type::kFloat32},  {"float32", Type::kFloat32}, {"double", Type::kFloat64},
         {"float64", Type::kFloat64}};
     for (const auto& [n, ty] : kNames)
         if (n == s) {
@@ -133,7 +137,8 @@ private:
             return true;
         };
         std::string_view l;
-        if (!next_line(&l) || l != "ply") fail_line(1, "not a PLY file: the first line must be \"ply\"");
+        if (!next_line(&l) || l != "ply")
+            fail_line(1, "not a PLY file: the first line must be \"ply\"");
         for (;;) {
             if (!next_line(&l)) fail_line(line, "the header has no \"end_header\" line");
             const std::vector<std::string_view> w = split(l);
@@ -142,8 +147,9 @@ private:
             if (w[0] == "comment" || w[0] == "obj_info") continue;
             if (w[0] == "format") {
                 if (w.size() != 3 || w[2] != "1.0")
-                    fail_line(line, "expected \"format <ascii|binary_little_endian|"
-                                    "binary_big_endian> 1.0\"");
+                    fail_line(line,
+                              "expected \"format <ascii|binary_little_endian|"
+                              "binary_big_endian> 1.0\"");
                 if (w[1] == "ascii")
                     format_ = Format::kAscii;
                 else if (w[1] == "binary_little_endian")
@@ -181,8 +187,9 @@ private:
                         fail_line(line, "unknown property type \"" + std::string(w[1]) + "\"");
                     pr.name = std::string(w[2]);
                 } else {
-                    fail_line(line, "expected \"property <type> <name>\" or \"property list "
-                                    "<count type> <type> <name>\"");
+                    fail_line(line,
+                              "expected \"property <type> <name>\" or \"property list "
+                              "<count type> <type> <name>\"");
                 }
                 elements_.back().props.push_back(std::move(pr));
             } else {
@@ -224,8 +231,10 @@ private:
                     if (uv_pair >= 0 && p.name == kUv[uv_pair].second) r = kV;
                     if (r != kSkip) {
                         if (p.list)
-                            fail_line(e.line, "vertex property \"" + p.name + "\" must not be a list");
-                        if (seen[r]) fail_line(e.line, "vertex property \"" + p.name + "\" given twice");
+                            fail_line(e.line,
+                                      "vertex property \"" + p.name + "\" must not be a list");
+                        if (seen[r])
+                            fail_line(e.line, "vertex property \"" + p.name + "\" given twice");
                         seen[r] = true;
                     }
                     p.role = r;
@@ -242,8 +251,8 @@ private:
                 for (Property& p : e.props) {
                     if (p.name != "vertex_indices" && p.name != "vertex_index") continue;
                     if (!p.list || !is_integer(p.type))
-                        fail_line(e.line, "face property \"" + p.name +
-                                              "\" must be a list of integers");
+                        fail_line(e.line,
+                                  "face property \"" + p.name + "\" must be a list of integers");
                     if (found) fail_line(e.line, "face has two vertex index lists");
                     p.role = kIndices;
                     found = true;
@@ -260,7 +269,8 @@ private:
         const size_t left = bytes_.size() - pos_;
         uint64_t min_bytes = 0;
         for (const Property& p : e.props)
-            min_bytes += format_ == Format::kAscii ? 1 : uint64_t(size_of(p.list ? p.count_type : p.type));
+            min_bytes +=
+                format_ == Format::kAscii ? 1 : uint64_t(size_of(p.list ? p.count_type : p.type));
         if (min_bytes == 0) return;
         if (e.count > left / min_bytes)
             fail_line(e.line, "element \"" + e.name + "\" declares " + std::to_string(e.count) +
@@ -281,15 +291,32 @@ private:
 
     void store_vertex(size_t i, int role, double v) {
         switch (role) {
-            case kX: mesh_.positions[i].x = float(v); break;
-            case kY: mesh_.positions[i].y = float(v); break;
-            case kZ: mesh_.positions[i].z = float(v); break;
-            case kNx: mesh_.normals[i].x = float(v); break;
-            case kNy: mesh_.normals[i].y = float(v); break;
-            case kNz: mesh_.normals[i].z = float(v); break;
-            case kU: mesh_.uvs[i].x = float(v); break;
-            case kV: mesh_.uvs[i].y = float(v); break;
-            default: break;
+            case kX:
+                mesh_.positions[i].x = float(v);
+                break;
+            case kY:
+                mesh_.positions[i].y = float(v);
+                break;
+            case kZ:
+                mesh_.positions[i].z = float(v);
+                break;
+            case kNx:
+                mesh_.normals[i].x = float(v);
+                break;
+            case kNy:
+                mesh_.normals[i].y = float(v);
+                break;
+            case kNz:
+                mesh_.normals[i].z = float(v);
+                break;
+            case kU:
+                mesh_.uvs[i].x = float(v);
+                break;
+            case kV:
+                mesh_.uvs[i].y = float(v);
+                break;
+            default:
+                break;
         }
     }
 
@@ -322,27 +349,42 @@ private:
 
     double scalar(Type t, size_t at) const {
         switch (t) {
-            case Type::kInt8: return load<int8_t>(at);
-            case Type::kUint8: return load<uint8_t>(at);
-            case Type::kInt16: return load<int16_t>(at);
-            case Type::kUint16: return load<uint16_t>(at);
-            case Type::kInt32: return load<int32_t>(at);
-            case Type::kUint32: return load<uint32_t>(at);
-            case Type::kFloat32: return load<float>(at);
-            case Type::kFloat64: return load<double>(at);
+            case Type::kInt8:
+                return load<int8_t>(at);
+            case Type::kUint8:
+                return load<uint8_t>(at);
+            case Type::kInt16:
+                return load<int16_t>(at);
+            case Type::kUint16:
+                return load<uint16_t>(at);
+            case Type::kInt32:
+                return load<int32_t>(at);
+            case Type::kUint32:
+                return load<uint32_t>(at);
+            case Type::kFloat32:
+                return load<float>(at);
+            case Type::kFloat64:
+                return load<double>(at);
         }
         return 0;
     }
 
     int64_t integer(Type t, size_t at) const {
         switch (t) {
-            case Type::kInt8: return load<int8_t>(at);
-            case Type::kUint8: return load<uint8_t>(at);
-            case Type::kInt16: return load<int16_t>(at);
-            case Type::kUint16: return load<uint16_t>(at);
-            case Type::kInt32: return load<int32_t>(at);
-            case Type::kUint32: return load<uint32_t>(at);
-            default: return 0;
+            case Type::kInt8:
+                return load<int8_t>(at);
+            case Type::kUint8:
+                return load<uint8_t>(at);
+            case Type::kInt16:
+                return load<int16_t>(at);
+            case Type::kUint16:
+                return load<uint16_t>(at);
+            case Type::kInt32:
+                return load<int32_t>(at);
+            case Type::kUint32:
+                return load<uint32_t>(at);
+            default:
+                return 0;
         }
     }
 
@@ -371,10 +413,12 @@ private:
             uint32_t c[3];
             for (int k = 0; k < 3; ++k) {
                 const size_t at = pos_ + 1 + 4 * size_t(k);
-                const int64_t idx = is_signed ? int64_t(load<int32_t>(at)) : int64_t(load<uint32_t>(at));
+                const int64_t idx =
+                    is_signed ? int64_t(load<int32_t>(at)) : int64_t(load<uint32_t>(at));
                 if (idx < 0 || uint64_t(idx) >= vertex_count_)
-                    fail_byte(at, "face " + std::to_string(i) + ": vertex index " + std::to_string(idx) +
-                                      " is out of range (" + std::to_string(vertex_count_) + " vertices)");
+                    fail_byte(at, "face " + std::to_string(i) + ": vertex index " +
+                                      std::to_string(idx) + " is out of range (" +
+                                      std::to_string(vertex_count_) + " vertices)");
                 c[k] = uint32_t(idx);
             }
             mesh_.indices.insert(mesh_.indices.end(), c, c + 3);
@@ -403,7 +447,8 @@ private:
                 if (!p.list) {
                     const size_t sz = size_t(size_of(p.type));
                     need(sz, e, i);
-                    if (vertex && p.role != kSkip) store_vertex(size_t(i), p.role, scalar(p.type, pos_));
+                    if (vertex && p.role != kSkip)
+                        store_vertex(size_t(i), p.role, scalar(p.type, pos_));
                     pos_ += sz;
                     continue;
                 }
@@ -416,7 +461,8 @@ private:
                 const size_t isz = size_t(size_of(p.type));
                 if (uint64_t(n) > (bytes_.size() - pos_) / isz)
                     fail_byte(list_at, "truncated: a list of " + std::to_string(n) + " items of " +
-                                           std::to_string(isz) + " byte(s) runs past the end of the file");
+                                           std::to_string(isz) +
+                                           " byte(s) runs past the end of the file");
                 if (p.role == kIndices) {
                     corners.resize(size_t(n));
                     for (int64_t k = 0; k < n; ++k) {

@@ -126,9 +126,10 @@ TEST_F(PlyTest, BinaryLittleAndBigEndianReadTheSame) {
 // Triangles first (the reader's fast path), then a quad: the rest goes the general way.
 TEST_F(PlyTest, BinaryTrianglesThenAPolygon) {
     Bytes b;
-    b.s = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
-          "property float y\nproperty float z\nelement face 2\n"
-          "property list uchar int vertex_indices\nend_header\n";
+    b.s =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 2\n"
+        "property list uchar int vertex_indices\nend_header\n";
     for (int i = 0; i < 12; ++i) b.put(float(i));
     b.put(uint8_t(3)).put(int32_t(0)).put(int32_t(1)).put(int32_t(2));
     b.put(uint8_t(4)).put(int32_t(0)).put(int32_t(1)).put(int32_t(2)).put(int32_t(3));
@@ -159,26 +160,30 @@ TEST_F(PlyTest, BadHeadersAreErrorsWithTheLine) {
                  "unknown property type \"flot\"", 4);
     expect_error(write("m.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"),
                  "no \"end_header\"");
-    expect_error(write("m.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
-                                "end_header\n0\n"),
+    expect_error(write("m.ply",
+                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                       "end_header\n0\n"),
                  "needs properties x, y and z", 3);
     expect_error(write("m.ply", "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n"),
                  "not a non-negative integer", 3);
     // A count the file cannot hold is refused before anything is allocated.
-    expect_error(write("m.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
-                                "property float x\nproperty float y\nproperty float z\n"
-                                "end_header\n0123456789ab"),
+    expect_error(write("m.ply",
+                       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                       "property float x\nproperty float y\nproperty float z\n"
+                       "end_header\n0123456789ab"),
                  "more than the 12 bytes", 3);
-    expect_error(write("m.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
-                                "property float y\nproperty float z\nend_header\n0 0 zero\n"),
+    expect_error(write("m.ply",
+                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                       "property float y\nproperty float z\nend_header\n0 0 zero\n"),
                  "expected a number, got \"zero\"", 8);
 }
 
 TEST_F(PlyTest, HugeListCountInBinaryIsRefused) {
     Bytes b;
-    b.s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-          "property float y\nproperty float z\nelement face 1\n"
-          "property list uint int vertex_indices\nend_header\n";
+    b.s =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 1\n"
+        "property list uint int vertex_indices\nend_header\n";
     for (int i = 0; i < 9; ++i) b.put(float(i));
     b.put(uint32_t(0xfffffff0u)).put(int32_t(0));
     expect_error(write("m.ply", b.s), "runs past the end of the file");
@@ -193,8 +198,8 @@ TEST_F(PlyTest, BareModelAndJsonMesh) {
     EXPECT_FALSE(bare.lights.empty());  // add_model_lights: the default light
     const Vec3f to_camera = bare.camera.position - bare.camera.look_at;
     EXPECT_GT(length(to_camera), 0.5f);
-    const std::string json = write(
-        "s.json", R"({"version": 1, "materials": [{"name": "red", "kd": [1, 0, 0]}],
+    const std::string json =
+        write("s.json", R"({"version": 1, "materials": [{"name": "red", "kd": [1, 0, 0]}],
                       "shapes": [{"type": "mesh", "file": "m.ply", "material": "red"}]})");
     scene::Scene s = load_scene(json);
     ASSERT_EQ(s.shapes.size(), 1u);
