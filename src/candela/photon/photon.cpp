@@ -476,8 +476,7 @@ class PhotonSession final : public render::Session {
 public:
     PhotonSession(const scene::Scene& scene, const render::Settings& settings,
                   const PhotonOptions& options)
-        : scene_(scene),
-          settings_(render::resolve(scene, settings)),
+        : settings_(render::resolve(scene, settings)),
           accel_(accel::make_intersector(settings.accel.value_or(options.accel),
                                          accel::build_geometry(scene))),
           integrator_(scene, *accel_, settings_),
@@ -547,7 +546,6 @@ private:
         frame.samples = std::max(1, view.spp);
     }
 
-    const scene::Scene& scene_;
     scene::RenderSettings settings_;
     std::unique_ptr<accel::Intersector> accel_;
     PhotonIntegrator integrator_;
