@@ -23,6 +23,9 @@ if(CANDELA_NATIVE)
   target_compile_options(candela PRIVATE -march=native)
 endif()
 if(CANDELA_SANITIZE)
-  target_compile_options(candela PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(candela PUBLIC -fsanitize=address,undefined)
+  # Every report is fatal (-fno-sanitize-recover=all): a UBSan finding fails the test that hit it
+  # instead of printing and going on.
+  target_compile_options(candela PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all
+                                        -fno-omit-frame-pointer)
+  target_link_options(candela PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
