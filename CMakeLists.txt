@@ -17,8 +17,22 @@ option(CANDELA_BUILD_BENCH "Build the benchmarks" ${CANDELA_TOP_LEVEL})
 option(CANDELA_BUILD_APP "Build the candela command line" ON)
 option(CANDELA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(CANDELA_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+option(CANDELA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan + UBSan)" OFF)
 
 include(cmake/CandelaDependencies.cmake)
+
+if(CANDELA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CANDELA_FUZZ needs clang's libFuzzer: configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ (Debian packages 'clang' and "
+                        "'libclang-rt-14-dev'; scripts/setup-fuzz.sh installs them)")
+  endif()
+  # Everything, the loaders and the headers compiled into them (stb_image, tinygltf), gets
+  # coverage feedback and the sanitizers; every report is fatal, so libFuzzer stops on it.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 add_subdirectory(src/candela)
 
@@ -29,6 +43,9 @@ if(CANDELA_BUILD_TESTS)
 endif()
 if(CANDELA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CANDELA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(cmake/CandelaInstall.cmake)

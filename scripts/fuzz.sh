@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz, clang, ASan + UBSan) in build-fuzz and runs each for
+# SECONDS (default 60), one after the other: first over its saved regressions
+# (tests/fuzz/regressions/TARGET), then fuzzing from its seed corpus (tests/fuzz/seed-corpus.sh)
+# with its dictionary. A crash, sanitizer report, uncaught exception other than candela::Error,
+# input slower than -timeout or allocation past -rss_limit_mb is a finding: the script prints
+# libFuzzer's report and the input (base64 and a hexdump), goes on with the other targets and
+# exits 1 at the end. What CI runs (.ci/run); docs/fuzzing.md says what it has found.
+#   scripts/fuzz.sh [SECONDS] [TARGET...]
+# Environment: FUZZ_TIMEOUT (s per input, 10), FUZZ_RSS_MB (2048), FUZZ_MAX_LEN (65536),
+# FUZZ_OUT (build-fuzz/fuzz-out: corpora, logs and crashing inputs).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(scene_json obj gltf image radiosity_solution merl)
+timeout_s=${FUZZ_TIMEOUT:-10}
+rss_mb=${FUZZ_RSS_MB:-2048}
+max_len=${FUZZ_MAX_LEN:-65536}
+jobs=${CANDELA_JOBS:-2}
+
+bash scripts/setup-fuzz.sh
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DCANDELA_FUZZ=ON -DCANDELA_BUILD_TESTS=OFF -DCANDELA_BUILD_BENCH=OFF -DCANDELA_BUILD_APP=OFF \
+  "${launcher[@]}" >/dev/null
+cmake --build build-fuzz -j"$jobs" --target fuzz
+
+out=${FUZZ_OUT:-build-fuzz/fuzz-out}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:handle_abort=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}
+
+# Prints the input that libFuzzer saved for a finding, so that a CI log is enough to reproduce it.
+show_input() {
+  local f=$1
+  echo "---- reproducer: $f ($(stat -c %s "$f") bytes); to replay it:"
+  echo "     base64 -d > crash.bin <<'B64' ... B64; build-fuzz/tests/fuzz/fuzz_$2 crash.bin"
+  echo "---- base64"
+  base64 "$f" | head -c 20000
+  echo
+  echo "---- hexdump (first 1 KiB)"
+  head -c 1024 "$f" | od -A x -t x1z -v
+}
+
+# The targets' scratch folders (tests/fuzz/fuzz_support.h): a target stopped by a timeout
+# leaves its own behind, so they live here rather than in /tmp.
+export TMPDIR=$out/tmp
+rm -rf "$TMPDIR"
+mkdir -p "$TMPDIR"
+
+findings=0
+summary=()
+for t in "${targets[@]}"; do
+  bin=build-fuzz/tests/fuzz/fuzz_$t
+  flags=(-timeout="$timeout_s" -rss_limit_mb="$rss_mb" -max_len="$max_len"
+         -dict="tests/fuzz/$t.dict" -print_final_stats=1)
+  # 1. The saved regressions: each must load or throw candela::Error.
+  if compgen -G "tests/fuzz/regressions/$t/*" >/dev/null; then
+    for r in tests/fuzz/regressions/"$t"/*; do
+      [ "$(basename "$r")" = README.md ] && continue
+      if ! "$bin" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" "$r" >"$out/$t-regression.log" 2>&1; then
+        echo "==== fuzz $t: FINDING: regression input $r"
+        grep -E 'ERROR|SUMMARY|runtime error|uncaught|timeout|out-of-memory|#[0-9]+ ' \
+          "$out/$t-regression.log" | head -n 30
+        findings=$((findings + 1))
+        summary+=("$t: regression $r fails")
+      fi
+    done
+  fi
+  # 2. Fuzzing from the seeds for $seconds.
+  seeds=$out/$t-seeds corpus=$out/$t-corpus artifacts=$out/$t-artifacts
+  rm -rf "$seeds" "$artifacts"
+  mkdir -p "$corpus" "$artifacts"
+  bash tests/fuzz/seed-corpus.sh "$t" "$seeds"
+  echo "==== fuzz $t: ${seconds}s"
+  start=$(date +%s)
+  status=0
+  "$bin" "${flags[@]}" -max_total_time="$seconds" -artifact_prefix="$artifacts/" \
+    "$corpus" "$seeds" >"$out/$t.log" 2>&1 || status=$?
+  took=$(( $(date +%s) - start ))
+  stats=$(grep -E '^#[0-9]+' "$out/$t.log" | tail -n 1 || true)
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/$t.log" | tail -n 1)
+  echo "     ${took}s, ${execs:-?} execs, last status: ${stats:-none}"
+  if [ "$status" -ne 0 ]; then
+    findings=$((findings + 1))
+    echo "==== fuzz $t: FINDING (libFuzzer exit $status)"
+    # libFuzzer's report: from the first sanitizer or libFuzzer error line to the end.
+    awk '/==[0-9]+==ERROR|runtime error:|ALARM|deadly signal|out-of-memory|uncaught|Test unit written/ {p=1} p' \
+      "$out/$t.log" | head -n 80
+    for a in "$artifacts"/*; do
+      [ -f "$a" ] && show_input "$a" "$t"
+    done
+    summary+=("$t: finding after ${took}s (see $out/$t.log)")
+  else
+    summary+=("$t: ok, ${execs:-?} execs in ${took}s; ${stats:-}")
+  fi
+done
+echo "==== fuzz summary"
+printf '  %s\n' "${summary[@]}"
+if [ "$findings" -ne 0 ]; then
+  echo "fuzz: $findings finding(s)" >&2
+  exit 1
+fi
