@@ -29,12 +29,13 @@ scene::MeasuredBrdf read_merl(const std::string& path) {
     if (bytes.size() < 12) malformed(path, bytes.size(), "the header (3 int32) is truncated");
     int32_t dims[3];
     std::memcpy(dims, bytes.data(), 12);
-    const int64_t n = int64_t(dims[0]) * dims[1] * dims[2];
     if (dims[0] != trace::Merl::kThetaH || dims[1] != trace::Merl::kThetaD || dims[2] != trace::Merl::kPhiD) {
         malformed(path, 0,
                   "dimensions " + std::to_string(dims[0]) + "×" + std::to_string(dims[1]) + "×" +
                       std::to_string(dims[2]) + " are not 90×90×180");
     }
+    // Only after the check: the product of any three int32 overflows int64 (fuzz_merl found it).
+    const int64_t n = int64_t(dims[0]) * dims[1] * dims[2];
     const size_t need = 12 + size_t(n) * 3 * sizeof(double);
     if (bytes.size() < need) {
         // The first double that is missing or incomplete.

@@ -673,6 +673,11 @@ TEST_F(BsdfMerl, TruncatedOrMalformedFilesThrow) {
     const std::string dims = write("dims.binary", merl_bytes({}, 90, 90, 360));
     EXPECT_THROW(io::read_merl(dims), Error);
     EXPECT_THROW(io::read_merl(write("empty.binary", "abc")), Error);
+    // Dimensions whose product overflows int64 are refused before it is formed (fuzz_merl;
+    // tests/fuzz/regressions/merl): UBSan reported the multiplication.
+    EXPECT_THROW(
+        io::read_merl(write("huge.binary", merl_bytes({}, 2147483647, -2147483647, 2147483647))),
+        Error);
     EXPECT_THROW(io::read_merl((dir_ / "missing.binary").string()), Error);
     // A measured material without its table (io/ loads it with the scene) fails when the
     // render's BSDFs are built.
