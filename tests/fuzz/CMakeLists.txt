@@ -5,9 +5,12 @@ set(CANDELA_FUZZ_TARGETS scene_json obj gltf image radiosity_solution merl)
 add_library(candela_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(candela_fuzz_support PUBLIC candela)
 target_compile_options(candela_fuzz_support PRIVATE -Wall -Wextra)
+# stb_image.cpp: the decoders instrumented, linked into every target (not through the static
+# library, which the linker would pass over in favour of libstb.so).
+add_library(candela_fuzz_stb OBJECT stb_image.cpp)
 add_custom_target(fuzz)
 foreach(t ${CANDELA_FUZZ_TARGETS})
-  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  add_executable(fuzz_${t} fuzz_${t}.cpp $<TARGET_OBJECTS:candela_fuzz_stb>)
   target_link_libraries(fuzz_${t} PRIVATE candela_fuzz_support candela)
   target_compile_options(fuzz_${t} PRIVATE -Wall -Wextra)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
