@@ -1,5 +1,6 @@
 #include "candela/io/radiosity_solution.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,10 @@ namespace {
 
 constexpr const char* kMagic = "candela-radiosity";
 constexpr size_t kMaxCount = size_t(1) << 28;
+// A count is what the file claims; the arrays grow as its lines are read, so that a short file
+// claiming 2^28 triangles is an error at its end instead of a 3 GB allocation
+// (fuzz_radiosity_solution).
+constexpr size_t kReserveAtMost = size_t(1) << 16;
 
 class Reader {
 public:
@@ -105,28 +110,30 @@ SolutionFile read_solution(const std::string& path) {
         break;
     }
     DisplayMesh& d = sol.display;
-    d.positions.resize(nv);
-    d.radiance.resize(nv);
+    d.positions.reserve(std::min(nv, kReserveAtMost));
+    d.radiance.reserve(std::min(nv, kReserveAtMost));
     for (size_t i = 0; i < nv; ++i) {
-        Vec3f& p = d.positions[i];
-        Vec3f& r = d.radiance[i];
+        Vec3f& p = d.positions.emplace_back();
+        Vec3f& r = d.radiance.emplace_back();
         in.require(&s, "a vertex line") >> p.x >> p.y >> p.z >> r.x >> r.y >> r.z;
         if (!s) in.fail("expected \"x y z r g b\"");
     }
     size_t nt = in.count("triangles");
-    d.indices.resize(nt * 3);
+    d.indices.reserve(std::min(nt, kReserveAtMost) * 3);
     for (size_t t = 0; t < nt; ++t) {
-        uint32_t* id = &d.indices[t * 3];
+        uint32_t id[3] = {};
         in.require(&s, "a triangle line") >> id[0] >> id[1] >> id[2];
         if (!s) in.fail("expected \"i j k\"");
         if (id[0] >= nv || id[1] >= nv || id[2] >= nv)
             in.fail("vertex index out of range (there are " + std::to_string(nv) + " vertices)");
+        d.indices.insert(d.indices.end(), id, id + 3);
     }
     size_t ne = in.count("elements");
-    sol.elements.resize(ne);
-    sol.element_radiance.resize(ne);
+    sol.elements.reserve(std::min(ne, kReserveAtMost));
+    sol.element_radiance.reserve(std::min(ne, kReserveAtMost));
     for (size_t e = 0; e < ne; ++e) {
-        Element& el = sol.elements[e];
+        Element& el = sol.elements.emplace_back();
+        sol.element_radiance.emplace_back();
         in.require(&s, "an element line") >> el.poly.n;
         if (!s || (el.poly.n != 3 && el.poly.n != 4)) in.fail("an element has 3 or 4 corners");
         for (int k = 0; k < el.poly.n; ++k) s >> el.poly.p[k].x >> el.poly.p[k].y >> el.poly.p[k].z;

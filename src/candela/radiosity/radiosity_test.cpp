@@ -5,16 +5,17 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
+#include "candela/app/methods.h"
 #include "candela/core/error.h"
 #include "candela/io/load.h"
+#include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/display.h"
 #include "candela/radiosity/hierarchical.h"
 #include "candela/radiosity/mesh.h"
 #include "candela/radiosity/radiosity_renderer.h"
-#include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/solver.h"
-#include "candela/app/methods.h"
 #include "support/test_radiosity.h"
 
 namespace candela::radiosity {
@@ -218,6 +219,25 @@ TEST(Radiosity, SolutionFileRoundTrips) {
         EXPECT_NEAR(g.element_radiance[e].z, 1.0f / 3, 1e-6f);
     }
     EXPECT_THROW(read_solution(path), Error);
+}
+
+// A short file claiming 2^28 triangles (the most a count may be) is an error at its end, without
+// allocating for the count (fuzz_radiosity_solution found a 3 GB allocation;
+// tests/fuzz/regressions).
+TEST(Radiosity, SolutionCountsDoNotAllocateAhead) {
+    std::string path = (std::filesystem::temp_directory_path() / "candela_rad_count.rad").string();
+    {
+        std::ofstream out(path);
+        out << "candela-radiosity 1\nvertices 1\n0 0 0 1 1 1\ntriangles 268435456\n0 0 0\n";
+    }
+    try {
+        read_solution(path);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("unexpected end of file"), std::string::npos)
+            << e.what();
+    }
+    std::remove(path.c_str());
 }
 
 TEST(Radiosity, RendersTheCornellBoxWithColourBleeding) {
