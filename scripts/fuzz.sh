@@ -53,6 +53,15 @@ export TMPDIR=$out/tmp
 rm -rf "$TMPDIR"
 mkdir -p "$TMPDIR"
 
+# The gist of a libFuzzer log: what went wrong and the first frames in the loaders and the
+# libraries they call (the full log stays in $out).
+report() {
+  grep -E 'ERROR:|SUMMARY:|runtime error:|what\(\):|out-of-memory|timeout after|Test unit written' "$1" |
+    head -n 8 | cut -c1-300
+  grep -E '^ +#[0-9]+ ' "$1" | grep -E 'candela|stb_image|tiny_gltf|tiny_obj|Imf' | head -n 8 |
+    sed -E 's/ \(BuildId: [0-9a-f]+\)//' | cut -c1-300
+}
+
 findings=0
 summary=()
 for t in "${targets[@]}"; do
@@ -65,8 +74,7 @@ for t in "${targets[@]}"; do
       [ "$(basename "$r")" = README.md ] && continue
       if ! "$bin" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" "$r" >"$out/$t-regression.log" 2>&1; then
         echo "==== fuzz $t: FINDING: regression input $r"
-        grep -E 'ERROR|SUMMARY|runtime error|uncaught|timeout|out-of-memory|#[0-9]+ ' \
-          "$out/$t-regression.log" | head -n 30
+        report "$out/$t-regression.log"
         findings=$((findings + 1))
         summary+=("$t: regression $r fails")
       fi
@@ -89,10 +97,8 @@ for t in "${targets[@]}"; do
   if [ "$status" -ne 0 ]; then
     findings=$((findings + 1))
     echo "==== fuzz $t: FINDING (libFuzzer exit $status)"
-    # libFuzzer's report: from the first sanitizer or libFuzzer error line to the end.
-    awk '/==[0-9]+==ERROR|runtime error:|ALARM|deadly signal|out-of-memory|uncaught|Test unit written/ {p=1} p' \
-      "$out/$t.log" | head -n 80
-    for a in "$artifacts"/*; do
+    report "$out/$t.log"
+    for a in "$artifacts"/crash-* "$artifacts"/timeout-* "$artifacts"/oom-* "$artifacts"/leak-*; do
       [ -f "$a" ] && show_input "$a" "$t"
     done
     summary+=("$t: finding after ${took}s (see $out/$t.log)")
