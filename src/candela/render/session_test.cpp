@@ -23,7 +23,9 @@ bool same_bits(const film::Film& a, const film::Film& b) {
            !a.rgb.empty() &&
            std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(Vec3f)) == 0 &&
            a.depth.size() == b.depth.size() &&
-           std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0;
+           // A film without depth (photon, radiosity) has null data(): memcmp must not see it.
+           (a.depth.empty() ||
+            std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0);
 }
 
 // The Cornell box (an OBJ with an area light, quads and boxes: tessellation and a BVH for every
