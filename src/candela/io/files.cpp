@@ -33,16 +33,29 @@ std::string file_problem(const std::string& path) {
     }
 }
 
-std::vector<unsigned char> read_file_bytes(const std::string& path, const std::string& what) {
+namespace {
+
+template <class Bytes>
+Bytes read_whole(const std::string& path, const std::string& what) {
     if (std::string p = file_problem(path); !p.empty()) throw Error(path, 0, 0, what + " " + p);
     std::error_code ec;
     const std::uintmax_t size = fs::file_size(path, ec);
     std::ifstream in(path, std::ios::binary);
     if (ec || !in) throw Error(path, 0, 0, "cannot open " + what);
-    std::vector<unsigned char> bytes(static_cast<size_t>(size));
+    Bytes bytes(static_cast<size_t>(size), '\0');
     if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
         throw Error(path, 0, 0, "cannot read " + what);
     return bytes;
+}
+
+}  // namespace
+
+std::vector<unsigned char> read_file_bytes(const std::string& path, const std::string& what) {
+    return read_whole<std::vector<unsigned char>>(path, what);
+}
+
+std::string read_file_text(const std::string& path, const std::string& what) {
+    return read_whole<std::string>(path, what);
 }
 
 }  // namespace candela::io

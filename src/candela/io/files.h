@@ -16,5 +16,7 @@ std::string file_problem(const std::string& path);
 // The whole of a regular file. Throws candela::Error naming `path`: "<what> not found",
 // "<what> is not a regular file (...)" or "cannot read <what>".
 std::vector<unsigned char> read_file_bytes(const std::string& path, const std::string& what);
+// The same, as text.
+std::string read_file_text(const std::string& path, const std::string& what);
 
 }  // namespace candela::io

@@ -174,9 +174,8 @@ private:
 // file:line:col, then one function per part of the format (render, materials, shapes, lights…).
 class SceneReader {
 public:
-    SceneReader(const std::string& text, const std::string& file,
-                const std::vector<std::string>& methods)
-        : text_(text), file_(file), methods_(methods), lines_(text_) {
+    SceneReader(std::string text, const std::string& file, const std::vector<std::string>& methods)
+        : text_(std::move(text)), file_(file), methods_(methods), lines_(text_) {
         base_dir_ = fs::path(file).parent_path();
     }
 
@@ -1407,8 +1406,8 @@ scene::Scene parse_scene_json(const std::string& text, const std::string& path,
 }
 
 scene::Scene read_scene_json(const std::string& path, const std::vector<std::string>& methods) {
-    const std::vector<unsigned char> bytes = read_file_bytes(path, "scene file");
-    return parse_scene_json(std::string(bytes.begin(), bytes.end()), path, methods);
+    SceneReader reader(read_file_text(path, "scene file"), path, methods);
+    return reader.read();
 }
 
 }  // namespace candela::io
