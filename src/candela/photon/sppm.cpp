@@ -179,8 +179,7 @@ private:
             }
             const Vec3f d = normalize(ray.d);
             const scene::Material* m = trace::material_of(scene_, hit.shape);
-            if (m && max_component(m->ke) > 0 &&
-                trace::emits_towards(m->emission_two_sided, hit.ng, -d))
+            if (trace::sees_emission(m, hit.ng, d))
                 L += beta * trace::emission_color(scene_, m, hit.uv);
             if (depth >= max_depth_) break;
             const SurfacePoint sp = surface_at(scene_, tracer_.bsdfs(), hit, d);

@@ -46,6 +46,12 @@ enum class EmitterKind : uint8_t { kQuad, kSphere, kMesh, kEnvironment };
 // from it, towards whoever receives): its front face does, its back only if two-sided.
 inline bool emits_towards(bool two_sided, Vec3f n, Vec3f w) { return two_sided || dot(n, w) > 0; }
 
+// Whether a ray of direction d that hits a surface of material m (null: none) with geometric
+// normal ng sees m's emission: m emits (ke > 0) and from the side the ray arrives on.
+inline bool sees_emission(const scene::Material* m, Vec3f ng, Vec3f d) {
+    return m && max_component(m->ke) > 0 && emits_towards(m->emission_two_sided, ng, -d);
+}
+
 struct Emitter {
     EmitterKind kind = EmitterKind::kQuad;
     bool two_sided = false;  // emits from both faces (Material::emission_two_sided)

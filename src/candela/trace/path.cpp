@@ -121,7 +121,7 @@ private:
             }
             const Vec3f d = normalize(ray.d);
             const scene::Material* m = material_of(scene_, hit.shape);
-            if (m && max_component(m->ke) > 0 && emits_towards(m->emission_two_sided, hit.ng, -d)) {
+            if (sees_emission(m, hit.ng, d)) {
                 float light_pdf = 0;  // 0: not a light NEE can sample
                 const int li = lights_.light_of_shape(hit.shape);
                 if (li >= 0 && bsdf_pdf > 0)
