@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
+#include "candela/accel/geometry.h"
 #include "candela/accel/intersector.h"
 #include "candela/core/parallel.h"
 #include "candela/render/session.h"
@@ -231,6 +233,121 @@ TEST(PhotonRender, PhotonsOverrideReplacesTheScenesCount) {
     EXPECT_EQ(std::memcmp(own.rgb.data(), a.rgb.data(), a.rgb.size() * sizeof(Vec3f)), 0);
     EXPECT_NE(std::memcmp(own.rgb.data(), b.rgb.data(), b.rgb.size() * sizeof(Vec3f)), 0);
     EXPECT_EQ(s.settings.photon.photons, 20000);
+}
+
+
+// (e) Energy: in a closed box whose walls all emit E and reflect ρ (Lambertian, per channel), a
+// photon's power at its k-th hit is, on average, Φe·ρ^k (Russian roulette by the bounce's albedo,
+// max ρ, leaves the mean unchanged), and every hit is stored in the global map. The map's power is
+// Φe·Σk ρ^k = Φe·(1 − ρ^D)/(1 − ρ) per channel (D = max_depth), Φe = π·A·E; nothing reaches a
+// diffuse surface through a specular one, so the caustic map is empty. Coloured ρ checks that the
+// roulette's survivors are reweighted channel by channel.
+TEST(PhotonMaps, FurnaceMapHoldsEmittedPowerTimesOneOverOneMinusRho) {
+    const Vec3f rho(0.3f, 0.5f, 0.7f);
+    const float e = 1;
+    scene::Scene s = testing::furnace_scene(0.5f, e);
+    s.materials[0].kd = rho;
+    constexpr int kPhotons = 100000, kDepth = 64;
+    s.settings.photon.photons = kPhotons;
+    s.settings.photon.caustic_photons = kPhotons;
+    s.settings.photon.max_depth = kDepth;
+    const auto accel = accel::make_intersector(accel::Kind::kBvh, accel::build_geometry(s));
+    const PhotonMaps maps = build_photon_maps(s, *accel, s.settings);
+    const float emitted = kPi * 6 * e;  // six unit walls, front faces inwards
+    EXPECT_NEAR(PhotonEmitters(s).power().x, emitted, 1e-4f * emitted);
+    double stored[3] = {0, 0, 0};
+    for (const Photon& p : maps.global.photons())
+        for (int c = 0; c < 3; ++c) stored[c] += p.power[c];
+    for (int c = 0; c < 3; ++c) {
+        const double want = emitted * (1 - std::pow(double(rho[c]), kDepth)) / (1 - rho[c]);
+        std::printf("furnace map: channel %d stored %.4f, Phi_e/(1-rho) %.4f (%+.3f %%)\n", c,
+                    stored[c], want, 100 * (stored[c] / want - 1));
+        // The photons' path lengths are geometric: σ/mean of the sum ≈ 0.3 % here; 1 % allowed.
+        EXPECT_NEAR(stored[c], want, 0.01 * want) << c;
+    }
+    // Every photon is stored at least once (the box is closed), and on average 1/(1 − max ρ)
+    // times: roulette by the largest albedo.
+    EXPECT_NEAR(double(maps.global.size()) / kPhotons, 1 / (1 - 0.7), 0.02 / (1 - 0.7));
+    EXPECT_TRUE(maps.caustic.empty());
+}
+
+// (f) The cardioid ("coffee cup") caustic. A mirror ring of radius R (an open cylinder, kr = 1)
+// stands on a white floor under parallel light nearly in the floor's plane (12° below the
+// horizon, travelling +x). The ring's wall is vertical, so a reflection keeps the light's
+// downward slope and turns its horizontal part as a circle in the plane turns parallel rays:
+// rays reflected at angle φ from the axis cross it at R/(2 cos φ) from the centre, never nearer
+// than R/2, so the caustic (a nephroid, whose half the cup shows as a cardioid) has its cusp at
+// R/2 from the centre along the light's direction, and the axis is dark between the centre and
+// the cusp. The paraxial rays that land at the cusp are those reflected at height (R/2)·tan 12°,
+// within the wall's 0.3 R. The test reads the caustic map's irradiance (its photons' power within
+// a disc over the disc's area) along the axis, at steps of 0.005 R.
+TEST(PhotonMaps, MirrorRingCausticCuspLiesAtHalfTheRadius) {
+    const float r = 1, elevation = 12 * kPi / 180;
+    scene::Scene s;
+    scene::Material mirror;
+    mirror.kd = Vec3f(0);
+    mirror.kr = Vec3f(1);
+    scene::Material white;
+    white.kd = Vec3f(0.8f);
+    s.materials = {mirror, white};
+    scene::Shape ring;
+    ring.type = scene::ShapeType::kQuadric;
+    ring.quadric = scene::QuadricType::kCylinder;
+    ring.radius = r;
+    ring.height = 0.3f * r;
+    ring.material = 0;
+    scene::Shape floor;
+    floor.type = scene::ShapeType::kQuad;
+    floor.center = Vec3f(0);
+    floor.u = Vec3f(2.4f * r, 0, 0);
+    floor.v = Vec3f(0, 0, -2.4f * r);  // u × v = +y
+    floor.material = 1;
+    s.shapes = {ring, floor};
+    scene::Light sun;
+    sun.type = scene::LightType::kDirectional;
+    sun.direction = Vec3f(std::cos(elevation), -std::sin(elevation), 0);
+    s.lights.push_back(sun);
+    s.settings.photon.photons = 0;
+    s.settings.photon.caustic_photons = 2000000;
+    const auto accel = accel::make_intersector(accel::Kind::kBvh, accel::build_geometry(s));
+    const PhotonMaps maps = build_photon_maps(s, *accel, s.settings);
+    ASSERT_GT(maps.caustic.size(), 10000u);
+    std::vector<uint32_t> found;
+    auto irradiance = [&](float x, float disc) {
+        maps.caustic.within(Vec3f(x, 0, 0), disc, &found);
+        double sum = 0;
+        for (uint32_t i : found) sum += maps.caustic.photons()[i].power.y;
+        return sum / (kPi * disc * disc);
+    };
+    // The cusp is a singularity whose bright side (three rays through each point) lies towards
+    // the wall, the dark side (one ray) towards the centre, so a disc of radius ρ is brightest
+    // with its centre a little beyond R/2 — measured 2 ρ beyond it for ρ = 0.015 R and 0.0075 R,
+    // 2.5 ρ for 0.004 R (8·10^6 photons): the offset shrinks with the disc. Asserted: the
+    // brightest disc lies in [R/2 − ρ, R/2 + 3ρ] for both discs, the smaller no farther from R/2,
+    // and the cusp at least 3× brighter than the axis between it and the centre (0.35 R) and
+    // 2× brighter than the caustic's inside nearer the wall (0.7 R).
+    double offset[2] = {0, 0};
+    const float discs[2] = {0.015f * r, 0.0075f * r};
+    for (int k = 0; k < 2; ++k) {
+        const float disc = discs[k];
+        double best = 0, best_x = 0;
+        for (int i = 0; i <= 160; ++i) {
+            const float x = (0.1f + 0.005f * float(i)) * r;
+            const double e = irradiance(x, disc);
+            if (e > best) best = e, best_x = x;
+        }
+        const double inside = irradiance(0.35f * r, disc), wall_side = irradiance(0.7f * r, disc);
+        std::printf(
+            "ring caustic: %zu caustic photons, disc %.4f R: brightest at %.3f R (cusp R/2), E "
+            "there %.3f, at 0.35 R %.3f, at 0.7 R %.3f\n",
+            maps.caustic.size(), disc / r, best_x / r, best, inside, wall_side);
+        EXPECT_GE(best_x, 0.5f * r - disc - 1e-4f);
+        EXPECT_LE(best_x, 0.5f * r + 3 * disc + 1e-4f);
+        EXPECT_GT(best, 3 * inside);
+        EXPECT_GT(best, 2 * wall_side);
+        offset[k] = std::fabs(best_x - 0.5f * r);
+    }
+    EXPECT_LE(offset[1], offset[0] + 1e-4);
 }
 
 }  // namespace
