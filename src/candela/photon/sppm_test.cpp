@@ -169,5 +169,87 @@ TEST(SppmRender, BallLensCausticPeaksAtTheParaxialFocus) {
     EXPECT_GT(best, 2 * beyond);
 }
 
+
+// A caustic seen through glass (L S D S E paths, which only a consistent photon method and the
+// path tracer render without bias). A glass ball (R = 0.5, n = 1.5) under a square lamp (1.2
+// wide, 2.1 above the ball) focuses its light on a white floor within the ball's own shadow, where
+// next-event estimation finds little (shadow rays do not pass glass): the light there is almost
+// all caustic. The camera
+// looks at it through a vertical glass plate, so every camera ray reaches the floor through two
+// refractions. The path tracer finds the caustic by BSDF sampling alone (its unbiased answer, at
+// high spp); SPPM gathers the ball's photons at visible points behind the plate. Their means over
+// the caustic (84 pixels) and over the image agree within 4 % and 2 %: at 2048 spp against 64
+// passes of 50 000 photons the differences were −0.6 %, −0.1 %, +1.4 % (caustic) and +0.8 %,
+// +0.3 %, +0.6 % (image) for seeds 1, 2, 3 — about 4σ of that spread; at 1024 spp the path
+// tracer alone still moved by 2 % between seeds. (8192 spp: 0.837 on the inner caustic, SPPM at
+// 512 passes 0.836.)
+scene::Scene caustic_behind_glass() {
+    scene::Scene s;
+    scene::Material glass;
+    glass.kd = Vec3f(0);
+    glass.kt = Vec3f(1);
+    glass.ior = 1.5f;
+    scene::Material white;
+    white.kd = Vec3f(0.8f);
+    scene::Material lamp;
+    lamp.kd = Vec3f(0);
+    lamp.ke = Vec3f(5);
+    s.materials = {glass, white, lamp};
+    scene::Shape ball;
+    ball.type = scene::ShapeType::kSphere;
+    ball.center = Vec3f(0, 0.9f, 0);
+    ball.radius = 0.5f;
+    ball.material = 0;
+    scene::Shape plate;
+    plate.type = scene::ShapeType::kBox;
+    plate.box_min = Vec3f(-1.5f, 0, 1.8f);
+    plate.box_max = Vec3f(1.5f, 2.5f, 2.0f);
+    plate.material = 0;
+    scene::Shape floor;
+    floor.type = scene::ShapeType::kQuad;
+    floor.u = Vec3f(4, 0, 0);
+    floor.v = Vec3f(0, 0, -4);  // u × v = +y
+    floor.material = 1;
+    scene::Shape light;
+    light.type = scene::ShapeType::kQuad;
+    light.center = Vec3f(0, 3, 0);
+    light.u = Vec3f(1.2f, 0, 0);
+    light.v = Vec3f(0, 0, 1.2f);  // u × v = −y: the front faces the floor
+    light.material = 2;
+    s.shapes = {ball, plate, floor, light};
+    s.camera.position = Vec3f(0, 2.2f, 3.2f);
+    s.camera.look_at = Vec3f(0, 0, 0);
+    s.camera.fov_y_deg = 14;
+    s.settings.width = s.settings.height = 24;
+    s.settings.path.max_depth = 12;
+    s.settings.sppm.max_depth = 12;
+    return s;
+}
+
+TEST(SppmRender, CausticSeenThroughGlassConvergesToThePathTracer) {
+    scene::Scene s = caustic_behind_glass();
+    s.settings.spp = 2048;
+    const film::Film path = trace::make_path_method()->render(s, {});
+    s.settings.spp = 64;
+    s.settings.sppm.photons = 50000;
+    const film::Film sppm = render_sppm(s);
+    auto mean_over = [](const film::Film& f, int x0, int x1, int y0, int y1) {
+        double sum = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) sum += f.rgb[size_t(y) * f.width + x].y;
+        return sum / ((x1 - x0) * (y1 - y0));
+    };
+    // The caustic: pixels x 6–17, y 10–16 (radiance 0.5–0.9 there, under 0.1 around it).
+    const double pc = mean_over(path, 6, 18, 10, 17), sc = mean_over(sppm, 6, 18, 10, 17);
+    const double ring = mean_over(path, 0, 24, 19, 24);  // the floor in front of it
+    const double pa = mean_over(path, 0, 24, 0, 24), sa = mean_over(sppm, 0, 24, 0, 24);
+    std::printf("caustic through glass: caustic sppm %.4f path %.4f (%+.2f %%), floor in front "
+                "%.4f; image sppm %.4f path %.4f (%+.2f %%)\n",
+                sc, pc, 100 * (sc / pc - 1), ring, sa, pa, 100 * (sa / pa - 1));
+    EXPECT_GT(pc, 8 * ring);  // the region is the caustic: the test measures L S D S E light
+    EXPECT_NEAR(sc, pc, 0.04 * pc);
+    EXPECT_NEAR(sa, pa, 0.02 * pa);
+}
+
 }  // namespace
 }  // namespace candela::photon
