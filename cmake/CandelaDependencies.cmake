@@ -24,7 +24,7 @@ find_path(CANDELA_TINYGLTF_INCLUDE_DIR tiny_gltf.h)
 if(NOT CANDELA_TINYGLTF_INCLUDE_DIR)
   candela_missing("tinygltf (tiny_gltf.h)" "libtinygltf-dev")
 endif()
-# nanoflann (the photon maps' kd-tree, photon/photon_map.cpp) is header-only.
+# nanoflann (header-only) is the peer of Candela's photon kd-tree in bench/photon_bench.cpp.
 find_path(CANDELA_NANOFLANN_INCLUDE_DIR nanoflann.hpp)
 if(NOT CANDELA_NANOFLANN_INCLUDE_DIR)
   candela_missing("nanoflann (nanoflann.hpp)" "libnanoflann-dev")

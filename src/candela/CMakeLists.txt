@@ -12,8 +12,7 @@ target_compile_features(candela PUBLIC cxx_std_20)
 target_include_directories(candela PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(candela SYSTEM PRIVATE ${CANDELA_TINYGLTF_INCLUDE_DIR}
-                                                  ${CANDELA_NANOFLANN_INCLUDE_DIR})
+target_include_directories(candela SYSTEM PRIVATE ${CANDELA_TINYGLTF_INCLUDE_DIR})
 target_compile_options(candela PRIVATE -Wall -Wextra)
 target_link_libraries(candela
   PUBLIC Threads::Threads
