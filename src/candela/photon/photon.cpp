@@ -248,22 +248,38 @@ std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTr
                                   uint64_t seed, int64_t count, bool caustic) {
     if (count <= 0 || emitters.empty()) return {};
     const int64_t ranges = (count + kPhotonsPerRange - 1) / kPhotonsPerRange;
-    std::vector<std::vector<Photon>> out(static_cast<size_t>(ranges));
-    parallel_for(ranges, [&](int64_t r) {
-        const int64_t i0 = r * kPhotonsPerRange, i1 = std::min(count, i0 + kPhotonsPerRange);
-        std::vector<Photon>& mine = out[size_t(r)];
-        for (int64_t i = i0; i < i1; ++i) {
-            const EmittedPhoton ph = emitters.emit(seed, uint64_t(i), uint64_t(count));
-            if (!ph.valid) continue;
-            tracer.trace(ph, PixelSampler(seed, uint64_t(i), 0, scene::SamplerKind::kIndependent),
-                         caustic, &mine);
-        }
-    });
-    size_t total = 0;
-    for (const auto& v : out) total += v.size();
+    // Ranges are traced a batch at a time into per-range buffers (kept between batches), whose
+    // photons are appended to the map's array in range order. The array is reserved for the
+    // photons still to come at the rate seen so far (+10 %), so that it is allocated about once:
+    // 10^7 stored photons take ~1.1 × 37 bytes each at the peak, not the per-range buffers and a
+    // doubling array besides.
+    constexpr int64_t kRangesPerBatch = 64;
+    std::vector<std::vector<Photon>> out(static_cast<size_t>(std::min(ranges, kRangesPerBatch)));
     std::vector<Photon> all;
-    all.reserve(total);
-    for (const auto& v : out) all.insert(all.end(), v.begin(), v.end());
+    for (int64_t b0 = 0; b0 < ranges; b0 += kRangesPerBatch) {
+        const int64_t b1 = std::min(ranges, b0 + kRangesPerBatch);
+        parallel_for(b1 - b0, [&](int64_t k) {
+            const int64_t i0 = (b0 + k) * kPhotonsPerRange;
+            const int64_t i1 = std::min(count, i0 + kPhotonsPerRange);
+            std::vector<Photon>& mine = out[size_t(k)];
+            mine.clear();
+            for (int64_t i = i0; i < i1; ++i) {
+                const EmittedPhoton ph = emitters.emit(seed, uint64_t(i), uint64_t(count));
+                if (!ph.valid) continue;
+                tracer.trace(ph,
+                             PixelSampler(seed, uint64_t(i), 0, scene::SamplerKind::kIndependent),
+                             caustic, &mine);
+            }
+        });
+        size_t batch = 0;
+        for (int64_t k = 0; k < b1 - b0; ++k) batch += out[size_t(k)].size();
+        if (all.size() + batch > all.capacity()) {
+            const double per_range = double(all.size() + batch) / double(b1);
+            all.reserve(std::max(all.size() + batch, size_t(per_range * double(ranges) * 1.1)));
+        }
+        for (int64_t k = 0; k < b1 - b0; ++k)
+            all.insert(all.end(), out[size_t(k)].begin(), out[size_t(k)].end());
+    }
     return all;
 }
 
