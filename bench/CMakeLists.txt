@@ -47,3 +47,18 @@ target_compile_definitions(radiosity_bench PRIVATE CANDELA_SOURCE_DIR="${PROJECT
 add_executable(radiosity_plot radiosity_plot.cpp)
 target_link_libraries(radiosity_plot PRIVATE candela)
 target_compile_options(radiosity_plot PRIVATE -Wall -Wextra)
+
+# photon_bench: the photon kd-trees (nanoflann against photon/kd_tree.h: build time, k-nearest
+# queries per second) and photons traced per second, at 10^5, 10^6, 10^7 photons;
+# bench/photon_scaling.sh runs it and draws docs/images/photon-scaling.svg.
+add_executable(photon_bench photon_bench.cpp)
+target_include_directories(photon_bench SYSTEM PRIVATE ${CANDELA_NANOFLANN_INCLUDE_DIR})
+target_link_libraries(photon_bench PRIVATE candela benchmark::benchmark)
+target_compile_options(photon_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(photon_bench PRIVATE CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# exr_relmse: relMSE of EXR images against a reference over the image and a rectangle, for
+# bench/sppm_vs_path.sh (SPPM against the path tracer at equal time).
+add_executable(exr_relmse exr_relmse.cpp)
+target_link_libraries(exr_relmse PRIVATE candela)
+target_compile_options(exr_relmse PRIVATE -Wall -Wextra)
