@@ -3,12 +3,13 @@
 # (scenes/cornell-glass-sphere.json, 512²): a long path-traced reference (REF_TIME s, default
 # 600), then the path tracer and SPPM each for TIME s (default 60, the issue's figure), both with
 # --time-limit, and their relMSE against the reference over the whole image and over the caustic
-# (REGION="X0 Y0 X1 Y1", pixels, row 0 at the top; default the floor around the sphere's contact
-# point). exr_relmse's `spp` is the samples (path) or passes (SPPM) each render reached.
+# (REGION="X0 Y0 X1 Y1", pixels, row 0 at the top; default 220 440 390 480: the floor around the
+# sphere's contact point — its shadow and the caustic in it — and the sphere's foot). exr_relmse's `spp` is the samples (path) or passes (SPPM) each render reached.
 # A render with --time-limit stops after the pass that crosses it, and passes double (1, 1, 2,
-# 4, … samples), so each takes between TIME and about 2·TIME: the script prints the wall times
-# and compares at equal time by scaling the path tracer's relMSE by its wall time over SPPM's
-# (the path tracer is unbiased, so its relMSE falls as 1/time; SPPM's relMSE is taken as measured).
+# 4, … samples), so each takes between TIME and about 2·TIME: the script prints the wall and CPU
+# (user) times and compares at equal time by scaling the path tracer's relMSE by its CPU time over
+# SPPM's (the path tracer is unbiased, so its relMSE falls as 1/time; SPPM's relMSE is taken as
+# measured). CPU time, not wall time, is what a machine shared with other work gives each alike.
 # The ratio path ÷ SPPM of the caustic's relMSE at equal time is the issue's target (≥ 4).
 # KEEP=DIR keeps the EXRs there (and reuses a reference.exr found there). Needs the build: cmake --build build --target candela_cli exr_relmse.
 set -euo pipefail
@@ -22,7 +23,7 @@ done
 scene="$root/scenes/cornell-glass-sphere.json"
 time_s="${TIME:-60}"
 ref_time="${REF_TIME:-600}"
-region="${REGION:-200 400 330 470}"
+region="${REGION:-220 440 390 480}"
 keep="${KEEP:-}"
 dir="${keep:-$(mktemp -d)}"
 mkdir -p "$dir"
@@ -47,11 +48,11 @@ for name in reference path sppm; do
 done
 # shellcheck disable=SC2086
 "$relmse" "$dir/reference.exr" $region "$dir/path.exr" "$dir/sppm.exr" | tee "$dir/relmse.txt"
-read -r path_wall _ < "$dir/path.time"
-read -r sppm_wall _ < "$dir/sppm.time"
-awk -v tp="$path_wall" -v ts="$sppm_wall" '
+read -r _ path_cpu < "$dir/path.time"
+read -r _ sppm_cpu < "$dir/sppm.time"
+awk -v tp="$path_cpu" -v ts="$sppm_cpu" '
   $1 ~ /path.exr$/ { p = $5; pi = $3 } $1 ~ /sppm.exr$/ { s = $5; si = $3 }
   END {
-    printf "relMSE path / sppm as measured (%.1f s against %.1f s): caustic %.2f, image %.2f\n", tp, ts, p / s, pi / si
-    printf "relMSE path / sppm at equal time (path scaled to %.1f s): caustic %.2f, image %.2f\n", ts, p * tp / ts / s, pi * tp / ts / si
+    printf "relMSE path / sppm as measured (%.1f s against %.1f s of CPU): caustic %.2f, image %.2f\n", tp, ts, p / s, pi / si
+    printf "relMSE path / sppm at equal CPU time (path scaled to %.1f s): caustic %.2f, image %.2f\n", ts, p * tp / ts / s, pi * tp / ts / si
   }' "$dir/relmse.txt"
