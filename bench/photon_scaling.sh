@@ -4,8 +4,10 @@
 # per second through the Cornell box, the glass-sphere box's caustic map, all on one thread in
 # CPU time (medians of REPS runs, default 3; further arguments go to photon_bench); and the peak
 # memory of `candela render -m photon --photons 10000000` (GNU time).
-# Writes OUT/photon-scaling.md (the table) and OUT/photon-scaling.svg (the log-log plot, drawn
-# here with awk: no plotting package), OUT defaulting to docs/images. Needs the build:
+# Writes OUT/photon-scaling.md (the table), OUT/photon-scaling.data (the medians: benchmark, N,
+# CPU ms, queries/s, photons/s, bytes/photon, stored) and OUT/photon-scaling.svg (the log-log
+# plot, drawn here with awk: no plotting package), OUT defaulting to docs/images; PLOT_ONLY=1
+# redraws the plot from OUT/photon-scaling.data. Needs the build:
 #   cmake --build build --target photon_bench candela_cli   (BUILD=dir to use another)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -22,6 +24,9 @@ mkdir -p "$out"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
+if [[ -n "${PLOT_ONLY:-}" ]]; then  # redraw the plot from the figures of the last run
+  cp "$out/photon-scaling.data" "$tmp/medians"
+else
 "$bench" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
   --benchmark_format=csv "$@" > "$tmp/bench.csv" 2> "$tmp/bench.err" || { cat "$tmp/bench.err" >&2; exit 1; }
 
@@ -71,6 +76,8 @@ awk -F, '
   echo "(10^7 global + 2·10^5 caustic photons emitted): $((peak_kb / 1024)) MiB resident, $mem_wall s wall."
 } > "$out/photon-scaling.md.partial"
 mv "$out/photon-scaling.md.partial" "$out/photon-scaling.md"
+cp "$tmp/medians" "$out/photon-scaling.data"
+fi
 
 # The plot: build time (ms) and k-NN time per query (µs) of both trees, and tracing time per
 # photon (µs), against the photon count, log-log.
@@ -100,8 +107,8 @@ awk -v W=720 -v H=440 '
       dash = k ~ /nanoflann/ ? " stroke-dasharray=\"6 4\"" : ""
       printf "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"%s\"/>\n", colour[i], dash, pts[k]
       split(last[k], p, " ")
-      printf "<text x=\"%d\" y=\"%d\" fill=\"%s\">%s</text>\n", W - 170, 60 + 20 * i, colour[i], label[i]
-      printf "<line x1=\"%d\" x2=\"%d\" y1=\"%d\" y2=\"%d\" stroke=\"%s\" stroke-width=\"2\"%s/>\n", W - 175 - 30, W - 178, 56 + 20 * i, 56 + 20 * i, colour[i], dash
+      printf "<text x=\"%d\" y=\"%d\" fill=\"%s\">%s</text>\n", W - 132, 60 + 20 * i, colour[i], label[i]
+      printf "<line x1=\"%d\" x2=\"%d\" y1=\"%d\" y2=\"%d\" stroke=\"%s\" stroke-width=\"2\"%s/>\n", W - 166, W - 138, 56 + 20 * i, 56 + 20 * i, colour[i], dash
     }
     print "</svg>"
   }' "$tmp/medians" > "$out/photon-scaling.svg"

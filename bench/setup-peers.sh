@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the heavy benchmark peers that scripts/setup.sh leaves out (Debian 12 packages):
 #   libembree-dev  Embree 3 — the rays/s peer for accel/ (and Candela's optional Embree backend)
-#   povray         POV-Ray 3.7 — the Whitted ray-tracing time peer
+#   povray         POV-Ray 3.7 — the Whitted ray-tracing and photon-mapping time peer
 #   blender        Blender 3.4 (Cycles) — the path-tracing time/error peer
 #   valgrind       callgrind, for bench/accel_instructions.sh (instructions per ray, BVH and Embree)
 #   python3        bench/accel_compare.sh's summary of alternated runs

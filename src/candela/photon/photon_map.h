@@ -1,7 +1,7 @@
 // A photon map (Jensen, "Realistic Image Synthesis Using Photon Mapping", 2001, ch. 5 and 7): the
 // photons stored on surfaces — position, the direction each arrived from, its power — in Candela's
-// kd-tree (kd_tree.h: the photons themselves, reordered, plus one byte each; 1.2–2.7× nanoflann's
-// k-nearest queries per second at 10^5–10^6 photons, bench/photon_bench.cpp) for the k nearest
+// kd-tree (kd_tree.h: the photons themselves, reordered, plus one byte each; 2.0–3.8× nanoflann's
+// k-nearest queries per second at 10^5–10^7 photons, bench/photon_bench.cpp) for the k nearest
 // photons of a point, and the radiance estimate over them with Jensen's cone filter (k = 1):
 //   L(x, ωo) ≈ Σ_p f(x, ωo, ωp) Φp wp / ((1 − 2/3) π r²),   wp = 1 − dp / r,
 // r the distance to the k-th nearest photon (or r_max where fewer than k lie within it).
