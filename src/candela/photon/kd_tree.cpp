@@ -112,7 +112,7 @@ uint32_t PhotonKdTree::nearest(Vec3f x, uint32_t k, float r2_max, uint32_t* indi
         uint32_t lo, hi;
         float d2;  // the squared distance from x to the splitting plane that bounds it
     };
-    Pending stack[64];
+    Pending stack[64];  // one pending far side per level at most: depth < 32 for 2^32 photons
     int top = 0;
     stack[top++] = {0, count_, 0};
     while (top > 0) {
