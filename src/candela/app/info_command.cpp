@@ -92,6 +92,10 @@ int info_command(const std::string& path) {
     std::printf("textures    %zu\n", s.textures.size());
     const char* fog[] = {"none", "linear", "exp", "exp2"};
     std::printf("fog         %s\n", fog[int(s.fog.mode)]);
+    if (!s.approximations.empty()) {
+        std::printf("approximations:\n");
+        for (const std::string& a : s.approximations) std::printf("  %s\n", a.c_str());
+    }
     return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "candela/io/pbrt.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <deque>
@@ -12,8 +13,13 @@
 #include <vector>
 
 #include "candela/core/error.h"
+#include "candela/io/checker_bake.h"
+#include "candela/io/image.h"
+#include "candela/io/pbrt_envmap.h"
+#include "candela/io/pbrt_spectra.h"
 #include "candela/io/ply.h"
 #include "candela/scene/conductors.h"
+#include "candela/scene/loop_subdiv.h"
 
 namespace candela::io {
 
@@ -54,6 +60,15 @@ struct AreaLight {
     Vec3f L{1, 1, 1};
     bool two_sided = false;
     int id = 0;
+};
+
+// A Texture directive's result, as a material's reflectance uses it.
+struct NamedTexture {
+    Vec3f value{1, 1, 1};   // kd under the texture (a constant texture: its colour)
+    int texture = -1;       // into Scene::textures (an image, or the checkerboard baked)
+    bool checker = false;
+    scene::Checker pattern;
+    scene::UvTransform uv;  // pbrt's uv mapping (uscale, vscale, udelta, vdelta)
 };
 
 struct GraphicsState {
@@ -120,8 +135,12 @@ private:
             warn(Error::format(files_[size_t(l.file)], l.line, l.col,
                                msg + "; skipped (--lenient)"));
     }
+    // What maps approximately: one warning and one line of Scene::approximations per kind.
     void approximate(const std::string& kind, const std::string& msg) {
-        if (warned_.insert("approx " + kind).second) warn(files_[0] + ": " + msg);
+        if (warned_.insert("approx " + kind).second) {
+            warn(files_[0] + ": " + msg);
+            scene_.approximations.push_back(msg);
+        }
     }
 
     // ---- tokens ----
@@ -369,16 +388,39 @@ private:
         if (p->nums.size() != 3) fail(p->loc, "\"" + name + "\" takes 3 numbers");
         return Vec3f(float(p->nums[0]), float(p->nums[1]), float(p->nums[2]));
     }
-    // A colour: "rgb" or a constant "spectrum"; named spectra and blackbody are refused here.
+    // A colour: "rgb" or a constant "spectrum"; for an emitter (`illuminant`) also "blackbody"
+    // and the named illuminants (pbrt_spectra.h), as RGB at luminance 1 (pbrt's normalisation).
     Vec3f get_color(std::vector<Param>& ps, const std::string& name, Vec3f def,
-                    const std::string& where) {
+                    const std::string& where, bool illuminant = false) {
         for (Param& p : ps)
             if (p.name == name && p.type == "blackbody") {
                 p.used = true;
-                unsupported(p.loc, "blackbody",
-                            "\"blackbody " + name + "\" of " + where +
-                                " (only rgb and constant spectra are read)");
-                return def;
+                if (!illuminant) {
+                    unsupported(p.loc, "blackbody",
+                                "\"blackbody " + name + "\" of " + where +
+                                    " (a blackbody is read for emitters only)");
+                    return def;
+                }
+                if (p.nums.size() != 1 || !(p.nums[0] > 0) || p.nums[0] > 1e6)
+                    fail(p.loc, "\"blackbody " + name + "\" takes one temperature in kelvin");
+                const Vec3f c = blackbody_rgb(float(p.nums[0]));
+                approximate("blackbody " + std::to_string(p.nums[0]),
+                            "blackbody " + std::to_string(int(p.nums[0])) + " K of " + where +
+                                " → rgb (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                                ", " + std::to_string(c.z) + ") at luminance 1 (spectral detail lost)");
+                return c;
+            }
+        for (Param& p : ps)
+            if (p.name == name && p.type == "spectrum" && p.strs.size() == 1 && illuminant) {
+                const auto ns = named_spectrum(p.strs[0]);
+                if (!ns || ns->kind != NamedSpectrum::Kind::kIlluminant) continue;
+                p.used = true;
+                const Vec3f c = ns->rgb;
+                approximate("spectrum " + p.strs[0],
+                            "spectrum \"" + p.strs[0] + "\" of " + where + " → rgb (" +
+                                std::to_string(c.x) + ", " + std::to_string(c.y) + ", " +
+                                std::to_string(c.z) + ") at luminance 1 (spectral detail lost)");
+                return c;
             }
         Param* p = find(ps, name, {"rgb", "spectrum", "texture"});
         if (!p) return def;
@@ -392,9 +434,9 @@ private:
         }
         if (p->nums.size() == 1) return Vec3f(float(p->nums[0]));
         if (!p->strs.empty()) {
-            unsupported(
-                p->loc, "named spectrum",
-                "named or file spectrum \"" + p->strs[0] + "\" for \"" + name + "\" of " + where);
+            unsupported(p->loc, "named spectrum",
+                        "named or file spectrum \"" + p->strs[0] + "\" for \"" + name +
+                            "\" of " + where + " (known: " + named_spectrum_list() + ")");
             return def;
         }
         unsupported(
@@ -462,6 +504,12 @@ private:
     int shape_material() {
         const int base = gs_.material >= 0 ? gs_.material : default_material();
         if (!gs_.area) return base;
+        if (object_) {
+            // pbrt-v4 too: "Area lights not supported with object instancing"; it drops them.
+            approximate("instanced area light",
+                        "area lights on shapes inside ObjectBegin are dropped, as pbrt-v4 does");
+            return base;
+        }
         const std::pair<int, int> key{base, gs_.area->id};
         auto it = emissive_.find(key);
         if (it != emissive_.end()) return it->second;
@@ -480,8 +528,40 @@ private:
         const std::string where = "Material \"" + type + "\"";
         if (type == "diffuse") {
             m.model = scene::BsdfModel::kLambert;
-            m.kd = get_color(ps, "reflectance", Vec3f(0.5f), where);
-            m.ka = m.kd;
+            read_reflectance(ps, &m, Vec3f(0.5f), where);
+        } else if (type == "coateddiffuse") {
+            // pbrt's layered BSDF (a dielectric coat over a Lambertian base, interreflections
+            // simulated) → glTF's metallic-roughness with metallic 0: GGX specular of F0 = 0.04
+            // (a coat of index 1.5) over the diffuse base, without the interreflections.
+            m.model = scene::BsdfModel::kMetallicRoughness;
+            m.metallic = 0;
+            read_reflectance(ps, &m, Vec3f(0.5f), where);
+            m.base_color = m.kd;
+            m.base_color_texture = m.diffuse_texture;
+            m.base_color_uv = m.diffuse_uv;
+            if (m.has_checker) {
+                unsupported(at, "coateddiffuse checker", "a checkerboard reflectance of " + where);
+                m.has_checker = false;
+            }
+            read_roughness(ps, &m, where);
+            const float eta = get_float(ps, "eta", 1.5f);
+            if (!(eta > 0)) fail(at, where + ": \"eta\" must be > 0");
+            const float thickness = get_float(ps, "thickness", 0.01f);
+            if (!(thickness > 0)) fail(at, where + ": \"thickness\" must be > 0");
+            const Vec3f albedo = get_color(ps, "albedo", Vec3f(0), where);
+            const float g = get_float(ps, "g", 0);
+            get_int(ps, "maxdepth", 10);
+            get_int(ps, "nsamples", 1);
+            if (max_component(albedo) > 0 || g != 0)
+                unsupported(at, "coat medium", "a scattering coat (\"albedo\", \"g\") of " + where);
+            approximate("coateddiffuse",
+                        "Material \"coateddiffuse\" → metallic-roughness with metallic 0 (GGX "
+                        "specular F0 = 0.04 over the diffuse base, no interreflection in the coat" +
+                            std::string(eta != 1.5f ? ", coat eta " + std::to_string(eta) +
+                                                          " taken as 1.5"
+                                                    : "") +
+                            ")");
+            m.ior = 1.5f;
         } else if (type == "conductor") {
             m.model = scene::BsdfModel::kConductor;
             m.eta = scene::conductor_preset("copper")->eta;  // pbrt's default: metal-Cu
@@ -505,15 +585,7 @@ private:
         } else if (type == "dielectric") {
             m.model = scene::BsdfModel::kDielectric;
             float eta = 1.5f;
-            for (Param& p : ps)
-                if (p.name == "eta" && p.type == "spectrum" && p.nums.size() == 1) {
-                    p.type = "float";  // a constant spectrum is a float here
-                } else if (p.name == "eta" && p.type == "spectrum") {
-                    p.used = true;
-                    unsupported(p.loc, "dispersion",
-                                "a wavelength-dependent \"eta\" of " + where + " (dispersion)");
-                }
-            eta = get_float(ps, "eta", eta);
+            eta = read_ior(ps, eta, where);
             if (!(eta > 0)) fail(at, where + ": \"eta\" must be > 0");
             m.ior = eta;
             read_roughness(ps, &m, where);
@@ -523,6 +595,60 @@ private:
             m.kr = Vec3f(0);
             m.kt = Vec3f(1);
             m.fresnel = true;
+        } else if (type == "thindielectric") {
+            // pbrt: a sheet reflecting R + T²R/(1 − R²) and passing the rest straight on. Candela
+            // has no thin model: a clear dielectric of index 1 (no bending, no reflection) tinted
+            // by the sheet's transmittance at normal incidence.
+            const float eta = read_ior(ps, 1.5f, where);
+            if (!(eta > 0)) fail(at, where + ": \"eta\" must be > 0");
+            const float r = (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1));
+            const float t = 1 - r;
+            const float sheet_r = r + t * t * r / (1 - r * r);
+            m.model = scene::BsdfModel::kDielectric;
+            m.roughness = 0;
+            m.ior = 1;
+            m.kd = m.ka = m.ks = m.kr = Vec3f(0);
+            m.kt = Vec3f(1 - sheet_r);
+            approximate("thindielectric",
+                        "Material \"thindielectric\" → a dielectric of index 1 passing " +
+                            std::to_string(1 - sheet_r) +
+                            " of the light straight on (its reflection at normal incidence, "
+                            "dropped)");
+        } else if (type == "mix") {
+            Param* names = find(ps, "materials", {"string"});
+            if (!names || names->strs.size() != 2)
+                fail(at, where + " needs \"string materials\" with two named materials");
+            int mi[2];
+            for (int i = 0; i < 2; ++i) {
+                auto it = named_.find(names->strs[size_t(i)]);
+                if (it == named_.end())
+                    fail(names->loc, where + ": no named material \"" + names->strs[size_t(i)] + "\"");
+                mi[i] = it->second;
+            }
+            for (Param& p : ps)
+                if (p.name == "amount" && p.type == "texture") {
+                    p.used = true;
+                    unsupported(p.loc, "mix texture", "a textured \"amount\" of " + where);
+                }
+            const float amount = std::clamp(get_float(ps, "amount", 0.5f), 0.0f, 1.0f);
+            const scene::Material& a = scene_.materials[size_t(mi[0])];
+            const scene::Material& b = scene_.materials[size_t(mi[1])];
+            const bool lamberts = a.model == scene::BsdfModel::kLambert &&
+                                  b.model == scene::BsdfModel::kLambert &&
+                                  a.diffuse_texture < 0 && b.diffuse_texture < 0;
+            if (lamberts) {
+                // pbrt picks materials[1] with probability `amount` at each hit: two Lambertians
+                // average to one of the mixed albedo.
+                m = a;
+                m.kd = a.kd * (1 - amount) + b.kd * amount;
+                m.ka = m.kd;
+            } else {
+                m = amount < 0.5f ? a : b;
+                if (amount != 0 && amount != 1)
+                    approximate("mix",
+                                "Material \"mix\" of non-Lambertian materials → the one of "
+                                "larger weight, for the whole shape (pbrt picks one per hit)");
+            }
         } else {
             unsupported(at, "material " + type, "material type \"" + type + "\"");
             m.model = scene::BsdfModel::kLambert;
@@ -548,6 +674,9 @@ private:
                 if (p.strs[0] == want) {
                     const scene::ConductorPreset* c = scene::conductor_preset(preset);
                     *out = eta ? c->eta : c->k;
+                    approximate("spectrum " + want, "spectrum \"" + want + "\" of " + where +
+                                                        " → Candela's RGB " + preset +
+                                                        " preset (spectral detail lost)");
                     return;
                 }
             }
@@ -574,6 +703,51 @@ private:
         if (r < 0) fail(ps.empty() ? Loc{} : ps[0].loc, where + ": roughness must be ≥ 0");
         m->roughness = candela_roughness(r, remap);
         if (m->roughness * m->roughness < 1e-3f) m->roughness = 0;
+    }
+
+    // "reflectance": a colour (get_color) or a named texture (Texture directive) into kd.
+    void read_reflectance(std::vector<Param>& ps, scene::Material* m, Vec3f def,
+                          const std::string& where) {
+        for (Param& p : ps) {
+            if (p.name != "reflectance" || p.type != "texture") continue;
+            p.used = true;
+            if (p.strs.size() != 1) fail(p.loc, "\"texture reflectance\" takes one texture name");
+            auto it = textures_.find(p.strs[0]);
+            if (it == textures_.end()) fail(p.loc, "no texture named \"" + p.strs[0] + "\"");
+            const NamedTexture& t = it->second;
+            m->kd = t.value;
+            m->diffuse_texture = t.texture;
+            m->diffuse_uv = t.uv;
+            m->has_checker = t.checker;
+            if (t.checker) m->checker = t.pattern;
+            m->ka = m->kd;
+            return;
+        }
+        m->kd = get_color(ps, "reflectance", def, where);
+        m->ka = m->kd;
+    }
+    // A dielectric's "eta": a float, a constant spectrum or a named glass (index at 587.6 nm).
+    float read_ior(std::vector<Param>& ps, float def, const std::string& where) {
+        for (Param& p : ps) {
+            if (p.name != "eta" || p.type != "spectrum") continue;
+            if (p.nums.size() == 1) {
+                p.type = "float";  // a constant spectrum is a float here
+            } else if (p.strs.size() == 1 && named_spectrum(p.strs[0]) &&
+                       named_spectrum(p.strs[0])->kind == NamedSpectrum::Kind::kIor) {
+                p.used = true;
+                const float n = named_spectrum(p.strs[0])->ior;
+                approximate("spectrum " + p.strs[0],
+                            "spectrum \"" + p.strs[0] + "\" of " + where + " → index " +
+                                std::to_string(n) + " at 587.6 nm (dispersion dropped)");
+                return n;
+            } else {
+                p.used = true;
+                unsupported(p.loc, "dispersion",
+                            "a wavelength-dependent \"eta\" of " + where + " (dispersion)");
+                return def;
+            }
+        }
+        return get_float(ps, "eta", def);
     }
 
     // A triangle mesh in pbrt's object space → Candela's world (baked), facing as pbrt faces it.
@@ -664,6 +838,17 @@ private:
             scene::Mesh mesh = inline_mesh(ps, at, type == "trianglemesh" ? 3 : 4, where);
             check_unused(ps, where);
             add_mesh(std::move(mesh), at);
+        } else if (type == "loopsubdiv") {
+            const int levels = get_int(ps, "levels", 3);
+            if (levels < 0 || levels > 10) fail(at, where + ": \"levels\" must be in [0, 10]");
+            scene::Mesh mesh = inline_mesh(ps, at, 3, where);
+            check_unused(ps, where);
+            try {
+                mesh = scene::loop_subdivide(mesh, levels);
+            } catch (const Error& e) {
+                fail(at, where + ": " + e.what());
+            }
+            add_mesh(std::move(mesh), at);
         } else if (type == "plymesh") {
             Param* f = find(ps, "filename", {"string"});
             if (!f || f->strs.size() != 1) fail(at, where + " needs one \"string filename\"");
@@ -713,6 +898,26 @@ private:
         }
     }
 
+    // The shapes of an object, placed by the current transform: each a copy of its prototype's
+    // Shape; a mesh's data is shared, not copied.
+    void instance(const Loc& at, const std::string& name) {
+        auto it = objects_.find(name);
+        if (it == objects_.end()) fail(at, "no object named \"" + name + "\" (ObjectBegin defines one)");
+        // The prototypes are in Candela's world (mirror()·ctm_def); pbrt places the instance at
+        // ctm·ctm_def, i.e. mirror()·ctm·mirror() on top of the prototype.
+        const Mat4 t = mirror() * gs_.ctm * mirror();
+        // A mirroring instance: tessellation (scene/tessellate.h) restores a mesh's winding
+        // under a negative determinant, as add_mesh does when it bakes one; a disk's side is its
+        // object-space normal, flipped here as shape() flips it.
+        const bool flips = det3(gs_.ctm) < 0;
+        for (scene::Shape s : it->second) {
+            s.world_from_object = t * s.world_from_object;
+            if (flips && s.type == scene::ShapeType::kDisk) s.normal = -s.normal;
+            scene_.shapes.push_back(std::move(s));
+        }
+        ++instances_;
+    }
+
     void light(const Loc& at) {
         const std::string type = next_string("a light type");
         std::vector<Param> ps = params();
@@ -726,7 +931,7 @@ private:
         l.ambient = Vec3f(0);
         if (type == "point" || type == "spot") {
             // pbrt's I is radiant intensity (W/sr); Candela's physical point light has π·I_gl.
-            const Vec3f I = get_color(ps, "I", Vec3f(1), where) * sc;
+            const Vec3f I = get_color(ps, "I", Vec3f(1), where, true) * sc;
             const Vec3f from = get_point(ps, "from", Vec3f(0));
             l.type = type == "point" ? scene::LightType::kPoint : scene::LightType::kSpot;
             l.position = transform_point(m, from);
@@ -751,7 +956,7 @@ private:
                                 "becomes a hard edge at its middle (docs/import.md)");
             }
         } else if (type == "distant") {
-            const Vec3f L = get_color(ps, "L", Vec3f(1), where) * sc;
+            const Vec3f L = get_color(ps, "L", Vec3f(1), where, true) * sc;
             const Vec3f from = get_point(ps, "from", Vec3f(0)),
                         to = get_point(ps, "to", Vec3f(0, 0, 1));
             l.type = scene::LightType::kDirectional;
@@ -759,12 +964,29 @@ private:
             // pbrt's L is the irradiance on a surface facing the light; Candela's is π·I_gl.
             l.diffuse = l.specular = L / kPi;
         } else if (type == "infinite") {
-            if (Param* f = find(ps, "filename", {"string"}))
-                unsupported(f->loc, "infinite map", "an image map (\"filename\") of " + where);
             if (Param* f = find(ps, "illuminance", {"float"}))
                 unsupported(f->loc, "illuminance", "\"illuminance\" of " + where);
-            scene_.background = scene_.background + get_color(ps, "L", Vec3f(1), where) * sc;
+            if (Param* f = find(ps, "portal", {"point3", "point"}))
+                unsupported(f->loc, "portal", "a portal (\"portal\") of " + where);
+            if (Param* f = find(ps, "filename", {"string"})) {
+                if (f->strs.size() != 1) fail(f->loc, "\"string filename\" takes one value");
+                for (const Param& p : ps)
+                    if (p.name == "L") fail(p.loc, where + ": give \"L\" or \"filename\", not both");
+                infinite_map(f->loc, resolve(f->strs[0]), m, sc, where);
+            } else {
+                scene_.background =
+                    scene_.background + get_color(ps, "L", Vec3f(1), where, true) * sc;
+            }
+            if (scene_.environment.texture >= 0 && max_component(scene_.background) > 0)
+                unsupported(at, "infinite map and constant",
+                            "an image infinite light beside a constant one");
             check_unused(ps, where);
+            return;
+        } else if (type == "goniometric" || type == "projection") {
+            for (Param& p : ps) p.used = true;
+            unsupported(at, "light " + type,
+                        "light type \"" + type + "\" (Candela's lights are point, spot, "
+                        "directional, area and environment; it has no " + type + " light)");
             return;
         } else {
             for (Param& p : ps) p.used = true;
@@ -773,6 +995,39 @@ private:
         }
         check_unused(ps, where);
         scene_.lights.push_back(l);
+    }
+
+    // pbrt-v4's image infinite light: the map resampled into Candela's lat-long environment.
+    void infinite_map(const Loc& at, const std::string& full, const Mat4& world_from_light,
+                      float scale, const std::string& where) {
+        if (scene_.environment.texture >= 0)
+            unsupported(at, "second infinite map", "a second image infinite light");
+        scene::Texture src;
+        try {
+            src = read_texture(full);
+        } catch (const Error& e) {
+            fail(at, e.what());
+        }
+        EnvironmentLayout layout = EnvironmentLayout::kEqualAreaOctahedral;
+        if (src.width == 2 * src.height)
+            layout = EnvironmentLayout::kPbrtV3LatLong;
+        else if (src.width != src.height)
+            fail(at, where + ": the map \"" + full + "\" is " + std::to_string(src.width) + "×" +
+                         std::to_string(src.height) +
+                         "; expected a square equal-area map (pbrt-v4) or a 2:1 lat-long map");
+        Mat4 light_from_world;
+        if (!invert(world_from_light, &light_from_world)) fail(at, where + ": singular transform");
+        scene_.environment.texture = int(scene_.textures.size());
+        scene_.textures.push_back(resample_environment(src, layout, light_from_world));
+        scene_.environment.intensity = scale;
+        scene_.environment.rotation_deg = 0;
+        const scene::Texture& t = scene_.textures.back();
+        approximate("infinite map " + full,
+                    where + ": \"" + fs::path(full).filename().string() + "\" (" +
+                        (layout == EnvironmentLayout::kEqualAreaOctahedral ? "equal-area octahedral"
+                                                                           : "lat-long") +
+                        ") resampled bilinearly into a " + std::to_string(t.width) + "×" +
+                        std::to_string(t.height) + " lat-long map");
     }
 
     void area_light(const Loc& at) {
@@ -789,7 +1044,7 @@ private:
         if (Param* f = find(ps, "filename", {"string"}))
             unsupported(f->loc, "area light image", "an image (\"filename\") of " + where);
         AreaLight a;
-        a.L = get_color(ps, "L", Vec3f(1), where) * get_float(ps, "scale", 1);
+        a.L = get_color(ps, "L", Vec3f(1), where, true) * get_float(ps, "scale", 1);
         a.two_sided = get_bool(ps, "twosided", false);
         a.id = ++area_lights_;
         check_unused(ps, where);
@@ -867,7 +1122,7 @@ private:
                 s.begin = t.loc;
                 stack_gs_.push_back(s);
             } else if (d == "AttributeEnd") {
-                if (stack_gs_.empty())
+                if (stack_gs_.empty() || (object_ && stack_gs_.size() == object_->depth))
                     fail(t.loc, "AttributeEnd without a matching AttributeBegin");
                 gs_ = stack_gs_.back();
                 stack_gs_.pop_back();
@@ -914,6 +1169,41 @@ private:
                 auto it = named_.find(name);
                 if (it == named_.end()) fail(t.loc, "no named material \"" + name + "\"");
                 gs_.material = it->second;
+            } else if (d == "CoordinateSystem") {
+                coords_[next_string("a coordinate system name")] = gs_.ctm;
+            } else if (d == "CoordSysTransform") {
+                const std::string name = next_string("a coordinate system name");
+                auto it = coords_.find(name);
+                if (it == coords_.end())
+                    fail(t.loc, "no coordinate system \"" + name + "\" (CoordinateSystem names one; "
+                                "\"camera\" exists after Camera)");
+                gs_.ctm = it->second;
+            } else if (d == "ObjectBegin") {
+                const std::string name = next_string("an object name");
+                need_world(t.loc, "ObjectBegin");
+                if (object_) fail(t.loc, "ObjectBegin inside the ObjectBegin of \"" + object_->name + "\"");
+                GraphicsState s = gs_;
+                s.begin = t.loc;
+                stack_gs_.push_back(s);
+                object_ = OpenObject{name, scene_.shapes.size(), stack_gs_.size(), t.loc};
+            } else if (d == "ObjectEnd") {
+                if (!object_) fail(t.loc, "ObjectEnd without a matching ObjectBegin");
+                if (stack_gs_.size() != object_->depth)
+                    fail(t.loc, "ObjectEnd inside an AttributeBegin block of its object");
+                std::vector<scene::Shape>& proto = objects_[object_->name];
+                proto.assign(scene_.shapes.begin() + std::ptrdiff_t(object_->first),
+                             scene_.shapes.end());
+                scene_.shapes.resize(object_->first);
+                gs_ = stack_gs_.back();
+                stack_gs_.pop_back();
+                object_.reset();
+            } else if (d == "ObjectInstance") {
+                const std::string name = next_string("an object name");
+                need_world(t.loc, "ObjectInstance");
+                if (object_) fail(t.loc, "ObjectInstance inside ObjectBegin");
+                instance(t.loc, name);
+            } else if (d == "Texture") {
+                texture(t.loc);
             } else if (d == "LightSource") {
                 light(t.loc);
             } else if (d == "AreaLightSource") {
@@ -924,8 +1214,120 @@ private:
                 skip_arguments();
             }
         }
+        if (object_) fail(object_->at, "ObjectBegin without a matching ObjectEnd");
         if (!stack_gs_.empty())
             fail(stack_gs_.back().begin, "AttributeBegin without a matching AttributeEnd");
+    }
+
+    // Texture "name" "spectrum" "imagemap" | "checkerboard" | "constant" …
+    void texture(const Loc& at) {
+        const std::string name = next_string("a texture name");
+        const std::string kind = next_string("a texture type (\"spectrum\" or \"float\")");
+        const std::string cls = next_string("a texture class");
+        std::vector<Param> ps = params();
+        need_world(at, "Texture");
+        const std::string where = "Texture \"" + name + "\" (\"" + cls + "\")";
+        if (kind != "spectrum" && kind != "float")
+            fail(at, "texture type must be \"spectrum\" or \"float\", got \"" + kind + "\"");
+        if (kind == "float") {
+            for (Param& p : ps) p.used = true;
+            unsupported(at, "float texture", "a float texture (" + where + ")");
+            return;
+        }
+        NamedTexture t;
+        const std::string mapping = get_string(ps, "mapping", "uv");
+        if (mapping != "uv")
+            unsupported(at, "texture mapping " + mapping, "mapping \"" + mapping + "\" of " + where);
+        const float su = get_float(ps, "uscale", 1), sv = get_float(ps, "vscale", 1);
+        const float du = get_float(ps, "udelta", 0), dv = get_float(ps, "vdelta", 0);
+        if (su == 0 || sv == 0) fail(at, where + ": uscale and vscale must not be 0");
+        if (cls == "imagemap") {
+            Param* f = find(ps, "filename", {"string"});
+            if (!f || f->strs.size() != 1) fail(at, where + " needs one \"string filename\"");
+            const std::string full = resolve(f->strs[0]);
+            const std::string encoding = get_string(ps, "encoding", "sRGB");
+            float gamma = 0;
+            if (encoding.rfind("gamma ", 0) == 0) {
+                const std::string g = encoding.substr(6);
+                auto [e, ec] = std::from_chars(g.data(), g.data() + g.size(), gamma);
+                if (ec != std::errc() || e != g.data() + g.size() || !(gamma > 0))
+                    fail(at, where + ": bad \"encoding\" \"" + encoding + "\"");
+            } else if (encoding != "sRGB" && encoding != "linear") {
+                fail(at, where + ": \"encoding\" must be sRGB, linear or \"gamma g\", got \"" +
+                             encoding + "\"");
+            }
+            const float sc = get_float(ps, "scale", 1);
+            const bool invert = get_bool(ps, "invert", false);
+            const std::string filter = get_string(ps, "filter", "bilinear");
+            const std::string wrap = get_string(ps, "wrap", "repeat");
+            get_float(ps, "maxanisotropy", 8);
+            scene::Texture tex;
+            try {
+                tex = read_texture(full, encoding != "sRGB");
+            } catch (const Error& e) {
+                fail(f->loc, e.what());
+            }
+            for (size_t i = 0; i < tex.rgba.size(); ++i) {
+                if (i % 4 == 3) continue;
+                float& v = tex.rgba[i];
+                if (gamma > 0) v = std::pow(std::max(v, 0.0f), gamma);
+                v *= sc;
+                if (invert) v = 1 - v;
+                v = std::max(v, 0.0f);
+            }
+            if (filter == "point") {
+                tex.sampler.mag_filter = scene::TextureFilter::kNearest;
+                tex.sampler.min_filter = scene::TextureFilter::kNearest;
+            } else if (filter == "bilinear") {
+                tex.sampler.min_filter = scene::TextureFilter::kLinear;
+            } else if (filter == "trilinear" || filter == "ewa") {
+                if (filter == "ewa")
+                    approximate("ewa", "texture filter \"ewa\" → trilinear mipmapping");
+            } else {
+                fail(at, where + ": \"filter\" must be point, bilinear, trilinear or ewa");
+            }
+            if (wrap == "repeat") {
+            } else if (wrap == "clamp" || wrap == "black") {
+                tex.sampler.wrap_s = tex.sampler.wrap_t = scene::TextureWrap::kClampToEdge;
+                if (wrap == "black")
+                    approximate("wrap black",
+                                "texture wrap \"black\" → clamp to the edge texels");
+            } else {
+                fail(at, where + ": \"wrap\" must be repeat, black or clamp");
+            }
+            t.texture = int(scene_.textures.size());
+            scene_.textures.push_back(std::move(tex));
+            t.uv = scene::UvTransform{su, 0, du, 0, sv, dv};
+        } else if (cls == "checkerboard") {
+            if (get_int(ps, "dimension", 2) != 2)
+                unsupported(at, "checkerboard 3d", "a 3D checkerboard (" + where + ")");
+            t.checker = true;
+            t.pattern.a = texture_color(ps, "tex1", Vec3f(1), where);
+            t.pattern.b = texture_color(ps, "tex2", Vec3f(0), where);
+            // pbrt: square (floor(su·u + du) + floor(sv·v + dv)) even → tex1.
+            t.pattern.scale = Vec2f(su, sv);
+            t.uv = scene::UvTransform{1, 0, du / su, 0, 1, dv / sv};
+            t.texture = int(scene_.textures.size());
+            scene_.textures.push_back(bake_checker(t.pattern));
+        } else if (cls == "constant") {
+            t.value = texture_color(ps, "value", Vec3f(1), where);
+        } else {
+            for (Param& p : ps) p.used = true;
+            unsupported(at, "texture " + cls, "texture class \"" + cls + "\"");
+        }
+        check_unused(ps, where);
+        textures_[name] = t;
+    }
+    // A colour parameter of a texture: rgb, spectrum or float ("float tex1" 0.2 is grey).
+    Vec3f texture_color(std::vector<Param>& ps, const std::string& name, Vec3f def,
+                        const std::string& where) {
+        for (Param& p : ps)
+            if (p.name == name && p.type == "float") {
+                p.used = true;
+                if (p.nums.size() != 1) fail(p.loc, "\"float " + name + "\" takes one value");
+                return Vec3f(float(p.nums[0]));
+            }
+        return get_color(ps, name, def, where);
     }
 
     void camera(const Loc& at) {
@@ -933,17 +1335,34 @@ private:
         std::vector<Param> ps = params();
         if (in_world_) fail(at, "Camera inside the world block (after WorldBegin)");
         const std::string where = "Camera \"" + type + "\"";
-        if (type != "perspective") {
+        ortho_ = type == "orthographic";
+        if (type != "perspective" && !ortho_) {
             for (Param& p : ps) p.used = true;
             unsupported(at, "camera " + type, "camera type \"" + type + "\"");
         }
-        const float fov = get_float(ps, "fov", 90);
+        const float fov = ortho_ ? 90 : get_float(ps, "fov", 90);
         if (!(fov > 0 && fov < 180)) fail(at, where + ": \"fov\" must be in (0, 180)");
+        window_.reset();
+        if (Param* w = find(ps, "screenwindow", {"float"})) {
+            if (w->nums.size() != 4) fail(w->loc, "\"screenwindow\" takes 4 numbers");
+            window_ = {float(w->nums[0]), float(w->nums[1]), float(w->nums[2]),
+                       float(w->nums[3])};
+            window_at_ = w->loc;
+            if (!((*window_)[1] > (*window_)[0] && (*window_)[3] > (*window_)[2]))
+                fail(w->loc, "\"screenwindow\" must be [xmin xmax ymin ymax] with min < max");
+            if (!ortho_)
+                unsupported(w->loc, "perspective screenwindow",
+                            "\"screenwindow\" of a perspective camera");
+        }
+        get_float(ps, "shutteropen", 0);
+        get_float(ps, "shutterclose", 1);
         if (get_float(ps, "lensradius", 0) != 0)
             unsupported(at, "lensradius", "a thin lens (\"lensradius\" > 0) of " + where);
         get_float(ps, "focaldistance", 1e6f);
         check_unused(ps, where);
         set_camera(gs_.ctm, fov, at);
+        Mat4 world_from_camera;
+        if (invert(gs_.ctm, &world_from_camera)) coords_["camera"] = world_from_camera;
     }
 
     void film(const Loc& at) {
@@ -1045,6 +1464,26 @@ private:
         // pbrt's fov spans the shorter image axis; Candela's is vertical.
         scene_.camera.fov_y_deg =
             w >= h ? fov_ : degrees(2 * std::atan(std::tan(radians(fov_) / 2) * h / w));
+        if (ortho_) {
+            // pbrt's screen window is in camera-space units; by default [-1, 1] on the shorter
+            // image axis. Candela's orthographic view is centred with the image's aspect.
+            const float a = w / h;
+            std::array<float, 4> win = a >= 1 ? std::array<float, 4>{-a, a, -1, 1}
+                                              : std::array<float, 4>{-1, 1, -1 / a, 1 / a};
+            if (window_) {
+                win = *window_;
+                const float ww = win[1] - win[0], wh = win[3] - win[2];
+                const bool centred = std::fabs(win[0] + win[1]) <= 1e-4f * ww &&
+                                     std::fabs(win[2] + win[3]) <= 1e-4f * wh;
+                if (!centred || std::fabs(ww / wh - a) > 1e-3f * a)
+                    unsupported(window_at_, "screenwindow",
+                                "an off-centre \"screenwindow\", or one whose aspect is not the "
+                                "film's");
+            }
+            scene_.camera.projection = scene::Camera::Projection::kOrthographic;
+            scene_.camera.ortho_height = win[3] - win[2];
+            scene_.camera.z_near = 0;  // pbrt's orthographic rays start on the camera plane
+        }
         if (scene_.shapes.empty() && scene_.lights.empty())
             throw Error(files_[0], 0, 0, "no shapes or lights: nothing to render");
         const Bounds3f b = scene_.world_bounds();
@@ -1069,10 +1508,24 @@ private:
     bool in_world_ = false;
     bool mirror_ = false;
     float fov_ = 90;
+    bool ortho_ = false;
+    std::optional<std::array<float, 4>> window_;  // Camera "screenwindow"
+    Loc window_at_;
     int default_material_ = -1;
     int area_lights_ = 0;
     std::map<std::pair<int, int>, int> emissive_;
     std::map<std::string, int> named_;
+    std::map<std::string, NamedTexture> textures_;
+    std::map<std::string, Mat4> coords_;  // CoordinateSystem (and "camera")
+    struct OpenObject {
+        std::string name;
+        size_t first = 0;  // its first shape in scene_.shapes
+        size_t depth = 0;  // stack_gs_.size() inside it
+        Loc at;
+    };
+    std::optional<OpenObject> object_;
+    std::map<std::string, std::vector<scene::Shape>> objects_;
+    int instances_ = 0;
 };
 
 }  // namespace

@@ -223,16 +223,17 @@ TEST_F(PbrtTest, ErrorsNameFileLineAndColumn) {
     expect_error("WorldBegin\nAttributeBegin\n" + std::string(kTriangle), 2, 1,
                  "AttributeBegin without a matching AttributeEnd");
     expect_error("Camera \"perspective\" \"float lensradius\" 0.1\n", 1, 1, "thin lens");
-    expect_error("Camera \"perspective\" \"float fov\" 45 \"float screenwindow\" 1\n", 1, 37,
-                 "\"float screenwindow\" of Camera \"perspective\" is not read");
+    expect_error("Camera \"perspective\" \"float fov\" 45 \"float screenwindow\" [-1 1 -1 1]\n", 1,
+                 37, "\"screenwindow\" of a perspective camera");
+    expect_error("Camera \"perspective\" \"float fov\" 45 \"float frameaspectratio\" 1\n", 1, 37,
+                 "\"float frameaspectratio\" of Camera \"perspective\" is not read");
     expect_error(
         "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" "
         "[0 1 3]\n",
         2, 53, "index 3 is out of range");
     expect_error("WorldBegin\nShape \"sphere\" \"float radius\" [ 1\n", 2, 0, "expected ]");
     expect_error("WorldBegin\nNamedMaterial \"none\"\n", 2, 1, "no named material");
-    expect_error("WorldBegin\nMaterial \"coateddiffuse\"\n", 2, 1,
-                 "material type \"coateddiffuse\"");
+    expect_error("WorldBegin\nMaterial \"hair\"\n", 2, 1, "material type \"hair\"");
 }
 
 TEST_F(PbrtTest, LenientWarnsOncePerKindAndSkips) {
