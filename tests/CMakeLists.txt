@@ -4,7 +4,7 @@ add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp 
                ${PROJECT_SOURCE_DIR}/src/candela/app/output_file_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp viewer_test.cpp
-               hostile_input_test.cpp)
+               hostile_input_test.cpp cli_pbrt_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
 target_compile_options(candela_tests PRIVATE -Wall -Wextra)

@@ -40,6 +40,11 @@ case "$target" in
     for f in $(sources glb gltf); do add "$(basename "$f")" < "$f"; done ;;
   image)
     for f in $(sources png jpg jpeg tga hdr exr); do add "$(basename "$f")" < "$f"; done ;;
+  pbrt)
+    # fuzz_pbrt.cpp: the scene, then optionally "\n#candela-fuzz-ply\n" and a PLY (fuzz.ply).
+    for f in $(sources pbrt); do add "$(basename "$f")" < "$f"; done ;;
+  ply)
+    for f in $(sources ply); do add "$(basename "$f")" < "$f"; done ;;
   radiosity_solution | merl) ;;
   *)
     echo "seed-corpus.sh: unknown target '$target'" >&2
