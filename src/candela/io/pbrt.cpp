@@ -96,6 +96,18 @@ float candela_roughness(float r, bool remap) {
     return std::min(1.0f, std::sqrt(std::max(alpha, 0.0f)));
 }
 
+// The file's bytes in one read (a 10⁷-triangle scene is hundreds of MB); false if it cannot be
+// opened or read.
+bool read_whole_file(const std::string& path, std::string* out) {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) return false;
+    const std::streamoff size = in.tellg();
+    if (size < 0) return false;
+    out->resize(size_t(size));
+    in.seekg(0);
+    return bool(in.read(out->data(), size)) || size == 0;
+}
+
 class Parser {
 public:
     Parser(const std::string& path, const LoadOptions& options) : options_(options) {
@@ -103,7 +115,7 @@ public:
         base_ = fs::path(path).parent_path();
     }
 
-    scene::Scene parse(std::string_view text) {
+    scene::Scene parse(std::string text) {
         scene_.source_path = files_[0];
         scene_.settings.method = "path";
         scene_.settings.path.max_depth = 5;  // pbrt-v4's default integrator: maxdepth 5
@@ -114,7 +126,7 @@ public:
         scene_.settings.path.filter_radius = 1.5f;
         scene_.background = Vec3f(0);
         auto src = std::make_unique<Source>();
-        src->text = std::string(text);
+        src->text = std::move(text);
         stack_.push_back(std::move(src));
         set_camera(Mat4::identity(), 90, Loc{});
         run();
@@ -298,20 +310,33 @@ private:
                 "normal3",   "normal", "point",  "vector",  "rgb",    "spectrum",
                 "blackbody", "bool",   "string", "texture"};
             if (!kTypes.count(p.type)) fail(decl.loc, "unknown parameter type \"" + p.type + "\"");
-            std::vector<Token> vals;
-            if (peek().kind == Kind::kOpen) {
-                next();
-                while (peek().kind != Kind::kClose) {
-                    if (peek().kind == Kind::kEnd || peek().kind == Kind::kOpen)
-                        fail(peek().loc, "expected ] to close the values of \"" + p.name + "\"");
-                    vals.push_back(next());
-                }
-                next();
-            } else {
-                vals.push_back(next());
-            }
+            // Each value is converted as it is read: a mesh's millions of numbers go straight
+            // into `nums`, with no list of tokens in between.
             const bool numeric = p.type != "bool" && p.type != "string" && p.type != "texture";
-            for (const Token& v : vals) {
+            const bool integer = p.type == "integer";
+            const bool bracket = peek().kind == Kind::kOpen;
+            if (bracket) next();
+            for (bool first = true;; first = false) {
+                if (bracket) {
+                    const Kind k = peek().kind;
+                    if (k == Kind::kClose) {
+                        next();
+                        break;
+                    }
+                    if (k == Kind::kEnd || k == Kind::kOpen)
+                        fail(peek().loc, "expected ] to close the values of \"" + p.name + "\"");
+                } else if (!first) {
+                    break;
+                }
+                const Token v = next();
+                if (numeric && v.kind == Kind::kNumber) {
+                    const double x = number(v);
+                    if (integer && x != std::floor(x))
+                        fail(v.loc, "\"integer " + p.name + "\" must hold integers, got " +
+                                        std::string(v.text));
+                    p.nums.push_back(x);
+                    continue;
+                }
                 if (p.type == "bool") {
                     if (v.text == "true" || v.text == "false")
                         p.bools.push_back(v.text == "true");
@@ -320,12 +345,6 @@ private:
                 } else if (v.kind == Kind::kString &&
                            (p.type == "string" || p.type == "texture" || p.type == "spectrum")) {
                     p.strs.emplace_back(v.text);
-                } else if (numeric && v.kind == Kind::kNumber) {
-                    const double x = number(v);
-                    if (p.type == "integer" && x != std::floor(x))
-                        fail(v.loc, "\"integer " + p.name + "\" must hold integers, got " +
-                                        std::string(v.text));
-                    p.nums.push_back(x);
                 } else {
                     fail(v.loc, "\"" + p.type + " " + p.name + "\": value \"" +
                                     std::string(v.text) + "\" is not of type " + p.type);
@@ -460,11 +479,10 @@ private:
     }
     void include(const Loc& at, const std::string& name) {
         const std::string full = resolve(name);
-        std::ifstream in(full, std::ios::binary);
-        if (!in) fail(at, "cannot open included file \"" + full + "\"");
         if (stack_.size() > 64) fail(at, "Include nested more than 64 deep");
         auto src = std::make_unique<Source>();
-        src->text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        if (!read_whole_file(full, &src->text))
+            fail(at, "cannot open included file \"" + full + "\"");
         src->file = int(files_.size());
         files_.push_back(full);
         stack_.push_back(std::move(src));
@@ -1532,14 +1550,13 @@ private:
 
 scene::Scene parse_pbrt(std::string_view text, const std::string& path,
                         const LoadOptions& options) {
-    return Parser(path, options).parse(text);
+    return Parser(path, options).parse(std::string(text));
 }
 
 scene::Scene load_pbrt(const std::string& path, const LoadOptions& options) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, 0, 0, "cannot open the pbrt scene file");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return parse_pbrt(text, path, options);
+    std::string text;
+    if (!read_whole_file(path, &text)) throw Error(path, 0, 0, "cannot open the pbrt scene file");
+    return Parser(path, options).parse(std::move(text));
 }
 
 }  // namespace candela::io
