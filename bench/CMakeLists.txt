@@ -49,7 +49,7 @@ target_link_libraries(radiosity_plot PRIVATE candela)
 target_compile_options(radiosity_plot PRIVATE -Wall -Wextra)
 
 # load_bench: OBJ, binary PLY and pbrt trianglemesh load speed (MB/s, triangles/s) beside
-# tinyobjloader's own parse of the same OBJ; generates its meshes in /tmp (bench/load_speed.sh).
+# tinyobjloader's own parse of the same OBJ; generates its meshes in /tmp and removes them.
 add_executable(load_bench load_bench.cpp)
 target_link_libraries(load_bench PRIVATE candela tinyobjloader::tinyobjloader)
 target_compile_options(load_bench PRIVATE -Wall -Wextra)

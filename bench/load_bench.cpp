@@ -7,7 +7,8 @@
 //   candela pbrt    io::load_pbrt (tokenizer, parameter lists, mesh baked into the world)
 // Each is the median of --reps runs of a warm (page-cached) file; MB/s is the file's size over
 // that time, Mtri/s the triangles over it. The files are removed at the end unless --keep.
-//   load_bench [--dir D] [--reps R] [--keep] [N ...]      (default N: 1000000 10000000)
+//   load_bench [--dir D] [--reps R] [--keep] [--only obj|ply|pbrt|tinyobj] [N ...]
+//   (default N: 1000000 10000000; --only times one loader and writes only its file)
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -115,6 +116,7 @@ int main(int argc, char** argv) {
     std::string dir = "/tmp";
     int reps = 3;
     bool keep = false;
+    std::string only;
     std::vector<size_t> sizes;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -122,12 +124,14 @@ int main(int argc, char** argv) {
             dir = argv[++i];
         } else if (a == "--reps" && i + 1 < argc) {
             reps = std::max(1, std::atoi(argv[++i]));
+        } else if (a == "--only" && i + 1 < argc) {
+            only = argv[++i];
         } else if (a == "--keep") {
             keep = true;
         } else if (!a.empty() && a[0] != '-') {
             sizes.push_back(size_t(std::stod(a)));
         } else {
-            std::fprintf(stderr, "usage: load_bench [--dir D] [--reps R] [--keep] [N ...]\n");
+            std::fprintf(stderr, "usage: load_bench [--dir D] [--reps R] [--keep] [--only L] [N ...]\n");
             return 2;
         }
     }
@@ -138,16 +142,18 @@ int main(int argc, char** argv) {
     for (size_t n : sizes) {
         const std::string base = dir + "/candela_load_bench_" + std::to_string(n);
         const Grid g = make_grid(n);
-        write_obj(base + ".obj", g);
-        write_ply(base + ".ply", g);
-        write_pbrt(base + ".pbrt", g);
+        const bool obj = only.empty() || only == "obj" || only == "tinyobj";
+        if (obj) write_obj(base + ".obj", g);
+        if (only.empty() || only == "ply") write_ply(base + ".ply", g);
+        if (only.empty() || only == "pbrt") write_pbrt(base + ".pbrt", g);
         struct Case {
+            const char* key;
             const char* name;
             std::string file;
             std::function<size_t()> load;
         };
         const Case cases[] = {
-            {"tinyobjloader", base + ".obj",
+            {"tinyobj", "tinyobjloader", base + ".obj",
              [&] {
                  tinyobj::ObjReaderConfig c;
                  c.triangulate = true;
@@ -158,16 +164,16 @@ int main(int argc, char** argv) {
                  for (const auto& s : r.GetShapes()) t += s.mesh.num_face_vertices.size();
                  return t;
              }},
-            {"candela obj", base + ".obj",
+            {"obj", "candela obj", base + ".obj",
              [&] {
                  const io::ObjModel m = io::read_obj(base + ".obj");
                  size_t t = 0;
                  for (const auto& mesh : m.meshes) t += mesh.triangle_count();
                  return t;
              }},
-            {"candela ply", base + ".ply",
+            {"ply", "candela ply", base + ".ply",
              [&] { return io::read_ply(base + ".ply").triangle_count(); }},
-            {"candela pbrt", base + ".pbrt",
+            {"pbrt", "candela pbrt", base + ".pbrt",
              [&] {
                  const scene::Scene s = io::load_pbrt(base + ".pbrt");
                  size_t t = 0;
@@ -176,6 +182,7 @@ int main(int argc, char** argv) {
              }},
         };
         for (const Case& c : cases) {
+            if (!only.empty() && only != c.key) continue;
             const double mb = double(fs::file_size(c.file)) / 1e6;
             size_t tris = 0;
             const double s = median_seconds(reps, c.load, &tris);
@@ -188,7 +195,7 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
         }
         if (!keep)
-            for (const char* ext : {".obj", ".ply", ".pbrt"}) fs::remove(base + ext);
+            for (const char* ext : {".obj", ".ply", ".pbrt"}) fs::remove(base + ext);  // if there
     }
     return 0;
 }

@@ -933,7 +933,6 @@ private:
             if (flips && s.type == scene::ShapeType::kDisk) s.normal = -s.normal;
             scene_.shapes.push_back(std::move(s));
         }
-        ++instances_;
     }
 
     void light(const Loc& at) {
@@ -1543,7 +1542,6 @@ private:
     };
     std::optional<OpenObject> object_;
     std::map<std::string, std::vector<scene::Shape>> objects_;
-    int instances_ = 0;
 };
 
 }  // namespace

@@ -1,9 +1,13 @@
 // pbrt-v4 scene files (a subset; docs/import.md lists what is read and how each thing maps).
 // Syntax: pbrt's tokenizer (# comments, quoted strings, [ ] lists), Include/Import, typed
-// parameter lists. Transforms, the camera, film, sampler, integrator "path", shapes
-// (trianglemesh, plymesh, sphere, disk, bilinearmesh), materials (diffuse, conductor,
-// dielectric, named) and lights (point, spot, distant, infinite with constant L, diffuse area
-// lights) map onto Candela's scene.
+// parameter lists. Transforms and named coordinate systems, the perspective and orthographic
+// cameras, film, sampler, integrator "path", shapes (trianglemesh, plymesh, sphere, disk,
+// bilinearmesh, loopsubdiv), object instances, materials (diffuse, coateddiffuse, conductor,
+// dielectric, thindielectric, mix, named), imagemap/checkerboard/constant textures on
+// reflectances, blackbody and named spectra (pbrt_spectra.h) and lights (point, spot, distant,
+// infinite with constant L or an image map (pbrt_envmap.h), diffuse area lights) map onto
+// Candela's scene. What maps only approximately is a warning and a line of
+// Scene::approximations.
 //
 // pbrt's camera space is left-handed (x right, y up, looking down +z), Candela's right-handed:
 // where the scene's camera transform keeps handedness, pbrt's image is the mirror image of what

@@ -1,6 +1,7 @@
 #include "candela/scene/loop_subdiv.h"
 
 #include <algorithm>
+#include <string>
 #include <unordered_map>
 
 #include "candela/core/error.h"
@@ -92,9 +93,13 @@ Mesh loop_subdivide(const Mesh& mesh, int levels) {
     m.name = mesh.name;
     m.positions = mesh.positions;
     m.indices = mesh.indices;
+    const size_t result = (mesh.indices.size() / 3) << (2 * std::clamp(levels, 0, 16));
+    if (levels > 16 || result > kMaxLoopTriangles)
+        throw Error("loop subdivision: " + std::to_string(mesh.indices.size() / 3) +
+                    " triangles at " + std::to_string(levels) + " levels would make " +
+                    (levels > 16 ? std::string("too many") : std::to_string(result)) +
+                    " triangles; the limit is " + std::to_string(kMaxLoopTriangles));
     for (int level = 0; level < levels; ++level) {
-        if (m.indices.size() / 3 > (size_t(1) << 29))
-            throw Error("loop subdivision: more than 2^31 triangles");
         Topology t = topology(m.positions, m.indices);
         std::vector<Vec3f> p(m.positions.size());
         for (size_t v = 0; v < p.size(); ++v) p[v] = even_position(t, m.positions, v, false);

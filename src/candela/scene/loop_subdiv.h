@@ -14,9 +14,13 @@
 
 namespace candela::scene {
 
+// The most triangles loop_subdivide makes (2^24, a 10⁷-class mesh): a few levels more on a large
+// mesh would take all the memory there is.
+constexpr size_t kMaxLoopTriangles = size_t(1) << 24;
+
 // `levels` ≥ 0 levels of subdivision of positions/indices, then the limit positions. Throws
 // candela::Error (no file position) for an edge shared by more than two triangles, or when the
-// result would exceed 2^31 triangles.
+// result would exceed kMaxLoopTriangles.
 Mesh loop_subdivide(const Mesh& mesh, int levels);
 
 // Loop's limit position of every vertex of `mesh` (the masks above), without subdividing.

@@ -99,5 +99,14 @@ TEST(LoopSubdiv, NonManifoldEdgeIsAnError) {
     EXPECT_THROW(loop_subdivide(m, 1), Error);
 }
 
+TEST(LoopSubdiv, RefusesMoreThanTheTriangleLimit) {
+    Mesh m;
+    m.positions = {Vec3f(0, 0, 0), Vec3f(1, 0, 0), Vec3f(0, 1, 0)};
+    m.indices = {0, 1, 2};
+    EXPECT_THROW(loop_subdivide(m, 13), Error);  // 4^13 = 2^26 > 2^24
+    EXPECT_THROW(loop_subdivide(m, 40), Error);
+    EXPECT_EQ(loop_subdivide(m, 2).triangle_count(), 16u);
+}
+
 }  // namespace
 }  // namespace candela::scene
