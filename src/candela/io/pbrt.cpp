@@ -1290,7 +1290,7 @@ private:
                 if (gamma > 0) v = std::pow(std::max(v, 0.0f), gamma);
                 v *= sc;
                 if (invert) v = 1 - v;
-                v = std::max(v, 0.0f);
+                v = std::clamp(v, 0.0f, 1.0f);  // pbrt: RGBAlbedoSpectrum(Clamp(rgb, 0, 1))
             }
             if (filter == "point") {
                 tex.sampler.mag_filter = scene::TextureFilter::kNearest;
