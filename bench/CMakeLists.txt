@@ -62,3 +62,9 @@ target_compile_definitions(photon_bench PRIVATE CANDELA_SOURCE_DIR="${PROJECT_SO
 add_executable(exr_relmse exr_relmse.cpp)
 target_link_libraries(exr_relmse PRIVATE candela)
 target_compile_options(exr_relmse PRIVATE -Wall -Wextra)
+
+# load_bench: OBJ, binary PLY and pbrt trianglemesh load speed (MB/s, triangles/s) beside
+# tinyobjloader's own parse of the same OBJ; generates its meshes in /tmp and removes them.
+add_executable(load_bench load_bench.cpp)
+target_link_libraries(load_bench PRIVATE candela tinyobjloader::tinyobjloader)
+target_compile_options(load_bench PRIVATE -Wall -Wextra)
