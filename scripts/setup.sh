@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev
   libtinyobjloader-dev
   libtinygltf-dev
+  libpugixml-dev
   libstb-dev
   libopenexr-dev
   libcli11-dev

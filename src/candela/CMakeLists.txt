@@ -17,7 +17,7 @@ target_include_directories(candela SYSTEM PRIVATE ${CANDELA_TINYGLTF_INCLUDE_DIR
 target_compile_options(candela PRIVATE -Wall -Wextra)
 target_link_libraries(candela
   PUBLIC Threads::Threads
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenEXR::OpenEXR
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader pugixml::pugixml OpenEXR::OpenEXR
           PkgConfig::STB)
 if(CANDELA_NATIVE)
   target_compile_options(candela PRIVATE -march=native)

@@ -6,6 +6,7 @@
 
 #include "candela/core/error.h"
 #include "candela/io/gltf.h"
+#include "candela/io/mitsuba.h"
 #include "candela/io/obj.h"
 #include "candela/io/pbrt.h"
 #include "candela/io/ply.h"
@@ -85,6 +86,7 @@ scene::Scene load_scene(const std::string& path, const std::vector<std::string>&
                    [](unsigned char c) { return std::tolower(c); });
     if (ext == ".json") return read_scene_json(path, methods);
     if (ext == ".pbrt") return load_pbrt(path, options);
+    if (ext == ".xml") return load_mitsuba(path, options);
     if (ext == ".obj" || ext == ".ply") {
         scene::Scene s = ext == ".obj" ? load_obj(path) : load_ply(path);
         s.camera = scene::frame_bounds(s.world_bounds());
@@ -101,7 +103,7 @@ scene::Scene load_scene(const std::string& path, const std::vector<std::string>&
         return s;
     }
     throw Error(path, 0, 0,
-                "unknown scene file type \"" + ext + "\" (expected .json, .obj, .ply, .pbrt, .gltf or .glb)");
+                "unknown scene file type \"" + ext + "\" (expected .json, .obj, .ply, .pbrt, .xml, .gltf or .glb)");
 }
 
 }  // namespace candela::io

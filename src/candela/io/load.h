@@ -1,5 +1,5 @@
 // Scene loading by file extension: `.json` is a Candela scene (scene_json.h), `.pbrt` a pbrt-v4
-// scene (pbrt.h), `.obj` a bare Wavefront model (obj.h) or `.ply` a bare PLY mesh (ply.h) that renders as it is: it gets a camera framing its bounds, the lights
+// scene (pbrt.h), `.xml` a Mitsuba 3 scene (mitsuba.h), `.obj` a bare Wavefront model (obj.h) or `.ply` a bare PLY mesh (ply.h) that renders as it is: it gets a camera framing its bounds, the lights
 // of add_model_lights and GL's default global ambient (0.2). `.gltf`/`.glb` is a glTF 2.0 model
 // (gltf.h) with its own cameras and lights, or the same defaults when it has none. Anything else
 // throws candela::Error naming the file.
@@ -13,7 +13,7 @@
 
 namespace candela::io {
 
-// How foreign scene formats (.pbrt) treat what Candela cannot honour: an error (the default), or
+// How foreign scene formats (.pbrt, .xml) treat what Candela cannot honour: an error (the default), or
 // with `lenient` one warning per kind, skipping it.
 struct LoadOptions {
     bool lenient = false;

@@ -5,6 +5,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mitsuba.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mtl_illum.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tiny_gltf_impl.cpp
@@ -21,6 +22,7 @@ list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/obj_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mitsuba_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mtl_illum_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)

@@ -348,6 +348,7 @@ struct Scene {
     Vec3f background{0, 0, 0};
     Environment environment;
     RenderSettings settings;
+    std::vector<std::string> approximations;  // what a foreign loader (pbrt, Mitsuba) mapped approximately, one line each; candela info lists them
 
     Bounds3f world_bounds() const;
 };
