@@ -194,6 +194,31 @@ TEST_F(Cli, SceneErrorNamesFileLineAndColumnAndExitsTwo) {
     EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
+// Mitsuba XML: malformed XML and an unknown ref id are errors at file:line:col, exit 2; an
+// unknown plugin renders with --lenient (one warning) and is an error without it.
+TEST_F(Cli, MitsubaErrorsExitTwo) {
+    std::string bad = write("bad.xml", "<scene version=\"3.0.0\">\n  <shape type=\"sphere\" x=>\n");
+    CliResult r = run_cli("render " + bad + " -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("bad.xml:2:26: malformed XML"), std::string::npos) << r.output;
+    std::string ref = write("ref.xml", "<scene version=\"3.0.0\">\n<shape type=\"sphere\">"
+                                       "<ref id=\"nope\"/></shape>\n</scene>\n");
+    r = run_cli("render " + ref + " -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("ref.xml:2:22: <ref id=\"nope\">"), std::string::npos) << r.output;
+    std::string hair = write("hair.xml", "<scene version=\"3.0.0\">\n<shape type=\"sphere\">"
+                                         "<bsdf type=\"hair\"/></shape>\n"
+                                         "<emitter type=\"constant\"/></scene>\n");
+    r = run_cli("render " + hair + " --res 8x8 --spp 1 -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("--lenient"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+    r = run_cli("render " + hair + " --lenient --res 8x8 --spp 1 -o " + (dir_ / "x.png").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("skipped (--lenient)"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir_ / "x.png"));
+}
+
 TEST_F(Cli, UnknownMethodListsTheKnownOnes) {
     std::string scene = write("tiny.json", kTinyScene);
     CliResult r = run_cli("render " + scene + " -m raytrace -o " + (dir_ / "x.png").string());

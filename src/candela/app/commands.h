@@ -34,7 +34,7 @@ struct RenderArgs {
     bool force = false;            // replace read-only output files
     std::string max_memory;        // "4G", "512M"; empty: 75 % of the machine's memory
     int orbit = 0;                 // > 0: a turntable of this many frames about look_at, OUT-0000.png ...
-    bool lenient = false;          // .pbrt: what Candela cannot honour is a warning, not an error
+    bool lenient = false;          // .pbrt, .xml: what Candela cannot honour is a warning, not an error
 };
 
 struct BakeArgs {

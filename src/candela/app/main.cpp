@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
 
     candela::app::RenderArgs r;
     CLI::App* render = cli.add_subcommand("render", "Render a scene (.json or a bare .obj) to PNG or EXR");
-    render->add_option("scene", r.scene, "Scene file (.json, .pbrt) or model (.obj, .ply, .gltf, .glb)")->required();
+    render->add_option("scene", r.scene, "Scene file (.json, .pbrt, .xml) or model (.obj, .ply, .gltf, .glb)")->required();
     render->add_option("-m,--method", r.method, "Rendering method:" + method_list());
     render->add_option("-o,--output", r.output, "Output image (.png sRGB, .exr linear)");
     render->add_option("--res", r.resolution, "Resolution WxH, e.g. 1280x720");
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
                        "Continue the render this checkpoint holds (the same scene, method, "
                        "settings and seed); the result equals an uninterrupted render");
     render->add_flag("--lenient", r.lenient,
-                     "pbrt scenes: skip what Candela cannot honour, one warning per kind");
+                     "pbrt and Mitsuba scenes: skip what Candela cannot honour, one warning per kind");
     render->add_flag("--force", r.force, "Replace read-only output files (keeping their mode)");
     render->add_option("--max-memory", r.max_memory,
                        "Refuse a render estimated to need more memory than SIZE, e.g. 4G, 512M "

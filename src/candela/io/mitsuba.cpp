@@ -43,10 +43,12 @@ struct Doc {
         for (size_t i = 0; i < text.size(); ++i)
             if (text[i] == '\n') line_starts.push_back(i + 1);
     }
-    // 1-based line and column (bytes) of a byte offset; 0, 0 when unknown.
+    // 1-based line and column (bytes) of a byte offset; 0, 0 when unknown. pugixml gives an
+    // element's offset as that of its name: the column is that of its '<'.
     std::pair<int, int> line_col(ptrdiff_t offset) const {
         if (offset < 0) return {0, 0};
-        const size_t off = std::min(size_t(offset), text.size());
+        size_t off = std::min(size_t(offset), text.size());
+        if (off > 0 && text[off - 1] == '<') --off;
         const auto it = std::upper_bound(line_starts.begin(), line_starts.end(), off);
         const size_t line = size_t(it - line_starts.begin());
         return {int(line), int(off - line_starts[line - 1]) + 1};
