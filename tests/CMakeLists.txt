@@ -1,7 +1,7 @@
 # One gtest binary with every module's tests (they sit beside the code they test).
 add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp compare_test.cpp scenes_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/sheet_test.cpp methods_agree_test.cpp pbrt_scene_test.cpp
-               mitsuba_scene_test.cpp
+               mitsuba_scene_test.cpp convert_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/output_file_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp viewer_test.cpp

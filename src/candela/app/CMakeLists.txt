@@ -1,6 +1,7 @@
 # The command line: its subcommands and the registry of methods, as a library the tests link too,
 # and the `candela` executable.
 add_library(candela_app STATIC methods.cpp render_command.cpp info_command.cpp bake_command.cpp
+                               convert_command.cpp
                                compare_command.cpp sheet.cpp output_file.cpp
                                stop_signals.cpp memory_budget.cpp trackball.cpp)
 add_library(Candela::candela_app ALIAS candela_app)

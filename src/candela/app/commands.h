@@ -92,7 +92,15 @@ struct ViewArgs {
 // The methods the keys 1-8 of `candela view` select, in order.
 extern const char* const kViewKeyMethods[8];
 
+struct ConvertArgs {
+    std::string scene;
+    std::string output;    // a .json file; meshes go to <stem>.meshes/ beside it
+    bool force = false;    // replace read-only output files
+    bool lenient = false;  // .pbrt, .xml: what Candela cannot honour is a warning, not an error
+};
+
 int render_command(const RenderArgs& args);
+int convert_command(const ConvertArgs& args);
 // Throws candela::Error (exit 2) without a display, or when built without SDL2.
 int view_command(const ViewArgs& args);
 int compare_command(const CompareArgs& args);

@@ -188,6 +188,17 @@ int main(int argc, char** argv) {
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
     info->add_option("scene", info_scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
 
+    candela::app::ConvertArgs cv;
+    CLI::App* convert = cli.add_subcommand(
+        "convert", "Write a scene (.json, .pbrt, .xml, .obj, .ply, .gltf, .glb) as Candela JSON");
+    convert->add_option("scene", cv.scene, "Scene file or model")->required();
+    convert->add_option("-o,--output", cv.output,
+                        "The JSON scene to write; meshes go to STEM.meshes/ beside it")
+        ->required();
+    convert->add_flag("--force", cv.force, "Replace read-only output files (keeping their mode)");
+    convert->add_flag("--lenient", cv.lenient,
+                      "pbrt and Mitsuba scenes: skip what Candela cannot honour, one warning per kind");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -209,6 +220,7 @@ int main(int argc, char** argv) {
             return candela::app::view_command(v);
         }
         if (info->parsed()) return candela::app::info_command(info_scene);
+        if (convert->parsed()) return candela::app::convert_command(cv);
         if (bake->parsed()) return candela::app::bake_command(b);
         if (compare->parsed()) return candela::app::compare_command(c);
     } catch (const candela::Error& e) {

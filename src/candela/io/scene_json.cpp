@@ -661,7 +661,7 @@ private:
                     "kr", "kt", "ior", "illum", "fresnel", "two_sided", "back", "diffuse_texture",
                     "checker", "gloss", "model",
                     "base_color", "metallic", "roughness", "eta", "k", "conductor",
-                    "transmission", "measured"});
+                    "transmission", "measured", "cull_back_faces"});
         scene::Material mat;
         mat.name = string(require(m, p, "name"), member(p, "name"));
         if (material_by_name_.count(mat.name)) {
@@ -685,6 +685,8 @@ private:
         if (const json* v = get(m, "emission_two_sided"))
             mat.emission_two_sided = boolean(*v, member(p, "emission_two_sided"));
         if (const json* v = get(m, "fresnel")) mat.fresnel = boolean(*v, member(p, "fresnel"));
+        if (const json* v = get(m, "cull_back_faces"))
+            mat.cull_back_faces = boolean(*v, member(p, "cull_back_faces"));
         if (const json* v = get(m, "diffuse_texture"))
             mat.diffuse_texture = read_texture(*v, member(p, "diffuse_texture"));
         if (const json* v = get(m, "gloss"))

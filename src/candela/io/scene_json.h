@@ -8,7 +8,9 @@
 // Unknown keys are errors everywhere (with a did-you-mean suggestion), duplicate keys too.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "candela/scene/scene.h"
@@ -23,6 +25,22 @@ scene::Scene read_scene_json(const std::string& path,
 // Parses JSON scene text; `path` names it in messages and anchors relative paths.
 scene::Scene parse_scene_json(const std::string& text, const std::string& path,
                               const std::vector<std::string>& methods = {});
+
+// A scene written as Candela JSON (`candela convert`): the scene file's text and the files it
+// names, as paths relative to its folder with their bytes. Every field the format has a key for
+// is written out explicitly (defaults too), numbers in the shortest form that reads back as the
+// same float, so that reading the JSON gives a scene that renders the same bytes. Meshes become
+// binary PLY files `<stem>.meshes/<mesh index>.ply` (one per mesh, shared by its instances, the
+// transform kept in the shape), textures and MERL files are named where they are (relative paths
+// when possible). Area lights are written as lights (their quad and material come back with
+// them); the stand-in lights of a bare model's emissive shapes are left out, with a warning.
+// What the format cannot hold (glTF textures other than the diffuse one, texture transforms,
+// non-default glTF samplers, anisotropy) is a candela::Error naming it.
+struct JsonExport {
+    std::string json;
+    std::vector<std::pair<std::string, std::vector<uint8_t>>> files;
+};
+JsonExport scene_to_json(const scene::Scene& scene, const std::string& json_path);
 
 // The Levenshtein edit distance, for did-you-mean suggestions.
 size_t edit_distance(const std::string& a, const std::string& b);

@@ -10,6 +10,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tiny_gltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_json_write.cpp
   ${CMAKE_CURRENT_LIST_DIR}/json_positions.cpp
   ${CMAKE_CURRENT_LIST_DIR}/suggest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/patch_file.cpp

@@ -89,7 +89,10 @@ RepairReport repair_mesh(Mesh& mesh) {
                 Vec3f n = mesh.normals[i];
                 if (!is_unit_normal_ok(n)) {
                     bad.push_back(i);
-                } else {
+                } else if (std::fabs(dot(n, n) - 1) > 2e-6f) {
+                    // Normals already unit to float precision are kept as they are: normalize
+                    // is not idempotent in float, and repairing a repaired mesh (a PLY that
+                    // `candela convert` wrote) must change nothing.
                     mesh.normals[i] = normalize(n);
                 }
             }

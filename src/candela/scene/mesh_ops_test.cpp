@@ -69,6 +69,26 @@ TEST(MeshOps, RepairReplacesBadNormals) {
     }
 }
 
+// Repairing a repaired mesh changes nothing, bit for bit (a PLY written by `candela convert`
+// reads back as the mesh it was), although float normalize is not idempotent.
+TEST(MeshOps, RepairIsIdempotent) {
+    Mesh m;
+    for (int i = 0; i < 200; ++i) {
+        const float a = 0.1f * float(i), b = 0.37f * float(i);
+        m.positions.push_back({std::cos(a), std::sin(a), b});
+        m.normals.push_back(Vec3f(std::cos(b), 0.3f * std::sin(a), std::sin(b)) * (0.5f + i % 7));
+    }
+    for (uint32_t i = 0; i + 2 < 200; i += 3) m.indices.insert(m.indices.end(), {i, i + 1, i + 2});
+    repair_mesh(m);
+    const Mesh once = m;
+    repair_mesh(m);
+    ASSERT_EQ(m.normals.size(), once.normals.size());
+    for (size_t i = 0; i < m.normals.size(); ++i) {
+        EXPECT_EQ(std::memcmp(&m.normals[i], &once.normals[i], sizeof(Vec3f)), 0) << i;
+        EXPECT_NEAR(length(once.normals[i]), 1, 1e-6);
+    }
+}
+
 TEST(MeshOps, RepairLeavesGoodMeshAlone) {
     Mesh m = unit_cube();
     RepairReport r = repair_mesh(m);
