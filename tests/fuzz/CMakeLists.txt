@@ -1,7 +1,7 @@
 # libFuzzer targets, one per loader (tests/fuzz/README.md). Built only with -DCANDELA_FUZZ=ON and
 # clang; the top-level CMakeLists.txt then instruments every target for coverage with ASan and
 # UBSan, and each target here links libFuzzer's main. `cmake --build B --target fuzz` builds them.
-set(CANDELA_FUZZ_TARGETS scene_json obj gltf image radiosity_solution merl)
+set(CANDELA_FUZZ_TARGETS scene_json obj gltf image radiosity_solution merl mitsuba)
 add_library(candela_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(candela_fuzz_support PUBLIC candela)
 target_compile_options(candela_fuzz_support PRIVATE -Wall -Wextra)

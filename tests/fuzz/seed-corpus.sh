@@ -40,6 +40,9 @@ case "$target" in
     for f in $(sources glb gltf); do add "$(basename "$f")" < "$f"; done ;;
   image)
     for f in $(sources png jpg jpeg tga hdr exr); do add "$(basename "$f")" < "$f"; done ;;
+  mitsuba)
+    # fuzz_mitsuba.cpp: the scene (its includes and meshes are not there: error paths).
+    for f in $(sources xml); do add "$(basename "$f")" < "$f"; done ;;
   radiosity_solution | merl) ;;
   *)
     echo "seed-corpus.sh: unknown target '$target'" >&2
