@@ -32,6 +32,8 @@ namespace {
 // largest depth (Russian roulette ends paths long before).
 constexpr int kUnboundedDepth = 1024;
 constexpr int kMaxIncludeDepth = 16;
+// Elements nested deeper than this are refused before anything walks them recursively.
+constexpr int kMaxNesting = 64;
 
 // One XML file: its text (pugixml's offsets index it) and where its lines start.
 struct Doc {
@@ -224,7 +226,16 @@ private:
             fail(Loc{index, ptrdiff_t(r.offset)},
                  std::string("malformed XML: ") + r.description());
         (void)from;
+        check_nesting(XNode{doc.xml, index}, 0);
         return index;
+    }
+    void check_nesting(const XNode& x, int depth) const {
+        for (pugi::xml_node c : x.n.children()) {
+            if (c.type() != pugi::node_element) continue;
+            if (depth >= kMaxNesting)
+                fail(XNode{c, x.doc}, "elements nested deeper than " + std::to_string(kMaxNesting));
+            check_nesting(XNode{c, x.doc}, depth + 1);
+        }
     }
     // A file named in `x`'s document: relative to that document's folder, then to the main
     // scene's folder (Mitsuba's file resolver); an error at `x` when neither has it.
@@ -508,10 +519,12 @@ private:
     void find_illuminant() {
         std::set<std::string> spectra;
         bool other = false;
-        std::function<void(const XNode&)> visit = [&](const XNode& x) {
+        std::function<void(const XNode&, int)> visit = [&](const XNode& x, int depth) {
             for (pugi::xml_node c : x.n.children()) {
                 if (c.type() != pugi::node_element) continue;
                 const XNode cx{c, x.doc};
+                if (depth > kMaxNesting)
+                    fail(cx, "elements nested deeper than " + std::to_string(kMaxNesting));
                 if (std::string(c.name()) == "emitter") {
                     for (pugi::xml_node p : c.children()) {
                         const std::string tag = p.name(), name = p.attribute("name").value();
@@ -524,10 +537,10 @@ private:
                             other = true;
                     }
                 }
-                visit(cx);
+                visit(cx, depth + 1);
             }
         };
-        for (int d = 0; d < int(docs_.size()); ++d) visit(XNode{docs_[size_t(d)]->xml, d});
+        for (int d = 0; d < int(docs_.size()); ++d) visit(XNode{docs_[size_t(d)]->xml, d}, 0);
         if (spectra.size() != 1 || other) return;
         illuminant_ = pairs(XNode{docs_[0]->xml.document_element(), 0}, *spectra.begin(),
                             "the emission spectrum");

@@ -431,6 +431,10 @@ TEST_F(MitsubaTest, MalformedXmlAtLineAndColumn) {
         EXPECT_EQ(e.column(), 26) << e.what();
     }
     expect_error("", 0, 0, "nothing to render");
+    std::string deep;
+    for (int i = 0; i < 100; ++i) deep += "<bsdf type=\"twosided\">";
+    for (int i = 0; i < 100; ++i) deep += "</bsdf>";
+    expect_error("<shape type=\"sphere\">" + deep + "</shape>\n", 2, 0, "nested deeper");
     try {
         load_mitsuba(write("old.xml", "<scene version=\"0.6.0\"><shape type=\"sphere\"/></scene>"));
         ADD_FAILURE();
