@@ -45,6 +45,9 @@ case "$target" in
     for f in $(sources pbrt); do add "$(basename "$f")" < "$f"; done ;;
   ply)
     for f in $(sources ply); do add "$(basename "$f")" < "$f"; done ;;
+  mitsuba)
+    # fuzz_mitsuba.cpp: the scene (its includes and meshes are not there: error paths).
+    for f in $(sources xml); do add "$(basename "$f")" < "$f"; done ;;
   radiosity_solution | merl) ;;
   *)
     echo "seed-corpus.sh: unknown target '$target'" >&2

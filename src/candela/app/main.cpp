@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
 
     candela::app::RenderArgs r;
     CLI::App* render = cli.add_subcommand("render", "Render a scene (.json or a bare .obj) to PNG or EXR");
-    render->add_option("scene", r.scene, "Scene file (.json, .pbrt) or model (.obj, .ply, .gltf, .glb)")->required();
+    render->add_option("scene", r.scene, "Scene file (.json, .pbrt, .xml) or model (.obj, .ply, .gltf, .glb)")->required();
     render->add_option("-m,--method", r.method, "Rendering method:" + method_list());
     render->add_option("-o,--output", r.output, "Output image (.png sRGB, .exr linear)");
     render->add_option("--res", r.resolution, "Resolution WxH, e.g. 1280x720");
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
                        "Continue the render this checkpoint holds (the same scene, method, "
                        "settings and seed); the result equals an uninterrupted render");
     render->add_flag("--lenient", r.lenient,
-                     "pbrt scenes: skip what Candela cannot honour, one warning per kind");
+                     "pbrt and Mitsuba scenes: skip what Candela cannot honour, one warning per kind");
     render->add_flag("--force", r.force, "Replace read-only output files (keeping their mode)");
     render->add_option("--max-memory", r.max_memory,
                        "Refuse a render estimated to need more memory than SIZE, e.g. 4G, 512M "
@@ -188,6 +188,17 @@ int main(int argc, char** argv) {
     CLI::App* info = cli.add_subcommand("info", "Describe a scene: counts, bounds, lights, materials");
     info->add_option("scene", info_scene, "Scene file (.json) or model (.obj, .gltf, .glb)")->required();
 
+    candela::app::ConvertArgs cv;
+    CLI::App* convert = cli.add_subcommand(
+        "convert", "Write a scene (.json, .pbrt, .xml, .obj, .ply, .gltf, .glb) as Candela JSON");
+    convert->add_option("scene", cv.scene, "Scene file or model")->required();
+    convert->add_option("-o,--output", cv.output,
+                        "The JSON scene to write; meshes go to STEM.meshes/ beside it")
+        ->required();
+    convert->add_flag("--force", cv.force, "Replace read-only output files (keeping their mode)");
+    convert->add_flag("--lenient", cv.lenient,
+                      "pbrt and Mitsuba scenes: skip what Candela cannot honour, one warning per kind");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -209,6 +220,7 @@ int main(int argc, char** argv) {
             return candela::app::view_command(v);
         }
         if (info->parsed()) return candela::app::info_command(info_scene);
+        if (convert->parsed()) return candela::app::convert_command(cv);
         if (bake->parsed()) return candela::app::bake_command(b);
         if (compare->parsed()) return candela::app::compare_command(c);
     } catch (const candela::Error& e) {

@@ -7,10 +7,12 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/pbrt.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_spectra.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_envmap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mitsuba.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mtl_illum.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tiny_gltf_impl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_json_write.cpp
   ${CMAKE_CURRENT_LIST_DIR}/json_positions.cpp
   ${CMAKE_CURRENT_LIST_DIR}/suggest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/patch_file.cpp
@@ -24,6 +26,7 @@ list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/ply_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_more_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/mitsuba_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mtl_illum_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gltf_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_json_test.cpp)
