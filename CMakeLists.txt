@@ -35,6 +35,7 @@ if(CANDELA_FUZZ)
 endif()
 
 add_subdirectory(src/candela)
+add_subdirectory(src/candela/dist)  # optional MPI: a render spread over ranks
 
 add_subdirectory(src/candela/app)  # the registry library always; the executable on request
 if(CANDELA_BUILD_TESTS)

@@ -19,6 +19,7 @@ packages=(
   fonts-dejavu-core
   libsdl2-dev
   xvfb xauth xdotool
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

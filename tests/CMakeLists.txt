@@ -4,6 +4,7 @@ add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp 
                ${PROJECT_SOURCE_DIR}/src/candela/app/output_file_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp viewer_test.cpp
+               ${PROJECT_SOURCE_DIR}/src/candela/dist/frames_test.cpp
                hostile_input_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
@@ -45,3 +46,31 @@ target_sources(candela_tests PRIVATE
 add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME Examples.GLMaterialWritesPng
          COMMAND gl_material ${PROJECT_BINARY_DIR}/examples/gl_material.png 400 300)
+
+# Rendering across MPI ranks (tests/mpi, docs/distributed.md): only when built with MPI. Each
+# test starts mpirun with up to 4 ranks (--oversubscribe) and compares files byte for byte.
+if(CANDELA_HAVE_MPI AND TARGET candela_cli)
+  set(CANDELA_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+  if(NOT CANDELA_MPIEXEC)
+    set(CANDELA_MPIEXEC mpirun)
+  endif()
+  function(candela_mpi_test name)
+    add_test(NAME MPI.${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh ${CANDELA_MPIEXEC}
+                     $<TARGET_FILE:candela_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${ARGN})
+    set_tests_properties(MPI.${name} PROPERTIES TIMEOUT 300 PROCESSORS 2)
+  endfunction()
+  candela_mpi_test(PathIdenticalOn1To4Ranks identical cornell-box.json path)
+  candela_mpi_test(PathGaussianFilterIdenticalOn1To4Ranks identical environment.json path)
+  candela_mpi_test(WhittedIdenticalOn1To4Ranks identical cornell-whitted.json whitted)
+  candela_mpi_test(RaycastIdenticalOn1To4Ranks identical cornell-box.json raycast)
+  candela_mpi_test(RasterIdenticalOn1To4Ranks identical cornell-box.json phong)
+  candela_mpi_test(PhotonIdenticalOn1To4Ranks identical cornell-box.json photon)
+  candela_mpi_test(SppmIdenticalOn1To4Ranks identical cornell-box.json sppm)
+  candela_mpi_test(RadiosityIdenticalOn1To4Ranks identical cornell-box.json radiosity)
+  candela_mpi_test(OrbitFramesIdentical orbit)
+  candela_mpi_test(TimeLimitStopsEveryRank time-limit)
+  candela_mpi_test(SigtermWritesFinishedPasses sigterm)
+  candela_mpi_test(DeadRankKeepsOldImage dead-rank)
+  candela_mpi_test(BadInputEndsJob bad-input)
+endif()

@@ -4,7 +4,7 @@ add_library(candela_app STATIC methods.cpp render_command.cpp info_command.cpp b
                                compare_command.cpp sheet.cpp output_file.cpp
                                stop_signals.cpp memory_budget.cpp trackball.cpp)
 add_library(Candela::candela_app ALIAS candela_app)
-target_link_libraries(candela_app PUBLIC candela)
+target_link_libraries(candela_app PUBLIC candela candela_dist)
 target_compile_options(candela_app PRIVATE -Wall -Wextra)
 # The sheet of `candela compare` sets its text with stb_truetype in DejaVu Sans (fonts-dejavu-core);
 # a missing font is an error when the command runs, naming the package.
@@ -38,5 +38,5 @@ endif()
 
 add_executable(candela_cli main.cpp)
 set_target_properties(candela_cli PROPERTIES OUTPUT_NAME candela)
-target_link_libraries(candela_cli PRIVATE candela_app candela_view CLI11::CLI11)
+target_link_libraries(candela_cli PRIVATE candela_app candela_view candela_mpi CLI11::CLI11)
 target_compile_options(candela_cli PRIVATE -Wall -Wextra)

@@ -7,6 +7,10 @@
 #include <optional>
 #include <string>
 
+namespace candela::render {
+class Team;
+}
+
 namespace candela::app {
 
 struct RenderArgs {
@@ -35,6 +39,7 @@ struct RenderArgs {
     std::string max_memory;        // "4G", "512M"; empty: 75 % of the machine's memory
     int orbit = 0;                 // > 0: a turntable of this many frames about look_at, OUT-0000.png ...
     bool lenient = false;          // .pbrt: what Candela cannot honour is a warning, not an error
+    bool rank_times = false;       // under MPI: every rank prints its seconds rendering and in MPI
 };
 
 struct BakeArgs {
@@ -92,7 +97,9 @@ struct ViewArgs {
 // The methods the keys 1-8 of `candela view` select, in order.
 extern const char* const kViewKeyMethods[8];
 
-int render_command(const RenderArgs& args);
+// `team`: the MPI ranks this process is one of (dist/team.h; docs/distributed.md), or null for
+// a render by this process alone.
+int render_command(const RenderArgs& args, render::Team* team = nullptr);
 // Throws candela::Error (exit 2) without a display, or when built without SDL2.
 int view_command(const ViewArgs& args);
 int compare_command(const CompareArgs& args);

@@ -3,12 +3,14 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <vector>
 #include <string>
 
 #include "candela/app/commands.h"
 #include "candela/core/error.h"
 #include "candela/app/methods.h"
+#include "candela/dist/team.h"
 
 namespace {
 
@@ -27,6 +29,14 @@ std::string method_list() {
 
 int main(int argc, char** argv) {
     candela::set_warning_sink(print_warning);
+    // Started by mpirun or srun: this process is one rank of a render (docs/distributed.md).
+    std::unique_ptr<candela::dist::ProcessTeam> team;
+    try {
+        team = candela::dist::join(&argc, &argv);
+    } catch (const candela::Error& e) {
+        std::fprintf(stderr, "candela: error: %s\n", e.what());
+        return 2;
+    }
     CLI::App cli{"Candela: every way of solving the lighting problem, on one scene description"};
     cli.require_subcommand(1);
     cli.set_version_flag("--version", "candela 0.1.0");
@@ -91,6 +101,8 @@ int main(int argc, char** argv) {
                        "A turntable: N frames around the camera's look_at (about its up axis) "
                        "from one prepared session, OUT-0000.png, OUT-0001.png, ...")
         ->check(CLI::Range(1, 100000));
+    render->add_flag("--rank-times", r.rank_times,
+                     "Under mpirun or srun: every rank prints its seconds rendering and in MPI calls");
 
     candela::app::ViewArgs v;
     CLI::App* view = cli.add_subcommand(
@@ -195,7 +207,11 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : 2;
     }
     try {
-        if (render->parsed()) return candela::app::render_command(r);
+        if (render->parsed()) return candela::app::render_command(r, team.get());
+        if (team && team->size() > 1)  // every rank would do the same work and write the same file
+            throw candela::Error("only `candela render` runs across MPI ranks; run `candela " +
+                                 cli.get_subcommands().front()->get_name() +
+                                 "` as one process");
         if (view->parsed()) {
             if (!shot.empty()) {
                 char* end = nullptr;
@@ -211,10 +227,14 @@ int main(int argc, char** argv) {
         if (info->parsed()) return candela::app::info_command(info_scene);
         if (bake->parsed()) return candela::app::bake_command(b);
         if (compare->parsed()) return candela::app::compare_command(c);
-    } catch (const candela::Error& e) {
-        std::fprintf(stderr, "candela: error: %s\n", e.what());
-        return 2;
     } catch (const std::exception& e) {
+        // One rank's error ends the job: the others may be waiting for it in a collective call.
+        if (team && team->size() > 1) {
+            std::fprintf(stderr, "candela: error: rank %d of %d: %s\n", team->rank(), team->size(),
+                         e.what());
+            std::fflush(stderr);
+            team->abort(2);
+        }
         std::fprintf(stderr, "candela: error: %s\n", e.what());
         return 2;
     }

@@ -14,6 +14,8 @@
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
 #include "candela/core/progress.h"
+#include "candela/dist/frame.h"
+#include "candela/dist/frames.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
 #include "candela/io/radiosity_solution.h"
@@ -38,9 +40,30 @@ void write_checkpoint(const fs::path& path, const std::string& identity, const f
     write_atomically(path, [&](const std::string& tmp) { write_bytes(tmp, bytes); });
 }
 
+// Whether a frame over MPI ranks splits its tiles: not for an AOV picture, which some methods
+// normalise over the whole image (cost, depth-tree).
+bool split_tiles(const render::Settings& settings) { return settings.aov == render::Aov::kNone; }
+
+// The radius of the path tracer's (and photon mapping's) reconstruction filter, in pixels: a
+// filter wider than a pixel changes how the tiles are shared out (dist/frame.h).
+float pixel_filter_radius(const scene::Scene& scene, const render::Settings& settings) {
+    const float r = render::resolve(scene, settings).path.filter_radius;
+    return r > 0 ? r : 0.5f;
+}
+
+// --rank-times: what this rank spent, on stderr (one line per rank, in no particular order).
+void report_rank_times(const RenderArgs& args, const render::Team& team,
+                       const dist::FrameTimes& times) {
+    if (!args.rank_times) return;
+    std::fprintf(stderr, "candela: rank %d of %d: rendering %.3f s, in MPI %.3f s\n", team.rank(),
+                 team.size(), times.render_s, times.exchange_s);
+}
+
 }  // namespace
 
-int render_command(const RenderArgs& args) {
+int render_command(const RenderArgs& args, render::Team* team) {
+    // Under MPI only rank 0 draws, writes and reports; every rank renders its share.
+    const bool root = !team || team->rank() == 0;
     const scene::Scene scene = io::load_scene(args.scene, method_names(), {args.lenient});
     const std::string method_name = args.method.empty() ? scene.settings.method : args.method;
     std::unique_ptr<render::Method> method = make_method(method_name);  // unknown names fail here
@@ -55,7 +78,8 @@ int render_command(const RenderArgs& args) {
     if (args.photons > 0) settings.photons = args.photons;
     if (!args.accel.empty()) settings.accel = parse_accel(args.accel);
     settings.aov = parse_aov(args.aov);
-    settings.progress = Progress::stderr_is_terminal();
+    settings.progress = root && Progress::stderr_is_terminal();
+    settings.team = team;
     settings.radiosity.adaptive_levels = args.adaptive;
     settings.radiosity.adaptive_threshold = args.adaptive_threshold;
     const std::vector<int> counts = parse_iterations(args.iterations);
@@ -81,6 +105,9 @@ int render_command(const RenderArgs& args) {
     // Checkpoints: progressive methods only, one view.
     const render::Footprint footprint = method_footprint(method_name);
     const bool checkpointing = !args.checkpoint.empty() || !args.resume.empty();
+    if (checkpointing && team)
+        throw Error(std::string(args.resume.empty() ? "--checkpoint" : "--resume") +
+                    ": not in a render spread over MPI ranks (docs/distributed.md)");
     if (checkpointing) {
         const char* option = args.resume.empty() ? "--checkpoint" : "--resume";
         if (footprint.frame != render::Footprint::Frame::kProgressive ||
@@ -99,7 +126,7 @@ int render_command(const RenderArgs& args) {
         if (checkpoint == out) throw Error(checkpoint.string() + ": the checkpoint is the image");
         prepare_output(checkpoint, args.force, "checkpoint");
     }
-    prepare_output(out, args.force, "image");
+    if (root) prepare_output(out, args.force, "image");
 
     if (!args.solution.empty()) {
         if (method_name != "radiosity")
@@ -142,20 +169,32 @@ int render_command(const RenderArgs& args) {
         if (checkpointing || !counts.empty())
             throw Error("--orbit: not with --checkpoint, --resume or --iterations");
         std::unique_ptr<render::Session> session = method->prepare(scene, settings);
-        for (int i = 0; i < args.orbit && !cancelled(); ++i) {
+        auto render_one = [&](int i) {
             render::View each = view;
             each.camera = orbit_camera(view.camera, i, args.orbit);
             render::render_frame(*session, each, frame, settings.progress, time_limit,
                                  method_name + " " + std::to_string(i + 1) + "/" +
                                      std::to_string(args.orbit));
+            return frame.take_image();
+        };
+        auto write_one = [&](int i, film::Film image) {
             char suffix[32];
             std::snprintf(suffix, sizeof suffix, "-%04d", i);
             const fs::path each_out = out.parent_path() /
                                       (out.stem().string() + suffix + out.extension().string());
             prepare_output(each_out, args.force, "image");
-            write_image_atomically(each_out, frame.take_image(), exposure, tm);
+            write_image_atomically(each_out, image, exposure, tm);
             std::printf("%s\n", each_out.string().c_str());
+        };
+        if (team) {
+            // Whole frames to ranks (dist/frames.h); rank 0 writes them in order.
+            const double waiting = dist::render_frames(*team, args.orbit, render_one, write_one);
+            if (args.rank_times)
+                std::fprintf(stderr, "candela: rank %d of %d: %.3f s waiting for frames\n",
+                             team->rank(), team->size(), waiting);
+            return stop.exit_status();
         }
+        for (int i = 0; i < args.orbit && !cancelled(); ++i) write_one(i, render_one(i));
         return stop.exit_status();
     }
     if (counts.empty()) {
@@ -175,7 +214,15 @@ int render_command(const RenderArgs& args) {
                 write_checkpoint(checkpoint, identity, f);
                 last_save = now;
             };
-        render::render_frame(*session, view, frame, loop);
+        if (team) {
+            const dist::FrameTimes times =
+                dist::render_frame(*team, *session, view, frame, loop, split_tiles(settings),
+                                   pixel_filter_radius(scene, settings));
+            report_rank_times(args, *team, times);
+        } else {
+            render::render_frame(*session, view, frame, loop);
+        }
+        if (!root) return stop.exit_status();
         // The checkpoint of where the render stopped (or ended), then the image.
         const int samples = frame.samples;
         if (!checkpoint.empty()) write_checkpoint(checkpoint, identity, frame);
@@ -196,13 +243,25 @@ int render_command(const RenderArgs& args) {
         render::Settings each_settings = settings;
         each_settings.radiosity.iterations = n;
         std::unique_ptr<render::Session> session = method->prepare(scene, each_settings);
-        render::render_frame(*session, view, frame, settings.progress, time_limit, method_name);
+        if (team) {
+            render::FrameLoop loop;
+            loop.progress = settings.progress;
+            loop.time_limit_s = time_limit;
+            loop.label = method_name;
+            report_rank_times(args, *team,
+                              dist::render_frame(*team, *session, view, frame, loop,
+                                                 split_tiles(settings),
+                                                 pixel_filter_radius(scene, settings)));
+            if (!root) continue;
+        } else {
+            render::render_frame(*session, view, frame, settings.progress, time_limit, method_name);
+        }
         fs::path each = out.parent_path() /
                         (out.stem().string() + "-iter-" + std::to_string(n) + out.extension().string());
         write_image_atomically(each, frame.take_image(), exposure, tm);
         std::printf("%s\n", each.string().c_str());
     }
-    if (stop.received())
+    if (stop.received() && root)
         std::fprintf(stderr, "candela: stopped by %s; wrote the images finished so far\n",
                      stop.name());
     return stop.exit_status();

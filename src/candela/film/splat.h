@@ -121,6 +121,7 @@ bool splat_pass(Frame& frame, const Filter& filter, int first, int end, const Pi
             });
             if (cancelled()) return false;
             for (int64_t ti = 0; ti < grid.count(); ++ti) {  // own pixels first
+                if (!renders_tile(grid, ti)) continue;  // another process's (TileShare)
                 const Tile t = grid.tile(ti);
                 const std::vector<Vec3f>& bs = tile_sum[size_t(ti)];
                 const std::vector<float>& bwt = tile_weight[size_t(ti)];
@@ -132,6 +133,7 @@ bool splat_pass(Frame& frame, const Filter& filter, int first, int end, const Pi
                     }
             }
             for (int64_t ti = 0; ti < grid.count(); ++ti) {  // then the aprons, in tile order
+                if (!renders_tile(grid, ti)) continue;
                 const Tile t = grid.tile(ti);
                 const std::vector<Vec3f>& bs = tile_sum[size_t(ti)];
                 const std::vector<float>& bwt = tile_weight[size_t(ti)];

@@ -36,14 +36,43 @@ struct TileGrid {
     int width, height, tiles_x, tiles_y;
 };
 
-// body(tile) for every tile of a width × height image, in parallel (core/parallel.h), each once.
-// Tiles that start after cancelled() (core/progress.h) turns true are skipped: the caller checks
+// The tiles this process renders: every one, unless a frame spread over processes (dist/frame.h)
+// has given it a share for the time of a session's render(). The tiles outside the share are
+// skipped by for_each_tile and splat_pass and keep what the frame had; dist/ copies them from the
+// ranks that rendered them.
+struct TileShare {
+    int rank = 0, ranks = 1;
+    // 0: tile i is rank i mod ranks' (interleaved, for load balance). > 0: bands of whole tile
+    // rows, rank r's the r-th of `ranks` contiguous bands, rendered with `halo` rows of tiles
+    // around it (a reconstruction filter wider than a pixel reaches into neighbouring tiles).
+    int halo = 0;
+    bool banded = false;
+
+    // Whether rank `rank` owns tile i of `grid` (its pixels are the rank's to deliver).
+    bool owns(const TileGrid& grid, int64_t i) const;
+    // Whether it renders it: its own tiles and, banded, the halo around them.
+    bool renders(const TileGrid& grid, int64_t i) const;
+};
+
+// The share in force (every tile, ranks = 1, unless set), and setting it: scoped by dist/.
+const TileShare& tile_share();
+void set_tile_share(const TileShare& share);
+
+// Whether this process renders tile i of `grid` under the share in force.
+inline bool renders_tile(const TileGrid& grid, int64_t i) {
+    const TileShare& s = tile_share();
+    return s.ranks <= 1 || s.renders(grid, i);
+}
+
+// body(tile) for every tile of a width × height image that this process renders (every tile but
+// in a frame spread over processes, TileShare), in parallel (core/parallel.h), each once. Tiles
+// that start after cancelled() (core/progress.h) turns true are skipped: the caller checks
 // cancelled() afterwards and throws away what the tiles wrote if it must.
 template <class Body>
 void for_each_tile(int width, int height, const Body& body) {
     const TileGrid grid(width, height);
     parallel_for(grid.count(), [&](int64_t i) {
-        if (cancelled()) return;
+        if (cancelled() || !renders_tile(grid, i)) return;
         body(grid.tile(i));
     });
 }

@@ -12,6 +12,8 @@
 
 namespace candela::render {
 
+class Team;
+
 // Arbitrary output values: one quantity shown as an image in place of the colour (`--aov`).
 // normal, depth, primitive, uv, cost: the ray-traced methods (trace/aov.h); depth-tree: Whitted;
 // wireframe: radiosity (its element mesh beside the shaded result); photons: photon mapping (the
@@ -41,6 +43,10 @@ struct Settings {
     RadiositySettings radiosity;
 
     bool progress = false;  // draw a progress bar on stderr
+    // The processes this render is spread over (render/team.h; dist/ over MPI ranks), which
+    // must outlive the sessions; null: this process does all the work. Methods that split
+    // view-independent work by index ranges (photon tracing, radiosity's shooting) read it.
+    Team* team = nullptr;
 };
 
 // The scene's render settings with `settings`' overrides applied: what every method reads.
