@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "candela/core/error.h"
@@ -245,13 +247,17 @@ bool PhotonEmitters::empty() const { return impl_->sources.empty(); }
 namespace {
 
 std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTracer& tracer,
-                                  uint64_t seed, int64_t count, bool caustic) {
+                                  uint64_t seed, int64_t count, bool caustic, render::Team* team) {
     if (count <= 0 || emitters.empty()) return {};
     const int64_t ranges = (count + kPhotonsPerRange - 1) / kPhotonsPerRange;
-    std::vector<std::vector<Photon>> out(static_cast<size_t>(ranges));
-    parallel_for(ranges, [&](int64_t r) {
+    // This process's ranges: all of them, or its rank's contiguous share.
+    const render::IndexRange mine_r =
+        team ? render::share_of(ranges, team->rank(), team->size()) : render::IndexRange{0, ranges};
+    std::vector<std::vector<Photon>> out(static_cast<size_t>(mine_r.end - mine_r.begin));
+    parallel_for(mine_r.end - mine_r.begin, [&](int64_t k) {
+        const int64_t r = mine_r.begin + k;
         const int64_t i0 = r * kPhotonsPerRange, i1 = std::min(count, i0 + kPhotonsPerRange);
-        std::vector<Photon>& mine = out[size_t(r)];
+        std::vector<Photon>& mine = out[size_t(k)];
         for (int64_t i = i0; i < i1; ++i) {
             const EmittedPhoton ph = emitters.emit(seed, uint64_t(i), uint64_t(count));
             if (!ph.valid) continue;
@@ -264,21 +270,36 @@ std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTr
     std::vector<Photon> all;
     all.reserve(total);
     for (const auto& v : out) all.insert(all.end(), v.begin(), v.end());
+    if (!team || team->size() <= 1) return all;
+    // The ranks' photons in rank order: the concatenation of every range in range order.
+    static_assert(std::is_trivially_copyable_v<Photon>);
+    std::vector<uint8_t> bytes(all.size() * sizeof(Photon));
+    if (!bytes.empty()) std::memcpy(bytes.data(), all.data(), bytes.size());
+    const std::vector<std::vector<uint8_t>> parts = team->all_gather(bytes);
+    size_t n = 0;
+    for (const auto& part : parts) n += part.size() / sizeof(Photon);
+    all.resize(n);
+    size_t at = 0;
+    for (const auto& part : parts) {
+        if (!part.empty())
+            std::memcpy(reinterpret_cast<uint8_t*>(all.data()) + at, part.data(), part.size());
+        at += part.size();
+    }
     return all;
 }
 
 }  // namespace
 
 PhotonMaps build_photon_maps(const scene::Scene& scene, const accel::Intersector& accel,
-                             const scene::RenderSettings& settings) {
+                             const scene::RenderSettings& settings, render::Team* team) {
     const scene::PhotonSettings& ps = settings.photon;
     const PhotonEmitters emitters(scene);
     const PhotonTracer tracer(scene, accel, ps.max_depth);
     PhotonMaps maps;
     maps.global = PhotonMap(
-        trace_photons(emitters, tracer, settings.seed ^ kGlobalSalt, ps.photons, false));
+        trace_photons(emitters, tracer, settings.seed ^ kGlobalSalt, ps.photons, false, team));
     maps.caustic = PhotonMap(
-        trace_photons(emitters, tracer, settings.seed ^ kCausticSalt, ps.caustic_photons, true));
+        trace_photons(emitters, tracer, settings.seed ^ kCausticSalt, ps.caustic_photons, true, team));
     return maps;
 }
 
@@ -290,12 +311,12 @@ namespace {
 class PhotonIntegrator {
 public:
     PhotonIntegrator(const scene::Scene& scene, const accel::Intersector& accel,
-                     const scene::RenderSettings& settings)
+                     const scene::RenderSettings& settings, render::Team* team)
         : scene_(scene),
           accel_(accel),
           lights_(scene),
           bsdfs_(scene),
-          maps_(build_photon_maps(scene, accel, settings)),
+          maps_(build_photon_maps(scene, accel, settings, team)),
           max_depth_(std::max(0, settings.photon.max_depth)),
           k_(std::max(1, settings.photon.k)),
           gather_rays_(std::max(0, settings.photon.gather_rays)) {
@@ -423,7 +444,7 @@ public:
         : settings_(render::resolve(scene, settings)),
           accel_(accel::make_intersector(settings.accel.value_or(options.accel),
                                          accel::build_geometry(scene))),
-          integrator_(scene, *accel_, settings_),
+          integrator_(scene, *accel_, settings_, settings.team),
           photons_aov_(settings.aov == render::Aov::kPhotons) {
         if (settings.aov != render::Aov::kNone && !photons_aov_)
             throw Error("--aov: the photon method shows only \"photons\" (its photon maps); the "

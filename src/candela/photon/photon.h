@@ -31,6 +31,7 @@
 #include "candela/core/math.h"
 #include "candela/photon/photon_map.h"
 #include "candela/render/session.h"
+#include "candela/render/team.h"
 #include "candela/scene/scene.h"
 
 namespace candela::photon {
@@ -74,8 +75,12 @@ struct PhotonMaps {
 };
 
 // Traces settings.photon.photons and .caustic_photons photons of `scene` through `accel` into
-// the two maps (deterministic, any thread count).
+// the two maps (deterministic, any thread count). With a team (render/team.h, several processes)
+// each rank traces a contiguous share of the fixed index ranges and the ranks' photons are
+// exchanged and concatenated in rank order, which is index order: every rank builds the maps one
+// process would.
 PhotonMaps build_photon_maps(const scene::Scene& scene, const accel::Intersector& accel,
-                             const scene::RenderSettings& settings);
+                             const scene::RenderSettings& settings,
+                             render::Team* team = nullptr);
 
 }  // namespace candela::photon
