@@ -65,6 +65,7 @@ public:
             if (settings.radiosity.adaptive_threshold > 0)
                 bo.mesh.adaptive_threshold = settings.radiosity.adaptive_threshold;
             bo.solve.progress = settings.progress;
+            bo.solve.team = settings.team;
             solution = std::make_shared<const SolutionFile>(std::move(bake(scene, bo).file));
         }
         return std::make_unique<RadiositySession>(scene, std::move(solution), settings.aov);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "candela/core/error.h"
 #include "candela/core/parallel.h"
@@ -68,10 +69,15 @@ const std::vector<float>& FormFactorMatrix::row(int p) {
     return r;
 }
 
-void FormFactorMatrix::compute_all(bool progress_bar) {
+void FormFactorMatrix::compute_all(bool progress_bar, render::Team* team) {
     auto t0 = std::chrono::steady_clock::now();
-    Progress progress("form factors", static_cast<int64_t>(rows_.size()), progress_bar);
-    parallel_for(static_cast<int64_t>(rows_.size()), [&](int64_t p) {
+    const int64_t np = static_cast<int64_t>(rows_.size());
+    const bool shared = team && team->size() > 1;
+    const render::IndexRange mine =
+        shared ? render::share_of(np, team->rank(), team->size()) : render::IndexRange{0, np};
+    Progress progress("form factors", mine.end - mine.begin, progress_bar);
+    parallel_for(mine.end - mine.begin, [&](int64_t k) {
+        const int64_t p = mine.begin + k;
         std::vector<float>& r = rows_[p];
         if (r.empty() && !cancelled()) {
             std::vector<float> tmp(mesh_.elements.size());
@@ -81,6 +87,36 @@ void FormFactorMatrix::compute_all(bool progress_bar) {
         progress.advance();
     });
     progress.finish();
+    if (shared) {
+        // Each row of this rank's share: a flag (computed, or left out by a cancel), then its
+        // floats; every rank's share in rank order is every row in patch order.
+        const size_t ne = mesh_.elements.size();
+        std::vector<uint8_t> bytes;
+        bytes.reserve(size_t(mine.end - mine.begin) * (1 + ne * sizeof(float)));
+        for (int64_t p = mine.begin; p < mine.end; ++p) {
+            const std::vector<float>& r = rows_[size_t(p)];
+            bytes.push_back(r.empty() ? 0 : 1);
+            const auto* f = reinterpret_cast<const uint8_t*>(r.data());
+            if (!r.empty()) bytes.insert(bytes.end(), f, f + ne * sizeof(float));
+        }
+        const std::vector<std::vector<uint8_t>> parts = team->all_gather(bytes);
+        for (int rank = 0; rank < team->size(); ++rank) {
+            const render::IndexRange theirs = render::share_of(np, rank, team->size());
+            const std::vector<uint8_t>& part = parts[size_t(rank)];
+            size_t at = 0;
+            for (int64_t p = theirs.begin; p < theirs.end; ++p) {
+                if (at >= part.size()) throw Error("form factors: a rank sent too few rows");
+                const bool computed = part[at++] != 0;
+                if (!computed) continue;
+                if (at + ne * sizeof(float) > part.size())
+                    throw Error("form factors: a rank's row ends early");
+                std::vector<float>& r = rows_[size_t(p)];
+                r.resize(ne);
+                std::memcpy(r.data(), part.data() + at, ne * sizeof(float));
+                at += ne * sizeof(float);
+            }
+        }
+    }
     seconds_ += seconds_since(t0);
 }
 
@@ -88,7 +124,7 @@ Solution solve_jacobi(const Mesh& mesh, FormFactorMatrix& F, const SolveOptions&
                       bool gauss_seidel) {
     auto t0 = std::chrono::steady_clock::now();
     const size_t np = mesh.patches.size(), ne = mesh.elements.size();
-    F.compute_all(options.progress);
+    F.compute_all(options.progress, options.team);
     std::vector<const float*> rows(np, nullptr);  // null where a cancelled run left a row out
     for (size_t q = 0; q < np; ++q) rows[q] = F.computed(q) ? F.row(int(q)).data() : nullptr;
     Solution sol;
@@ -160,6 +196,8 @@ Solution solve_jacobi(const Mesh& mesh, FormFactorMatrix& F, const SolveOptions&
 
 Solution solve_progressive(const Mesh& mesh, FormFactorMatrix& F, const SolveOptions& options) {
     auto t0 = std::chrono::steady_clock::now();
+    // Over several ranks, every row up front, split by patch ranges (SolveOptions::team).
+    if (options.team && options.team->size() > 1) F.compute_all(options.progress, options.team);
     const size_t np = mesh.patches.size(), ne = mesh.elements.size();
     Solution sol;
     std::vector<Vec3f> b(ne);

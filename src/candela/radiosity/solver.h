@@ -21,6 +21,7 @@
 
 #include "candela/radiosity/form_factor.h"
 #include "candela/radiosity/mesh.h"
+#include "candela/render/team.h"
 
 namespace candela::radiosity {
 
@@ -37,6 +38,12 @@ struct SolveOptions {
     int max_iterations = 0;   // shots or sweeps; 0 = until converged (at most 100 000)
     bool ambient = true;      // progressive: add the ambient term to the displayed radiance
     bool progress = false;    // a progress bar on stderr
+    // Several processes (render/team.h, MPI ranks): the form factors are split by patch ranges,
+    // each rank computing the rows of its contiguous share of the patches, and the rows are
+    // exchanged (all-gathered), so every rank holds the matrix one process would compute and
+    // solves it itself, to the same bits. The progressive solver then computes every row up
+    // front instead of the shooters' alone. Null: one process.
+    render::Team* team = nullptr;
 };
 
 struct Solution {
@@ -54,7 +61,9 @@ class FormFactorMatrix {
 public:
     FormFactorMatrix(const Mesh& mesh, const FormFactorOptions& options);
     const std::vector<float>& row(int p);
-    void compute_all(bool progress = false);  // every row, in parallel
+    // Every row, in parallel; with a team of several ranks each rank computes its share of the
+    // patches' rows and every rank gets all of them (SolveOptions::team).
+    void compute_all(bool progress = false, render::Team* team = nullptr);
     bool computed(size_t p) const { return !rows_[p].empty(); }
     double seconds() const { return seconds_; }
     const FormFactors& form_factors() const { return ff_; }
