@@ -52,11 +52,20 @@ float pixel_filter_radius(const scene::Scene& scene, const render::Settings& set
 }
 
 // --rank-times: what this rank spent, on stderr (one line per rank, in no particular order).
-void report_rank_times(const RenderArgs& args, const render::Team& team,
+// `prepare_s`: the seconds of the method's prepare (which, for photon mapping and radiosity,
+// includes their exchanges of photons and form factors).
+void report_rank_times(const RenderArgs& args, const render::Team& team, double prepare_s,
                        const dist::FrameTimes& times) {
     if (!args.rank_times) return;
-    std::fprintf(stderr, "candela: rank %d of %d: rendering %.3f s, in MPI %.3f s\n", team.rank(),
-                 team.size(), times.render_s, times.exchange_s);
+    std::fprintf(stderr,
+                 "candela: rank %d of %d: prepare %.3f s, rendering %.3f s (%.3f s CPU), in MPI "
+                 "%.3f s (agreeing after passes %.3f s, gathering %.3f s)\n",
+                 team.rank(), team.size(), prepare_s, times.render_s, times.render_cpu_s,
+                 times.agree_s + times.gather_s, times.agree_s, times.gather_s);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -198,7 +207,9 @@ int render_command(const RenderArgs& args, render::Team* team) {
         return stop.exit_status();
     }
     if (counts.empty()) {
+        const auto t_prepare = std::chrono::steady_clock::now();
         std::unique_ptr<render::Session> session = method->prepare(scene, settings);
+        const double prepare_s = seconds_since(t_prepare);
         render::FrameLoop loop;
         loop.progress = settings.progress;
         loop.time_limit_s = time_limit;
@@ -218,7 +229,7 @@ int render_command(const RenderArgs& args, render::Team* team) {
             const dist::FrameTimes times =
                 dist::render_frame(*team, *session, view, frame, loop, split_tiles(settings),
                                    pixel_filter_radius(scene, settings));
-            report_rank_times(args, *team, times);
+            report_rank_times(args, *team, prepare_s, times);
         } else {
             render::render_frame(*session, view, frame, loop);
         }
@@ -239,16 +250,18 @@ int render_command(const RenderArgs& args, render::Team* team) {
     }
     // Radiosity's --iterations: one solve and one image per count.
     for (int n : counts) {
-        if (cancelled()) break;
+        if (team ? dist::cancelled_anywhere(*team) : cancelled()) break;
         render::Settings each_settings = settings;
         each_settings.radiosity.iterations = n;
+        const auto t_prepare = std::chrono::steady_clock::now();
         std::unique_ptr<render::Session> session = method->prepare(scene, each_settings);
+        const double prepare_s = seconds_since(t_prepare);
         if (team) {
             render::FrameLoop loop;
             loop.progress = settings.progress;
             loop.time_limit_s = time_limit;
             loop.label = method_name;
-            report_rank_times(args, *team,
+            report_rank_times(args, *team, prepare_s,
                               dist::render_frame(*team, *session, view, frame, loop,
                                                  split_tiles(settings),
                                                  pixel_filter_radius(scene, settings)));

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 
 #include "candela/core/error.h"
 #include "candela/core/progress.h"
@@ -17,6 +18,13 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU seconds of this process so far, every thread's.
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 // The share in force for a scope (a session's passes), every tile again after it.
@@ -127,11 +135,13 @@ FrameTimes render_frame(render::Team& team, render::Session& session, const rend
         const int end = session.progressive() ? std::min(spp, done + std::max(1, done)) : spp;
         if (session.progressive() && ranks > 1) before = frame;
         const auto t0 = Clock::now();
+        const double c0 = cpu_seconds();
         {
             const ScopedShare scoped(share);
             session.render(view, done, end, frame, &bar);
         }
         times.render_s += seconds_since(t0);
+        times.render_cpu_s += cpu_seconds() - c0;
         // The agreement: cancelled anywhere, and rank 0's clock past the time limit.
         const auto t1 = Clock::now();
         std::vector<int64_t> flags = {
@@ -140,7 +150,7 @@ FrameTimes render_frame(render::Team& team, render::Session& session, const rend
                 ? 1
                 : 0};
         team.max_all(flags);
-        times.exchange_s += seconds_since(t1);
+        times.agree_s += seconds_since(t1);
         if (flags[0]) {
             request_cancel();  // every rank stops as a cancelled one would
             if (session.progressive() && ranks > 1) frame = std::move(before);
@@ -162,9 +172,16 @@ FrameTimes render_frame(render::Team& team, render::Session& session, const rend
                 theirs.rank = r;
                 unpack_owned(frame, theirs, parts[size_t(r)]);
             }
-        times.exchange_s += seconds_since(t2);
+        times.gather_s += seconds_since(t2);
     }
     return times;
+}
+
+bool cancelled_anywhere(render::Team& team) {
+    std::vector<int64_t> flag = {cancelled() ? 1 : 0};
+    team.max_all(flag);
+    if (flag[0]) request_cancel();
+    return flag[0] != 0;
 }
 
 }  // namespace candela::dist

@@ -30,12 +30,16 @@
 
 namespace candela::dist {
 
-// What a rank spent on a frame: rendering its tiles, and waiting in MPI calls (the agreement
-// after each pass and the final gather; the difference between the ranks' rendering times shows
-// up here as waiting).
+// What a rank spent on a frame: rendering its tiles, and in MPI calls (the agreement after each
+// pass, where the difference between the ranks' rendering times shows up as waiting, and the
+// final gather).
 struct FrameTimes {
-    double render_s = 0;
-    double exchange_s = 0;
+    double render_s = 0;      // wall seconds in the session's passes
+    double render_cpu_s = 0;  // CPU seconds of the process (all its threads) in them: the work
+                              // itself, whatever else shares the cores
+    double agree_s = 0;       // wall seconds in the agreement after each pass: mostly waiting
+                              // for the slowest rank
+    double gather_s = 0;      // wall seconds in the final gather of the tiles to rank 0
 };
 
 // render::render_frame over the team: the same passes, time limit and cancellation, the finished
@@ -46,5 +50,9 @@ struct FrameTimes {
 FrameTimes render_frame(render::Team& team, render::Session& session, const render::View& view,
                         film::Frame& frame, const render::FrameLoop& loop, bool split,
                         float filter_radius);
+
+// Whether cancelled() is set on any rank (collective): a loop over several renders asks this,
+// not cancelled(), so that every rank leaves it at the same turn; sets it on every rank if so.
+bool cancelled_anywhere(render::Team& team);
 
 }  // namespace candela::dist

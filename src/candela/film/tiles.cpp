@@ -14,9 +14,14 @@ void band_of(const TileShare& s, int rows, int* begin, int* end) {
 
 }  // namespace
 
+int TileShare::interleaved_rank(const TileGrid& grid, int64_t i) const {
+    const int64_t tx = i % grid.tiles_x, ty = i / grid.tiles_x;
+    return int((tx + ty) % ranks);
+}
+
 bool TileShare::owns(const TileGrid& grid, int64_t i) const {
     if (ranks <= 1) return true;
-    if (!banded) return i % ranks == rank;
+    if (!banded) return interleaved_rank(grid, i) == rank;
     int b0, b1;
     band_of(*this, grid.tiles_y, &b0, &b1);
     const int row = int(i / grid.tiles_x);
@@ -25,7 +30,7 @@ bool TileShare::owns(const TileGrid& grid, int64_t i) const {
 
 bool TileShare::renders(const TileGrid& grid, int64_t i) const {
     if (ranks <= 1) return true;
-    if (!banded) return i % ranks == rank;
+    if (!banded) return interleaved_rank(grid, i) == rank;
     int b0, b1;
     band_of(*this, grid.tiles_y, &b0, &b1);
     if (b0 == b1) return false;  // more ranks than tile rows: this one has none

@@ -42,16 +42,21 @@ struct TileGrid {
 // ranks that rendered them.
 struct TileShare {
     int rank = 0, ranks = 1;
-    // 0: tile i is rank i mod ranks' (interleaved, for load balance). > 0: bands of whole tile
-    // rows, rank r's the r-th of `ranks` contiguous bands, rendered with `halo` rows of tiles
-    // around it (a reconstruction filter wider than a pixel reaches into neighbouring tiles).
-    int halo = 0;
+    // Not banded: the tile in column tx and row ty of tiles is rank (tx + ty) mod ranks'
+    // (interleaved along diagonals, so that every rank has tiles in every row and every column
+    // of the image — the cost of a region is shared out whatever the image's width). Banded:
+    // rank r owns the r-th of `ranks` contiguous bands of whole tile rows and renders it with
+    // `halo` rows of tiles around it (a reconstruction filter wider than a pixel reaches into
+    // the neighbouring tiles).
     bool banded = false;
+    int halo = 0;
 
     // Whether rank `rank` owns tile i of `grid` (its pixels are the rank's to deliver).
     bool owns(const TileGrid& grid, int64_t i) const;
     // Whether it renders it: its own tiles and, banded, the halo around them.
     bool renders(const TileGrid& grid, int64_t i) const;
+    // The owner of tile i when not banded.
+    int interleaved_rank(const TileGrid& grid, int64_t i) const;
 };
 
 // The share in force (every tile, ranks = 1, unless set), and setting it: scoped by dist/.

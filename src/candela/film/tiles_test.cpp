@@ -36,12 +36,29 @@ TEST(TileShare, EveryTileHasOneOwnerAtAnyRankCount) {
         }
 }
 
-TEST(TileShare, InterleavedByTileIndex) {
+TEST(TileShare, InterleavedAlongDiagonals) {
     const TileGrid grid(64, 64);  // 4 × 4 tiles
     TileShare s;
     s.rank = 1;
     s.ranks = 3;
-    for (int64_t i = 0; i < grid.count(); ++i) EXPECT_EQ(s.owns(grid, i), i % 3 == 1) << i;
+    for (int64_t i = 0; i < grid.count(); ++i)
+        EXPECT_EQ(s.owns(grid, i), (i % 4 + i / 4) % 3 == 1) << i;
+}
+
+TEST(TileShare, EveryRankHasTilesInEveryColumnWhenTheWidthIsAMultipleOfTheRanks) {
+    // 8 ranks and 32 tile columns: by tile index alone each rank would own whole columns (and
+    // the ranks with the image's edges less work); the diagonals give each a share of each.
+    const TileGrid grid(512, 512);
+    for (int r = 0; r < 8; ++r) {
+        TileShare s;
+        s.rank = r;
+        s.ranks = 8;
+        for (int tx = 0; tx < grid.tiles_x; ++tx) {
+            int owned = 0;
+            for (int ty = 0; ty < grid.tiles_y; ++ty) owned += s.owns(grid, ty * grid.tiles_x + tx);
+            EXPECT_EQ(owned, 4) << "rank " << r << " column " << tx;
+        }
+    }
 }
 
 TEST(TileShare, BandsRenderTheirHaloRows) {
