@@ -83,7 +83,7 @@ TEST(TileShare, ForEachTileVisitsOnlyTheShare) {
     std::atomic<int> visited{0}, wrong{0};
     for_each_tile(64, 64, [&](const Tile& t) {
         ++visited;
-        if ((t.y0 / kTile * 4 + t.x0 / kTile) % 2 != 0) ++wrong;
+        if ((t.x0 / kTile + t.y0 / kTile) % 2 != 0) ++wrong;  // rank 0: even diagonals
     });
     set_tile_share({});
     EXPECT_EQ(visited.load(), 8);
