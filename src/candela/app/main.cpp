@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
                        "from one prepared session, OUT-0000.png, OUT-0001.png, ...")
         ->check(CLI::Range(1, 100000));
     render->add_flag("--rank-times", r.rank_times,
-                     "Under mpirun or srun: every rank prints its seconds rendering and in MPI calls");
+                     "Under mpirun or srun: every rank prints its seconds rendering and in "
+                     "MPI calls");
 
     candela::app::ViewArgs v;
     CLI::App* view = cli.add_subcommand(

@@ -86,7 +86,8 @@ void unpack_owned(film::Frame& f, const film::TileShare& share, const std::vecto
                 const size_t n = size_t(t.x1 - t.x0) * bpp;
                 if (at + n > in.size())
                     throw Error("distributed frame: rank " + std::to_string(share.rank) +
-                                " sent " + std::to_string(in.size()) + " bytes, fewer than its tiles");
+                                " sent " + std::to_string(in.size()) +
+                                " bytes, fewer than its tiles");
                 std::memcpy(data + (size_t(y) * size_t(f.width) + size_t(t.x0)) * bpp,
                             in.data() + at, n);
                 at += n;

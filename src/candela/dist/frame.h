@@ -2,9 +2,9 @@
 // process, bit for bit, at any rank count.
 //
 // How the work is split. Every rank has prepared the same session. The image's tiles (film/
-// tiles.h, 16² pixels) are shared out by a fixed schedule (film::TileShare): tile i is rank
-// i mod N's — interleaved, so that costly regions spread over every rank — and each rank renders
-// only its tiles, every pass of the frame. With a reconstruction filter wider than a pixel a
+// tiles.h, 16² pixels) are shared out by a fixed schedule (film::TileShare): the tile in column
+// tx and row ty of tiles is rank (tx + ty) mod N's — interleaved along diagonals, so that costly
+// regions spread over every rank — and each rank renders only its tiles, every pass of the frame. With a reconstruction filter wider than a pixel a
 // sample reaches the neighbouring tiles, so ranks own contiguous bands of tile rows instead and
 // also render the rows of tiles next to their band (a halo; its pixels are thrown away).
 //
