@@ -20,6 +20,7 @@ packages=(
   fonts-dejavu-core
   libsdl2-dev
   xvfb xauth xdotool
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "candela/core/error.h"
@@ -245,21 +247,26 @@ bool PhotonEmitters::empty() const { return impl_->sources.empty(); }
 namespace {
 
 std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTracer& tracer,
-                                  uint64_t seed, int64_t count, bool caustic) {
+                                  uint64_t seed, int64_t count, bool caustic, render::Team* team) {
     if (count <= 0 || emitters.empty()) return {};
     const int64_t ranges = (count + kPhotonsPerRange - 1) / kPhotonsPerRange;
-    // Ranges are traced a batch at a time into per-range buffers (kept between batches), whose
-    // photons are appended to the map's array in range order. The array is reserved for the
-    // photons still to come at the rate seen so far (+10 %), so that it is allocated about once:
-    // 10^7 stored photons take ~1.1 × 37 bytes each at the peak, not the per-range buffers and a
-    // doubling array besides.
+    // This process's ranges: all of them, or its rank's contiguous share. They are traced a
+    // batch at a time into per-range buffers (kept between batches), whose photons are appended
+    // to the map's array in range order. The array is reserved for the photons still to come at
+    // the rate seen so far (+10 %), so that it is allocated about once: 10^7 stored photons take
+    // ~1.1 × 37 bytes each at the peak, not the per-range buffers and a doubling array besides.
+    const render::IndexRange mine_r =
+        team ? render::share_of(ranges, team->rank(), team->size()) : render::IndexRange{0, ranges};
+    const int64_t my_ranges = mine_r.end - mine_r.begin;
     constexpr int64_t kRangesPerBatch = 64;
-    std::vector<std::vector<Photon>> out(static_cast<size_t>(std::min(ranges, kRangesPerBatch)));
+    std::vector<std::vector<Photon>> out(
+        static_cast<size_t>(std::max<int64_t>(0, std::min(my_ranges, kRangesPerBatch))));
     std::vector<Photon> all;
-    for (int64_t b0 = 0; b0 < ranges; b0 += kRangesPerBatch) {
-        const int64_t b1 = std::min(ranges, b0 + kRangesPerBatch);
+    for (int64_t b0 = 0; b0 < my_ranges; b0 += kRangesPerBatch) {
+        const int64_t b1 = std::min(my_ranges, b0 + kRangesPerBatch);
         parallel_for(b1 - b0, [&](int64_t k) {
-            const int64_t i0 = (b0 + k) * kPhotonsPerRange;
+            const int64_t r = mine_r.begin + b0 + k;
+            const int64_t i0 = r * kPhotonsPerRange;
             const int64_t i1 = std::min(count, i0 + kPhotonsPerRange);
             std::vector<Photon>& mine = out[size_t(k)];
             mine.clear();
@@ -275,10 +282,26 @@ std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTr
         for (int64_t k = 0; k < b1 - b0; ++k) batch += out[size_t(k)].size();
         if (all.size() + batch > all.capacity()) {
             const double per_range = double(all.size() + batch) / double(b1);
-            all.reserve(std::max(all.size() + batch, size_t(per_range * double(ranges) * 1.1)));
+            all.reserve(
+                std::max(all.size() + batch, size_t(per_range * double(my_ranges) * 1.1)));
         }
         for (int64_t k = 0; k < b1 - b0; ++k)
             all.insert(all.end(), out[size_t(k)].begin(), out[size_t(k)].end());
+    }
+    if (!team || team->size() <= 1) return all;
+    // The ranks' photons in rank order: the concatenation of every range in range order.
+    static_assert(std::is_trivially_copyable_v<Photon>);
+    std::vector<uint8_t> bytes(all.size() * sizeof(Photon));
+    if (!bytes.empty()) std::memcpy(bytes.data(), all.data(), bytes.size());
+    const std::vector<std::vector<uint8_t>> parts = team->all_gather(bytes);
+    size_t n = 0;
+    for (const auto& part : parts) n += part.size() / sizeof(Photon);
+    all.resize(n);
+    size_t at = 0;
+    for (const auto& part : parts) {
+        if (!part.empty())
+            std::memcpy(reinterpret_cast<uint8_t*>(all.data()) + at, part.data(), part.size());
+        at += part.size();
     }
     return all;
 }
@@ -286,15 +309,15 @@ std::vector<Photon> trace_photons(const PhotonEmitters& emitters, const PhotonTr
 }  // namespace
 
 PhotonMaps build_photon_maps(const scene::Scene& scene, const accel::Intersector& accel,
-                             const scene::RenderSettings& settings) {
+                             const scene::RenderSettings& settings, render::Team* team) {
     const scene::PhotonSettings& ps = settings.photon;
     const PhotonEmitters emitters(scene);
     const PhotonTracer tracer(scene, accel, ps.max_depth);
     PhotonMaps maps;
     maps.global = PhotonMap(
-        trace_photons(emitters, tracer, settings.seed ^ kGlobalSalt, ps.photons, false));
+        trace_photons(emitters, tracer, settings.seed ^ kGlobalSalt, ps.photons, false, team));
     maps.caustic = PhotonMap(
-        trace_photons(emitters, tracer, settings.seed ^ kCausticSalt, ps.caustic_photons, true));
+        trace_photons(emitters, tracer, settings.seed ^ kCausticSalt, ps.caustic_photons, true, team));
     return maps;
 }
 
@@ -306,12 +329,12 @@ namespace {
 class PhotonIntegrator {
 public:
     PhotonIntegrator(const scene::Scene& scene, const accel::Intersector& accel,
-                     const scene::RenderSettings& settings)
+                     const scene::RenderSettings& settings, render::Team* team)
         : scene_(scene),
           accel_(accel),
           lights_(scene),
           bsdfs_(scene),
-          maps_(build_photon_maps(scene, accel, settings)),
+          maps_(build_photon_maps(scene, accel, settings, team)),
           max_depth_(std::max(0, settings.photon.max_depth)),
           k_(std::max(1, settings.photon.k)),
           gather_rays_(std::max(0, settings.photon.gather_rays)) {
@@ -439,7 +462,7 @@ public:
         : settings_(render::resolve(scene, settings)),
           accel_(accel::make_intersector(settings.accel.value_or(options.accel),
                                          accel::build_geometry(scene))),
-          integrator_(scene, *accel_, settings_),
+          integrator_(scene, *accel_, settings_, settings.team),
           photons_aov_(settings.aov == render::Aov::kPhotons) {
         if (settings.aov != render::Aov::kNone && !photons_aov_)
             throw Error("--aov: the photon method shows only \"photons\" (its photon maps); the "
