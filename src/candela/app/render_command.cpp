@@ -17,6 +17,7 @@
 #include "candela/io/image.h"
 #include "candela/io/load.h"
 #include "candela/io/radiosity_solution.h"
+#include "candela/io/scene_json.h"
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/render/checkpoint.h"
 #include "candela/render/memory.h"
@@ -136,18 +137,29 @@ int render_command(const RenderArgs& args) {
     set_thread_count(args.threads);
     const StopSignals stop;
     const float time_limit = render::resolve(scene, settings).path.time_limit_s;
-    if (args.orbit > 0) {
-        // A turntable: one prepared session, one view per frame, each rendered as a one-shot
-        // render of its camera would be (the session contract makes them the same bits).
+    if (args.orbit > 0 || !args.camera_path.empty()) {
+        // A turntable or a camera path: one prepared session, one view per frame, each
+        // rendered as a one-shot render of its camera would be (the session contract makes them
+        // the same bits).
+        const char* what = args.orbit > 0 ? "--orbit" : "--camera-path";
         if (checkpointing || !counts.empty())
-            throw Error("--orbit: not with --checkpoint, --resume or --iterations");
+            throw Error(std::string(what) + ": not with --checkpoint, --resume or --iterations");
+        if (args.orbit > 0 && !args.camera_path.empty())
+            throw Error("--orbit and --camera-path: one or the other");
+        std::vector<scene::Camera> cameras;
+        if (args.orbit > 0)
+            for (int i = 0; i < args.orbit; ++i)
+                cameras.push_back(orbit_camera(view.camera, i, args.orbit));
+        else
+            cameras = io::read_camera_path_json(args.camera_path, scene.camera);
+        const int n = static_cast<int>(cameras.size());
         std::unique_ptr<render::Session> session = method->prepare(scene, settings);
-        for (int i = 0; i < args.orbit && !cancelled(); ++i) {
+        for (int i = 0; i < n && !cancelled(); ++i) {
             render::View each = view;
-            each.camera = orbit_camera(view.camera, i, args.orbit);
+            each.camera = cameras[size_t(i)];
             render::render_frame(*session, each, frame, settings.progress, time_limit,
                                  method_name + " " + std::to_string(i + 1) + "/" +
-                                     std::to_string(args.orbit));
+                                     std::to_string(n));
             char suffix[32];
             std::snprintf(suffix, sizeof suffix, "-%04d", i);
             const fs::path each_out = out.parent_path() /

@@ -187,6 +187,23 @@ public:
         return std::move(scene_);
     }
 
+    // A camera path: the root is an array of cameras, each read as the scene's "camera" is,
+    // starting from `base`.
+    std::vector<scene::Camera> read_cameras(const scene::Camera& base) {
+        parse();
+        index_ = std::make_unique<PositionIndex>(text_, file_, lines_);
+        if (!root_.is_array() || root_.empty())
+            fail("", "a camera path must be a non-empty JSON array of cameras, e.g. "
+                     "[{\"position\": [0, 1, 5], \"look_at\": [0, 0, 0]}, ...]");
+        std::vector<scene::Camera> out;
+        for (size_t i = 0; i < root_.size(); ++i) {
+            scene_.camera = base;
+            read_camera(root_[i], element("", i));
+            out.push_back(scene_.camera);
+        }
+        return out;
+    }
+
 private:
     // The text into root_, or a candela::Error at the real line and column: nothing nlohmann
     // throws reaches the caller.
@@ -1403,6 +1420,12 @@ scene::Scene parse_scene_json(const std::string& text, const std::string& path,
                               const std::vector<std::string>& methods) {
     SceneReader reader(text, path, methods);
     return reader.read();
+}
+
+std::vector<scene::Camera> read_camera_path_json(const std::string& path,
+                                                 const scene::Camera& base) {
+    SceneReader reader(read_file_text(path, "camera path"), path, {});
+    return reader.read_cameras(base);
 }
 
 scene::Scene read_scene_json(const std::string& path, const std::vector<std::string>& methods) {

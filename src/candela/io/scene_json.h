@@ -24,6 +24,12 @@ scene::Scene read_scene_json(const std::string& path,
 scene::Scene parse_scene_json(const std::string& text, const std::string& path,
                               const std::vector<std::string>& methods = {});
 
+// Reads a camera path (`candela render --camera-path`): a JSON array of cameras in the scene
+// format's "camera" syntax, each starting from `base` (the keys it leaves out keep base's
+// values), with the same file:line:col errors.
+std::vector<scene::Camera> read_camera_path_json(const std::string& path,
+                                                 const scene::Camera& base);
+
 // The Levenshtein edit distance, for did-you-mean suggestions.
 size_t edit_distance(const std::string& a, const std::string& b);
 
