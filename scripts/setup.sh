@@ -17,7 +17,7 @@ packages=(
   libosmesa6-dev
   libnanoflann-dev
   fonts-dejavu-core
-  libsdl2-dev
+  libsdl2-dev libimgui-dev
   xvfb xauth xdotool
 )
 

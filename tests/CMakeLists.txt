@@ -4,6 +4,7 @@ add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp 
                ${PROJECT_SOURCE_DIR}/src/candela/app/output_file_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp viewer_test.cpp
+               ${PROJECT_SOURCE_DIR}/src/candela/app/view_scene_test.cpp
                hostile_input_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
@@ -17,6 +18,9 @@ if(TARGET candela_cli)
 endif()
 if(CANDELA_HAVE_SDL2)
   target_compile_definitions(candela_tests PRIVATE CANDELA_HAVE_SDL2=1)  # viewer_test.cpp
+endif()
+if(CANDELA_HAVE_IMGUI)
+  target_compile_definitions(candela_tests PRIVATE CANDELA_HAVE_IMGUI=1)  # viewer_test.cpp
 endif()
 include(GoogleTest)
 gtest_discover_tests(candela_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

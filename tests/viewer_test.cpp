@@ -1,6 +1,6 @@
 // `candela view` in a real window under Xvfb (xvfb-run and xdotool, Debian packages `xvfb` and
-// `xdotool`; skipped with a message when they are missing), its no-display error, and the
-// turntable of `candela render --orbit`.
+// `xdotool`; skipped with a message when they are missing), its no-display error, its panel and
+// keys, and the turntable and camera path of `candela render --orbit / --camera-path`.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -15,6 +15,7 @@
 #include "candela/film/film.h"
 #include "candela/io/image.h"
 #include "candela/io/load.h"
+#include "candela/io/scene_json.h"
 #include "candela/render/session.h"
 
 namespace fs = std::filesystem;
@@ -84,6 +85,55 @@ constexpr bool kHaveSdl = true;
 #else
 constexpr bool kHaveSdl = false;
 #endif
+#ifdef CANDELA_HAVE_IMGUI
+constexpr bool kHaveImgui = true;
+#else
+constexpr bool kHaveImgui = false;
+#endif
+
+// Pixels whose channels differ by more than 8 somewhere.
+int differing(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+    int n = 0;
+    for (size_t i = 0; i + 2 < std::min(a.size(), b.size()); i += 3)
+        n += std::abs(int(a[i]) - int(b[i])) > 8 || std::abs(int(a[i + 1]) - int(b[i + 1])) > 8 ||
+             std::abs(int(a[i + 2]) - int(b[i + 2])) > 8;
+    return n;
+}
+
+// The green of the right half of the picture less that of the left half: positive when the white
+// light falls from the right (the red marker has little green).
+long right_minus_left(const std::vector<uint8_t>& rgb, int w, int h) {
+    long d = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) d += (x < w / 2 ? -1 : 1) * rgb[(size_t(y) * w + x) * 3 + 1];
+    return d;
+}
+
+// Pixels that show the background (the colour of the top-left corner) in one picture and not in
+// the other: 0 when the camera did not move.
+int background_moved(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+    int n = 0;
+    for (size_t i = 0; i + 2 < a.size(); i += 3) {
+        const bool ba = a[i] == a[0] && a[i + 1] == a[1] && a[i + 2] == a[2];
+        const bool bb = b[i] == b[0] && b[i + 1] == b[1] && b[i + 2] == b[2];
+        n += ba != bb;
+    }
+    return n;
+}
+
+// A session under xvfb-run, tried once more only when no window appeared (a loaded machine's
+// late X server, not the viewer wrong); any other failure fails at once.
+Outcome xvfb_script(const std::string& xvfb, const std::string& script, const std::string& scene,
+                    const fs::path& dir) {
+    const std::string session = xvfb + "bash " + CANDELA_SOURCE_DIR + "/tests/viewer/" + script +
+                                " " + kCli + " " + scene + " " + dir.string();
+    Outcome s = run(session);
+    if (s.status != 0 && s.output.find("no viewer window") != std::string::npos) {
+        std::printf("[ viewer ] no window on the first try; again:\n%s\n", s.output.c_str());
+        s = run(session);
+    }
+    return s;
+}
 
 }  // namespace
 
@@ -162,6 +212,71 @@ TEST_F(ViewerXvfb, ADragTurnsTheSceneAsTheTrackballPredictsAndAKeySwitchesTheMet
     fs::remove_all(dir);
 }
 
+// The keys f (fog), l (drag the light) and s (PNG, and EXR for an HDR method).
+TEST_F(ViewerXvfb, FogLightDragAndSavingWithTheKeys) {
+    const fs::path dir = fresh_dir("viewer-keys");
+    const Outcome s = xvfb_script(xvfb(), "xvfb_keys.sh", kScene, dir);
+    ASSERT_EQ(s.status, 0) << s.output;
+    int w, h;
+    const auto plain = png(dir / "marked-phong-0000.png", &w, &h);
+    const auto fogged = png(dir / "marked-phong-0001.png", &w, &h);
+    const auto lit = png(dir / "marked-phong-0002.png", &w, &h);
+    ASSERT_EQ(w, 160);
+    // f: fog (the scene has none: linear, in the background colour) changes the picture.
+    EXPECT_GT(differing(plain, fogged), 500) << "f did not fog the picture";
+    // l, then a rightward drag: the light turned about look_at (to the right, as the trackball
+    // turns the scene), the camera did not — the silhouettes stay where they were.
+    EXPECT_EQ(background_moved(plain, lit), 0) << "the camera moved";
+    EXPECT_GT(differing(plain, lit), 300) << "the light drag did not change the shading";
+    EXPECT_GT(right_minus_left(lit, w, h), right_minus_left(plain, w, h) + 20000)
+        << "the light should have moved right";
+    EXPECT_NE(s.output.find("left drag: the light"), std::string::npos) << s.output;
+    // s with the path tracer: the PNG and the linear EXR of the same picture.
+    const auto path_png = png(dir / "marked-path-0003.png", &w, &h);
+    int ew = 0, eh = 0;
+    auto ch = candela::io::read_exr_channels((dir / "marked-path-0003.exr").string(), &ew, &eh);
+    ASSERT_EQ(ew, 160);
+    ASSERT_EQ(eh, 120);
+    candela::film::Film film(ew, eh);
+    for (size_t i = 0; i < film.rgb.size(); ++i)
+        film.rgb[i] = {ch["R"][i], ch["G"][i], ch["B"][i]};
+    const candela::scene::Scene scene = candela::io::load_scene(kScene);
+    EXPECT_TRUE(candela::film::to_srgb8(film, scene.settings.exposure,
+                                        candela::film::parse_tonemap(scene.settings.tonemap)) ==
+                path_png)
+        << "the EXR is not the linear picture of the PNG";
+    EXPECT_FALSE(fs::exists(dir / "marked-phong-0000.exr")) << "phong is not an HDR method";
+    fs::remove_all(dir);
+}
+
+// The panel (Tab / F1, or --panel at start) draws over the picture's top-left corner, and the
+// window's screenshot is the one-shot render everywhere else.
+TEST_F(ViewerXvfb, ThePanelDrawsOverThePictureAndNowhereElse) {
+    if (!kHaveImgui) GTEST_SKIP() << "candela was built without Dear ImGui (Debian libimgui-dev)";
+    const fs::path dir = fresh_dir("viewer-panel");
+    const Outcome v = run(xvfb() + kCli + " view " + kScene +
+                          " -m phong --res 640x480 --panel --screenshot-after 3 " +
+                          (dir / "panel.png").string());
+    ASSERT_EQ(v.status, 0) << v.output;
+    const Outcome r = run(kCli + " render " + kScene + " -m phong --res 640x480 -o " +
+                          (dir / "ref.png").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    int w, h;
+    const auto shot = png(dir / "panel.png", &w, &h), ref = png(dir / "ref.png", &w, &h);
+    ASSERT_EQ(shot.size(), ref.size());
+    int panel = 0, elsewhere = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t i = (size_t(y) * w + x) * 3;
+            const bool same = shot[i] == ref[i] && shot[i + 1] == ref[i + 1] && shot[i + 2] == ref[i + 2];
+            if (x < 300 && y < 200) panel += !same;
+            if (x >= 320) elsewhere += !same;
+        }
+    EXPECT_GT(panel, 300 * 200 / 2) << "no panel over the top-left corner";
+    EXPECT_EQ(elsewhere, 0) << "the panel (or something) drew over the right half";
+    fs::remove_all(dir);
+}
+
 TEST_F(ViewerXvfb, AThousandFramesRunWithoutACrash) {
     const Outcome v = run(xvfb() + kCli + " view " + kScene + " -m phong --res 64x48 --frames 1000");
     ASSERT_EQ(v.status, 0) << v.output;
@@ -201,5 +316,68 @@ TEST(Turntable, OrbitFramesEqualOneShotRendersOfTheSameCameras) {
         EXPECT_FALSE(png(dir / (method + "-0000.png"), &w, &h) ==
                      png(dir / (method + "-0001.png"), &w, &h));
     }
+    fs::remove_all(dir);
+}
+
+// A camera path's frames are one-shot renders of its cameras, byte for byte; keys a camera
+// leaves out keep the scene camera's.
+TEST(CameraPath, FramesEqualOneShotRendersOfTheSameCameras) {
+    if (kCli.empty()) GTEST_SKIP() << "the CLI is not built";
+    const fs::path dir = fresh_dir("camera-path");
+    const fs::path cams = dir / "cams.json";
+    {
+        FILE* f = std::fopen(cams.string().c_str(), "w");
+        ASSERT_TRUE(f);
+        std::fputs("[{\"position\": [0, 0, 5]},\n"
+                   " {\"position\": [2, 1, 4], \"fov\": 50},\n"
+                   " {\"position\": [-3, 2, 3], \"look_at\": [0, 0.5, 0]}]\n", f);
+        std::fclose(f);
+    }
+    const candela::scene::Scene scene = candela::io::load_scene(kScene);
+    const auto cameras = candela::io::read_camera_path_json(cams.string(), scene.camera);
+    ASSERT_EQ(cameras.size(), 3u);
+    EXPECT_FLOAT_EQ(cameras[1].fov_y_deg, 50);
+    EXPECT_FLOAT_EQ(cameras[2].fov_y_deg, scene.camera.fov_y_deg);
+    for (const std::string method : {"phong", "path"}) {
+        const Outcome r = run(kCli + " render " + kScene + " -m " + method +
+                              " --res 64x48 --spp 2 --threads 2 --camera-path " + cams.string() +
+                              " -o " + (dir / (method + ".png")).string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        candela::render::Settings settings;
+        settings.width = 64;
+        settings.height = 48;
+        settings.spp = 2;
+        std::vector<std::vector<uint8_t>> frames;
+        for (int i = 0; i < 3; ++i) {
+            candela::scene::Scene each = scene;
+            each.camera = cameras[size_t(i)];
+            const candela::film::Film film =
+                candela::app::make_method(method)->render(each, settings);
+            char name[64];
+            std::snprintf(name, sizeof name, "%s-%04d.png", method.c_str(), i);
+            int w, h;
+            frames.push_back(png(dir / name, &w, &h));
+            EXPECT_TRUE(frames.back() ==
+                        candela::film::to_srgb8(film, scene.settings.exposure,
+                                                candela::film::parse_tonemap(scene.settings.tonemap)))
+                << method << " frame " << i;
+        }
+        EXPECT_FALSE(frames[0] == frames[1]);
+        EXPECT_FALSE(frames[1] == frames[2]);
+    }
+    // A bad camera is an error at its line and column, exit 2.
+    const fs::path bad = dir / "bad.json";
+    {
+        FILE* f = std::fopen(bad.string().c_str(), "w");
+        ASSERT_TRUE(f);
+        std::fputs("[{\"position\": [0, 0, 5]},\n {\"fov\": 500}]\n", f);
+        std::fclose(f);
+    }
+    const Outcome e = run(kCli + " render " + kScene + " --camera-path " + bad.string() + " -o " +
+                          (dir / "bad.png").string());
+    EXPECT_EQ(e.status, 2) << e.output;
+    EXPECT_NE(e.output.find("bad.json:2:10: [1].fov must be a number in (0, 180)"),
+              std::string::npos)
+        << e.output;
     fs::remove_all(dir);
 }

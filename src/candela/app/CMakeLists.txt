@@ -2,7 +2,8 @@
 # and the `candela` executable.
 add_library(candela_app STATIC methods.cpp render_command.cpp info_command.cpp bake_command.cpp
                                compare_command.cpp sheet.cpp output_file.cpp
-                               stop_signals.cpp memory_budget.cpp trackball.cpp)
+                               stop_signals.cpp memory_budget.cpp trackball.cpp
+                               view_scene.cpp)
 add_library(Candela::candela_app ALIAS candela_app)
 target_link_libraries(candela_app PUBLIC candela)
 target_compile_options(candela_app PRIVATE -Wall -Wextra)
@@ -34,6 +35,21 @@ else()
   message(WARNING "SDL2 not found: `candela view` is built without a window (install the Debian "
                   "package 'libsdl2-dev', e.g. with scripts/setup.sh)")
   set(CANDELA_HAVE_SDL2 OFF CACHE INTERNAL "candela view has a window")
+endif()
+# The panel: Dear ImGui from Debian's libimgui-dev (1.86), whose libimgui.a has the SDL2 platform
+# backend; it is drawn by our own SDL_Renderer backend (imgui_sdl_renderer.cpp), no OpenGL.
+# ImGui's headers are included as system headers (they are not -Wextra clean).
+pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+if(TARGET SDL2::SDL2 AND IMGUI_FOUND)
+  target_sources(candela_view PRIVATE view_panel.cpp imgui_sdl_renderer.cpp)
+  target_include_directories(candela_view SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS})
+  target_link_libraries(candela_view PRIVATE PkgConfig::IMGUI)
+  target_compile_definitions(candela_view PRIVATE CANDELA_HAVE_IMGUI=1)
+  set(CANDELA_HAVE_IMGUI ON CACHE INTERNAL "candela view has the panel")
+elseif(TARGET SDL2::SDL2)
+  message(WARNING "Dear ImGui not found: `candela view` is built without its panel (install the "
+                  "Debian package 'libimgui-dev', e.g. with scripts/setup.sh)")
+  set(CANDELA_HAVE_IMGUI OFF CACHE INTERNAL "candela view has the panel")
 endif()
 
 add_executable(candela_cli main.cpp)

@@ -34,6 +34,7 @@ struct RenderArgs {
     bool force = false;            // replace read-only output files
     std::string max_memory;        // "4G", "512M"; empty: 75 % of the machine's memory
     int orbit = 0;                 // > 0: a turntable of this many frames about look_at, OUT-0000.png ...
+    std::string camera_path;       // a JSON array of cameras: one frame each, OUT-0000.png ...
     bool lenient = false;          // .pbrt: what Candela cannot honour is a warning, not an error
 };
 
@@ -88,6 +89,9 @@ struct ViewArgs {
     int screenshot_frames = 0;       // > 0: write the picture shown after this many frames, exit
     std::string screenshot_file;
     long frames = 0;                 // > 0: exit after this many frames
+    bool panel = false;              // start with the panel shown (Tab / F1 toggles it)
+    int benchmark_frames = 0;        // > 0: turn the camera 1° every frame, print frame times, exit
+    double preview_budget_ms = 50;   // a moving ray-traced frame longer than this is reduced; 0: never
 };
 // The methods the keys 1-8 of `candela view` select, in order.
 extern const char* const kViewKeyMethods[8];

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
                        "A turntable: N frames around the camera's look_at (about its up axis) "
                        "from one prepared session, OUT-0000.png, OUT-0001.png, ...")
         ->check(CLI::Range(1, 100000));
+    render->add_option("--camera-path", r.camera_path,
+                       "A JSON array of cameras (the scene format's camera syntax; keys left out "
+                       "keep the scene camera's): one frame each from one prepared session, "
+                       "OUT-0000.png, OUT-0001.png, ...");
 
     candela::app::ViewArgs v;
     CLI::App* view = cli.add_subcommand(
@@ -107,10 +111,20 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"bell", "arcball"}));
     std::vector<std::string> shot;
     view->add_option("--screenshot-after", shot,
-                     "FRAMES FILE: write the picture shown after FRAMES frames as PNG, then exit")
+                     "FRAMES FILE: write what the window shows after FRAMES frames as PNG (the "
+                     "panel too when it is open), then exit")
         ->expected(2)
         ->type_name("FRAMES FILE");
     view->add_option("--frames", v.frames, "Exit after N frames")->check(CLI::PositiveNumber);
+    view->add_flag("--panel", v.panel, "Start with the panel shown (Tab or F1 toggles it)");
+    view->add_option("--benchmark-frames", v.benchmark_frames,
+                     "Turn the camera 1 degree every frame for N frames, print the frame times, "
+                     "exit")
+        ->check(CLI::PositiveNumber);
+    view->add_option("--preview-budget", v.preview_budget_ms,
+                     "Milliseconds: a moving ray-traced frame that would take longer is rendered "
+                     "at reduced resolution (default 50; 0: always full)")
+        ->check(CLI::Range(0.0, 1e6));
 
     candela::app::BakeArgs b;
     CLI::App* bake = cli.add_subcommand("bake", "Solve a scene's radiosity once and write the solution");
