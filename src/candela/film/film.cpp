@@ -1,6 +1,8 @@
 #include "candela/film/film.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstdlib>
 
@@ -53,10 +55,43 @@ uint8_t quantize(float v) {
     float s = std::clamp(v, 0.0f, 1.0f) * 255.0f;
     return static_cast<uint8_t>(std::nearbyint(s));  // round half to even, as Mesa
 }
+
+// quantize(srgb_encode(x)) without a pow() per channel: the smallest float of every code, found
+// once by bisection over the bit patterns of [0, 1] (the encoding is monotonic), then 8
+// comparisons per value. The same bytes as the formula (film_test.cpp checks every float within
+// 4096 ULPs of each threshold and a million others).
+class Srgb8 {
+public:
+    Srgb8() {
+        lo_[0] = 0;
+        for (int k = 1; k < 256; ++k) {
+            uint32_t below = 0, at = std::bit_cast<uint32_t>(1.0f);  // code(below) < k <= code(at)
+            while (at - below > 1) {
+                const uint32_t mid = below + (at - below) / 2;
+                (quantize(srgb_encode(std::bit_cast<float>(mid))) >= k ? at : below) = mid;
+            }
+            lo_[k] = std::bit_cast<float>(at);
+        }
+    }
+    uint8_t operator()(float x) const {
+        if (!(x > 0)) return 0;  // NaN too, as srgb_encode
+        if (x >= 1) return 255;
+        return static_cast<uint8_t>(std::upper_bound(lo_ + 1, lo_ + 256, x) - (lo_ + 1));
+    }
+
+private:
+    float lo_[256];
+};
 }  // namespace
+
+uint8_t srgb8(float linear) {
+    static const Srgb8 table;
+    return table(linear);
+}
 
 std::vector<uint8_t> to_srgb8(const Film& film, float exposure, ToneMap tm) {
     std::vector<uint8_t> out(film.rgb.size() * 3);
+    srgb8(0);  // the table, built before the threads start
     // In parallel over blocks of pixels (a 1920 × 1080 image is 6 million pow()s); each value
     // depends on its own pixel only.
     constexpr size_t kBlock = 16384;
@@ -66,7 +101,7 @@ std::vector<uint8_t> to_srgb8(const Film& film, float exposure, ToneMap tm) {
         for (size_t i = size_t(b) * kBlock; i < end; ++i)
             for (int c = 0; c < 3; ++c) {
                 float v = film.rgb[i][c] * exposure;
-                out[i * 3 + c] = quantize(srgb_encode(tonemap(std::max(v, 0.0f), tm)));
+                out[i * 3 + c] = srgb8(tonemap(std::max(v, 0.0f), tm));
             }
     });
     return out;

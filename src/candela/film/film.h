@@ -35,6 +35,9 @@ std::vector<uint8_t> to_srgb8(const Film& film, float exposure = 1, ToneMap tm =
 std::vector<uint8_t> to_linear8(const Film& film);
 
 float srgb_encode(float linear);
+// The 8-bit code of srgb_encode(linear), rounded half to even as to_srgb8 does — by table, the
+// same bytes as the formula.
+uint8_t srgb8(float linear);
 float srgb_decode(float encoded);
 
 // Image metrics between two films of one size.
