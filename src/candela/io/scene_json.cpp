@@ -198,7 +198,10 @@ public:
         std::vector<scene::Camera> out;
         for (size_t i = 0; i < root_.size(); ++i) {
             scene_.camera = base;
-            read_camera(root_[i], element("", i));
+            read_camera(root_[i], element("", i),
+                        base.projection == scene::Camera::Projection::kOrthographic
+                            ? "orthographic"
+                            : "perspective");
             out.push_back(scene_.camera);
         }
         return out;
@@ -1364,9 +1367,11 @@ private:
                  member(path, "end") + " must differ from start for linear fog");
     }
 
-    void read_camera(const json& j, const std::string& path) {
+    // `type` defaults to `default_type` (a camera path's: its base camera's projection).
+    void read_camera(const json& j, const std::string& path,
+                     const std::string& default_type = "perspective") {
         if (!j.is_object()) fail(path, path + " must be an object");
-        std::string type = "perspective";
+        std::string type = default_type;
         if (const json* v = get(j, "type"))
             type = one_of(*v, member(path, "type"), {"perspective", "orthographic"});
         std::vector<std::string> keys = {"type",   "position", "look_at", "up",
