@@ -49,3 +49,9 @@ target_sources(candela_tests PRIVATE
 add_subdirectory(${PROJECT_SOURCE_DIR}/examples ${PROJECT_BINARY_DIR}/examples)
 add_test(NAME Examples.GLMaterialWritesPng
          COMMAND gl_material ${PROJECT_BINARY_DIR}/examples/gl_material.png 400 300)
+# The trackball example needs a window: viewer_test.cpp runs it under Xvfb.
+if(TARGET gl_trackball)
+  add_dependencies(candela_tests gl_trackball)
+  set_source_files_properties(viewer_test.cpp PROPERTIES COMPILE_DEFINITIONS
+                              CANDELA_GL_TRACKBALL_PATH="$<TARGET_FILE:gl_trackball>")
+endif()

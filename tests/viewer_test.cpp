@@ -277,6 +277,42 @@ TEST_F(ViewerXvfb, ThePanelDrawsOverThePictureAndNowhereElse) {
     fs::remove_all(dir);
 }
 
+// examples/gl_trackball: the lecture's GLUT trackball program on the GL façade, with SDL2. It
+// draws its colour cube, and a rightward drag (made by --turn through the program's own mouse
+// callbacks) turns it so that the cube's left (cyan) face comes round to the front.
+TEST_F(ViewerXvfb, TheGlFacadeTrackballExampleDrawsAndTurns) {
+#ifndef CANDELA_GL_TRACKBALL_PATH
+    GTEST_SKIP() << "examples/gl_trackball is not built (it needs SDL2)";
+#else
+    const fs::path dir = fresh_dir("gl-trackball");
+    const std::string exe = CANDELA_GL_TRACKBALL_PATH;
+    const Outcome a = run(xvfb() + exe + " --size 200x200 --frames 3 --screenshot " +
+                          (dir / "still.png").string());
+    ASSERT_EQ(a.status, 0) << a.output;
+    const Outcome b = run(xvfb() + exe + " --size 200x200 --frames 3 --turn 80 --screenshot " +
+                          (dir / "turned.png").string());
+    ASSERT_EQ(b.status, 0) << b.output;
+    int w, h;
+    const auto still = png(dir / "still.png", &w, &h), turned = png(dir / "turned.png", &w, &h);
+    ASSERT_EQ(w, 200);
+    const auto count = [&](const std::vector<uint8_t>& rgb, auto&& pred) {
+        int n = 0;
+        for (size_t i = 0; i + 2 < rgb.size(); i += 3) n += pred(rgb[i], rgb[i + 1], rgb[i + 2]);
+        return n;
+    };
+    const auto drawn = [&](int r, int g, int b) {  // not the clear colour (0.1, 0.1, 0.15)
+        return std::abs(r - still[0]) + std::abs(g - still[1]) + std::abs(b - still[2]) > 30;
+    };
+    const auto cyan = [](int r, int g, int b) {
+        return g > 40 && b > 40 && r < 0.6 * g && r < 0.6 * b && g > 0.7 * b;
+    };
+    EXPECT_GT(count(still, drawn), 200 * 200 / 10) << "the cube is not drawn";
+    EXPECT_LT(count(still, cyan), 20) << "facing the cube's front, its left face is edge-on";
+    EXPECT_GT(count(turned, cyan), 1000) << "the drag should turn the left face to the front";
+    fs::remove_all(dir);
+#endif
+}
+
 TEST_F(ViewerXvfb, AThousandFramesRunWithoutACrash) {
     const Outcome v = run(xvfb() + kCli + " view " + kScene + " -m phong --res 64x48 --frames 1000");
     ASSERT_EQ(v.status, 0) << v.output;
