@@ -4,6 +4,7 @@
 // app/imgui_sdl_renderer.h). Controls, the trackball and progressive display: docs/viewer.md.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -137,19 +138,25 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 
 // --benchmark-frames: the frame times, sorted, as one line.
+// cpu_ms: the process's CPU time per frame, all threads (on a loaded machine the wall times
+// include waiting for a core; the CPU time does not).
 void print_benchmark(std::vector<double> frame_ms, std::vector<double> render_ms,
-                     const std::string& method, int width, int height, int threads) {
-    if (frame_ms.empty()) return;
+                     std::vector<double> cpu_ms, const std::string& method, int width,
+                     int height, int threads) {
+    if (frame_ms.empty() || render_ms.empty() || cpu_ms.empty()) return;
     std::sort(frame_ms.begin(), frame_ms.end());
     std::sort(render_ms.begin(), render_ms.end());
+    std::sort(cpu_ms.begin(), cpu_ms.end());
     double sum = 0;
     for (double t : frame_ms) sum += t;
     const size_t n = frame_ms.size();
     std::printf(
         "benchmark: %s %dx%d, %zu frames, %d threads: frame median %.1f ms (p10 %.1f, p90 %.1f, "
-        "max %.1f), render median %.1f ms; %.1f frames/s\n",
+        "max %.1f), render median %.1f ms, CPU median %.1f ms a frame (all threads); %.1f "
+        "frames/s\n",
         method.c_str(), width, height, n, threads, frame_ms[n / 2], frame_ms[n / 10],
-        frame_ms[(n * 9) / 10], frame_ms[n - 1], render_ms[n / 2], 1000.0 * n / sum);
+        frame_ms[(n * 9) / 10], frame_ms[n - 1], render_ms[render_ms.size() / 2],
+        cpu_ms[cpu_ms.size() / 2], 1000.0 * n / sum);
 }
 
 }  // namespace
@@ -225,7 +232,7 @@ int view_command(const ViewArgs& args) {
     auto accum_start = start;
     auto fps_start = start;
     long fps_frames = 0;
-    std::vector<double> bench_frame_ms, bench_render_ms;
+    std::vector<double> bench_frame_ms, bench_render_ms, bench_cpu_ms;
     const std::string stem = std::filesystem::path(args.scene).stem().string();
     const auto toggle_fog = [&] {
         const scene::Camera c = orbit.camera();
@@ -239,6 +246,7 @@ int view_command(const ViewArgs& args) {
     bool quit = false;
     while (!quit) {
         const auto frame_start = std::chrono::steady_clock::now();
+        const std::clock_t frame_cpu = std::clock();
         const bool benchmark = args.benchmark_frames > 0;
         // Events: wait a little when there is nothing left to render.
         SDL_Event e;
@@ -478,6 +486,7 @@ int view_command(const ViewArgs& args) {
         }
         if (benchmark && frames > 1) {
             bench_frame_ms.push_back(ms_since(frame_start));
+            bench_cpu_ms.push_back(1000.0 * double(std::clock() - frame_cpu) / CLOCKS_PER_SEC);
             if (long(bench_frame_ms.size()) >= args.benchmark_frames) break;
         }
         if (screenshot) break;
@@ -487,7 +496,8 @@ int view_command(const ViewArgs& args) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "candela view: %ld frames in %.2f s (%.1f frames/s)\n", frames, seconds,
                  frames / std::max(seconds, 1e-9));
-    print_benchmark(bench_frame_ms, bench_render_ms, ctl.method, width, height, thread_count());
+    print_benchmark(bench_frame_ms, bench_render_ms, bench_cpu_ms, ctl.method, width, height,
+                    thread_count());
     return 0;
 }
 

@@ -57,41 +57,59 @@ uint8_t quantize(float v) {
 }
 
 // quantize(srgb_encode(x)) without a pow() per channel: the smallest float of every code, found
-// once by bisection over the bit patterns of [0, 1] (the encoding is monotonic), then 8
-// comparisons per value. The same bytes as the formula (film_test.cpp checks every float within
-// 4096 ULPs of each threshold and a million others).
+// once by bisection over the bit patterns of [0, 1] (the encoding is monotonic); then a value's
+// top bits pick one of 2^16 buckets, which holds its first code and the one threshold inside it
+// (the codes are far apart in float bits: no bucket holds two), so a value costs one lookup and
+// one comparison. The same bytes as the formula (film_test.cpp checks every float within 4096
+// ULPs of each threshold and a million others).
 class Srgb8 {
 public:
     Srgb8() {
-        lo_[0] = 0;
+        float lo[256];
+        lo[0] = 0;
         for (int k = 1; k < 256; ++k) {
             uint32_t below = 0, at = std::bit_cast<uint32_t>(1.0f);  // code(below) < k <= code(at)
             while (at - below > 1) {
                 const uint32_t mid = below + (at - below) / 2;
                 (quantize(srgb_encode(std::bit_cast<float>(mid))) >= k ? at : below) = mid;
             }
-            lo_[k] = std::bit_cast<float>(at);
+            lo[k] = std::bit_cast<float>(at);
+        }
+        for (uint32_t b = 0; b < kBuckets; ++b) {
+            const float first = std::bit_cast<float>(b << kShift);
+            const int code = int(std::upper_bound(lo + 1, lo + 256, first) - (lo + 1));
+            base_[b] = uint8_t(code);
+            threshold_[b] = code < 255 ? lo[code + 1] : 2.0f;  // beyond the bucket if not in it
+            const float last = std::bit_cast<float>(((b + 1) << kShift) - 1);
+            if (code + 2 < 256 && lo[code + 2] <= last)
+                throw Error("srgb8: two codes in one bucket");  // cannot happen: see above
         }
     }
     uint8_t operator()(float x) const {
         if (!(x > 0)) return 0;  // NaN too, as srgb_encode
         if (x >= 1) return 255;
-        return static_cast<uint8_t>(std::upper_bound(lo_ + 1, lo_ + 256, x) - (lo_ + 1));
+        const uint32_t b = std::bit_cast<uint32_t>(x) >> kShift;
+        return uint8_t(base_[b] + (x >= threshold_[b]));
     }
 
 private:
-    float lo_[256];
+    static constexpr int kShift = 14;  // floats in [0, 1) have bits below 0x3F800000
+    static constexpr uint32_t kBuckets = (0x3F800000u >> kShift);
+    uint8_t base_[kBuckets];
+    float threshold_[kBuckets];
 };
+
+const Srgb8& srgb8_table() {
+    static const Srgb8 table;
+    return table;
+}
 }  // namespace
 
-uint8_t srgb8(float linear) {
-    static const Srgb8 table;
-    return table(linear);
-}
+uint8_t srgb8(float linear) { return srgb8_table()(linear); }
 
 std::vector<uint8_t> to_srgb8(const Film& film, float exposure, ToneMap tm) {
     std::vector<uint8_t> out(film.rgb.size() * 3);
-    srgb8(0);  // the table, built before the threads start
+    const Srgb8& encode = srgb8_table();  // built before the threads start
     // In parallel over blocks of pixels (a 1920 × 1080 image is 6 million pow()s); each value
     // depends on its own pixel only.
     constexpr size_t kBlock = 16384;
@@ -101,7 +119,7 @@ std::vector<uint8_t> to_srgb8(const Film& film, float exposure, ToneMap tm) {
         for (size_t i = size_t(b) * kBlock; i < end; ++i)
             for (int c = 0; c < 3; ++c) {
                 float v = film.rgb[i][c] * exposure;
-                out[i * 3 + c] = srgb8(tonemap(std::max(v, 0.0f), tm));
+                out[i * 3 + c] = encode(tonemap(std::max(v, 0.0f), tm));
             }
     });
     return out;
