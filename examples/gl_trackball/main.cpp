@@ -205,6 +205,7 @@ int main(int argc, char** argv) {
         }
     }
     SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");  // no OpenGL context: the façade draws
+    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");  // nor one behind the window surface
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {  // was: glutInit
         std::fprintf(stderr, "gl_trackball: no display: %s\n", SDL_GetError());
         return 2;

@@ -190,6 +190,9 @@ int view_command(const ViewArgs& args) {
     set_thread_count(args.threads);
 
     SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");  // a framebuffer blit, no GL context
+    // ... and the window's own surface as X11 shared memory: left to itself, SDL 2.26 backs the
+    // window surface with an OpenGL texture (Mesa's llvmpipe under Xvfb, its threads and JIT).
+    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
     SDL_SetHint(SDL_HINT_VIDEO_X11_NET_WM_BYPASS_COMPOSITOR, "0");
     if (SDL_Init(SDL_INIT_VIDEO) != 0)
         throw Error(std::string("view: SDL cannot open the display: ") + SDL_GetError() +
@@ -232,6 +235,7 @@ int view_command(const ViewArgs& args) {
     auto accum_start = start;
     auto fps_start = start;
     long fps_frames = 0;
+    bool first_second = true;
     std::vector<double> bench_frame_ms, bench_render_ms, bench_cpu_ms;
     const std::string stem = std::filesystem::path(args.scene).stem().string();
     const auto toggle_fog = [&] {
@@ -388,6 +392,7 @@ int view_command(const ViewArgs& args) {
         int scale = 1;
         double rays = 0;
         if (!ray_traced(ctl.method)) {
+            if (dirty) accum_start = render_start;
             session.render(view, 0, view.spp, frame, nullptr);
             drew = true;
             done = radiosity_shots == 0;
@@ -479,10 +484,12 @@ int view_command(const ViewArgs& args) {
         }
         SDL_RenderPresent(sdl.renderer);
         ++fps_frames;
-        if (ms_since(fps_start) >= 1000) {
-            figures.fps = fps_frames * 1000.0 / ms_since(fps_start);
+        const double fps_ms = ms_since(fps_start);
+        if (fps_ms >= 1000 || first_second) figures.fps = fps_frames * 1000.0 / fps_ms;
+        if (fps_ms >= 1000) {  // over the last second; in the first, so far
             fps_start = std::chrono::steady_clock::now();
             fps_frames = 0;
+            first_second = false;
         }
         if (benchmark && frames > 1) {
             bench_frame_ms.push_back(ms_since(frame_start));
