@@ -378,7 +378,10 @@ int view_command(const ViewArgs& args) {
             dirty = true;
         }
         if (ctl.method == "radiosity" && !vs.prepared("radiosity")) radiosity_shots = 1;
-        if (ctl.method != "radiosity") radiosity_shots = 0;
+        if (ctl.method != "radiosity" && radiosity_shots > 0) {
+            vs.drop("radiosity");  // left half built up: build it up again when shown again
+            radiosity_shots = 0;
+        }
 
         // The frame: rasterized methods redraw; ray-traced ones draw 1 spp while the view
         // moves (at reduced resolution when a full one would take longer than the budget) and

@@ -29,6 +29,8 @@ public:
     // Prepares radiosity again, stopping progressive refinement after `shots` shots (0: until
     // converged): the viewer shows the solution building up the first time (docs/viewer.md).
     render::Session& radiosity_after(int shots);
+    // Forgets the session of `method` (a radiosity solution left half built up).
+    void drop(const std::string& method) { sessions_.erase(method); }
     // Counts edits: a frame drawn at an older version is out of date.
     int64_t version() const { return version_; }
 

@@ -118,6 +118,29 @@ TEST(ViewScene, TurningALightKeepsItsDistanceToThePivotAndTurnsItsAreaShapeWithI
     EXPECT_NEAR(std::abs(dot(n, normalize(cross(l.u, l.v)))), 1, 1e-4f);
 }
 
+// Radiosity's build-up (docs/viewer.md): the solution after one shot is not the one after two,
+// each is what a render stopped after that many shots gives, and drop() forgets it.
+TEST(ViewScene, RadiositySolutionsAfterMoreShotsDiffer) {
+    render::Settings s;
+    s.width = 32;
+    s.height = 32;
+    s.spp = 1;
+    ViewScene vs(io::load_scene(std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json"), s);
+    const render::View view = render::scene_view(vs.scene(), vs.settings());
+    film::Frame frame;
+    vs.radiosity_after(1).render(view, 0, 1, frame, nullptr);
+    const auto one = film::to_srgb8(frame.image());
+    vs.radiosity_after(2).render(view, 0, 1, frame, nullptr);
+    const auto two = film::to_srgb8(frame.image());
+    EXPECT_FALSE(one == two) << "a second shot must add light";
+    render::Settings two_shots = s;
+    two_shots.radiosity.iterations = 2;
+    EXPECT_TRUE(two == film::to_srgb8(make_method("radiosity")->render(vs.scene(), two_shots)));
+    EXPECT_TRUE(vs.prepared("radiosity"));
+    vs.drop("radiosity");
+    EXPECT_FALSE(vs.prepared("radiosity"));
+}
+
 TEST(ViewScene, ViewRotationsBecomeWorldRotationsThroughTheCameraOrientation) {
     // A camera turned a quarter about +y: its view x axis is the world's −z.
     const Quat o = axis_angle({0, 1, 0}, std::numbers::pi / 2);
