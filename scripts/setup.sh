@@ -18,7 +18,7 @@ packages=(
   libosmesa6-dev
   libnanoflann-dev
   fonts-dejavu-core
-  libsdl2-dev
+  libsdl2-dev libimgui-dev
   xvfb xauth xdotool
   libopenmpi-dev openmpi-bin
 )

@@ -6,6 +6,7 @@ add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp 
                ${PROJECT_SOURCE_DIR}/src/candela/app/memory_budget_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/app/trackball_test.cpp viewer_test.cpp
                ${PROJECT_SOURCE_DIR}/src/candela/dist/frames_test.cpp
+               ${PROJECT_SOURCE_DIR}/src/candela/app/view_scene_test.cpp
                hostile_input_test.cpp cli_pbrt_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA)
@@ -19,6 +20,9 @@ if(TARGET candela_cli)
 endif()
 if(CANDELA_HAVE_SDL2)
   target_compile_definitions(candela_tests PRIVATE CANDELA_HAVE_SDL2=1)  # viewer_test.cpp
+endif()
+if(CANDELA_HAVE_IMGUI)
+  target_compile_definitions(candela_tests PRIVATE CANDELA_HAVE_IMGUI=1)  # viewer_test.cpp
 endif()
 include(GoogleTest)
 gtest_discover_tests(candela_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
@@ -74,4 +78,11 @@ if(CANDELA_HAVE_MPI AND TARGET candela_cli)
   candela_mpi_test(SigtermWritesFinishedPasses sigterm)
   candela_mpi_test(DeadRankKeepsOldImage dead-rank)
   candela_mpi_test(BadInputEndsJob bad-input)
+endif()
+
+# The trackball example needs a window: viewer_test.cpp runs it under Xvfb.
+if(TARGET gl_trackball)
+  add_dependencies(candela_tests gl_trackball)
+  set_source_files_properties(viewer_test.cpp PROPERTIES COMPILE_DEFINITIONS
+                              CANDELA_GL_TRACKBALL_PATH="$<TARGET_FILE:gl_trackball>")
 endif()
