@@ -12,6 +12,7 @@ packages=(
   libtinyobjloader-dev
   libtinygltf-dev
   libstb-dev
+  libjpeg62-turbo-dev
   libopenexr-dev
   libcli11-dev
   libosmesa6-dev

@@ -330,4 +330,23 @@ TEST_F(HostileInput, TinyImagesWithHugeHeaders) {
     }
 }
 
+// 9. Two findings of the fuzz targets (docs/fuzzing.md) as textures: F6, a 408-byte JPEG on which
+// stb_image read past its Huffman table, and F5, a 119-byte EXR header whose attribute size made
+// OpenEXR allocate 1.6 GB. libjpeg-turbo and the header check refuse them.
+TEST_F(HostileInput, FuzzedJpegAndExrTextures) {
+    const std::string regressions = CANDELA_SOURCE_DIR "/tests/fuzz/regressions/image/";
+    fs::copy_file(regressions + "crash-8ae5a99575943c92a3a8c59167fc771e422fcb58", dir_ / "f6.jpg");
+    fs::copy_file(regressions + "issue21-f5-exr-attribute-size.exr", dir_ / "f5.exr");
+    for (const auto& [file, needle] :
+         {std::pair{"f6.jpg", "f6.jpg\": cannot read JPEG (at byte 175): Bogus Huffman table"},
+          std::pair{"f5.exr", "f5.exr\": cannot read EXR: attribute \"\\x80\" (at byte 8, type "
+                              "\"n\") declares 1668481024 bytes, but 103 are left"}}) {
+        expect_refused(scene(std::string(file) + ".json",
+                             "\"materials\": [{\"name\": \"m\", \"diffuse_texture\": \"" +
+                                 std::string(file) +
+                                 "\"}],\n \"shapes\": [{\"type\": \"sphere\", \"material\": \"m\"}]"),
+                       {needle});
+    }
+}
+
 }  // namespace

@@ -18,7 +18,7 @@ target_compile_options(candela PRIVATE -Wall -Wextra)
 target_link_libraries(candela
   PUBLIC Threads::Threads
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenEXR::OpenEXR
-          PkgConfig::STB)
+          JPEG::JPEG PkgConfig::STB)
 if(CANDELA_NATIVE)
   target_compile_options(candela PRIVATE -march=native)
 endif()

@@ -1,8 +1,9 @@
 // libFuzzer target: every image reader behind io::read_texture (image.h). An input that starts
-// with the OpenEXR magic (76 2f 31 01) is written as fuzz.exr and read by OpenEXR, both as a
-// texture and channel by channel (read_exr_channels); any other is written as fuzz.png, and
-// stb_image picks the decoder from the bytes, as it does for every texture: PNG, JPEG, TGA,
-// Radiance HDR (and stb's BMP, PSD, GIF, PIC, PNM).
+// with the OpenEXR magic (76 2f 31 01) is written as fuzz.exr: Candela's header check
+// (io/exr_header.h), then OpenEXR, both as a texture and channel by channel
+// (read_exr_channels). Any other is written as fuzz.png and decoded as every texture is, by its
+// bytes: JPEG by libjpeg-turbo (io/jpeg.h), Radiance HDR by io/rgbe.h, the rest (PNG, TGA, and
+// stb's BMP, PSD, GIF, PIC, PNM) by stb_image.
 #include <string_view>
 
 #include "candela/io/image.h"

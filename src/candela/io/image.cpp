@@ -6,9 +6,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
-#include <ImfStdIO.h>
 #include <ImfThreading.h>
-#include <ImfVersion.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
@@ -18,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -26,7 +25,9 @@
 #include "candela/core/error.h"
 #include "candela/core/excerpt.h"
 #include "candela/core/parallel.h"
+#include "candela/io/exr_header.h"
 #include "candela/io/files.h"
+#include "candela/io/jpeg.h"
 #include "candela/io/rgbe.h"
 
 namespace candela::io {
@@ -164,33 +165,17 @@ uint64_t environment_max_image_pixels() {
     return value;
 }
 
-// The EXR's data window from its header alone, read before OpenEXR allocates anything for the
-// pixels (its line offset table alone is 8 bytes per block of rows).
-Imath::Box2i exr_data_window(const std::string& path) {
-    Imf::StdIFStream is(path.c_str());
-    char magic_version[8];
-    is.read(magic_version, 8);
-    if (!Imf::isImfMagic(magic_version))
-        throw Error(path, 0, 0, "cannot read EXR: not an EXR file");
-    int version;
-    std::memcpy(&version, magic_version + 4, 4);  // little-endian, as the file stores it
-    Imf::Header header;
-    header.readFrom(is, version);
-    return header.dataWindow();
-}
-
+// Candela's own walk of the headers (io/exr_header.h), before OpenEXR allocates anything: the
+// attribute sizes, the data window against the pixel budget and the offset tables against the
+// file's size.
 void check_exr_size(const std::string& path) {
     if (std::string p = file_problem(path); !p.empty())
         throw Error(path, 0, 0, "cannot read EXR: file " + p);
-    Imath::Box2i dw;
-    try {
-        dw = exr_data_window(path);
-    } catch (const Error&) {
-        throw;
-    } catch (const std::exception& e) {
-        throw Error(path, 0, 0, std::string("cannot read EXR: ") + e.what());
-    }
-    check_image_size(path, int64_t(dw.max.x) - dw.min.x + 1, int64_t(dw.max.y) - dw.min.y + 1);
+    std::ifstream in(path, std::ios::binary);
+    std::error_code ec;
+    const uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!in || ec) throw Error(path, 0, 0, "cannot read EXR: cannot open the file");
+    check_exr_header(in, uint64_t(size), path);
 }
 
 }  // namespace
@@ -220,6 +205,20 @@ void check_image_size(const std::string& label, int64_t width, int64_t height) {
     }
 }
 
+namespace {
+// t.width × t.height pixels of `channels` bytes (3: RGB, alpha 1; 4: RGBA) into t.rgba.
+void texture_from_8bit(scene::Texture& t, const unsigned char* px, int channels, bool linear) {
+    const size_t count = size_t(t.width) * size_t(t.height);
+    t.rgba.resize(count * 4);
+    float lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = linear ? i / 255.0f : film::srgb_decode(i / 255.0f);
+    for (size_t i = 0; i < count; ++i) {
+        for (int c = 0; c < 3; ++c) t.rgba[i * 4 + c] = lut[px[i * channels + c]];
+        t.rgba[i * 4 + 3] = channels == 4 ? px[i * 4 + 3] / 255.0f : 1.0f;
+    }
+}
+}  // namespace
+
 scene::Texture decode_image(const unsigned char* data, size_t size, const std::string& label,
                             bool linear) {
     scene::Texture t;
@@ -231,6 +230,11 @@ scene::Texture decode_image(const unsigned char* data, size_t size, const std::s
         t.height = header.height;
         t.rgba.resize(size_t(t.width) * size_t(t.height) * 4);
         decode_rgbe(data, size, label, header, t.rgba.data());
+        return t;
+    }
+    if (is_jpeg(data, size)) {  // never stb_image's JPEG reader (docs/fuzzing.md, F6)
+        const std::vector<uint8_t> rgb = decode_jpeg(data, size, label, &t.width, &t.height);
+        texture_from_8bit(t, rgb.data(), 3, linear);
         return t;
     }
     if (size > size_t(std::numeric_limits<int>::max()))
@@ -254,14 +258,7 @@ scene::Texture decode_image(const unsigned char* data, size_t size, const std::s
     }
     unsigned char* px = stbi_load_from_memory(data, n, &t.width, &t.height, &comp, 4);
     if (!px) throw Error(label, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
-    const size_t count = size_t(t.width) * size_t(t.height);
-    t.rgba.resize(count * 4);
-    float lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = linear ? i / 255.0f : film::srgb_decode(i / 255.0f);
-    for (size_t i = 0; i < count; ++i) {
-        for (int c = 0; c < 3; ++c) t.rgba[i * 4 + c] = lut[px[i * 4 + c]];
-        t.rgba[i * 4 + 3] = px[i * 4 + 3] / 255.0f;
-    }
+    texture_from_8bit(t, px, 4, linear);
     stbi_image_free(px);
     return t;
 }
@@ -300,6 +297,8 @@ scene::Texture read_texture(const std::string& path, bool linear) {
 
 std::vector<uint8_t> read_png8(const std::string& path, int* w, int* h) {
     const std::vector<unsigned char> bytes = read_file_bytes(path, "image file");
+    if (is_jpeg(bytes.data(), bytes.size()))
+        return decode_jpeg(bytes.data(), bytes.size(), path, w, h);
     if (is_rgbe(bytes.data(), bytes.size()) ||
         bytes.size() > size_t(std::numeric_limits<int>::max()))
         throw Error(path, 0, 0, "cannot read image: not an 8-bit image");

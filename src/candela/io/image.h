@@ -1,5 +1,6 @@
-// Image files: PNG (8-bit sRGB) and OpenEXR (linear float32 RGB), and texture reading (PNG, JPEG,
-// TGA, BMP, GIF, PSD, PIC, PNM via stb_image; Radiance HDR via io/rgbe.h; EXR via OpenEXR).
+// Image files: PNG (8-bit sRGB) and OpenEXR (linear float32 RGB), and texture reading (PNG, TGA,
+// BMP, GIF, PSD, PIC, PNM via stb_image; JPEG via libjpeg-turbo, io/jpeg.h; Radiance HDR via
+// io/rgbe.h; EXR via OpenEXR, after Candela's own check of its headers, io/exr_header.h).
 // Writers refuse nothing silently: a failure throws candela::Error naming the path.
 //
 // Readers check the image's size from its header before decoding a pixel: an image of more than

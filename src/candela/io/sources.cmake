@@ -2,6 +2,8 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/files.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rgbe.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/jpeg.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/exr_header.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt.cpp
@@ -27,4 +29,6 @@ list(APPEND CANDELA_TEST_SOURCES
 # Image files: EXR AOV channels, HDR/EXR texture errors.
 list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/image_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/rgbe_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/rgbe_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/jpeg_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/exr_header_test.cpp)

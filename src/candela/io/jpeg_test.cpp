@@ -1,0 +1,187 @@
+#include "candela/io/jpeg.h"
+
+#include <gtest/gtest.h>
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "candela/core/error.h"
+#include "candela/io/image.h"
+
+namespace candela::io {
+namespace {
+
+// A smooth w × h RGB (or grey) picture, as stb_image_write encodes it (baseline JPEG).
+std::vector<unsigned char> encode_jpeg(int w, int h, int comp, std::vector<uint8_t>* pixels) {
+    std::vector<uint8_t> px(size_t(w) * h * comp);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < comp; ++c)
+                px[(size_t(y) * w + x) * comp + c] = uint8_t(40 + 3 * x + 2 * y + 50 * c);
+    std::vector<unsigned char> out;
+    stbi_write_jpg_to_func(
+        [](void* ctx, void* data, int size) {
+            auto* v = static_cast<std::vector<unsigned char>*>(ctx);
+            v->insert(v->end(), static_cast<unsigned char*>(data),
+                      static_cast<unsigned char*>(data) + size);
+        },
+        &out, w, h, comp, px.data(), 95);
+    if (pixels) *pixels = px;
+    return out;
+}
+
+std::string error_of(const std::vector<unsigned char>& b, const std::string& label) {
+    int w = 0, h = 0;
+    try {
+        decode_jpeg(b.data(), b.size(), label, &w, &h);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// The byte offset of marker 0xFF `m` (SOF0 = 0xC0, ...), or npos.
+size_t marker(const std::vector<unsigned char>& b, unsigned char m) {
+    for (size_t i = 0; i + 1 < b.size(); ++i)
+        if (b[i] == 0xFF && b[i + 1] == m) return i;
+    return std::string::npos;
+}
+
+std::vector<std::string> g_warnings;
+
+TEST(Jpeg, DetectsWhatStbImageTookForAJpeg) {
+    const unsigned char soi[] = {0xFF, 0xD8, 0xFF}, filled[] = {0xFF, 0xFF, 0xFF, 0xD8},
+                        png[] = {0x89, 'P', 'N', 'G'}, ff[] = {0xFF, 0xFF};
+    EXPECT_TRUE(is_jpeg(soi, sizeof soi));
+    EXPECT_TRUE(is_jpeg(filled, sizeof filled));  // stb skips 0xFF fill bytes before a marker
+    EXPECT_FALSE(is_jpeg(png, sizeof png));
+    EXPECT_FALSE(is_jpeg(ff, sizeof ff));
+    EXPECT_FALSE(is_jpeg(soi, 1));
+    // libjpeg itself wants the SOI first: the fill bytes are an error, not a decode.
+    const std::vector<unsigned char> v(std::begin(filled), std::end(filled));
+    EXPECT_NE(error_of(v, "fill.jpg").find("fill.jpg: cannot read JPEG"), std::string::npos);
+}
+
+// libjpeg-turbo and stb_image both decode a valid baseline file; their IDCTs and upsampling
+// differ by a few levels at most, and both stay near the encoded picture.
+TEST(Jpeg, DecodesAsStbImageDidAndNearTheEncodedPicture) {
+    for (int comp : {3, 1}) {
+        std::vector<uint8_t> original;
+        const std::vector<unsigned char> file = encode_jpeg(37, 23, comp, &original);
+        int w = 0, h = 0;
+        const std::vector<uint8_t> rgb = decode_jpeg(file.data(), file.size(), "a.jpg", &w, &h);
+        ASSERT_EQ(w, 37);
+        ASSERT_EQ(h, 23);
+        ASSERT_EQ(rgb.size(), size_t(w) * h * 3);
+        int sw = 0, sh = 0, n = 0;
+        unsigned char* stb = stbi_load_from_memory(file.data(), int(file.size()), &sw, &sh, &n, 3);
+        ASSERT_NE(stb, nullptr);
+        int worst_stb = 0, worst_original = 0;
+        for (size_t i = 0; i < rgb.size(); ++i) {
+            worst_stb = std::max(worst_stb, std::abs(int(rgb[i]) - int(stb[i])));
+            const size_t p = i / 3, c = comp == 3 ? i % 3 : 0;
+            worst_original =
+                std::max(worst_original, std::abs(int(rgb[i]) - int(original[p * comp + c])));
+        }
+        stbi_image_free(stb);
+        EXPECT_LE(worst_stb, 4) << comp << " components";
+        EXPECT_LE(worst_original, 16) << comp << " components";
+        if (comp == 1) {
+            for (size_t p = 0; p < size_t(w) * h; ++p)
+                ASSERT_TRUE(rgb[p * 3] == rgb[p * 3 + 1] && rgb[p * 3] == rgb[p * 3 + 2]) << p;
+        }
+    }
+}
+
+TEST(Jpeg, TexturesAndRead8BitGoThroughLibjpeg) {
+    const std::vector<unsigned char> file = encode_jpeg(8, 4, 3, nullptr);
+    int w = 0, h = 0;
+    const std::vector<uint8_t> rgb = decode_jpeg(file.data(), file.size(), "t.jpg", &w, &h);
+    const scene::Texture t = decode_image(file.data(), file.size(), "t.jpg", /*linear=*/true);
+    ASSERT_EQ(t.width, 8);
+    ASSERT_EQ(t.height, 4);
+    for (size_t p = 0; p < 32; ++p) {
+        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(t.rgba[p * 4 + c], rgb[p * 3 + c] / 255.0f);
+        EXPECT_EQ(t.rgba[p * 4 + 3], 1.0f);
+    }
+}
+
+// The pixel budget is checked from the frame header, before a pixel is allocated.
+TEST(Jpeg, HeaderOverThePixelBudgetIsRefused) {
+    std::vector<unsigned char> file = encode_jpeg(16, 16, 3, nullptr);
+    const size_t sof = marker(file, 0xC0);
+    ASSERT_NE(sof, std::string::npos);
+    // SOF0: FF C0, length (2), precision (1), height (2), width (2).
+    file[sof + 5] = 0xEA, file[sof + 6] = 0x60;  // 60000
+    file[sof + 7] = 0xEA, file[sof + 8] = 0x60;
+    const std::string e = error_of(file, "big.jpg");
+    EXPECT_NE(e.find("big.jpg: image of 60000 x 60000 pixels"), std::string::npos) << e;
+    EXPECT_NE(e.find("larger than the limit"), std::string::npos) << e;
+
+    const std::vector<unsigned char> small = encode_jpeg(37, 23, 3, nullptr);
+    set_max_image_pixels(37 * 23 - 1);
+    const std::string e2 = error_of(small, "small.jpg");
+    set_max_image_pixels(0);
+    EXPECT_NE(e2.find("image of 37 x 23 pixels"), std::string::npos) << e2;
+    EXPECT_EQ(error_of(small, "small.jpg"), "");
+}
+
+TEST(Jpeg, BrokenFilesThrowNamingTheFileAndTheByte) {
+    const std::vector<unsigned char> file = encode_jpeg(16, 16, 3, nullptr);
+    // Cut inside the headers: nothing to decode.
+    const std::vector<unsigned char> cut(file.begin(), file.begin() + 40);
+    const std::string e = error_of(cut, "cut.jpg");
+    EXPECT_NE(e.find("cut.jpg: cannot read JPEG (at byte "), std::string::npos) << e;
+    // A frame with 5 components is not one libjpeg (or anyone) converts to RGB.
+    std::vector<unsigned char> bad = file;
+    const size_t sof = marker(bad, 0xC0);
+    bad[sof + 9] = 0;  // zero components
+    EXPECT_NE(error_of(bad, "bad.jpg").find("bad.jpg: cannot read JPEG"), std::string::npos);
+}
+
+// A file cut inside its entropy-coded data decodes (libjpeg fills the rest with grey) and says
+// so once, through candela::warn.
+TEST(Jpeg, TruncatedScanDecodesWithOneWarning) {
+    const std::vector<unsigned char> file = encode_jpeg(64, 64, 3, nullptr);
+    const size_t sos = marker(file, 0xDA);
+    ASSERT_NE(sos, std::string::npos);
+    const std::vector<unsigned char> cut(file.begin(), file.begin() + (sos + file.size()) / 2);
+    g_warnings.clear();
+    set_warning_sink([](const std::string& m) { g_warnings.push_back(m); });
+    int w = 0, h = 0;
+    EXPECT_NO_THROW(decode_jpeg(cut.data(), cut.size(), "short.jpg", &w, &h));
+    set_warning_sink(nullptr);
+    EXPECT_EQ(w, 64);
+    ASSERT_EQ(g_warnings.size(), 1u);
+    EXPECT_NE(g_warnings[0].find("short.jpg: damaged JPEG data"), std::string::npos)
+        << g_warnings[0];
+}
+
+// F6 (docs/fuzzing.md): 408 fuzzed bytes on which stb_image's Huffman table builder read past
+// stbi_uc[257] (UBSan, stbi__build_huffman). libjpeg-turbo refuses it with an Error.
+TEST(Jpeg, FuzzedHuffmanTableRegression) {
+    const std::string path = std::string(CANDELA_SOURCE_DIR) +
+                             "/tests/fuzz/regressions/image/"
+                             "crash-8ae5a99575943c92a3a8c59167fc771e422fcb58";
+    std::ifstream in(path, std::ios::binary);
+    ASSERT_TRUE(in) << path;
+    const std::vector<unsigned char> b{std::istreambuf_iterator<char>(in), {}};
+    ASSERT_EQ(b.size(), 408u);
+    ASSERT_TRUE(is_jpeg(b.data(), b.size()));
+    try {
+        read_texture(path);
+        FAIL() << "decoded";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(path + ": cannot read JPEG (at byte "),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace candela::io
