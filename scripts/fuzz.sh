@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz, clang, ASan + UBSan) in build-fuzz and runs each for
-# SECONDS (default 60), one after the other: first over its saved regressions
+# SECONDS (default 60), one after the other. The targets are discovered, not listed here: every
+# fuzz_TARGET executable the build leaves in build-fuzz/tests/fuzz (so a target added to
+# tests/fuzz/CMakeLists.txt is run without a change here). For each: first over its saved regressions
 # (tests/fuzz/regressions/TARGET), then fuzzing from its seed corpus (tests/fuzz/seed-corpus.sh)
 # with its dictionary. A crash, sanitizer report, uncaught exception other than candela::Error,
 # input slower than -timeout or allocation past -rss_limit_mb is a finding: the script prints
@@ -14,7 +16,6 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(scene_json obj gltf image radiosity_solution merl)
 timeout_s=${FUZZ_TIMEOUT:-10}
 rss_mb=${FUZZ_RSS_MB:-2048}
 max_len=${FUZZ_MAX_LEN:-65536}
@@ -27,6 +28,15 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=
   -DCANDELA_FUZZ=ON -DCANDELA_BUILD_TESTS=OFF -DCANDELA_BUILD_BENCH=OFF -DCANDELA_BUILD_APP=OFF \
   "${launcher[@]}" >/dev/null
 cmake --build build-fuzz -j"$jobs" --target fuzz
+if [ ${#targets[@]} -eq 0 ]; then
+  mapfile -t targets < <(find build-fuzz/tests/fuzz -maxdepth 1 -type f -name 'fuzz_*' -perm -u+x \
+                           -printf '%f\n' | sed 's/^fuzz_//' | sort)
+  if [ ${#targets[@]} -eq 0 ]; then
+    echo "fuzz: no fuzz_* targets in build-fuzz/tests/fuzz" >&2
+    exit 1
+  fi
+fi
+echo "==== fuzz targets (${#targets[@]}): ${targets[*]}"
 
 out=${FUZZ_OUT:-build-fuzz/fuzz-out}
 mkdir -p "$out"
@@ -66,8 +76,8 @@ findings=0
 summary=()
 for t in "${targets[@]}"; do
   bin=build-fuzz/tests/fuzz/fuzz_$t
-  flags=(-timeout="$timeout_s" -rss_limit_mb="$rss_mb" -max_len="$max_len"
-         -dict="tests/fuzz/$t.dict" -print_final_stats=1)
+  flags=(-timeout="$timeout_s" -rss_limit_mb="$rss_mb" -max_len="$max_len" -print_final_stats=1)
+  [ -f "tests/fuzz/$t.dict" ] && flags+=(-dict="tests/fuzz/$t.dict")
   # 1. The saved regressions: each must load or throw candela::Error.
   if compgen -G "tests/fuzz/regressions/$t/*" >/dev/null; then
     for r in tests/fuzz/regressions/"$t"/*; do

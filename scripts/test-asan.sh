@@ -3,7 +3,9 @@
 # fatal, -fno-sanitize-recover=all) in build-asan and runs it with ctest: what CI runs after the
 # normal tests (.ci/run). LeakSanitizer ignores the libraries' own allocations at exit
 # (scripts/lsan.supp). Left out: CMakeConsumer, which builds Candela again as another project's
-# dependency, without the sanitizers; the normal run covers it.
+# dependency, without the sanitizers; the normal run covers it. Optimised at -O1 with line tables
+# only (-g1: file:line in every report, no variable info): on this machine a translation unit
+# compiled in about half the time it took at RelWithDebInfo's -O2 -g (docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${CANDELA_JOBS:-$(nproc)}
@@ -11,7 +13,8 @@ bash scripts/setup.sh
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 start=$(date +%s)
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCANDELA_SANITIZE=ON \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCANDELA_SANITIZE=ON \
   -DCANDELA_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 cmake --build build-asan -j"$jobs"
 built=$(date +%s)

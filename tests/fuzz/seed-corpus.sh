@@ -42,10 +42,12 @@ case "$target" in
     for f in $(sources png jpg jpeg tga hdr exr); do add "$(basename "$f")" < "$f"; done ;;
   radiosity_solution | merl) ;;
   *)
-    echo "seed-corpus.sh: unknown target '$target'" >&2
-    exit 2 ;;
+    # A target with no case here yet starts from tests/fuzz/seeds/TARGET/ alone (or nothing).
+    echo "seed-corpus.sh: no assets/ or scenes/ files listed for '$target'" >&2 ;;
 esac
 if [ -d "$root/tests/fuzz/seeds/$target" ]; then
-  for f in "$root/tests/fuzz/seeds/$target"/*; do add "seed-$(basename "$f")" < "$f"; done
+  for f in "$root/tests/fuzz/seeds/$target"/*; do
+    if [ -f "$f" ]; then add "seed-$(basename "$f")" < "$f"; fi
+  done
 fi
 echo "seed-corpus.sh: $target: $(find "$dir" -type f | wc -l) inputs in $dir" >&2
