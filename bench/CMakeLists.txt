@@ -47,3 +47,10 @@ target_compile_definitions(radiosity_bench PRIVATE CANDELA_SOURCE_DIR="${PROJECT
 add_executable(radiosity_plot radiosity_plot.cpp)
 target_link_libraries(radiosity_plot PRIVATE candela)
 target_compile_options(radiosity_plot PRIVATE -Wall -Wextra)
+
+# candela_soak: every example scene by every method, 100 rounds in one process through the
+# session API, with the process's RSS at the start, after round 1 and at the end (bench/soak.cpp).
+add_executable(candela_soak soak.cpp)
+target_link_libraries(candela_soak PRIVATE candela_app candela)
+target_compile_options(candela_soak PRIVATE -Wall -Wextra)
+target_compile_definitions(candela_soak PRIVATE CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
