@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "candela/app/memory_budget.h"
@@ -278,6 +279,37 @@ TEST_F(Cli, BakeLightmapWritesTheFourFiles) {
     r = run_cli("bake " + scene + " --lightmap " + write("file", "x"));
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("not a folder"), std::string::npos) << r.output;
+}
+
+// The whole of a file, for the output tests.
+std::string file_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The light map's files are output files like render's (app/output_file.h): a read-only one is
+// refused before the bake unless --force, which replaces it atomically and keeps its mode.
+TEST_F(Cli, BakeLightmapRefusesReadOnlyFilesUnlessForced) {
+    const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
+    const fs::path lm = dir_ / "lm";
+    const std::string gltf = write("lm/scene.gltf", "old");
+    ASSERT_EQ(chmod(gltf.c_str(), 0444), 0);
+    const std::string base = "bake " + scene +
+                             " --element-size 0.5 --hemicube 16 --threshold 0.05 --lightmap " +
+                             lm.string() + " --lightmap-size 32";
+    CliResult r = run_cli(base);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("scene.gltf: the file is read-only"), std::string::npos) << r.output;
+    EXPECT_EQ(file_text(gltf), "old");
+    EXPECT_FALSE(fs::exists(lm / "lightmap.exr"));  // refused before the bake
+    r = run_cli(base + " --force");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(file_text(gltf).find("\"asset\""), std::string::npos);
+    struct stat st {};
+    ASSERT_EQ(stat(gltf.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0444u);
+    for (const auto& e : fs::directory_iterator(lm))
+        EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
 }
 
 TEST_F(Cli, BakeAdaptiveAddsElements) {
@@ -553,6 +585,34 @@ TEST_F(Cli, OutputErrorsNameTheirCause) {
     ASSERT_EQ(stat(shared.c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 07777, 0664u);
     EXPECT_NE(read_text(shared), "old");
+}
+
+// Radiosity's mesh and form factors count (radiosity/memory.h): a render or a bake whose solve
+// needs more than --max-memory fails before meshing, naming the patches and elements.
+TEST_F(Cli, RadiosityOverTheMemoryBudgetFailsAtOnce) {
+    const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
+    const auto start = std::chrono::steady_clock::now();
+    CliResult r = run_cli("render " + scene + " -m radiosity --res 16x12 --max-memory 64K -o " +
+                          (dir_ / "r.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("the render needs about "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(" elements: form factors "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("more than the limit of 64.0 KiB (--max-memory)"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "r.png"));
+    // 0.002-unit elements: millions of them, more than 4 GiB of form factors.
+    r = run_cli("bake " + scene + " --element-size 0.002 --max-memory 4G -o " +
+                (dir_ / "s.rad").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("the solve needs about "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("radiosity: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("this machine has "), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "s.rad"));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    // Within the budget the same bake runs.
+    r = run_cli("bake " + scene + " --element-size 0.5 --hemicube 16 --max-memory 4G -o " +
+                (dir_ / "ok.rad").string());
+    EXPECT_EQ(r.status, 0) << r.output;
 }
 
 // A render estimated to need more memory than the limit fails at once, with the estimate and the

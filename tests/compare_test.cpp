@@ -2,9 +2,11 @@
 // test's own renders through the library (the same methods, settings and seeds the command
 // documents in docs/compare.md) and a brute-force recomputation; and bad arguments.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -162,6 +164,48 @@ TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     EXPECT_EQ(r3.status, 2);
     EXPECT_NE(r3.output.find("the reference is 64x48, --res asks for 32x24"), std::string::npos)
         << r3.output;
+}
+
+// The whole of a file, for the output tests.
+std::string file_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The sheet, --images and --report are output files like render's (app/output_file.h): folders
+// made as needed, a read-only file refused before any render unless --force, which replaces it
+// atomically and keeps its mode.
+TEST_F(Compare, OutputsAreAtomicAndReadOnlyOnesNeedForce) {
+    const fs::path images = dir_ / "new" / "images";
+    const std::string sheet = write("sheet.png", "old sheet");
+    const std::string flat = write("new/images/flat.png", "old flat");
+    ASSERT_EQ(chmod(sheet.c_str(), 0444), 0);
+    ASSERT_EQ(chmod(flat.c_str(), 0444), 0);
+    const std::string base = "compare " + kCornell +
+                             " --methods flat --res 16x12 --reference-spp 1 --images " +
+                             images.string() + " --report " + (dir_ / "r" / "report.json").string();
+    CliResult r = run_cli(base + " -o " + sheet);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("sheet.png: the file is read-only"), std::string::npos) << r.output;
+    r = run_cli(base + " -o " + (dir_ / "other.png").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--images " + flat + ": the file is read-only"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(file_text(flat), "old flat");
+    EXPECT_FALSE(fs::exists(images / "reference.exr"));  // refused before any render
+    r = run_cli(base + " -o " + sheet + " --force");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const std::string& f : {sheet, flat}) {
+        int w = 0, h = 0;
+        EXPECT_NO_THROW(candela::io::read_png8(f, &w, &h)) << f;
+        struct stat st {};
+        ASSERT_EQ(stat(f.c_str(), &st), 0);
+        EXPECT_EQ(st.st_mode & 07777, 0444u) << f;
+    }
+    EXPECT_TRUE(fs::exists(dir_ / "r" / "report.json"));
+    for (const fs::path& d : {dir_, images})
+        for (const auto& e : fs::directory_iterator(d))
+            EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
 }
 
 TEST_F(Compare, BadArgumentsExitWithStatus2AndSayWhy) {

@@ -8,9 +8,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "candela/app/commands.h"
+#include "candela/app/memory_budget.h"
 #include "candela/app/methods.h"
 #include "candela/app/output_file.h"
 #include "candela/app/stop_signals.h"
@@ -21,6 +23,7 @@
 #include "candela/io/load.h"
 #include "candela/io/radiosity_solution.h"
 #include "candela/radiosity/lightmap.h"
+#include "candela/radiosity/memory.h"
 #include "candela/radiosity/radiosity_renderer.h"
 
 namespace candela::app {
@@ -62,7 +65,8 @@ int bake_command(const BakeArgs& args) {
         if (fs::exists(args.lightmap, ec) && !fs::is_directory(args.lightmap, ec))
             throw Error(args.lightmap +
                         ": not a folder (--lightmap names the folder to write into)");
-        prepare_output(fs::path(args.lightmap) / "lightmap.exr", args.force, "light map");
+        for (const char* name : {"lightmap.exr", "lightmap.png", "scene.gltf", "scene.bin"})
+            prepare_output(fs::path(args.lightmap) / name, args.force, "light map");
     }
     fs::path out = args.output;
     if (out.empty() && want_rad)
@@ -73,6 +77,15 @@ int bake_command(const BakeArgs& args) {
     if (want_rad) prepare_output(out, args.force, "solution");
 
     set_thread_count(args.threads);
+    if (!from_path) {  // the mesh and form factors, estimated before meshing (radiosity/memory.h)
+        const radiosity::MemoryNeed need = radiosity::estimate_memory(scene, o);
+        render::MemoryEstimate e;
+        e.scene_bytes = need.total();
+        e.scene_detail = "radiosity: " + need.describe();
+        check_memory_budget(
+            e, args.max_memory.empty() ? std::nullopt : std::optional(parse_size(args.max_memory)),
+            args.scene);
+    }
     const StopSignals stop;
     radiosity::LightmapOptions lo;
     lo.texels_per_unit = args.texels_per_unit;
@@ -117,7 +130,7 @@ int bake_command(const BakeArgs& args) {
         if (!args.lightmap.empty()) map = radiosity::bake_lightmap(scene, r.file.display, lo);
     }
     if (!args.lightmap.empty()) {
-        io::write_lightmap(args.lightmap, map);
+        io::write_lightmap(args.lightmap, map, write_atomically);
         std::fprintf(stderr,
                      "candela: light map %d×%d, %zu charts, %.4g texels per unit, %d texels "
                      "covered%s\n",

@@ -57,6 +57,7 @@ struct BakeArgs {
     std::string lightmap_source;  // radiosity (default) or path (no radiosity solve)
     int lightmap_spp = 0;         // path: samples per texel; 0 = 64
     bool force = false;           // replace a read-only solution file
+    std::string max_memory;       // --max-memory SIZE; empty: 75 % of the machine's memory
 };
 
 struct CompareArgs {
@@ -74,6 +75,7 @@ struct CompareArgs {
     int threads = 0;
     float exposure = -1;     // < 0: the scene's
     std::string tonemap;     // empty: the scene's
+    bool force = false;      // replace read-only output files
 };
 extern const char* const kCompareDefaultMethods;
 inline constexpr int kCompareReferenceSpp = 256;

@@ -111,10 +111,11 @@ std::string signed3(double v) {
     return s[0] == '-' ? "\u2212" + s.substr(1) : s;
 }
 
-// Its folder made as needed; a folder or a file that is not a regular one refused.
-void check_output_folder(const fs::path& p, const char* option) {
+// Its folder made as needed; a folder, a file that is not a regular one, or (unless --force) a
+// read-only file refused (app/output_file.h).
+void check_output_folder(const fs::path& p, const char* option, bool force) {
     try {
-        prepare_output(p, true, std::string(option) + " file");
+        prepare_output(p, force, std::string(option) + " file");
     } catch (const Error& e) {
         throw Error(std::string(option) + " " + e.what());
     }
@@ -136,12 +137,22 @@ int compare_command(const CompareArgs& args) {
     const fs::path out = args.output;
     if (out.extension() != ".png")
         throw Error("-o " + out.string() + ": the sheet is a .png image");
-    check_output_folder(out, "-o");
-    if (!args.report.empty()) check_output_folder(args.report, "--report");
+    check_output_folder(out, "-o", args.force);
+    if (!args.report.empty()) check_output_folder(args.report, "--report", args.force);
     if (!args.reference.empty() && args.reference_spp > 0)
         throw Error("--reference and --reference-spp: give one (an EXR, or the path tracer's spp)");
     const std::vector<std::string> names =
         split_methods(args.methods.empty() ? kCompareDefaultMethods : args.methods);
+    // --images: every file it will hold, checked before any render.
+    std::vector<fs::path> image_files;
+    if (!args.images.empty()) {
+        const fs::path dir = args.images;
+        for (const char* f : {"reference.exr", "reference.png"}) image_files.push_back(dir / f);
+        for (const std::string& n : names)
+            for (const char* suffix : {".exr", ".png", "-flip.png"})
+                image_files.push_back(dir / (n + suffix));
+        for (const fs::path& f : image_files) check_output_folder(f, "--images", args.force);
+    }
 
     render::Settings settings;
     if (!args.resolution.empty())
@@ -245,19 +256,25 @@ int compare_command(const CompareArgs& args) {
     }
     layout.columns = int(layout.cells.size()) <= 5 ? 5 : int((layout.cells.size() + 1) / 2);
     const Canvas sheet = compose_sheet(layout, regular, bold);
-    io::write_png(out.string(), sheet.width, sheet.height, sheet.rgb);
+    // Every file written atomically (app/output_file.h): an existing one is replaced only by a
+    // complete one, keeping its mode.
+    auto png = [&](const fs::path& path, int w, int h, const std::vector<uint8_t>& rgb) {
+        write_atomically(path, [&](const std::string& tmp) { io::write_png(tmp, w, h, rgb); });
+    };
+    auto exr = [&](const fs::path& path, const film::Film& film) {
+        write_atomically(path, [&](const std::string& tmp) { io::write_exr(tmp, film); });
+    };
+    png(out, sheet.width, sheet.height, sheet.rgb);
 
     // Each render, linear and displayed, and its error map.
     if (!args.images.empty()) {
-        fs::create_directories(args.images);
         const fs::path dir = args.images;
-        io::write_exr((dir / "reference.exr").string(), reference);
-        io::write_png((dir / "reference.png").string(), view.width, view.height, reference8);
+        exr(dir / "reference.exr", reference);
+        png(dir / "reference.png", view.width, view.height, reference8);
         for (const Result& r : results) {
-            io::write_exr((dir / (r.name + ".exr")).string(), r.film);
-            io::write_png((dir / (r.name + ".png")).string(), view.width, view.height, r.srgb8);
-            io::write_png((dir / (r.name + "-flip.png")).string(), view.width, view.height,
-                          magma8(r.flip.flip));
+            exr(dir / (r.name + ".exr"), r.film);
+            png(dir / (r.name + ".png"), view.width, view.height, r.srgb8);
+            png(dir / (r.name + "-flip.png"), view.width, view.height, magma8(r.flip.flip));
         }
     }
 
@@ -286,9 +303,9 @@ int compare_command(const CompareArgs& args) {
                                {"rel_mse", r.rel_mse},
                                {"flip_mean", r.flip.mean()}};
         report["methods"] = methods;
-        std::ofstream f(args.report);
-        f << report.dump(2) << "\n";
-        if (!f) throw Error(args.report + ": cannot write the report");
+        const std::string text = report.dump(2) + "\n";
+        const std::vector<uint8_t> bytes(text.begin(), text.end());
+        write_atomically(args.report, [&](const std::string& tmp) { write_bytes(tmp, bytes); });
     }
 
     std::printf("%-10s %9s %9s %11s\n", "method", "time_s", "flip", "rel_mse");

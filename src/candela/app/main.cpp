@@ -155,6 +155,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1 << 20));
 
     bake->add_flag("--force", b.force, "Replace read-only output files (keeping their mode)");
+    bake->add_option("--max-memory", b.max_memory,
+                     "Refuse a solve estimated to need more (e.g. 4G; default 75 % of memory)");
 
     candela::app::CompareArgs c;
     CLI::App* compare = cli.add_subcommand(
@@ -177,6 +179,7 @@ int main(int argc, char** argv) {
     compare->add_option("--report", c.report, "Write the figures as JSON");
     compare->add_option("--images", c.images,
                         "Write every render (EXR, PNG) and error map (-flip.png) into this folder");
+    compare->add_flag("--force", c.force, "Replace read-only output files (keeping their mode)");
     compare->add_option("--font", c.font, "TrueType font for the sheet (default: DejaVu Sans)");
     compare->add_option("--threads", c.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));

@@ -85,9 +85,13 @@ void check_memory_budget(const render::MemoryEstimate& e, std::optional<uint64_t
     if (m.cgroup) machine += ", " + format_bytes(m.cgroup) + " for this process (cgroup)";
     if (m.available) machine += ", " + format_bytes(m.available) + " available now";
     const std::string per_pixel = std::to_string(e.pixels ? e.frame_bytes / e.pixels : 0);
-    throw Error(what + ": the render needs about " + format_bytes(e.total()) + " (frame " +
-                format_bytes(e.frame_bytes) + ", " + per_pixel + " bytes per pixel × " +
-                std::to_string(e.pixels) + " pixels; scene " + format_bytes(e.scene_bytes) +
+    const std::string frame = e.pixels == 0 ? std::string("")  // a bake: no frame
+                                            : "frame " + format_bytes(e.frame_bytes) + ", " +
+                                                  per_pixel + " bytes per pixel × " +
+                                                  std::to_string(e.pixels) + " pixels; ";
+    throw Error(what + ": the " + (e.pixels == 0 ? "solve" : "render") + " needs about " +
+                format_bytes(e.total()) + " (" + frame + "scene " + format_bytes(e.scene_bytes) +
+                (e.scene_detail.empty() ? "" : ", " + e.scene_detail) +
                 "), more than the limit of " + format_bytes(max) +
                 (by_default ? " (75 % of this machine's memory)" : " (--max-memory)") +
                 "; this machine has " + machine + ". --max-memory SIZE (e.g. 4G) sets the limit");

@@ -6,6 +6,7 @@
 #include "candela/core/error.h"
 #include "candela/photon/photon.h"
 #include "candela/photon/sppm.h"
+#include "candela/radiosity/memory.h"
 #include "candela/radiosity/radiosity_renderer.h"
 #include "candela/raster/renderer.h"
 #include "candela/trace/path.h"
@@ -61,7 +62,7 @@ const Entry kMethods[] = {
     {"radiosity",
      "diffuse global illumination by radiosity, Gouraud-displayed from any view",
      [] { return radiosity::make_radiosity_method(); },
-     {Frame::kRaster}},
+     {Frame::kRaster, false, false, radiosity::estimate_render_memory}},
 };
 
 std::string known_names() {

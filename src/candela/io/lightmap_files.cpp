@@ -29,6 +29,15 @@ void rename_into_place(const fs::path& tmp, const fs::path& out) {
     }
 }
 
+// The default FileWriter: NAME.partial + NAME's extension, renamed over NAME.
+void write_by_rename(const fs::path& path, const std::function<void(const std::string&)>& write) {
+    fs::path tmp = path;
+    tmp += ".partial";
+    tmp += path.extension();
+    write(tmp.string());
+    rename_into_place(tmp, path);
+}
+
 void write_bytes(const fs::path& path, const std::string& bytes) {
     std::ofstream f(path, std::ios::binary);
     f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -47,7 +56,8 @@ size_t append(std::string* blob, const void* data, size_t bytes) {
 }  // namespace
 
 void write_lightmap_gltf(const std::string& gltf_path, const std::string& bin_name,
-                         const std::string& image_name, const radiosity::Lightmap& map) {
+                         const std::string& image_name, const radiosity::Lightmap& map,
+                         const FileWriter& writer) {
     std::string blob;
     json views = json::array(), accessors = json::array(), primitives = json::array();
     auto view = [&](size_t offset, size_t bytes, int target) {
@@ -111,25 +121,20 @@ void write_lightmap_gltf(const std::string& gltf_path, const std::string& bin_na
     if (primitives.empty()) doc.erase("meshes"), doc["nodes"] = json::array({json{{"name", "empty"}}});
     fs::path gltf(gltf_path);
     fs::path bin = gltf.parent_path() / bin_name;
-    fs::path bin_tmp = bin, gltf_tmp = gltf;
-    bin_tmp += ".partial";
-    gltf_tmp += ".partial";
-    write_bytes(bin_tmp, blob);
-    write_bytes(gltf_tmp, doc.dump(1) + "\n");
-    rename_into_place(bin_tmp, bin);
-    rename_into_place(gltf_tmp, gltf);
+    const FileWriter& write = writer ? writer : FileWriter(write_by_rename);
+    write(bin, [&](const std::string& tmp) { write_bytes(tmp, blob); });
+    const std::string text = doc.dump(1) + "\n";
+    write(gltf, [&](const std::string& tmp) { write_bytes(tmp, text); });
 }
 
-void write_lightmap(const std::string& dir, const radiosity::Lightmap& map) {
+void write_lightmap(const std::string& dir, const radiosity::Lightmap& map,
+                    const FileWriter& writer) {
     fs::path d(dir);
     if (!fs::is_directory(d)) throw Error(dir + ": the light-map folder does not exist");
-    for (const char* name : {"lightmap.exr", "lightmap.png"}) {
-        fs::path out = d / name, tmp = d / (std::string(name) + ".partial");
-        tmp += out.extension();  // write_image picks the format by extension
-        write_image(tmp.string(), map.image);
-        rename_into_place(tmp, out);
-    }
-    write_lightmap_gltf((d / "scene.gltf").string(), "scene.bin", "lightmap.png", map);
+    const FileWriter& write = writer ? writer : FileWriter(write_by_rename);
+    for (const char* name : {"lightmap.exr", "lightmap.png"})
+        write(d / name, [&](const std::string& tmp) { write_image(tmp, map.image); });
+    write_lightmap_gltf((d / "scene.gltf").string(), "scene.bin", "lightmap.png", map, write);
 }
 
 }  // namespace candela::io

@@ -11,17 +11,28 @@
 // replaced only by complete files.
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <string>
 
 #include "candela/radiosity/lightmap.h"
 
 namespace candela::io {
 
+// How each file reaches its place: write(tmp) fills a temporary file, which then replaces `path`.
+// Empty: NAME.partial (keeping the extension, which picks the image format) renamed over it. The
+// command line passes app::write_atomically (app/output_file.h), which also keeps an existing
+// file's mode and owner and names the real cause of a failure.
+using FileWriter = std::function<void(const std::filesystem::path& path,
+                                      const std::function<void(const std::string& tmp)>& write)>;
+
 // Writes the four files into the existing folder `dir`; throws candela::Error naming a path.
-void write_lightmap(const std::string& dir, const radiosity::Lightmap& map);
+void write_lightmap(const std::string& dir, const radiosity::Lightmap& map,
+                    const FileWriter& writer = {});
 
 // The glTF alone (the .bin is `bin_name` beside it; the texture is `image_name`).
 void write_lightmap_gltf(const std::string& gltf_path, const std::string& bin_name,
-                         const std::string& image_name, const radiosity::Lightmap& map);
+                         const std::string& image_name, const radiosity::Lightmap& map,
+                         const FileWriter& writer = {});
 
 }  // namespace candela::io

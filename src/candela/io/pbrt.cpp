@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "candela/core/error.h"
+#include "candela/io/files.h"
 #include "candela/io/ply.h"
 #include "candela/scene/conductors.h"
 
@@ -418,6 +419,8 @@ private:
     }
     void include(const Loc& at, const std::string& name) {
         const std::string full = resolve(name);
+        if (const std::string problem = file_problem(full); !problem.empty())
+            fail(at, "included file \"" + full + "\" " + problem);
         std::ifstream in(full, std::ios::binary);
         if (!in) fail(at, "cannot open included file \"" + full + "\"");
         if (stack_.size() > 64) fail(at, "Include nested more than 64 deep");
@@ -668,7 +671,8 @@ private:
             Param* f = find(ps, "filename", {"string"});
             if (!f || f->strs.size() != 1) fail(at, where + " needs one \"string filename\"");
             const std::string full = resolve(f->strs[0]);
-            if (!fs::is_regular_file(full)) fail(f->loc, "PLY file \"" + full + "\" not found");
+            if (const std::string problem = file_problem(full); !problem.empty())
+                fail(f->loc, "PLY file \"" + full + "\" " + problem);
             check_unused(ps, where);
             add_mesh(read_ply(full), at);
         } else if (type == "sphere") {
@@ -1083,6 +1087,8 @@ scene::Scene parse_pbrt(std::string_view text, const std::string& path,
 }
 
 scene::Scene load_pbrt(const std::string& path, const LoadOptions& options) {
+    if (const std::string problem = file_problem(path); !problem.empty())
+        throw Error(path, 0, 0, "pbrt scene file " + problem);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, 0, 0, "cannot open the pbrt scene file");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "candela/core/error.h"
@@ -215,7 +216,7 @@ TEST_F(PbrtTest, ErrorsNameFileLineAndColumn) {
     expect_error("Film \"rgb\" \"integer xresolution\" [ 1.5 ]\n", 1, 36, "must hold integers");
     expect_error("Camera \"perspective\" \"float fov\" [ \"wide\" ]\n", 1, 36,
                  "is not of type float");
-    expect_error("WorldBegin\nInclude \"missing.pbrt\"\n", 2, 1, "cannot open included file");
+    expect_error("WorldBegin\nInclude \"missing.pbrt\"\n", 2, 1, "missing.pbrt\" not found");
     expect_error("WorldBegin\nShape \"plymesh\" \"string filename\" \"nope.ply\"\n", 2, 17,
                  "not found");
     expect_error("WorldBegin\nAttributeBegin\nAttributeEnd\nAttributeEnd\n", 4, 1,
@@ -233,6 +234,33 @@ TEST_F(PbrtTest, ErrorsNameFileLineAndColumn) {
     expect_error("WorldBegin\nNamedMaterial \"none\"\n", 2, 1, "no named material");
     expect_error("WorldBegin\nMaterial \"coateddiffuse\"\n", 2, 1,
                  "material type \"coateddiffuse\"");
+}
+
+// A folder or a device named by Include or plymesh is "not a regular file" (io/files.h), not
+// "not found" — and never read: an Include of a folder used to include nothing, silently.
+TEST_F(PbrtTest, IncludeAndPlyThatAreNotRegularFiles) {
+    std::filesystem::create_directories(dir_ / "folder.pbrt");
+    std::filesystem::create_directories(dir_ / "folder.ply");
+    expect_error("WorldBegin\nInclude \"folder.pbrt\"\n", 2, 1,
+                 "included file \"" + (dir_ / "folder.pbrt").string() +
+                     "\" is not a regular file (a directory)");
+    expect_error("WorldBegin\nShape \"plymesh\" \"string filename\" \"folder.ply\"\n", 2, 17,
+                 "PLY file \"" + (dir_ / "folder.ply").string() +
+                     "\" is not a regular file (a directory)");
+    if (std::filesystem::exists("/dev/zero")) {
+        expect_error("WorldBegin\nInclude \"/dev/zero\"\n", 2, 1,
+                     "included file \"/dev/zero\" is not a regular file (a character device)");
+        expect_error("WorldBegin\nShape \"plymesh\" \"string filename\" \"/dev/zero\"\n", 2,
+                     17, "PLY file \"/dev/zero\" is not a regular file (a character device)");
+    }
+    try {
+        load_pbrt((dir_ / "folder.pbrt").string());
+        ADD_FAILURE() << "loaded a folder";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("pbrt scene file is not a regular file (a directory)"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST_F(PbrtTest, LenientWarnsOncePerKindAndSkips) {

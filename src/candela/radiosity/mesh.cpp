@@ -216,8 +216,12 @@ void finish_mesh(Mesh& mesh) {
     mesh.scale = d > 0 ? d : 1.0f;
 }
 
-Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
-    Mesh mesh;
+namespace {
+
+// Every input polygon of build_mesh, in order, once: calls add(q, emission, reflectance,
+// patch_size, element_size, shape) for each, the back of a two-sided emitter included.
+template <class Add>
+void for_each_surface(const scene::Scene& scene, const MeshOptions& options, Add&& add) {
     Bounds3f bounds = scene.world_bounds();
     float diag = bounds.empty() ? 1.0f : length(bounds.diagonal());
     if (!(diag > 0)) diag = 1;
@@ -258,17 +262,54 @@ Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
             else
                 q = a;
             if (!meshed.insert(surface_key(q)).second) continue;  // a copy: the first one stays
-            add_surface(mesh, q, e, rho, psize, element_size, static_cast<int>(s));
+            add(q, e, rho, psize, element_size, static_cast<int>(s));
             // An emitter that emits from both faces is also meshed facing the other way (the
             // same emission and reflectance): patches are one-sided.
             if (mat.emission_two_sided && max_component(e) > 0) {
                 Polygon back = q;
                 for (int k = 0; k < q.n; ++k) back.p[k] = q.p[q.n - 1 - k];
                 if (meshed.insert(surface_key(back)).second)
-                    add_surface(mesh, back, e, rho, psize, element_size, static_cast<int>(s));
+                    add(back, e, rho, psize, element_size, static_cast<int>(s));
             }
         }
     }
+}
+
+// How many pieces subdivide(q, size) makes, without making them.
+size_t piece_count(const Polygon& q, float size) {
+    if (q.n == 4) {
+        const size_t nu = size_t(cuts(std::max(length(q.p[1] - q.p[0]), length(q.p[2] - q.p[3])), size));
+        const size_t nv = size_t(cuts(std::max(length(q.p[3] - q.p[0]), length(q.p[2] - q.p[1])), size));
+        return nu * nv;
+    }
+    const float longest = std::max({length(q.p[1] - q.p[0]), length(q.p[2] - q.p[1]),
+                                    length(q.p[0] - q.p[2])});
+    const size_t n = size_t(cuts(longest, size));
+    return n * n;
+}
+
+}  // namespace
+
+MeshCounts count_mesh(const scene::Scene& scene, const MeshOptions& options) {
+    MeshCounts c;
+    for_each_surface(scene, options,
+                     [&](const Polygon& q, Vec3f, Vec3f, float patch_size, float element_size, int) {
+                         for (const Polygon& pp : subdivide(q, patch_size)) {
+                             if (!(area(pp) > 0)) continue;
+                             ++c.patches;
+                             c.elements += piece_count(pp, element_size);
+                         }
+                     });
+    return c;
+}
+
+Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options) {
+    Mesh mesh;
+    for_each_surface(scene, options,
+                     [&](const Polygon& q, Vec3f e, Vec3f rho, float patch_size,
+                         float element_size, int shape) {
+                         add_surface(mesh, q, e, rho, patch_size, element_size, shape);
+                     });
     finish_mesh(mesh);
     isolate_buried_elements(mesh);  // the floor under a box (buried.h)
     return mesh;

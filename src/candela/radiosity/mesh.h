@@ -83,6 +83,16 @@ struct MeshOptions {
 // Elements buried inside solids (the floor under a box) neither reflect nor shoot (buried.h).
 Mesh build_mesh(const scene::Scene& scene, const MeshOptions& options = {});
 
+// What build_mesh(scene, options) would make, counted without making it (the memory estimate,
+// radiosity/memory.h): the same polygons, patches of positive area and, per patch, the elements
+// subdivide() cuts it into (of which build_mesh drops those of zero area; the count is not less).
+// The patches are those before isolate_buried_elements splits each patch that holds a buried
+// element into one patch per element (buried.h), which it cannot know without casting rays.
+struct MeshCounts {
+    size_t patches = 0, elements = 0;
+};
+MeshCounts count_mesh(const scene::Scene& scene, const MeshOptions& options = {});
+
 // Adds one input polygon as patches of `patch_size` cut into elements of `element_size`
 // (0 = one patch / one element). Returns the index of the first new patch.
 int add_surface(Mesh& mesh, const Polygon& poly, Vec3f emission, Vec3f reflectance,

@@ -59,13 +59,8 @@ public:
             throw Error("--aov: the radiosity method shows only \"wireframe\"");
         std::shared_ptr<const SolutionFile> solution = baked_;
         if (!solution) {
-            BakeOptions bo;
-            bo.solve.max_iterations = settings.radiosity.iterations;
-            bo.mesh.adaptive_levels = settings.radiosity.adaptive_levels;
-            if (settings.radiosity.adaptive_threshold > 0)
-                bo.mesh.adaptive_threshold = settings.radiosity.adaptive_threshold;
-            bo.solve.progress = settings.progress;
-            solution = std::make_shared<const SolutionFile>(std::move(bake(scene, bo).file));
+            solution = std::make_shared<const SolutionFile>(
+                std::move(bake(scene, bake_options(settings)).file));
         }
         return std::make_unique<RadiositySession>(scene, std::move(solution), settings.aov);
     }
@@ -75,6 +70,16 @@ private:
 };
 
 }  // namespace
+
+BakeOptions bake_options(const render::Settings& settings) {
+    BakeOptions bo;
+    bo.solve.max_iterations = settings.radiosity.iterations;
+    bo.mesh.adaptive_levels = settings.radiosity.adaptive_levels;
+    if (settings.radiosity.adaptive_threshold > 0)
+        bo.mesh.adaptive_threshold = settings.radiosity.adaptive_threshold;
+    bo.solve.progress = settings.progress;
+    return bo;
+}
 
 BakeResult bake(const scene::Scene& scene, const BakeOptions& options) {
     BakeResult r;

@@ -32,6 +32,9 @@ struct BakeResult {
     double mesh_seconds = 0, form_factor_seconds = 0, solve_seconds = 0;
 };
 
+// The bake the `radiosity` method's prepare() runs for `settings` (settings.radiosity).
+BakeOptions bake_options(const render::Settings& settings);
+
 // Meshes and solves the scene (any solver, hierarchical included) and builds the display mesh.
 BakeResult bake(const scene::Scene& scene, const BakeOptions& options);
 

@@ -11,6 +11,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/adaptive.cpp
   ${CMAKE_CURRENT_LIST_DIR}/display.cpp
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_renderer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/memory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_path.cpp)
 list(APPEND CANDELA_TEST_SOURCES
@@ -19,4 +20,5 @@ list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/radiosity_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/lightmap_path_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/adaptive_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/adaptive_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/memory_test.cpp)

@@ -84,6 +84,11 @@ MemoryEstimate estimate_memory(const scene::Scene& scene, const Settings& settin
         e.scene_bytes += (uint64_t(std::max(0, r.photon.photons)) +
                           uint64_t(std::max(0, r.photon.caustic_photons))) *
                          kPhotonBytes;
+    if (footprint.estimate_scene) {
+        const SceneEstimate own = footprint.estimate_scene(scene, settings);
+        e.scene_bytes += own.bytes;
+        e.scene_detail = own.detail;
+    }
     return e;
 }
 

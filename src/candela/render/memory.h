@@ -17,6 +17,14 @@
 
 namespace candela::render {
 
+// A method's own view-independent data, where the per-triangle figures below do not describe it
+// (radiosity's mesh and form factors, radiosity/memory.h), with a line saying what it is.
+struct SceneEstimate {
+    uint64_t bytes = 0;
+    std::string detail;
+};
+using SceneEstimator = SceneEstimate (*)(const scene::Scene& scene, const Settings& settings);
+
 // How a method stores a frame and its scene.
 struct Footprint {
     enum class Frame {
@@ -27,12 +35,14 @@ struct Footprint {
     Frame frame = Frame::kOnePass;
     bool accel = false;        // builds an acceleration structure over the scene
     bool photon_maps = false;  // stores photon maps
+    SceneEstimator estimate_scene = nullptr;  // adds the method's own data, when set
 };
 
 struct MemoryEstimate {
     uint64_t pixels = 0;
     uint64_t frame_bytes = 0;  // everything per pixel, the writer's buffer included
     uint64_t scene_bytes = 0;  // acceleration structure / tessellation, photon maps
+    std::string scene_detail;  // the method's own estimate's line (SceneEstimate::detail)
     uint64_t total() const { return frame_bytes + scene_bytes; }
 };
 
