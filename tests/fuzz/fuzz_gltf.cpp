@@ -7,6 +7,7 @@
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    candela::fuzz::use_fuzz_image_budget();
     std::string_view in = candela::fuzz::as_view(data, size);
     const bool glb = in.substr(0, 4) == "glTF";
     const std::string path = candela::fuzz::write_scratch(glb ? "fuzz.glb" : "fuzz.gltf", in);

@@ -10,6 +10,7 @@
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    candela::fuzz::use_fuzz_image_budget();
     std::string_view in = candela::fuzz::as_view(data, size);
     const bool exr = in.substr(0, 4) == std::string_view("\x76\x2f\x31\x01", 4);
     const std::string path = candela::fuzz::write_scratch(exr ? "fuzz.exr" : "fuzz.png", in);

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "candela/io/image.h"
+
 namespace candela::fuzz {
 
 namespace fs = std::filesystem;
@@ -39,6 +41,14 @@ std::string write_scratch(const std::string& name, std::string_view bytes) {
     out.close();
     if (!out) std::abort();  // the harness, not the loader, failed
     return path;
+}
+
+void use_fuzz_image_budget() {
+    static const bool set = [] {
+        io::set_max_image_pixels(uint64_t(1) << 22);
+        return true;
+    }();
+    (void)set;
 }
 
 }  // namespace candela::fuzz

@@ -21,6 +21,12 @@ const std::string& scratch_dir();
 // Writes `bytes` to scratch_dir()/name and returns the path.
 std::string write_scratch(const std::string& name, std::string_view bytes);
 
+// The pixel budget of the targets that decode images (io/image.h): 2^22 pixels (2048 × 2048),
+// not the library's 2^28. An image at the library's limit (a 25-byte TGA declaring 16384 × 16384,
+// regression F4) is a legitimate 1 GiB decode that takes over 10 s under ASan: a libFuzzer
+// timeout, not a defect. The budget check itself is what the targets exercise.
+void use_fuzz_image_budget();
+
 inline std::string_view as_view(const uint8_t* data, size_t size) {
     return {reinterpret_cast<const char*>(data), size};
 }
