@@ -68,3 +68,9 @@ target_compile_options(exr_relmse PRIVATE -Wall -Wextra)
 add_executable(load_bench load_bench.cpp)
 target_link_libraries(load_bench PRIVATE candela tinyobjloader::tinyobjloader)
 target_compile_options(load_bench PRIVATE -Wall -Wextra)
+# candela_soak: every example scene by every method, 100 rounds in one process through the
+# session API, with the process's RSS at the start, after round 1 and at the end (bench/soak.cpp).
+add_executable(candela_soak soak.cpp)
+target_link_libraries(candela_soak PRIVATE candela_app candela)
+target_compile_options(candela_soak PRIVATE -Wall -Wextra)
+target_compile_definitions(candela_soak PRIVATE CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,7 @@ packages=(
   libtinygltf-dev
   libpugixml-dev
   libstb-dev
+  libjpeg62-turbo-dev
   libopenexr-dev
   libcli11-dev
   libosmesa6-dev

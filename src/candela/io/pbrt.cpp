@@ -14,6 +14,7 @@
 
 #include "candela/core/error.h"
 #include "candela/io/checker_bake.h"
+#include "candela/io/files.h"
 #include "candela/io/image.h"
 #include "candela/io/pbrt_envmap.h"
 #include "candela/io/pbrt_spectra.h"
@@ -479,6 +480,8 @@ private:
     }
     void include(const Loc& at, const std::string& name) {
         const std::string full = resolve(name);
+        if (const std::string problem = file_problem(full); !problem.empty())
+            fail(at, "included file \"" + full + "\" " + problem);
         if (stack_.size() > 64) fail(at, "Include nested more than 64 deep");
         auto src = std::make_unique<Source>();
         if (!read_whole_file(full, &src->text))
@@ -871,7 +874,8 @@ private:
             Param* f = find(ps, "filename", {"string"});
             if (!f || f->strs.size() != 1) fail(at, where + " needs one \"string filename\"");
             const std::string full = resolve(f->strs[0]);
-            if (!fs::is_regular_file(full)) fail(f->loc, "PLY file \"" + full + "\" not found");
+            if (const std::string problem = file_problem(full); !problem.empty())
+                fail(f->loc, "PLY file \"" + full + "\" " + problem);
             check_unused(ps, where);
             add_mesh(read_ply(full), at);
         } else if (type == "sphere") {
@@ -1552,6 +1556,8 @@ scene::Scene parse_pbrt(std::string_view text, const std::string& path,
 }
 
 scene::Scene load_pbrt(const std::string& path, const LoadOptions& options) {
+    if (const std::string problem = file_problem(path); !problem.empty())
+        throw Error(path, 0, 0, "pbrt scene file " + problem);
     std::string text;
     if (!read_whole_file(path, &text)) throw Error(path, 0, 0, "cannot open the pbrt scene file");
     return Parser(path, options).parse(std::move(text));
