@@ -150,7 +150,8 @@ TEST(PhotonRender, FurnaceRadianceIsEOverOneMinusRho) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c], want, 0.03f * want) << c;
 }
 
-// (c) The Cornell box: the photon map's mean radiance within 5 % of the path tracer's.
+// (c) The Cornell box: the photon map's mean radiance within 3 % of the path tracer's (the
+// issue's bound; measured +2.0–2.5 %).
 TEST(PhotonRender, CornellBoxMeanAgreesWithThePathTracer) {
     scene::Scene s = testing::cornell_box_one_emitter(16);
     s.settings.width = 32;
@@ -162,7 +163,7 @@ TEST(PhotonRender, CornellBoxMeanAgreesWithThePathTracer) {
     const Vec3f photon = mean(render("photon", s));
     std::printf("cornell box: photon mean %.4f %.4f %.4f, path %.4f %.4f %.4f\n", photon.x,
                 photon.y, photon.z, path.x, path.y, path.z);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(photon[c], path[c], 0.05f * path[c]) << c;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(photon[c], path[c], 0.03f * path[c]) << c;
 }
 
 // (d) The same bits at one and two threads: photons in fixed ranges, pixels keyed by index.
