@@ -51,7 +51,7 @@ TEST_F(CliPbrt, BadInputExitsTwoWithItsPosition) {
         {"type.pbrt", "Camera \"perspective\" \"integer fov\" 45\n", "type.pbrt:1:22:",
          "must be of type float"},
         {"missing.pbrt", "WorldBegin\nInclude \"gone.pbrt\"\n", "missing.pbrt:2:1:",
-         "cannot open included file"},
+         "gone.pbrt\" not found"},
         {"noply.pbrt", "WorldBegin\nShape \"plymesh\" \"string filename\" \"gone.ply\"\n",
          "noply.pbrt:2:17:", "not found"},
         {"unbalanced.pbrt", "WorldBegin\n" + std::string(kTriangle) + "AttributeEnd\n",
