@@ -271,7 +271,15 @@ private:
         for (const Property& p : e.props)
             min_bytes +=
                 format_ == Format::kAscii ? 1 : uint64_t(size_of(p.list ? p.count_type : p.type));
-        if (min_bytes == 0) return;
+        if (e.props.empty()) {
+            // Nothing to read per item, so no byte count bounds the loop over them: a fuzzed
+            // header's "element verte 10^19" took minutes. An element without properties carries
+            // no data; one with items is refused rather than looped over.
+            if (e.count > 0)
+                fail_line(e.line, "element \"" + e.name + "\" declares " +
+                                      std::to_string(e.count) + " items but no properties");
+            return;
+        }
         if (e.count > left / min_bytes)
             fail_line(e.line, "element \"" + e.name + "\" declares " + std::to_string(e.count) +
                                   " items, more than the " + std::to_string(left) +

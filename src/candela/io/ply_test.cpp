@@ -189,6 +189,22 @@ TEST_F(PlyTest, HugeListCountInBinaryIsRefused) {
     expect_error(write("m.ply", b.s), "runs past the end of the file");
 }
 
+// Fuzzing found an element with no properties and a count of 10^19: no byte bounded the loop over
+// its (empty) items. It is refused at its header line, at once, in both formats.
+TEST_F(PlyTest, ElementWithItemsButNoPropertiesIsRefused) {
+    for (const bool ascii : {false, true}) {
+        const std::string text = std::string("ply\nformat ") +
+                                 (ascii ? "ascii" : "binary_little_endian") +
+                                 " 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                 "property float z\nelement junk 18000000000000000000\n"
+                                 "end_header\n" +
+                                 (ascii ? "0 0 0\n1 0 0\n0 1 0\n"
+                                        : "0123456789ab0123456789ab0123456789ab");
+        expect_error(write("m.ply", text), "declares 18000000000000000000 items but no properties",
+                     7);
+    }
+}
+
 // `candela render model.ply` and {"type": "mesh", "file": "x.ply"} both read it.
 TEST_F(PlyTest, BareModelAndJsonMesh) {
     const std::string ply = write("m.ply", kAsciiQuad);
