@@ -10,7 +10,9 @@
 # exits 1 at the end. What CI runs (.ci/run); docs/fuzzing.md says what it has found.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 # Environment: FUZZ_TIMEOUT (s per input, 10), FUZZ_RSS_MB (2048), FUZZ_MAX_LEN (65536),
-# FUZZ_OUT (build-fuzz/fuzz-out: corpora, logs and crashing inputs).
+# FUZZ_OUT (build-fuzz/fuzz-out: corpora, logs and crashing inputs), FUZZ_SEED (libFuzzer's
+# -seed, 1: the same mutations on every run, so that a CI run is a prefix of a longer one with
+# the same seed and a finding replays; another seed explores elsewhere).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -19,6 +21,7 @@ targets=("$@")
 timeout_s=${FUZZ_TIMEOUT:-10}
 rss_mb=${FUZZ_RSS_MB:-2048}
 max_len=${FUZZ_MAX_LEN:-65536}
+seed=${FUZZ_SEED:-1}
 jobs=${CANDELA_JOBS:-2}
 
 bash scripts/setup-fuzz.sh
@@ -98,7 +101,7 @@ for t in "${targets[@]}"; do
   echo "==== fuzz $t: ${seconds}s"
   start=$(date +%s)
   status=0
-  "$bin" "${flags[@]}" -max_total_time="$seconds" -artifact_prefix="$artifacts/" \
+  "$bin" "${flags[@]}" -seed="$seed" -max_total_time="$seconds" -artifact_prefix="$artifacts/" \
     "$corpus" "$seeds" >"$out/$t.log" 2>&1 || status=$?
   took=$(( $(date +%s) - start ))
   stats=$(grep -E '^#[0-9]+' "$out/$t.log" | tail -n 1 || true)
