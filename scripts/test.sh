@@ -1,8 +1,31 @@
 #!/usr/bin/env bash
-# Set up, build and run every test: the README's command (b), and what CI runs.
-set -euo pipefail
+# Set up, build and run every test: the README's command (b), and exactly what CI runs (.ci/run).
+#   1. the Release build and every ctest test;
+#   2. every libFuzzer target the fuzz build produces, its saved regressions replayed and then
+#      CANDELA_FUZZ_SECONDS (30) of fuzzing with libFuzzer's fixed seed 1, under ASan + UBSan
+#      (scripts/fuzz.sh). The fixed seed makes these 30 s the start of the 60 s run measured
+#      before landing, so a commit cannot fail on a finding no one has seen, and a finding
+#      replays; longer runs and other seeds are for by hand (FUZZ_SEED, docs/fuzzing.md).
+# Both steps run even when the first fails; the script fails when either did. The whole suite
+# under ASan + UBSan (scripts/test-asan.sh) is run by hand (docs/fuzzing.md "CI step times").
+set -uo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+bash scripts/setup-fuzz.sh || exit 1  # scripts/setup.sh, then clang and its sanitizer runtimes
+status=0
+start=$(date +%s)
+if cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null &&
+   cmake --build build -j"$(nproc)" &&
+   ctest --test-dir build --output-on-failure -j"$(nproc)"; then
+  echo "==== test.sh: tests ok, $(($(date +%s) - start)) s"
+else
+  echo "==== test.sh: tests FAILED, $(($(date +%s) - start)) s"
+  status=1
+fi
+start=$(date +%s)
+if bash scripts/fuzz.sh "${CANDELA_FUZZ_SECONDS:-30}"; then
+  echo "==== test.sh: fuzz ok, $(($(date +%s) - start)) s"
+else
+  echo "==== test.sh: fuzz FAILED, $(($(date +%s) - start)) s"
+  status=1
+fi
+exit $status
