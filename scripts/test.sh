@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Set up, build and run every test: the README's command (b), and exactly what CI runs (.ci/run).
 #   1. the Release build and every ctest test;
-#   2. every libFuzzer target the fuzz build produces, its saved regressions replayed and then
+#   2. the whole test suite again, built with AddressSanitizer + UBSan (scripts/test-asan.sh:
+#      gcc, -O1 -g1, every report fatal, LeakSanitizer with scripts/lsan.supp);
+#   3. every libFuzzer target the fuzz build produces, its saved regressions replayed and then
 #      CANDELA_FUZZ_SECONDS (30) of fuzzing with libFuzzer's fixed seed 1, under ASan + UBSan
 #      (scripts/fuzz.sh). The fixed seed makes these 30 s the start of the 60 s run measured
 #      before landing, so a commit cannot fail on a finding no one has seen, and a finding
 #      replays; longer runs and other seeds are for by hand (FUZZ_SEED, docs/fuzzing.md).
-# Both steps run even when the first fails; the script fails when either did. The whole suite
-# under ASan + UBSan (scripts/test-asan.sh) is run by hand (docs/fuzzing.md "CI step times").
+# Every step runs even when an earlier one failed; the script fails when any did. Each prints its
+# time (docs/fuzzing.md "CI step times" has the measured ones). CANDELA_SANITIZERS=0 leaves step 2
+# out for a quicker run by hand; CI (.ci/run) and the README's command run all three.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-fuzz.sh || exit 1  # scripts/setup.sh, then clang and its sanitizer runtimes
@@ -20,6 +23,15 @@ if cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null &&
 else
   echo "==== test.sh: tests FAILED, $(($(date +%s) - start)) s"
   status=1
+fi
+if [ "${CANDELA_SANITIZERS:-1}" != 0 ]; then
+  start=$(date +%s)
+  if bash scripts/test-asan.sh; then
+    echo "==== test.sh: sanitizers ok, $(($(date +%s) - start)) s"
+  else
+    echo "==== test.sh: sanitizers FAILED, $(($(date +%s) - start)) s"
+    status=1
+  fi
 fi
 start=$(date +%s)
 if bash scripts/fuzz.sh "${CANDELA_FUZZ_SECONDS:-30}"; then
