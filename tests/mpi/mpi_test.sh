@@ -15,6 +15,12 @@ shift 5
 # CI runs as root; more ranks than cores; shared memory without ptrace (containers).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1
+# In the sanitizer build (scripts/test-asan.sh) the ranks run with ASan and UBSan but without
+# LeakSanitizer: Open MPI's start-up allocations in its plug-ins (mca_*.so) outlive the ranks, and
+# their one-frame stacks name "<unknown module>", which no suppression can match (tried with
+# OMPI_MCA_mca_base_component_disable_dlclose=1: the same). Every other test of the same render
+# code (one process, no MPI) keeps leak checking.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 on_ranks() { "$mpiexec" --oversubscribe -np "$@"; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
 dir="$work/mpi-$case-$$"

@@ -252,10 +252,18 @@ int view_command(const ViewArgs& args) {
         const auto frame_start = std::chrono::steady_clock::now();
         const std::clock_t frame_cpu = std::clock();
         const bool benchmark = args.benchmark_frames > 0;
-        // Events: wait a little when there is nothing left to render.
+        // Events: wait a little when there is nothing left to render. Not SDL_WaitEventTimeout:
+        // on X11, SDL 2.26 then sends its own window a wake-up event over a second connection
+        // for every event it queues, and one still in flight when the window is destroyed at
+        // quit is a BadWindow error that Xlib's handler ends the process with (exit 1 after
+        // the last frame; seen in CI under load, 4 runs in 15).
         SDL_Event e;
         const bool idle = done && !dirty && radiosity_shots == 0 && !benchmark;
-        bool have = idle ? SDL_WaitEventTimeout(&e, 15) : SDL_PollEvent(&e);
+        bool have = SDL_PollEvent(&e);
+        if (!have && idle) {
+            SDL_Delay(15);
+            have = SDL_PollEvent(&e);
+        }
         while (have) {
 #ifdef CANDELA_HAVE_IMGUI
             ImGui_ImplSDL2_ProcessEvent(&e);
