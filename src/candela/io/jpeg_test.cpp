@@ -4,7 +4,11 @@
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
+#include <algorithm>
+#include <csetjmp>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -12,6 +16,9 @@
 
 #include "candela/core/error.h"
 #include "candela/io/image.h"
+
+// jpeglib.h needs FILE and size_t declared first (<cstdio>, <cstdlib> above).
+#include <jpeglib.h>
 
 namespace candela::io {
 namespace {
@@ -33,6 +40,103 @@ std::vector<unsigned char> encode_jpeg(int w, int h, int comp, std::vector<uint8
         &out, w, h, comp, px.data(), 95);
     if (pixels) *pixels = px;
     return out;
+}
+
+// libjpeg's own encoder, for the files stb_image_write cannot make (it writes every JPEG as
+// 3-component baseline YCbCr, even from grey input): true grey, CMYK and YCCK with Adobe's
+// APP14 marker, and progressive files with a given scan script. libjpeg's fatal errors jump
+// back to compress()'s setjmp; that frame and libjpeg's hold no C++ objects with destructors.
+struct Encoding {
+    const uint8_t* pixels;
+    int width, height, components;
+    J_COLOR_SPACE in_space, file_space;
+    int quality;
+    const std::vector<jpeg_scan_info>* script;  // nullptr: baseline
+};
+
+struct Encoder {
+    jpeg_compress_struct cinfo;
+    jpeg_error_mgr mgr;
+    std::jmp_buf jump;
+    char message[JMSG_LENGTH_MAX];
+    unsigned char* buffer;
+    unsigned long size;
+    bool created;
+};
+
+[[noreturn]] void on_encode_error(j_common_ptr cinfo) {
+    Encoder* e = reinterpret_cast<Encoder*>(cinfo);  // cinfo is Encoder's first member
+    (*cinfo->err->format_message)(cinfo, e->message);
+    std::longjmp(e->jump, 1);
+}
+
+bool compress(Encoder& e, const Encoding& in) {
+    if (setjmp(e.jump)) return false;
+    jpeg_create_compress(&e.cinfo);
+    e.created = true;
+    jpeg_mem_dest(&e.cinfo, &e.buffer, &e.size);
+    e.cinfo.image_width = JDIMENSION(in.width);
+    e.cinfo.image_height = JDIMENSION(in.height);
+    e.cinfo.input_components = in.components;
+    e.cinfo.in_color_space = in.in_space;
+    jpeg_set_defaults(&e.cinfo);
+    jpeg_set_colorspace(&e.cinfo, in.file_space);
+    e.cinfo.write_Adobe_marker = in.file_space == JCS_CMYK || in.file_space == JCS_YCCK;
+    jpeg_set_quality(&e.cinfo, in.quality, TRUE);
+    if (in.script) {
+        e.cinfo.scan_info = in.script->data();
+        e.cinfo.num_scans = int(in.script->size());
+    }
+    jpeg_start_compress(&e.cinfo, TRUE);
+    const size_t row_bytes = size_t(in.width) * size_t(in.components);
+    while (e.cinfo.next_scanline < e.cinfo.image_height) {
+        JSAMPROW row = const_cast<uint8_t*>(in.pixels) + e.cinfo.next_scanline * row_bytes;
+        jpeg_write_scanlines(&e.cinfo, &row, 1);
+    }
+    jpeg_finish_compress(&e.cinfo);
+    return true;
+}
+
+std::vector<unsigned char> libjpeg_encode(const Encoding& in) {
+    Encoder e;
+    std::memset(&e, 0, sizeof e);
+    e.cinfo.err = jpeg_std_error(&e.mgr);
+    e.mgr.error_exit = on_encode_error;
+    const bool ok = compress(e, in);
+    if (e.created) jpeg_destroy_compress(&e.cinfo);
+    std::vector<unsigned char> out;
+    if (ok) out.assign(e.buffer, e.buffer + e.size);
+    std::free(e.buffer);  // jpeg_mem_dest's buffer is malloc'd and the caller's to free
+    EXPECT_TRUE(ok) << "libjpeg refused to encode: " << e.message;
+    return out;
+}
+
+// What libjpeg reads from a file's headers: its colour space, component count and Adobe's
+// APP14 transform (0: CMYK as is, 2: YCCK), so a test knows which decoding path it exercises.
+struct Header {
+    J_COLOR_SPACE space = JCS_UNKNOWN;
+    int components = 0;
+    bool adobe = false;
+    int adobe_transform = -1;
+    bool progressive = false;
+};
+
+Header read_header(const std::vector<unsigned char>& file) {
+    if (file.empty()) return {};
+    jpeg_decompress_struct d;
+    jpeg_error_mgr mgr;
+    d.err = jpeg_std_error(&mgr);  // the files here are the tests' own: an error is exit()
+    jpeg_create_decompress(&d);
+    jpeg_mem_src(&d, file.data(), static_cast<unsigned long>(file.size()));
+    jpeg_read_header(&d, TRUE);
+    Header h;
+    h.space = d.jpeg_color_space;
+    h.components = d.num_components;
+    h.adobe = d.saw_Adobe_marker;
+    h.adobe_transform = d.Adobe_transform;
+    h.progressive = d.progressive_mode;
+    jpeg_destroy_decompress(&d);
+    return h;
 }
 
 std::string error_of(const std::vector<unsigned char>& b, const std::string& label) {
@@ -160,6 +264,54 @@ TEST(Jpeg, TruncatedScanDecodesWithOneWarning) {
     ASSERT_EQ(g_warnings.size(), 1u);
     EXPECT_NE(g_warnings[0].find("short.jpg: damaged JPEG data"), std::string::npos)
         << g_warnings[0];
+}
+
+// The largest |a − b| over two equally long byte arrays.
+int worst_difference(const uint8_t* a, const uint8_t* b, size_t n) {
+    int worst = 0;
+    for (size_t i = 0; i < n; ++i) worst = std::max(worst, std::abs(int(a[i]) - int(b[i])));
+    return worst;
+}
+
+std::vector<uint8_t> decode_stb(const std::vector<unsigned char>& file, int* w, int* h) {
+    int n = 0;
+    unsigned char* p = stbi_load_from_memory(file.data(), int(file.size()), w, h, &n, 3);
+    if (!p) return {};
+    std::vector<uint8_t> v(p, p + size_t(*w) * size_t(*h) * 3);
+    stbi_image_free(p);
+    return v;
+}
+
+TEST(Jpeg, OneComponentGreyFileDecodesToEqualRgb) {
+    // stb_image_write writes grey as 3-component YCbCr, so the other tests never reach
+    // libjpeg's grey-to-RGB conversion; this file has one component.
+    const int w = 37, h = 23;
+    std::vector<uint8_t> grey(size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) grey[size_t(y) * w + x] = uint8_t(30 + 5 * x + 2 * y);
+    const std::vector<unsigned char> file =
+        libjpeg_encode({grey.data(), w, h, 1, JCS_GRAYSCALE, JCS_GRAYSCALE, 95, nullptr});
+    ASSERT_FALSE(file.empty());
+    const Header hd = read_header(file);
+    ASSERT_EQ(hd.components, 1);
+    ASSERT_EQ(hd.space, JCS_GRAYSCALE);
+    int dw = 0, dh = 0;
+    const std::vector<uint8_t> rgb = decode_jpeg(file.data(), file.size(), "grey.jpg", &dw, &dh);
+    ASSERT_EQ(dw, w);
+    ASSERT_EQ(dh, h);
+    ASSERT_EQ(rgb.size(), size_t(w) * h * 3);  // 3 bytes a pixel, not libjpeg's 1
+    std::vector<uint8_t> red(grey.size());
+    for (size_t p = 0; p < grey.size(); ++p) {
+        ASSERT_TRUE(rgb[p * 3] == rgb[p * 3 + 1] && rgb[p * 3] == rgb[p * 3 + 2]) << p;
+        red[p] = rgb[p * 3];
+    }
+    // Measured: 0 levels from stb_image's decoding of the file, 1 from the encoded picture
+    // (quality 95, a smooth ramp); 2 allows for another IDCT without hiding a wrong picture.
+    int sw = 0, sh = 0;
+    const std::vector<uint8_t> stb = decode_stb(file, &sw, &sh);
+    ASSERT_EQ(stb.size(), rgb.size());
+    EXPECT_LE(worst_difference(rgb.data(), stb.data(), rgb.size()), 2);
+    EXPECT_LE(worst_difference(red.data(), grey.data(), grey.size()), 2);
 }
 
 // F6 (docs/fuzzing.md): 408 fuzzed bytes on which stb_image's Huffman table builder read past
