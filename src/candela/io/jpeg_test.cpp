@@ -314,6 +314,71 @@ TEST(Jpeg, OneComponentGreyFileDecodesToEqualRgb) {
     EXPECT_LE(worst_difference(red.data(), grey.data(), grey.size()), 2);
 }
 
+// A smooth CMYK picture (the bytes as an Adobe file stores them: 255 − ink), K well away
+// from 255 everywhere so that dropping K, or reading the bytes as ink, changes every channel.
+std::vector<uint8_t> cmyk_picture(int w, int h) {
+    std::vector<uint8_t> px(size_t(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            uint8_t* p = &px[(size_t(y) * w + x) * 4];
+            p[0] = uint8_t(30 + 5 * x);
+            p[1] = uint8_t(200 - 4 * y);
+            p[2] = uint8_t(120 + 2 * x + 2 * y);
+            p[3] = uint8_t(80 + 3 * x + 2 * y);
+        }
+    return px;
+}
+
+// libjpeg writes CMYK as 4 components with Adobe transform 0 and YCCK (CMY turned into YCbCr,
+// Cb and Cr at half resolution, K as is) with transform 2; Candela asks libjpeg for CMYK from
+// both and makes R = C·K / 255 (G from M, B from Y). Tolerances, measured at quality 95 / 100:
+//   against the rule applied to the encoded picture: CMYK 1 / 0 levels, YCCK 4 / 2 (the YCC
+//   round trip and the subsampled chroma); allowed 2 and 6;
+//   against stb_image's decoding of the same file (its CMYK and YCCK paths, the rule Candela
+//   keeps): CMYK 0 / 0, YCCK 2 / 2 (another YCC conversion and chroma upsampling); allowed 1
+//   and 3. stb's rounding of C·K / 255 and Candela's are both exact, so CMYK agrees exactly.
+// The wrong rules are far outside these: reading the bytes as ink, (255 − C)(255 − K) / 255,
+// is 189 levels or more off somewhere; dropping K (R = C) 137 or more; taking M for R, or
+// never converting, fails the comparisons too (and decode_jpeg's 3-byte pixel size).
+TEST(Jpeg, AdobeCmykAndYcckBecomeRgbByTheInvertedRule) {
+    const int w = 32, h = 24;
+    const std::vector<uint8_t> cmyk = cmyk_picture(w, h);
+    for (const J_COLOR_SPACE space : {JCS_CMYK, JCS_YCCK})
+        for (const int q : {95, 100}) {
+            const char* name = space == JCS_CMYK ? "cmyk.jpg" : "ycck.jpg";
+            SCOPED_TRACE(std::string(name) + " quality " + std::to_string(q));
+            const std::vector<unsigned char> file =
+                libjpeg_encode({cmyk.data(), w, h, 4, JCS_CMYK, space, q, nullptr});
+            ASSERT_FALSE(file.empty());
+            const Header hd = read_header(file);
+            ASSERT_EQ(hd.components, 4) << name;
+            ASSERT_EQ(hd.space, space) << name;
+            ASSERT_TRUE(hd.adobe) << name;
+            ASSERT_EQ(hd.adobe_transform, space == JCS_CMYK ? 0 : 2) << name;
+            int dw = 0, dh = 0;
+            const std::vector<uint8_t> rgb = decode_jpeg(file.data(), file.size(), name, &dw, &dh);
+            ASSERT_EQ(dw, w);
+            ASSERT_EQ(dh, h);
+            ASSERT_EQ(rgb.size(), size_t(w) * h * 3);
+            std::vector<uint8_t> want(rgb.size()), as_ink(rgb.size()), no_k(rgb.size());
+            for (size_t p = 0; p < size_t(w) * h; ++p)
+                for (int c = 0; c < 3; ++c) {
+                    const unsigned v = cmyk[p * 4 + c], k = cmyk[p * 4 + 3];
+                    want[p * 3 + c] = uint8_t((v * k + 127) / 255);
+                    as_ink[p * 3 + c] = uint8_t(((255 - v) * (255 - k) + 127) / 255);
+                    no_k[p * 3 + c] = uint8_t(v);
+                }
+            int sw = 0, sh = 0;
+            const std::vector<uint8_t> stb = decode_stb(file, &sw, &sh);
+            ASSERT_EQ(stb.size(), rgb.size());
+            const size_t n = rgb.size();
+            EXPECT_LE(worst_difference(rgb.data(), want.data(), n), space == JCS_CMYK ? 2 : 6);
+            EXPECT_LE(worst_difference(rgb.data(), stb.data(), n), space == JCS_CMYK ? 1 : 3);
+            EXPECT_GT(worst_difference(rgb.data(), as_ink.data(), n), 100);
+            EXPECT_GT(worst_difference(rgb.data(), no_k.data(), n), 100);
+        }
+}
+
 // F6 (docs/fuzzing.md): 408 fuzzed bytes on which stb_image's Huffman table builder read past
 // stbi_uc[257] (UBSan, stbi__build_huffman). libjpeg-turbo refuses it with an Error.
 TEST(Jpeg, FuzzedHuffmanTableRegression) {
