@@ -273,6 +273,17 @@ int worst_difference(const uint8_t* a, const uint8_t* b, size_t n) {
     return worst;
 }
 
+// The number of scans in a file: its SOS markers (0xFF 0xDA; entropy-coded data stuffs every
+// 0xFF it holds as 0xFF 0x00, so the pair occurs only as a marker), and the offset just past
+// the n-th (1-based) scan's header.
+int count_scans(const std::vector<unsigned char>& b, int nth, size_t* past_nth_header) {
+    int n = 0;
+    for (size_t i = 0; i + 3 < b.size(); ++i)
+        if (b[i] == 0xFF && b[i + 1] == 0xDA && ++n == nth && past_nth_header)
+            *past_nth_header = i + 2 + (size_t(b[i + 2]) << 8 | b[i + 3]);
+    return n;
+}
+
 std::vector<uint8_t> decode_stb(const std::vector<unsigned char>& file, int* w, int* h) {
     int n = 0;
     unsigned char* p = stbi_load_from_memory(file.data(), int(file.size()), w, h, &n, 3);
@@ -377,6 +388,99 @@ TEST(Jpeg, AdobeCmykAndYcckBecomeRgbByTheInvertedRule) {
             EXPECT_GT(worst_difference(rgb.data(), as_ink.data(), n), 100);
             EXPECT_GT(worst_difference(rgb.data(), no_k.data(), n), 100);
         }
+}
+
+// A valid progressive script for one grey component with exactly `scans` scans, 64 to 704:
+// the DC coefficient and each of the 63 AC coefficients (a band of its own) is sent in p
+// passes of successive approximation, the first with Al = p − 1 and each later one refining
+// by a bit (Ah = Al + 1) down to Al = 0, so that every coefficient ends complete. libjpeg's
+// encoder allows Al up to 10 for 8-bit data (jcmaster.c, MAX_AH_AL), so p ≤ 11; the first
+// scan is DC's, which every AC scan must follow.
+std::vector<jpeg_scan_info> grey_script(int scans) {
+    std::vector<jpeg_scan_info> script;
+    int passes[64];
+    for (int g = 0; g < 64; ++g) passes[g] = scans / 64 + (g < scans % 64 ? 1 : 0);
+    for (int round = 0; round < 11; ++round)
+        for (int g = 0; g < 64; ++g) {
+            const int p = passes[g];
+            if (p <= round) continue;
+            jpeg_scan_info s{};
+            s.comps_in_scan = 1;
+            s.component_index[0] = 0;
+            s.Ss = g;
+            s.Se = g;
+            s.Ah = round == 0 ? 0 : p - round;
+            s.Al = p - round - 1;
+            script.push_back(s);
+        }
+    return script;
+}
+
+std::vector<uint8_t> grey_detail(int w, int h) {
+    std::vector<uint8_t> px(size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            px[size_t(y) * w + x] = uint8_t(60 + 6 * x + 3 * y + ((x * 7 + y * 13) % 11) * 9);
+    return px;
+}
+
+// kMaxJpegScans (500) scans of a legitimate progressive file: decoded, without a warning.
+TEST(Jpeg, ProgressiveFileAtTheScanCapDecodesAsItsBaseline) {
+    const int w = 16, h = 16;
+    const std::vector<uint8_t> grey = grey_detail(w, h);
+    const std::vector<jpeg_scan_info> script = grey_script(kMaxJpegScans);
+    ASSERT_EQ(int(script.size()), kMaxJpegScans);
+    const std::vector<unsigned char> baseline =
+        libjpeg_encode({grey.data(), w, h, 1, JCS_GRAYSCALE, JCS_GRAYSCALE, 95, nullptr});
+    const std::vector<unsigned char> progressive =
+        libjpeg_encode({grey.data(), w, h, 1, JCS_GRAYSCALE, JCS_GRAYSCALE, 95, &script});
+    ASSERT_FALSE(progressive.empty());
+    ASSERT_TRUE(read_header(progressive).progressive);
+    ASSERT_EQ(count_scans(progressive, 0, nullptr), kMaxJpegScans);
+    g_warnings.clear();
+    set_warning_sink([](const std::string& m) { g_warnings.push_back(m); });
+    int bw = 0, bh = 0, pw = 0, ph = 0;
+    const std::vector<uint8_t> b = decode_jpeg(baseline.data(), baseline.size(), "b.jpg", &bw, &bh);
+    std::vector<uint8_t> p;
+    EXPECT_NO_THROW(p = decode_jpeg(progressive.data(), progressive.size(), "p.jpg", &pw, &ph));
+    set_warning_sink(nullptr);
+    EXPECT_TRUE(g_warnings.empty()) << g_warnings[0];
+    ASSERT_EQ(pw, w);
+    ASSERT_EQ(ph, h);
+    ASSERT_EQ(p.size(), size_t(w) * h * 3);
+    ASSERT_EQ(p.size(), b.size());
+    // Progressive coding is lossless over the quantized DCT coefficients: with every one refined
+    // to Al = 0 the decoder holds the baseline file's coefficients, and libjpeg's block
+    // smoothing acts only on incomplete ones, so the pixels are the baseline's exactly
+    // (measured: equal; both 5 levels from the encoded picture, which has fine detail).
+    EXPECT_EQ(p, b);
+    std::vector<uint8_t> red(grey.size());
+    for (size_t i = 0; i < grey.size(); ++i) red[i] = p[i * 3];
+    EXPECT_LE(worst_difference(red.data(), grey.data(), grey.size()), 8);
+}
+
+// 501 scans, one over the cap, and 704, the most grey_script makes. With the test above this
+// pins the cap at exactly 500: a lower one refuses that file, a higher one (or none) decodes
+// these, and counting with ≥ refuses the 500.
+TEST(Jpeg, ProgressiveFileOverTheScanCapIsRefused) {
+    static_assert(kMaxJpegScans == 500, "the message below says 500");
+    const int w = 16, h = 16;
+    const std::vector<uint8_t> grey = grey_detail(w, h);
+    for (const int scans : {kMaxJpegScans + 1, 704}) {
+        const std::vector<jpeg_scan_info> script = grey_script(scans);
+        ASSERT_EQ(int(script.size()), scans);
+        const std::vector<unsigned char> file =
+            libjpeg_encode({grey.data(), w, h, 1, JCS_GRAYSCALE, JCS_GRAYSCALE, 95, &script});
+        ASSERT_FALSE(file.empty());
+        size_t past = 0;
+        ASSERT_EQ(count_scans(file, kMaxJpegScans + 1, &past), scans);
+        const std::string e = error_of(file, "many.jpg");
+        EXPECT_NE(e.find("many.jpg: cannot read JPEG"), std::string::npos) << e;
+        EXPECT_NE(e.find("more than 500 progressive scans"), std::string::npos) << e;
+        // Refused as soon as the 501st scan's header is read, before its data (measured:
+        // 0.13 ms for either file).
+        EXPECT_NE(e.find("(at byte " + std::to_string(past) + ")"), std::string::npos) << e;
+    }
 }
 
 // F6 (docs/fuzzing.md): 408 fuzzed bytes on which stb_image's Huffman table builder read past
