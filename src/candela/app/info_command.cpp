@@ -7,15 +7,6 @@
 namespace candela::app {
 
 namespace {
-const char* light_type_name(scene::LightType t) {
-    switch (t) {
-        case scene::LightType::kPoint: return "point";
-        case scene::LightType::kDirectional: return "directional";
-        case scene::LightType::kSpot: return "spot";
-        case scene::LightType::kArea: return "area";
-    }
-    return "?";
-}
 const char* shape_type_name(scene::ShapeType t) {
     switch (t) {
         case scene::ShapeType::kMesh: return "mesh";
@@ -66,8 +57,8 @@ int info_command(const std::string& path) {
     std::printf("\nlights      %zu\n", s.lights.size());
     for (size_t i = 0; i < s.lights.size(); ++i) {
         const scene::Light& l = s.lights[i];
-        std::printf("  [%zu] %-11s diffuse (%g, %g, %g)", i, light_type_name(l.type), l.diffuse.x,
-                    l.diffuse.y, l.diffuse.z);
+        std::printf("  [%zu] %-11s diffuse (%g, %g, %g)", i, scene::light_type_name(l.type),
+                    l.diffuse.x, l.diffuse.y, l.diffuse.z);
         if (l.type == scene::LightType::kDirectional)
             std::printf(" direction (%g, %g, %g)", l.direction.x, l.direction.y, l.direction.z);
         else

@@ -14,16 +14,6 @@ const char* const kToneMapNames[4] = {"clamp", "reinhard", "aces", "filmic"};
 
 namespace {
 
-const char* light_type_name(scene::LightType t) {
-    switch (t) {
-    case scene::LightType::kPoint: return "point";
-    case scene::LightType::kDirectional: return "directional";
-    case scene::LightType::kSpot: return "spot";
-    case scene::LightType::kArea: return "area";
-    }
-    return "?";
-}
-
 float max3(Vec3f v) { return std::max({v.x, v.y, v.z}); }
 
 // The light's colour and intensity: an area light's emission, the others' diffuse term (the I
@@ -107,10 +97,12 @@ PanelResult draw_panel(ViewScene& view, ViewControls& c, const ViewFigures& f) {
     if (!s.lights.empty() && ImGui::CollapsingHeader("light", ImGuiTreeNodeFlags_DefaultOpen)) {
         c.light = std::clamp(c.light, 0, static_cast<int>(s.lights.size()) - 1);
         char label[64];
-        std::snprintf(label, sizeof label, "%d: %s", c.light, light_type_name(s.lights[c.light].type));
+        std::snprintf(label, sizeof label, "%d: %s", c.light,
+                      scene::light_type_name(s.lights[c.light].type));
         if (ImGui::BeginCombo("which", label)) {
             for (int i = 0; i < static_cast<int>(s.lights.size()); ++i) {
-                std::snprintf(label, sizeof label, "%d: %s", i, light_type_name(s.lights[i].type));
+                std::snprintf(label, sizeof label, "%d: %s", i,
+                              scene::light_type_name(s.lights[i].type));
                 if (ImGui::Selectable(label, i == c.light)) c.light = i;
             }
             ImGui::EndCombo();

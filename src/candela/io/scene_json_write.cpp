@@ -402,8 +402,7 @@ private:
 
     ojson light(const scene::Light& l) const {
         ojson j;
-        static const char* kTypes[] = {"point", "directional", "spot", "area"};
-        j["type"] = kTypes[int(l.type)];
+        j["type"] = scene::light_type_name(l.type);
         j["ambient"] = vec(l.ambient);
         j["diffuse"] = vec(l.diffuse);
         j["specular"] = vec(l.specular);

@@ -13,6 +13,20 @@ Mat4 Camera::clip_from_eye(float image_aspect) const {
     return perspective(radians(fov_y_deg), a, z_near, z_far);
 }
 
+const char* light_type_name(LightType type) {
+    switch (type) {
+        case LightType::kPoint:
+            return "point";
+        case LightType::kDirectional:
+            return "directional";
+        case LightType::kSpot:
+            return "spot";
+        case LightType::kArea:
+            return "area";
+    }
+    return "?";
+}
+
 Mat4 quadric_frame(const Shape& shape) {
     Mat4 r = rotate(radians(-90.0f), {1, 0, 0});  // +z → +y, +y → −z
     if (shape.quadric == QuadricType::kHyperboloid) return translate({0, shape.height * 0.5f, 0}) * r;

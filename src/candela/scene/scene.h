@@ -30,6 +30,9 @@ struct Camera {
 };
 
 enum class LightType { kPoint, kDirectional, kSpot, kArea };
+// "point", "directional", "spot", "area": the word the scene format uses for each
+// (docs/scene-format.md), which `candela info`, the viewer's panel and the JSON writer show.
+const char* light_type_name(LightType type);
 
 // OpenGL light semantics (GL 2.1 §2.14.1). `diffuse` is the I of DESIGN.md's light units: a white
 // Lambertian surface facing the light gets diffuse·cosθ·attenuation.

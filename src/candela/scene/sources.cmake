@@ -4,6 +4,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/mesh_ops.cpp
   ${CMAKE_CURRENT_LIST_DIR}/loop_subdiv.cpp)
 list(APPEND CANDELA_TEST_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/scene_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tessellate_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mesh_ops_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/loop_subdiv_test.cpp
