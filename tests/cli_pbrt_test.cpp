@@ -1,32 +1,16 @@
 // `candela` on pbrt-v4 scenes and PLY meshes: bad input exits 2 with file:line:col (byte offset
 // in binary PLY data), and `candela info` lists what the loader mapped approximately.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <string>
 
 #include "support/file_fixture.h"
+#include "support/run_cli.h"
 
 namespace {
 
-struct CliResult {
-    int status = -1;
-    std::string output;  // stdout and stderr together
-};
-
-CliResult run_cli(const std::string& args) {
-    const std::string cmd = std::string(CANDELA_CLI_PATH) + " " + args + " 2>&1";
-    CliResult r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using candela::testing::CommandResult;
+using candela::testing::run_cli;
 
 using CliPbrt = candela::testing::FileFixture;
 
@@ -63,7 +47,7 @@ TEST_F(CliPbrt, BadInputExitsTwoWithItsPosition) {
     };
     for (const Case& c : cases) {
         const std::string scene = write(c.file, c.text);
-        const CliResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());
+        const CommandResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());
         EXPECT_EQ(r.status, 2) << c.file << ": " << r.output;
         EXPECT_NE(r.output.find("candela: error: "), std::string::npos) << r.output;
         EXPECT_NE(r.output.find(c.where), std::string::npos) << c.where << " in " << r.output;
@@ -72,7 +56,7 @@ TEST_F(CliPbrt, BadInputExitsTwoWithItsPosition) {
     }
     // The PLY files on their own, too.
     for (const char* ply : {"bad.ply", "cut.ply"}) {
-        const CliResult r = run_cli("info " + (dir_ / ply).string());
+        const CommandResult r = run_cli("info " + (dir_ / ply).string());
         EXPECT_EQ(r.status, 2) << r.output;
         EXPECT_NE(r.output.find(ply), std::string::npos) << r.output;
     }
@@ -82,7 +66,7 @@ TEST_F(CliPbrt, InfoListsTheApproximations) {
     const std::string scene = write(
         "approx.pbrt", "WorldBegin\nMaterial \"coateddiffuse\"\n" + std::string(kTriangle) +
                            "LightSource \"point\" \"blackbody I\" 4000\n");
-    CliResult r = run_cli("info " + scene);
+    CommandResult r = run_cli("info " + scene);
     ASSERT_EQ(r.status, 0) << r.output;
     const size_t at = r.output.find("approximations:\n");
     ASSERT_NE(at, std::string::npos) << r.output;

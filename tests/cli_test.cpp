@@ -18,28 +18,14 @@
 #include "candela/io/load.h"
 #include "candela/radiosity/lightmap.h"
 #include "support/file_fixture.h"
+#include "support/run_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-    int status = -1;
-    std::string output;  // stdout and stderr together
-};
-
-CliResult run_cli(const std::string& args) {
-    std::string cmd = std::string(CANDELA_CLI_PATH) + " " + args + " 2>&1";
-    CliResult r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using candela::testing::CommandResult;
+using candela::testing::run_cli;
 
 using Cli = candela::testing::FileFixture;
 
@@ -56,7 +42,7 @@ const char* kTinyScene = R"({
 TEST_F(Cli, RendersAPngAndPrintsItsPath) {
     std::string scene = write("tiny.json", kTinyScene);
     std::string out = (dir_ / "tiny.png").string();
-    CliResult r = run_cli("render " + scene + " -m gouraud -o " + out);
+    CommandResult r = run_cli("render " + scene + " -m gouraud -o " + out);
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find(out), std::string::npos);
     int w = 0, h = 0;
@@ -95,7 +81,8 @@ TEST_F(Cli, ExrOutputIsLinear) {
 TEST_F(Cli, PathSamplerTimeLimitAndAovs) {
     std::string scene = write("tiny.json", kTinyScene);
     std::string out = (dir_ / "p.exr").string();
-    CliResult r = run_cli("render " + scene + " -m path --spp 4 --sampler independent -o " + out);
+    CommandResult r =
+        run_cli("render " + scene + " -m path --spp 4 --sampler independent -o " + out);
     ASSERT_EQ(r.status, 0) << r.output;
     auto ch = candela::io::read_exr_channels(out);
     for (const char* name : {"R", "G", "B", "Z", "albedo.R", "N.X", "spp"})
@@ -160,7 +147,7 @@ TEST_F(Cli, OptionsAMethodCannotHonourAreErrors) {
         {"-m path --solution nothing.rad", "--solution: only the radiosity method"},
     };
     for (const auto& [args, message] : cases) {
-        CliResult r = run_cli("render " + scene + " " + args + " -o " + out);
+        CommandResult r = run_cli("render " + scene + " " + args + " -o " + out);
         EXPECT_EQ(r.status, 2) << args << ": " << r.output;
         EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
     }
@@ -173,7 +160,7 @@ TEST_F(Cli, SeedSelectsTheRandomSequence) {
     std::string scene = write("tiny.json", kTinyScene);
     auto render = [&](const std::string& flags, const std::string& name) {
         const std::string out = (dir_ / name).string();
-        CliResult r = run_cli("render " + scene + " -m path --spp 2 " + flags + " -o " + out);
+        CommandResult r = run_cli("render " + scene + " -m path --spp 2 " + flags + " -o " + out);
         EXPECT_EQ(r.status, 0) << r.output;
         return candela::io::read_exr_channels(out).at("R");
     };
@@ -187,7 +174,7 @@ TEST_F(Cli, SeedSelectsTheRandomSequence) {
 
 TEST_F(Cli, SceneErrorNamesFileLineAndColumnAndExitsTwo) {
     std::string scene = write("bad.json", "{\n  \"version\": 1,\n  \"camera\": {\"fov\": 200}\n}\n");
-    CliResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());
+    CommandResult r = run_cli("render " + scene + " -o " + (dir_ / "x.png").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("candela: error: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("bad.json:3:"), std::string::npos) << r.output;
@@ -199,7 +186,7 @@ TEST_F(Cli, SceneErrorNamesFileLineAndColumnAndExitsTwo) {
 // unknown plugin renders with --lenient (one warning) and is an error without it.
 TEST_F(Cli, MitsubaErrorsExitTwo) {
     std::string bad = write("bad.xml", "<scene version=\"3.0.0\">\n  <shape type=\"sphere\" x=>\n");
-    CliResult r = run_cli("render " + bad + " -o " + (dir_ / "x.png").string());
+    CommandResult r = run_cli("render " + bad + " -o " + (dir_ / "x.png").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("bad.xml:2:26: malformed XML"), std::string::npos) << r.output;
     std::string ref = write("ref.xml", "<scene version=\"3.0.0\">\n<shape type=\"sphere\">"
@@ -222,14 +209,14 @@ TEST_F(Cli, MitsubaErrorsExitTwo) {
 
 TEST_F(Cli, UnknownMethodListsTheKnownOnes) {
     std::string scene = write("tiny.json", kTinyScene);
-    CliResult r = run_cli("render " + scene + " -m raytrace -o " + (dir_ / "x.png").string());
+    CommandResult r = run_cli("render " + scene + " -m raytrace -o " + (dir_ / "x.png").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("unknown method \"raytrace\""), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("gouraud"), std::string::npos) << r.output;
 }
 
 TEST_F(Cli, MissingSceneFileIsAnError) {
-    CliResult r = run_cli("render " + (dir_ / "nope.json").string());
+    CommandResult r = run_cli("render " + (dir_ / "nope.json").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("nope.json"), std::string::npos) << r.output;
 }
@@ -237,7 +224,8 @@ TEST_F(Cli, MissingSceneFileIsAnError) {
 TEST_F(Cli, BadResolutionIsAnError) {
     std::string scene = write("tiny.json", kTinyScene);
     for (const char* res : {"0x10", "10x", "40000x10", "axb"}) {
-        CliResult r = run_cli("render " + scene + " --res " + res + " -o " + (dir_ / "x.png").string());
+        CommandResult r =
+            run_cli("render " + scene + " --res " + res + " -o " + (dir_ / "x.png").string());
         EXPECT_EQ(r.status, 2) << res;
         EXPECT_NE(r.output.find("--res"), std::string::npos) << r.output;
     }
@@ -246,7 +234,7 @@ TEST_F(Cli, BadResolutionIsAnError) {
 TEST_F(Cli, RefusesToOverwriteTheSceneOrWriteAnUnknownFormat) {
     std::string scene = write("tiny.json", kTinyScene);
     std::string before = kTinyScene;
-    CliResult r = run_cli("render " + scene + " -o " + (dir_ / "tiny.txt").string());
+    CommandResult r = run_cli("render " + scene + " -o " + (dir_ / "tiny.txt").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("unknown image format"), std::string::npos) << r.output;
     // A scene file named like an image is not overwritten by its own render.
@@ -260,7 +248,7 @@ TEST_F(Cli, RefusesToOverwriteTheSceneOrWriteAnUnknownFormat) {
 
 TEST_F(Cli, InfoDescribesTheScene) {
     std::string scene = write("tiny.json", kTinyScene);
-    CliResult r = run_cli("info " + scene);
+    CommandResult r = run_cli("info " + scene);
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("1 sphere"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("directional"), std::string::npos) << r.output;
@@ -280,8 +268,9 @@ TEST_F(Cli, BakeLightmapWritesTheFourFiles) {
     const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
     const fs::path lm = dir_ / "lm";
     fs::create_directories(lm);
-    CliResult r = run_cli("bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 --lightmap " +
-                          lm.string() + " --lightmap-size 128");
+    CommandResult r = run_cli("bake " + scene +
+                              " --element-size 0.25 --hemicube 32 --threshold 0.01 --lightmap " +
+                              lm.string() + " --lightmap-size 128");
     ASSERT_EQ(r.status, 0) << r.output;
     for (const char* f : {"lightmap.exr", "lightmap.png", "scene.gltf", "scene.bin"})
         EXPECT_TRUE(fs::exists(lm / f)) << f;
@@ -322,7 +311,7 @@ TEST_F(Cli, BakeLightmapRefusesReadOnlyFilesUnlessForced) {
     const std::string base = "bake " + scene +
                              " --element-size 0.5 --hemicube 16 --threshold 0.05 --lightmap " +
                              lm.string() + " --lightmap-size 32";
-    CliResult r = run_cli(base);
+    CommandResult r = run_cli(base);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("scene.gltf: the file is read-only"), std::string::npos) << r.output;
     EXPECT_EQ(file_text(gltf), "old");
@@ -348,9 +337,9 @@ TEST_F(Cli, BakeAdaptiveAddsElements) {
             std::sscanf(out.c_str() + at, "candela: %d patches, %d elements", &patches, &elements);
         return elements;
     };
-    CliResult plain = run_cli(base);
+    CommandResult plain = run_cli(base);
     ASSERT_EQ(plain.status, 0) << plain.output;
-    CliResult adaptive = run_cli(base + " --adaptive 1 --adaptive-threshold 0.1");
+    CommandResult adaptive = run_cli(base + " --adaptive 1 --adaptive-threshold 0.1");
     ASSERT_EQ(adaptive.status, 0) << adaptive.output;
     EXPECT_NE(adaptive.output.find("adaptive subdivision split"), std::string::npos) << adaptive.output;
     EXPECT_GT(elements(plain.output), 0) << plain.output;
@@ -365,8 +354,8 @@ TEST_F(Cli, RadiosityWireframeIsTwiceAsWide) {
     const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
     const std::string rad = (dir_ / "c.rad").string(), png = (dir_ / "w.png").string();
     ASSERT_EQ(run_cli("bake " + scene + " --element-size 0.25 --hemicube 32 --threshold 0.01 -o " + rad).status, 0);
-    CliResult r = run_cli("render " + scene + " -m radiosity --solution " + rad +
-                          " --aov wireframe --res 64x48 -o " + png);
+    CommandResult r = run_cli("render " + scene + " -m radiosity --solution " + rad +
+                              " --aov wireframe --res 64x48 -o " + png);
     ASSERT_EQ(r.status, 0) << r.output;
     int w = 0, h = 0;
     std::vector<uint8_t> px = candela::io::read_png8(png, &w, &h);
@@ -394,8 +383,8 @@ TEST_F(Cli, BakeLightmapFromThePathTracer) {
     const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
     const fs::path lm = dir_ / "lm";
     fs::create_directories(lm);
-    CliResult r = run_cli("bake " + scene + " --lightmap " + lm.string() +
-                          " --lightmap-source path --lightmap-spp 8 --lightmap-size 64");
+    CommandResult r = run_cli("bake " + scene + " --lightmap " + lm.string() +
+                              " --lightmap-source path --lightmap-spp 8 --lightmap-size 64");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(r.output.find(".rad"), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("patches"), std::string::npos) << "no radiosity solve: " << r.output;
@@ -490,7 +479,7 @@ TEST_F(Cli, SigtermAndSigintWriteTheFinishedPassesAndACheckpoint) {
         const auto channels = candela::io::read_exr_channels(out.string());  // kept alive
         for (float v : channels.at("spp")) ASSERT_EQ(v, float(n));
         const fs::path ref = dir_ / "ref.exr";
-        CliResult r = run_cli(base + "--spp " + std::to_string(n) + " -o " + ref.string());
+        CommandResult r = run_cli(base + "--spp " + std::to_string(n) + " -o " + ref.string());
         ASSERT_EQ(r.status, 0) << r.output;
         EXPECT_EQ(read_text(out), read_text(ref))
             << "the stopped image is not the " << n << "-spp render";
@@ -520,7 +509,7 @@ TEST_F(Cli, ARenderResumedAfterEveryPassIsTheUninterruptedOne) {
         const std::string base = "render " + scene + " -m path --spp 16 ";
         const fs::path whole = dir_ / "whole.png", part = dir_ / "part.png", ck = dir_ / "ck";
         fs::remove(ck);
-        CliResult r = run_cli(base + "--threads 2 -o " + whole.string());
+        CommandResult r = run_cli(base + "--threads 2 -o " + whole.string());
         ASSERT_EQ(r.status, 0) << r.output;
         // Passes of 1, 1, 2, 4, 8 samples: five runs.
         for (int run = 0; run < 5; ++run) {
@@ -561,7 +550,7 @@ TEST_F(Cli, ACheckpointOfAnotherRenderOrABadFileIsRefused) {
          "--checkpoint: only the progressive"},
     };
     for (const auto& [args, message] : cases) {
-        CliResult r = run_cli(base + args);
+        CommandResult r = run_cli(base + args);
         EXPECT_EQ(r.status, 2) << args << ": " << r.output;
         EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
     }
@@ -569,7 +558,7 @@ TEST_F(Cli, ACheckpointOfAnotherRenderOrABadFileIsRefused) {
     std::string text = kTinyScene;
     text.replace(text.find("[1, 0, 0]"), 9, "[0, 1, 0]");
     std::ofstream(scene) << text;
-    CliResult r = run_cli(base + "-m path --spp 4 --resume " + ck);
+    CommandResult r = run_cli(base + "-m path --spp 4 --resume " + ck);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("a scene whose data differ"), std::string::npos) << r.output;
 }
@@ -580,7 +569,7 @@ TEST_F(Cli, OutputErrorsNameTheirCause) {
     const std::string scene = write("tiny.json", kTinyScene);
     const std::string base = "render " + scene + " -m flat -o ";
     fs::create_directories(dir_ / "folder.png");
-    CliResult r = run_cli(base + (dir_ / "folder.png").string());
+    CommandResult r = run_cli(base + (dir_ / "folder.png").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("folder.png: is a folder"), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("Success"), std::string::npos) << r.output;
@@ -617,8 +606,8 @@ TEST_F(Cli, OutputErrorsNameTheirCause) {
 TEST_F(Cli, RadiosityOverTheMemoryBudgetFailsAtOnce) {
     const std::string scene = std::string(CANDELA_SOURCE_DIR) + "/scenes/cornell-box.json";
     const auto start = std::chrono::steady_clock::now();
-    CliResult r = run_cli("render " + scene + " -m radiosity --res 16x12 --max-memory 64K -o " +
-                          (dir_ / "r.png").string());
+    CommandResult r = run_cli("render " + scene + " -m radiosity --res 16x12 --max-memory 64K -o " +
+                              (dir_ / "r.png").string());
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("the render needs about "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(" elements: form factors "), std::string::npos) << r.output;
@@ -647,7 +636,7 @@ TEST_F(Cli, ARenderOverTheMemoryBudgetFailsAtOnce) {
     const std::string scene = write("tiny.json", kTinyScene);
     const std::string out = (dir_ / "x.png").string();
     const auto start = std::chrono::steady_clock::now();
-    CliResult r =
+    CommandResult r =
         run_cli("render " + scene + " -m path --res 32768x32768 --max-memory 16G -o " + out);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("at 32768x32768, 1 spp: the render needs about "), std::string::npos)

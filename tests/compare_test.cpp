@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -16,29 +15,15 @@
 #include "candela/io/load.h"
 #include "candela/render/session.h"
 #include "support/file_fixture.h"
+#include "support/run_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using candela::film::Film;
 
-struct CliResult {
-    int status = -1;
-    std::string output;
-};
-
-CliResult run_cli(const std::string& args) {
-    const std::string cmd = std::string(CANDELA_CLI_PATH) + " " + args + " 2>&1";
-    CliResult r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using candela::testing::CommandResult;
+using candela::testing::run_cli;
 
 using Compare = candela::testing::FileFixture;
 
@@ -80,7 +65,7 @@ bool contains(const std::vector<uint8_t>& sheet, int sw, int sh, const std::vect
 
 TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     const fs::path sheet = dir_ / "sheet.png", report = dir_ / "report.json";
-    const CliResult r =
+    const CommandResult r =
         run_cli("compare " + kCornell +
                 " --methods flat,path --res 64x48 --spp 2 --reference-spp 8 --seed 3"
                 " -o " +
@@ -136,7 +121,7 @@ TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     // The same reference handed in as an EXR gives the same figures; its size is the comparison's.
     const fs::path exr = dir_ / "ref.exr", report2 = dir_ / "report2.json";
     candela::io::write_exr(exr.string(), ref);
-    const CliResult r2 =
+    const CommandResult r2 =
         run_cli("compare " + kCornell + " --methods flat,path --spp 2 --seed 3 --reference " +
                 exr.string() + " -o " + (dir_ / "sheet2.png").string() + " --report " +
                 report2.string() + " --images " + (dir_ / "images").string());
@@ -158,7 +143,7 @@ TEST_F(Compare, ReportMatchesTheTestsOwnRendersAndTheSheetShowsThem) {
     EXPECT_EQ(flat.at("G")[1000], flat_lib.rgb[1000].y);
 
     // A reference of another size than --res is an error.
-    const CliResult r3 =
+    const CommandResult r3 =
         run_cli("compare " + kCornell + " --methods flat --res 32x24 --reference " + exr.string() +
                 " -o " + (dir_ / "s3.png").string());
     EXPECT_EQ(r3.status, 2);
@@ -184,7 +169,7 @@ TEST_F(Compare, OutputsAreAtomicAndReadOnlyOnesNeedForce) {
     const std::string base = "compare " + kCornell +
                              " --methods flat --res 16x12 --reference-spp 1 --images " +
                              images.string() + " --report " + (dir_ / "r" / "report.json").string();
-    CliResult r = run_cli(base + " -o " + sheet);
+    CommandResult r = run_cli(base + " -o " + sheet);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("sheet.png: the file is read-only"), std::string::npos) << r.output;
     r = run_cli(base + " -o " + (dir_ / "other.png").string());
@@ -226,12 +211,12 @@ TEST_F(Compare, BadArgumentsExitWithStatus2AndSayWhy) {
          "/nonexistent/ref.exr: cannot read EXR"},
     };
     for (const Case& c : cases) {
-        const CliResult r = run_cli("compare " + kCornell + " " + c.args + out);
+        const CommandResult r = run_cli("compare " + kCornell + " " + c.args + out);
         EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
         EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
         EXPECT_FALSE(fs::exists(dir_ / "s.png")) << c.args;
     }
-    const CliResult jpg = run_cli("compare " + kCornell + " -o " + (dir_ / "s.jpg").string());
+    const CommandResult jpg = run_cli("compare " + kCornell + " -o " + (dir_ / "s.jpg").string());
     EXPECT_EQ(jpg.status, 2);
     EXPECT_NE(jpg.output.find("the sheet is a .png image"), std::string::npos) << jpg.output;
 }

@@ -2,37 +2,21 @@
 // original; output files are written atomically and a read-only one is kept unless --force.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "support/file_fixture.h"
+#include "support/run_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int status = -1;
-    std::string output;
-};
-
-CliRun cli(const std::string& args) {
-    const std::string cmd = std::string(CANDELA_CLI_PATH) + " " + args + " 2>&1";
-    CliRun r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using candela::testing::CommandResult;
+using candela::testing::run_cli;
 
 std::string bytes(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -46,12 +30,12 @@ protected:
     // Converts `scene`, renders both with `method` and expects the same PNG bytes.
     void expect_same_render(const std::string& scene, const std::string& method) {
         const fs::path out = dir_ / "converted" / "scene.json";
-        CliRun r = cli("convert " + scene + " -o " + out.string() + " --force");
+        CommandResult r = run_cli("convert " + scene + " -o " + out.string() + " --force");
         ASSERT_EQ(r.status, 0) << r.output;
         const std::string opts = " -m " + method + " --res 40x30 --spp 4 --seed 5 -o ";
-        r = cli("render " + scene + opts + (dir_ / "a.png").string());
+        r = run_cli("render " + scene + opts + (dir_ / "a.png").string());
         ASSERT_EQ(r.status, 0) << r.output;
-        r = cli("render " + out.string() + opts + (dir_ / "b.png").string());
+        r = run_cli("render " + out.string() + opts + (dir_ / "b.png").string());
         ASSERT_EQ(r.status, 0) << r.output;
         const std::string a = bytes(dir_ / "a.png"), b = bytes(dir_ / "b.png");
         EXPECT_GT(a.size(), 100u);
@@ -88,11 +72,11 @@ TEST_F(Convert, KeepsReadOnlyFilesUnlessForced) {
     const fs::path out = dir_ / "out.json";
     std::ofstream(out) << "old";
     fs::permissions(out, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
-    CliRun r = cli("convert " + scene + " -o " + out.string());
+    CommandResult r = run_cli("convert " + scene + " -o " + out.string());
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("read-only"), std::string::npos) << r.output;
     EXPECT_EQ(bytes(out), "old");
-    r = cli("convert " + scene + " -o " + out.string() + " --force");
+    r = run_cli("convert " + scene + " -o " + out.string() + " --force");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(bytes(out).find("\"version\": 1"), std::string::npos);
     // Atomic: no partial file is left beside it, and the mode is kept.
@@ -102,16 +86,17 @@ TEST_F(Convert, KeepsReadOnlyFilesUnlessForced) {
 }
 
 TEST_F(Convert, BadInputExitsTwo) {
-    CliRun r = cli("convert " + write("bad.xml", "<scene version=\"3.0.0\"><shape") + " -o " +
-                (dir_ / "o.json").string());
+    CommandResult r = run_cli("convert " + write("bad.xml", "<scene version=\"3.0.0\"><shape") +
+                              " -o " + (dir_ / "o.json").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("bad.xml:1:"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "o.json"));
-    r = cli("convert " + kSource + "/scenes/materials.json -o " + (dir_ / "o.png").string());
+    r = run_cli("convert " + kSource + "/scenes/materials.json -o " + (dir_ / "o.png").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find(".json"), std::string::npos) << r.output;
     // What the JSON format cannot hold is named, not dropped.
-    r = cli("convert " + kSource + "/scenes/gltf-waterbottle.json -o " + (dir_ / "w.json").string());
+    r = run_cli("convert " + kSource + "/scenes/gltf-waterbottle.json -o " +
+                (dir_ / "w.json").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "w.json"));

@@ -2,7 +2,6 @@
 // `xdotool`; skipped with a message when they are missing), its no-display error, its panel and
 // keys, and the turntable and camera path of `candela render --orbit / --camera-path`.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include "candela/io/load.h"
 #include "candela/io/scene_json.h"
 #include "candela/render/session.h"
+#include "support/run_cli.h"
 
 namespace fs = std::filesystem;
 
@@ -25,22 +25,8 @@ namespace {
 const std::string kCli = CANDELA_CLI_PATH;
 const std::string kScene = std::string(CANDELA_SOURCE_DIR) + "/tests/viewer/marked.json";
 
-struct Outcome {
-    int status = -1;
-    std::string output;
-};
-
-Outcome run(const std::string& cmd) {
-    Outcome r;
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+using candela::testing::CommandResult;
+using candela::testing::run_command;
 
 bool have(const std::string& tool) {
     return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
@@ -123,14 +109,14 @@ int background_moved(const std::vector<uint8_t>& a, const std::vector<uint8_t>& 
 
 // A session under xvfb-run, tried once more only when no window appeared (a loaded machine's
 // late X server, not the viewer wrong); any other failure fails at once.
-Outcome xvfb_script(const std::string& xvfb, const std::string& script, const std::string& scene,
-                    const fs::path& dir) {
+CommandResult xvfb_script(const std::string& xvfb, const std::string& script,
+                          const std::string& scene, const fs::path& dir) {
     const std::string session = xvfb + "bash " + CANDELA_SOURCE_DIR + "/tests/viewer/" + script +
                                 " " + kCli + " " + scene + " " + dir.string();
-    Outcome s = run(session);
+    CommandResult s = run_command(session);
     if (s.status != 0 && s.output.find("no viewer window") != std::string::npos) {
         std::printf("[ viewer ] no window on the first try; again:\n%s\n", s.output.c_str());
-        s = run(session);
+        s = run_command(session);
     }
     return s;
 }
@@ -139,7 +125,8 @@ Outcome xvfb_script(const std::string& xvfb, const std::string& script, const st
 
 TEST(Viewer, NoDisplayIsAClearErrorPointingToRender) {
     if (kCli.empty()) GTEST_SKIP() << "the CLI is not built";
-    const Outcome r = run("env -u DISPLAY -u WAYLAND_DISPLAY " + kCli + " view " + kScene);
+    const CommandResult r =
+        run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + kCli + " view " + kScene);
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("candela render"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(kHaveSdl ? "no display" : "without SDL2"), std::string::npos)
@@ -161,10 +148,12 @@ protected:
 
 TEST_F(ViewerXvfb, TheFirstFrameIsTheOneShotRender) {
     const fs::path dir = fresh_dir("viewer-shot");
-    const Outcome v = run(xvfb() + kCli + " view " + kScene + " -m phong --screenshot-after 3 " +
-                      (dir / "shot.png").string());
+    const CommandResult v =
+        run_command(xvfb() + kCli + " view " + kScene + " -m phong --screenshot-after 3 " +
+                    (dir / "shot.png").string());
     ASSERT_EQ(v.status, 0) << v.output;
-    const Outcome r = run(kCli + " render " + kScene + " -m phong -o " + (dir / "ref.png").string());
+    const CommandResult r =
+        run_command(kCli + " render " + kScene + " -m phong -o " + (dir / "ref.png").string());
     ASSERT_EQ(r.status, 0) << r.output;
     int w, h, w2, h2;
     const auto shot = png(dir / "shot.png", &w, &h), ref = png(dir / "ref.png", &w2, &h2);
@@ -176,17 +165,9 @@ TEST_F(ViewerXvfb, TheFirstFrameIsTheOneShotRender) {
 
 TEST_F(ViewerXvfb, ADragTurnsTheSceneAsTheTrackballPredictsAndAKeySwitchesTheMethod) {
     const fs::path dir = fresh_dir("viewer-drag");
-    const std::string session = xvfb() + "bash " + CANDELA_SOURCE_DIR +
-                                "/tests/viewer/xvfb_session.sh " + kCli + " " + kScene + " " +
-                                dir.string();
-    Outcome s = run(session);
     // Once, on a loaded machine, no window appeared within the script's 60 s (the X server or
-    // the window manager-less map was late, not the viewer wrong): the session is tried again
-    // then, and only then. Any other failure fails at once.
-    if (s.status != 0 && s.output.find("no viewer window") != std::string::npos) {
-        std::printf("[ viewer ] no window on the first try; again:\n%s\n", s.output.c_str());
-        s = run(session);
-    }
+    // the window manager-less map was late, not the viewer wrong): xvfb_script tries again then.
+    const CommandResult s = xvfb_script(xvfb(), "xvfb_session.sh", kScene, dir);
     ASSERT_EQ(s.status, 0) << s.output;
     int w, h;
     const auto before = png(dir / "marked-phong-0000.png", &w, &h);
@@ -215,7 +196,7 @@ TEST_F(ViewerXvfb, ADragTurnsTheSceneAsTheTrackballPredictsAndAKeySwitchesTheMet
 // The keys f (fog), l (drag the light) and s (PNG, and EXR for an HDR method).
 TEST_F(ViewerXvfb, FogLightDragAndSavingWithTheKeys) {
     const fs::path dir = fresh_dir("viewer-keys");
-    const Outcome s = xvfb_script(xvfb(), "xvfb_keys.sh", kScene, dir);
+    const CommandResult s = xvfb_script(xvfb(), "xvfb_keys.sh", kScene, dir);
     ASSERT_EQ(s.status, 0) << s.output;
     int w, h;
     const auto plain = png(dir / "marked-phong-0000.png", &w, &h);
@@ -254,12 +235,12 @@ TEST_F(ViewerXvfb, FogLightDragAndSavingWithTheKeys) {
 TEST_F(ViewerXvfb, ThePanelDrawsOverThePictureAndNowhereElse) {
     if (!kHaveImgui) GTEST_SKIP() << "candela was built without Dear ImGui (Debian libimgui-dev)";
     const fs::path dir = fresh_dir("viewer-panel");
-    const Outcome v = run(xvfb() + kCli + " view " + kScene +
-                          " -m phong --res 640x480 --panel --screenshot-after 3 " +
-                          (dir / "panel.png").string());
+    const CommandResult v = run_command(xvfb() + kCli + " view " + kScene +
+                                        " -m phong --res 640x480 --panel --screenshot-after 3 " +
+                                        (dir / "panel.png").string());
     ASSERT_EQ(v.status, 0) << v.output;
-    const Outcome r = run(kCli + " render " + kScene + " -m phong --res 640x480 -o " +
-                          (dir / "ref.png").string());
+    const CommandResult r = run_command(kCli + " render " + kScene + " -m phong --res 640x480 -o " +
+                                        (dir / "ref.png").string());
     ASSERT_EQ(r.status, 0) << r.output;
     int w, h;
     const auto shot = png(dir / "panel.png", &w, &h), ref = png(dir / "ref.png", &w, &h);
@@ -286,11 +267,12 @@ TEST_F(ViewerXvfb, TheGlFacadeTrackballExampleDrawsAndTurns) {
 #else
     const fs::path dir = fresh_dir("gl-trackball");
     const std::string exe = CANDELA_GL_TRACKBALL_PATH;
-    const Outcome a = run(xvfb() + exe + " --size 200x200 --frames 3 --screenshot " +
-                          (dir / "still.png").string());
+    const CommandResult a = run_command(xvfb() + exe + " --size 200x200 --frames 3 --screenshot " +
+                                        (dir / "still.png").string());
     ASSERT_EQ(a.status, 0) << a.output;
-    const Outcome b = run(xvfb() + exe + " --size 200x200 --frames 3 --turn 80 --screenshot " +
-                          (dir / "turned.png").string());
+    const CommandResult b =
+        run_command(xvfb() + exe + " --size 200x200 --frames 3 --turn 80 --screenshot " +
+                    (dir / "turned.png").string());
     ASSERT_EQ(b.status, 0) << b.output;
     int w, h;
     const auto still = png(dir / "still.png", &w, &h), turned = png(dir / "turned.png", &w, &h);
@@ -314,7 +296,8 @@ TEST_F(ViewerXvfb, TheGlFacadeTrackballExampleDrawsAndTurns) {
 }
 
 TEST_F(ViewerXvfb, AThousandFramesRunWithoutACrash) {
-    const Outcome v = run(xvfb() + kCli + " view " + kScene + " -m phong --res 64x48 --frames 1000");
+    const CommandResult v =
+        run_command(xvfb() + kCli + " view " + kScene + " -m phong --res 64x48 --frames 1000");
     ASSERT_EQ(v.status, 0) << v.output;
     EXPECT_NE(v.output.find("1000 frames"), std::string::npos) << v.output;
 }
@@ -326,9 +309,9 @@ TEST(Turntable, OrbitFramesEqualOneShotRendersOfTheSameCameras) {
     const fs::path dir = fresh_dir("orbit");
     const candela::scene::Scene scene = candela::io::load_scene(kScene);
     for (const std::string method : {"phong", "path"}) {
-        const Outcome r = run(kCli + " render " + kScene + " -m " + method +
-                          " --res 64x48 --spp 2 --threads 2 --orbit 3 -o " +
-                          (dir / (method + ".png")).string());
+        const CommandResult r = run_command(kCli + " render " + kScene + " -m " + method +
+                                            " --res 64x48 --spp 2 --threads 2 --orbit 3 -o " +
+                                            (dir / (method + ".png")).string());
         ASSERT_EQ(r.status, 0) << r.output;
         candela::render::Settings settings;
         settings.width = 64;
@@ -375,9 +358,10 @@ TEST(CameraPath, FramesEqualOneShotRendersOfTheSameCameras) {
     EXPECT_FLOAT_EQ(cameras[1].fov_y_deg, 50);
     EXPECT_FLOAT_EQ(cameras[2].fov_y_deg, scene.camera.fov_y_deg);
     for (const std::string method : {"phong", "path"}) {
-        const Outcome r = run(kCli + " render " + kScene + " -m " + method +
-                              " --res 64x48 --spp 2 --threads 2 --camera-path " + cams.string() +
-                              " -o " + (dir / (method + ".png")).string());
+        const CommandResult r =
+            run_command(kCli + " render " + kScene + " -m " + method +
+                        " --res 64x48 --spp 2 --threads 2 --camera-path " + cams.string() + " -o " +
+                        (dir / (method + ".png")).string());
         ASSERT_EQ(r.status, 0) << r.output;
         candela::render::Settings settings;
         settings.width = 64;
@@ -409,8 +393,8 @@ TEST(CameraPath, FramesEqualOneShotRendersOfTheSameCameras) {
         std::fputs("[{\"position\": [0, 0, 5]},\n {\"fov\": 500}]\n", f);
         std::fclose(f);
     }
-    const Outcome e = run(kCli + " render " + kScene + " --camera-path " + bad.string() + " -o " +
-                          (dir / "bad.png").string());
+    const CommandResult e = run_command(kCli + " render " + kScene + " --camera-path " +
+                                        bad.string() + " -o " + (dir / "bad.png").string());
     EXPECT_EQ(e.status, 2) << e.output;
     EXPECT_NE(e.output.find("bad.json:2:10: [1].fov must be a number in (0, 180)"),
               std::string::npos)

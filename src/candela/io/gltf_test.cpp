@@ -1,10 +1,8 @@
 #include "candela/io/gltf.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +19,7 @@
 #include "candela/raster/texture.h"
 #include "candela/scene/texture_filter.h"
 #include "support/file_fixture.h"
+#include "support/run_cli.h"
 
 namespace candela::io {
 namespace {
@@ -784,18 +783,7 @@ TEST_F(GltfTest, JsonSceneGltfShape) {
     EXPECT_THROW(read_scene_json(write("typo.json", typo.dump())), Error);
 }
 
-std::string run_cli(const std::string& args, int* status) {
-    std::string cmd = std::string(CANDELA_CLI_PATH) + " " + args + " 2>&1";
-    std::string out;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return out;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    int st = pclose(p);
-    *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return out;
-}
+using candela::testing::run_cli;
 
 // `candela info` and `candela render -m phong` on a .gltf: counts as loaded, and the box lit and
 // textured in the middle of the image (the default camera frames it) on the bare model's
@@ -803,15 +791,15 @@ std::string run_cli(const std::string& args, int* status) {
 TEST_F(GltfTest, CliInfoAndPhongRenderOfBoxTextured) {
     if (std::string(CANDELA_CLI_PATH).empty()) GTEST_SKIP() << "the CLI is not built";
     REQUIRE_MODEL(path, "BoxTextured/glTF/BoxTextured.gltf");
-    int status = -1;
-    std::string info = run_cli("info " + path, &status);
-    EXPECT_EQ(status, 0) << info;
-    EXPECT_NE(info.find("12 triangles, 24 vertices"), std::string::npos) << info;
-    EXPECT_NE(info.find("textures    1"), std::string::npos) << info;
+    const candela::testing::CommandResult info = run_cli("info " + path);
+    EXPECT_EQ(info.status, 0) << info.output;
+    EXPECT_NE(info.output.find("12 triangles, 24 vertices"), std::string::npos) << info.output;
+    EXPECT_NE(info.output.find("textures    1"), std::string::npos) << info.output;
 
     const std::string png = (dir_ / "box.png").string();
-    std::string out = run_cli("render " + path + " -m phong --res 64x48 -o " + png, &status);
-    ASSERT_EQ(status, 0) << out;
+    const candela::testing::CommandResult out =
+        run_cli("render " + path + " -m phong --res 64x48 -o " + png);
+    ASSERT_EQ(out.status, 0) << out.output;
     int w, h;
     std::vector<uint8_t> rgb = read_png8(png, &w, &h);
     ASSERT_EQ(w, 64);
@@ -1112,11 +1100,10 @@ TEST_F(GltfTest, SingleSidedBackFacesAreInvisibleInEveryMethod) {
         for (const char* method : {"phong", "raycast", "whitted", "path", "photon"}) {
             const std::string png =
                 (dir_ / (std::string(method) + (double_sided ? "1" : "0") + ".png")).string();
-            int status = -1;
-            std::string out = run_cli("render " + file + " -m " + method +
-                                          " --res 24x24 --spp 4 --photons 2000 -o " + png,
-                                      &status);
-            ASSERT_EQ(status, 0) << out;
+            const candela::testing::CommandResult out =
+                run_cli("render " + file + " -m " + method +
+                        " --res 24x24 --spp 4 --photons 2000 -o " + png);
+            ASSERT_EQ(out.status, 0) << out.output;
             int w, h;
             std::vector<uint8_t> rgb = read_png8(png, &w, &h);
             ASSERT_EQ(w * h, 24 * 24);
