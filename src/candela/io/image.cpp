@@ -28,6 +28,7 @@
 #include "candela/io/exr_header.h"
 #include "candela/io/files.h"
 #include "candela/io/jpeg.h"
+#include "candela/io/png_chunks.h"
 #include "candela/io/rgbe.h"
 
 namespace candela::io {
@@ -240,6 +241,7 @@ scene::Texture decode_image(const unsigned char* data, size_t size, const std::s
     if (size > size_t(std::numeric_limits<int>::max()))
         throw Error(label, 0, 0, "cannot read image: the file is larger than 2 GiB");
     const int n = int(size);
+    check_png_chunks(data, size, label);  // before stb_image allocates what a chunk claims (F10)
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(data, n, &w, &h, &comp))
         throw Error(label, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
@@ -302,7 +304,11 @@ std::vector<uint8_t> read_png8(const std::string& path, int* w, int* h) {
     if (is_rgbe(bytes.data(), bytes.size()) ||
         bytes.size() > size_t(std::numeric_limits<int>::max()))
         throw Error(path, 0, 0, "cannot read image: not an 8-bit image");
+    check_png_chunks(bytes.data(), bytes.size(), path);
     int n = 0;
+    if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), w, h, &n))
+        throw Error(path, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    check_image_size(path, *w, *h);
     unsigned char* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), w, h, &n, 3);
     if (!data) throw Error(path, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
     std::vector<uint8_t> out(data, data + size_t(*w) * *h * 3);

@@ -4,6 +4,7 @@ list(APPEND CANDELA_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/rgbe.cpp
   ${CMAKE_CURRENT_LIST_DIR}/jpeg.cpp
   ${CMAKE_CURRENT_LIST_DIR}/exr_header.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/png_chunks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obj.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt.cpp
@@ -37,4 +38,5 @@ list(APPEND CANDELA_TEST_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/image_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rgbe_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/jpeg_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/exr_header_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/exr_header_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/png_chunks_test.cpp)
