@@ -11,8 +11,8 @@
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 # Environment: FUZZ_TIMEOUT (s per input, 10), FUZZ_RSS_MB (2048), FUZZ_MAX_LEN (65536),
 # FUZZ_OUT (build-fuzz/fuzz-out: corpora, logs and crashing inputs), FUZZ_SEED (libFuzzer's
-# -seed, 1: the same mutations on every run, so that a CI run is a prefix of a longer one with
-# the same seed and a finding replays; another seed explores elsewhere).
+# -seed, 1; a fixed seed does not make two runs equal: libFuzzer weighs inputs by how long they
+# ran, so a loaded machine mutates differently. A finding replays from the input it prints).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}

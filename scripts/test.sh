@@ -4,10 +4,10 @@
 #   2. the whole test suite again, built with AddressSanitizer + UBSan (scripts/test-asan.sh:
 #      gcc, -O1 -g1, every report fatal, LeakSanitizer with scripts/lsan.supp);
 #   3. every libFuzzer target the fuzz build produces, its saved regressions replayed and then
-#      CANDELA_FUZZ_SECONDS (30) of fuzzing with libFuzzer's fixed seed 1, under ASan + UBSan
-#      (scripts/fuzz.sh). The fixed seed makes these 30 s the start of the 60 s run measured
-#      before landing, so a commit cannot fail on a finding no one has seen, and a finding
-#      replays; longer runs and other seeds are for by hand (FUZZ_SEED, docs/fuzzing.md).
+#      CANDELA_FUZZ_SECONDS (60) of fuzzing from its seed corpus with libFuzzer's -seed=1, under
+#      ASan + UBSan (scripts/fuzz.sh). A fixed seed does not make two runs equal (libFuzzer
+#      weighs inputs by how long they ran), so CI may find what no earlier run did: it then
+#      fails and prints the reproducer, as the issue asked; other seeds: FUZZ_SEED.
 # Every step runs even when an earlier one failed; the script fails when any did. Each prints its
 # time (docs/fuzzing.md "CI step times" has the measured ones). CANDELA_SANITIZERS=0 leaves step 2
 # out for a quicker run by hand; CI (.ci/run) and the README's command run all three.
@@ -34,7 +34,7 @@ if [ "${CANDELA_SANITIZERS:-1}" != 0 ]; then
   fi
 fi
 start=$(date +%s)
-if bash scripts/fuzz.sh "${CANDELA_FUZZ_SECONDS:-30}"; then
+if bash scripts/fuzz.sh "${CANDELA_FUZZ_SECONDS:-60}"; then
   echo "==== test.sh: fuzz ok, $(($(date +%s) - start)) s"
 else
   echo "==== test.sh: fuzz FAILED, $(($(date +%s) - start)) s"
