@@ -10,7 +10,8 @@ add_executable(candela_tests ${CANDELA_TEST_SOURCES} test_main.cpp cli_test.cpp 
                hostile_input_test.cpp cli_pbrt_test.cpp)
 target_link_libraries(candela_tests PRIVATE candela candela_app GTest::gtest TBB::tbb nlohmann_json::nlohmann_json
                       PkgConfig::OSMESA
-                      JPEG::JPEG)  # io/jpeg_test.cpp encodes its CMYK and progressive files with libjpeg
+                      JPEG::JPEG  # io/jpeg_test.cpp encodes its CMYK and progressive files with libjpeg
+                      OpenEXR::OpenEXR)  # io/image_test.cpp writes EXRs with other data windows
 target_compile_options(candela_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(candela_tests PRIVATE
   CANDELA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -116,9 +116,10 @@ std::map<std::string, std::vector<float>> read_exr_channels(const std::string& p
              ++it) {
             std::vector<float>& v = out[it.name()];
             v.assign(size_t(w) * h, 0.0f);
-            char* base = reinterpret_cast<char*>(v.data()) -
-                         (size_t(dw.min.x) + size_t(dw.min.y) * w) * sizeof(float);
-            fb.insert(it.name(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+            // Slice::Make offsets the pointer by the data window's origin in integer arithmetic:
+            // no out-of-range pointer is formed for a window far from 0 (fuzz finding F11).
+            fb.insert(it.name(), Imf::Slice::Make(Imf::FLOAT, v.data(), dw, sizeof(float),
+                                                  sizeof(float) * size_t(w)));
         }
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
@@ -278,12 +279,12 @@ scene::Texture read_texture(const std::string& path, bool linear) {
             check_image_size(path, t.width, t.height);
             t.rgba.assign(size_t(t.width) * t.height * 4, 1.0f);
             Imf::FrameBuffer fb;
-            char* base = reinterpret_cast<char*>(t.rgba.data()) -
-                         (size_t(dw.min.x) + size_t(dw.min.y) * t.width) * 4 * sizeof(float);
             const char* names[4] = {"R", "G", "B", "A"};
-            for (int c = 0; c < 4; ++c)
-                fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), 4 * sizeof(float),
-                                               4 * sizeof(float) * t.width, 1, 1, c == 3 ? 1.0 : 0.0));
+            for (int c = 0; c < 4; ++c)  // Slice::Make: see read_exr_channels (F11)
+                fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, t.rgba.data() + c, dw,
+                                                     4 * sizeof(float),
+                                                     4 * sizeof(float) * size_t(t.width), 1, 1,
+                                                     c == 3 ? 1.0 : 0.0));
             file.setFrameBuffer(fb);
             file.readPixels(dw.min.y, dw.max.y);
         } catch (const Error&) {

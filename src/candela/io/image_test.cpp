@@ -2,6 +2,10 @@
 // lossless), so does a PNG (8-bit), and unreadable HDR/EXR textures give a candela::Error naming the file.
 #include "candela/io/image.h"
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -63,6 +67,45 @@ TEST_F(Image, ExrAovChannelsRoundTrip) {
     film::Film plain(2, 2, Vec3f(1));
     write_image(path, plain);
     EXPECT_EQ(read_exr_channels(path).size(), 3u);
+}
+
+// An EXR whose data window does not start at (0, 0) — OpenEXR allows any origin, negative or far
+// away — reads into place: pixel (x, y) of the window is texel (x − min.x, y − min.y). The reader
+// used to offset its pointer by the origin in size_t, out of range for a negative one (UBSan in the
+// sanitizer build; fuzz finding F11). Origins: negative, positive, and 2^24 away (OpenEXR refuses windows much further out).
+TEST_F(Image, ExrDataWindowsAnywhereReadIntoPlace) {
+    for (const auto& origin : {Imath::V2i(-10, -3), Imath::V2i(7, 2), Imath::V2i(1 << 24, -(1 << 24))}) {
+        const int w = 6, h = 4;
+        const Imath::Box2i dw(origin, origin + Imath::V2i(w - 1, h - 1));
+        Imf::Header header(Imath::Box2i({0, 0}, {w - 1, h - 1}), dw);  // display window at 0
+        for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        std::vector<float> px(size_t(w) * h * 3);
+        for (size_t i = 0; i < px.size(); ++i) px[i] = 0.5f * float(i);
+        const std::string path = (dir_ / "window.exr").string();
+        {
+            Imf::OutputFile out(path.c_str(), header);
+            Imf::FrameBuffer fb;
+            for (int c = 0; c < 3; ++c)
+                fb.insert(c == 0 ? "R" : c == 1 ? "G" : "B",
+                          Imf::Slice::Make(Imf::FLOAT, px.data() + c, dw, 3 * sizeof(float),
+                                           3 * sizeof(float) * w));
+            out.setFrameBuffer(fb);
+            out.writePixels(h);
+        }
+        int cw = 0, ch = 0;
+        const auto channels = read_exr_channels(path, &cw, &ch);
+        ASSERT_EQ(cw, w);
+        ASSERT_EQ(ch, h);
+        const scene::Texture t = read_texture(path, true);
+        ASSERT_EQ(t.width, w);
+        ASSERT_EQ(t.height, h);
+        for (size_t i = 0; i < size_t(w) * h; ++i) {
+            EXPECT_EQ(channels.at("R")[i], px[3 * i]) << i;
+            EXPECT_EQ(channels.at("B")[i], px[3 * i + 2]) << i;
+            EXPECT_EQ(t.rgba[4 * i + 1], px[3 * i + 1]) << i;
+            EXPECT_EQ(t.rgba[4 * i + 3], 1.0f) << i;  // no alpha channel: opaque
+        }
+    }
 }
 
 // The EXR is ZIP-compressed (lossless) and, its blocks compressed on the render's threads, the same

@@ -3,6 +3,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,16 @@ namespace candela::io {
 namespace fs = std::filesystem;
 
 namespace {
+
+// A number from the file for a message: as written when it is an integer a double holds
+// exactly, else in %g (a cast of 5.6e104 to an integer type is undefined: fuzz finding F12).
+std::string format_number(double d) {
+    if (std::isfinite(d) && std::fabs(d) < 0x1p53 && d == std::floor(d))
+        return std::to_string(int64_t(d));
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", d);
+    return text;
+}
 
 struct Loc {
     int file = 0, line = 0, col = 0;
@@ -819,7 +830,7 @@ private:
                                  std::to_string(I->nums.size()));
             for (double d : I->nums) {
                 if (d < 0 || d >= double(nv))
-                    fail(I->loc, "index " + std::to_string(int64_t(d)) + " is out of range (" +
+                    fail(I->loc, "index " + format_number(d) + " is out of range (" +
                                      std::to_string(nv) + " vertices)");
                 idx.push_back(uint32_t(d));
             }

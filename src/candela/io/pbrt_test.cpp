@@ -232,6 +232,15 @@ TEST_F(PbrtTest, ErrorsNameFileLineAndColumn) {
         "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" "
         "[0 1 3]\n",
         2, 53, "index 3 is out of range");
+    // An index far beyond any integer type is named as written, without a cast to one (F12).
+    expect_error(
+        "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" "
+        "[0 1 5.5e104]\n",
+        2, 53, "index 5.5e+104 is out of range (3 vertices)");
+    expect_error(
+        "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" "
+        "[0 1 -7]\n",
+        2, 53, "index -7 is out of range");
     expect_error("WorldBegin\nShape \"sphere\" \"float radius\" [ 1\n", 2, 0, "expected ]");
     expect_error("WorldBegin\nNamedMaterial \"none\"\n", 2, 1, "no named material");
     expect_error("WorldBegin\nMaterial \"hair\"\n", 2, 1, "material type \"hair\"");
