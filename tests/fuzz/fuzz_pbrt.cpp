@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "candela/io/pbrt.h"
+#include "candela/scene/loop_subdiv.h"
 #include "fuzz_support.h"
 
 namespace {
@@ -13,6 +14,8 @@ constexpr std::string_view kPlySeparator = "\n#candela-fuzz-ply\n";
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    // 2^18 triangles of loopsubdiv per shape: more is legitimate work, too slow under ASan (F13).
+    candela::scene::set_max_loop_triangles(size_t(1) << 18);
     std::string_view in = candela::fuzz::as_view(data, size);
     std::string_view scene = in, ply;
     if (size_t at = in.find(kPlySeparator); at != std::string_view::npos) {

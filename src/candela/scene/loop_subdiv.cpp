@@ -1,5 +1,7 @@
 #include "candela/scene/loop_subdiv.h"
 
+#include <atomic>
+
 #include <algorithm>
 #include <string>
 #include <unordered_map>
@@ -88,17 +90,26 @@ std::vector<Vec3f> loop_limit_positions(const Mesh& mesh) {
     return out;
 }
 
+namespace {
+std::atomic<size_t> g_max_loop_triangles{kMaxLoopTriangles};
+}  // namespace
+
+size_t max_loop_triangles() { return g_max_loop_triangles.load(std::memory_order_relaxed); }
+
+void set_max_loop_triangles(size_t n) { g_max_loop_triangles.store(n, std::memory_order_relaxed); }
+
 Mesh loop_subdivide(const Mesh& mesh, int levels) {
     Mesh m;
     m.name = mesh.name;
     m.positions = mesh.positions;
     m.indices = mesh.indices;
     const size_t result = (mesh.indices.size() / 3) << (2 * std::clamp(levels, 0, 16));
-    if (levels > 16 || result > kMaxLoopTriangles)
+    const size_t limit = max_loop_triangles();
+    if (levels > 16 || result > limit)
         throw Error("loop subdivision: " + std::to_string(mesh.indices.size() / 3) +
                     " triangles at " + std::to_string(levels) + " levels would make " +
                     (levels > 16 ? std::string("too many") : std::to_string(result)) +
-                    " triangles; the limit is " + std::to_string(kMaxLoopTriangles));
+                    " triangles; the limit is " + std::to_string(limit));
     for (int level = 0; level < levels; ++level) {
         Topology t = topology(m.positions, m.indices);
         std::vector<Vec3f> p(m.positions.size());

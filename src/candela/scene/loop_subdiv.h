@@ -14,13 +14,17 @@
 
 namespace candela::scene {
 
-// The most triangles loop_subdivide makes (2^24, a 10⁷-class mesh): a few levels more on a large
-// mesh would take all the memory there is.
+// The most triangles loop_subdivide makes by default (2^24, a 10⁷-class mesh): a few levels more
+// on a large mesh would take all the memory there is. set_max_loop_triangles changes it for the
+// process (the pbrt fuzz target lowers it: 10 levels of a tetrahedron, 4·4^10 triangles, are
+// legitimate work but take over 10 s under ASan; docs/fuzzing.md, F13).
 constexpr size_t kMaxLoopTriangles = size_t(1) << 24;
+size_t max_loop_triangles();
+void set_max_loop_triangles(size_t n);
 
 // `levels` ≥ 0 levels of subdivision of positions/indices, then the limit positions. Throws
 // candela::Error (no file position) for an edge shared by more than two triangles, or when the
-// result would exceed kMaxLoopTriangles.
+// result would exceed max_loop_triangles().
 Mesh loop_subdivide(const Mesh& mesh, int levels);
 
 // Loop's limit position of every vertex of `mesh` (the masks above), without subdividing.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <map>
 
@@ -106,6 +108,19 @@ TEST(LoopSubdiv, RefusesMoreThanTheTriangleLimit) {
     EXPECT_THROW(loop_subdivide(m, 13), Error);  // 4^13 = 2^26 > 2^24
     EXPECT_THROW(loop_subdivide(m, 40), Error);
     EXPECT_EQ(loop_subdivide(m, 2).triangle_count(), 16u);
+    // The limit is settable (the pbrt fuzz target lowers it), and is what the message names.
+    ASSERT_EQ(max_loop_triangles(), kMaxLoopTriangles);
+    set_max_loop_triangles(16);
+    EXPECT_EQ(loop_subdivide(m, 2).triangle_count(), 16u);  // exactly the limit: allowed
+    try {
+        loop_subdivide(m, 3);
+        ADD_FAILURE() << "64 triangles over a limit of 16";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("would make 64 triangles; the limit is 16"),
+                  std::string::npos)
+            << e.what();
+    }
+    set_max_loop_triangles(kMaxLoopTriangles);
 }
 
 }  // namespace
