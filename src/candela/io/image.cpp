@@ -219,6 +219,17 @@ void texture_from_8bit(scene::Texture& t, const unsigned char* px, int channels,
         t.rgba[i * 4 + 3] = channels == 4 ? px[i * 4 + 3] / 255.0f : 1.0f;
     }
 }
+
+// What stb_image is allowed to decode: PNG chunks that fit the file (io/png_chunks.h, F10), a
+// header it can read, and a size within the pixel budget. Throws candela::Error(label, ...).
+void check_stb_header(const unsigned char* data, int size, const std::string& label, int* w,
+                      int* h, int* comp) {
+    check_png_chunks(data, size_t(size), label);
+    if (!stbi_info_from_memory(data, size, w, h, comp))
+        throw Error(label, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    check_image_size(label, *w, *h);
+}
+
 }  // namespace
 
 scene::Texture decode_image(const unsigned char* data, size_t size, const std::string& label,
@@ -242,11 +253,8 @@ scene::Texture decode_image(const unsigned char* data, size_t size, const std::s
     if (size > size_t(std::numeric_limits<int>::max()))
         throw Error(label, 0, 0, "cannot read image: the file is larger than 2 GiB");
     const int n = int(size);
-    check_png_chunks(data, size, label);  // before stb_image allocates what a chunk claims (F10)
     int w = 0, h = 0, comp = 0;
-    if (!stbi_info_from_memory(data, n, &w, &h, &comp))
-        throw Error(label, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
-    check_image_size(label, w, h);
+    check_stb_header(data, n, label, &w, &h, &comp);
     if (stbi_is_16_bit_from_memory(data, n)) {
         if (stbi_us* px = stbi_load_16_from_memory(data, n, &t.width, &t.height, &comp, 4)) {
             const size_t count = size_t(t.width) * size_t(t.height);
@@ -305,11 +313,8 @@ std::vector<uint8_t> read_png8(const std::string& path, int* w, int* h) {
     if (is_rgbe(bytes.data(), bytes.size()) ||
         bytes.size() > size_t(std::numeric_limits<int>::max()))
         throw Error(path, 0, 0, "cannot read image: not an 8-bit image");
-    check_png_chunks(bytes.data(), bytes.size(), path);
     int n = 0;
-    if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), w, h, &n))
-        throw Error(path, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
-    check_image_size(path, *w, *h);
+    check_stb_header(bytes.data(), int(bytes.size()), path, w, h, &n);
     unsigned char* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), w, h, &n, 3);
     if (!data) throw Error(path, 0, 0, std::string("cannot read image: ") + stbi_failure_reason());
     std::vector<uint8_t> out(data, data + size_t(*w) * *h * 3);

@@ -16,6 +16,7 @@
 
 #include "candela/core/error.h"
 #include "candela/io/image.h"
+#include "support/stb_bytes.h"
 
 // jpeglib.h needs FILE and size_t declared first (<cstdio>, <cstdlib> above).
 #include <jpeglib.h>
@@ -31,13 +32,7 @@ std::vector<unsigned char> encode_jpeg(int w, int h, int comp, std::vector<uint8
             for (int c = 0; c < comp; ++c)
                 px[(size_t(y) * w + x) * comp + c] = uint8_t(40 + 3 * x + 2 * y + 50 * c);
     std::vector<unsigned char> out;
-    stbi_write_jpg_to_func(
-        [](void* ctx, void* data, int size) {
-            auto* v = static_cast<std::vector<unsigned char>*>(ctx);
-            v->insert(v->end(), static_cast<unsigned char*>(data),
-                      static_cast<unsigned char*>(data) + size);
-        },
-        &out, w, h, comp, px.data(), 95);
+    stbi_write_jpg_to_func(candela::testing::append_bytes, &out, w, h, comp, px.data(), 95);
     if (pixels) *pixels = px;
     return out;
 }

@@ -10,6 +10,7 @@
 
 #include "candela/core/error.h"
 #include "candela/io/image.h"
+#include "support/stb_bytes.h"
 
 namespace candela::io {
 namespace {
@@ -19,13 +20,7 @@ std::vector<unsigned char> small_png() {
     std::vector<unsigned char> px(16 * 8 * 3);
     for (size_t i = 0; i < px.size(); ++i) px[i] = static_cast<unsigned char>(i * 7);
     std::vector<unsigned char> out;
-    stbi_write_png_to_func(
-        [](void* ctx, void* data, int size) {
-            auto* v = static_cast<std::vector<unsigned char>*>(ctx);
-            v->insert(v->end(), static_cast<unsigned char*>(data),
-                      static_cast<unsigned char*>(data) + size);
-        },
-        &out, 16, 8, 3, px.data(), 16 * 3);
+    stbi_write_png_to_func(candela::testing::append_bytes, &out, 16, 8, 3, px.data(), 16 * 3);
     return out;
 }
 

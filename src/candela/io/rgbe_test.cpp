@@ -18,6 +18,7 @@
 
 #include "candela/core/error.h"
 #include "candela/io/image.h"
+#include "support/stb_bytes.h"
 
 namespace candela::io {
 namespace {
@@ -114,13 +115,7 @@ TEST(Rgbe, MatchesStbImageOnWhatStbImageWriteWrites) {
             rgb[i] = row % 2 ? 0.5f : float(x >> 8) * 0x1p-20f;  // odd rows flat: long runs
         }
         Bytes out;
-        stbi_write_hdr_to_func(
-            [](void* ctx, void* data, int size) {
-                auto* o = static_cast<Bytes*>(ctx);
-                o->insert(o->end(), static_cast<unsigned char*>(data),
-                          static_cast<unsigned char*>(data) + size);
-            },
-            &out, w, h, 3, rgb.data());
+        stbi_write_hdr_to_func(candela::testing::append_bytes, &out, w, h, 3, rgb.data());
         int mw, mh, sw, sh;
         const std::vector<float> mine = decode(out, &mw, &mh);
         const std::vector<float> theirs = stb_decode(out, &sw, &sh);

@@ -1,8 +1,7 @@
 #include "candela/scene/loop_subdiv.h"
 
-#include <atomic>
-
 #include <algorithm>
+#include <atomic>
 #include <string>
 #include <unordered_map>
 
